@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.20)
+project(amtsim VERSION 0.1.0 LANGUAGES CXX)
+
+# Debian's Simbody 3.7 is built WITHOUT NDEBUG and SimTK::State changes layout
+# with it (MODEL.md §6). CMake's Release/RelWithDebInfo add -DNDEBUG, so every
+# configuration is overridden here: -O2, assertions left as the library expects.
+include(cmake/NoNDEBUG.cmake)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Simbody REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- core library: model assembly, force elements, hydraulics -------------
+file(GLOB AMT_CORE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/model/*.cpp
+     ${CMAKE_SOURCE_DIR}/forces/*.cpp
+     ${CMAKE_SOURCE_DIR}/hydraulics/*.cpp)
+add_library(amtcore STATIC ${AMT_CORE_SOURCES})
+target_include_directories(amtcore PUBLIC ${CMAKE_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
+target_link_libraries(amtcore PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen yaml-cpp
+                      nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+target_compile_options(amtcore PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# Make the NDEBUG guard in model/SimbodyGuard.h active in every unit.
+target_compile_definitions(amtcore PUBLIC AMT_REQUIRE_NO_NDEBUG=1)
+
+# ---- command-line program --------------------------------------------------
+# The default scenario (the paper's upshift) is embedded from its YAML file.
+set(AMT_DEFAULT_SCENARIO_FILE ${CMAKE_SOURCE_DIR}/examples/scenarios/upshift_1_2.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AMT_DEFAULT_SCENARIO_FILE})
+file(READ ${AMT_DEFAULT_SCENARIO_FILE} AMT_DEFAULT_SCENARIO)
+configure_file(cmake/DefaultScenario.h.in ${CMAKE_BINARY_DIR}/generated/DefaultScenario.h @ONLY)
+add_executable(amtsim apps/amtsim.cpp)
+target_include_directories(amtsim PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(amtsim PRIVATE amtcore CLI11::CLI11)
+
+# ---- examples ----------------------------------------------------------------
+file(GLOB AMT_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.cpp)
+foreach(src ${AMT_EXAMPLES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE amtcore CLI11::CLI11)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
+endforeach()
+
+# ---- benchmarks ----------------------------------------------------------------
+file(GLOB AMT_BENCH CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+foreach(src ${AMT_BENCH})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE amtcore CLI11::CLI11)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()
+
+# ---- tests -------------------------------------------------------------------
+option(AMT_BUILD_TESTS "Build the GoogleTest suite" ON)
+if(AMT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

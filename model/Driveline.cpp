@@ -1,0 +1,135 @@
+#include "model/Driveline.h"
+
+#include "model/SimTKUsing.h"
+
+#include <cmath>
+
+namespace amt {
+
+/** Applies the scenario's gear schedule at its times. */
+class Driveline::GearSchedule : public ScheduledEventHandler {
+public:
+    GearSchedule(const Driveline& d, EventLog& log) : d_(d), log_(log) {}
+    Real getNextEventTime(const State& s, bool includeCurrentTime) const override {
+        for (const auto& [t, g] : d_.sc_.gearSchedule)
+            if (t > s.getTime() || (includeCurrentTime && t == s.getTime())) return t;
+        return Infinity;
+    }
+    void handleEvent(State& s, Real, bool&) const override {
+        for (const auto& [t, g] : d_.sc_.gearSchedule) {
+            if (std::abs(t - s.getTime()) > 1e-12) continue;
+            const std::string from = d_.gearStateName(s);
+            d_.gears_->engage(s, g);
+            const std::string to = d_.gearStateName(s);
+            if (from != to) log_.add(s.getTime(), "gearbox", from, to);
+        }
+    }
+
+private:
+    const Driveline& d_;
+    EventLog& log_;
+};
+
+Driveline::Driveline(const Parameters& params, const Scenario& scenario)
+    : p_(params), sc_(scenario) {
+    const DrivetrainParams& d = p_.drivetrain;
+    const int e = net_.addInertia("e", d.Je), c1 = net_.addInertia("c1", d.Jc1),
+              c2 = net_.addInertia("c2", d.Jc2), g1 = net_.addInertia("g1", d.Jg1),
+              g2 = net_.addInertia("g2", d.Jg2), w = net_.addInertia("w", d.Jw);
+    ec_ = &net_.addShaft("ec", e, c1, {d.kec, d.bec});  // crankshaft, paper eq. 2
+    cg_ = &net_.addShaft("cg", c2, g1, {d.kcg, d.bcg});  // main shaft
+    gw_ = &net_.addShaft("gw", g2, w, {d.kgw, d.bgw});   // secondary + axle shafts
+    bg_ = &net_.addViscousLoss("bg", g1, d.bg);          // paper eq. 1: −bg·ωg1
+    const Scenario* sc = &sc_;
+    Te_ = &net_.addTorque("T_e", e, [sc](double t) { return sc->hasInput("T_e") ? sc->input("T_e", t) : 0.0; });
+    Tw_ = &net_.addTorque("T_w", w, [sc](double t) { return sc->hasInput("T_w") ? sc->input("T_w", t) : 0.0; },
+                          -1.0);
+    FrictionClutchSpec spec;
+    spec.peak = p_.clutch.peak;
+    spec.lockMargin = p_.clutch.lock_margin;
+    clutch_ = &net_.addClutch("clutch", c1, c2, [this](const State& s) { return capacity(s); }, spec);
+    gears_ = &net_.addGearPair("gearbox", g1, g2,
+                               {p_.gearbox.r1, p_.gearbox.r2, p_.gearbox.r3, p_.gearbox.r4,
+                                p_.gearbox.r5, p_.gearbox.r6});
+    std::vector<double> bps;
+    for (const auto& [name, table] : sc_.inputs)
+        for (double t : table.x()) bps.push_back(t);
+    net_.addBreakpoints(bps);
+    if (!sc_.gearSchedule.empty()) net_.updSystem().addEventHandler(new GearSchedule(*this, net_.updEventLog()));
+    buildSignals();
+    default_ = net_.finalize();
+}
+
+double Driveline::capacity(const State& s) const {
+    const double t = s.getTime();
+    if (sc_.hasInput("T_cM")) return sc_.input("T_cM", t);
+    if (sc_.hasInput("n_c")) return p_.clutchCapacity(sc_.input("n_c", t));  // MODEL.md §2
+    return p_.clutchCapacity(p_.clutch.fc0);
+}
+
+State Driveline::makeInitialState() {
+    State s = default_;
+    s.setTime(0);
+    const double we = sc_.omegaE0;
+    net_.setSpeed(s, E, we);
+    net_.setSpeed(s, C1, we);
+    net_.setSpeed(s, C2, we);
+    net_.setSpeed(s, G1, we);
+    // In neutral the secondary side keeps the speed first gear would give.
+    const int g = sc_.gear0;
+    const double r = g > 0 ? gears_->getRatio(g) : gears_->getRatio(1);
+    net_.setSpeed(s, G2, we / r);
+    net_.setSpeed(s, W, we / r);
+    gears_->setGear(s, g);
+    if (sc_.clutch0 == "locked") clutch_->setMode(s, ClutchMode::Locked);
+    else clutch_->setMode(s, ClutchMode::SlipForward);
+    if (sc_.steady) net_.settleShafts(s);
+    if (sc_.clutch0 == "locked") {
+        // Keep the lock only if the capacity holds the torque it needs.
+        net_.getSystem().realize(s, Stage::Acceleration);
+        const double That = clutch_->calcLockTorque(s);
+        if (std::abs(That) > clutch_->getSpec().peak * capacity(s))
+            throw InputError(sc_.origin, 0, "initial.clutch",
+                             "locked start needs |T̂c| <= TcM, but T̂c = " + std::to_string(That) +
+                                 " N·m > TcM = " + std::to_string(capacity(s)) + " N·m");
+    }
+    net_.updAux().applyZWeights(s);
+    net_.getSystem().realize(s, Stage::Acceleration);
+    return s;
+}
+
+std::string Driveline::gearStateName(const State& s) const {
+    const int g = gears_->getGear(s);
+    return g == 0 ? "Neutral" : "Engaged" + std::to_string(g);
+}
+
+std::string Driveline::describeMode(const State& s) const {
+    return "gear=" + gearStateName(s) + " clutch=" + clutch_->getStateName(s);
+}
+
+void Driveline::buildSignals() {
+    auto speed = [this](int b) { return [this, b](const State& s) { return net_.getSpeed(s, b); }; };
+    signals_ = {
+        {"omega_e", "rad/s", speed(E)},
+        {"omega_c1", "rad/s", speed(C1)},
+        {"omega_c2", "rad/s", speed(C2)},
+        {"omega_g1", "rad/s", speed(G1)},
+        {"omega_g2", "rad/s", speed(G2)},
+        {"omega_w", "rad/s", speed(W)},
+        {"T_e", "N*m", [this](const State& s) { return Te_->getSourceValue(s); }},
+        {"T_w", "N*m", [this](const State& s) { return Tw_->getSourceValue(s); }},
+        {"T_ec", "N*m", [this](const State& s) { return ec_->getTorque(s); }},
+        {"T_c", "N*m", [this](const State& s) { return clutch_->getTorque(s); }},
+        {"T_cM", "N*m", [this](const State& s) { return clutch_->getCapacity(s); }},
+        {"T_cg", "N*m", [this](const State& s) { return cg_->getTorque(s); }},
+        {"T_g1", "N*m", [this](const State& s) { return gears_->getPrimaryTorque(s); }},
+        {"T_g2", "N*m", [this](const State& s) { return gears_->getSecondaryTorque(s); }},
+        {"T_gw", "N*m", [this](const State& s) { return gw_->getTorque(s); }},
+        {"gear_state", "-", [this](const State& s) { return double(gears_->getGear(s)); },
+         [this](const State& s) { return gearStateName(s); }},
+        {"clutch_state", "-", [this](const State& s) { return double(clutch_->getMode(s)); },
+         [this](const State& s) { return clutch_->getStateName(s); }},
+    };
+}
+
+} // namespace amt

@@ -1,0 +1,82 @@
+/** @file
+Driveline: the paper's six-inertia drivetrain (MODEL.md §1–2) assembled on a
+ShaftNetwork from Parameters and a Scenario, with its named output signals. */
+#pragma once
+
+#include "model/Parameters.h"
+#include "model/Scenario.h"
+#include "model/ShaftNetwork.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace amt {
+
+/** A named output channel (MODEL.md §9); evaluated on a state realized to
+Acceleration stage. Discrete channels (gear_state, clutch_state) also have a
+`text` form, the state's name, which is what the trace CSV writes. */
+struct Signal {
+    std::string name;
+    std::string unit;
+    std::function<double(const SimTK::State&)> value;
+    std::function<std::string(const SimTK::State&)> text = nullptr;
+};
+
+/** Bodies (MobilizedBody::Pin each): e, c1, c2, g1, g2, w. Shafts ec, cg, gw
+(paper eq. 2), the bearing loss bg on g1, engine torque Te on e and load −Tw on
+w from the scenario's tables, the stick-slip clutch c1–c2 (eqs. 4–5) and the
+gear pair g1–g2 with ratios r1..r6 (eq. 11).
+
+The clutch capacity TcM comes from the scenario's `T_cM` input if present,
+else from `n_c` through the transmissibility curve (Parameters::clutchCapacity),
+else it is the full clamp TcM(fc0). While no automaton exists, the scenario's
+`gear_schedule` switches the gear constraint at the given times (an engagement
+with a speed mismatch is an inelastic dog-clutch impulse). */
+class Driveline {
+public:
+    enum Body { E = 0, C1, C2, G1, G2, W };
+
+    Driveline(const Parameters& params, const Scenario& scenario);
+
+    /** The initial state: speeds from the scenario (ωe; locked clutch ωc2 = ωc1;
+    gear k ωg2 = ωg1/r_k; ωw = ωg2), clutch and gear modes, and with
+    `steady` the quasi-steady shaft twists of the inputs at t = 0. */
+    SimTK::State makeInitialState();
+
+    ShaftNetwork& updNetwork() { return net_; }
+    const ShaftNetwork& getNetwork() const { return net_; }
+    const FrictionClutch& getClutch() const { return *clutch_; }
+    const GearPair& getGearbox() const { return *gears_; }
+    const Parameters& getParameters() const { return p_; }
+    const Scenario& getScenario() const { return sc_; }
+
+    /** Output channels in MODEL.md §9 naming and SI units. */
+    const std::vector<Signal>& getSignals() const { return signals_; }
+    /** "gear=Engaged1 clutch=locked" for failure messages. */
+    std::string describeMode(const SimTK::State& s) const;
+    /** Gear state name as in MODEL.md §9 (Engaged<k> or Neutral). */
+    std::string gearStateName(const SimTK::State& s) const;
+
+private:
+    class GearSchedule;
+    double capacity(const SimTK::State& s) const;
+    void buildSignals();
+
+    Parameters p_;
+    Scenario sc_;
+    ShaftNetwork net_;
+    const ShaftSpringDamper* ec_ = nullptr;
+    const ShaftSpringDamper* cg_ = nullptr;
+    const ShaftSpringDamper* gw_ = nullptr;
+    const ViscousLoss* bg_ = nullptr;
+    const ExternalTorque* Te_ = nullptr;
+    const ExternalTorque* Tw_ = nullptr;
+    const FrictionClutch* clutch_ = nullptr;
+    const GearPair* gears_ = nullptr;
+    std::vector<Signal> signals_;
+    SimTK::State default_;
+};
+
+} // namespace amt

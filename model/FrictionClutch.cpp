@@ -1,0 +1,164 @@
+#include "model/FrictionClutch.h"
+#include "model/SimTKUsing.h"
+
+#include "model/AuxStateSubsystem.h"
+#include "model/ImpulsiveProjection.h"
+#include "model/SimulationError.h"
+
+#include <cmath>
+
+
+namespace amt {
+
+namespace {
+Constraint::SpeedCoupler makeLock(SimbodyMatterSubsystem& matter, const MobilizedBody& a,
+                                  const MobilizedBody& b) {
+    Vector c(3);
+    c[0] = 1;
+    c[1] = -1;
+    c[2] = 0;  // ωa − ωb = 0; multiplier λ = Tc (torque from a to b)
+    Constraint::SpeedCoupler lock(
+        matter, new Function::Linear(c),
+        std::vector<MobilizedBodyIndex>{a.getMobilizedBodyIndex(), b.getMobilizedBodyIndex()},
+        std::vector<MobilizerUIndex>{MobilizerUIndex(0), MobilizerUIndex(0)});
+    lock.setDisabledByDefault(true);
+    return lock;
+}
+} // namespace
+
+/** Witness dir·ω_slip while slipping (falls through zero at a slip reversal). */
+class FrictionClutch::SlipReversal : public TriggeredEventHandler {
+public:
+    explicit SlipReversal(const FrictionClutch& c) : TriggeredEventHandler(Stage::Velocity), c_(c) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    }
+    Real getValue(const State& s) const override {
+        const ClutchMode m = c_.getMode(s);
+        if (m == ClutchMode::Locked) return 1;
+        return static_cast<int>(m) * c_.getSlip(s);
+    }
+    void handleEvent(State& s, Real accuracy, bool&) const override {
+        if (c_.getMode(s) == ClutchMode::Locked) return;
+        c_.guardZeno(s.getTime());
+        const double TcM = c_.getCapacity(s);
+        const double That = c_.calcLockTorque(s);
+        const std::string from = c_.getStateName(s);
+        if (TcM > 0 && std::abs(That) <= (1 - c_.spec_.lockMargin) * c_.spec_.peak * TcM) {
+            c_.lock(s);  // paper eq. 4, first branch
+        } else {
+            const int dir = static_cast<int>(c_.getMode(s));
+            c_.setMode(s, static_cast<ClutchMode>(-dir));
+            ++c_.reversals_;
+        }
+        const std::string to = c_.getStateName(s);
+        if (c_.log_ && to != from) c_.log_->add(s.getTime(), "clutch", from, to);
+    }
+
+private:
+    const FrictionClutch& c_;
+};
+
+/** Witness peak·TcM − |λ| while locked (falls through zero at breakaway). */
+class FrictionClutch::Breakaway : public TriggeredEventHandler {
+public:
+    explicit Breakaway(const FrictionClutch& c) : TriggeredEventHandler(Stage::Acceleration), c_(c) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    }
+    Real getValue(const State& s) const override {
+        if (c_.getMode(s) != ClutchMode::Locked) return 1;
+        return c_.spec_.peak * c_.getCapacity(s) - std::abs(c_.getTorque(s));
+    }
+    void handleEvent(State& s, Real, bool&) const override {
+        if (c_.getMode(s) != ClutchMode::Locked) return;
+        c_.guardZeno(s.getTime());
+        const double lambda = c_.getTorque(s);
+        // Slip starts in the direction the constraint was resisting, so the
+        // friction torque TcM·dir continues the multiplier's sign.
+        c_.setMode(s, lambda >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
+        if (c_.log_) c_.log_->add(s.getTime(), "clutch", "locked", c_.getStateName(s));
+    }
+
+private:
+    const FrictionClutch& c_;
+};
+
+FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system,
+                               GeneralForceSubsystem& forces, AuxStateSubsystem& aux,
+                               const MobilizedBody& a, const MobilizedBody& b,
+                               ClutchFriction::Capacity capacity, const FrictionClutchSpec& spec,
+                               EventLog* log)
+    : name_(std::move(name)), system_(system), aux_(aux),
+      mode_(aux.addMode("clutch:" + name_, static_cast<int>(ClutchMode::SlipForward))),
+      friction_(new ClutchFriction(a, b, aux, mode_, std::move(capacity))),
+      lock_(makeLock(system.updMatterSubsystem(), a, b)), spec_(spec), log_(log) {
+    Force::Custom(forces, friction_);
+    system.addEventHandler(new SlipReversal(*this));
+    system.addEventHandler(new Breakaway(*this));
+}
+
+std::string FrictionClutch::getStateName(const State& s) const {
+    if (isLocked(s)) return "locked";
+    return getCapacity(s) > 0 ? "slipping" : "open";
+}
+
+void FrictionClutch::setMode(State& s, ClutchMode m) const {
+    aux_.setMode(s, mode_, static_cast<int>(m));
+    if (m == ClutchMode::Locked) lock_.enable(s);
+    else lock_.disable(s);
+}
+
+void FrictionClutch::lock(State& s) const {
+    setMode(s, ClutchMode::Locked);
+    const double loss = applyInelasticImpulse(system_, s, 1e-12);
+    if (impulseSlot_ >= 0) aux_.updZ(s)[impulseSlot_] += loss;
+}
+
+void FrictionClutch::initializeMode(State& s) const {
+    system_.realize(s, Stage::Velocity);
+    const double slip = getSlip(s);
+    const double scale = 1e-9 * (1 + std::abs(system_.getMatterSubsystem().getU(s).normInf()));
+    if (std::abs(slip) > scale) {
+        setMode(s, slip > 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
+        return;
+    }
+    const double TcM = getCapacity(s);
+    const double That = calcLockTorque(s);
+    if (TcM > 0 && std::abs(That) <= (1 - spec_.lockMargin) * spec_.peak * TcM) lock(s);
+    else setMode(s, That >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
+}
+
+double FrictionClutch::getTorque(const State& s) const {
+    if (!isLocked(s)) return friction_->getSlipTorque(s);
+    return lock_.getMultipliersAsVector(s)[0];  // paper eq. 5 (T̂c) as a multiplier
+}
+
+double FrictionClutch::getSlipPower(const State& s) const {
+    if (isLocked(s)) return 0;
+    return friction_->getSlipTorque(s) * friction_->getSlip(s);
+}
+
+double FrictionClutch::calcLockTorque(const State& s) const {
+    if (isLocked(s)) {
+        system_.realize(s, Stage::Acceleration);
+        return getTorque(s);
+    }
+    State tmp = s;
+    aux_.setMode(tmp, mode_, static_cast<int>(ClutchMode::Locked));
+    lock_.enable(tmp);
+    system_.realize(tmp, Stage::Acceleration);
+    return lock_.getMultipliersAsVector(tmp)[0];
+}
+
+void FrictionClutch::guardZeno(double t) const {
+    if (t - zenoT0_ > spec_.zenoWindow) {
+        zenoT0_ = t;
+        zenoCount_ = 0;
+    }
+    if (++zenoCount_ > spec_.zenoLimit)
+        throw SimulationError(t, "clutch " + name_,
+                              fmt::format("more than {} clutch mode changes within {:g} s "
+                                          "(chattering); check the capacity input",
+                                          spec_.zenoLimit, spec_.zenoWindow));
+}
+
+} // namespace amt

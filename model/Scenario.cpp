@@ -1,0 +1,277 @@
+#include "model/Scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <limits>
+#include <set>
+
+namespace amt {
+
+namespace {
+
+using detail::describe;
+using detail::fmtNum;
+using detail::lineOf;
+
+/// A key/value pair of a YAML map together with the key's line.
+struct Entry {
+    YAML::Node value;
+    int line = 0;
+};
+
+/** Collect a map's entries, rejecting unknown and repeated keys.
+    @param where  dotted prefix for error keys ("" at top level, "initial", ...) */
+std::map<std::string, Entry> entries(const YAML::Node& map, const std::vector<std::string>& allowed,
+                                     const std::string& file, const std::string& where, const std::string& what) {
+    std::map<std::string, Entry> out;
+    // Copy each pair: yaml-cpp's iterator->first lives in a temporary proxy.
+    for (const auto& kv : map) {
+        const YAML::Node keyNode = kv.first;
+        const int line = lineOf(keyNode);
+        if (!keyNode.IsScalar())
+            throw InputError(file, line, where, "a key must be a plain word, got " + describe(keyNode));
+        const std::string k = keyNode.Scalar();
+        const std::string full = where.empty() ? k : where + "." + k;
+        if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+            std::string list;
+            for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+            throw InputError(file, line, full,
+                             "unknown " + what + detail::didYouMean(k, allowed) + "; known: " + list);
+        }
+        if (out.count(k)) throw InputError(file, line, full, "given twice");
+        out[k] = Entry{kv.second, line};
+    }
+    return out;
+}
+
+/// Line for a value: its own mark, or its key's line when it is null.
+int valueLine(const Entry& e) {
+    if (!e.value.IsDefined() || e.value.IsNull()) return e.line;
+    const int l = lineOf(e.value);
+    return l > 0 ? l : e.line;
+}
+
+std::string toText(const Entry& e, const std::string& file, const std::string& key) {
+    if (!e.value.IsDefined() || e.value.IsNull()) return "";
+    if (!e.value.IsScalar()) throw InputError(file, valueLine(e), key, "expected text, got " + describe(e.value));
+    return e.value.Scalar();
+}
+
+double positive(const Entry& e, const std::string& file, const std::string& key, const std::string& unit) {
+    const double v = detail::toNumber(e.value, file, valueLine(e), key);
+    if (!(v > 0)) throw InputError(file, valueLine(e), key, "must be > 0 " + unit + ", got " + fmtNum(v));
+    return v;
+}
+
+/// An integer gear 0..6 from an already parsed number.
+int gearOf(double v, const std::string& file, int line, const std::string& key, const std::string& pre) {
+    if (!(v == std::floor(v)) || v < 0 || v > 6)
+        throw InputError(file, line, key, pre + "gear must be an integer 0..6 (0 = neutral), got " + fmtNum(v));
+    return static_cast<int>(v);
+}
+
+void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
+    const YAML::Node& n = e.value;
+    if (!n.IsDefined() || n.IsNull())
+        throw InputError(file, e.line, "initial", "expected a map {engine_speed_rpm | omega_e, gear, clutch}, got nothing");
+    if (!n.IsMap()) throw InputError(file, valueLine(e), "initial", "expected a map, got " + describe(n));
+    static const std::vector<std::string> allowed{"engine_speed_rpm", "omega_e", "gear", "clutch", "steady"};
+    const auto m = entries(n, allowed, file, "initial", "initial-state key");
+
+    const bool rpm = m.count("engine_speed_rpm") != 0;
+    const bool rad = m.count("omega_e") != 0;
+    if (rpm && rad)
+        throw InputError(file, std::max(m.at("engine_speed_rpm").line, m.at("omega_e").line), "initial.omega_e",
+                         "give exactly one of engine_speed_rpm (rpm) and omega_e (rad/s), not both");
+    if (!rpm && !rad)
+        throw InputError(file, e.line, "initial.engine_speed_rpm",
+                         "missing: give exactly one of engine_speed_rpm (rpm) and omega_e (rad/s)");
+    {
+        const std::string key = rpm ? "initial.engine_speed_rpm" : "initial.omega_e";
+        const Entry& se = m.at(rpm ? "engine_speed_rpm" : "omega_e");
+        const double v = detail::toNumber(se.value, file, valueLine(se), key);
+        if (v < 0) throw InputError(file, valueLine(se), key, "engine speed must be >= 0, got " + fmtNum(v));
+        constexpr double kPi = 3.14159265358979323846;
+        s.omegaE0 = rpm ? v * kPi / 30.0 : v;  // rpm -> rad/s
+    }
+
+    if (!m.count("gear")) throw InputError(file, e.line, "initial.gear", "missing: the initial gear 0..6 (0 = neutral)");
+    {
+        const Entry& ge = m.at("gear");
+        const double v = detail::toNumber(ge.value, file, valueLine(ge), "initial.gear");
+        s.gear0 = gearOf(v, file, valueLine(ge), "initial.gear", "");
+    }
+
+    if (!m.count("clutch"))
+        throw InputError(file, e.line, "initial.clutch", "missing: the initial clutch state locked | slipping | open");
+    {
+        const Entry& ce = m.at("clutch");
+        static const std::vector<std::string> states{"locked", "slipping", "open"};
+        if (!ce.value.IsDefined() || !ce.value.IsScalar())
+            throw InputError(file, valueLine(ce), "initial.clutch",
+                             "expected locked | slipping | open, got " + describe(ce.value));
+        const std::string st = ce.value.Scalar();
+        if (std::find(states.begin(), states.end(), st) == states.end())
+            throw InputError(file, valueLine(ce), "initial.clutch",
+                             "unknown clutch state '" + st + "'" + detail::didYouMean(st, states) +
+                                 "; expected locked | slipping | open");
+        s.clutch0 = st;
+    }
+
+    if (m.count("steady")) {
+        const Entry& be = m.at("steady");
+        bool b = true;
+        if (!be.value.IsDefined() || !be.value.IsScalar() || be.value.Tag() == "!" ||
+            !YAML::convert<bool>::decode(be.value, b))
+            throw InputError(file, valueLine(be), "initial.steady", "expected true or false, got " + describe(be.value));
+        s.steady = b;
+    }
+}
+
+/// One input: a number (constant) or [[t, value], ...] with t >= 0 strictly increasing.
+Table1D parseInput(const std::string& name, const Entry& e, const std::string& file) {
+    const std::string key = "inputs." + name;
+    const bool nonNegative = (name == "T_cM" || name == "n_c");  // a capacity / normal force
+    const int line = valueLine(e);
+    if (e.value.IsDefined() && e.value.IsScalar()) {
+        const double v = detail::toNumber(e.value, file, line, key);
+        if (nonNegative && v < 0) throw InputError(file, line, key, "must be >= 0, got " + fmtNum(v));
+        return Table1D::constant(v);
+    }
+    if (!e.value.IsDefined() || !e.value.IsSequence())
+        throw InputError(file, line, key, "expected a number or a time table [[t, value], ...], got " +
+                                              describe(e.value));
+    const detail::Rows r = detail::toRows(e.value, file, line, key, "t");
+    if (r.x.empty()) throw InputError(file, line, key, "time table is empty: give at least one row [t, value]");
+    for (std::size_t i = 0; i < r.x.size(); ++i) {
+        if (r.x[i] < 0)
+            throw InputError(file, r.lines[i], key,
+                             fmt::format("row {}: time t = {} must be >= 0 s", i + 1, fmtNum(r.x[i])));
+        if (nonNegative && r.y[i] < 0)
+            throw InputError(file, r.lines[i], key,
+                             fmt::format("row {}: value {} must be >= 0", i + 1, fmtNum(r.y[i])));
+    }
+    return Table1D(r.x, r.y);
+}
+
+Scenario parse(const YAML::Node& root, const std::string& file) {
+    Scenario s;
+    s.origin = file;
+    if (!root.IsDefined() || root.IsNull())
+        throw InputError(file, 0, "", "scenario is empty: it needs at least duration and initial");
+    if (!root.IsMap()) throw InputError(file, lineOf(root), "", "expected a map of scenario keys, got " + describe(root));
+
+    static const std::vector<std::string> allowed{"name",   "description",   "duration",  "output_dt",
+                                                  "initial", "inputs", "gear_schedule", "parameters"};
+    const auto m = entries(root, allowed, file, "", "scenario key");
+
+    if (m.count("name")) {
+        s.name = toText(m.at("name"), file, "name");
+    }
+    if (s.name.empty()) {
+        s.name = std::filesystem::path(file).stem().string();
+        if (s.name.empty()) s.name = "scenario";
+    }
+    if (m.count("description")) s.description = toText(m.at("description"), file, "description");
+
+    if (!m.count("duration")) throw InputError(file, 0, "duration", "missing: the simulated time span in s (> 0)");
+    s.duration = positive(m.at("duration"), file, "duration", "s");
+    if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
+
+    if (!m.count("initial"))
+        throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
+    parseInitial(m.at("initial"), file, s);
+
+    if (m.count("inputs")) {
+        const Entry& ie = m.at("inputs");
+        if (ie.value.IsDefined() && !ie.value.IsNull()) {
+            if (!ie.value.IsMap())
+                throw InputError(file, valueLine(ie), "inputs", "expected a map of input tables, got " +
+                                                                    describe(ie.value));
+            const auto im = entries(ie.value, Scenario::knownInputs(), file, "inputs", "input");
+            if (im.count("T_cM") && im.count("n_c"))
+                throw InputError(file, std::max(im.at("T_cM").line, im.at("n_c").line),
+                                 im.at("T_cM").line > im.at("n_c").line ? "inputs.T_cM" : "inputs.n_c",
+                                 "give the clutch as either T_cM (capacity) or n_c (normal force), not both");
+            for (const auto& [name, entry] : im) s.inputs[name] = parseInput(name, entry, file);
+        }
+    }
+
+    if (m.count("gear_schedule")) {
+        const Entry& ge = m.at("gear_schedule");
+        if (ge.value.IsDefined() && !ge.value.IsNull()) {
+            const detail::Rows r = detail::toRows(ge.value, file, valueLine(ge), "gear_schedule", "t");
+            for (std::size_t i = 0; i < r.x.size(); ++i) {
+                const std::string pre = fmt::format("row {}: ", i + 1);
+                if (r.x[i] < 0)
+                    throw InputError(file, r.lines[i], "gear_schedule",
+                                     pre + "time t = " + fmtNum(r.x[i]) + " must be >= 0 s");
+                if (r.x[i] > s.duration)
+                    throw InputError(file, r.lines[i], "gear_schedule",
+                                     pre + "time t = " + fmtNum(r.x[i]) + " s is beyond the duration " +
+                                         fmtNum(s.duration) + " s");
+                s.gearSchedule.emplace_back(r.x[i], gearOf(r.y[i], file, r.lines[i], "gear_schedule", pre));
+            }
+        }
+    }
+
+    if (m.count("parameters")) {
+        const Entry& pe = m.at("parameters");
+        if (pe.value.IsDefined() && !pe.value.IsNull()) {
+            if (!pe.value.IsMap())
+                throw InputError(file, valueLine(pe), "parameters",
+                                 "expected a map of parameter sections, got " + describe(pe.value));
+            // Check names, types and each value's own rule now, so errors point
+            // here; the cross-field rules need the final set (applyParameterOverrides).
+            Parameters probe;
+            probe.loadNode(pe.value, file, false);
+            s.parameterOverrides = pe.value;
+        }
+    }
+    return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& Scenario::knownInputs() {
+    static const std::vector<std::string> n{"T_e", "T_w", "T_cM", "n_c", "p_cp", "i_1", "i_2", "rank"};
+    return n;
+}
+
+Scenario Scenario::loadFile(const std::string& path) { return loadString(detail::readTextFile(path), path); }
+
+Scenario Scenario::loadString(const std::string& text, const std::string& origin) {
+    return parse(detail::parseYaml(text, origin), origin);
+}
+
+double Scenario::input(const std::string& inputName, double t) const {
+    auto it = inputs.find(inputName);
+    if (it == inputs.end()) {
+        const auto& known = knownInputs();
+        const bool isKnown = std::find(known.begin(), known.end(), inputName) != known.end();
+        throw InputError(origin, 0, "inputs." + inputName,
+                         isKnown ? "input is not given in this scenario"
+                                 : "unknown input" + detail::didYouMean(inputName, known));
+    }
+    return it->second(t);
+}
+
+double Scenario::nextBreakpointAfter(double t) const {
+    double next = std::numeric_limits<double>::infinity();
+    for (const auto& entry : inputs) next = std::min(next, entry.second.nextBreakpointAfter(t));
+    for (const auto& change : gearSchedule)
+        if (change.first > t) {
+            next = std::min(next, change.first);
+            break;  // times are increasing
+        }
+    return next;
+}
+
+void Scenario::applyParameterOverrides(Parameters& p) const {
+    if (!parameterOverrides.IsDefined() || parameterOverrides.IsNull()) return;
+    p.loadNode(parameterOverrides, origin, true);
+}
+
+}  // namespace amt

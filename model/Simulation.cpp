@@ -1,0 +1,106 @@
+#include "model/Simulation.h"
+#include "model/SimTKUsing.h"
+
+#include "model/SimulationError.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+
+namespace amt {
+
+Simulation::Simulation(const MultibodySystem& system, const SolverOptions& options)
+    : system_(system), opt_(options) {
+    if (!isKnownIntegrator(opt_.integrator))
+        throw std::invalid_argument("unknown integrator '" + opt_.integrator +
+                                    "' (expected cpodes or rkmerson)");
+}
+
+Simulation::~Simulation() = default;
+
+bool Simulation::isKnownIntegrator(const std::string& name) {
+    return name == "cpodes" || name == "rkmerson";
+}
+
+namespace {
+std::unique_ptr<Integrator> makeIntegrator(const MultibodySystem& sys, const SolverOptions& o) {
+    std::unique_ptr<Integrator> integ;
+    if (o.integrator == "cpodes")
+        integ = std::make_unique<CPodesIntegrator>(sys, CPodes::BDF, CPodes::Newton);
+    else
+        integ = std::make_unique<RungeKuttaMersonIntegrator>(sys);
+    integ->setAccuracy(o.accuracy);
+    integ->setConstraintTolerance(std::min(1e-8, o.accuracy * 1e-2));
+    integ->setMaximumStepSize(o.maxStep);
+    integ->setMinimumStepSize(o.minStep);
+    integ->setReturnEveryInternalStep(false);
+    integ->setProjectInterpolatedStates(true);
+    return integ;
+}
+
+std::string describeState(const State& s) {
+    std::ostringstream os;
+    os.precision(9);
+    os << "y = " << s.getY();
+    std::string text = os.str();
+    if (text.size() > 600) text = text.substr(0, 600) + "...";
+    return text;
+}
+} // namespace
+
+RunStats Simulation::run(State& state, double tEnd, const Sampler& sample) {
+    auto integ = makeIntegrator(system_, opt_);
+    TimeStepper ts(system_, *integ);
+    ts.setReportAllSignificantStates(false);
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double t0 = state.getTime();
+    auto fail = [&](const State& s, const std::string& what) {
+        throw SimulationError(s.getTime(), describe_ ? describe_(s) : "?",
+                              what + "; offending state " + describeState(s));
+    };
+    try {
+        ts.initialize(state);
+    } catch (const SimulationError&) {
+        throw;
+    } catch (const std::exception& e) {
+        fail(state, std::string("initialisation failed: ") + e.what());
+    }
+    auto emit = [&]() {
+        State s = ts.getState();
+        system_.realize(s, Stage::Acceleration);
+        sample(s);
+    };
+    emit();
+    const long nOut = std::max(1L, long(std::ceil((tEnd - t0) / opt_.outputDt - 1e-9)));
+    for (long k = 1; k <= nOut; ++k) {
+        const double tOut = std::min(tEnd, t0 + k * opt_.outputDt);
+        try {
+            while (ts.getTime() < tOut) {
+                const Integrator::SuccessfulStepStatus st = ts.stepTo(tOut);
+                if (st == Integrator::EndOfSimulation) break;
+            }
+        } catch (const SimulationError&) {
+            throw;
+        } catch (const std::exception& e) {
+            fail(integ->getState(), e.what());
+        }
+        if (ts.getTime() < tOut - 1e-12) fail(integ->getState(), "integration ended early");
+        emit();
+        if (progress_) progress_(ts.getTime(), tEnd);
+    }
+    state = ts.getState();
+    RunStats r;
+    r.steps = integ->getNumStepsTaken();
+    r.attempts = integ->getNumStepsAttempted();
+    r.realizations = integ->getNumRealizations();
+    r.projections = integ->getNumProjections();
+    r.errorTestFailures = integ->getNumErrorTestFailures();
+    r.convergenceFailures = integ->getNumConvergenceTestFailures();
+    r.simulatedSeconds = ts.getTime() - t0;
+    r.wallSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return r;
+}
+
+} // namespace amt

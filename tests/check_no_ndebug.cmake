@@ -1,0 +1,12 @@
+# Fails if any compile command of this build defines NDEBUG.
+file(READ "${DB}" db)
+string(REGEX MATCHALL "\"command\": \"[^\"]*NDEBUG[^\"]*\"" bad "${db}")
+if(bad)
+  message(FATAL_ERROR "NDEBUG found in compile commands: ${bad}")
+endif()
+string(REGEX MATCHALL "\"command\"" cmds "${db}")
+list(LENGTH cmds n)
+if(n EQUAL 0)
+  message(FATAL_ERROR "no compile commands in ${DB}")
+endif()
+message(STATUS "checked ${n} compile commands: no NDEBUG")

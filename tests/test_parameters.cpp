@@ -1,0 +1,636 @@
+// Parameters: defaults (MODEL.md), registry, YAML/JSON I/O, --set, validation.
+#include "model/Parameters.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+using amt::InputError;
+using amt::ParamInfo;
+using amt::Parameters;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tmpDir() {
+    const fs::path d = fs::path(AMT_BINARY_DIR) / "test_tmp" / "parameters";
+    fs::create_directories(d);
+    return d;
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+    const fs::path p = tmpDir() / name;
+    std::ofstream(p) << text;
+    return p.string();
+}
+
+bool contains(const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; }
+
+/** Run f, expect an InputError located at file:line naming key and containing
+    ruleSub; return the message. line <= 0: expect no line number. */
+template <class F>
+std::string expectError(F&& f, const std::string& file, int line, const std::string& key,
+                        const std::string& ruleSub = "") {
+    try {
+        f();
+    } catch (const InputError& e) {
+        const std::string w = e.what();
+        if (line > 0) {
+            EXPECT_TRUE(contains(w, file + ":" + std::to_string(line) + ": ")) << w;
+            EXPECT_EQ(e.line(), line) << w;
+        } else {
+            // No line: the message starts with the file, or with the key when the file is unknown.
+            const std::string prefix = !file.empty() ? file + ": " : key + ": ";
+            EXPECT_EQ(w.rfind(prefix, 0), 0u) << w;
+            EXPECT_EQ(e.line(), 0) << w;
+        }
+        EXPECT_EQ(e.file(), file) << w;
+        EXPECT_EQ(e.key(), key) << w;
+        if (!key.empty()) {
+            EXPECT_TRUE(contains(w, key + ": ")) << w;
+        }
+        EXPECT_TRUE(contains(w, ruleSub)) << "expected '" << ruleSub << "' in: " << w;
+        EXPECT_FALSE(contains(w, "\n")) << w;
+        return w;
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "expected InputError, got " << e.what();
+        return "";
+    }
+    ADD_FAILURE() << "expected InputError at " << file << ":" << line << " for " << key;
+    return "";
+}
+
+/// Load `text` (a section/key pair nested the usual way) from a file and
+/// expect an error at that file's `line`; the object must be unchanged.
+std::string expectFileError(const std::string& fileName, const std::string& text, int line, const std::string& key,
+                            const std::string& ruleSub = "") {
+    const std::string path = writeFile(fileName, text);
+    Parameters p;
+    const nlohmann::json before = p.toJson();
+    const std::string w = expectError([&] { p.loadFile(path); }, path, line, key, ruleSub);
+    EXPECT_EQ(p.toJson(), before) << "failed load changed the parameters: " << w;
+    return w;
+}
+
+/// Distinct, valid, non-default value for a scalar key (for round trips).
+double perturbed(const ParamInfo& i, double v) {
+    if (i.key == "clutch.peak") return 1.25;
+    if (i.key == "oil.p_vapour") return -0.95e5;
+    if (v == 0.0) return 1.0;
+    return v * 1.01;  // scales the threshold chain uniformly, keeps every order relation
+}
+
+const std::vector<std::string> kExpectedKeys = {
+    "drivetrain.Je", "drivetrain.Jc1", "drivetrain.Jc2", "drivetrain.Jg1", "drivetrain.Jg2", "drivetrain.Jw",
+    "drivetrain.kec", "drivetrain.kcg", "drivetrain.kgw", "drivetrain.bec", "drivetrain.bcg", "drivetrain.bgw",
+    "drivetrain.bg",
+    "clutch.mu_c", "clutch.ns", "clutch.Rm", "clutch.TcM_table", "clutch.peak", "clutch.lock_margin", "clutch.mc1",
+    "clutch.mc2", "clutch.Acp", "clutch.fc0", "clutch.kc", "clutch.fcb_coeffs", "clutch.fcb_table", "clutch.cr0",
+    "clutch.cr1", "clutch.bc1_visc", "clutch.bc1_coulomb", "clutch.bc1_vsmooth", "clutch.bc2_visc",
+    "clutch.xc1_max", "clutch.restitution", "clutch.capture_speed",
+    "valve.mv", "valve.kv", "valve.fv0", "valve.ps", "valve.p0", "valve.kf", "valve.xvd", "valve.xvf", "valve.cd",
+    "valve.cdb", "valve.no", "valve.Ac", "valve.Ac0", "valve.Vc0", "valve.Aoc", "valve.noc", "valve.cdoc",
+    "valve.w", "valve.bv", "valve.xv_min", "valve.xv_max",
+    "pipeline.lp", "pipeline.Ap", "pipeline.rp", "pipeline.beta_p", "pipeline.alpha_pf", "pipeline.beta_pf",
+    "oil.rho", "oil.nu", "oil.beta", "oil.p_vapour",
+    "actuator.V10", "actuator.V20", "actuator.V1i0", "actuator.V2i0", "actuator.A1", "actuator.A2",
+    "actuator.A1i", "actuator.A2i", "actuator.Ap", "actuator.At", "actuator.Ati", "actuator.mp", "actuator.m1",
+    "actuator.m2", "actuator.bvp", "actuator.bvk", "actuator.goa", "actuator.x1_min", "actuator.x2_max",
+    "actuator.xD1", "actuator.xS1", "actuator.xS2", "actuator.xD2", "actuator.restitution",
+    "actuator.capture_speed", "actuator.stop_stiffness", "actuator.stop_damping",
+    "gearbox.r1", "gearbox.r2", "gearbox.r3", "gearbox.r4", "gearbox.r5", "gearbox.r6", "gearbox.kgD",
+    "gearbox.kgS",
+    "solver.integrator", "solver.accuracy", "solver.output_dt", "solver.max_step", "solver.event_tol",
+    "solver.min_step",
+};
+
+/// A set where every key differs from its default (and is valid).
+Parameters perturbedSet() {
+    Parameters p;
+    for (const ParamInfo& i : Parameters::registry()) {
+        switch (i.type) {
+            case ParamInfo::Type::Scalar: i.scalar(p) = perturbed(i, i.scalar(p)); break;
+            default: break;
+        }
+    }
+    p.clutch.TcM_table = amt::Table1D({0.0, 4000.0, 8000.0}, {0.0, 290.0, 600.5});
+    p.clutch.fcb_table = amt::Table1D({0.0, 0.01, 0.0125}, {0.0, 2500.0, 2612.25});
+    p.clutch.fcb_coeffs = {5.0e5, -1.0e7, 1.0e9, 3.0e10};
+    p.solver.integrator = "rkmerson";
+    return p;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Defaults
+// ---------------------------------------------------------------------------
+
+TEST(ParametersDefaults, MatchModelMd) {
+    const Parameters p = Parameters::defaults();
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.Je"), 0.159);
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.Jc1"), 0.0159);
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.Jw"), 193);
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.kec"), 32000);
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.kcg"), 3200);
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.bcg"), 4.0);
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.bg"), 0.012);
+    EXPECT_DOUBLE_EQ(p.get("clutch.fc0"), 8000);
+    EXPECT_DOUBLE_EQ(p.get("clutch.Acp"), 665e-6);
+    EXPECT_DOUBLE_EQ(p.get("clutch.peak"), 1.0);
+    EXPECT_DOUBLE_EQ(p.get("valve.fv0"), -3.33);
+    EXPECT_DOUBLE_EQ(p.get("valve.ps"), 50e5);
+    EXPECT_DOUBLE_EQ(p.get("valve.kf"), 9);
+    EXPECT_DOUBLE_EQ(p.get("valve.w"), 3e-3);
+    EXPECT_DOUBLE_EQ(p.get("valve.bv"), 30);
+    EXPECT_DOUBLE_EQ(p.get("pipeline.Ap"), 3.16e-5);
+    EXPECT_DOUBLE_EQ(p.get("pipeline.rp"), 3.175e-3);
+    EXPECT_DOUBLE_EQ(p.get("oil.beta"), 600e6);
+    EXPECT_DOUBLE_EQ(p.get("oil.p_vapour"), -0.99e5);
+    EXPECT_DOUBLE_EQ(p.get("actuator.goa"), 3.6e-7);
+    EXPECT_DOUBLE_EQ(p.get("actuator.x1_min"), -12.2e-3);
+    EXPECT_DOUBLE_EQ(p.get("actuator.xS2"), 4.8e-3);
+    EXPECT_DOUBLE_EQ(p.get("gearbox.r2"), 2.158);
+    EXPECT_DOUBLE_EQ(p.get("gearbox.kgD"), 10);
+    EXPECT_DOUBLE_EQ(p.get("solver.accuracy"), 1e-6);
+    EXPECT_EQ(p.solver.integrator, "cpodes");
+    EXPECT_EQ(p.clutch.fcb_coeffs, (std::vector<double>{6.0e5, -6.0e7, 2.5e9}));
+    EXPECT_TRUE(p.clutch.TcM_table.empty());
+    EXPECT_TRUE(p.clutch.fcb_table.empty());
+    EXPECT_NO_THROW(p.validate());
+}
+
+TEST(ParametersDefaults, DerivedQuantities) {
+    Parameters p;
+    EXPECT_NEAR(p.clutchCapacity(8000), 576.0, 1e-9);  // MODEL.md §2
+    EXPECT_GE(p.clutchCapacity(8000) / 451.0, 1.27);
+    EXPECT_DOUBLE_EQ(p.clutchCapacity(0), 0.0);
+    EXPECT_DOUBLE_EQ(p.clutchCapacity(-100), 0.0);
+    EXPECT_NEAR(p.clutchSpringForce(10e-3), 2500.0, 1e-9);   // MODEL.md §3: 2500 N at 10 mm
+    EXPECT_NEAR(p.clutchSpringForce(10e-3) / p.clutch.Acp, 3.76e6, 0.01e6);  // 3.76 MPa
+    EXPECT_NEAR(p.clutchLeverRatio(5e-3), 4.4, 1e-12);
+    // Half line capacitance in the chamber, beta*C/2 ~ 1.28e-4 m^3 (MODEL.md §4.3).
+    EXPECT_NEAR(p.oil.beta * p.pipelineCapacitance() / 2, 1.28e-4, 0.01e-4);
+    // Valve dead zone i0 = (kv*xvf - fv0)/kf = 0.64 A (MODEL.md §4.1).
+    EXPECT_NEAR((p.valve.kv * p.valve.xvf - p.valve.fv0) / p.valve.kf, 0.64, 0.005);
+    // Inner radius consistent with the area: pi*rp^2 ~ Ap.
+    EXPECT_NEAR(M_PI * p.pipeline.rp * p.pipeline.rp, p.pipeline.Ap, 0.01e-5);
+
+    p.clutch.TcM_table = amt::Table1D({0, 8000}, {0, 400});
+    EXPECT_DOUBLE_EQ(p.clutchCapacity(4000), 200);
+    EXPECT_DOUBLE_EQ(p.clutchCapacity(20000), 400);  // clamped
+    p.clutch.fcb_table = amt::Table1D({0, 0.01}, {0, 1000});
+    EXPECT_DOUBLE_EQ(p.clutchSpringForce(0.005), 500);
+}
+
+TEST(ParametersDefaults, GearRatios) {
+    const Parameters p;
+    const double r[] = {3.286, 2.158, 1.609, 1.269, 1.034, 0.848};
+    for (int g = 1; g <= 6; ++g) EXPECT_DOUBLE_EQ(p.gearRatio(g), r[g - 1]) << g;
+    EXPECT_THROW(p.gearRatio(0), std::out_of_range);
+    EXPECT_THROW(p.gearRatio(7), std::out_of_range);
+    EXPECT_THROW(p.gearRatio(-1), std::out_of_range);
+}
+
+// ---------------------------------------------------------------------------
+// Registry
+// ---------------------------------------------------------------------------
+
+TEST(ParametersRegistry, HoldsExactlyTheSpecifiedKeys) {
+    std::set<std::string> keys;
+    for (const ParamInfo& i : Parameters::registry()) {
+        EXPECT_TRUE(keys.insert(i.key).second) << "duplicate " << i.key;
+        EXPECT_FALSE(i.unit.empty()) << i.key;
+        EXPECT_FALSE(i.doc.empty()) << i.key;
+        EXPECT_EQ(Parameters::info(i.key), &i);
+        const int accessors = (i.scalar != nullptr) + (i.table != nullptr) + (i.vector != nullptr) +
+                              (i.string != nullptr);
+        EXPECT_EQ(accessors, 1) << i.key;
+        for (char c : i.key) EXPECT_LT(static_cast<unsigned char>(c), 128u) << i.key;
+    }
+    EXPECT_EQ(keys, std::set<std::string>(kExpectedKeys.begin(), kExpectedKeys.end()));
+    EXPECT_EQ(Parameters::info("drivetrain.nope"), nullptr);
+}
+
+TEST(ParametersRegistry, AccessorsBindTheRightMember) {
+    Parameters p;
+    for (const ParamInfo& i : Parameters::registry()) {
+        if (i.type != ParamInfo::Type::Scalar) continue;
+        Parameters q;
+        i.scalar(q) = 12345.678;
+        EXPECT_DOUBLE_EQ(q.get(i.key), 12345.678) << i.key;
+        // exactly one field changed
+        int changed = 0;
+        for (const ParamInfo& j : Parameters::registry())
+            if (j.type == ParamInfo::Type::Scalar && j.scalar(q) != j.scalar(p)) ++changed;
+        EXPECT_EQ(changed, 1) << i.key;
+    }
+    EXPECT_EQ(&Parameters::info("drivetrain.kcg")->scalar(p), &p.drivetrain.kcg);
+    EXPECT_EQ(&Parameters::info("actuator.Ap")->scalar(p), &p.actuator.Ap);
+    EXPECT_EQ(&Parameters::info("pipeline.Ap")->scalar(p), &p.pipeline.Ap);
+    EXPECT_EQ(&Parameters::info("clutch.TcM_table")->table(p), &p.clutch.TcM_table);
+    EXPECT_EQ(&Parameters::info("clutch.fcb_coeffs")->vector(p), &p.clutch.fcb_coeffs);
+    EXPECT_EQ(&Parameters::info("solver.integrator")->string(p), &p.solver.integrator);
+}
+
+TEST(ParametersRegistry, Sources) {
+    using S = ParamInfo::Source;
+    EXPECT_EQ(Parameters::info("drivetrain.Je")->source, S::Paper);
+    EXPECT_EQ(Parameters::info("drivetrain.bcg")->source, S::Chosen);
+    EXPECT_EQ(Parameters::info("clutch.fc0")->source, S::Chosen);
+    EXPECT_EQ(Parameters::info("clutch.mc1")->source, S::Paper);
+    EXPECT_EQ(Parameters::info("pipeline.rp")->source, S::Derived);
+    EXPECT_EQ(Parameters::info("gearbox.r2")->source, S::Paper);
+    EXPECT_EQ(Parameters::info("gearbox.r3")->source, S::Chosen);
+    EXPECT_STREQ(ParamInfo::sourceName(S::Paper), "paper");
+    EXPECT_STREQ(ParamInfo::sourceName(S::Chosen), "chosen");
+    EXPECT_STREQ(ParamInfo::sourceName(S::Derived), "derived");
+}
+
+TEST(ParametersRegistry, GetRejectsUnknownAndNonScalarKeys) {
+    const Parameters p;
+    expectError([&] { p.get("drivetrain.kcgg"); }, "", 0, "drivetrain.kcgg", "did you mean 'drivetrain.kcg'");
+    expectError([&] { p.get("clutch.TcM_table"); }, "", 0, "clutch.TcM_table", "table");
+    expectError([&] { p.get("solver.integrator"); }, "", 0, "solver.integrator", "not a number");
+}
+
+// ---------------------------------------------------------------------------
+// Round trips
+// ---------------------------------------------------------------------------
+
+TEST(ParametersIO, EveryKeyRoundTripsThroughYaml) {
+    const Parameters src = perturbedSet();
+    ASSERT_NO_THROW(src.validate());
+    const Parameters def;
+    // The perturbed set must really differ in every key, or the test proves nothing.
+    const nlohmann::json srcJson = src.toJson();
+    const nlohmann::json defJson = def.toJson();
+    int keys = 0;
+    for (const auto& [sec, obj] : srcJson.items())
+        for (const auto& [sym, val] : obj.items()) {
+            EXPECT_NE(val, defJson.at(sec).at(sym)) << sec << "." << sym;
+            ++keys;
+        }
+    EXPECT_EQ(keys, static_cast<int>(Parameters::registry().size()));
+
+    const std::string yaml = src.toYaml();
+    Parameters back;
+    ASSERT_NO_THROW(back.loadString(yaml, "roundtrip.yaml")) << yaml;
+    EXPECT_EQ(back.toJson(), src.toJson());
+    for (const ParamInfo& i : Parameters::registry())
+        if (i.type == ParamInfo::Type::Scalar) {
+            EXPECT_EQ(back.get(i.key), src.get(i.key)) << i.key;
+        }
+    EXPECT_EQ(back.clutch.TcM_table, src.clutch.TcM_table);
+    EXPECT_EQ(back.clutch.fcb_table, src.clutch.fcb_table);
+    EXPECT_EQ(back.clutch.fcb_coeffs, src.clutch.fcb_coeffs);
+    EXPECT_EQ(back.solver.integrator, "rkmerson");
+
+    // Defaults round-trip too (empty tables as []).
+    Parameters d2 = src;
+    ASSERT_NO_THROW(d2.loadString(def.toYaml(), "defaults.yaml"));
+    EXPECT_EQ(d2.toJson(), def.toJson());
+}
+
+TEST(ParametersIO, YamlLinesCarryUnitAndSource) {
+    const std::string yaml = Parameters().toYaml();
+    std::istringstream in(yaml);
+    std::string line, section;
+    std::map<std::string, std::string> lineOf;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        if (line[0] != ' ') {
+            section = line.substr(0, line.find(':'));
+            continue;
+        }
+        const auto b = line.find_first_not_of(' ');
+        lineOf[section + "." + line.substr(b, line.find(':') - b)] = line;
+    }
+    for (const ParamInfo& i : Parameters::registry()) {
+        ASSERT_TRUE(lineOf.count(i.key)) << i.key << "\n" << yaml;
+        const std::string& l = lineOf[i.key];
+        EXPECT_TRUE(contains(l, "# [" + i.unit + "] " + ParamInfo::sourceName(i.source) + ":")) << l;
+    }
+    EXPECT_TRUE(contains(lineOf["drivetrain.bcg"], "chosen")) << lineOf["drivetrain.bcg"];
+    EXPECT_TRUE(contains(lineOf["drivetrain.Je"], "paper")) << lineOf["drivetrain.Je"];
+}
+
+TEST(ParametersIO, JsonFileLoads) {
+    const Parameters src = perturbedSet();
+    const std::string path = writeFile("full.json", src.toJson().dump(2));
+    Parameters p;
+    ASSERT_NO_THROW(p.loadFile(path));
+    EXPECT_EQ(p.toJson(), src.toJson());
+
+    // A compact JSON subset.
+    const std::string sub = writeFile("subset.json", R"({"drivetrain":{"kcg":3000,"Je":0.2},"solver":{"integrator":"rkmerson"}})");
+    Parameters q;
+    q.loadFile(sub);
+    EXPECT_DOUBLE_EQ(q.drivetrain.kcg, 3000);
+    EXPECT_DOUBLE_EQ(q.drivetrain.Je, 0.2);
+    EXPECT_EQ(q.solver.integrator, "rkmerson");
+    EXPECT_DOUBLE_EQ(q.drivetrain.kec, 32000);
+
+    // Errors in JSON carry the line too.
+    expectFileError("bad.json", "{\n  \"drivetrain\": {\n    \"kcg\": -5\n  }\n}\n", 3, "drivetrain.kcg", "> 0");
+    expectFileError("badstr.json", "{\n  \"valve\": {\"kf\": \"9\"}\n}\n", 2, "valve.kf", "quoted string");
+}
+
+TEST(ParametersIO, SubsetFileMergesOverCurrentValues) {
+    const std::string path = writeFile("subset.yaml",
+                                       "# partial set\n"
+                                       "drivetrain:\n"
+                                       "  kcg: 3000\n"
+                                       "clutch: {TcM_table: [[0, 0], [8000, 500]], fcb_coeffs: [6.0e5, -6.0e7, 2.5e9]}\n"
+                                       "oil:\n");
+    Parameters p;
+    p.drivetrain.Je = 0.2;
+    p.loadFile(path);
+    EXPECT_DOUBLE_EQ(p.drivetrain.kcg, 3000);
+    EXPECT_DOUBLE_EQ(p.drivetrain.Je, 0.2);  // untouched
+    EXPECT_DOUBLE_EQ(p.clutchCapacity(8000), 500);
+    Parameters q;
+    q.loadString("", "empty.yaml");  // an empty file is an empty subset
+    EXPECT_EQ(q.toJson(), Parameters().toJson());
+    q.loadString("# just a comment\n", "comment.yaml");
+    EXPECT_EQ(q.toJson(), Parameters().toJson());
+}
+
+// ---------------------------------------------------------------------------
+// File-level errors
+// ---------------------------------------------------------------------------
+
+TEST(ParametersErrors, MissingFileAndDirectory) {
+    const std::string missing = (tmpDir() / "does_not_exist.yaml").string();
+    Parameters p;
+    expectError([&] { p.loadFile(missing); }, missing, 0, "", "no such file");
+    const std::string dir = tmpDir().string();
+    expectError([&] { p.loadFile(dir); }, dir, 0, "", "directory");
+}
+
+TEST(ParametersErrors, SyntaxErrorGivesLine) {
+    expectFileError("syntax.yaml", "drivetrain:\n  Je: 0.2\n  kcg: [1, 2\nclutch:\n  fc0: 1\n", 4, "", "syntax");
+    expectFileError("syntax2.yaml", "drivetrain:\n  Je: 0.2: 3\n", 2, "", "syntax");
+}
+
+TEST(ParametersErrors, StructureErrors) {
+    expectFileError("top_list.yaml", "- 1\n- 2\n", 1, "", "expected a map of sections");
+    expectFileError("sec_scalar.yaml", "\ndrivetrain: 3\n", 2, "drivetrain", "expected a map");
+    expectFileError("dup_key.yaml", "drivetrain:\n  Je: 0.2\n  Je: 0.3\n", 3, "drivetrain.Je", "twice");
+    expectFileError("dup_sec.yaml", "oil:\n  rho: 800\noil:\n  nu: 1e-5\n", 3, "oil", "twice");
+    expectFileError("flat.yaml", "drivetrain.kcg: 3000\n", 1, "drivetrain.kcg", "nested by section");
+}
+
+TEST(ParametersErrors, UnknownSectionOrKeySuggestsClosest) {
+    expectFileError("sec.yaml", "drivetrian:\n  Je: 0.2\n", 1, "drivetrian", "did you mean 'drivetrain'");
+    expectFileError("key.yaml", "drivetrain:\n  Je: 0.2\n  kcgg: 3000\n", 3, "drivetrain.kcgg",
+                    "did you mean 'drivetrain.kcg'");
+    expectFileError("key2.yaml", "clutch:\n  kec: 1\n", 2, "clutch.kec", "did you mean 'drivetrain.kec'");
+    const std::string w = expectFileError("key3.yaml", "valve:\n  completely_wrong: 1\n", 2,
+                                          "valve.completely_wrong", "unknown parameter");
+    EXPECT_FALSE(contains(w, "did you mean")) << w;
+    const std::string w2 = expectFileError("sec2.yaml", "\n\nhydraulics: {}\n", 3, "hydraulics", "unknown section");
+    EXPECT_FALSE(contains(w2, "did you mean")) << w2;
+}
+
+TEST(ParametersErrors, WrongTypes) {
+    expectFileError("t1.yaml", "drivetrain:\n  Je: abc\n", 2, "drivetrain.Je", "expected a number");
+    expectFileError("t2.yaml", "drivetrain:\n  Je: {a: 1}\n", 2, "drivetrain.Je", "got a map");
+    expectFileError("t3.yaml", "drivetrain:\n  Je: [1, 2]\n", 2, "drivetrain.Je", "got a list");
+    expectFileError("t4.yaml", "drivetrain:\n  Je:\n  kcg: 3\n", 2, "drivetrain.Je", "null");
+    expectFileError("t5.yaml", "drivetrain:\n  Je: \"0.2\"\n", 2, "drivetrain.Je", "quoted string");
+    expectFileError("t6.yaml", "drivetrain:\n  Je: true\n", 2, "drivetrain.Je", "expected a number");
+    expectFileError("t7.yaml", "drivetrain:\n  Je: 0.2kg\n", 2, "drivetrain.Je", "expected a number");
+    expectFileError("t8.yaml", "clutch:\n  TcM_table: 5\n", 2, "clutch.TcM_table", "expected a table");
+    expectFileError("t9.yaml", "clutch:\n  fcb_coeffs: 5\n", 2, "clutch.fcb_coeffs", "expected a list");
+    expectFileError("t10.yaml", "solver:\n  integrator: [cpodes]\n", 2, "solver.integrator", "expected a name");
+    expectFileError("t11.yaml", "clutch:\n  fcb_coeffs: [1, x]\n", 2, "clutch.fcb_coeffs", "element 2");
+}
+
+TEST(ParametersErrors, NonFiniteValuesForEveryScalarKey) {
+    int n = 0;
+    for (const ParamInfo& i : Parameters::registry()) {
+        if (i.type != ParamInfo::Type::Scalar) continue;
+        for (const char* bad : {".nan", ".inf", "-.inf", ".NaN", "nan", "1e999"}) {
+            const std::string text = "# line 1\n" + i.section() + ":\n  " + i.symbol() + ": " + bad + "\n";
+            expectFileError("nonfinite.yaml", text, 3, i.key, "finite");
+            ++n;
+        }
+    }
+    EXPECT_GT(n, 500);
+}
+
+TEST(ParametersErrors, EveryScalarRuleIsEnforcedWithFileLineAndKey) {
+    using R = ParamInfo::Rule;
+    int checked = 0;
+    for (const ParamInfo& i : Parameters::registry()) {
+        if (i.type != ParamInfo::Type::Scalar) continue;
+        std::vector<std::string> bad;
+        switch (i.rule) {
+            case R::Positive: bad = {"0", "-1"}; break;
+            case R::NonNegative: bad = {"-1e-9"}; break;
+            case R::Negative: bad = {"0", "1e-3"}; break;
+            case R::AtLeastOne: bad = {"0.99", "-1"}; break;
+            case R::Fraction01: bad = {"-0.1", "1.5"}; break;
+            case R::FractionHalfOpen01: bad = {"-0.1", "1"}; break;
+            case R::Accuracy: bad = {"0", "0.1", "-1e-6"}; break;
+            case R::AboveVacuum: bad = {"-101325", "-2e5"}; break;
+            case R::Finite: break;  // only non-finite values break it (tested above)
+            default: ADD_FAILURE() << "untested scalar rule for " << i.key;
+        }
+        for (const std::string& b : bad) {
+            const std::string text = "# header\n\n" + i.section() + ":\n  " + i.symbol() + ": " + b + "\n";
+            expectFileError("rule.yaml", text, 4, i.key, ParamInfo::ruleText(i.rule));
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 120);
+}
+
+TEST(ParametersErrors, TableAndVectorRules) {
+    expectFileError("tab1.yaml", "clutch:\n  TcM_table:\n    - [0, 0]\n    - [8000, 576]\n    - [8000, 600]\n", 5,
+                    "clutch.TcM_table", "row 3");
+    expectFileError("tab2.yaml", "clutch:\n  TcM_table:\n    - [0, 0]\n    - [8000, -1]\n", 4, "clutch.TcM_table",
+                    "negative");
+    expectFileError("tab3.yaml", "clutch:\n  TcM_table: [[0, 0], [1, .nan]]\n", 2, "clutch.TcM_table", "finite");
+    expectFileError("tab4.yaml", "clutch:\n  TcM_table:\n    - [0, 0, 1]\n", 3, "clutch.TcM_table", "pair");
+    expectFileError("tab5.yaml", "clutch:\n  fcb_table:\n    - [0, 0]\n    - [0.005, 2000]\n    - [0.01, 2000]\n", 5,
+                    "clutch.fcb_table", "strictly increasing");
+    expectFileError("tab6.yaml", "clutch:\n  fcb_table:\n    - [0, 0]\n    - [0.01, 100]\n    - [0.005, 200]\n", 5,
+                    "clutch.fcb_table", "strictly increasing");
+    expectFileError("vec1.yaml", "clutch:\n  fcb_coeffs: []\n", 2, "clutch.fcb_coeffs", "non-empty");
+    expectFileError("vec2.yaml", "clutch:\n  fcb_coeffs:\n    - 1\n    - .inf\n", 4, "clutch.fcb_coeffs", "finite");
+    expectFileError("str1.yaml", "solver:\n  integrator: cpode\n", 2, "solver.integrator", "did you mean 'cpodes'");
+    expectFileError("str2.yaml", "solver:\n  integrator: euler\n", 2, "solver.integrator", "cpodes|rkmerson");
+
+    // An empty table is valid: it selects the closed-form law again.
+    Parameters p;
+    p.clutch.TcM_table = amt::Table1D({0, 1}, {0, 1});
+    p.loadString("clutch:\n  TcM_table: []\n", "reset.yaml");
+    EXPECT_TRUE(p.clutch.TcM_table.empty());
+    EXPECT_NEAR(p.clutchCapacity(8000), 576, 1e-9);
+}
+
+TEST(ParametersErrors, CrossFieldRules) {
+    // Threshold chain x1_min < xD1 < xS1 < 0 < xS2 < xD2 < x2_max.
+    expectFileError("c1.yaml", "actuator:\n  xD1: -13e-3\n", 2, "actuator.xD1", "x1_min < xD1 < xS1");
+    expectFileError("c2.yaml", "actuator:\n  xS1: -7e-3\n", 2, "actuator.xS1", "x1_min < xD1 < xS1");
+    expectFileError("c3.yaml", "actuator:\n  xS2: 7e-3\n", 2, "actuator.xS2", "xS2 < xD2");
+    expectFileError("c4.yaml", "actuator:\n  x2_max: 6e-3\n", 2, "actuator.x2_max", "xD2 < x2_max");
+    expectFileError("c5.yaml", "actuator:\n  x1_min: -5e-3\n", 2, "actuator.x1_min", "x1_min < xD1");
+    // Valve.
+    expectFileError("c6.yaml", "valve:\n  xvd: 9.5e-4\n", 2, "valve.xvd", "xvd");
+    expectFileError("c7.yaml", "valve:\n  xv_max: -2e-3\n", 2, "valve.xv_max", "xv_min < xv_max");
+    expectFileError("c8.yaml", "valve:\n  ps: 1\n  p0: 2\n", 2, "valve.ps", "must exceed tank pressure");
+    expectFileError("c9.yaml", "valve:\n  p0: -1e5\n", 2, "valve.p0", "vapour pressure");
+    expectFileError("c10.yaml", "valve:\n  Vc0: 1e-9\n", 2, "valve.Vc0", "sensing chamber volume");
+    // Effective outer chamber volumes with the line's half capacitance.
+    expectFileError("c11.yaml", "pipeline:\n  lp: 0.01\nactuator:\n  V10: 1e-9\n", 4, "actuator.V10",
+                    "V10 + A1*x1_min + beta*C/2");
+    expectFileError("c12.yaml", "actuator:\n  V20: 1e-9\npipeline:\n  lp: 0.01\n", 2, "actuator.V20",
+                    "V20 - A2*x2_max + beta*C/2");
+    // Without the half capacitance the paper's own V10 would fail: make C tiny.
+    expectFileError("c13.yaml", "oil:\n  beta: 1e6\n", 2, "oil.beta", "outer chamber 1");
+    // Clutch: fcb must increase on [0, xc1_max]; lever ratio positive.
+    expectFileError("c14.yaml", "clutch:\n  fcb_coeffs: [6.0e5, -6.0e7, 0]\n", 2, "clutch.fcb_coeffs",
+                    "strictly increasing on [0, xc1_max]");
+    {
+        // A quadratic spring peaking at 5 mm is fine on a 4 mm stroke, not on a 6 mm one.
+        Parameters q;
+        ASSERT_NO_THROW(q.loadString("clutch:\n  fcb_coeffs: [6.0e5, -6.0e7]\n  xc1_max: 4e-3\n", "q.yaml"));
+        expectError([&] { q.loadString("\nclutch:\n  xc1_max: 6e-3\n", "q2.yaml"); }, "q2.yaml", 3, "clutch.xc1_max",
+                    "strictly increasing");
+        EXPECT_DOUBLE_EQ(q.clutch.xc1_max, 4e-3);
+    }
+    expectFileError("c16.yaml", "clutch:\n  cr1: -100\n", 2, "clutch.cr1", "cr0*(1 + cr1*x)");
+    // Solver.
+    expectFileError("c17.yaml", "solver:\n  min_step: 1e-2\n", 2, "solver.min_step", "max_step");
+
+    // With a diaphragm table the coefficients are not used, so not checked.
+    Parameters p;
+    EXPECT_NO_THROW(p.loadString("clutch:\n  fcb_coeffs: [-1]\n  fcb_table: [[0, 0], [0.012, 3000]]\n", "ok.yaml"));
+    EXPECT_DOUBLE_EQ(p.clutchSpringForce(0.006), 1500);
+}
+
+TEST(ParametersErrors, ValidateChecksDirectEdits) {
+    {
+        Parameters p;
+        p.drivetrain.Je = -1;
+        expectError([&] { p.validate(); }, "", 0, "drivetrain.Je", "> 0");
+    }
+    {
+        Parameters p;
+        p.clutch.restitution = 2;
+        expectError([&] { p.validate(); }, "", 0, "clutch.restitution", "[0, 1]");
+    }
+    {
+        Parameters p;
+        p.solver.integrator = "euler";
+        expectError([&] { p.validate(); }, "", 0, "solver.integrator", "cpodes|rkmerson");
+    }
+    {
+        Parameters p;
+        p.actuator.xD1 = -0.02;
+        try {
+            p.validate();
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            EXPECT_TRUE(e.key() == "actuator.x1_min" || e.key() == "actuator.xD1") << e.what();
+            EXPECT_TRUE(contains(e.rule(), "x1_min < xD1")) << e.what();
+        }
+    }
+    {
+        Parameters p;
+        p.drivetrain.kcg = std::nan("");
+        expectError([&] { p.validate(); }, "", 0, "drivetrain.kcg", "finite");
+    }
+    {
+        Parameters p;
+        p.clutch.fcb_coeffs.clear();
+        expectError([&] { p.validate(); }, "", 0, "clutch.fcb_coeffs", "non-empty");
+    }
+}
+
+TEST(ParametersErrors, FailedLoadLeavesObjectUnchanged) {
+    Parameters p;
+    p.drivetrain.kcg = 2500;  // a prior, valid edit
+    const nlohmann::json before = p.toJson();
+    // The first values are fine and would be applied by a non-transactional loader.
+    EXPECT_THROW(p.loadString("drivetrain:\n  Je: 0.2\n  kec: 1000\nclutch:\n  fc0: -1\n", "a.yaml"), InputError);
+    EXPECT_EQ(p.toJson(), before);
+    EXPECT_THROW(p.loadString("drivetrain:\n  Je: 0.2\nactuator:\n  xD1: -13e-3\n", "b.yaml"), InputError);  // cross
+    EXPECT_EQ(p.toJson(), before);
+    EXPECT_THROW(p.loadString("drivetrain: {Je: 0.2}\nbogus: 1\n", "c.yaml"), InputError);
+    EXPECT_EQ(p.toJson(), before);
+    EXPECT_THROW(p.set("clutch.fcb_coeffs=[1, .nan]"), InputError);
+    EXPECT_EQ(p.toJson(), before);
+    EXPECT_DOUBLE_EQ(p.drivetrain.Je, 0.159);
+}
+
+// ---------------------------------------------------------------------------
+// --set
+// ---------------------------------------------------------------------------
+
+TEST(ParametersSet, GoodAssignments) {
+    Parameters p;
+    p.set("drivetrain.kcg=3000");
+    EXPECT_DOUBLE_EQ(p.get("drivetrain.kcg"), 3000);
+    p.set("  drivetrain.Je = 1.5e-1 ");
+    EXPECT_DOUBLE_EQ(p.drivetrain.Je, 0.15);
+    p.set("valve.fv0=-4");
+    EXPECT_DOUBLE_EQ(p.valve.fv0, -4);
+    p.set("clutch.fcb_coeffs=[1,2,3]");
+    EXPECT_EQ(p.clutch.fcb_coeffs, (std::vector<double>{1, 2, 3}));
+    p.set("clutch.TcM_table=[[0,0],[8000,600]]");
+    EXPECT_DOUBLE_EQ(p.clutchCapacity(4000), 300);
+    p.set("solver.integrator=rkmerson");
+    EXPECT_EQ(p.solver.integrator, "rkmerson");
+    // Related values can be moved one --set at a time; validate() checks the result.
+    p.set("actuator.xD1=-13e-3");
+    EXPECT_THROW(p.validate(), InputError);
+    p.set("actuator.x1_min=-14e-3");
+    EXPECT_NO_THROW(p.validate());
+}
+
+TEST(ParametersSet, BadAssignments) {
+    Parameters p;
+    const nlohmann::json before = p.toJson();
+    expectError([&] { p.set("drivetrain.kcg"); }, "--set", 0, "drivetrain.kcg", "no '='");
+    expectError([&] { p.set("=3000"); }, "--set", 0, "", "missing key");
+    expectError([&] { p.set("drivetrain.kcgg=3000"); }, "--set", 0, "drivetrain.kcgg", "did you mean 'drivetrain.kcg'");
+    expectError([&] { p.set("drivetrian.kcg=3000"); }, "--set", 0, "drivetrian.kcg", "did you mean 'drivetrain.kcg'");
+    expectError([&] { p.set("kcg=3000"); }, "--set", 0, "kcg", "unknown parameter");
+    expectError([&] { p.set("drivetrain.kcg=abc"); }, "--set", 0, "drivetrain.kcg", "expected a number");
+    expectError([&] { p.set("drivetrain.kcg="); }, "--set", 0, "drivetrain.kcg", "expected a number");
+    expectError([&] { p.set("drivetrain.kcg=.nan"); }, "--set", 0, "drivetrain.kcg", "finite");
+    expectError([&] { p.set("drivetrain.kcg=nan"); }, "--set", 0, "drivetrain.kcg", "finite");
+    expectError([&] { p.set("drivetrain.kcg=inf"); }, "--set", 0, "drivetrain.kcg", "finite");
+    expectError([&] { p.set("drivetrain.kcg=-1"); }, "--set", 0, "drivetrain.kcg", "must be > 0");
+    expectError([&] { p.set("drivetrain.kcg=[1]"); }, "--set", 0, "drivetrain.kcg", "expected a number");
+    expectError([&] { p.set("clutch.fcb_coeffs=[1,2"); }, "--set", 0, "clutch.fcb_coeffs", "syntax");
+    expectError([&] { p.set("clutch.TcM_table=[[1,0],[0,1]]"); }, "--set", 0, "clutch.TcM_table",
+                "strictly increasing");
+    expectError([&] { p.set("solver.integrator=euler"); }, "--set", 0, "solver.integrator", "cpodes|rkmerson");
+    expectError([&] { p.set("solver.accuracy=0.5"); }, "--set", 0, "solver.accuracy", "(0, 0.1)");
+    EXPECT_EQ(p.toJson(), before);
+}
+
+TEST(InputErrorFormat, OmitsUnknownParts) {
+    EXPECT_STREQ(InputError("f.yaml", 3, "a.b", "must be > 0").what(), "f.yaml:3: a.b: must be > 0");
+    EXPECT_STREQ(InputError("f.yaml", 0, "a.b", "must be > 0").what(), "f.yaml: a.b: must be > 0");
+    EXPECT_STREQ(InputError("f.yaml", -1, "", "syntax").what(), "f.yaml: syntax");
+    EXPECT_STREQ(InputError("--set", 0, "a.b", "x").what(), "--set: a.b: x");
+    EXPECT_STREQ(InputError("", 0, "a.b", "x").what(), "a.b: x");
+    EXPECT_STREQ(InputError("f", 2, "k", "two\nlines").what(), "f:2: k: two lines");
+    const InputError e("f.yaml", 7, "k", "r");
+    EXPECT_EQ(e.file(), "f.yaml");
+    EXPECT_EQ(e.line(), 7);
+    EXPECT_EQ(e.key(), "k");
+    EXPECT_EQ(e.rule(), "r");
+}
