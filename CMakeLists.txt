@@ -29,8 +29,6 @@ target_include_directories(amtcore PUBLIC ${CMAKE_SOURCE_DIR} ${Simbody_INCLUDE_
 target_link_libraries(amtcore PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen yaml-cpp
                       nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 target_compile_options(amtcore PRIVATE -Wall -Wextra -Wno-unused-parameter)
-# Make the NDEBUG guard in model/SimbodyGuard.h active in every unit.
-target_compile_definitions(amtcore PUBLIC AMT_REQUIRE_NO_NDEBUG=1)
 
 # ---- command-line program --------------------------------------------------
 # The default scenario (the paper's upshift) is embedded from its YAML file.

@@ -10,7 +10,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdio>
+#include <unistd.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -48,14 +50,20 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     if (!integrator.empty()) o.sets.push_back("solver.integrator=" + integrator);
     if (accuracy > 0) o.sets.push_back(fmt::format("solver.accuracy={:.17g}", accuracy));
     const amt::Parameters p = effectiveParameters(o, &sc);
+    // Progress on stderr: a live line on a terminal; in a log, one line per
+    // 10 % but only once the run has taken more than 2 s of wall time.
     int lastDecile = -1;
+    const bool tty = ::isatty(STDERR_FILENO);
+    const auto wall0 = std::chrono::steady_clock::now();
     auto progress = [&](double t, double tEnd) {
         const int decile = int(10 * t / tEnd + 1e-9);
         if (quiet || decile == lastDecile) return;
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        if (!tty && wall < 2.0) return;
         lastDecile = decile;
-        std::fprintf(stderr, "\ramtsim: %s t = %.3f / %.3f s (%3d%%)", sc.name.c_str(), t, tEnd,
-                     10 * decile);
-        if (decile >= 10) std::fprintf(stderr, "\n");
+        std::fprintf(stderr, tty ? "\ramtsim: %s t = %.3f / %.3f s (%3d%%)" : "amtsim: %s t = %.3f / %.3f s (%3d%%)\n",
+                     sc.name.c_str(), t, tEnd, 10 * decile);
+        if (tty && decile >= 10) std::fprintf(stderr, "\n");
     };
     const amt::ScenarioRunResult r = amt::runScenario(p, sc, progress);
     amt::writeScenarioOutputs(r, outDir);

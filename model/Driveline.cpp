@@ -2,6 +2,8 @@
 
 #include "model/SimTKUsing.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace amt {
@@ -47,6 +49,8 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
     FrictionClutchSpec spec;
     spec.peak = p_.clutch.peak;
     spec.lockMargin = p_.clutch.lock_margin;
+    spec.localizationWindow =
+        eventWindowFor(net_.getSystem(), p_.solver.event_tol, p_.solver.accuracy);
     clutch_ = &net_.addClutch("clutch", c1, c2, [this](const State& s) { return capacity(s); }, spec);
     gears_ = &net_.addGearPair("gearbox", g1, g2,
                                {p_.gearbox.r1, p_.gearbox.r2, p_.gearbox.r3, p_.gearbox.r4,
@@ -90,8 +94,9 @@ State Driveline::makeInitialState() {
         const double That = clutch_->calcLockTorque(s);
         if (std::abs(That) > clutch_->getSpec().peak * capacity(s))
             throw InputError(sc_.origin, 0, "initial.clutch",
-                             "locked start needs |T̂c| <= TcM, but T̂c = " + std::to_string(That) +
-                                 " N·m > TcM = " + std::to_string(capacity(s)) + " N·m");
+                             fmt::format("a locked start needs |T^c| <= TcM, but the inputs at "
+                                         "t = 0 need T^c = {:.4g} N*m > TcM = {:.4g} N*m",
+                                         That, capacity(s)));
     }
     net_.updAux().applyZWeights(s);
     net_.getSystem().realize(s, Stage::Acceleration);

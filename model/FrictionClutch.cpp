@@ -26,11 +26,16 @@ Constraint::SpeedCoupler makeLock(SimbodyMatterSubsystem& matter, const Mobilize
 }
 } // namespace
 
+double eventWindowFor(const SimTK::System& system, double seconds, double accuracy) {
+    return seconds / (accuracy * system.getDefaultTimeScale());
+}
+
 /** Witness dir·ω_slip while slipping (falls through zero at a slip reversal). */
 class FrictionClutch::SlipReversal : public TriggeredEventHandler {
 public:
     explicit SlipReversal(const FrictionClutch& c) : TriggeredEventHandler(Stage::Velocity), c_(c) {
         getTriggerInfo().setTriggerOnRisingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
     }
     Real getValue(const State& s) const override {
         const ClutchMode m = c_.getMode(s);
@@ -51,7 +56,7 @@ public:
             ++c_.reversals_;
         }
         const std::string to = c_.getStateName(s);
-        if (c_.log_ && to != from) c_.log_->add(s.getTime(), "clutch", from, to);
+        if (c_.log_ && to != from) c_.log_->add(s.getTime(), c_.logSubsystem(), from, to);
     }
 
 private:
@@ -63,6 +68,7 @@ class FrictionClutch::Breakaway : public TriggeredEventHandler {
 public:
     explicit Breakaway(const FrictionClutch& c) : TriggeredEventHandler(Stage::Acceleration), c_(c) {
         getTriggerInfo().setTriggerOnRisingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
     }
     Real getValue(const State& s) const override {
         if (c_.getMode(s) != ClutchMode::Locked) return 1;
@@ -75,7 +81,7 @@ public:
         // Slip starts in the direction the constraint was resisting, so the
         // friction torque TcM·dir continues the multiplier's sign.
         c_.setMode(s, lambda >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
-        if (c_.log_) c_.log_->add(s.getTime(), "clutch", "locked", c_.getStateName(s));
+        if (c_.log_) c_.log_->add(s.getTime(), c_.logSubsystem(), "locked", c_.getStateName(s));
     }
 
 private:
@@ -94,6 +100,10 @@ FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system,
     Force::Custom(forces, friction_);
     system.addEventHandler(new SlipReversal(*this));
     system.addEventHandler(new Breakaway(*this));
+}
+
+std::string FrictionClutch::logSubsystem() const {
+    return name_ == "clutch" ? name_ : "clutch:" + name_;
 }
 
 std::string FrictionClutch::getStateName(const State& s) const {

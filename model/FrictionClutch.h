@@ -26,7 +26,15 @@ struct FrictionClutchSpec {
     chattering (a SimulationError), never silently integrated. */
     int zenoLimit = 50;
     double zenoWindow = 1e-9;  ///< [s]
+    /** Event localisation window of the clutch's witnesses in Simbody's units:
+    the integrator brackets each event to accuracy·timeScale·window seconds
+    (Simbody's default window is 0.1). See eventWindowFor(). */
+    double localizationWindow = 0.1;
 };
+
+/** The relative window that makes Simbody localise events to `seconds`
+with integrator accuracy `accuracy` on `system` (its default time scale). */
+double eventWindowFor(const SimTK::System& system, double seconds, double accuracy);
 
 /** Mode logic (each switch a located event):
 - slipping, ω_slip crosses zero: T̂c (the multiplier the lock would need, paper
@@ -49,6 +57,10 @@ public:
     bool isLocked(const SimTK::State& s) const { return getMode(s) == ClutchMode::Locked; }
     /** `locked`, `slipping` or `open`. */
     std::string getStateName(const SimTK::State& s) const;
+
+    /** Subsystem name in the event log: `clutch` for the driveline's clutch
+    (named "clutch"), `clutch:<name>` for any other. */
+    std::string logSubsystem() const;
 
     /** Sets the mode and the matching constraint status (no impulse). */
     void setMode(SimTK::State& s, ClutchMode m) const;

@@ -808,7 +808,7 @@ namespace detail {
 int lineOf(const YAML::Node& n) {
     if (!n.IsDefined()) return 0;
     const int l = n.Mark().line;
-    return l >= 0 ? l : 0;  // yaml-cpp marks are 0-based, -1 when not parsed
+    return l >= 0 ? l + 1 : 0;  // yaml-cpp marks are 0-based, -1 when not parsed
 }
 
 YAML::Node parseYaml(const std::string& text, const std::string& origin) {

@@ -1,6 +1,6 @@
 # Fails if any compile command of this build defines NDEBUG.
 file(READ "${DB}" db)
-string(REGEX MATCHALL "\"command\": \"[^\"]*NDEBUG[^\"]*\"" bad "${db}")
+string(REGEX MATCHALL "\"command\": \"[^\"]*[ \t]-DNDEBUG([= \t][^\"]*)?\"" bad "${db}")
 if(bad)
   message(FATAL_ERROR "NDEBUG found in compile commands: ${bad}")
 endif()

@@ -1,0 +1,139 @@
+// End-to-end checks of the amtsim program: outputs of the default run, and
+// bad input -> one clear message, non-zero exit, nothing written.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kAmtsim = std::string(AMT_BINARY_DIR) + "/amtsim";
+
+struct Result {
+    int status;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path d = fs::path(AMT_BINARY_DIR) / "test_cli" / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+Result run(const std::string& args, const fs::path& dir) {
+    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+    const std::string cmd = kAmtsim + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int rc = std::system(cmd.c_str());
+    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+}
+
+void write(const fs::path& p, const std::string& text) {
+    std::ofstream(p) << text;
+}
+
+const char* kScenario = R"(name: cli
+duration: 0.05
+initial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}
+inputs:
+  T_e: 100
+  T_w: 10
+)";
+
+}  // namespace
+
+TEST(Cli, DefaultRunWritesTraceEventsAndSummary) {
+    const fs::path d = scratch("default");
+    const Result r = run("simulate --quiet --out " + (d / "out").string(), d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string trace = slurp(d / "out/trace.csv");
+    EXPECT_EQ(trace.rfind("time,omega_e,omega_c1,omega_c2,omega_g1,omega_g2,omega_w,T_e,T_w,", 0), 0u);
+    EXPECT_NE(trace.find(",Engaged1,locked"), std::string::npos);
+    EXPECT_EQ(slurp(d / "out/events.csv").rfind("time,subsystem,from,to\n", 0), 0u);
+    const auto summary = nlohmann::json::parse(slurp(d / "out/summary.json"));
+    EXPECT_EQ(summary["scenario"], "upshift_1_2");
+    EXPECT_LT(summary["energy"]["relative_residual"].get<double>(), 1e-4);
+    EXPECT_EQ(summary["samples"].get<int>(), 601);
+    for (const auto& f : fs::directory_iterator(d / "out"))
+        EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << "left over " << f.path();
+}
+
+TEST(Cli, ParamsPrintsEffectiveSetWithOverrides) {
+    const fs::path d = scratch("params");
+    const Result r = run("params --set drivetrain.kcg=3000", d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("kcg: 3000"), std::string::npos);
+    const Result j = run("params --format json", d);
+    ASSERT_EQ(j.status, 0);
+    EXPECT_DOUBLE_EQ(nlohmann::json::parse(j.out)["drivetrain"]["Je"].get<double>(), 0.159);
+}
+
+TEST(Cli, BadInputsGiveOneLineErrorAndWriteNothing) {
+    const fs::path d = scratch("bad");
+    write(d / "ok.yaml", kScenario);
+    write(d / "neg_inertia.yaml", "drivetrain:\n  Je: -1\n");
+    write(d / "unknown.yaml", "drivetrain:\n  Jee: 1\n");
+    write(d / "nan.yaml", "clutch:\n  fc0: .nan\n");
+    write(d / "type.yaml", "drivetrain:\n  kcg: stiff\n");
+    write(d / "time.yaml", std::string(kScenario) + "  T_cM: [[0, 500], [0.02, 400], [0.01, 300]]\n");
+    struct Case {
+        std::string args, mustMention;
+    };
+    const std::string sc = "--scenario " + (d / "ok.yaml").string();
+    const std::vector<Case> cases = {
+        {sc + " --params " + (d / "neg_inertia.yaml").string(), "neg_inertia.yaml:2"},
+        {sc + " --params " + (d / "neg_inertia.yaml").string(), "drivetrain.Je"},
+        {sc + " --params " + (d / "unknown.yaml").string(), "drivetrain.Jee"},
+        {sc + " --params " + (d / "nan.yaml").string(), "clutch.fc0"},
+        {sc + " --params " + (d / "type.yaml").string(), "drivetrain.kcg"},
+        {sc + " --params " + (d / "missing.yaml").string(), "missing.yaml"},
+        {"--scenario " + (d / "time.yaml").string(), "time.yaml:7"},
+        {sc + " --set drivetrain.kcg", "drivetrain.kcg"},
+        {sc + " --set drivetrain.kcg=nan", "drivetrain.kcg"},
+        {sc + " --set nosuch.key=1", "nosuch.key"},
+        {sc + " --set drivetrain.Jw=0", "drivetrain.Jw"},
+    };
+    for (const Case& c : cases) {
+        const fs::path out = d / "out";
+        fs::remove_all(out);
+        const Result r = run("simulate --quiet " + c.args + " --out " + out.string(), d);
+        EXPECT_NE(r.status, 0) << c.args;
+        EXPECT_NE(r.err.find(c.mustMention), std::string::npos) << c.args << " -> " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(out / "trace.csv")) << c.args;
+    }
+}
+
+TEST(Cli, ImpossibleLockedStartIsRejected) {
+    const fs::path d = scratch("lock");
+    write(d / "s.yaml", std::string(kScenario) + "  T_cM: 1\n");
+    const Result r = run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " +
+                             (d / "out").string(), d);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("initial.clutch"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "out/trace.csv"));
+}
+
+TEST(Cli, UnwritableOutputIsAnError) {
+    const fs::path d = scratch("unwritable");
+    write(d / "ok.yaml", kScenario);
+    write(d / "afile", "x");
+    const Result r = run("simulate --quiet --scenario " + (d / "ok.yaml").string() + " --out " +
+                             (d / "afile").string(), d);
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.err.find("afile"), std::string::npos) << r.err;
+}
