@@ -10,55 +10,31 @@
 
 namespace amt {
 
-/** Stops the integrator at input discontinuities (no-op handler). */
-class ShaftNetwork::Breakpoints : public ScheduledEventHandler {
-public:
-    explicit Breakpoints(const std::vector<double>& times) : times_(times) {}
-    Real getNextEventTime(const State& s, bool includeCurrentTime) const override {
-        const double t = s.getTime();
-        for (double tb : times_)
-            if (tb > t || (includeCurrentTime && tb == t)) return tb;
-        return Infinity;
-    }
-    void handleEvent(State&, Real, bool&) const override {}
+ShaftNetwork::ShaftNetwork() : ownPlant_(std::make_unique<Plant>()), plant_(*ownPlant_) {}
 
-private:
-    const std::vector<double>& times_;
-};
-
-ShaftNetwork::ShaftNetwork() : matter_(system_), forces_(system_), aux_(system_) {
-    // Energy bookkeeping integrals, see EnergyAccount.
-    Vector init(4, 0.0), scale(4, 1.0);
-    energyFirst_ = aux_.addZBlock("energy", init, scale,
-                                  [this](const State& s, VectorView zdot) { energyDerivative(s, zdot); });
-    system_.setUseUniformBackground(true);
-}
-
-void ShaftNetwork::requireOpen(const char* what) const {
-    if (finalized_)
-        throw std::logic_error(std::string("ShaftNetwork: ") + what + " after finalize()");
-}
+ShaftNetwork::ShaftNetwork(Plant& plant) : plant_(plant) {}
 
 int ShaftNetwork::addInertia(const std::string& name, double J) {
-    requireOpen("addInertia");
+    plant_.requireOpen("addInertia");
     if (!(J > 0)) throw std::invalid_argument("ShaftNetwork: inertia '" + name + "' must be > 0");
     if (findInertia(name) >= 0)
         throw std::invalid_argument("ShaftNetwork: duplicate inertia '" + name + "'");
     // Mass and transverse inertia are irrelevant to a Pin about z through the
     // mass centre; they are set to J so the mass matrix stays well scaled.
     const Body::Rigid body(MassProperties(J, Vec3(0), Inertia(J, J, J)));
-    bodies_.push_back(MobilizedBody::Pin(matter_.updGround(), Transform(), body, Transform()));
+    bodies_.push_back(MobilizedBody::Pin(plant_.updMatter().updGround(), Transform(), body, Transform()));
     names_.push_back(name);
     return int(bodies_.size()) - 1;
 }
 
 const ShaftSpringDamper& ShaftNetwork::addShaft(const std::string& name, int a, int b,
                                                 const ShaftSpringDamperParams& p) {
-    requireOpen("addShaft");
+    plant_.requireOpen("addShaft");
     if (!(p.k > 0) || !(p.c >= 0))
         throw std::invalid_argument("ShaftNetwork: shaft '" + name + "' needs k > 0, c >= 0");
     auto* impl = new ShaftSpringDamper(bodies_.at(a), bodies_.at(b), p);
-    Force::Custom(forces_, impl);
+    Force::Custom(plant_.updForces(), impl);
+    plant_.addPower(EnergyChannel::Damping, [impl](const State& s) { return impl->getDissipatedPower(s); });
     shafts_.push_back(impl);
     shaftA_.push_back(a);
     shaftB_.push_back(b);
@@ -66,67 +42,52 @@ const ShaftSpringDamper& ShaftNetwork::addShaft(const std::string& name, int a, 
 }
 
 const ViscousLoss& ShaftNetwork::addViscousLoss(const std::string& name, int body, double b) {
-    requireOpen("addViscousLoss");
+    plant_.requireOpen("addViscousLoss");
     if (!(b >= 0)) throw std::invalid_argument("ShaftNetwork: loss '" + name + "' needs b >= 0");
     auto* impl = new ViscousLoss(bodies_.at(body), b);
-    Force::Custom(forces_, impl);
-    losses_.push_back(impl);
+    Force::Custom(plant_.updForces(), impl);
+    plant_.addPower(EnergyChannel::Damping, [impl](const State& s) { return impl->getDissipatedPower(s); });
     return *impl;
 }
 
 const ExternalTorque& ShaftNetwork::addTorque(const std::string& name, int body,
                                               ExternalTorque::Source torque, double sign) {
-    requireOpen("addTorque");
+    plant_.requireOpen("addTorque");
     auto* impl = new ExternalTorque(bodies_.at(body), std::move(torque), sign);
-    Force::Custom(forces_, impl);
-    torques_.push_back(impl);
+    Force::Custom(plant_.updForces(), impl);
+    plant_.addPower(EnergyChannel::Input, [impl](const State& s) { return impl->getPower(s); });
     return *impl;
 }
 
 const FrictionClutch& ShaftNetwork::addClutch(const std::string& name, int a, int b,
                                               ClutchFriction::Capacity capacity,
                                               const FrictionClutchSpec& spec) {
-    requireOpen("addClutch");
+    plant_.requireOpen("addClutch");
     if (!(spec.peak >= 1) || !(spec.lockMargin >= 0 && spec.lockMargin < 1))
         throw std::invalid_argument("ShaftNetwork: clutch '" + name +
                                     "' needs peak >= 1 and 0 <= lockMargin < 1");
-    clutches_.push_back(std::make_unique<FrictionClutch>(name, system_, forces_, aux_, bodies_.at(a),
-                                                         bodies_.at(b), std::move(capacity), spec,
-                                                         &log_));
-    clutches_.back()->setImpulseLossSlot(getImpulseLossSlot());
+    clutches_.push_back(std::make_unique<FrictionClutch>(
+        name, plant_.updSystem(), plant_.updForces(), plant_.updAux(), bodies_.at(a), bodies_.at(b),
+        std::move(capacity), spec, &plant_.updEventLog()));
+    FrictionClutch* c = clutches_.back().get();
+    c->setImpulseLossSlot(plant_.getImpulseLossSlot());
+    plant_.addPower(EnergyChannel::ClutchSlip, [c](const State& s) { return c->getSlipPower(s); });
     return *clutches_.back();
 }
 
 const GearPair& ShaftNetwork::addGearPair(const std::string& name, int a, int b,
                                           std::vector<double> ratios) {
-    requireOpen("addGearPair");
-    gears_.push_back(
-        std::make_unique<GearPair>(name, system_, aux_, bodies_.at(a), bodies_.at(b), std::move(ratios)));
-    gears_.back()->setImpulseLossSlot(getImpulseLossSlot());
+    plant_.requireOpen("addGearPair");
+    gears_.push_back(std::make_unique<GearPair>(name, plant_.updSystem(), plant_.updAux(),
+                                                bodies_.at(a), bodies_.at(b), std::move(ratios)));
+    gears_.back()->setImpulseLossSlot(plant_.getImpulseLossSlot());
     return *gears_.back();
-}
-
-void ShaftNetwork::addBreakpoints(const std::vector<double>& times) {
-    requireOpen("addBreakpoints");
-    for (double t : times)
-        if (std::isfinite(t)) breakpoints_.push_back(t);
-    std::sort(breakpoints_.begin(), breakpoints_.end());
-    breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
 }
 
 int ShaftNetwork::findInertia(const std::string& name) const {
     for (std::size_t i = 0; i < names_.size(); ++i)
         if (names_[i] == name) return int(i);
     return -1;
-}
-
-State ShaftNetwork::finalize() {
-    requireOpen("finalize");
-    if (!breakpoints_.empty()) system_.addEventHandler(new Breakpoints(breakpoints_));
-    finalized_ = true;
-    State s = system_.realizeTopology();
-    system_.realizeModel(s);
-    return s;
 }
 
 void ShaftNetwork::setSpeed(State& s, int body, double omega) const {
@@ -145,7 +106,7 @@ void ShaftNetwork::settleShafts(State& s) const {
     const int ns = int(shafts_.size()), nb = int(bodies_.size());
     if (ns == 0) return;
     auto residual = [&](const State& st) {
-        system_.realize(st, Stage::Acceleration);
+        plant_.getSystem().realize(st, Stage::Acceleration);
         Eigen::VectorXd r(ns);
         for (int i = 0; i < ns; ++i)
             r[i] = getAcceleration(st, shaftA_[i]) - getAcceleration(st, shaftB_[i]);
@@ -165,36 +126,11 @@ void ShaftNetwork::settleShafts(State& s) const {
         const Eigen::VectorXd dq = J.completeOrthogonalDecomposition().solve(-r0);
         for (int j = 0; j < nb; ++j) bodies_[j].setOneQ(s, 0, bodies_[j].getOneQ(s, 0) + dq[j]);
     }
-    system_.realize(s, Stage::Acceleration);
+    plant_.getSystem().realize(s, Stage::Acceleration);
 }
 
 void ShaftNetwork::initializeClutches(State& s) const {
     for (const auto& c : clutches_) c->initializeMode(s);
-}
-
-void ShaftNetwork::energyDerivative(const State& s, VectorView zdot) const {
-    double win = 0, damp = 0, clutch = 0;
-    for (const auto* t : torques_) win += t->getPower(s);
-    for (const auto* sh : shafts_) damp += sh->getDissipatedPower(s);
-    for (const auto* l : losses_) damp += l->getDissipatedPower(s);
-    for (const auto& c : clutches_) clutch += c->getSlipPower(s);
-    zdot[0] = win;
-    zdot[1] = damp;
-    zdot[2] = clutch;
-    zdot[3] = 0;
-}
-
-EnergyAccount ShaftNetwork::getEnergy(const State& s) const {
-    system_.realize(s, Stage::Velocity);
-    EnergyAccount e;
-    e.kinetic = system_.calcKineticEnergy(s);
-    for (const auto* sh : shafts_) e.elastic += sh->calcPotentialEnergy(s);
-    const VectorView z = aux_.getZBlock(s, energyFirst_, 4);
-    e.inputWork = z[0];
-    e.dampingLoss = z[1];
-    e.clutchLoss = z[2];
-    e.impulseLoss = z[3];
-    return e;
 }
 
 } // namespace amt

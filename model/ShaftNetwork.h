@@ -9,10 +9,9 @@ CoupledClutches benchmark (examples/coupled_clutches) are two instances. */
 #include "forces/ExternalTorque.h"
 #include "forces/ShaftSpringDamper.h"
 #include "forces/ViscousLoss.h"
-#include "model/AuxStateSubsystem.h"
-#include "model/EventLog.h"
 #include "model/FrictionClutch.h"
 #include "model/GearPair.h"
+#include "model/Plant.h"
 #include "model/SimbodyGuard.h"
 
 #include <memory>
@@ -21,21 +20,16 @@ CoupledClutches benchmark (examples/coupled_clutches) are two instances. */
 
 namespace amt {
 
-/** Energy account of a network [J]; all integrals run from the initial state. */
-struct EnergyAccount {
-    double kinetic = 0;          ///< ½ Σ J ω²
-    double elastic = 0;          ///< ½ Σ k θ²
-    double inputWork = 0;        ///< ∫ Σ T_source·ω dt (loads count negative)
-    double dampingLoss = 0;      ///< ∫ (Σ c Δω² + Σ b ω²) dt
-    double clutchLoss = 0;       ///< ∫ Σ Tc·ω_slip dt while slipping
-    double impulseLoss = 0;      ///< kinetic energy removed by lock/engagement impulses
-    double stored() const { return kinetic + elastic; }
-    double dissipated() const { return dampingLoss + clutchLoss + impulseLoss; }
-};
-
+/** Builds rotating bodies and their elements into a Plant: its own (the
+default constructor) or a shared one, so that shafts, actuators and
+hydraulics live in one Simbody system. Every element registers its power with
+the plant's energy account. */
 class ShaftNetwork {
 public:
+    /** A network with a plant of its own. */
     ShaftNetwork();
+    /** A network built into `plant` (which must outlive it). */
+    explicit ShaftNetwork(Plant& plant);
     ShaftNetwork(const ShaftNetwork&) = delete;
     ShaftNetwork& operator=(const ShaftNetwork&) = delete;
 
@@ -59,10 +53,10 @@ public:
                                 std::vector<double> ratios);
     /** Times at which an input has a kink or a jump: the integrator stops
     there so that no step straddles a discontinuity. */
-    void addBreakpoints(const std::vector<double>& times);
+    void addBreakpoints(const std::vector<double>& times) { plant_.addBreakpoints(times); }
 
-    /** Ends construction: realizes topology and returns the default state. */
-    SimTK::State finalize();
+    /** Ends construction of the plant: realizes topology, returns the default state. */
+    SimTK::State finalize() { return plant_.finalize(); }
 
     /** Sets speed ω [rad/s] and angle of one inertia in `s`. */
     void setSpeed(SimTK::State& s, int body, double omega) const;
@@ -78,16 +72,18 @@ public:
     /** Picks each clutch's initial mode from its slip and required torque. */
     void initializeClutches(SimTK::State& s) const;
 
-    /** Energy account (needs Velocity stage). */
-    EnergyAccount getEnergy(const SimTK::State& s) const;
+    /** Energy account of the whole plant. */
+    EnergyAccount getEnergy(const SimTK::State& s) const { return plant_.getEnergy(s); }
 
-    SimTK::MultibodySystem& updSystem() { return system_; }
-    const SimTK::MultibodySystem& getSystem() const { return system_; }
-    const SimTK::SimbodyMatterSubsystem& getMatter() const { return matter_; }
-    const AuxStateSubsystem& getAux() const { return aux_; }
-    AuxStateSubsystem& updAux() { return aux_; }
-    EventLog& updEventLog() { return log_; }
-    const EventLog& getEventLog() const { return log_; }
+    Plant& updPlant() { return plant_; }
+    const Plant& getPlant() const { return plant_; }
+    SimTK::MultibodySystem& updSystem() { return plant_.updSystem(); }
+    const SimTK::MultibodySystem& getSystem() const { return plant_.getSystem(); }
+    const SimTK::SimbodyMatterSubsystem& getMatter() const { return plant_.getMatter(); }
+    const AuxStateSubsystem& getAux() const { return plant_.getAux(); }
+    AuxStateSubsystem& updAux() { return plant_.updAux(); }
+    EventLog& updEventLog() { return plant_.updEventLog(); }
+    const EventLog& getEventLog() const { return plant_.getEventLog(); }
 
     int getNumInertias() const { return int(bodies_.size()); }
     const std::string& getInertiaName(int i) const { return names_.at(i); }
@@ -96,30 +92,15 @@ public:
     const std::vector<const ShaftSpringDamper*>& getShafts() const { return shafts_; }
     const std::vector<std::unique_ptr<FrictionClutch>>& getClutches() const { return clutches_; }
     const std::vector<std::unique_ptr<GearPair>>& getGearPairs() const { return gears_; }
-    /** Z slot (in the aux subsystem) collecting impulse losses. */
-    int getImpulseLossSlot() const { return energyFirst_ + 3; }
-
 private:
-    class Breakpoints;
-    void requireOpen(const char* what) const;
-    void energyDerivative(const SimTK::State& s, SimTK::VectorView zdot) const;
-
-    SimTK::MultibodySystem system_;
-    SimTK::SimbodyMatterSubsystem matter_;
-    SimTK::GeneralForceSubsystem forces_;
-    AuxStateSubsystem aux_;
-    EventLog log_;
+    std::unique_ptr<Plant> ownPlant_;  // null when built into a shared plant
+    Plant& plant_;
     std::vector<SimTK::MobilizedBody> bodies_;
     std::vector<std::string> names_;
     std::vector<const ShaftSpringDamper*> shafts_;
     std::vector<int> shaftA_, shaftB_;
-    std::vector<const ViscousLoss*> losses_;
-    std::vector<const ExternalTorque*> torques_;
     std::vector<std::unique_ptr<FrictionClutch>> clutches_;
     std::vector<std::unique_ptr<GearPair>> gears_;
-    std::vector<double> breakpoints_;
-    int energyFirst_ = -1;
-    bool finalized_ = false;
 };
 
 } // namespace amt

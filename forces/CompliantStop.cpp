@@ -1,0 +1,57 @@
+#include "forces/CompliantStop.h"
+
+#include "model/SimTKUsing.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace amt {
+
+CompliantStop::CompliantStop(std::vector<MobilizedBody> bodies, std::vector<double> coef,
+                             double offset, const CompliantStopParams& p)
+    : bodies_(std::move(bodies)), coef_(std::move(coef)), offset_(offset), p_(p) {
+    if (bodies_.size() != coef_.size() || bodies_.empty())
+        throw std::invalid_argument("CompliantStop: one coefficient per body");
+}
+
+double CompliantStop::getGap(const State& s) const {
+    double g = offset_;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) g += coef_[i] * bodies_[i].getOneQ(s, 0);
+    return g;
+}
+
+double CompliantStop::getGapRate(const State& s) const {
+    double v = 0;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) v += coef_[i] * bodies_[i].getOneU(s, 0);
+    return v;
+}
+
+double CompliantStop::getForce(const State& s) const {
+    const double g = getGap(s);
+    if (g >= 0) return 0;
+    return std::max(0.0, p_.stiffness * (-g) + p_.damping * (-getGapRate(s)));
+}
+
+double CompliantStop::getDissipatedPower(const State& s) const {
+    const double g = getGap(s);
+    if (g >= 0) return 0;
+    const double F = getForce(s);
+    // Power taken out of the mechanics is F·(−ġ); the conservative part kδ·δ̇
+    // is the rate of ½kδ², the rest is dissipated (including the clip).
+    return F * (-getGapRate(s)) - p_.stiffness * (-g) * (-getGapRate(s));
+}
+
+void CompliantStop::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
+                              Vector& mobilityForces) const {
+    const double F = getForce(s);
+    if (F == 0) return;
+    for (std::size_t i = 0; i < bodies_.size(); ++i)
+        bodies_[i].applyOneMobilityForce(s, 0, coef_[i] * F, mobilityForces);
+}
+
+Real CompliantStop::calcPotentialEnergy(const State& s) const {
+    const double g = getGap(s);
+    return g < 0 ? 0.5 * p_.stiffness * g * g : 0.0;
+}
+
+} // namespace amt

@@ -1,0 +1,196 @@
+#include "model/UnilateralContact.h"
+
+#include "model/ImpulsiveProjection.h"
+#include "model/SimTKUsing.h"
+#include "model/SimulationError.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace amt {
+
+namespace {
+Constraint::CoordinateCoupler makeCoupler(SimbodyMatterSubsystem& matter,
+                                          const std::vector<MobilizedBody>& bodies,
+                                          const std::vector<double>& coef, double offset) {
+    Vector c(int(coef.size()) + 1);
+    for (std::size_t i = 0; i < coef.size(); ++i) c[int(i)] = coef[i];
+    c[int(coef.size())] = offset;  // f(q) = Σ coef·q + offset = g = 0 while closed
+    std::vector<MobilizedBodyIndex> mb;
+    std::vector<SimTK::MobilizerQIndex> qi;
+    for (const auto& b : bodies) {
+        mb.push_back(b.getMobilizedBodyIndex());
+        qi.push_back(SimTK::MobilizerQIndex(0));
+    }
+    Constraint::CoordinateCoupler k(matter, new Function::Linear(c), mb, qi);
+    k.setDisabledByDefault(true);
+    return k;
+}
+} // namespace
+
+/** Open: witness g falling through zero (an impact). */
+class UnilateralContact::Touch : public TriggeredEventHandler {
+public:
+    explicit Touch(const UnilateralContact& c) : TriggeredEventHandler(Stage::Position), c_(c) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
+    }
+    Real getValue(const State& s) const override {
+        return c_.isClosed(s) ? 1.0 : c_.getGap(s);
+    }
+    void handleEvent(State& s, Real, bool&) const override {
+        if (c_.isClosed(s)) return;
+        c_.guardZeno(s.getTime());
+        c_.plant_.getSystem().realize(s, Stage::Velocity);
+        const double v = -c_.getGapRate(s);  // approach speed
+        ++c_.impacts_;
+        c_.peakSpeed_ = std::max(c_.peakSpeed_, v);
+        if (c_.spec_.law == UnilateralContactSpec::Law::Compliant) {
+            c_.aux().setMode(s, c_.mode_, 1);
+            c_.log(s.getTime(), "open", "closed");
+            return;
+        }
+        if (v > c_.spec_.captureSpeed && c_.spec_.restitution > 0) {
+            // Newton restitution: ġ⁺ = −e·ġ⁻ with every enabled constraint kept.
+            const double loss = applyImpulse(c_.plant_.getSystem(), s, 1e-12,
+                                             {{c_.gapRow(s), c_.spec_.restitution * v}});
+            c_.aux().updZ(s)[c_.plant_.getImpulseLossSlot()] += loss;
+            c_.log(s.getTime(), "open", "open");
+            return;
+        }
+        c_.closeWithImpulse(s);
+        c_.log(s.getTime(), "open", "closed");
+    }
+
+private:
+    const UnilateralContact& c_;
+};
+
+/** Closed: witness F falling through zero (rigid) or g rising through zero
+(compliant): the contact separates. */
+class UnilateralContact::Release : public TriggeredEventHandler {
+public:
+    explicit Release(const UnilateralContact& c)
+        : TriggeredEventHandler(c.spec_.law == UnilateralContactSpec::Law::Rigid ? Stage::Acceleration
+                                                                                 : Stage::Position),
+          c_(c) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
+    }
+    Real getValue(const State& s) const override {
+        if (!c_.isClosed(s)) return 1.0;
+        return c_.spec_.law == UnilateralContactSpec::Law::Rigid ? c_.getForce(s) : -c_.getGap(s);
+    }
+    void handleEvent(State& s, Real, bool&) const override {
+        if (!c_.isClosed(s)) return;
+        c_.guardZeno(s.getTime());
+        c_.setClosed(s, false);
+        c_.log(s.getTime(), "closed", "open");
+    }
+
+private:
+    const UnilateralContact& c_;
+};
+
+UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector<MobilizedBody> bodies,
+                                     std::vector<double> coef, double offset,
+                                     const UnilateralContactSpec& spec)
+    : name_(std::move(name)), plant_(plant), bodies_(std::move(bodies)), coef_(std::move(coef)),
+      offset_(offset), spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, 0)),
+      constraint_(makeCoupler(plant.updMatter(), bodies_, coef_, offset)) {
+    if (!(spec_.restitution >= 0 && spec_.restitution <= 1))
+        throw std::invalid_argument("contact " + name_ + ": restitution must be in [0, 1]");
+    if (!(spec_.captureSpeed >= 0))
+        throw std::invalid_argument("contact " + name_ + ": capture speed must be >= 0");
+    if (spec_.law == UnilateralContactSpec::Law::Compliant) {
+        auto* f = new CompliantStop(bodies_, coef_, offset_, spec_.compliant);
+        Force::Custom(plant.updForces(), f);
+        stop_ = f;
+        plant.addPower(EnergyChannel::Damping, [f](const State& s) { return f->getDissipatedPower(s); });
+    }
+    plant.updSystem().addEventHandler(new Touch(*this));
+    plant.updSystem().addEventHandler(new Release(*this));
+}
+
+AuxStateSubsystem& UnilateralContact::aux() const { return plant_.updAux(); }
+
+bool UnilateralContact::isClosed(const State& s) const { return plant_.getAux().getMode(s, mode_) != 0; }
+
+double UnilateralContact::getGap(const State& s) const {
+    double g = offset_;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) g += coef_[i] * bodies_[i].getOneQ(s, 0);
+    return g;
+}
+
+double UnilateralContact::getGapRate(const State& s) const {
+    double v = 0;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) v += coef_[i] * bodies_[i].getOneU(s, 0);
+    return v;
+}
+
+double UnilateralContact::getForce(const State& s) const {
+    if (stop_) return stop_->getForce(s);
+    if (!isClosed(s)) return 0;
+    // Constraint force on q_i is −coef_i·λ; the contact pushes +coef_i·F.
+    return -constraint_.getMultipliersAsVector(s)[0];
+}
+
+double UnilateralContact::calcClosedForce(const State& s) const {
+    if (stop_) return stop_->getForce(s);
+    State tmp = s;
+    plant_.updAux().setMode(tmp, mode_, 1);
+    constraint_.enable(tmp);
+    plant_.getSystem().realize(tmp, Stage::Acceleration);
+    return -constraint_.getMultipliersAsVector(tmp)[0];
+}
+
+void UnilateralContact::setClosed(State& s, bool closed) const {
+    plant_.updAux().setMode(s, mode_, closed ? 1 : 0);
+    if (stop_) return;  // the compliant law has no constraint
+    if (closed) constraint_.enable(s);
+    else constraint_.disable(s);
+}
+
+Vector UnilateralContact::gapRow(const State& s) const {
+    Vector row(s.getNU(), 0.0);
+    for (std::size_t i = 0; i < bodies_.size(); ++i)
+        row[int(bodies_[i].getFirstUIndex(s))] += coef_[i];
+    return row;
+}
+
+void UnilateralContact::closeWithImpulse(State& s) const {
+    setClosed(s, true);
+    const MultibodySystem& sys = plant_.getSystem();
+    sys.realize(s, Stage::Position);
+    sys.projectQ(s, 1e-12);  // the event leaves g ≈ −ε: put it on g = 0
+    const double loss = applyInelasticImpulse(sys, s, 1e-12);
+    plant_.updAux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+}
+
+void UnilateralContact::initialize(State& s, double tol) const {
+    const MultibodySystem& sys = plant_.getSystem();
+    sys.realize(s, Stage::Velocity);
+    if (stop_) {
+        setClosed(s, getGap(s) < 0);
+        return;
+    }
+    if (getGap(s) <= tol && calcClosedForce(s) >= 0) closeWithImpulse(s);
+    else setClosed(s, false);
+}
+
+void UnilateralContact::guardZeno(double t) const {
+    if (t - zenoT0_ > spec_.zenoWindow) {
+        zenoT0_ = t;
+        zenoCount_ = 0;
+    }
+    if (++zenoCount_ > spec_.zenoLimit)
+        throw SimulationError(t, "contact " + name_,
+                              "more than " + std::to_string(spec_.zenoLimit) +
+                                  " contact mode changes in an instant (Zeno chattering)");
+}
+
+void UnilateralContact::log(double t, const char* from, const char* to) const {
+    plant_.updEventLog().add(t, "contact:" + name_, from, to);
+}
+
+} // namespace amt
