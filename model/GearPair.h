@@ -52,6 +52,8 @@ public:
     double getMismatch(const SimTK::State& s, int gear) const;
 
     void setImpulseLossSlot(int zIndex) { impulseSlot_ = zIndex; }
+    const SimTK::MobilizedBody& getPrimaryBody() const { return a_; }
+    const SimTK::MobilizedBody& getSecondaryBody() const { return b_; }
 
 private:
     std::string name_;

@@ -1,0 +1,88 @@
+/** @file
+GearAutomaton: the gear-engagement automaton of the paper's Fig. 5 for the
+three ranks of the six-speed box, driving the gear constraints, the piston
+hold and the synchroniser. */
+#pragma once
+
+#include "forces/Synchroniser.h"
+#include "model/GearPair.h"
+#include "model/Parameters.h"
+#include "model/Plant.h"
+#include "model/ZenoGuard.h"
+
+#include <vector>
+#include <functional>
+#include <string>
+
+namespace amt {
+
+/** Automaton states (MODEL.md §5). */
+enum class GearPhase { Neutral = 0, Engaged = 1, Disengagement = 2, Synchro = 3 };
+
+/** States and transitions (k odd on the left, xp < 0; k even on the right):
+- Engaged k → Disengagement k when xp crosses xDk toward neutral: the piston
+  is held at xDk by a coordinate constraint whose multiplier is the fork force fg;
+- Disengagement k → Neutral when |fg| ≥ kgD·|Tg| (hold and ratio released);
+- Disengagement k → Engaged k when fg reverses (the hold pushes back);
+- Neutral → Synchro k when xp leaves [xS1, xS2] (k from the side and the
+  selected rank): held at xSk, synchroniser torque kgS·|fg|;
+- Synchro k → Engaged k when ωg1 − rk·ωg2 crosses zero (ratio on, hold off);
+- Synchro k → Neutral when fg reverses.
+Every transition is a located event logged as subsystem `gearbox`. */
+class GearAutomaton {
+public:
+    using StateFunction = std::function<double(const SimTK::State&)>;
+
+    /** @param rank selected rank 1..3 as a function of time (gears 2·rank−1, 2·rank) */
+    GearAutomaton(Plant& plant, const GearPair& gears, const SimTK::MobilizedBody& piston,
+                  const ActuatorParams& a, const GearboxParams& g, std::function<int(double)> rank);
+
+    /** Quasi-static fork force [N] used by the synchroniser at Dynamics stage:
+    minus the applied force on the held piston assembly (the multiplier is only
+    known at Acceleration stage; both agree while the piston is held). */
+    void setHoldingForceEstimate(StateFunction f) { holdEstimate_ = std::move(f); }
+
+    GearPhase getPhase(const SimTK::State& s) const;
+    /** Gear of the phase (0 in Neutral). */
+    int getGear(const SimTK::State& s) const;
+    /** MODEL.md §9 name: Engaged1, Disengagement1, Neutral, Synchro2, … */
+    std::string getStateName(const SimTK::State& s) const;
+    /** Fork force fg [N] along +x: the hold multiplier while held, else 0
+    (Acceleration stage). */
+    double getForkForce(const SimTK::State& s) const;
+    bool isHeld(const SimTK::State& s) const;
+    const Synchroniser& getSynchroniser() const { return *synchro_; }
+
+    /** Sets the initial phase: Engaged `gear` (1..6) or Neutral (0). */
+    void initialize(SimTK::State& s, int gear) const;
+
+private:
+    class PistonThreshold;
+    class HoldRelease;
+    class Disengage;
+    class SynchroSlip;
+    enum Hold { HoldD1 = 0, HoldS1, HoldS2, HoldD2, NumHolds };
+
+    int encode(GearPhase ph, int gear, int slipSign = 1) const;
+    void setPhase(SimTK::State& s, GearPhase ph, int gear, int slipSign = 1) const;
+    int slipSign(const SimTK::State& s) const;
+    /** Direction the piston pushes while held in this phase (+1 right). */
+    int pushDirection(const SimTK::State& s) const;
+    void hold(SimTK::State& s, Hold h) const;
+    void releaseHold(SimTK::State& s) const;
+    void log(const SimTK::State& s, const std::string& from) const;
+
+    Plant& plant_;
+    const GearPair& gears_;
+    SimTK::MobilizedBody piston_;
+    ActuatorParams a_;
+    GearboxParams g_;
+    std::function<int(double)> rank_;
+    int mode_;
+    std::vector<SimTK::Constraint::CoordinateCoupler> holds_;  // one per Hold
+    StateFunction holdEstimate_;
+    const Synchroniser* synchro_ = nullptr;
+    ZenoGuard zeno_{"gearbox automaton"};
+};
+
+} // namespace amt
