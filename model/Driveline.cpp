@@ -33,7 +33,7 @@ private:
 };
 
 Driveline::Driveline(const Parameters& params, const Scenario& scenario)
-    : p_(params), sc_(scenario) {
+    : p_(params), sc_(scenario), plant_(std::make_unique<Plant>()), net_(*plant_) {
     const DrivetrainParams& d = p_.drivetrain;
     const int e = net_.addInertia("e", d.Je), c1 = net_.addInertia("c1", d.Jc1),
               c2 = net_.addInertia("c2", d.Jc2), g1 = net_.addInertia("g1", d.Jg1),
@@ -55,6 +55,15 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
     gears_ = &net_.addGearPair("gearbox", g1, g2,
                                {p_.gearbox.r1, p_.gearbox.r2, p_.gearbox.r3, p_.gearbox.r4,
                                 p_.gearbox.r5, p_.gearbox.r6});
+    if (sc_.hasInput("p_cp")) {
+        for (const char* other : {"T_cM", "n_c"})
+            if (sc_.hasInput(other))
+                throw InputError(sc_.origin, 0, std::string("inputs.") + other,
+                                 "give the clutch as one of T_cM (capacity), n_c (normal force) or p_cp "
+                                 "(actuator pressure), not several");
+        // MODEL.md §3: the actuator's clamp load nc sets TcM (one Plant for both).
+        actuator_ = std::make_unique<ClutchActuator>(*plant_, p_, [sc](double t) { return sc->input("p_cp", t); });
+    }
     std::vector<double> bps;
     for (const auto& [name, table] : sc_.inputs)
         for (double t : table.x()) bps.push_back(t);
@@ -68,6 +77,7 @@ double Driveline::capacity(const State& s) const {
     const double t = s.getTime();
     if (sc_.hasInput("T_cM")) return sc_.input("T_cM", t);
     if (sc_.hasInput("n_c")) return p_.clutchCapacity(sc_.input("n_c", t));  // MODEL.md §2
+    if (actuator_) return actuator_->getCapacity(s);                          // TcM(nc), MODEL.md §2–3
     return p_.clutchCapacity(p_.clutch.fc0);
 }
 
@@ -87,6 +97,7 @@ State Driveline::makeInitialState() {
     gears_->setGear(s, g);
     if (sc_.clutch0 == "locked") clutch_->setMode(s, ClutchMode::Locked);
     else clutch_->setMode(s, ClutchMode::SlipForward);
+    if (actuator_) actuator_->settle(s);  // static at pcp(0): Acp·pcp = fcb(xc1) or a stop
     if (sc_.steady) net_.settleShafts(s);
     if (sc_.clutch0 == "locked") {
         // Keep the lock only if the capacity holds the torque it needs.
@@ -109,7 +120,9 @@ std::string Driveline::gearStateName(const State& s) const {
 }
 
 std::string Driveline::describeMode(const State& s) const {
-    return "gear=" + gearStateName(s) + " clutch=" + clutch_->getStateName(s);
+    std::string m = "gear=" + gearStateName(s) + " clutch=" + clutch_->getStateName(s);
+    if (actuator_) m += std::string(" plate=") + (actuator_->getPlateContact().isClosed(s) ? "closed" : "open");
+    return m;
 }
 
 void Driveline::buildSignals() {
@@ -135,6 +148,12 @@ void Driveline::buildSignals() {
         {"clutch_state", "-", [this](const State& s) { return double(clutch_->getMode(s)); },
          [this](const State& s) { return clutch_->getStateName(s); }},
     };
+    if (const ClutchActuator* a = actuator_.get()) {  // MODEL.md §9 clutch signals
+        signals_.push_back({"p_cp", "Pa", [a](const State& s) { return a->getPressure(s); }});
+        signals_.push_back({"x_c1", "m", [a](const State& s) { return a->getPistonPosition(s); }});
+        signals_.push_back({"x_c2", "m", [a](const State& s) { return a->getPlateLift(s); }});
+        signals_.push_back({"n_c", "N", [a](const State& s) { return a->getNormalForce(s); }});
+    }
 }
 
 } // namespace amt

@@ -3,6 +3,7 @@ Driveline: the paper's six-inertia drivetrain (MODEL.md §1–2) assembled on a
 ShaftNetwork from Parameters and a Scenario, with its named output signals. */
 #pragma once
 
+#include "model/ClutchActuator.h"
 #include "model/Parameters.h"
 #include "model/Scenario.h"
 #include "model/ShaftNetwork.h"
@@ -31,7 +32,12 @@ gear pair g1–g2 with ratios r1..r6 (eq. 11).
 
 The clutch capacity TcM comes from the scenario's `T_cM` input if present,
 else from `n_c` through the transmissibility curve (Parameters::clutchCapacity),
-else it is the full clamp TcM(fc0). While no automaton exists, the scenario's
+else, with a `p_cp` input, from the clutch actuator (MODEL.md §3, model/
+ClutchActuator) built into the same Plant: TcM(nc) of its plate clamp load,
+driven by the pressure table (signals p_cp, x_c1, x_c2, n_c are added; its
+contacts log `contact:plate`, `contact:piston_home`, `contact:piston_end`),
+else it is the full clamp TcM(fc0). p_cp together with T_cM or n_c is an
+input error. While no automaton exists, the scenario's
 `gear_schedule` switches the gear constraint at the given times (an engagement
 with a speed mismatch is an inelastic dog-clutch impulse). */
 class Driveline {
@@ -41,11 +47,16 @@ public:
     Driveline(const Parameters& params, const Scenario& scenario);
 
     /** The initial state: speeds from the scenario (ωe; locked clutch ωc2 = ωc1;
-    gear k ωg2 = ωg1/r_k; ωw = ωg2), clutch and gear modes, and with
-    `steady` the quasi-steady shaft twists of the inputs at t = 0. */
+    gear k ωg2 = ωg1/r_k; ωw = ωg2), clutch and gear modes, the clutch
+    actuator (if any) settled statically at pcp(0), and with `steady` the
+    quasi-steady shaft twists of the inputs at t = 0. */
     SimTK::State makeInitialState();
 
     ShaftNetwork& updNetwork() { return net_; }
+    Plant& updPlant() { return *plant_; }
+    const Plant& getPlant() const { return *plant_; }
+    /** The clutch actuator when the scenario gives `p_cp`, else nullptr. */
+    const ClutchActuator* getClutchActuator() const { return actuator_.get(); }
     const ShaftNetwork& getNetwork() const { return net_; }
     const FrictionClutch& getClutch() const { return *clutch_; }
     const GearPair& getGearbox() const { return *gears_; }
@@ -66,7 +77,9 @@ private:
 
     Parameters p_;
     Scenario sc_;
+    std::unique_ptr<Plant> plant_;  // one system for shafts and actuators
     ShaftNetwork net_;
+    std::unique_ptr<ClutchActuator> actuator_;  // with a p_cp input
     const ShaftSpringDamper* ec_ = nullptr;
     const ShaftSpringDamper* cg_ = nullptr;
     const ShaftSpringDamper* gw_ = nullptr;

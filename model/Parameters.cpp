@@ -496,6 +496,19 @@ void crossChecks(const Parameters& p, const CrossCheck& cc) {
                             fmtCalc(x) + " m (fcb = " + fmtCalc(f) + " N)");
             prev = f;
         }
+    } else {
+        // A table is held constant outside its range: it must cover the whole
+        // stroke, or the piston would float with no spring beyond its end.
+        const Table1D& t = c.fcb_table;
+        if (!(t.x().front() <= 0.0 && t.x().back() >= c.xc1_max))
+            cc.fail({"clutch.fcb_table", "clutch.xc1_max"},
+                    "diaphragm table xc1 -> fcb must span the piston stroke [0, xc1_max] = [0, " +
+                        fmtNum(c.xc1_max) + "] m; it covers [" + fmtNum(t.x().front()) + ", " +
+                        fmtNum(t.x().back()) + "] m");
+        if (!(t(0.0) >= 0.0))
+            cc.fail({"clutch.fcb_table"}, "diaphragm force at the home position fcb(0) must be >= 0 (it would "
+                                          "pull the piston through its stop); it is " +
+                                              fmtCalc(t(0.0)) + " N");
     }
     {
         const double crEnd = p.clutchLeverRatio(c.xc1_max);

@@ -244,8 +244,9 @@ struct Parameters {
 
     /** Re-check every per-key rule and the cross-field rules (actuator
         threshold order, valve edges and stroke, positive effective chamber
-        volumes over the stroke, monotonic diaphragm spring, positive lever
-        ratio, step sizes). @throws InputError naming the first offending key */
+        volumes over the stroke, monotonic diaphragm spring, a diaphragm
+        table spanning [0, xc1_max] with fcb(0) >= 0, positive lever ratio,
+        step sizes). @throws InputError naming the first offending key */
     void validate() const;
 
     /// Scalar value by key. @throws InputError for an unknown or non-scalar key

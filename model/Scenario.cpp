@@ -134,10 +134,13 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
 Table1D parseInput(const std::string& name, const Entry& e, const std::string& file) {
     const std::string key = "inputs." + name;
     const bool nonNegative = (name == "T_cM" || name == "n_c");  // a capacity / normal force
+    const bool pressure = (name == "p_cp");                       // gauge pressure, above vacuum
     const int line = valueLine(e);
     if (e.value.IsDefined() && e.value.IsScalar()) {
         const double v = detail::toNumber(e.value, file, line, key);
         if (nonNegative && v < 0) throw InputError(file, line, key, "must be >= 0, got " + fmtNum(v));
+        if (pressure && !(v > -101325))
+            throw InputError(file, line, key, "gauge pressure must be > -101325 Pa (above vacuum), got " + fmtNum(v));
         return Table1D::constant(v);
     }
     if (!e.value.IsDefined() || !e.value.IsSequence())
@@ -152,6 +155,10 @@ Table1D parseInput(const std::string& name, const Entry& e, const std::string& f
         if (nonNegative && r.y[i] < 0)
             throw InputError(file, r.lines[i], key,
                              fmt::format("row {}: value {} must be >= 0", i + 1, fmtNum(r.y[i])));
+        if (pressure && !(r.y[i] > -101325))
+            throw InputError(file, r.lines[i], key,
+                             fmt::format("row {}: gauge pressure {} Pa must be > -101325 Pa (above vacuum)", i + 1,
+                                         fmtNum(r.y[i])));
     }
     return Table1D(r.x, r.y);
 }

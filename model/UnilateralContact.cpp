@@ -52,6 +52,9 @@ public:
         }
         if (v > c_.spec_.captureSpeed && c_.spec_.restitution > 0) {
             // Newton restitution: ġ⁺ = −e·ġ⁻ with every enabled constraint kept.
+            // The event leaves g ≈ −ε: put it on g = 0 first, or a small hop
+            // (rebound height ~ ε) would never bring the witness above zero.
+            c_.projectOntoContact(s);
             const double loss = applyImpulse(c_.plant_.getSystem(), s, 1e-12,
                                              {{c_.gapRow(s), c_.spec_.restitution * v}});
             c_.aux().updZ(s)[c_.plant_.getImpulseLossSlot()] += loss;
@@ -59,6 +62,14 @@ public:
             return;
         }
         c_.closeWithImpulse(s);
+        // Captured under a force that pulls the bodies apart: the contact
+        // cannot hold it (F < 0), so it stays open with ġ = 0, g = 0.
+        c_.plant_.getSystem().realize(s, Stage::Acceleration);
+        if (c_.getForce(s) < 0) {
+            c_.setClosed(s, false);
+            c_.log(s.getTime(), "open", "open");
+            return;
+        }
         c_.log(s.getTime(), "open", "closed");
     }
 
@@ -92,6 +103,24 @@ private:
     const UnilateralContact& c_;
 };
 
+/** Open: witness ġ falling through zero, i.e. the apex of a hop (no-op
+handler). Without it a hop shorter than one integrator step — the late
+bounces of a restitution sequence — is stepped over and the bodies pass
+through each other: the apex event cuts the step there, so the witness g of
+Touch is positive at the start of the descent and its zero crossing is seen. */
+class UnilateralContact::Apex : public TriggeredEventHandler {
+public:
+    explicit Apex(const UnilateralContact& c) : TriggeredEventHandler(Stage::Velocity), c_(c) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
+    }
+    Real getValue(const State& s) const override { return c_.isClosed(s) ? 1.0 : c_.getGapRate(s); }
+    void handleEvent(State&, Real, bool&) const override {}
+
+private:
+    const UnilateralContact& c_;
+};
+
 UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector<MobilizedBody> bodies,
                                      std::vector<double> coef, double offset,
                                      const UnilateralContactSpec& spec)
@@ -110,6 +139,7 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
     }
     plant.updSystem().addEventHandler(new Touch(*this));
     plant.updSystem().addEventHandler(new Release(*this));
+    plant.updSystem().addEventHandler(new Apex(*this));
 }
 
 AuxStateSubsystem& UnilateralContact::aux() const { return plant_.updAux(); }
@@ -165,6 +195,17 @@ void UnilateralContact::closeWithImpulse(State& s) const {
     sys.projectQ(s, 1e-12);  // the event leaves g ≈ −ε: put it on g = 0
     const double loss = applyInelasticImpulse(sys, s, 1e-12);
     plant_.updAux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+}
+
+void UnilateralContact::projectOntoContact(State& s) const {
+    // Least-squares position projection onto g = 0 (with every enabled
+    // constraint kept), through the contact's own constraint enabled briefly.
+    const MultibodySystem& sys = plant_.getSystem();
+    constraint_.enable(s);
+    sys.realize(s, Stage::Position);
+    sys.projectQ(s, 1e-12);
+    constraint_.disable(s);
+    sys.realize(s, Stage::Velocity);
 }
 
 void UnilateralContact::initialize(State& s, double tol) const {

@@ -69,9 +69,11 @@ public:
 private:
     class Touch;
     class Release;
+    class Apex;
     SimTK::Vector gapRow(const SimTK::State& s) const;
     AuxStateSubsystem& aux() const;
     void closeWithImpulse(SimTK::State& s) const;
+    void projectOntoContact(SimTK::State& s) const;
     void guardZeno(double t) const;
     void log(double t, const char* from, const char* to) const;
 

@@ -1,0 +1,76 @@
+// Paper Fig. 7: dynamic response of the gearbox circuit's pressure with the
+// actuator held at a mechanical stop (valve → pipeline → blocked chamber,
+// hydraulics/ValveBench.h), for a current profile shaped like the paper's:
+// rise to 1.5 A, hold, step down. Writes DIR/pressure_response.csv
+// (time,i_1,x_v1,p_c1,p_u1,q_1,p_1), DIR/pressure_response.png and
+// DIR/events.csv, and reports rise time, overshoot, settled value vs Fig. 6.
+#include "hydraulics/BenchRuns.h"
+#include "hydraulics/GnuplotPng.h"
+#include "model/OutputFiles.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+int main(int argc, char** argv) {
+    CLI::App app{"Paper Fig. 7: servovalve + pipeline pressure response, actuator at a stop"};
+    std::string out, paramsFile;
+    std::vector<std::string> sets;
+    amt::PressureResponseOptions opt;
+    app.add_option("--out", out, "output directory")->required();
+    app.add_option("--params", paramsFile, "parameter file (YAML/JSON)");
+    app.add_option("--set", sets, "override a parameter, key=value");
+    app.add_option("--current", opt.iHigh, "hold current [A]")->capture_default_str();
+    app.add_option("--t-on", opt.tOn, "start of the rise [s]")->capture_default_str();
+    app.add_option("--t-off", opt.tOff, "start of the step down [s]")->capture_default_str();
+    app.add_option("--ramp-time", opt.rampTime, "current ramp duration [s]")->capture_default_str();
+    app.add_option("--t-end", opt.tEnd, "end time [s]")->capture_default_str();
+    app.add_option("--accuracy", opt.accuracy, "integrator relative accuracy")->capture_default_str();
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        amt::Parameters p;
+        if (!paramsFile.empty()) p.loadFile(paramsFile);
+        for (const auto& a : sets) p.set(a);
+        p.validate();
+        amt::ensureDirectory(out);
+        const amt::PressureResponseResult r = amt::runPressureResponse(p, opt);
+        const std::string csv = out + "/pressure_response.csv";
+        amt::writeFileAtomically(csv, r.toCsv(1));
+        std::string ev = "time,subsystem,from,to\n";
+        for (const auto& e : r.events) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%.9f", e.time);
+            ev += std::string(buf) + "," + e.subsystem + "," + e.from + "," + e.to + "\n";
+        }
+        amt::writeFileAtomically(out + "/events.csv", ev);
+        const std::string png = out + "/pressure_response.png";
+        amt::renderPngWithGnuplot(
+            png, "set datafile separator ','\nset multiplot layout 2,1 title 'Pressure response, actuator at a "
+                 "stop (paper Fig. 7)'\n"
+                 "set grid\nset ylabel 'current [A]'\nset xlabel ''\n"
+                 "plot '" + csv + "' using 1:2 every ::1 with lines lw 2 title 'i_1'\n"
+                 "set ylabel 'pressure [MPa]'\nset xlabel 'time [s]'\nset key bottom center\n"
+                 "plot '" + csv + "' using 1:($5/1e6) every ::1 with lines title 'p_u1', '" + csv +
+                 "' using 1:($7/1e6) every ::1 with lines lw 2 title 'p_1', '" + csv +
+                 "' using 1:($4/1e6) every ::1 with lines dt 2 title 'p_c1'\nunset multiplot");
+        std::printf("wrote %s, %s, %s/events.csv; %ld steps, %.2f s wall\n", csv.c_str(), png.c_str(), out.c_str(),
+                    r.stats.steps, r.stats.wallSeconds);
+        std::printf("current profile: 0 -> %.2f A at %.3f s (ramp %.1f ms), step down at %.3f s\n", opt.iHigh,
+                    opt.tOn, 1e3 * opt.rampTime, opt.tOff);
+        std::printf("settled p_1 = %.4f MPa vs Fig. 6 steady value %.4f MPa (%+.2f %%), ripple %.2f kPa p-p\n",
+                    r.settled / 1e6, r.steadyFig6 / 1e6, 100 * (r.settled / r.steadyFig6 - 1), r.ripple / 1e3);
+        std::printf("rise time 10-90 %%: p_1 %.2f ms, p_u1 %.2f ms; overshoot %.2f %%; fall 90-10 %% %.2f ms\n",
+                    1e3 * r.riseTime, 1e3 * r.riseTimeUser, 100 * r.overshoot, 1e3 * r.fallTime);
+        std::printf("spool stop events %d; lowest pressure %.4g Pa (vapour limit %.4g Pa)\n", r.stopEvents,
+                    r.minPressure, p.oil.p_vapour);
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "pressure_response: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,274 @@
+#include "hydraulics/PressureControlValve.h"
+
+#include "hydraulics/Orifice.h"
+#include "model/SimTKUsing.h"
+#include "model/SimulationError.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace amt {
+
+namespace {
+enum { XV = 0, VV = 1, PC = 2 };
+}
+
+/** Free spool: witness xv_max − xv (upper) or xv − xv_min (lower) falling
+through zero: the spool hits a stop. */
+class PressureControlValve::Arrival : public TriggeredEventHandler {
+public:
+    Arrival(const PressureControlValve& v, int side) : TriggeredEventHandler(Stage::Acceleration), v_(v), side_(side) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(v.opt_.localizationWindow);
+    }
+    Real getValue(const State& s) const override {
+        if (v_.getStop(s) != 0) return 1.0;
+        const double xv = v_.getXv(s);
+        return side_ > 0 ? v_.p_.xv_max - xv : xv - v_.p_.xv_min;
+    }
+    void handleEvent(State& s, Real, bool&) const override {
+        if (v_.getStop(s) != 0) return;
+        v_.guardZeno(s.getTime());
+        AuxStateSubsystem& aux = v_.plant_.updAux();
+        VectorView z = aux.updZBlock(s, v_.z_, 3);
+        const double vv = z[VV];
+        // Inelastic impact on the stop: the spool's kinetic energy is lost.
+        aux.updZ(s)[v_.plant_.getImpulseLossSlot()] += 0.5 * v_.p_.mv * vv * vv;
+        z[XV] = side_ > 0 ? v_.p_.xv_max : v_.p_.xv_min;
+        z[VV] = 0;
+        ++v_.impacts_;
+        ++v_.stopEvents_;
+        v_.plant_.getSystem().realize(s, Stage::Acceleration);
+        const double f = v_.getNetForce(s);
+        if (side_ * f > 0) {
+            aux.setMode(s, v_.mode_, side_);
+            v_.log(s.getTime(), side_, "open", "closed");
+        } else {
+            v_.log(s.getTime(), side_, "open", "open");  // touched and left at once
+        }
+    }
+
+private:
+    const PressureControlValve& v_;
+    int side_;
+};
+
+/** Stop closed: witness side·(net force) falling through zero: the force
+reverses and the spool leaves the stop. */
+class PressureControlValve::Release : public TriggeredEventHandler {
+public:
+    explicit Release(const PressureControlValve& v) : TriggeredEventHandler(Stage::Acceleration), v_(v) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(v.opt_.localizationWindow);
+    }
+    Real getValue(const State& s) const override {
+        const int side = v_.getStop(s);
+        if (side == 0) return 1.0;
+        return side * v_.getNetForce(s);
+    }
+    void handleEvent(State& s, Real, bool&) const override {
+        const int side = v_.getStop(s);
+        if (side == 0) return;
+        v_.guardZeno(s.getTime());
+        v_.plant_.updAux().setMode(s, v_.mode_, 0);
+        ++v_.stopEvents_;
+        v_.log(s.getTime(), side, "closed", "open");
+    }
+
+private:
+    const PressureControlValve& v_;
+};
+
+PressureControlValve::PressureControlValve(std::string name, Plant& plant, const ValveParams& p,
+                                           const OilModel& oil, Current current,
+                                           const PressureControlValveOptions& opt)
+    : name_(std::move(name)), plant_(plant), p_(p), oil_(oil), current_(std::move(current)), opt_(opt) {
+    plant_.requireOpen("PressureControlValve");
+    auto bad = [&](const std::string& what) {
+        throw std::invalid_argument("valve " + name_ + ": " + what);
+    };
+    if (!current_) bad("no current function");
+    if (!(p_.mv > 0 && p_.kv > 0 && p_.Ac > 0 && p_.Ac0 > 0 && p_.Vc0 > 0 && p_.w > 0)) bad("mv, kv, Ac, Ac0, Vc0, w must be > 0");
+    if (!(p_.xvd < p_.xvf)) bad("the dumping edge xvd must lie below the filling edge xvf");
+    if (!(p_.xv_min < p_.xv_max)) bad("xv_min must be < xv_max");
+    if (!(p_.Vc0 - p_.Ac0 * std::max(std::abs(p_.xv_min), std::abs(p_.xv_max)) > 0))
+        bad("sensing chamber volume Vc0 - Ac0*xv must stay positive over the stroke");
+    if (!(p_.ps > p_.p0)) bad("supply pressure ps must exceed tank pressure p0");
+    if (!(opt_.dpLaminarPorts > 0 && opt_.reCriticalSensing > 0)) bad("laminar transition must be > 0");
+    const double rho = oil_.getDensity();
+    kPort_ = p_.no * p_.cd * std::sqrt(2.0 / rho);
+    kSense_ = p_.noc * p_.cdoc * p_.Aoc * std::sqrt(2.0 / rho);
+    dptSense_ = laminarTransitionDrop(p_.Aoc, p_.cdoc, rho, oil_.getViscosity(), opt_.reCriticalSensing);
+
+    const double x0 = std::clamp(p_.fv0 / p_.kv, p_.xv_min, p_.xv_max);  // rest, no current
+    Vector init(3), scale(3);
+    init[XV] = x0;
+    init[VV] = 0;
+    init[PC] = p_.p0;
+    scale[XV] = 1e-3;
+    scale[VV] = 0.1;
+    scale[PC] = 1e6;
+    z_ = plant_.updAux().addZBlock(name_, init, scale,
+                                   [this](const State& s, VectorView zdot) { derivative(s, zdot); });
+    mode_ = plant_.updAux().addMode(name_ + ".stop", 0);
+    plant_.updSystem().addEventHandler(new Arrival(*this, +1));
+    plant_.updSystem().addEventHandler(new Arrival(*this, -1));
+    plant_.updSystem().addEventHandler(new Release(*this));
+}
+
+void PressureControlValve::setUserPressure(PortPressure pu) {
+    plant_.requireOpen("PressureControlValve::setUserPressure");
+    pu_ = std::move(pu);
+}
+
+double PressureControlValve::getXv(const State& s) const {
+    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    return z[XV];
+}
+double PressureControlValve::getVv(const State& s) const {
+    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    return z[VV];
+}
+double PressureControlValve::getPc(const State& s) const {
+    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    return z[PC];
+}
+int PressureControlValve::getStop(const State& s) const { return plant_.getAux().getMode(s, mode_); }
+
+double PressureControlValve::getUserPressure(const State& s) const {
+    if (!pu_) throw std::logic_error("valve " + name_ + ": user pressure port not connected");
+    return pu_(s);
+}
+
+double PressureControlValve::flow(double xv, double pu) const {
+    const double dpt = opt_.dpLaminarPorts;
+    if (xv <= p_.xvd) {  // dumping to tank through Ad = w (xvd − xv)            (8)
+        const double Ad = p_.w * (p_.xvd - xv);
+        return -orificeFlow(kPort_ * Ad, pu - p_.p0, dpt);
+    }
+    if (xv >= p_.xvf) {  // filling from supply through Af = w (xv − xvf)        (8)
+        const double Af = p_.w * (xv - p_.xvf);
+        return orificeFlow(kPort_ * Af, p_.ps - pu, dpt);
+    }
+    return 0;  // overlap dead zone xvd < xv < xvf                              (8)
+}
+
+double PressureControlValve::sensingFlow(double pu, double pc) const {
+    return orificeFlow(kSense_, pu - pc, dptSense_);  // qoc                     (7)
+}
+
+double PressureControlValve::netForce(const State& s, double xv, double vv, double pc, double pu) const {
+    const double Fe = p_.kf * std::abs(current_(s.getTime()));                  // (6)
+    const double Ad = p_.w * std::max(0.0, p_.xvd - xv);
+    const double Af = p_.w * std::max(0.0, xv - p_.xvf);
+    const double Fb = 2 * p_.no * p_.cdb * (Ad * (pu - p_.p0) - Af * (p_.ps - pu));  // (6)
+    return Fe - p_.kv * xv + p_.fv0 - p_.bv * vv + Fb - p_.Ac * pc;            // (6)
+}
+
+void PressureControlValve::derivative(const State& s, VectorView zdot) const {
+    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const double xv = z[XV], vv = z[VV], pc = z[PC];
+    const double pu = getUserPressure(s);
+    if (getStop(s) == 0) {
+        zdot[XV] = vv;                                                          // (6)
+        zdot[VV] = netForce(s, xv, vv, pc, pu) / p_.mv;                         // (6)
+    } else {  // on a stop: held, the reaction cancels the net force
+        zdot[XV] = 0;
+        zdot[VV] = 0;
+    }
+    const double Vc = p_.Vc0 - p_.Ac0 * xv;
+    zdot[PC] = (sensingFlow(pu, pc) + p_.Ac0 * zdot[XV]) * oil_.calcBulkModulus(pc) / Vc;  // (7)
+}
+
+double PressureControlValve::getFlow(const State& s) const { return flow(getXv(s), getUserPressure(s)); }
+
+double PressureControlValve::getSensingFlow(const State& s) const {
+    return sensingFlow(getUserPressure(s), getPc(s));
+}
+
+double PressureControlValve::getDeliveredFlow(const State& s) const {
+    const double pu = getUserPressure(s);
+    return flow(getXv(s), pu) - sensingFlow(pu, getPc(s));
+}
+
+double PressureControlValve::getSupplyFlow(const State& s) const {
+    return getXv(s) >= p_.xvf ? getFlow(s) : 0.0;
+}
+
+double PressureControlValve::getTankFlow(const State& s) const {
+    return getXv(s) <= p_.xvd ? -getFlow(s) : 0.0;
+}
+
+double PressureControlValve::getBernoulliForce(const State& s) const {
+    const double xv = getXv(s), pu = getUserPressure(s);
+    const double Ad = p_.w * std::max(0.0, p_.xvd - xv);
+    const double Af = p_.w * std::max(0.0, xv - p_.xvf);
+    return 2 * p_.no * p_.cdb * (Ad * (pu - p_.p0) - Af * (p_.ps - pu));  // (6)
+}
+
+double PressureControlValve::getElectromagneticForce(const State& s) const {
+    return p_.kf * std::abs(getCurrent(s));  // (6)
+}
+
+double PressureControlValve::getNetForce(const State& s) const {
+    return netForce(s, getXv(s), getVv(s), getPc(s), getUserPressure(s));
+}
+
+double PressureControlValve::getStopForce(const State& s) const {
+    return getStop(s) != 0 ? -getNetForce(s) : 0.0;
+}
+
+double PressureControlValve::getThrottlingPower(const State& s) const {
+    const double pu = getUserPressure(s), xv = getXv(s), q = flow(xv, pu);
+    double P = sensingFlow(pu, getPc(s)) * (pu - getPc(s));
+    if (xv >= p_.xvf) P += q * (p_.ps - pu);
+    else if (xv <= p_.xvd) P += -q * (pu - p_.p0);
+    return P;
+}
+
+double PressureControlValve::calcSteadyPressure(double i, bool rising) const {
+    const double edge = rising ? p_.xvf : p_.xvd;
+    const double p = (p_.kf * std::abs(i) + p_.fv0 - p_.kv * edge) / p_.Ac;
+    return std::clamp(p, p_.p0, p_.ps);
+}
+
+void PressureControlValve::setState(State& s, double xv, double vv, double pc) const {
+    VectorView z = plant_.getAux().updZBlock(s, z_, 3);
+    z[XV] = xv;
+    z[VV] = vv;
+    z[PC] = pc;
+    initializeMode(s);
+}
+
+void PressureControlValve::initializeMode(State& s) const {
+    const AuxStateSubsystem& aux = plant_.getAux();
+    aux.setMode(s, mode_, 0);
+    const double xv = getXv(s);
+    int side = 0;
+    if (xv >= p_.xv_max) side = +1;
+    else if (xv <= p_.xv_min) side = -1;
+    if (side == 0) return;
+    VectorView z = aux.updZBlock(s, z_, 3);
+    z[XV] = side > 0 ? p_.xv_max : p_.xv_min;
+    z[VV] = 0;
+    plant_.getSystem().realize(s, Stage::Acceleration);
+    if (side * getNetForce(s) > 0) aux.setMode(s, mode_, side);
+}
+
+void PressureControlValve::guardZeno(double t) const {
+    if (t - zenoT0_ > opt_.zenoWindow) {
+        zenoT0_ = t;
+        zenoCount_ = 0;
+    }
+    if (++zenoCount_ > opt_.zenoLimit)
+        throw SimulationError(t, "valve " + name_,
+                              "more than " + std::to_string(opt_.zenoLimit) +
+                                  " spool stop mode changes in an instant (Zeno chattering)");
+}
+
+void PressureControlValve::log(double t, int stop, const char* from, const char* to) const {
+    plant_.updEventLog().add(t, "contact:" + name_ + (stop > 0 ? ".xv_max" : ".xv_min"), from, to);
+}
+
+} // namespace amt

@@ -1,0 +1,67 @@
+/** @file
+GearboxHydraulics: the whole gearbox actuation circuit (MODEL.md §4) —
+for k = 1, 2: pressure-control servovalve k (current i_k(t)) → pipeline k →
+outer chamber k of the GearActuator. */
+#pragma once
+
+#include "hydraulics/Oil.h"
+#include "hydraulics/Pipeline.h"
+#include "hydraulics/PressureControlValve.h"
+#include "model/GearActuator.h"
+
+#include <array>
+#include <memory>
+
+namespace amt {
+
+/** Options of the circuit. */
+struct GearboxHydraulicsSpec {
+    GearActuatorSpec actuator;  ///< contact laws, initial chamber pressures
+    PressureControlValveOptions valve;
+    PipelineOptions pipeline;
+    OilModelOptions oil;
+    /** From the parameter file's actuator section (rigid contacts). */
+    static GearboxHydraulicsSpec from(const Parameters& p) {
+        GearboxHydraulicsSpec s;
+        s.actuator = GearActuatorSpec::from(p.actuator);
+        return s;
+    }
+};
+
+/** Wiring (causality of paper eq. 9):
+    valve k:    user-port pressure ← line k's inlet pressure p_in,k
+    line k:     upstream flow ← valve k's delivered flow (qu − qoc),
+                downstream pressure ← chamber pressure p_k
+    chamber k:  inflow ← line k's flow q_k; V′_k = V_k + β·C/2 with C/2 the
+                line's getHalfCapacitance()
+All in one Plant; the oil is one OilModel (its closed-form log-density is the
+chambers' ChamberOil). */
+class GearboxHydraulics {
+public:
+    using Current = PressureControlValve::Current;
+
+    GearboxHydraulics(Plant& plant, const Parameters& p, Current i1, Current i2,
+                      const GearboxHydraulicsSpec& spec);
+
+    PressureControlValve& valve(int k) { return *valves_.at(k - 1); }
+    const PressureControlValve& valve(int k) const { return *valves_.at(k - 1); }
+    const Pipeline& pipeline(int k) const { return *lines_.at(k - 1); }
+    GearActuator& actuator() { return *actuator_; }
+    const GearActuator& actuator() const { return *actuator_; }
+    const OilModel& oil() const { return oil_; }
+
+    /** After Plant::finalize: valves at rest (no current), lines and chambers
+    at uniform pressure `p` [Pa] (default 0), bodies at (xp, x1, x2), contact
+    and valve-stop modes chosen. Applies the Z weights. */
+    void initialize(SimTK::State& s, double xp, double x1, double x2, double p = 0) const;
+
+private:
+    Plant& plant_;
+    const Parameters params_;
+    OilModel oil_;
+    std::array<std::unique_ptr<PressureControlValve>, 2> valves_;
+    std::array<std::unique_ptr<Pipeline>, 2> lines_;
+    std::unique_ptr<GearActuator> actuator_;
+};
+
+}  // namespace amt
