@@ -9,22 +9,11 @@ namespace amt {
 
 CompliantStop::CompliantStop(std::vector<MobilizedBody> bodies, std::vector<double> coef,
                              double offset, const CompliantStopParams& p)
-    : bodies_(std::move(bodies)), coef_(std::move(coef)), offset_(offset), p_(p) {
-    if (bodies_.size() != coef_.size() || bodies_.empty())
-        throw std::invalid_argument("CompliantStop: one coefficient per body");
-}
+    : gap_(std::move(bodies), std::move(coef), offset), p_(p) {}
 
-double CompliantStop::getGap(const State& s) const {
-    double g = offset_;
-    for (std::size_t i = 0; i < bodies_.size(); ++i) g += coef_[i] * bodies_[i].getOneQ(s, 0);
-    return g;
-}
+double CompliantStop::getGap(const State& s) const { return gap_.value(s); }
 
-double CompliantStop::getGapRate(const State& s) const {
-    double v = 0;
-    for (std::size_t i = 0; i < bodies_.size(); ++i) v += coef_[i] * bodies_[i].getOneU(s, 0);
-    return v;
-}
+double CompliantStop::getGapRate(const State& s) const { return gap_.rate(s); }
 
 double CompliantStop::getForce(const State& s) const {
     const double g = getGap(s);
@@ -45,8 +34,7 @@ void CompliantStop::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3
                               Vector& mobilityForces) const {
     const double F = getForce(s);
     if (F == 0) return;
-    for (std::size_t i = 0; i < bodies_.size(); ++i)
-        bodies_[i].applyOneMobilityForce(s, 0, coef_[i] * F, mobilityForces);
+    gap_.applyForce(s, F, mobilityForces);
 }
 
 Real CompliantStop::calcPotentialEnergy(const State& s) const {

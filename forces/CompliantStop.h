@@ -3,6 +3,7 @@ CompliantStop: a penalty (Kelvin–Voigt, clipped) stop on a linear gap, the
 compliant alternative to the rigid event-driven UnilateralContact. */
 #pragma once
 
+#include "forces/LinearGap.h"
 #include "model/SimbodyGuard.h"
 
 #include <vector>
@@ -37,9 +38,7 @@ public:
     SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override;
 
 private:
-    std::vector<SimTK::MobilizedBody> bodies_;
-    std::vector<double> coef_;
-    double offset_;
+    LinearGap gap_;
     CompliantStopParams p_;
 };
 

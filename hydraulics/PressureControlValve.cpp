@@ -29,7 +29,7 @@ public:
     }
     void handleEvent(State& s, Real, bool&) const override {
         if (v_.getStop(s) != 0) return;
-        v_.guardZeno(s.getTime());
+        v_.zeno_.check(s.getTime());
         AuxStateSubsystem& aux = v_.plant_.updAux();
         VectorView z = aux.updZBlock(s, v_.z_, 3);
         const double vv = z[VV];
@@ -70,7 +70,7 @@ public:
     void handleEvent(State& s, Real, bool&) const override {
         const int side = v_.getStop(s);
         if (side == 0) return;
-        v_.guardZeno(s.getTime());
+        v_.zeno_.check(s.getTime());
         v_.plant_.updAux().setMode(s, v_.mode_, 0);
         ++v_.stopEvents_;
         v_.log(s.getTime(), side, "closed", "open");
@@ -83,7 +83,8 @@ private:
 PressureControlValve::PressureControlValve(std::string name, Plant& plant, const ValveParams& p,
                                            const OilModel& oil, Current current,
                                            const PressureControlValveOptions& opt)
-    : name_(std::move(name)), plant_(plant), p_(p), oil_(oil), current_(std::move(current)), opt_(opt) {
+    : name_(std::move(name)), plant_(plant), p_(p), oil_(oil), current_(std::move(current)), opt_(opt),
+      zeno_("valve " + name_, opt.zenoLimit, opt.zenoWindow) {
     plant_.requireOpen("PressureControlValve");
     auto bad = [&](const std::string& what) {
         throw std::invalid_argument("valve " + name_ + ": " + what);
@@ -254,17 +255,6 @@ void PressureControlValve::initializeMode(State& s) const {
     z[VV] = 0;
     plant_.getSystem().realize(s, Stage::Acceleration);
     if (side * getNetForce(s) > 0) aux.setMode(s, mode_, side);
-}
-
-void PressureControlValve::guardZeno(double t) const {
-    if (t - zenoT0_ > opt_.zenoWindow) {
-        zenoT0_ = t;
-        zenoCount_ = 0;
-    }
-    if (++zenoCount_ > opt_.zenoLimit)
-        throw SimulationError(t, "valve " + name_,
-                              "more than " + std::to_string(opt_.zenoLimit) +
-                                  " spool stop mode changes in an instant (Zeno chattering)");
 }
 
 void PressureControlValve::log(double t, int stop, const char* from, const char* to) const {

@@ -7,6 +7,7 @@ states [xv, vv, pc] with located spool stroke-limit events. */
 #include "hydraulics/Oil.h"
 #include "model/Parameters.h"
 #include "model/Plant.h"
+#include "model/ZenoGuard.h"
 
 #include <functional>
 #include <string>
@@ -126,7 +127,6 @@ private:
     double netForce(const SimTK::State& s, double xv, double vv, double pc, double pu) const;
     double flow(double xv, double pu) const;
     double sensingFlow(double pu, double pc) const;
-    void guardZeno(double t) const;
     void log(double t, int stop, const char* from, const char* to) const;
 
     std::string name_;
@@ -143,8 +143,7 @@ private:
     int mode_ = -1;
     mutable int stopEvents_ = 0;
     mutable int impacts_ = 0;
-    mutable double zenoT0_ = -1e300;
-    mutable int zenoCount_ = 0;
+    ZenoGuard zeno_;
 };
 
 } // namespace amt

@@ -44,7 +44,7 @@ public:
     }
     void handleEvent(State& s, Real accuracy, bool&) const override {
         if (c_.getMode(s) == ClutchMode::Locked) return;
-        c_.guardZeno(s.getTime());
+        c_.zeno_.check(s.getTime());
         const double TcM = c_.getCapacity(s);
         const double That = c_.calcLockTorque(s);
         const std::string from = c_.getStateName(s);
@@ -76,7 +76,7 @@ public:
     }
     void handleEvent(State& s, Real, bool&) const override {
         if (c_.getMode(s) != ClutchMode::Locked) return;
-        c_.guardZeno(s.getTime());
+        c_.zeno_.check(s.getTime());
         const double lambda = c_.getTorque(s);
         // Slip starts in the direction the constraint was resisting, so the
         // friction torque TcM·dir continues the multiplier's sign.
@@ -96,7 +96,8 @@ FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system,
     : name_(std::move(name)), system_(system), aux_(aux),
       mode_(aux.addMode("clutch:" + name_, static_cast<int>(ClutchMode::SlipForward))),
       friction_(new ClutchFriction(a, b, aux, mode_, std::move(capacity))),
-      lock_(makeLock(system.updMatterSubsystem(), a, b)), spec_(spec), log_(log) {
+      lock_(makeLock(system.updMatterSubsystem(), a, b)), spec_(spec), log_(log),
+      zeno_("clutch " + name_, spec.zenoLimit, spec.zenoWindow) {
     Force::Custom(forces, friction_);
     system.addEventHandler(new SlipReversal(*this));
     system.addEventHandler(new Breakaway(*this));
@@ -159,16 +160,5 @@ double FrictionClutch::calcLockTorque(const State& s) const {
     return lock_.getMultipliersAsVector(tmp)[0];
 }
 
-void FrictionClutch::guardZeno(double t) const {
-    if (t - zenoT0_ > spec_.zenoWindow) {
-        zenoT0_ = t;
-        zenoCount_ = 0;
-    }
-    if (++zenoCount_ > spec_.zenoLimit)
-        throw SimulationError(t, "clutch " + name_,
-                              fmt::format("more than {} clutch mode changes within {:g} s "
-                                          "(chattering); check the capacity input",
-                                          spec_.zenoLimit, spec_.zenoWindow));
-}
 
 } // namespace amt

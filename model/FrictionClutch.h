@@ -6,6 +6,7 @@ a lock speed constraint switched at located events plus the slipping torque. */
 #include "forces/ClutchFriction.h"
 #include "model/EventLog.h"
 #include "model/SimbodyGuard.h"
+#include "model/ZenoGuard.h"
 
 #include <memory>
 #include <string>
@@ -92,7 +93,6 @@ public:
 private:
     class SlipReversal;
     class Breakaway;
-    void guardZeno(double t) const;
     void lock(SimTK::State& s) const;
 
     std::string name_;
@@ -105,8 +105,7 @@ private:
     EventLog* log_;
     int impulseSlot_ = -1;
     mutable int reversals_ = 0;
-    mutable double zenoT0_ = -1e300;
-    mutable int zenoCount_ = 0;
+    ZenoGuard zeno_;
 };
 
 } // namespace amt

@@ -10,9 +10,10 @@
 namespace amt {
 
 namespace {
-Constraint::CoordinateCoupler makeCoupler(SimbodyMatterSubsystem& matter,
-                                          const std::vector<MobilizedBody>& bodies,
-                                          const std::vector<double>& coef, double offset) {
+Constraint::CoordinateCoupler makeCoupler(SimbodyMatterSubsystem& matter, const LinearGap& gap) {
+    const std::vector<MobilizedBody>& bodies = gap.bodies();
+    const std::vector<double>& coef = gap.coef();
+    const double offset = gap.offset();
     Vector c(int(coef.size()) + 1);
     for (std::size_t i = 0; i < coef.size(); ++i) c[int(i)] = coef[i];
     c[int(coef.size())] = offset;  // f(q) = Σ coef·q + offset = g = 0 while closed
@@ -40,7 +41,7 @@ public:
     }
     void handleEvent(State& s, Real, bool&) const override {
         if (c_.isClosed(s)) return;
-        c_.guardZeno(s.getTime());
+        c_.zeno_.check(s.getTime());
         c_.plant_.getSystem().realize(s, Stage::Velocity);
         const double v = -c_.getGapRate(s);  // approach speed
         ++c_.impacts_;
@@ -94,7 +95,7 @@ public:
     }
     void handleEvent(State& s, Real, bool&) const override {
         if (!c_.isClosed(s)) return;
-        c_.guardZeno(s.getTime());
+        c_.zeno_.check(s.getTime());
         c_.setClosed(s, false);
         c_.log(s.getTime(), "closed", "open");
     }
@@ -124,15 +125,16 @@ private:
 UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector<MobilizedBody> bodies,
                                      std::vector<double> coef, double offset,
                                      const UnilateralContactSpec& spec)
-    : name_(std::move(name)), plant_(plant), bodies_(std::move(bodies)), coef_(std::move(coef)),
-      offset_(offset), spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, 0)),
-      constraint_(makeCoupler(plant.updMatter(), bodies_, coef_, offset)) {
+    : name_(std::move(name)), plant_(plant), gap_(std::move(bodies), std::move(coef), offset),
+      spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, 0)),
+      constraint_(makeCoupler(plant.updMatter(), gap_)),
+      zeno_("contact " + name_, spec.zenoLimit, spec.zenoWindow) {
     if (!(spec_.restitution >= 0 && spec_.restitution <= 1))
         throw std::invalid_argument("contact " + name_ + ": restitution must be in [0, 1]");
     if (!(spec_.captureSpeed >= 0))
         throw std::invalid_argument("contact " + name_ + ": capture speed must be >= 0");
     if (spec_.law == UnilateralContactSpec::Law::Compliant) {
-        auto* f = new CompliantStop(bodies_, coef_, offset_, spec_.compliant);
+        auto* f = new CompliantStop(gap_.bodies(), gap_.coef(), gap_.offset(), spec_.compliant);
         Force::Custom(plant.updForces(), f);
         stop_ = f;
         plant.addPower(EnergyChannel::Damping, [f](const State& s) { return f->getDissipatedPower(s); });
@@ -146,17 +148,9 @@ AuxStateSubsystem& UnilateralContact::aux() const { return plant_.updAux(); }
 
 bool UnilateralContact::isClosed(const State& s) const { return plant_.getAux().getMode(s, mode_) != 0; }
 
-double UnilateralContact::getGap(const State& s) const {
-    double g = offset_;
-    for (std::size_t i = 0; i < bodies_.size(); ++i) g += coef_[i] * bodies_[i].getOneQ(s, 0);
-    return g;
-}
+double UnilateralContact::getGap(const State& s) const { return gap_.value(s); }
 
-double UnilateralContact::getGapRate(const State& s) const {
-    double v = 0;
-    for (std::size_t i = 0; i < bodies_.size(); ++i) v += coef_[i] * bodies_[i].getOneU(s, 0);
-    return v;
-}
+double UnilateralContact::getGapRate(const State& s) const { return gap_.rate(s); }
 
 double UnilateralContact::getForce(const State& s) const {
     if (stop_) return stop_->getForce(s);
@@ -181,12 +175,7 @@ void UnilateralContact::setClosed(State& s, bool closed) const {
     else constraint_.disable(s);
 }
 
-Vector UnilateralContact::gapRow(const State& s) const {
-    Vector row(s.getNU(), 0.0);
-    for (std::size_t i = 0; i < bodies_.size(); ++i)
-        row[int(bodies_[i].getFirstUIndex(s))] += coef_[i];
-    return row;
-}
+Vector UnilateralContact::gapRow(const State& s) const { return gap_.row(s); }
 
 void UnilateralContact::closeWithImpulse(State& s) const {
     setClosed(s, true);
@@ -217,17 +206,6 @@ void UnilateralContact::initialize(State& s, double tol) const {
     }
     if (getGap(s) <= tol && calcClosedForce(s) >= 0) closeWithImpulse(s);
     else setClosed(s, false);
-}
-
-void UnilateralContact::guardZeno(double t) const {
-    if (t - zenoT0_ > spec_.zenoWindow) {
-        zenoT0_ = t;
-        zenoCount_ = 0;
-    }
-    if (++zenoCount_ > spec_.zenoLimit)
-        throw SimulationError(t, "contact " + name_,
-                              "more than " + std::to_string(spec_.zenoLimit) +
-                                  " contact mode changes in an instant (Zeno chattering)");
 }
 
 void UnilateralContact::log(double t, const char* from, const char* to) const {

@@ -5,7 +5,9 @@ constraint with Newton restitution, or as a compliant stop. */
 #pragma once
 
 #include "forces/CompliantStop.h"
+#include "forces/LinearGap.h"
 #include "model/Plant.h"
+#include "model/ZenoGuard.h"
 
 #include <string>
 #include <vector>
@@ -74,22 +76,18 @@ private:
     AuxStateSubsystem& aux() const;
     void closeWithImpulse(SimTK::State& s) const;
     void projectOntoContact(SimTK::State& s) const;
-    void guardZeno(double t) const;
     void log(double t, const char* from, const char* to) const;
 
     std::string name_;
     Plant& plant_;
-    std::vector<SimTK::MobilizedBody> bodies_;
-    std::vector<double> coef_;
-    double offset_;
+    LinearGap gap_;
     UnilateralContactSpec spec_;
     int mode_;
     SimTK::Constraint::CoordinateCoupler constraint_;
     const CompliantStop* stop_ = nullptr;
     mutable int impacts_ = 0;
     mutable double peakSpeed_ = 0;
-    mutable double zenoT0_ = -1e300;
-    mutable int zenoCount_ = 0;
+    ZenoGuard zeno_;
 };
 
 } // namespace amt
