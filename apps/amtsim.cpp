@@ -6,12 +6,17 @@
 #include "model/Scenario.h"
 #include "model/ScenarioRun.h"
 #include "model/SimulationError.h"
+#include "hydraulics/GnuplotPng.h"
+#include "model/OutputFiles.h"
+#include "model/TraceCsv.h"
+#include "model/TracePlot.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <unistd.h>
 #include <iostream>
 #include <string>
@@ -77,6 +82,31 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     return 0;
 }
 
+/** `amtsim plot`: everything is checked (trace, signals, output path)
+before gnuplot writes the PNG atomically, so an error leaves nothing behind. */
+int runPlot(const std::string& traceFile, const std::vector<std::string>& signals, const std::string& layout,
+            const std::string& title, const std::string& outPng, bool quiet) {
+    namespace fs = std::filesystem;
+    const amt::TraceTable t = amt::TraceTable::readFile(traceFile);
+    amt::TracePlotOptions o;
+    o.layout = layout == "overlay" ? amt::TracePlotOptions::Layout::Overlay : amt::TracePlotOptions::Layout::Stacked;
+    o.title = title;
+    (void)amt::tracePlotCommands(t, signals, o);  // validates the signals before anything is written
+    std::error_code ec;
+    if (fs::is_directory(outPng, ec))
+        throw amt::InputError("--out", 0, outPng, "is a directory; give the PNG file to write");
+    if (!amt::gnuplotAvailable())  // before creating any directory
+        throw std::runtime_error("cannot write " + outPng +
+                                 ": gnuplot is not installed (install it, e.g. apt-get install gnuplot-nox)");
+    const fs::path parent = fs::path(outPng).parent_path();
+    if (!parent.empty()) amt::ensureDirectory(parent.string());
+    amt::plotTrace(t, signals, outPng, o);
+    if (!quiet)
+        std::cout << fmt::format("wrote {} ({} panel(s), {} samples)\n", outPng, amt::tracePlotPanels(t, signals, o),
+                                 t.numRows());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,6 +133,21 @@ int main(int argc, char** argv) {
     par->add_option("--format", format, "yaml (default, with units and provenance) or json")
         ->check(CLI::IsMember({"yaml", "json"}));
 
+    std::string traceFile, plotOut, layout = "stacked", plotTitle;
+    std::vector<std::string> plotSignals;
+    bool plotQuiet = false;
+    CLI::App* plt = app.add_subcommand(
+        "plot", "Plot signals of a trace CSV against time as a PNG (gnuplot); discrete columns "
+                "(gear_state, clutch_state) as steps of their states in order of first appearance");
+    plt->add_option("trace", traceFile, "Trace CSV, header time,<signals> (e.g. DIR/trace.csv)")->required();
+    plt->add_option("--signals", plotSignals, "Signals to plot, comma-separated (MODEL.md section 9 names)")
+        ->delimiter(',');
+    plt->add_option("--layout", layout, "stacked (one panel per signal, default) or overlay (one panel per unit)")
+        ->check(CLI::IsMember({"stacked", "overlay"}));
+    plt->add_option("--title", plotTitle, "Plot title (default: the trace file name)");
+    plt->add_option("--out", plotOut, "PNG file to write")->required();
+    plt->add_flag("--quiet", plotQuiet, "No summary line");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -111,6 +156,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*sim) return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet);
+        if (*plt) return runPlot(traceFile, plotSignals, layout, plotTitle, plotOut, plotQuiet);
         if (*par) {
             const amt::Parameters p = effectiveParameters(parCommon, nullptr);
             std::cout << (format == "json" ? p.toJson().dump(2) + "\n" : p.toYaml());

@@ -109,12 +109,18 @@ double PressureResponseOptions::current(double t) const {
 std::string PressureResponseResult::toCsv(int k) const {
     std::ostringstream os;
     const std::string n = std::to_string(k);
-    os << "time,i_" << n << ",x_v" << n << ",p_c" << n << ",p_u" << n << ",q_" << n << ",p_" << n << "\n";
+    os << "time,i_" << n << ",x_v" << n << ",p_c" << n << ",p_u" << n << ",q_" << n << ",p_" << n;
+    if (withActuator) os << ",p_" << n << "i,x_p";
+    os << "\n";
     char buf[256];
     for (const ResponseSample& r : trace) {
-        std::snprintf(buf, sizeof buf, "%.6f,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t, r.i, r.xv, r.pc, r.pu, r.q,
-                      r.pk);
+        std::snprintf(buf, sizeof buf, "%.6f,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g", r.t, r.i, r.xv, r.pc, r.pu, r.q, r.pk);
         os << buf;
+        if (withActuator) {
+            std::snprintf(buf, sizeof buf, ",%.9g,%.9g", r.pki, r.xp);
+            os << buf;
+        }
+        os << "\n";
     }
     return os.str();
 }
@@ -142,7 +148,11 @@ PressureResponseResult runPressureResponse(const Parameters& p, const PressureRe
     r.stopEvents = v.getNumStopEvents();
     r.events = bench.getPlant().getEventLog().getEvents();
     r.steadyFig6 = v.calcSteadyPressure(o.iHigh, true);
+    evaluatePressureResponse(r, o);
+    return r;
+}
 
+void evaluatePressureResponse(PressureResponseResult& r, const PressureResponseOptions& o) {
     // settled value and ripple: last 20 % of the hold
     const double tHold0 = o.tOn + o.rampTime, tHold1 = o.tOff;
     const double tS = tHold1 - 0.2 * (tHold1 - tHold0);
@@ -173,7 +183,6 @@ PressureResponseResult runPressureResponse(const Parameters& p, const PressureRe
     r.riseTime = crossing(p90, o.tOn, true, false) - crossing(p10, o.tOn, true, false);
     r.riseTimeUser = crossing(p90, o.tOn, true, true) - crossing(p10, o.tOn, true, true);
     r.fallTime = crossing(p10, o.tOff, false, false) - crossing(p90, o.tOff, false, false);
-    return r;
 }
 
 } // namespace amt

@@ -63,9 +63,12 @@ struct PressureResponseOptions {
     double current(double t) const;
 };
 
-/** One trace sample (MODEL.md §9 names: time,i_1,x_v1,p_c1,p_u1,q_1,p_1). */
+/** One trace sample (MODEL.md §9 names: time,i_1,x_v1,p_c1,p_u1,q_1,p_1 and,
+with the real actuator, p_1i,x_p). */
 struct ResponseSample {
     double t, i, xv, pc, pu, q, pk;
+    double pki = 0;  ///< inner chamber pressure p_ki [Pa] (real actuator only)
+    double xp = 0;   ///< piston position x_p [m] (real actuator only)
 };
 
 struct PressureResponseResult {
@@ -81,10 +84,20 @@ struct PressureResponseResult {
     int stopEvents = 0;
     std::vector<LoggedEvent> events;
     RunStats stats;
-    /** CSV `time,i_1,x_v1,p_c1,p_u1,q_1,p_1` (names for circuit k). */
+    /** True for the real actuator (model/ActuatorPressureResponse.h): the
+    samples carry p_ki and x_p. */
+    bool withActuator = false;
+    /** CSV `time,i_1,x_v1,p_c1,p_u1,q_1,p_1` (names for circuit k), plus
+    `,p_1i,x_p` when withActuator. */
     std::string toCsv(int circuit = 1) const;
 };
 
+/** The blocked-chamber bench variant of Fig. 7 (ValveBench). */
 PressureResponseResult runPressureResponse(const Parameters& p, const PressureResponseOptions& o = {});
+
+/** Fills the figures of merit of `r` (settled, ripple, overshoot, rise and
+fall times, from r.trace) for the profile `o`; needs r.steadyFig6 set
+beforehand only for reporting. Shared by the bench and the real actuator. */
+void evaluatePressureResponse(PressureResponseResult& r, const PressureResponseOptions& o);
 
 } // namespace amt
