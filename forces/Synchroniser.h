@@ -17,19 +17,25 @@ struct SynchroniserParams {
 /** While active, Tg1 = kgS·|fg|·sign(ωg1 − r·ωg2) is taken from the primary
 shaft g1 and Tg2 = r·Tg1 given to the secondary g2 (paper Fig. 5, Synchro k).
 The active ratio r (0 = inactive) and the fork force fg come from ports so
-the automaton decides when it acts. The sign cannot change while active: the
-automaton engages the gear at the located slip zero. */
+the automaton decides when it acts. The sign is the slip's sign when the
+synchronisation starts (the `direction` port, ±1; default: the live slip
+sign): it cannot change while active because the automaton engages the gear
+at the located slip zero, and a frozen sign keeps the law smooth on the step
+that brackets that zero, so the event is located on a C¹ witness. */
 class Synchroniser : public SimTK::Force::Custom::Implementation {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
 
     Synchroniser(const SimTK::MobilizedBody& g1, const SimTK::MobilizedBody& g2,
-                 const SynchroniserParams& p, StateFunction ratio, StateFunction forkForce);
+                 const SynchroniserParams& p, StateFunction ratio, StateFunction forkForce,
+                 StateFunction direction = nullptr);
 
     /** Slip ωg1 − r·ωg2 for the active ratio [rad/s] (0 when inactive). */
     double getSlip(const SimTK::State& s) const;
     /** Tg1 [N·m] (0 when inactive). */
     double getPrimaryTorque(const SimTK::State& s) const;
+    /** Tg2 = r·Tg1 [N·m] given to the secondary shaft (0 when inactive). */
+    double getSecondaryTorque(const SimTK::State& s) const;
     /** Friction power |Tg1·slip| [W]. */
     double getDissipatedPower(const SimTK::State& s) const;
 
@@ -41,7 +47,7 @@ public:
 private:
     SimTK::MobilizedBody g1_, g2_;
     SynchroniserParams p_;
-    StateFunction ratio_, forkForce_;
+    StateFunction ratio_, forkForce_, direction_;
 };
 
 } // namespace amt

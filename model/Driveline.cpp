@@ -64,6 +64,31 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
         // MODEL.md §3: the actuator's clamp load nc sets TcM (one Plant for both).
         actuator_ = std::make_unique<ClutchActuator>(*plant_, p_, [sc](double t) { return sc->input("p_cp", t); });
     }
+    const bool hasI1 = sc_.hasInput("i_1"), hasI2 = sc_.hasInput("i_2");
+    if (hasI1 != hasI2)
+        throw InputError(sc_.origin, 0, hasI1 ? "inputs.i_2" : "inputs.i_1",
+                         "the gearbox valves need both currents i_1 and i_2 (A)");
+    if (!hasI1 && sc_.hasInput("rank"))
+        throw InputError(sc_.origin, 0, "inputs.rank", "rank selects the automaton's gears: give i_1 and i_2 too");
+    if (hasI1) {
+        if (!sc_.gearSchedule.empty())
+            throw InputError(sc_.origin, 0, "gear_schedule",
+                             "with valve currents i_1, i_2 the gear automaton shifts; give either the "
+                             "currents or a gear_schedule, not both");
+        // MODEL.md §4: valves → lines → chambers → piston and tappets (one Plant).
+        hydraulics_ = std::make_unique<GearboxHydraulics>(
+            *plant_, p_, [sc](double t) { return sc->input("i_1", t); },
+            [sc](double t) { return sc->input("i_2", t); }, GearboxHydraulicsSpec::from(p_));
+        // MODEL.md §5 / paper Fig. 5: the automaton on the same piston and gear pair.
+        const GearActuator* act = &hydraulics_->actuator();
+        automaton_ = std::make_unique<GearAutomaton>(
+            *plant_, *gears_, act->getPiston(), p_.actuator, p_.gearbox, [sc](double t) {
+                return sc->hasInput("rank") ? int(std::lround(sc->input("rank", t))) : 1;
+            });
+        // Quasi-static fork force: the held piston assembly does not accelerate,
+        // so fg = −(applied forces on the piston and the tappet joined to it).
+        automaton_->setHoldingForceEstimate([act](const State& s) { return -act->calcPistonAssemblyForce(s); });
+    }
     std::vector<double> bps;
     for (const auto& [name, table] : sc_.inputs)
         for (double t : table.x()) bps.push_back(t);
@@ -98,6 +123,16 @@ State Driveline::makeInitialState() {
     if (sc_.clutch0 == "locked") clutch_->setMode(s, ClutchMode::Locked);
     else clutch_->setMode(s, ClutchMode::SlipForward);
     if (actuator_) actuator_->settle(s);  // static at pcp(0): Acp·pcp = fcb(xc1) or a stop
+    if (hydraulics_) {
+        // Gear k engaged: piston at its engaged end on the tappet at its external
+        // stop (odd gears left, even right, MODEL.md §4.3, §5); neutral: centred.
+        // Pressures: the steady state of the currents at t = 0 (paper Fig. 6).
+        const ActuatorParams& a = p_.actuator;
+        if (g == 0) hydraulics_->initializeAtCurrents(s, 0.0, 0.0, 0.0);
+        else if (g % 2) hydraulics_->initializeAtCurrents(s, a.x1_min, a.x1_min, 0.0);
+        else hydraulics_->initializeAtCurrents(s, a.x2_max, 0.0, a.x2_max);
+        automaton_->initialize(s, g);  // after the piston is placed: arms its thresholds
+    }
     if (sc_.steady) net_.settleShafts(s);
     if (sc_.clutch0 == "locked") {
         // Keep the lock only if the capacity holds the torque it needs.
@@ -115,6 +150,7 @@ State Driveline::makeInitialState() {
 }
 
 std::string Driveline::gearStateName(const State& s) const {
+    if (automaton_) return automaton_->getStateName(s);
     const int g = gears_->getGear(s);
     return g == 0 ? "Neutral" : "Engaged" + std::to_string(g);
 }
@@ -122,6 +158,7 @@ std::string Driveline::gearStateName(const State& s) const {
 std::string Driveline::describeMode(const State& s) const {
     std::string m = "gear=" + gearStateName(s) + " clutch=" + clutch_->getStateName(s);
     if (actuator_) m += std::string(" plate=") + (actuator_->getPlateContact().isClosed(s) ? "closed" : "open");
+    if (hydraulics_) m += " actuator: " + hydraulics_->actuator().describeContacts(s);
     return m;
 }
 
@@ -140,10 +177,21 @@ void Driveline::buildSignals() {
         {"T_c", "N*m", [this](const State& s) { return clutch_->getTorque(s); }},
         {"T_cM", "N*m", [this](const State& s) { return clutch_->getCapacity(s); }},
         {"T_cg", "N*m", [this](const State& s) { return cg_->getTorque(s); }},
-        {"T_g1", "N*m", [this](const State& s) { return gears_->getPrimaryTorque(s); }},
-        {"T_g2", "N*m", [this](const State& s) { return gears_->getSecondaryTorque(s); }},
+        // Tg1/Tg2: the ratio constraint's torque, plus the synchroniser's in Synchro (MODEL.md §5).
+        {"T_g1", "N*m", [this](const State& s) {
+             return gears_->getPrimaryTorque(s) + (automaton_ ? automaton_->getSynchroniser().getPrimaryTorque(s) : 0.0);
+         }},
+        {"T_g2", "N*m", [this](const State& s) {
+             return gears_->getSecondaryTorque(s) +
+                    (automaton_ ? automaton_->getSynchroniser().getSecondaryTorque(s) : 0.0);
+         }},
         {"T_gw", "N*m", [this](const State& s) { return gw_->getTorque(s); }},
-        {"gear_state", "-", [this](const State& s) { return double(gears_->getGear(s)); },
+        // Numeric form: the engaged gear; with the automaton 10·phase + gear
+        // (0 Neutral, 1k Engaged k, 2k Disengagement k, 3k Synchro k).
+        {"gear_state", "-", [this](const State& s) {
+             if (!automaton_) return double(gears_->getGear(s));
+             return double(10 * int(automaton_->getPhase(s)) + automaton_->getGear(s));
+         },
          [this](const State& s) { return gearStateName(s); }},
         {"clutch_state", "-", [this](const State& s) { return double(clutch_->getMode(s)); },
          [this](const State& s) { return clutch_->getStateName(s); }},
@@ -153,6 +201,38 @@ void Driveline::buildSignals() {
         signals_.push_back({"x_c1", "m", [a](const State& s) { return a->getPistonPosition(s); }});
         signals_.push_back({"x_c2", "m", [a](const State& s) { return a->getPlateLift(s); }});
         signals_.push_back({"n_c", "N", [a](const State& s) { return a->getNormalForce(s); }});
+    }
+    if (const GearboxHydraulics* h = hydraulics_.get()) {  // MODEL.md §9 valve, line and actuator signals
+        const GearActuator* act = &h->actuator();
+        const GearAutomaton* ga = automaton_.get();
+        for (int k = 1; k <= 2; ++k) {
+            const PressureControlValve* v = &h->valve(k);
+            signals_.push_back({"i_" + std::to_string(k), "A", [v](const State& s) { return v->getCurrent(s); }});
+        }
+        for (int k = 1; k <= 2; ++k) {
+            const PressureControlValve* v = &h->valve(k);
+            signals_.push_back({"x_v" + std::to_string(k), "m", [v](const State& s) { return v->getXv(s); }});
+        }
+        for (int k = 1; k <= 2; ++k) {
+            const PressureControlValve* v = &h->valve(k);
+            signals_.push_back({"p_c" + std::to_string(k), "Pa", [v](const State& s) { return v->getPc(s); }});
+        }
+        for (int k = 1; k <= 2; ++k) {
+            const Pipeline* l = &h->pipeline(k);
+            signals_.push_back({"p_u" + std::to_string(k), "Pa", [l](const State& s) { return l->getPu(s); }});
+        }
+        for (int k = 1; k <= 2; ++k) {
+            const Pipeline* l = &h->pipeline(k);
+            signals_.push_back({"q_" + std::to_string(k), "m^3/s", [l](const State& s) { return l->getQ(s); }});
+        }
+        for (auto c : {ActuatorChambers::P1, ActuatorChambers::P2, ActuatorChambers::P1i, ActuatorChambers::P2i})
+            signals_.push_back({ActuatorChambers::name(c), "Pa", [act, c](const State& s) { return act->getPressure(s, c); }});
+        signals_.push_back({"x_p", "m", [act](const State& s) { return act->getPistonPosition(s); }});
+        signals_.push_back({"x_1", "m", [act](const State& s) { return act->getTappet1Position(s); }});
+        signals_.push_back({"x_2", "m", [act](const State& s) { return act->getTappet2Position(s); }});
+        signals_.push_back({"v_p", "m/s", [act](const State& s) { return act->getPistonSpeed(s); }});
+        // f_g: the automaton's hold force (constraint multiplier; 0 when not held).
+        signals_.push_back({"f_g", "N", [ga](const State& s) { return ga->getForkForce(s); }});
     }
 }
 

@@ -4,6 +4,8 @@ ShaftNetwork from Parameters and a Scenario, with its named output signals. */
 #pragma once
 
 #include "model/ClutchActuator.h"
+#include "model/GearAutomaton.h"
+#include "model/GearboxHydraulics.h"
 #include "model/Parameters.h"
 #include "model/Scenario.h"
 #include "model/ShaftNetwork.h"
@@ -37,9 +39,19 @@ ClutchActuator) built into the same Plant: TcM(nc) of its plate clamp load,
 driven by the pressure table (signals p_cp, x_c1, x_c2, n_c are added; its
 contacts log `contact:plate`, `contact:piston_home`, `contact:piston_end`),
 else it is the full clamp TcM(fc0). p_cp together with T_cM or n_c is an
-input error. While no automaton exists, the scenario's
-`gear_schedule` switches the gear constraint at the given times (an engagement
-with a speed mismatch is an inelastic dog-clutch impulse). */
+input error.
+
+The gearbox: with `i_1` and `i_2` inputs (valve currents, A) the gearbox
+hydraulics (MODEL.md §4: two valves, two lines, the piston and tappets,
+model/GearboxHydraulics) and the gear-engagement automaton (MODEL.md §5,
+paper Fig. 5, model/GearAutomaton) are built into the same Plant: the
+automaton switches the gear constraints, holds the piston and drives the
+synchroniser; the optional `rank` input (1..3, default 1) selects the gear
+pair of the next synchronisation. Signals i_1 … f_g of MODEL.md §9 are added
+and gear_state is the automaton's state. Without them the scenario's
+`gear_schedule` switches the gear constraint at the given times (an
+engagement with a speed mismatch is an inelastic dog-clutch impulse); giving
+both is an input error, as is only one of i_1, i_2. */
 class Driveline {
 public:
     enum Body { E = 0, C1, C2, G1, G2, W };
@@ -55,6 +67,11 @@ public:
     ShaftNetwork& updNetwork() { return net_; }
     Plant& updPlant() { return *plant_; }
     const Plant& getPlant() const { return *plant_; }
+    /** The gearbox hydraulics and automaton when the scenario gives `i_1`,
+    `i_2`, else nullptr. */
+    const GearboxHydraulics* getGearboxHydraulics() const { return hydraulics_.get(); }
+    const GearAutomaton* getAutomaton() const { return automaton_.get(); }
+    GearAutomaton* updAutomaton() { return automaton_.get(); }
     /** The clutch actuator when the scenario gives `p_cp`, else nullptr. */
     const ClutchActuator* getClutchActuator() const { return actuator_.get(); }
     const ShaftNetwork& getNetwork() const { return net_; }
@@ -67,7 +84,8 @@ public:
     const std::vector<Signal>& getSignals() const { return signals_; }
     /** "gear=Engaged1 clutch=locked" for failure messages. */
     std::string describeMode(const SimTK::State& s) const;
-    /** Gear state name as in MODEL.md §9 (Engaged<k> or Neutral). */
+    /** Gear state name as in MODEL.md §9 (Engaged<k>, Disengagement<k>,
+    Synchro<k> or Neutral). */
     std::string gearStateName(const SimTK::State& s) const;
 
 private:
@@ -80,6 +98,8 @@ private:
     std::unique_ptr<Plant> plant_;  // one system for shafts and actuators
     ShaftNetwork net_;
     std::unique_ptr<ClutchActuator> actuator_;  // with a p_cp input
+    std::unique_ptr<GearboxHydraulics> hydraulics_;  // with i_1, i_2 inputs
+    std::unique_ptr<GearAutomaton> automaton_;       // with i_1, i_2 inputs
     const ShaftSpringDamper* ec_ = nullptr;
     const ShaftSpringDamper* cg_ = nullptr;
     const ShaftSpringDamper* gw_ = nullptr;

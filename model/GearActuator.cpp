@@ -54,8 +54,9 @@ GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const Actuator
     // Viscous friction −bvp·ẋp, −bvk·ẋk (paper eq. 9).
     const std::array<std::pair<MobilizedBody, double>, 3> dampers{
         {{piston_, a.bvp}, {tappet1_, a.bvk}, {tappet2_, a.bvk}}};
-    for (const auto& [body, b] : dampers) {
-        auto* d = new ViscousLoss(body, b);
+    for (int j = 0; j < 3; ++j) {
+        auto* d = new ViscousLoss(dampers[j].first, dampers[j].second);
+        dampers_[j] = d;
         Force::Custom(plant.updForces(), d);
         plant.addPower(EnergyChannel::Damping, [d](const State& s) { return d->getDissipatedPower(s); });
     }
@@ -86,6 +87,19 @@ GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const Actuator
 }
 
 void GearActuator::setForkForce(StateFunction fg) { *fgHolder_ = std::move(fg); }
+
+double GearActuator::calcPistonAssemblyForce(const State& s) const {
+    // Paper eq. 9, piston row: Ap(p1i − p2i) − bvp·ẋp + fg; a tappet joined to
+    // the piston adds its row (At·p1 − Ati·p1i − bvk·ẋ1, or Ati·p2i − At·p2 − bvk·ẋ2),
+    // its contact force λkp being internal to the assembly.
+    const ChamberPressureForces& pf = *pressureForces_;
+    double f = pf.getPistonForce(s) + dampers_[0]->getTorque(s) + getForkForce(s);
+    if (contacts_[GearActuatorSpec::PistonTappet1]->isClosed(s))
+        f += pf.getTappet1Force(s) + dampers_[1]->getTorque(s);
+    if (contacts_[GearActuatorSpec::PistonTappet2]->isClosed(s))
+        f += pf.getTappet2Force(s) + dampers_[2]->getTorque(s);
+    return f;
+}
 
 void GearActuator::initialize(State& s, double xp, double x1, double x2, std::array<double, 4> pressures,
                               double tol) const {

@@ -85,6 +85,16 @@ public:
     /** Re-chooses the contact modes of a state (gaps within tol, force signs). */
     void settleContacts(SimTK::State& s, double tol = 1e-9) const;
 
+    /** Sum of the applied x-forces [N] on the piston and on every tappet whose
+    piston contact is closed (paper eq. 9 without the λ's): pressure forces
+    Fp (+F1) (+F2), the viscous forces −bvp·ẋp (−bvk·ẋk) at the current speeds
+    and the fork-force port. While the piston is held by a coordinate
+    constraint (gear automaton, MODEL.md §5) the assembly does not accelerate,
+    so the hold force is fg = −(this sum) — the paper's fg1 = (Ap − Ati)p1i −
+    At p1 + Ap p2i with tappet 1 on the piston, in general form. Valid when the
+    contacting tappet touches no stop. Dynamics stage (no multipliers needed). */
+    double calcPistonAssemblyForce(const SimTK::State& s) const;
+
     double getPistonPosition(const SimTK::State& s) const { return piston_.getOneQ(s, 0); }   ///< x_p [m]
     double getTappet1Position(const SimTK::State& s) const { return tappet1_.getOneQ(s, 0); }  ///< x_1 [m]
     double getTappet2Position(const SimTK::State& s) const { return tappet2_.getOneQ(s, 0); }  ///< x_2 [m]
@@ -114,6 +124,7 @@ private:
     std::unique_ptr<ActuatorChambers> chambers_;
     const ChamberPressureForces* pressureForces_ = nullptr;
     std::shared_ptr<StateFunction> fgHolder_;
+    std::array<const ViscousLoss*, 3> dampers_{};  // piston, tappet 1, tappet 2
     std::array<std::unique_ptr<UnilateralContact>, GearActuatorSpec::NumContacts> contacts_;
 };
 

@@ -9,8 +9,10 @@
 namespace amt {
 
 namespace {
-// Mode = 10·phase + gear, with Synchro's slip sign in the hundreds (1: +, 2: −).
+// Mode = 10·phase + gear, + 100 for Synchro's negative slip sign, + 1000 /
+// + 2000 for a disarmed left / right piston threshold (see PistonThreshold).
 constexpr int kSynchroNegative = 100;
+constexpr int kLeftDisarmed = 1000, kRightDisarmed = 2000;
 } // namespace
 
 int GearAutomaton::encode(GearPhase ph, int gear, int slipSign) const {
@@ -26,7 +28,7 @@ int GearAutomaton::getGear(const State& s) const {
 }
 
 int GearAutomaton::slipSign(const State& s) const {
-    return plant_.getAux().getMode(s, mode_) >= kSynchroNegative ? -1 : 1;
+    return (plant_.getAux().getMode(s, mode_) / kSynchroNegative) % 10 == 1 ? -1 : 1;
 }
 
 std::string GearAutomaton::getStateName(const State& s) const {
@@ -55,7 +57,30 @@ double GearAutomaton::getForkForce(const State& s) const {
 }
 
 void GearAutomaton::setPhase(State& s, GearPhase ph, int gear, int sign) const {
-    plant_.updAux().setMode(s, mode_, encode(ph, gear, sign));
+    // A threshold is armed only with the piston on its near side: entered on
+    // the far side (Neutral at xD1 < xS1 after a disengagement, Engaged k at
+    // xSk after a synchronisation), the witness would start negative and
+    // Simbody would not see it cross; it is armed when the piston passes it.
+    const double xp = piston_.getOneQ(s, 0);
+    int flags = 0;
+    if (ph == GearPhase::Neutral) {
+        if (xp < a_.xS1) flags += kLeftDisarmed;
+        if (xp > a_.xS2) flags += kRightDisarmed;
+    } else if (ph == GearPhase::Engaged) {
+        if (gear % 2 && xp > a_.xD1) flags += kLeftDisarmed;
+        if (gear % 2 == 0 && xp < a_.xD2) flags += kRightDisarmed;
+    }
+    plant_.updAux().setMode(s, mode_, encode(ph, gear, sign) + flags);
+}
+
+bool GearAutomaton::isDisarmed(const State& s, bool left) const {
+    const int m = plant_.getAux().getMode(s, mode_) / 1000;
+    return left ? (m & 1) != 0 : (m & 2) != 0;
+}
+
+void GearAutomaton::arm(State& s, bool left) const {
+    const int m = plant_.getAux().getMode(s, mode_);
+    plant_.updAux().setMode(s, mode_, m - (left ? kLeftDisarmed : kRightDisarmed));
 }
 
 void GearAutomaton::hold(State& s, Hold h) const {
@@ -78,6 +103,108 @@ void GearAutomaton::log(const State& s, const std::string& from) const {
     if (to != from) plant_.updEventLog().add(s.getTime(), "gearbox", from, to);
 }
 
+void GearAutomaton::notify(const State& s, const std::string& to) const {
+    if (!observer_) return;
+    State copy = s;
+    plant_.getSystem().realize(copy, Stage::Acceleration);
+    observer_(copy, getStateName(copy), to);
+}
+
+double GearAutomaton::getHoldingForceEstimate(const State& s) const {
+    if (!holdEstimate_)
+        throw std::logic_error("GearAutomaton: no holding-force estimate wired (setHoldingForceEstimate)");
+    return isHeld(s) ? holdEstimate_(s) : 0.0;
+}
+
+double GearAutomaton::getSynchroSlip(const State& s) const {
+    return getPhase(s) == GearPhase::Synchro ? gears_.getMismatch(s, getGear(s)) : 0.0;
+}
+
+// Witnesses: positive while the state persists, falling through zero at the
+// transition (Acceleration stage for the two that read multipliers).
+double GearAutomaton::reversalWitness(const State& s) const {
+    if (!isHeld(s)) return 1;
+    return -pushDirection(s) * getForkForce(s);  // > 0 while the gearbox resists the push
+}
+
+double GearAutomaton::disengageWitness(const State& s) const {
+    if (getPhase(s) != GearPhase::Disengagement) return 1;
+    return g_.kgD * std::abs(gears_.getTorque(s)) - std::abs(getForkForce(s));  // MODEL.md §5: |fg| ≥ kgD·|Tg|
+}
+
+double GearAutomaton::slipWitness(const State& s) const {
+    if (getPhase(s) != GearPhase::Synchro) return 1;
+    return slipSign(s) * gears_.getMismatch(s, getGear(s));  // paper Fig. 5: ωg1 = rk·ωg2
+}
+
+void GearAutomaton::toDisengagement(State& s, int k) const {
+    const std::string from = getStateName(s);
+    notify(s, "Disengagement" + std::to_string(k));
+    setPhase(s, GearPhase::Disengagement, k);
+    hold(s, k % 2 ? HoldD1 : HoldD2);  // paper Fig. 5: the piston stops at xDk
+    log(s, from);
+    settle(s);
+}
+
+void GearAutomaton::toSynchro(State& s, int k) const {
+    const std::string from = getStateName(s);
+    notify(s, "Synchro" + std::to_string(k));
+    const double slip = gears_.getMismatch(s, k);
+    setPhase(s, GearPhase::Synchro, k, slip >= 0 ? 1 : -1);
+    hold(s, k % 2 ? HoldS1 : HoldS2);  // paper Fig. 5: the piston stops at xSk
+    log(s, from);
+    settle(s);
+}
+
+void GearAutomaton::toNeutral(State& s) const {
+    const std::string from = getStateName(s);
+    notify(s, "Neutral");
+    releaseHold(s);
+    gears_.setGear(s, 0);  // dog teeth out (or synchro cone released): no ratio constraint
+    setPhase(s, GearPhase::Neutral, 0);
+    log(s, from);
+    plant_.restoreConsistency(s);
+}
+
+void GearAutomaton::toEngagedFromDisengagement(State& s) const {
+    const std::string from = getStateName(s);
+    const int k = getGear(s);
+    notify(s, "Engaged" + std::to_string(k));
+    releaseHold(s);  // the ratio constraint stayed on
+    setPhase(s, GearPhase::Engaged, k);
+    log(s, from);
+    plant_.restoreConsistency(s);
+}
+
+void GearAutomaton::toEngagedFromSynchro(State& s) const {
+    const std::string from = getStateName(s);
+    const int k = getGear(s);
+    notify(s, "Engaged" + std::to_string(k));
+    releaseHold(s);
+    setPhase(s, GearPhase::Engaged, k);
+    const double loss = gears_.engage(s, k);  // removes the residual (located, ~0) slip with an impulse
+    (void)loss;                               // booked by GearPair in the impulse-loss slot
+    log(s, from);
+    plant_.restoreConsistency(s);
+}
+
+void GearAutomaton::settle(State& s) const {
+    // A held state entered with its exit condition already met is left now
+    // (reversal first: a hold that pulls instead of resisting never forms).
+    const MultibodySystem& sys = plant_.getSystem();
+    plant_.restoreConsistency(s);  // the hold's impulse may leave a contact pulling
+    sys.realize(s, Stage::Acceleration);
+    if (reversalWitness(s) <= 0) {
+        if (getPhase(s) == GearPhase::Disengagement) toEngagedFromDisengagement(s);
+        else toNeutral(s);
+    } else if (disengageWitness(s) <= 0) {
+        toNeutral(s);
+    } else if (slipWitness(s) <= 0) {
+        toEngagedFromSynchro(s);
+    }
+    sys.realize(s, Stage::Acceleration);
+}
+
 /** Engaged → Disengagement at xDk, Neutral → Synchro at xSk (Position stage). */
 class GearAutomaton::PistonThreshold : public TriggeredEventHandler {
 public:
@@ -86,56 +213,58 @@ public:
     }
     Real getValue(const State& s) const override {
         const double xp = a_.piston_.getOneQ(s, 0);
+        // Armed: falls through 0 at the transition; disarmed: falls through 0
+        // when the piston reaches the threshold from the far side (arming).
+        const auto side = [&](bool left, double armed) { return a_.isDisarmed(s, left) ? -armed : armed; };
         switch (a_.getPhase(s)) {
-        case GearPhase::Engaged:
-            return a_.getGear(s) % 2 ? a_.a_.xD1 - xp : xp - a_.a_.xD2;
-        case GearPhase::Neutral:
-            return std::min(xp - a_.a_.xS1, a_.a_.xS2 - xp);
+        case GearPhase::Engaged:  // toward neutral past xDk
+            return a_.getGear(s) % 2 ? side(true, a_.a_.xD1 - xp) : side(false, xp - a_.a_.xD2);
+        case GearPhase::Neutral:  // out of [xS1, xS2]
+            return std::min(side(true, xp - a_.a_.xS1), side(false, a_.a_.xS2 - xp));
         default:
             return 1;
         }
     }
     void handleEvent(State& s, Real, bool&) const override {
         a_.zeno_.check(s.getTime());
-        const std::string from = a_.getStateName(s);
         const double xp = a_.piston_.getOneQ(s, 0);
+        // Arming events: the piston came back to the near side of a threshold.
+        bool armed = false;
+        const GearPhase ph = a_.getPhase(s);
+        const bool engagedOdd = ph == GearPhase::Engaged && a_.getGear(s) % 2 == 1;
+        const bool engagedEven = ph == GearPhase::Engaged && a_.getGear(s) % 2 == 0;
+        const double left = engagedOdd ? a_.a_.xD1 : a_.a_.xS1, right = engagedEven ? a_.a_.xD2 : a_.a_.xS2;
+        constexpr double kAt = 1e-7;  // [m] a located crossing is within ~v·event_tol of the threshold
+        if ((ph == GearPhase::Neutral || engagedOdd) && a_.isDisarmed(s, true) && std::abs(xp - left) < kAt)
+            a_.arm(s, true), armed = true;
+        if ((ph == GearPhase::Neutral || engagedEven) && a_.isDisarmed(s, false) && std::abs(xp - right) < kAt)
+            a_.arm(s, false), armed = true;
+        if (armed) return;
         if (a_.getPhase(s) == GearPhase::Engaged) {
-            const int k = a_.getGear(s);
-            a_.setPhase(s, GearPhase::Disengagement, k);
-            a_.hold(s, k % 2 ? HoldD1 : HoldD2);
+            a_.toDisengagement(s, a_.getGear(s));
         } else if (a_.getPhase(s) == GearPhase::Neutral) {
+            // The selected rank's gear on the side the piston left by.
             const int rank = std::max(1, std::min(3, a_.rank_(s.getTime())));
-            const bool left = xp < 0;
-            const int k = left ? 2 * rank - 1 : 2 * rank;
-            const double slip = a_.gears_.getMismatch(s, k);
-            a_.setPhase(s, GearPhase::Synchro, k, slip >= 0 ? 1 : -1);
-            a_.hold(s, left ? HoldS1 : HoldS2);
+            a_.toSynchro(s, xp < 0 ? 2 * rank - 1 : 2 * rank);
         }
-        a_.log(s, from);
     }
 
 private:
     const GearAutomaton& a_;
 };
 
-/** Disengagement/Synchro → back when the hold force reverses (Acceleration stage). */
+/** Disengagement k → Engaged k, Synchro k → Neutral when the hold force
+reverses (Acceleration stage). */
 class GearAutomaton::HoldRelease : public TriggeredEventHandler {
 public:
     explicit HoldRelease(const GearAutomaton& a) : TriggeredEventHandler(Stage::Acceleration), a_(a) {
         getTriggerInfo().setTriggerOnRisingSignTransition(false);
     }
-    Real getValue(const State& s) const override {
-        if (!a_.isHeld(s)) return 1;
-        return -a_.pushDirection(s) * a_.getForkForce(s);  // > 0 while the gearbox resists
-    }
+    Real getValue(const State& s) const override { return a_.reversalWitness(s); }
     void handleEvent(State& s, Real, bool&) const override {
         a_.zeno_.check(s.getTime());
-        const std::string from = a_.getStateName(s);
-        const int k = a_.getGear(s);
-        a_.releaseHold(s);
-        if (a_.getPhase(s) == GearPhase::Disengagement) a_.setPhase(s, GearPhase::Engaged, k);
-        else a_.setPhase(s, GearPhase::Neutral, 0);
-        a_.log(s, from);
+        if (a_.getPhase(s) == GearPhase::Disengagement) a_.toEngagedFromDisengagement(s);
+        else if (a_.getPhase(s) == GearPhase::Synchro) a_.toNeutral(s);
     }
 
 private:
@@ -148,17 +277,10 @@ public:
     explicit Disengage(const GearAutomaton& a) : TriggeredEventHandler(Stage::Acceleration), a_(a) {
         getTriggerInfo().setTriggerOnRisingSignTransition(false);
     }
-    Real getValue(const State& s) const override {
-        if (a_.getPhase(s) != GearPhase::Disengagement) return 1;
-        return a_.g_.kgD * std::abs(a_.gears_.getTorque(s)) - std::abs(a_.getForkForce(s));
-    }
+    Real getValue(const State& s) const override { return a_.disengageWitness(s); }
     void handleEvent(State& s, Real, bool&) const override {
         a_.zeno_.check(s.getTime());
-        const std::string from = a_.getStateName(s);
-        a_.releaseHold(s);
-        a_.gears_.setGear(s, 0);  // dog teeth out: no ratio constraint
-        a_.setPhase(s, GearPhase::Neutral, 0);
-        a_.log(s, from);
+        if (a_.getPhase(s) == GearPhase::Disengagement) a_.toNeutral(s);
     }
 
 private:
@@ -171,18 +293,10 @@ public:
     explicit SynchroSlip(const GearAutomaton& a) : TriggeredEventHandler(Stage::Velocity), a_(a) {
         getTriggerInfo().setTriggerOnRisingSignTransition(false);
     }
-    Real getValue(const State& s) const override {
-        if (a_.getPhase(s) != GearPhase::Synchro) return 1;
-        return a_.slipSign(s) * a_.gears_.getMismatch(s, a_.getGear(s));
-    }
+    Real getValue(const State& s) const override { return a_.slipWitness(s); }
     void handleEvent(State& s, Real, bool&) const override {
         a_.zeno_.check(s.getTime());
-        const std::string from = a_.getStateName(s);
-        const int k = a_.getGear(s);
-        a_.releaseHold(s);
-        a_.setPhase(s, GearPhase::Engaged, k);
-        a_.gears_.engage(s, k);  // removes the residual slip with an impulse
-        a_.log(s, from);
+        if (a_.getPhase(s) == GearPhase::Synchro) a_.toEngagedFromSynchro(s);
     }
 
 private:
@@ -211,7 +325,8 @@ GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const Mobilize
         [this](const State& s) {
             return getPhase(s) == GearPhase::Synchro ? gears_.getRatio(getGear(s)) : 0.0;
         },
-        [this](const State& s) { return holdEstimate_ ? holdEstimate_(s) : 0.0; });
+        [this](const State& s) { return getHoldingForceEstimate(s); },
+        [this](const State& s) { return double(slipSign(s)); });
     Force::Custom(plant.updForces(), sync);
     synchro_ = sync;
     plant.addPower(EnergyChannel::Friction, [sync](const State& s) { return sync->getDissipatedPower(s); });

@@ -28,7 +28,10 @@ enum class GearPhase { Neutral = 0, Engaged = 1, Disengagement = 2, Synchro = 3 
   selected rank): held at xSk, synchroniser torque kgS·|fg|;
 - Synchro k → Engaged k when ωg1 − rk·ωg2 crosses zero (ratio on, hold off);
 - Synchro k → Neutral when fg reverses.
-Every transition is a located event logged as subsystem `gearbox`. */
+Every transition is a located event logged as subsystem `gearbox`. A state
+entered with its exit condition already met (the hold force already reversed
+or above kgD·|Tg|, the slip already zero) is left at once, in the same
+handler: a witness that starts on the wrong side would never cross. */
 class GearAutomaton {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
@@ -41,6 +44,16 @@ public:
     minus the applied force on the held piston assembly (the multiplier is only
     known at Acceleration stage; both agree while the piston is held). */
     void setHoldingForceEstimate(StateFunction f) { holdEstimate_ = std::move(f); }
+    /** The estimate at Dynamics stage [N] (0 when not held). Throws
+    std::logic_error if no estimate was wired. */
+    double getHoldingForceEstimate(const SimTK::State& s) const;
+
+    /** Called at every transition with the state just before the change
+    (realized to Acceleration stage) and the from/to names: for tests and
+    diagnostics (the trajectory does not depend on it). */
+    using TransitionObserver =
+        std::function<void(const SimTK::State& before, const std::string& from, const std::string& to)>;
+    void setTransitionObserver(TransitionObserver o) { observer_ = std::move(o); }
 
     GearPhase getPhase(const SimTK::State& s) const;
     /** Gear of the phase (0 in Neutral). */
@@ -51,6 +64,8 @@ public:
     (Acceleration stage). */
     double getForkForce(const SimTK::State& s) const;
     bool isHeld(const SimTK::State& s) const;
+    /** Slip ωg1 − rk·ωg2 [rad/s] of the target gear in Synchro, else 0. */
+    double getSynchroSlip(const SimTK::State& s) const;
     const Synchroniser& getSynchroniser() const { return *synchro_; }
 
     /** Sets the initial phase: Engaged `gear` (1..6) or Neutral (0). */
@@ -65,12 +80,26 @@ private:
 
     int encode(GearPhase ph, int gear, int slipSign = 1) const;
     void setPhase(SimTK::State& s, GearPhase ph, int gear, int slipSign = 1) const;
+    bool isDisarmed(const SimTK::State& s, bool left) const;
+    void arm(SimTK::State& s, bool left) const;
     int slipSign(const SimTK::State& s) const;
     /** Direction the piston pushes while held in this phase (+1 right). */
     int pushDirection(const SimTK::State& s) const;
     void hold(SimTK::State& s, Hold h) const;
     void releaseHold(SimTK::State& s) const;
     void log(const SimTK::State& s, const std::string& from) const;
+    void notify(const SimTK::State& s, const std::string& to) const;
+    // Transitions (each logs itself); `settle` leaves a held state whose exit
+    // condition already holds on entry.
+    void toDisengagement(SimTK::State& s, int k) const;
+    void toSynchro(SimTK::State& s, int k) const;
+    void toNeutral(SimTK::State& s) const;
+    void toEngagedFromDisengagement(SimTK::State& s) const;
+    void toEngagedFromSynchro(SimTK::State& s) const;
+    void settle(SimTK::State& s) const;
+    double reversalWitness(const SimTK::State& s) const;
+    double disengageWitness(const SimTK::State& s) const;
+    double slipWitness(const SimTK::State& s) const;
 
     Plant& plant_;
     const GearPair& gears_;
@@ -81,6 +110,7 @@ private:
     int mode_;
     std::vector<SimTK::Constraint::CoordinateCoupler> holds_;  // one per Hold
     StateFunction holdEstimate_;
+    TransitionObserver observer_;
     const Synchroniser* synchro_ = nullptr;
     ZenoGuard zeno_{"gearbox automaton"};
 };

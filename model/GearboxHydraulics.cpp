@@ -2,11 +2,15 @@
 
 #include "model/SimTKUsing.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace amt {
 
 GearboxHydraulics::GearboxHydraulics(Plant& plant, const Parameters& p, Current i1, Current i2,
                                      const GearboxHydraulicsSpec& spec)
     : plant_(plant), params_(p), oil_(p.oil, spec.oil) {
+    currents_ = {{i1, i2}};
     std::array<Current, 2> currents{{std::move(i1), std::move(i2)}};
     for (int k = 0; k < 2; ++k) {
         const std::string n = std::to_string(k + 1);
@@ -37,6 +41,26 @@ void GearboxHydraulics::initialize(State& s, double xp, double x1, double x2, do
         lines_[k]->setState(s, p, 0.0);
     }
     actuator_->initialize(s, xp, x1, x2, {{p, p, p, p}});
+}
+
+double GearboxHydraulics::steadyPressure(int k, double t) const {
+    return valves_.at(k - 1)->calcSteadyPressure(currentAt(k, t), true);
+}
+
+void GearboxHydraulics::initializeAtCurrents(State& s, double xp, double x1, double x2) const {
+    plant_.updAux().applyZWeights(s);
+    const ValveParams& vp = params_.valve;
+    std::array<double, 2> p{};
+    for (int k = 0; k < 2; ++k) {
+        const double i = currentAt(k + 1, s.getTime());
+        p[k] = valves_[k]->calcSteadyPressure(i, true);
+        // Spool force balance in the dead zone (paper eq. 6, Fb = 0, pc = pu):
+        // kf|i| + fv0 − kv·xv − Ac·p = 0.
+        const double xv = std::clamp((vp.kf * std::abs(i) + vp.fv0 - vp.Ac * p[k]) / vp.kv, vp.xv_min, vp.xv_max);
+        valves_[k]->setState(s, xv, 0.0, p[k]);
+        lines_[k]->setState(s, p[k], 0.0);
+    }
+    actuator_->initialize(s, xp, x1, x2, {{p[0], p[1], p[0], p[1]}});
 }
 
 }  // namespace amt

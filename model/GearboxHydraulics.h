@@ -54,10 +54,21 @@ public:
     at uniform pressure `p` [Pa] (default 0), bodies at (xp, x1, x2), contact
     and valve-stop modes chosen. Applies the Z weights. */
     void initialize(SimTK::State& s, double xp, double x1, double x2, double p = 0) const;
+    /** As initialize, but each circuit k at the steady state of its current
+    i_k at the state's time (paper Fig. 6, rising branch): p_k =
+    calcSteadyPressure(i_k) in the sensing chamber, the line and chambers k
+    and ki; spool at rest where kf·|i| + fv0 − kv·xv = Ac·p_k (the filling
+    edge when p_k > 0), within its stroke. */
+    void initializeAtCurrents(SimTK::State& s, double xp, double x1, double x2) const;
+    /** Steady pressure p_k [Pa] of circuit k = 1, 2 at the current of time t. */
+    double steadyPressure(int k, double t) const;
 
 private:
+    double currentAt(int k, double t) const { return currents_.at(k - 1)(t); }
+
     Plant& plant_;
     const Parameters params_;
+    std::array<Current, 2> currents_;
     OilModel oil_;
     std::array<std::unique_ptr<PressureControlValve>, 2> valves_;
     std::array<std::unique_ptr<Pipeline>, 2> lines_;

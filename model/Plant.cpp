@@ -57,6 +57,40 @@ void Plant::addBreakpoints(const std::vector<double>& times) {
     breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
 }
 
+void Plant::addReleasable(Releasable r) {
+    requireOpen("addReleasable");
+    releasables_.push_back(std::move(r));
+}
+
+int Plant::restoreConsistency(State& s, double tol) const {
+    int changes = 0;
+    const std::size_t limit = 4 * releasables_.size() + 4;
+    for (std::size_t iter = 0; iter < limit; ++iter) {
+        system_.realize(s, Stage::Acceleration);
+        int worst = -1;
+        double fmin = -tol;
+        for (std::size_t i = 0; i < releasables_.size(); ++i) {
+            const double f = releasables_[i].force(s);
+            if (f < fmin) fmin = f, worst = int(i);
+        }
+        if (worst >= 0) {
+            releasables_[worst].release(s);
+            ++changes;
+            continue;
+        }
+        bool touched = false;
+        for (const auto& r : releasables_)
+            if (r.touch && r.touch(s)) {
+                touched = true;
+                ++changes;
+                break;
+            }
+        if (!touched) break;
+    }
+    system_.realize(s, Stage::Acceleration);
+    return changes;
+}
+
 State Plant::finalize() {
     requireOpen("finalize");
     if (!breakpoints_.empty()) system_.addEventHandler(new Breakpoints(breakpoints_));

@@ -60,6 +60,29 @@ public:
     void addPower(EnergyChannel channel, StateFunction power);
     /** Registers non-mechanical stored energy [J] (e.g. oil compression). */
     void addFluidEnergy(StateFunction energy);
+    /** A unilateral (rigid) constraint whose mode another element's event can
+    make inconsistent: `force` [N] is its contact force while closed (+inf
+    when open), `release` opens it (and logs the change), `touch` (optional)
+    performs its impact if it is open at a shut gap and closing (returns
+    whether it acted). */
+    struct Releasable {
+        StateFunction force;
+        std::function<void(SimTK::State&)> release;
+        std::function<bool(SimTK::State&)> touch;
+    };
+    void addReleasable(Releasable r);
+    /** After an event handler changed modes or velocities, restores
+    complementarity: opens, one at a time and most tensile first, every
+    closed constraint whose force is below −tol [N], until none is. An
+    element's own release witness (F falling through 0) cannot see a force
+    that is already negative when another element's handler returns — a
+    tappet stopped by its stop while it still carried the piston would
+    otherwise hold the piston there forever. Then lets every open one left
+    at a shut gap with a closing speed make its impact (a piston turned back
+    at a zero gap would otherwise pass through its tappet). Repeats until
+    nothing changes; returns the number of changes; leaves the state
+    realized to Acceleration. */
+    int restoreConsistency(SimTK::State& s, double tol = 1e-9) const;
     /** Times of input kinks or jumps: the integrator stops there. */
     void addBreakpoints(const std::vector<double>& times);
     /** Z index (in the aux subsystem) that impulse handlers add losses to. */
@@ -86,6 +109,7 @@ private:
     std::vector<std::pair<EnergyChannel, StateFunction>> powers_;
     std::vector<StateFunction> fluid_;
     std::vector<double> breakpoints_;
+    std::vector<Releasable> releasables_;
     int energyFirst_ = -1;
     bool finalized_ = false;
 };

@@ -27,8 +27,12 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
             {"kinetic_final_J", e1.kinetic},
             {"elastic_initial_J", e0.elastic},
             {"elastic_final_J", e1.elastic},
+            {"fluid_initial_J", e0.fluid},
+            {"fluid_final_J", e1.fluid},
             {"damping_loss_J", e1.dampingLoss},
             {"clutch_slip_loss_J", e1.clutchLoss},
+            {"friction_loss_J", e1.frictionLoss},
+            {"hydraulic_loss_J", e1.hydraulicLoss},
             {"impulse_loss_J", e1.impulseLoss},
             {"residual_J", residual},
             {"relative_residual", std::abs(residual) / scale}};

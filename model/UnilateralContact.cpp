@@ -42,36 +42,10 @@ public:
     void handleEvent(State& s, Real, bool&) const override {
         if (c_.isClosed(s)) return;
         c_.zeno_.check(s.getTime());
-        c_.plant_.getSystem().realize(s, Stage::Velocity);
-        const double v = -c_.getGapRate(s);  // approach speed
-        ++c_.impacts_;
-        c_.peakSpeed_ = std::max(c_.peakSpeed_, v);
-        if (c_.spec_.law == UnilateralContactSpec::Law::Compliant) {
-            c_.aux().setMode(s, c_.mode_, 1);
-            c_.log(s.getTime(), "open", "closed");
-            return;
-        }
-        if (v > c_.spec_.captureSpeed && c_.spec_.restitution > 0) {
-            // Newton restitution: ġ⁺ = −e·ġ⁻ with every enabled constraint kept.
-            // The event leaves g ≈ −ε: put it on g = 0 first, or a small hop
-            // (rebound height ~ ε) would never bring the witness above zero.
-            c_.projectOntoContact(s);
-            const double loss = applyImpulse(c_.plant_.getSystem(), s, 1e-12,
-                                             {{c_.gapRow(s), c_.spec_.restitution * v}});
-            c_.aux().updZ(s)[c_.plant_.getImpulseLossSlot()] += loss;
-            c_.log(s.getTime(), "open", "open");
-            return;
-        }
-        c_.closeWithImpulse(s);
-        // Captured under a force that pulls the bodies apart: the contact
-        // cannot hold it (F < 0), so it stays open with ġ = 0, g = 0.
-        c_.plant_.getSystem().realize(s, Stage::Acceleration);
-        if (c_.getForce(s) < 0) {
-            c_.setClosed(s, false);
-            c_.log(s.getTime(), "open", "open");
-            return;
-        }
-        c_.log(s.getTime(), "open", "closed");
+        c_.touch(s);
+        // The impulse may leave another contact inconsistent (MODEL.md §4.3: a
+        // tappet stopped while it carried the piston): see Plant::restoreConsistency.
+        c_.plant_.restoreConsistency(s);
     }
 
 private:
@@ -98,6 +72,7 @@ public:
         c_.zeno_.check(s.getTime());
         c_.setClosed(s, false);
         c_.log(s.getTime(), "closed", "open");
+        c_.plant_.restoreConsistency(s);
     }
 
 private:
@@ -139,6 +114,12 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
         stop_ = f;
         plant.addPower(EnergyChannel::Damping, [f](const State& s) { return f->getDissipatedPower(s); });
     }
+    if (spec_.law == UnilateralContactSpec::Law::Rigid)
+        plant.addReleasable({[this](const State& s) { return isClosed(s) ? getForce(s) : SimTK::Infinity; },
+                             [this](State& s) {
+                                 setClosed(s, false);
+                                 log(s.getTime(), "closed", "open");
+                             }});
     plant.updSystem().addEventHandler(new Touch(*this));
     plant.updSystem().addEventHandler(new Release(*this));
     plant.updSystem().addEventHandler(new Apex(*this));
@@ -206,6 +187,39 @@ void UnilateralContact::initialize(State& s, double tol) const {
     }
     if (getGap(s) <= tol && calcClosedForce(s) >= 0) closeWithImpulse(s);
     else setClosed(s, false);
+}
+
+void UnilateralContact::touch(State& s) const {
+    plant_.getSystem().realize(s, Stage::Velocity);
+    const double v = -getGapRate(s);  // approach speed
+    ++impacts_;
+    peakSpeed_ = std::max(peakSpeed_, v);
+    if (spec_.law == UnilateralContactSpec::Law::Compliant) {
+        aux().setMode(s, mode_, 1);
+        log(s.getTime(), "open", "closed");
+        return;
+    }
+    if (v > spec_.captureSpeed && spec_.restitution > 0) {
+        // Newton restitution: ġ⁺ = −e·ġ⁻ with every enabled constraint kept.
+        // The event leaves g ≈ −ε: put it on g = 0 first, or a small hop
+        // (rebound height ~ ε) would never bring the witness above zero.
+        projectOntoContact(s);
+        const double loss = applyImpulse(plant_.getSystem(), s, 1e-12,
+                                         {{gapRow(s), spec_.restitution * v}});
+        aux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+        log(s.getTime(), "open", "open");
+        return;
+    }
+    closeWithImpulse(s);
+    // Captured under a force that pulls the bodies apart: the contact
+    // cannot hold it (F < 0), so it stays open with ġ = 0, g = 0.
+    plant_.getSystem().realize(s, Stage::Acceleration);
+    if (getForce(s) < 0) {
+        setClosed(s, false);
+        log(s.getTime(), "open", "open");
+        return;
+    }
+    log(s.getTime(), "open", "closed");
 }
 
 void UnilateralContact::log(double t, const char* from, const char* to) const {

@@ -75,6 +75,9 @@ private:
     SimTK::Vector gapRow(const SimTK::State& s) const;
     AuxStateSubsystem& aux() const;
     void closeWithImpulse(SimTK::State& s) const;
+    /** The impact of an open contact whose gap has shut: bounce, close, or
+    stay open if captured under tension. */
+    void touch(SimTK::State& s) const;
     void projectOntoContact(SimTK::State& s) const;
     void log(double t, const char* from, const char* to) const;
 
