@@ -1,5 +1,8 @@
 // End-to-end checks of the amtsim program: outputs of the default run, and
 // bad input -> one clear message, non-zero exit, nothing written.
+#define AMT_CLI_SUITE "test_cli"
+#include "CliHarness.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -14,37 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kAmtsim = std::string(AMT_BINARY_DIR) + "/amtsim";
-
-struct Result {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-fs::path scratch(const std::string& name) {
-    const fs::path d = fs::path(AMT_BINARY_DIR) / "test_cli" / name;
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-
-Result run(const std::string& args, const fs::path& dir) {
-    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string cmd = kAmtsim + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int rc = std::system(cmd.c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-}
-
-void write(const fs::path& p, const std::string& text) {
-    std::ofstream(p) << text;
-}
+using namespace amt::testing;
 
 const char* kScenario = R"(name: cli
 duration: 0.05

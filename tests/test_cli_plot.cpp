@@ -3,6 +3,9 @@
 // line and rule, exit status 2, no PNG written.
 #include "hydraulics/GnuplotPng.h"
 
+#define AMT_CLI_SUITE "test_cli_plot"
+#include "CliHarness.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,35 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kAmtsim = std::string(AMT_BINARY_DIR) + "/amtsim";
-
-struct Result {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-fs::path scratch(const std::string& name) {
-    const fs::path d = fs::path(AMT_BINARY_DIR) / "test_cli_plot" / name;
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-
-Result run(const std::string& args, const fs::path& dir, const std::string& env = "") {
-    const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string cmd = env + kAmtsim + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int rc = std::system(cmd.c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-}
-
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+using namespace amt::testing;
 
 bool isPng(const fs::path& p) {
     const std::string s = slurp(p);
