@@ -36,10 +36,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
-        amt::Parameters p = amt::Parameters::defaults();
-        if (!paramsFile.empty()) p.loadFile(paramsFile);
-        for (const std::string& a : sets) p.set(a);
-        p.validate();
+        const amt::Parameters p = amt::Parameters::fromOptions(paramsFile, sets);
         const amt::ClutchCharacteristicResult r = amt::runClutchCharacteristic(p, o);
         amt::writeFileAtomically(out, amt::clutchCharacteristicCsv(r));
 

@@ -40,10 +40,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
-        amt::Parameters p;
-        if (!paramsFile.empty()) p.loadFile(paramsFile);
-        for (const auto& a : sets) p.set(a);
-        p.validate();
+        const amt::Parameters p = amt::Parameters::fromOptions(paramsFile, sets);
         amt::ensureDirectory(out);
         const amt::PressureResponseResult r =
             bench ? amt::runPressureResponse(p, opt) : amt::runActuatorPressureResponse(p, opt);

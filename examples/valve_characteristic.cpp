@@ -30,10 +30,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
-        amt::Parameters p;
-        if (!paramsFile.empty()) p.loadFile(paramsFile);
-        for (const auto& a : sets) p.set(a);
-        p.validate();
+        const amt::Parameters p = amt::Parameters::fromOptions(paramsFile, sets);
         const amt::CharacteristicResult r = amt::runValveCharacteristic(p, opt);
 
         std::ostringstream csv;

@@ -629,6 +629,14 @@ const char* ParamInfo::ruleText(Rule r) {
 
 Parameters Parameters::defaults() { return Parameters{}; }
 
+Parameters Parameters::fromOptions(const std::string& file, const std::vector<std::string>& sets) {
+    Parameters p = defaults();
+    if (!file.empty()) p.loadFile(file);
+    for (const std::string& a : sets) p.set(a);
+    p.validate();
+    return p;
+}
+
 const std::vector<ParamInfo>& Parameters::registry() {
     static const std::vector<ParamInfo> r = buildRegistry();
     return r;

@@ -220,6 +220,11 @@ struct Parameters {
     /// The embedded paper / MODEL.md set.
     static Parameters defaults();
 
+    /** The defaults, then `file` (if not empty), then each `--set` assignment,
+        then validate(): what every program's --params/--set options mean.
+        @throws InputError */
+    static Parameters fromOptions(const std::string& file, const std::vector<std::string>& sets);
+
     /** Merge a YAML or JSON file (any subset, nested by section). Each value is
         checked against its rule as it is read, then the cross-field rules are
         checked on the merged set, so errors name the file and line.
