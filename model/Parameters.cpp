@@ -168,6 +168,7 @@ std::vector<ParamInfo> buildRegistry() {
         AMT_S(actuator, capture_speed, "m/s", Chosen, Positive, "impact speed below which a contact sticks"),
         AMT_S(actuator, stop_stiffness, "N/m", Chosen, Positive, "optional compliant stop stiffness"),
         AMT_S(actuator, stop_damping, "N s/m", Chosen, NonNegative, "optional compliant stop damping"),
+        AMT_STR(actuator, stop_law, "-", Chosen, StopLaw, "piston/tappet contacts: rigid | compliant"),
         // gearbox (MODEL.md §5)
         AMT_S(gearbox, r1, "-", Paper, Positive, "first gear ratio"),
         AMT_S(gearbox, r2, "-", Paper, Positive, "second gear ratio"),
@@ -177,6 +178,19 @@ std::vector<ParamInfo> buildRegistry() {
         AMT_S(gearbox, r6, "-", Chosen, Positive, "sixth gear ratio"),
         AMT_S(gearbox, kgD, "N/(N m)", Chosen, NonNegative, "fork force to pull a gear out per N m of Tg"),
         AMT_S(gearbox, kgS, "N m/N", Chosen, NonNegative, "synchroniser torque per N of fork force"),
+        // candidate unmodelled effects (MODEL.md §8), all off by default
+        AMT_S(effects, backlash_lash, "rad", Chosen, NonNegative, "backlash: total free play in the secondary/axle shaft"),
+        AMT_S(effects, tyre_stiffness, "N m/rad", Chosen, NonNegative, "tyre: road compliance stiffness (0 = rigid)"),
+        AMT_S(effects, tyre_damping, "N m s/rad", Chosen, NonNegative, "tyre: road compliance damping"),
+        AMT_S(effects, tyre_wheel_fraction, "-", Chosen, Fraction01, "tyre: share of Jw on the wheel side"),
+        AMT_S(effects, engine_delay, "s", Chosen, NonNegative, "engine_delay: engine torque delay"),
+        AMT_S(effects, clutch_mu_slip_slope, "s/rad", Chosen, Finite, "clutch_mu_slip: mu = muc (1 + slope |dw|)"),
+        AMT_S(effects, oil_air_fraction, "-", Chosen, FractionHalfOpen01, "oil_air: entrained free air fraction"),
+        AMT_S(effects, valve_deadtime, "s", Chosen, NonNegative, "valve_deadtime: valve current dead time"),
+        AMT_S(effects, valve_hysteresis_width, "A", Chosen, NonNegative, "valve_hysteresis: current play width"),
+        AMT_S(effects, seal_friction_force, "N", Chosen, NonNegative, "seal_friction: Coulomb force on the gear piston"),
+        AMT_S(effects, sync_mu_factor, "-", Chosen, Positive, "sync_mu: synchroniser torque scale"),
+        AMT_S(effects, sensor_delay, "s", Chosen, NonNegative, "sensor_delay: delay of the measured channels"),
         // solver (MODEL.md §6, §10)
         AMT_STR(solver, integrator, "-", Chosen, Integrator, "integrator: cpodes | rkmerson"),
         AMT_S(solver, accuracy, "-", Chosen, Accuracy, "integrator relative accuracy"),
@@ -193,8 +207,8 @@ std::vector<ParamInfo> buildRegistry() {
 #undef AMT_STR
 
 const std::vector<std::string>& sectionNames() {
-    static const std::vector<std::string> s{"drivetrain", "clutch",   "valve",   "pipeline",
-                                            "oil",        "actuator", "gearbox", "solver"};
+    static const std::vector<std::string> s{"drivetrain", "clutch",  "valve",   "pipeline", "oil",
+                                            "actuator",   "gearbox", "effects", "solver"};
     return s;
 }
 
@@ -285,6 +299,11 @@ std::optional<Violation> checkValue(const ParamInfo& info, const Parameters& p) 
                 if (std::find(names.begin(), names.end(), s) == names.end())
                     return Violation{"must be one of cpodes|rkmerson, got '" + s + "'" +
                                      detail::didYouMean(s, names)};
+            }
+            if (info.rule == Rl::StopLaw) {
+                const std::vector<std::string> names{"rigid", "compliant"};
+                if (std::find(names.begin(), names.end(), s) == names.end())
+                    return Violation{"must be one of rigid|compliant, got '" + s + "'" + detail::didYouMean(s, names)};
             }
             return std::nullopt;
         }
@@ -616,6 +635,7 @@ const char* ParamInfo::ruleText(Rule r) {
         case Rule::Accuracy: return "must be in (0, 0.1)";
         case Rule::AboveVacuum: return "must be > -101325 Pa (gauge pressure above absolute vacuum)";
         case Rule::Integrator: return "must be one of cpodes|rkmerson";
+        case Rule::StopLaw: return "must be one of rigid|compliant";
         case Rule::Polynomial: return "must be a non-empty list of finite coefficients";
         case Rule::TableNonNegative: return "table values must be >= 0";
         case Rule::TableIncreasing: return "table values must be strictly increasing";
@@ -668,7 +688,7 @@ void Parameters::loadNode(const YAML::Node& root, const std::string& origin, boo
         if (!root.IsMap())
             throw InputError(origin, detail::lineOf(root), "",
                              "expected a map of sections (drivetrain, clutch, valve, pipeline, oil, actuator, "
-                             "gearbox, solver), got " +
+                             "gearbox, effects, solver), got " +
                                  detail::describe(root));
         std::set<std::string> seenSections;
         // Range-for copies each (key, value) pair: yaml-cpp's iterator->first

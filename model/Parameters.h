@@ -137,6 +137,8 @@ struct ActuatorParams {
     double capture_speed = 1e-3;  ///< impact speed below which a contact sticks [m/s] (chosen)
     double stop_stiffness = 1e8;  ///< optional compliant stop stiffness [N/m] (chosen)
     double stop_damping = 2e3;    ///< optional compliant stop damping [N·s/m] (chosen)
+    /// law of the six piston/tappet contacts: rigid (event-driven) | compliant (stop_stiffness, stop_damping)
+    std::string stop_law = "rigid";
 };
 
 /// Gear ratios and engagement gains (MODEL.md §5).
@@ -149,6 +151,25 @@ struct GearboxParams {
     double r6 = 0.848;  ///< sixth gear ratio [-] (chosen)
     double kgD = 10;    ///< disengagement force per transmitted torque [N/(N·m)] (chosen)
     double kgS = 0.15;  ///< synchroniser torque per fork force [N·m/N] (chosen)
+};
+
+/** Candidate unmodelled effects (MODEL.md §8), the model extensions the
+sim-to-real diagnosis fits (model/Effects.h lists them with ranges). Each
+default is "off" and recovers the nominal model exactly: the extension is
+then not built at all. */
+struct EffectsParams {
+    double backlash_lash = 0;         ///< total free play in the secondary/axle shaft gw [rad] (0 = off)
+    double tyre_stiffness = 0;        ///< tyre/road torsional stiffness, wheel side [N·m/rad] (0 = off: rigid)
+    double tyre_damping = 0;          ///< tyre/road damping [N·m·s/rad]
+    double tyre_wheel_fraction = 0.05;  ///< share of Jw on the wheel side of the tyre compliance [-] (chosen)
+    double engine_delay = 0;          ///< engine torque delay: Te(t) = Te,table(t − delay) [s]
+    double clutch_mu_slip_slope = 0;  ///< μ = μc·(1 + slope·|Δω|) [s/rad] (per rad/s of slip)
+    double oil_air_fraction = 0;      ///< entrained free air at atmospheric pressure [-], in [0, 1)
+    double valve_deadtime = 0;        ///< valve current dead time: i(t − delay) [s]
+    double valve_hysteresis_width = 0;  ///< current hysteresis (play) width of both valves [A]
+    double seal_friction_force = 0;   ///< Coulomb seal friction on the gear piston [N]
+    double sync_mu_factor = 1;        ///< synchroniser cone torque scale [-] (1 = nominal)
+    double sensor_delay = 0;          ///< delay of every measured channel [s] (applied at sampling)
 };
 
 /// Numerical settings (MODEL.md §6, §10).
@@ -179,6 +200,7 @@ struct ParamInfo {
         Accuracy,          ///< in (0, 0.1)
         AboveVacuum,       ///< > -101325 Pa (gauge pressure above absolute vacuum)
         Integrator,        ///< one of cpodes | rkmerson
+        StopLaw,           ///< one of rigid | compliant
         Polynomial,        ///< non-empty list of finite coefficients
         TableNonNegative,  ///< table (may be empty) with y >= 0
         TableIncreasing,   ///< table (may be empty) with y strictly increasing
@@ -215,6 +237,7 @@ struct Parameters {
     OilParams oil;
     ActuatorParams actuator;
     GearboxParams gearbox;
+    EffectsParams effects;
     SolverParams solver;
 
     /// The embedded paper / MODEL.md set.

@@ -50,6 +50,31 @@ std::string describeState(const State& s) {
 } // namespace
 
 RunStats Simulation::run(State& state, double tEnd, const Sampler& sample) {
+    const double t0 = state.getTime();
+    const long nOut = std::max(1L, long(std::ceil((tEnd - t0) / opt_.outputDt - 1e-9)));
+    std::vector<double> times;
+    times.reserve(nOut);
+    for (long k = 1; k <= nOut; ++k) times.push_back(std::min(tEnd, t0 + k * opt_.outputDt));
+    return runTimes(state, times, true, sample);
+}
+
+RunStats Simulation::runAt(State& state, const std::vector<double>& sampleTimes, const Sampler& sample) {
+    const double t0 = state.getTime();
+    if (sampleTimes.empty()) throw std::invalid_argument("no sample times");
+    for (std::size_t k = 0; k < sampleTimes.size(); ++k)
+        if (!std::isfinite(sampleTimes[k]) || (k > 0 && !(sampleTimes[k] > sampleTimes[k - 1])))
+            throw std::invalid_argument("sample times must be finite and strictly increasing");
+    if (sampleTimes.front() < t0 - 1e-12)
+        throw std::invalid_argument("the first sample time precedes the start time");
+    // A first sample at the start time is the initial state itself.
+    const bool atStart = std::abs(sampleTimes.front() - t0) <= 1e-12;
+    std::vector<double> rest(sampleTimes.begin() + (atStart ? 1 : 0), sampleTimes.end());
+    return runTimes(state, rest, atStart, sample);
+}
+
+RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bool sampleStart,
+                              const Sampler& sample) {
+    const double tEnd = times.empty() ? state.getTime() : times.back();
     auto integ = makeIntegrator(system_, opt_);
     TimeStepper ts(system_, *integ);
     ts.setReportAllSignificantStates(false);
@@ -71,10 +96,8 @@ RunStats Simulation::run(State& state, double tEnd, const Sampler& sample) {
         system_.realize(s, Stage::Acceleration);
         sample(s);
     };
-    emit();
-    const long nOut = std::max(1L, long(std::ceil((tEnd - t0) / opt_.outputDt - 1e-9)));
-    for (long k = 1; k <= nOut; ++k) {
-        const double tOut = std::min(tEnd, t0 + k * opt_.outputDt);
+    if (sampleStart) emit();
+    for (const double tOut : times) {
         try {
             while (ts.getTime() < tOut) {
                 const Integrator::SuccessfulStepStatus st = ts.stepTo(tOut);
@@ -97,6 +120,7 @@ RunStats Simulation::run(State& state, double tEnd, const Sampler& sample) {
     r.projections = integ->getNumProjections();
     r.errorTestFailures = integ->getNumErrorTestFailures();
     r.convergenceFailures = integ->getNumConvergenceTestFailures();
+    r.newtonIterations = integ->getNumIterations();
     r.simulatedSeconds = ts.getTime() - t0;
     r.wallSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

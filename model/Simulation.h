@@ -7,6 +7,7 @@ Simulation: integrator choice, stepping to output times, statistics. */
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace amt {
 
@@ -27,6 +28,10 @@ struct RunStats {
     long projections = 0;
     long errorTestFailures = 0;
     long convergenceFailures = 0;
+    /** Newton iterations of an implicit integrator (0 for explicit ones). Simbody 3.7's
+    CPodesIntegrator does not expose its Jacobian count; each difference-quotient
+    Jacobian costs one right-hand side per state and is included in `realizations`. */
+    long newtonIterations = 0;
     long eventsHandled = 0;  ///< triggered + scheduled events handled by Simbody
     double wallSeconds = 0;
     double simulatedSeconds = 0;
@@ -34,7 +39,8 @@ struct RunStats {
 };
 
 /** Runs a Simbody system from a state to a final time with a TimeStepper,
-calling `sample` at t0 and every outputDt (and at tEnd). */
+calling `sample` at t0 and every outputDt (and at tEnd), or at given sample
+times (replay of measured data: the file's own time column). */
 class Simulation {
 public:
     using Sampler = std::function<void(const SimTK::State&)>;
@@ -52,10 +58,21 @@ public:
     Throws SimulationError (time, mode, offending state) on solver failure. */
     RunStats run(SimTK::State& state, double tEnd, const Sampler& sample);
 
+    /** As run(), but samples exactly at `sampleTimes` [s] (strictly increasing,
+    the first one >= the state's time) and ends at the last one; a sample time
+    equal to the start time samples the initial state. The integrator steps to
+    each sample time (TimeStepper::stepTo), so the samples are states at those
+    times, not interpolations of a uniform trace. @throws std::invalid_argument
+    for an empty, unsorted or early list */
+    RunStats runAt(SimTK::State& state, const std::vector<double>& sampleTimes, const Sampler& sample);
+
     /** Valid names for SolverOptions::integrator. */
     static bool isKnownIntegrator(const std::string& name);
 
 private:
+    /** Shared loop: samples at t0 (if `sampleStart`), then at each of `times`. */
+    RunStats runTimes(SimTK::State& state, const std::vector<double>& times, bool sampleStart,
+                      const Sampler& sample);
     const SimTK::MultibodySystem& system_;
     SolverOptions opt_;
     ModeDescriber describe_;

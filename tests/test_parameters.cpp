@@ -82,6 +82,7 @@ std::string expectFileError(const std::string& fileName, const std::string& text
 double perturbed(const ParamInfo& i, double v) {
     if (i.key == "clutch.peak") return 1.25;
     if (i.key == "oil.p_vapour") return -0.95e5;
+    if (i.key == "effects.oil_air_fraction") return 0.01;
     if (v == 0.0) return 1.0;
     return v * 1.01;  // scales the threshold chain uniformly, keeps every order relation
 }
@@ -103,9 +104,13 @@ const std::vector<std::string> kExpectedKeys = {
     "actuator.A1i", "actuator.A2i", "actuator.Ap", "actuator.At", "actuator.Ati", "actuator.mp", "actuator.m1",
     "actuator.m2", "actuator.bvp", "actuator.bvk", "actuator.goa", "actuator.x1_min", "actuator.x2_max",
     "actuator.xD1", "actuator.xS1", "actuator.xS2", "actuator.xD2", "actuator.restitution",
-    "actuator.capture_speed", "actuator.stop_stiffness", "actuator.stop_damping",
+    "actuator.capture_speed", "actuator.stop_stiffness", "actuator.stop_damping", "actuator.stop_law",
     "gearbox.r1", "gearbox.r2", "gearbox.r3", "gearbox.r4", "gearbox.r5", "gearbox.r6", "gearbox.kgD",
     "gearbox.kgS",
+    "effects.backlash_lash", "effects.tyre_stiffness", "effects.tyre_damping", "effects.tyre_wheel_fraction",
+    "effects.engine_delay", "effects.clutch_mu_slip_slope", "effects.oil_air_fraction", "effects.valve_deadtime",
+    "effects.valve_hysteresis_width", "effects.seal_friction_force", "effects.sync_mu_factor",
+    "effects.sensor_delay",
     "solver.integrator", "solver.accuracy", "solver.output_dt", "solver.max_step", "solver.event_tol",
     "solver.min_step",
 };
@@ -123,6 +128,7 @@ Parameters perturbedSet() {
     p.clutch.fcb_table = amt::Table1D({0.0, 0.01, 0.0125}, {0.0, 2500.0, 2612.25});
     p.clutch.fcb_coeffs = {5.0e5, -1.0e7, 1.0e9, 3.0e10};
     p.solver.integrator = "rkmerson";
+    p.actuator.stop_law = "compliant";
     return p;
 }
 

@@ -1,0 +1,61 @@
+/** @file
+Effects: the catalogue of candidate unmodelled effects (MODEL.md §8) — model
+extensions whose parameters live in the `effects` parameter section
+(model/Parameters.h, EffectsParams) and whose "off" values recover the
+nominal model exactly (the extension is then not built).
+
+A user or the diagnosis names an effect and its parameters as
+`NAME:param=value[,param=value]` (e.g. `backlash:lash=0.05`,
+`tyre:stiffness=2e4,damping=200`); a bare `NAME` sets every parameter of
+the effect to its typical magnitude. */
+#pragma once
+
+#include "model/Parameters.h"
+
+#include <string>
+#include <vector>
+
+namespace amt {
+
+/** One parameter of an effect, bound to a key of the `effects` section. */
+struct EffectParam {
+    std::string name;   ///< short name in an effect spec (e.g. "lash")
+    std::string key;    ///< parameter key (e.g. "effects.backlash_lash")
+    std::string unit;   ///< SI unit, ASCII
+    double off;         ///< the value that switches the effect off
+    double min, max;    ///< physically sensible range (fit bounds)
+    double typical;     ///< a typical magnitude (signatures, a bare NAME)
+};
+
+/** One effect of the catalogue. */
+struct EffectInfo {
+    std::string name;       ///< e.g. "backlash"
+    std::string subsystem;  ///< drivetrain | clutch | gearbox | sensors
+    std::string doc;        ///< one line: what it models and where
+    std::vector<EffectParam> params;
+    /** Parameters that define the effect's size; the others (e.g. tyre
+    damping) only shape it. An effect is on when any of these is off-value. */
+    std::vector<std::string> primary;
+};
+
+/** The catalogue, in a fixed order. */
+const std::vector<EffectInfo>& effectCatalogue();
+
+/** The effect called `name`. @throws InputError naming `origin` and listing the effects */
+const EffectInfo& findEffect(const std::string& name, const std::string& origin = "--effect");
+
+/** Sets the parameters of `spec` ("NAME[:param=value[,param=value]]") in p and
+validates them. @throws InputError for an unknown effect or parameter, a
+malformed value or a value outside its rule (p unchanged). Returns the effect. */
+const EffectInfo& applyEffectSpec(Parameters& p, const std::string& spec, const std::string& origin = "--effect");
+
+/** Switches effect `e` off in p (every parameter to its off value). */
+void setEffectOff(Parameters& p, const EffectInfo& e);
+
+/** True if any primary parameter of `e` differs from its off value. */
+bool isEffectOn(const Parameters& p, const EffectInfo& e);
+
+/** Names of the effects that are on in p. */
+std::vector<std::string> activeEffects(const Parameters& p);
+
+}  // namespace amt
