@@ -30,6 +30,14 @@ target_link_libraries(amtcore PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen yaml-cpp
                       nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 target_compile_options(amtcore PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
+# ---- optional MPI: `mpirun -np N amtsim sweep ...` (model/SweepMpi) -----------
+option(AMT_WITH_MPI "Distribute amtsim sweep cases over MPI ranks (Open MPI)" OFF)
+if(AMT_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(amtcore PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(amtcore PUBLIC AMT_WITH_MPI=1)
+endif()
+
 # ---- command-line program --------------------------------------------------
 # The default scenario (the paper's upshift) is embedded from its YAML file.
 set(AMT_DEFAULT_SCENARIO_FILE ${CMAKE_SOURCE_DIR}/examples/scenarios/upshift_1_2.yaml)
@@ -37,6 +45,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AMT_DEFAULT_SCE
 file(READ ${AMT_DEFAULT_SCENARIO_FILE} AMT_DEFAULT_SCENARIO)
 configure_file(cmake/DefaultScenario.h.in ${CMAKE_BINARY_DIR}/generated/DefaultScenario.h @ONLY)
 add_executable(amtsim apps/amtsim.cpp)
+target_sources(amtsim PRIVATE apps/SweepCommand.cpp apps/DataCommands.cpp)
 target_include_directories(amtsim PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(amtsim PRIVATE amtcore CLI11::CLI11)
 

@@ -1,15 +1,22 @@
 // amtsim: command-line front end. Parses arguments, calls the library, maps
-// errors to exit codes (0 ok, 1 internal, 2 bad input, 3 solver failure).
+// errors to exit codes (0 ok, 1 internal, 2 bad input, 3 solver failure,
+// 4 a failed scenario check with --strict).
 #include "DefaultScenario.h"
 #include "model/InputError.h"
 #include "model/Parameters.h"
 #include "model/Scenario.h"
 #include "model/ScenarioRun.h"
+#include "model/ScenarioChecks.h"
 #include "model/SimulationError.h"
 #include "hydraulics/GnuplotPng.h"
 #include "model/OutputFiles.h"
 #include "model/TraceCsv.h"
 #include "model/TracePlot.h"
+#include "model/Fig8Plot.h"
+#include "SweepCommand.h"
+#include "DataCommands.h"
+#include "model/MeasuredData.h"
+#include "model/Replay.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -44,13 +51,33 @@ amt::Parameters effectiveParameters(const CommonOptions& o, const amt::Scenario*
     return p;
 }
 
+/** DIR/fig8.png (the paper's Fig. 8) from the trace just written, when the
+run has the actuators' signals. The trace and summary stand without the
+plot, so a missing gnuplot is a warning, not a failure. Returns the note for
+the "wrote" line. */
+std::string writeFig8(const std::string& outDir, const amt::Parameters& p, const amt::Scenario& sc) {
+    const amt::TraceTable t = amt::TraceTable::readFile(outDir + "/trace.csv");
+    if (!amt::fig8MissingSignals(t).empty()) return "";  // a drivetrain-level run: no actuator panels
+    if (!amt::gnuplotAvailable()) {
+        std::cerr << "amtsim: warning: fig8.png not written: gnuplot is not installed "
+                     "(apt-get install gnuplot-nox)\n";
+        return "";
+    }
+    amt::plotFig8(t, p.gearbox.r2, outDir + "/fig8.png", sc.name + ": " + sc.description);
+    return ", fig8.png";
+}
+
 int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
                 const std::string& integrator, double accuracy, const std::string& outDir,
-                bool quiet) {
-    const amt::Scenario sc = scenarioFile.empty()
-                                 ? amt::Scenario::loadString(amt::defaultScenarioText(),
-                                                             "<default upshift_1_2>")
-                                 : amt::Scenario::loadFile(scenarioFile);
+                bool quiet, bool plot, bool strict, const std::string& inputsFile = "") {
+    const amt::Scenario base = scenarioFile.empty()
+                                   ? amt::Scenario::loadString(amt::defaultScenarioText(),
+                                                               "<default upshift_1_2>")
+                                   : amt::Scenario::loadFile(scenarioFile);
+    // --inputs: the data file's input channels replace the scenario's (model/Replay.h).
+    const amt::ReplaySetup replay =
+        inputsFile.empty() ? amt::ReplaySetup{base, {}, {}} : amt::makeReplay(base, amt::MeasuredData::readFile(inputsFile));
+    const amt::Scenario& sc = replay.scenario;
     CommonOptions o = common;
     if (!integrator.empty()) o.sets.push_back("solver.integrator=" + integrator);
     if (accuracy > 0) o.sets.push_back(fmt::format("solver.accuracy={:.17g}", accuracy));
@@ -70,16 +97,30 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
                      sc.name.c_str(), t, tEnd, 10 * decile);
         if (tty && decile >= 10) std::fprintf(stderr, "\n");
     };
-    const amt::ScenarioRunResult r = amt::runScenario(p, sc, progress);
+    amt::ScenarioRunResult r = amt::runScenario(p, sc, progress, replay.sampleTimes);
+    if (!inputsFile.empty()) r.summary["replay"] = {{"inputs_file", inputsFile}, {"imposed", replay.imposed}};
+    // The scenario's acceptance checks (model/ScenarioChecks), before anything is written.
+    const std::vector<amt::CheckResult> checks = amt::evaluateChecks(sc, p, r);
+    r.summary["checks"] = amt::checksToJson(checks);
     amt::writeScenarioOutputs(r, outDir);
+    const std::string figNote = plot ? writeFig8(outDir, p, sc) : std::string();
     if (!quiet)
         std::cout << fmt::format(
             "{}: {} samples, {} events, {} steps, {:.3f} s wall ({:.1f}x real time), "
-            "energy residual {:.2e} (relative)\nwrote {}/trace.csv, events.csv, summary.json\n",
+            "energy residual {:.2e} (relative)\nwrote {}/trace.csv, events.csv, summary.json{}\n",
             sc.name, r.trace.getNumRows(), r.events.getEvents().size(), r.stats.steps,
             r.stats.wallSeconds, r.stats.realTimeFactor(),
-            r.summary["energy"]["relative_residual"].get<double>(), outDir);
-    return 0;
+            r.summary["energy"]["relative_residual"].get<double>(), outDir, figNote);
+    const int passed = amt::countPassed(checks);
+    if (!quiet && !checks.empty()) {
+        std::cout << fmt::format("checks: {}/{} passed\n", passed, checks.size());
+        for (const amt::CheckResult& c : checks)
+            if (!c.passed)
+                std::cout << fmt::format("  FAILED {}: {} {}{}\n", c.name,
+                                         c.kind == "final" ? c.text : fmt::format("{:.6g}", c.value), c.limit,
+                                         c.detail.empty() ? "" : " (" + c.detail + ")");
+    }
+    return strict && passed < int(checks.size()) ? 4 : 0;
 }
 
 /** `amtsim plot`: everything is checked (trace, signals, output path)
@@ -116,7 +157,7 @@ int main(int argc, char** argv) {
     CommonOptions simCommon, parCommon;
     std::string scenarioFile, integrator, outDir, format = "yaml";
     double accuracy = 0;
-    bool quiet = false;
+    bool quiet = false, noPlot = false, strict = false;
 
     CLI::App* sim = app.add_subcommand("simulate", "Run a scenario (default: the paper's 1st->2nd upshift)");
     sim->add_option("--scenario", scenarioFile, "Scenario file (YAML); default: embedded upshift_1_2");
@@ -125,8 +166,14 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"cpodes", "rkmerson"}));
     sim->add_option("--accuracy", accuracy, "Integrator relative accuracy (default solver.accuracy)")
         ->check(CLI::Range(1e-14, 0.1));
-    sim->add_option("--out", outDir, "Output directory (trace.csv, events.csv, summary.json)")->required();
+    sim->add_option("--out", outDir, "Output directory (trace.csv, events.csv, summary.json, fig8.png)")
+        ->required();
+    std::string inputsFile;
+    sim->add_option("--inputs", inputsFile,
+                    "Measured data CSV (+ .meta.yaml): replay its T_e, p_cp, i_1, i_2, T_w and sample at its times");
     sim->add_flag("--quiet", quiet, "No progress or summary line");
+    sim->add_flag("--no-plot", noPlot, "Do not write fig8.png (the paper's Fig. 8 panels)");
+    sim->add_flag("--strict", strict, "Exit 4 if a check of the scenario's checks: block fails (outputs are written)");
 
     CLI::App* par = app.add_subcommand("params", "Print the effective parameter set");
     addParameterOptions(par, parCommon);
@@ -148,6 +195,9 @@ int main(int argc, char** argv) {
     plt->add_option("--out", plotOut, "PNG file to write")->required();
     plt->add_flag("--quiet", plotQuiet, "No summary line");
 
+    const amt::SweepCommand sweep(app);  // apps/SweepCommand: batch studies
+    const amt::DataCommands data(app);   // apps/DataCommands: synth, effects
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -155,7 +205,10 @@ int main(int argc, char** argv) {
     }
 
     try {
-        if (*sim) return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet);
+        if (*sim)
+            return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet, !noPlot, strict, inputsFile);
+        if (data.chosen()) return data.run();
+        if (sweep.chosen()) return sweep.run();
         if (*plt) return runPlot(traceFile, plotSignals, layout, plotTitle, plotOut, plotQuiet);
         if (*par) {
             const amt::Parameters p = effectiveParameters(parCommon, nullptr);

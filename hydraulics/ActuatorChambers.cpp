@@ -139,15 +139,24 @@ ActuatorChambers::ActuatorChambers(Plant& plant, const ActuatorChambersParams& p
     for (int j = 0; j < 4; ++j) init[j] = p0[j];
     z0_ = plant.updAux().addZBlock("actuator_pressures", init, scale,
                                    [this](const State& s, VectorView zdot) { derivative(s, zdot); });
-    plant.addFluidEnergy([this](const State& s) { return getFluidEnergy(s); });
-    plant.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getOrificeLoss(s); });
-    plant.addPower(EnergyChannel::Input,
-                   [this](const State& s) { return getInflowPower(s) + getAreaMismatchPower(s); });
+    plant.addFluidEnergy([this](const State& s) { return getFluidEnergy(s); }, "chamber_fluid");
+    plant.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getOrificeLoss(s); },
+                   "chamber_orifice_loss");
+    plant.addPower(EnergyChannel::Exchange, [this](const State& s) { return getAreaMismatchPower(s); },
+                   "chamber_area_mismatch_work");
+    plant.addPower(EnergyChannel::Exchange, [this](const State& s) { return getCompressibilityPower(s); },
+                   "compressibility_work");
 }
 
-void ActuatorChambers::setInflow(int k, std::function<double(const State&)> q) {
+void ActuatorChambers::setInflow(int k, std::function<double(const State&)> q, bool external) {
     if (k != 1 && k != 2) throw std::out_of_range("ActuatorChambers::setInflow: k must be 1 or 2");
     inflow_[k - 1] = std::move(q);
+    externalInflow_[k - 1] = external;
+    if (external && !inflowBooked_) {  // the first external inflow opens the boundary term
+        plant_.addPower(EnergyChannel::Input, [this](const State& s) { return getInflowPower(s, true); },
+                        "chamber_inflow_work");
+        inflowBooked_ = true;
+    }
 }
 
 double ActuatorChambers::x(const State& s, int b) const { return bodies_[b].getOneQ(s, 0); }
@@ -237,18 +246,27 @@ double ActuatorChambers::getFluidEnergy(const State& s) const {
 double ActuatorChambers::getOrificeLoss(const State& s) const {
     double loss = 0;
     for (int k = 1; k <= 2; ++k) {
-        const double dp = getPressure(s, k == 1 ? P1 : P2) - getPressure(s, k == 1 ? P1i : P2i);
-        loss += p_.goa * dp * dp;
+        const double po = getPressure(s, k == 1 ? P1 : P2), pi = getPressure(s, k == 1 ? P1i : P2i);
+        const double rho_o = oil_.density(po), rho_i = oil_.density(pi);
+        const double m = 0.5 * (rho_o + rho_i) * getOrificeFlow(s, k);  // ṁki = ρ̄·qki, as in the ODE
+        loss += m * (po / rho_o - pi / rho_i);
     }
     return loss;
 }
 
-double ActuatorChambers::getInflowPower(const State& s) const {
+double ActuatorChambers::getInflowPower(const State& s, bool externalOnly) const {
     double w = 0;
     for (int k = 1; k <= 2; ++k) {
+        if (externalOnly && !externalInflow_[k - 1]) continue;
         const double q = getInflow(s, k);
         if (q != 0) w += getPressure(s, k == 1 ? P1 : P2) * q;
     }
+    return w;
+}
+
+double ActuatorChambers::getCompressibilityPower(const State& s) const {
+    double w = 0;
+    for (int j = 0; j < 4; ++j) w += getVolumeRate(s, Chamber(j)) * oil_.storedEnergy(getPressure(s, Chamber(j)));
     return w;
 }
 

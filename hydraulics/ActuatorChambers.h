@@ -59,10 +59,20 @@ struct ChamberOil {
     double storedEnergy(double p) const;        ///< E(p) [J/m³]
 };
 
-/* Energy account: the chambers book the fluid energy Σ V′_j E(p_j), the
-orifice loss goa·Δp², the inflow power p_k·q_k and the area mismatch below.
-This volumetric (small-strain) account closes to O(p/β) ≈ 1 % of the
-exchanged energy, not exactly; the mass balance above is exact. */
+/* Energy account, exact for the mass form above. With the stored energy
+Σ V′_j·E(p_j) ("chamber_fluid") and ṁ_ki = ρ̄·q_ki,
+
+    d/dt Σ V′_j E(p_j) = Σ_k p_k q_k − Σ_k ṁ_ki (p_k/ρ_k − p_ki/ρ_ki)
+                         − Σ_j p_j V̇_j + Σ_j V̇_j E(p_j)
+
+so the chambers book: the orifice loss ṁ_ki·(p_k/ρ_k − p_ki/ρ_ki) ≥ 0 (p/ρ(p)
+increases with p; = goa·Δp²·(1 + O(p/β))) as "chamber_orifice_loss"; the area
+mismatch P_F − Σ p_j V̇_j (getAreaMismatchPower) and the small-strain term
+Σ V̇_j E(p_j) (a moving wall of a node storing V·E(p), O(p/2β) of its piston
+work) as exchange work ("chamber_area_mismatch_work", "compressibility_work");
+the inflow power p_k·q_k as a boundary input ("chamber_inflow_work") only for
+an inflow set as external — a line of the same plant books the other side of
+that port itself. */
 
 /** Default cavitating oil (chosen, MODEL.md §4.3 leaves the law open):
 I(p) = p/β − ((p_knee − p)₊/Δ)², p_knee = p_v + 3Δ, i.e.
@@ -120,8 +130,12 @@ public:
                      const SimTK::MobilizedBody& tappet2, std::array<double, 4> p0 = {{0, 0, 0, 0}});
 
     /** Line flow q_k [m³/s] into outer chamber k ∈ {1, 2} (default none:
-    a closed chamber). Set before simulating; read at Acceleration stage. */
-    void setInflow(int k, std::function<double(const SimTK::State&)> q);
+    a closed chamber). Set before simulating; read at Acceleration stage.
+    `external`: the source lies outside the plant, so p_k·q_k is booked as
+    boundary input; false when it is an element of the plant (a Pipeline)
+    whose own account holds the port. An external inflow must be set before
+    Plant::finalize (it registers the boundary term). */
+    void setInflow(int k, std::function<double(const SimTK::State&)> q, bool external = true);
     /** Mechanical power of the hydraulic forces on the piston and tappets
     [W] (ChamberPressureForces), for the energy account of the paper's area
     set (see getAreaMismatchPower). */
@@ -140,10 +154,14 @@ public:
     double getPressureRate(const SimTK::State& s, Chamber c) const;
     /** Energy stored in oil compression Σ V′_j·E(p_j) [J]. */
     double getFluidEnergy(const SimTK::State& s) const;
-    /** Throttling dissipation in the two orifices Σ goa·(pk − pki)² ≥ 0 [W]. */
+    /** Throttling dissipation in the two orifices Σ ṁ_ki·(p_k/ρ_k − p_ki/ρ_ki)
+    ≥ 0 [W] (≈ Σ goa·(pk − pki)²). */
     double getOrificeLoss(const SimTK::State& s) const;
-    /** Hydraulic power Σ p_k·q_k into the outer chambers [W]. */
-    double getInflowPower(const SimTK::State& s) const;
+    /** Hydraulic power Σ p_k·q_k into the outer chambers [W]; with
+    `externalOnly` only the inflows set as external. */
+    double getInflowPower(const SimTK::State& s, bool externalOnly = false) const;
+    /** Σ V̇_j·E(p_j) [W]: the small-strain exchange term (see above). */
+    double getCompressibilityPower(const SimTK::State& s) const;
     /** P_F − Σ p_j V̇_j [W]: the paper's force areas (At, Ati) differ from its
     volume areas (A_k, A_ki), so its eqs. 9–10 exchange different powers with
     the oil and the mechanics; the difference is booked as input so the
@@ -164,6 +182,8 @@ private:
     ChamberOil oil_;
     std::array<SimTK::MobilizedBody, 3> bodies_;  // piston, tappet 1, tappet 2
     std::array<std::function<double(const SimTK::State&)>, 2> inflow_;
+    std::array<bool, 2> externalInflow_{{true, true}};
+    bool inflowBooked_ = false;
     std::function<double(const SimTK::State&)> forcePower_;
     int z0_ = -1;
 };

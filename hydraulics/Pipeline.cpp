@@ -38,6 +38,10 @@ Pipeline::Pipeline(std::string name, Plant& plant, const PipelineParams& p, cons
     scale[Q] = 1e-5;
     z_ = plant_.updAux().addZBlock(name_, init, scale,
                                    [this](const State& s, VectorView zdot) { derivative(s, zdot); });
+    plant_.addFluidEnergy([this](const State& s) { return getCapacitiveEnergy(s); }, "line_capacitive");
+    plant_.addStoredEnergy(EnergyStore::Kinetic, [this](const State& s) { return getInductiveEnergy(s); },
+                           "line_inductive");
+    plant_.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getDissipatedPower(s); }, "line_loss");
 }
 
 void Pipeline::setUpstreamFlow(Flow qu) {
@@ -99,6 +103,15 @@ double Pipeline::getDissipatedPower(const State& s) const {
     // input p_in·qu − pk·q minus d/dt(½Lm q² + stored) = Rm q² + ΔR q·qu
     const double q = getQ(s);
     return Rm_ * q * q + (dR_ != 0 ? dR_ * q * getUpstreamFlow(s) : 0.0);
+}
+
+double Pipeline::getInletPower(const State& s) const { return getPu(s) * getUpstreamFlow(s); }
+
+double Pipeline::getOutletPower(const State& s) const { return getDownstreamPressure(s) * getQ(s); }
+
+double Pipeline::getInductiveEnergy(const State& s) const {
+    const double q = getQ(s);
+    return 0.5 * Lm_ * q * q;
 }
 
 void Pipeline::derivative(const State& s, VectorView zdot) const {

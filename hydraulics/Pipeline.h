@@ -53,7 +53,15 @@ The paper's second correction βpf (printed as 2) is *not used*: the
 extraction of eq. 9 does not show where it enters, and MODEL.md §4.2's test
 oracle is the exact line with *linear* friction, which the modal model with
 Lm, Rm above matches (pole at πc/(2lp), modal damping rate 4ν/r² times αpf)
-without it. The value is kept in PipelineParams and reported. */
+without it. The value is kept in PipelineParams and reported.
+
+Energy (registered with the plant): stores — the compression of this half
+line's oil and hose wall, ∫₀^pu p′·C/2(p′) dp′ ("line_capacitive", fluid),
+and the oil column's inertia ½Lm·q² ("line_inductive", kinetic); loss
+Rm·q² + ΔR·q·qu ("line_loss"). Its port powers p_in·qu (from the valve) and
+pk·q (into the chamber) join it to elements of the same plant and are not
+booked; a rig that drives the line from outside books them itself
+(getInletPower, getOutletPower). */
 class Pipeline {
 public:
     using Flow = std::function<double(const SimTK::State&)>;      ///< [m³/s]
@@ -108,6 +116,12 @@ public:
     minus the rate of stored energy (½Lm q² + compression) = Rm q² + ΔR q·qu
     (→ R q² at steady flow). */
     double getDissipatedPower(const SimTK::State& s) const;
+    double getInletPower(const SimTK::State& s) const;   ///< p_in·qu [W]
+    double getOutletPower(const SimTK::State& s) const;  ///< pk·q [W]
+    /** Compression energy of this half line at its state pu [J]. */
+    double getCapacitiveEnergy(const SimTK::State& s) const { return calcHalfStoredEnergy(getModalPressure(s)); }
+    /** Kinetic energy of the oil column ½Lm·q² [J]. */
+    double getInductiveEnergy(const SimTK::State& s) const;
 
 private:
     void derivative(const SimTK::State& s, SimTK::VectorView zdot) const;

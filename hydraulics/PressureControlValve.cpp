@@ -32,11 +32,13 @@ public:
         v_.zeno_.check(s.getTime());
         AuxStateSubsystem& aux = v_.plant_.updAux();
         VectorView z = aux.updZBlock(s, v_.z_, 3);
-        const double vv = z[VV];
-        // Inelastic impact on the stop: the spool's kinetic energy is lost.
-        aux.updZ(s)[v_.plant_.getImpulseLossSlot()] += 0.5 * v_.p_.mv * vv * vv;
+        // Inelastic impact on the stop: the spool's kinetic energy is lost,
+        // and so is the (tiny) spring and sensing-oil energy of putting xv
+        // exactly on the limit the event was located near.
+        const double before = 0.5 * v_.p_.mv * z[VV] * z[VV] + v_.potentialEnergy(z[XV], z[PC]);
         z[XV] = side_ > 0 ? v_.p_.xv_max : v_.p_.xv_min;
         z[VV] = 0;
+        v_.plant_.bookImpulseLoss(s, v_.impactTerm_, before - v_.potentialEnergy(z[XV], z[PC]));
         ++v_.impacts_;
         ++v_.stopEvents_;
         v_.plant_.getSystem().realize(s, Stage::Acceleration);
@@ -116,6 +118,27 @@ PressureControlValve::PressureControlValve(std::string name, Plant& plant, const
     plant_.updSystem().addEventHandler(new Arrival(*this, +1));
     plant_.updSystem().addEventHandler(new Arrival(*this, -1));
     plant_.updSystem().addEventHandler(new Release(*this));
+
+    // Energy account (class comment): boundary, stores, losses, exchange.
+    Plant& P = plant_;
+    P.addPower(EnergyChannel::Input, [this](const State& s) { return getSupplyPower(s) + getTankPower(s); },
+               "supply_work");
+    P.addPower(EnergyChannel::Input, [this](const State& s) { return getSolenoidPower(s); }, "solenoid_work");
+    P.addStoredEnergy(EnergyStore::Kinetic, [this](const State& s) { return getSpoolKineticEnergy(s); },
+                      "valve_spool_kinetic");
+    P.addStoredEnergy(EnergyStore::Elastic, [this](const State& s) { return getSpringEnergy(s); }, "valve_spring");
+    P.addFluidEnergy([this](const State& s) { return getSensingFluidEnergy(s); }, "valve_sensing_fluid");
+    P.addPower(EnergyChannel::Damping, [this](const State& s) { return getDampingPower(s); }, "valve_damping_loss");
+    P.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getMeteringLoss(s); },
+               "valve_throttling_loss");
+    P.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getSensingLoss(s); }, "valve_sensing_loss");
+    P.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getFlowForceLoss(s); },
+               "valve_flow_force_loss");
+    P.addPower(EnergyChannel::Exchange, [this](const State& s) { return getAreaMismatchPower(s); },
+               "valve_area_mismatch_work");
+    P.addPower(EnergyChannel::Exchange, [this](const State& s) { return getCompressibilityPower(s); },
+               "compressibility_work");
+    impactTerm_ = P.addImpulseTerm("valve_stop_impact_loss");
 }
 
 void PressureControlValve::setUserPressure(PortPressure pu) {
@@ -221,11 +244,62 @@ double PressureControlValve::getStopForce(const State& s) const {
 }
 
 double PressureControlValve::getThrottlingPower(const State& s) const {
-    const double pu = getUserPressure(s), xv = getXv(s), q = flow(xv, pu);
-    double P = sensingFlow(pu, getPc(s)) * (pu - getPc(s));
-    if (xv >= p_.xvf) P += q * (p_.ps - pu);
-    else if (xv <= p_.xvd) P += -q * (pu - p_.p0);
-    return P;
+    return getMeteringLoss(s) + getSensingLoss(s);
+}
+
+double PressureControlValve::getXvRate(const State& s) const { return getStop(s) == 0 ? getVv(s) : 0.0; }
+
+double PressureControlValve::getSupplyPower(const State& s) const { return p_.ps * getSupplyFlow(s); }
+
+double PressureControlValve::getTankPower(const State& s) const { return -p_.p0 * getTankFlow(s); }
+
+double PressureControlValve::getSolenoidPower(const State& s) const {
+    return getElectromagneticForce(s) * getXvRate(s);
+}
+
+double PressureControlValve::getDampingPower(const State& s) const {
+    const double v = getXvRate(s);
+    return p_.bv * v * v;
+}
+
+double PressureControlValve::getMeteringLoss(const State& s) const {
+    const double pu = getUserPressure(s);
+    return getSupplyFlow(s) * (p_.ps - pu) + getTankFlow(s) * (pu - p_.p0);
+}
+
+double PressureControlValve::getSensingLoss(const State& s) const {
+    const double pu = getUserPressure(s), pc = getPc(s);
+    return sensingFlow(pu, pc) * (pu - pc);
+}
+
+double PressureControlValve::getFlowForceLoss(const State& s) const {
+    return -getBernoulliForce(s) * getXvRate(s);
+}
+
+double PressureControlValve::getAreaMismatchPower(const State& s) const {
+    return (p_.Ac0 - p_.Ac) * getPc(s) * getXvRate(s);
+}
+
+double PressureControlValve::getCompressibilityPower(const State& s) const {
+    return -p_.Ac0 * getXvRate(s) * oil_.calcStoredEnergy(getPc(s));  // V̇c·E(pc), V̇c = −Ac0·ẋv
+}
+
+double PressureControlValve::getSpoolKineticEnergy(const State& s) const {
+    const double v = getVv(s);
+    return 0.5 * p_.mv * v * v;
+}
+
+double PressureControlValve::potentialEnergy(double xv, double pc) const {
+    return 0.5 * p_.kv * xv * xv - p_.fv0 * xv + (p_.Vc0 - p_.Ac0 * xv) * oil_.calcStoredEnergy(pc);
+}
+
+double PressureControlValve::getSpringEnergy(const State& s) const {
+    const double xv = getXv(s);
+    return 0.5 * p_.kv * xv * xv - p_.fv0 * xv;
+}
+
+double PressureControlValve::getSensingFluidEnergy(const State& s) const {
+    return (p_.Vc0 - p_.Ac0 * getXv(s)) * oil_.calcStoredEnergy(getPc(s));
 }
 
 double PressureControlValve::calcSteadyPressure(double i, bool rising) const {

@@ -60,7 +60,30 @@ Spool stroke limits xv_min ≤ xv ≤ xv_max are unilateral stops (logged as
 Ports: the user-port pressure pu is read from a function set with
 setUserPressure() before Plant::finalize() (the pipeline's inlet pressure).
 The flow out of the user port into the line is qu − qoc (getDeliveredFlow):
-the sensing chamber is fed from the user port, so oil is conserved. */
+the sensing chamber is fed from the user port, so oil is conserved.
+
+Energy (registered with the plant; the user port's power pu·(qu − qoc) is
+the line's inlet power and is booked by neither side):
+- boundary inputs: supply and tank ports ps·q_s − p0·q_t ("supply_work"),
+  solenoid force Fe·ẋv ("solenoid_work");
+- stores: spool ½mv·vv² ("valve_spool_kinetic"), spring and preload
+  ½kv·xv² − fv0·xv ("valve_spring"), sensing-chamber oil Vc·E(pc)
+  ("valve_sensing_fluid");
+- losses: spool damping bv·vv² ("valve_damping_loss"), metering edges
+  q_s(ps − pu) + q_t(pu − p0) ("valve_throttling_loss"), sensing orifice
+  qoc(pu − pc) ("valve_sensing_loss"), flow force −Fb·ẋv
+  ("valve_flow_force_loss", below), stop impacts ("valve_stop_impact_loss");
+- exchange: the paper's pressure area Ac differs from its volume area Ac0,
+  (Ac0 − Ac)·pc·ẋv ("valve_area_mismatch_work"), and eq. 7 is a small-strain
+  law: with the stored energy Vc·E(pc) a moving wall adds V̇c·E(pc) to the
+  oil beyond the piston work −pc·V̇c ("compressibility_work", O(pc/2β) of it).
+Flow force: Fb is the reaction of the jets' momentum (steady flow force),
+and the square-root orifice law already counts the whole hydraulic power
+q·Δp of a metering edge as dissipated. The work Fb·ẋv done on the spool is
+therefore taken out of that jet power, so the edge's heat is q·Δp − Fb·ẋv:
+−Fb·ẋv is booked as a (sign-indefinite) hydraulic loss. Fb acts to close the
+open port, so the term is positive while the spool opens a port (it pushes
+against the jet) and negative while the jet pushes it closed. */
 class PressureControlValve {
 public:
     using Current = std::function<double(double t)>;                  ///< i(t) [A]
@@ -106,6 +129,22 @@ public:
     /** Throttling dissipation [W] in the metering edges and sensing orifice. */
     double getThrottlingPower(const SimTK::State& s) const;
 
+    // ---- energy (see the class comment) ----
+    /** Spool speed ẋv [m/s] the ODE uses: vv when free, 0 on a stop. */
+    double getXvRate(const SimTK::State& s) const;
+    double getSupplyPower(const SimTK::State& s) const;    ///< ps·q_s [W]
+    double getTankPower(const SimTK::State& s) const;      ///< −p0·q_t [W]
+    double getSolenoidPower(const SimTK::State& s) const;  ///< Fe·ẋv [W]
+    double getDampingPower(const SimTK::State& s) const;   ///< bv·vv² [W]
+    double getMeteringLoss(const SimTK::State& s) const;   ///< q_s(ps − pu) + q_t(pu − p0) [W]
+    double getSensingLoss(const SimTK::State& s) const;    ///< qoc(pu − pc) [W]
+    double getFlowForceLoss(const SimTK::State& s) const;  ///< −Fb·ẋv [W]
+    double getAreaMismatchPower(const SimTK::State& s) const;   ///< (Ac0 − Ac)·pc·ẋv [W]
+    double getCompressibilityPower(const SimTK::State& s) const;  ///< V̇c·E(pc) [W]
+    double getSpoolKineticEnergy(const SimTK::State& s) const;  ///< ½mv·vv² [J]
+    double getSpringEnergy(const SimTK::State& s) const;        ///< ½kv·xv² − fv0·xv [J]
+    double getSensingFluidEnergy(const SimTK::State& s) const;  ///< Vc·E(pc) [J]
+
     /** Steady-state user pressure of paper Fig. 6 for current i [A] with the
     spool resting at the filling edge (rising = true) or the dumping edge:
     max(0, (kf|i| + fv0 − kv·x_edge)/Ac), capped at ps [Pa]. */
@@ -127,6 +166,8 @@ private:
     double netForce(const SimTK::State& s, double xv, double vv, double pc, double pu) const;
     double flow(double xv, double pu) const;
     double sensingFlow(double pu, double pc) const;
+    /** Spool spring and sensing-oil energy at (xv, pc) [J]. */
+    double potentialEnergy(double xv, double pc) const;
     void log(double t, int stop, const char* from, const char* to) const;
 
     std::string name_;
@@ -141,6 +182,7 @@ private:
     double dptSense_ = 0;
     int z_ = -1;
     int mode_ = -1;
+    int impactTerm_ = -1;  ///< Plant impulse term of the stop impacts
     mutable int stopEvents_ = 0;
     mutable int impacts_ = 0;
     ZenoGuard zeno_;

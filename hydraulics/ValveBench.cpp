@@ -24,6 +24,13 @@ ValveBench::ValveBench(const Parameters& p, PressureControlValve::Current curren
     valve_->setUserPressure([l](const State& s) { return l->getPu(s); });
     line_->setUpstreamFlow([v](const State& s) { return v->getDeliveredFlow(s); });
     line_->setDownstreamPressure([this](const State& s) { return getChamberPressure(s); });
+    Plant& P = *plant_;
+    P.addFluidEnergy([this](const State& s) { return getChamberEnergy(s); }, "bench_chamber_fluid");
+    P.addPower(EnergyChannel::Hydraulic,
+               [this](const State& s) { return getLeakFlow(s) * (getChamberPressure(s) - params_.valve.p0); },
+               "bench_leak_loss");
+    P.addPower(EnergyChannel::Input, [this](const State& s) { return -params_.valve.p0 * getLeakFlow(s); },
+               "tank_work");
 }
 
 State ValveBench::makeInitialState() {
@@ -51,6 +58,11 @@ double ValveBench::getChamberCapacitance(double p) const {
 double ValveBench::getStoredVolume(const State& s) const {
     const double pk = getChamberPressure(s);
     return line_->getStoredVolume(s) + V_ * oil_.calcStoredVolume(pk) + line_->calcHalfStoredVolume(pk);
+}
+
+double ValveBench::getChamberEnergy(const State& s) const {
+    const double pk = getChamberPressure(s);
+    return V_ * oil_.calcStoredEnergy(pk) + line_->calcHalfStoredEnergy(pk);
 }
 
 void ValveBench::derivative(const State& s, VectorView zdot) const {

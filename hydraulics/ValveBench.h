@@ -31,7 +31,13 @@ capacitance (MODEL.md §4.3, V′ = Vk0 + β·C/2 in the liquid range):
     (Vk0·κ(pk) + C/2(pk))·ṗk = q − g_leak·(pk − p0)
 
 i.e. ṗk = β/V′·q for the liquid and no leak. The valve's user port reads the
-line's inlet pressure; the line is fed with the valve's delivered flow qu − qoc. */
+line's inlet pressure; the line is fed with the valve's delivered flow qu − qoc.
+
+Energy: the bench's boundary is the valve's supply/tank ports and solenoid
+(PressureControlValve) and the leak's tank port (−p0·q_leak, "tank_work");
+the chamber stores Vk0·E(pk) + ∫₀^pk p′·C/2(p′) dp′ ("bench_chamber_fluid",
+exact for its law above) and the leak dissipates q_leak·(pk − p0)
+("bench_leak_loss"). */
 class ValveBench {
 public:
     ValveBench(const Parameters& p, PressureControlValve::Current current, const ValveBenchOptions& o = {});
@@ -57,6 +63,8 @@ public:
     /** Oil volume stored by compression in line + chamber relative to p = 0
     [m³]: both line halves and the chamber (the sensing chamber excluded). */
     double getStoredVolume(const SimTK::State& s) const;
+    /** Compression energy of the chamber and the line's lumped half [J]. */
+    double getChamberEnergy(const SimTK::State& s) const;
     void setChamberPressure(SimTK::State& s, double pk) const;
 
 private:

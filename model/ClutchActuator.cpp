@@ -43,7 +43,8 @@ ClutchActuator::ClutchActuator(Plant& plant, const Parameters& params, Pressure 
     // work done on the mechanical system from outside the account's storages.
     {
         const DiaphragmSpring* d = diaphragm_;
-        plant.addPower(EnergyChannel::Input, [d](const State& s) { return d->getLeverPower(s); });
+        plant.addPower(EnergyChannel::Exchange, [d](const State& s) { return d->getLeverPower(s); },
+                       "clutch_lever_work");
     }
 
     plateSprings_ = new ClutchPlateSprings(plate_, {c.kc, c.fc0});
@@ -54,15 +55,17 @@ ClutchActuator::ClutchActuator(Plant& plant, const Parameters& params, Pressure 
     plateFriction_ = new ActuatorFriction(plate_, {c.bc2_visc, 0.0, c.bc1_vsmooth});
     Force::Custom(plant.updForces(), plateFriction_);
     for (const ActuatorFriction* f : {pistonFriction_, plateFriction_}) {
-        plant.addPower(EnergyChannel::Damping, [f](const State& s) { return f->getViscousPower(s); });
-        plant.addPower(EnergyChannel::Friction, [f](const State& s) { return f->getCoulombPower(s); });
+        plant.addPower(EnergyChannel::Damping, [f](const State& s) { return f->getViscousPower(s); },
+                       "clutch_actuator_damping_loss");
+        plant.addPower(EnergyChannel::Friction, [f](const State& s) { return f->getCoulombPower(s); },
+                       "clutch_actuator_friction_loss");
     }
 
     pressure_ = new PistonPressure(piston_, std::move(pcp), {c.Acp});
     Force::Custom(plant.updForces(), pressure_);
     {
         const PistonPressure* f = pressure_;
-        plant.addPower(EnergyChannel::Input, [f](const State& s) { return f->getPower(s); });
+        plant.addPower(EnergyChannel::Input, [f](const State& s) { return f->getPower(s); }, "clutch_pressure_work");
     }
 
     const UnilateralContactSpec spec = contactSpec(p_, plant.getSystem());

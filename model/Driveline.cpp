@@ -110,18 +110,23 @@ State Driveline::makeInitialState() {
     State s = default_;
     s.setTime(0);
     const double we = sc_.omegaE0;
+    const int g = sc_.gear0;
+    const bool locked = sc_.clutch0 == "locked";
+    // Secondary side: the scenario's vehicle speed, else what gear g (first in
+    // neutral) gives at ωe. Main shaft: ωe through a locked clutch, else r·ωw
+    // through the engaged gear (ωe in neutral).
+    const double r = g > 0 ? gears_->getRatio(g) : gears_->getRatio(1);
+    const double ww = sc_.omegaW0 ? *sc_.omegaW0 : we / r;
+    const double wg1 = (locked || g == 0) ? we : r * ww;
     net_.setSpeed(s, E, we);
     net_.setSpeed(s, C1, we);
-    net_.setSpeed(s, C2, we);
-    net_.setSpeed(s, G1, we);
-    // In neutral the secondary side keeps the speed first gear would give.
-    const int g = sc_.gear0;
-    const double r = g > 0 ? gears_->getRatio(g) : gears_->getRatio(1);
-    net_.setSpeed(s, G2, we / r);
-    net_.setSpeed(s, W, we / r);
+    net_.setSpeed(s, C2, wg1);
+    net_.setSpeed(s, G1, wg1);
+    net_.setSpeed(s, G2, ww);
+    net_.setSpeed(s, W, ww);
     gears_->setGear(s, g);
-    if (sc_.clutch0 == "locked") clutch_->setMode(s, ClutchMode::Locked);
-    else clutch_->setMode(s, ClutchMode::SlipForward);
+    if (locked) clutch_->setMode(s, ClutchMode::Locked);
+    else clutch_->setMode(s, we >= wg1 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);  // eq. 4: slip sign
     if (actuator_) actuator_->settle(s);  // static at pcp(0): Acp·pcp = fcb(xc1) or a stop
     if (hydraulics_) {
         // Gear k engaged: piston at its engaged end on the tappet at its external
@@ -134,6 +139,15 @@ State Driveline::makeInitialState() {
         automaton_->initialize(s, g);  // after the piston is placed: arms its thresholds
     }
     if (sc_.steady) net_.settleShafts(s);
+    if (sc_.clutch0 == "open") {
+        // "open" is a clutch that transmits nothing at t = 0 (FrictionClutch::getStateName).
+        net_.getSystem().realize(s, Stage::Dynamics);
+        if (capacity(s) > 0)
+            throw InputError(sc_.origin, 0, "initial.clutch",
+                             fmt::format("an open start needs TcM = 0 at t = 0, but the inputs give TcM = {:.4g} N*m "
+                                         "(lift the plate with p_cp(0), or T_cM(0) = 0 / n_c(0) = 0)",
+                                         capacity(s)));
+    }
     if (sc_.clutch0 == "locked") {
         // Keep the lock only if the capacity holds the torque it needs.
         net_.getSystem().realize(s, Stage::Acceleration);

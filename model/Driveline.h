@@ -58,10 +58,14 @@ public:
 
     Driveline(const Parameters& params, const Scenario& scenario);
 
-    /** The initial state: speeds from the scenario (ωe; locked clutch ωc2 = ωc1;
-    gear k ωg2 = ωg1/r_k; ωw = ωg2), clutch and gear modes, the clutch
-    actuator (if any) settled statically at pcp(0), and with `steady` the
-    quasi-steady shaft twists of the inputs at t = 0. */
+    /** The initial state: speeds from the scenario (ωe = ωc1; ωg2 = ωw = the
+    scenario's omega_w, default ωe/r_k in gear k, ωe/r1 in neutral; ωc2 = ωg1
+    = ωe through a locked clutch or in neutral, else r_k·ωw), clutch mode
+    (locked, or slipping in the direction of ωc1 − ωc2) and gear mode, the
+    clutch actuator (if any) settled statically at pcp(0), and with `steady`
+    the quasi-steady shaft twists of the inputs at t = 0.
+    @throws InputError if a locked start needs more than the capacity, or an
+    `open` start has TcM > 0 at t = 0 */
     SimTK::State makeInitialState();
 
     ShaftNetwork& updNetwork() { return net_; }

@@ -2,6 +2,7 @@
 EventLog: the record of located mode changes (events.csv, MODEL.md §10). */
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,9 @@ subsystem is `clutch`, `gearbox` or `contact:<name>`. */
 struct LoggedEvent {
     double time = 0;
     std::string subsystem, from, to;
+    /// Contact impacts only: approach speed −ġ⁻ [m/s] and impulse [N·s]; NaN otherwise.
+    double speed = std::numeric_limits<double>::quiet_NaN();
+    double impulse = std::numeric_limits<double>::quiet_NaN();
 };
 
 /** Append-only log written by the event handlers. Handlers are const inside
@@ -21,6 +25,11 @@ class EventLog {
 public:
     void add(double time, std::string subsystem, std::string from, std::string to) {
         events_.push_back({time, std::move(subsystem), std::move(from), std::move(to)});
+    }
+    /** A contact impact with its approach speed [m/s] and impulse [N·s]. */
+    void add(double time, std::string subsystem, std::string from, std::string to, double speed,
+             double impulse) {
+        events_.push_back({time, std::move(subsystem), std::move(from), std::move(to), speed, impulse});
     }
     const std::vector<LoggedEvent>& getEvents() const { return events_; }
     /** Number of events whose subsystem equals `subsystem`. */

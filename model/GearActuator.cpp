@@ -22,6 +22,12 @@ const char* GearActuatorSpec::contactName(int c) {
     return n[c];
 }
 
+GearActuatorSpec GearActuatorSpec::from(const ActuatorParams& a) {
+    // Parameters::validate admits only these two names.
+    return from(a, a.stop_law == "compliant" ? UnilateralContactSpec::Law::Compliant
+                                             : UnilateralContactSpec::Law::Rigid);
+}
+
 GearActuatorSpec GearActuatorSpec::from(const ActuatorParams& a, UnilateralContactSpec::Law law) {
     GearActuatorSpec g;
     for (auto& c : g.contacts) {

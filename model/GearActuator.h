@@ -40,8 +40,9 @@ struct GearActuatorSpec {
 
     /** Every contact from the parameter file (actuator.restitution,
     capture_speed, stop_stiffness, stop_damping) with the given law. */
-    static GearActuatorSpec from(const ActuatorParams& a,
-                                 UnilateralContactSpec::Law law = UnilateralContactSpec::Law::Rigid);
+    static GearActuatorSpec from(const ActuatorParams& a, UnilateralContactSpec::Law law);
+    /** As above with the law of actuator.stop_law (rigid | compliant). */
+    static GearActuatorSpec from(const ActuatorParams& a);
     /** Sets one contact's law (keeping its parameters). */
     GearActuatorSpec& setLaw(int contact, UnilateralContactSpec::Law law) {
         contacts.at(contact).law = law;

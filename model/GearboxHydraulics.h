@@ -35,7 +35,13 @@ struct GearboxHydraulicsSpec {
     chamber k:  inflow ← line k's flow q_k; V′_k = V_k + β·C/2 with C/2 the
                 line's getHalfCapacitance()
 All in one Plant; the oil is one OilModel (its closed-form log-density is the
-chambers' ChamberOil). */
+chambers' ChamberOil).
+
+Energy: the circuit's boundary is the valves' supply and tank ports and
+solenoids; the valve → line and line → chamber port powers are internal
+(booked by neither side), so the plant's account sees supply work in, and
+the stores and losses of spools, lines, chambers and the bodies the oil
+drives (PressureControlValve, Pipeline, ActuatorChambers). */
 class GearboxHydraulics {
 public:
     using Current = PressureControlValve::Current;

@@ -3,13 +3,31 @@
 #include "model/SimTKUsing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
 namespace amt {
 
 namespace {
-constexpr int kChannels = int(EnergyChannel::Hydraulic) + 1;  // + 1 slot for impulses
+constexpr int kChannels = int(EnergyChannel::Exchange) + 1;
+}
+
+double EnergyAccount::residual(const EnergyAccount& e0) const {
+    return (inputWork - e0.inputWork) - (stored() - e0.stored()) - (dissipated() - e0.dissipated());
+}
+
+double EnergyAccount::throughput(const EnergyAccount& e0) const {
+    double sum = 0;
+    for (std::size_t i = 0; i < terms.size(); ++i)
+        if (terms[i].kind != EnergyTerm::Kind::Store)
+            sum += std::abs(terms[i].value - (i < e0.terms.size() ? e0.terms[i].value : 0.0));
+    return sum;
+}
+
+double EnergyAccount::relativeResidual(const EnergyAccount& e0) const {
+    const double d = throughput(e0);
+    return d > 0 ? std::abs(residual(e0)) / d : 0.0;
 }
 
 /** Stops the integrator at input discontinuities (no-op handler). */
@@ -28,25 +46,51 @@ private:
     const std::vector<double>& times_;
 };
 
-Plant::Plant(double energyScale) : matter_(system_), forces_(system_), aux_(system_) {
+Plant::Plant(double energyScale)
+    : matter_(system_), forces_(system_), aux_(system_), energyScale_(energyScale) {
     system_.setUseUniformBackground(true);
-    energyFirst_ = aux_.addZBlock("energy", Vector(kChannels + 1, 0.0),
-                                  Vector(kChannels + 1, energyScale),
-                                  [this](const State& s, VectorView zdot) { energyDerivative(s, zdot); });
+    // The unlabelled impulse integral: its Z index is handed out before
+    // finalize (FrictionClutch, GearPair), so it is allocated now.
+    impulseSlot_ = aux_.addZBlock("energy.impulse", Vector(1, 0.0), Vector(1, energyScale),
+                                  [](const State&, VectorView zdot) { zdot[0] = 0; });
 }
 
 void Plant::requireOpen(const char* what) const {
     if (finalized_) throw std::logic_error(std::string("Plant: ") + what + " after finalize()");
 }
 
-void Plant::addPower(EnergyChannel channel, StateFunction power) {
-    requireOpen("addPower");
-    powers_.emplace_back(channel, std::move(power));
+int Plant::termFor(EnergyTerm::Kind kind, EnergyChannel channel, const std::string& label) {
+    for (std::size_t i = 0; i < integrals_.size(); ++i)
+        if (integrals_[i].kind == kind && integrals_[i].channel == channel && integrals_[i].label == label)
+            return int(i);
+    EnergyTerm t;
+    t.label = label;
+    t.kind = kind;
+    t.channel = channel;
+    integrals_.push_back(t);
+    return int(integrals_.size()) - 1;
 }
 
-void Plant::addFluidEnergy(StateFunction energy) {
-    requireOpen("addFluidEnergy");
-    fluid_.push_back(std::move(energy));
+void Plant::addPower(EnergyChannel channel, StateFunction power, const std::string& label) {
+    requireOpen("addPower");
+    powers_.emplace_back(termFor(EnergyTerm::Kind::Power, channel, label), std::move(power));
+}
+
+void Plant::addStoredEnergy(EnergyStore store, StateFunction energy, const std::string& label) {
+    requireOpen("addStoredEnergy");
+    stores_.push_back({store, std::move(energy), label});
+}
+
+int Plant::addImpulseTerm(const std::string& label) {
+    requireOpen("addImpulseTerm");
+    return termFor(EnergyTerm::Kind::Impulse, EnergyChannel::Input, label);
+}
+
+void Plant::bookImpulseLoss(State& s, int handle, double energy) const {
+    if (!finalized_ || handle < 0 || handle >= int(integrals_.size()) ||
+        integrals_[handle].kind != EnergyTerm::Kind::Impulse)
+        throw std::logic_error("Plant::bookImpulseLoss: no such impulse term");
+    aux_.updZ(s)[energyFirst_ + handle] += energy;
 }
 
 void Plant::addBreakpoints(const std::vector<double>& times) {
@@ -94,6 +138,10 @@ int Plant::restoreConsistency(State& s, double tol) const {
 State Plant::finalize() {
     requireOpen("finalize");
     if (!breakpoints_.empty()) system_.addEventHandler(new Breakpoints(breakpoints_));
+    const int n = int(integrals_.size());
+    if (n > 0)
+        energyFirst_ = aux_.addZBlock("energy", Vector(n, 0.0), Vector(n, energyScale_),
+                                      [this](const State& s, VectorView zdot) { energyDerivative(s, zdot); });
     finalized_ = true;
     State s = system_.realizeTopology();
     system_.realizeModel(s);
@@ -102,7 +150,7 @@ State Plant::finalize() {
 
 void Plant::energyDerivative(const State& s, VectorView zdot) const {
     for (int i = 0; i < zdot.size(); ++i) zdot[i] = 0;
-    for (const auto& [channel, power] : powers_) zdot[int(channel)] += power(s);
+    for (const auto& [term, power] : powers_) zdot[term] += power(s);
 }
 
 EnergyAccount Plant::getEnergy(const State& s) const {
@@ -110,14 +158,46 @@ EnergyAccount Plant::getEnergy(const State& s) const {
     EnergyAccount e;
     e.kinetic = system_.calcKineticEnergy(s);
     e.elastic = system_.calcPotentialEnergy(s);
-    for (const auto& f : fluid_) e.fluid += f(s);
-    const VectorView z = aux_.getZBlock(s, energyFirst_, kChannels + 1);
-    e.inputWork = z[int(EnergyChannel::Input)];
-    e.dampingLoss = z[int(EnergyChannel::Damping)];
-    e.clutchLoss = z[int(EnergyChannel::ClutchSlip)];
-    e.frictionLoss = z[int(EnergyChannel::Friction)];
-    e.hydraulicLoss = z[int(EnergyChannel::Hydraulic)];
-    e.impulseLoss = z[kChannels];
+    e.impulseLoss = aux_.getZ(s)[impulseSlot_];
+    {
+        EnergyTerm t;
+        t.kind = EnergyTerm::Kind::Impulse;
+        t.value = e.impulseLoss;
+        e.terms.push_back(t);
+    }
+    const VectorView z = energyFirst_ >= 0 ? aux_.getZBlock(s, energyFirst_, int(integrals_.size()))
+                                           : aux_.getZBlock(s, 0, 0);
+    std::array<double, kChannels> channel{};
+    for (std::size_t i = 0; i < integrals_.size(); ++i) {
+        EnergyTerm t = integrals_[i];
+        t.value = z[int(i)];
+        if (t.kind == EnergyTerm::Kind::Impulse) e.impulseLoss += t.value;
+        else channel[int(t.channel)] += t.value;
+        e.terms.push_back(t);
+    }
+    e.boundaryWork = channel[int(EnergyChannel::Input)];
+    e.exchangeWork = channel[int(EnergyChannel::Exchange)];
+    e.inputWork = e.boundaryWork + e.exchangeWork;
+    e.dampingLoss = channel[int(EnergyChannel::Damping)];
+    e.clutchLoss = channel[int(EnergyChannel::ClutchSlip)];
+    e.frictionLoss = channel[int(EnergyChannel::Friction)];
+    e.hydraulicLoss = channel[int(EnergyChannel::Hydraulic)];
+    for (const Store& st : stores_) {
+        const double v = st.energy(s);
+        (st.store == EnergyStore::Kinetic ? e.kinetic : st.store == EnergyStore::Elastic ? e.elastic : e.fluid) += v;
+        auto it = std::find_if(e.terms.begin(), e.terms.end(), [&](const EnergyTerm& t) {
+            return t.kind == EnergyTerm::Kind::Store && t.store == st.store && t.label == st.label;
+        });
+        if (it == e.terms.end()) {
+            EnergyTerm t;
+            t.label = st.label;
+            t.kind = EnergyTerm::Kind::Store;
+            t.store = st.store;
+            e.terms.push_back(t);
+            it = e.terms.end() - 1;
+        }
+        it->value += v;
+    }
     return e;
 }
 

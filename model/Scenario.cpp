@@ -1,11 +1,13 @@
 #include "model/Scenario.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <limits>
 #include <set>
+#include <tuple>
 
 namespace amt {
 
@@ -77,7 +79,8 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
     if (!n.IsDefined() || n.IsNull())
         throw InputError(file, e.line, "initial", "expected a map {engine_speed_rpm | omega_e, gear, clutch}, got nothing");
     if (!n.IsMap()) throw InputError(file, valueLine(e), "initial", "expected a map, got " + describe(n));
-    static const std::vector<std::string> allowed{"engine_speed_rpm", "omega_e", "gear", "clutch", "steady"};
+    static const std::vector<std::string> allowed{"engine_speed_rpm", "omega_e", "omega_w", "gear", "clutch",
+                                                  "steady"};
     const auto m = entries(n, allowed, file, "initial", "initial-state key");
 
     const bool rpm = m.count("engine_speed_rpm") != 0;
@@ -118,6 +121,19 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
                              "unknown clutch state '" + st + "'" + detail::didYouMean(st, states) +
                                  "; expected locked | slipping | open");
         s.clutch0 = st;
+    }
+
+    if (m.count("omega_w")) {
+        const Entry& we = m.at("omega_w");
+        const double v = detail::toNumber(we.value, file, valueLine(we), "initial.omega_w");
+        if (v < 0)
+            throw InputError(file, valueLine(we), "initial.omega_w", "vehicle speed must be >= 0 rad/s, got " + fmtNum(v));
+        // Locked clutch and an engaged gear tie every speed to ωe (MODEL.md §1).
+        if (s.clutch0 == "locked" && s.gear0 != 0)
+            throw InputError(file, valueLine(we), "initial.omega_w",
+                             "with the clutch locked and a gear engaged omega_w = omega_e/r_gear is implied; "
+                             "give omega_w only for a slipping or open clutch or in neutral");
+        s.omegaW0 = v;
     }
 
     if (m.count("steady")) {
@@ -163,6 +179,205 @@ Table1D parseInput(const std::string& name, const Entry& e, const std::string& f
     return Table1D(r.x, r.y);
 }
 
+/// A string scalar (a name or a state), non-empty.
+std::string word(const YAML::Node& n, const std::string& file, int line, const std::string& key) {
+    if (!n.IsDefined() || n.IsNull() || !n.IsScalar() || n.Scalar().empty())
+        throw InputError(file, n.IsDefined() && lineOf(n) > 0 ? lineOf(n) : line, key,
+                         "expected a name, got " + describe(n));
+    return n.Scalar();
+}
+
+/// [t0, t1] with 0 <= t0 <= t1 <= duration.
+std::pair<double, double> timeWindow(const Entry& e, const std::string& file, const std::string& key,
+                                     double duration) {
+    const int line = valueLine(e);
+    if (!e.value.IsDefined() || !e.value.IsSequence() || e.value.size() != 2)
+        throw InputError(file, line, key, "expected a time window [t0, t1] in s, got " + describe(e.value));
+    const double t0 = detail::toNumber(e.value[0], file, line, key, "t0");
+    const double t1 = detail::toNumber(e.value[1], file, line, key, "t1");
+    if (!(0 <= t0 && t0 <= t1 && t1 <= duration))
+        throw InputError(file, line, key,
+                         fmt::format("window [{}, {}] s must satisfy 0 <= t0 <= t1 <= duration = {} s", fmtNum(t0),
+                                     fmtNum(t1), fmtNum(duration)));
+    return {t0, t1};
+}
+
+/// {subsystem, from?, to?} of an event or count check.
+void eventPattern(const Entry& e, const std::string& file, const std::string& key, ScenarioCheck& c) {
+    if (!e.value.IsDefined() || !e.value.IsMap())
+        throw InputError(file, valueLine(e), key, "expected a map {subsystem, from, to}, got " + describe(e.value));
+    const auto m = entries(e.value, {"subsystem", "from", "to"}, file, key, "event key");
+    if (!m.count("subsystem"))
+        throw InputError(file, valueLine(e), key + ".subsystem",
+                         "missing: the event subsystem (clutch, gearbox or contact:<name>)");
+    c.subsystem = word(m.at("subsystem").value, file, valueLine(m.at("subsystem")), key + ".subsystem");
+    if (m.count("from")) c.from = word(m.at("from").value, file, valueLine(m.at("from")), key + ".from");
+    if (m.count("to")) c.to = word(m.at("to").value, file, valueLine(m.at("to")), key + ".to");
+}
+
+/// A quantity: a signal name, or {a, b, factor} for a − factor·b.
+void quantity(const Entry& e, const std::string& file, const std::string& key, bool needsB, ScenarioCheck& c) {
+    if (!needsB && e.value.IsDefined() && e.value.IsScalar()) {
+        c.a = word(e.value, file, valueLine(e), key);
+        return;
+    }
+    if (!e.value.IsDefined() || !e.value.IsMap())
+        throw InputError(file, valueLine(e), key,
+                         std::string(needsB ? "expected a map {a, b, factor}"
+                                            : "expected a signal name or {a, b, factor}") +
+                             ", got " + describe(e.value));
+    const auto m = entries(e.value, {"a", "b", "factor"}, file, key, "quantity key");
+    for (const char* k : {"a", "b"})
+        if (!m.count(k) && (needsB || std::string(k) == "a"))
+            throw InputError(file, valueLine(e), key + "." + k, "missing: a signal name (MODEL.md §9)");
+    c.a = word(m.at("a").value, file, valueLine(m.at("a")), key + ".a");
+    if (m.count("b")) c.b = word(m.at("b").value, file, valueLine(m.at("b")), key + ".b");
+    if (m.count("factor")) {
+        const Entry& f = m.at("factor");
+        if (c.b.empty()) throw InputError(file, valueLine(f), key + ".factor", "a factor needs a signal b to multiply");
+        const std::string k = f.value.IsDefined() && f.value.IsScalar() ? f.value.Scalar() : "";
+        if (!k.empty() && std::isalpha(static_cast<unsigned char>(k[0]))) {  // a parameter key, e.g. gearbox.r2
+            const ParamInfo* pi = Parameters::info(k);
+            std::vector<std::string> known;
+            for (const ParamInfo& q : Parameters::registry())
+                if (q.type == ParamInfo::Type::Scalar) known.push_back(q.key);
+            if (!pi || pi->type != ParamInfo::Type::Scalar)
+                throw InputError(file, valueLine(f), key + ".factor",
+                                 (pi ? "parameter '" + k + "' is not a number" : "unknown parameter key '" + k + "'") +
+                                     detail::didYouMean(k, known) + "; give a number or a scalar parameter key");
+            c.factorKey = k;
+        } else {
+            c.factor = detail::toNumber(f.value, file, valueLine(f), key + ".factor");
+        }
+    }
+}
+
+/// range: [lo, hi], or below: / above:.
+void bounds(const std::map<std::string, Entry>& m, const std::string& file, const std::string& key, int line,
+            ScenarioCheck& c) {
+    const bool range = m.count("range"), below = m.count("below"), above = m.count("above");
+    if (!range && !below && !above)
+        throw InputError(file, line, key + ".range", "missing: the accepted values, range: [lo, hi] or below: / above:");
+    if (range && (below || above))
+        throw InputError(file, m.at(below ? "below" : "above").line, key + (below ? ".below" : ".above"),
+                         "give either range or below/above, not both");
+    if (range) {
+        const Entry& r = m.at("range");
+        const int l = valueLine(r);
+        if (!r.value.IsDefined() || !r.value.IsSequence() || r.value.size() != 2)
+            throw InputError(file, l, key + ".range", "expected [lo, hi], got " + describe(r.value));
+        c.lo = detail::toNumber(r.value[0], file, l, key + ".range", "lo");
+        c.hi = detail::toNumber(r.value[1], file, l, key + ".range", "hi");
+        if (!(c.lo <= c.hi))
+            throw InputError(file, l, key + ".range",
+                             "lo = " + fmtNum(c.lo) + " must not exceed hi = " + fmtNum(c.hi));
+    }
+    if (below) c.hi = detail::toNumber(m.at("below").value, file, valueLine(m.at("below")), key + ".below");
+    if (above) c.lo = detail::toNumber(m.at("above").value, file, valueLine(m.at("above")), key + ".above");
+    if (below && above && !(c.lo <= c.hi))
+        throw InputError(file, m.at("below").line, key + ".below",
+                         "above = " + fmtNum(c.lo) + " must not exceed below = " + fmtNum(c.hi));
+}
+
+ScenarioCheck parseCheck(const YAML::Node& n, int index, const std::string& file, double duration) {
+    ScenarioCheck c;
+    c.key = fmt::format("checks[{}]", index);
+    c.line = lineOf(n);
+    const std::string& key = c.key;
+    if (!n.IsMap()) throw InputError(file, c.line, key, "expected a map with one check kind, got " + describe(n));
+    static const std::vector<std::string> kinds = [] {
+        std::vector<std::string> k;
+        for (int i = 0; i <= int(ScenarioCheck::Kind::Final); ++i)
+            k.push_back(ScenarioCheck::kindName(ScenarioCheck::Kind(i)));
+        return k;
+    }();
+    static const std::vector<std::string> allowed{"name",   "event", "count",  "value", "max",   "min",
+                                                  "difference", "oscillation", "final", "window", "at",
+                                                  "range",  "below", "above",  "measure", "equals"};
+    const auto m = entries(n, allowed, file, key, "check key");
+    std::string kind;
+    for (const std::string& k : kinds)
+        if (m.count(k)) {
+            if (!kind.empty())
+                throw InputError(file, m.at(k).line, key + "." + k,
+                                 "one kind per check, got both " + kind + " and " + k);
+            kind = k;
+        }
+    if (kind.empty())
+        throw InputError(file, c.line, key, "missing: the check kind, one of event, count, value, max, min, "
+                                            "difference, oscillation, final");
+    c.kind = ScenarioCheck::Kind(std::find(kinds.begin(), kinds.end(), kind) - kinds.begin());
+    c.name = m.count("name") ? toText(m.at("name"), file, key + ".name") : "";
+    if (c.name.empty()) c.name = fmt::format("{} {}", kind, index);
+
+    // Keys each kind needs and accepts besides name and the kind itself.
+    using K = ScenarioCheck::Kind;
+    std::vector<std::string> needs, takes;
+    switch (c.kind) {
+    case K::Event: needs = {"window"}; break;
+    case K::Count: takes = {"range", "below", "above"}; break;
+    case K::Value: needs = {"at"}; takes = {"range", "below", "above"}; break;
+    case K::Max:
+    case K::Min: needs = {"window"}; takes = {"range", "below", "above"}; break;
+    case K::Difference: needs = {"below"}; takes = {"at", "window"}; break;
+    case K::Oscillation: needs = {"window", "measure"}; takes = {"range", "below", "above"}; break;
+    case K::Final: needs = {"equals"}; break;
+    }
+    for (const auto& [k, e] : m) {
+        if (k == "name" || k == kind) continue;
+        if (std::find(needs.begin(), needs.end(), k) == needs.end() &&
+            std::find(takes.begin(), takes.end(), k) == takes.end())
+            throw InputError(file, e.line, key + "." + k, "does not apply to a check of kind " + kind);
+    }
+    for (const std::string& k : needs)
+        if (!m.count(k)) throw InputError(file, c.line, key + "." + k, "missing: a " + kind + " check needs " + k);
+
+    const Entry& body = m.at(kind);
+    const std::string bodyKey = key + "." + kind;
+    switch (c.kind) {
+    case K::Event:
+    case K::Count: eventPattern(body, file, bodyKey, c); break;
+    case K::Final: {
+        c.a = word(body.value, file, valueLine(body), bodyKey);
+        if (c.a != "gear_state" && c.a != "clutch_state")
+            throw InputError(file, valueLine(body), bodyKey,
+                             "a final check compares a discrete signal: gear_state or clutch_state, got '" + c.a + "'");
+        c.equals = word(m.at("equals").value, file, valueLine(m.at("equals")), key + ".equals");
+        break;
+    }
+    default: quantity(body, file, bodyKey, c.kind == K::Difference, c); break;
+    }
+    if (m.count("window")) std::tie(c.t0, c.t1) = timeWindow(m.at("window"), file, key + ".window", duration);
+    if (m.count("at")) {
+        const Entry& e = m.at("at");
+        const double t = detail::toNumber(e.value, file, valueLine(e), key + ".at");
+        if (!(0 <= t && t <= duration))
+            throw InputError(file, valueLine(e), key + ".at",
+                             "time " + fmtNum(t) + " s must lie in [0, duration = " + fmtNum(duration) + "] s");
+        c.at = t;
+    }
+    if (c.kind == K::Difference && m.count("at") == m.count("window"))
+        throw InputError(file, c.line, key + ".at", "a difference check needs exactly one of at (a time) and window");
+    if (c.kind == K::Event) {
+        c.lo = c.t0;
+        c.hi = c.t1;
+    } else if (c.kind == K::Difference) {
+        c.hi = detail::toNumber(m.at("below").value, file, valueLine(m.at("below")), key + ".below");
+        if (!(c.hi > 0)) throw InputError(file, valueLine(m.at("below")), key + ".below", "bound must be > 0");
+    } else if (c.kind != K::Final) {
+        bounds(m, file, key, c.line, c);
+    }
+    if (c.kind == K::Oscillation) {
+        static const std::vector<std::string> measures{"frequency", "damping", "amplitude"};
+        c.measure = word(m.at("measure").value, file, valueLine(m.at("measure")), key + ".measure");
+        if (std::find(measures.begin(), measures.end(), c.measure) == measures.end())
+            throw InputError(file, valueLine(m.at("measure")), key + ".measure",
+                             "unknown measure '" + c.measure + "'" + detail::didYouMean(c.measure, measures) +
+                                 "; expected frequency, damping or amplitude");
+    }
+    return c;
+}
+
 Scenario parse(const YAML::Node& root, const std::string& file) {
     Scenario s;
     s.origin = file;
@@ -170,8 +385,9 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
         throw InputError(file, 0, "", "scenario is empty: it needs at least duration and initial");
     if (!root.IsMap()) throw InputError(file, lineOf(root), "", "expected a map of scenario keys, got " + describe(root));
 
-    static const std::vector<std::string> allowed{"name",   "description",   "duration",  "output_dt",
-                                                  "initial", "inputs", "gear_schedule", "parameters"};
+    static const std::vector<std::string> allowed{"name",    "description", "duration",      "output_dt",
+                                                  "initial", "inputs",      "gear_schedule", "parameters",
+                                                  "checks"};
     const auto m = entries(root, allowed, file, "", "scenario key");
 
     if (m.count("name")) {
@@ -237,10 +453,25 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
             s.parameterOverrides = pe.value;
         }
     }
+
+    if (m.count("checks")) {
+        const Entry& ce = m.at("checks");
+        if (ce.value.IsDefined() && !ce.value.IsNull()) {
+            if (!ce.value.IsSequence())
+                throw InputError(file, valueLine(ce), "checks", "expected a list of checks, got " + describe(ce.value));
+            for (std::size_t i = 0; i < ce.value.size(); ++i)
+                s.checks.push_back(parseCheck(ce.value[i], int(i) + 1, file, s.duration));
+        }
+    }
     return s;
 }
 
 }  // namespace
+
+const char* ScenarioCheck::kindName(Kind k) {
+    static const char* names[] = {"event", "count", "value", "max", "min", "difference", "oscillation", "final"};
+    return names[int(k)];
+}
 
 const std::vector<std::string>& Scenario::knownInputs() {
     static const std::vector<std::string> n{"T_e", "T_w", "T_cM", "n_c", "p_cp", "i_1", "i_2", "rank"};

@@ -11,6 +11,46 @@ currents), read from a YAML file:
       T_w: 20                                    # a number is a constant
     gear_schedule: [[0.1, 0], [0.2, 2]]          # (t, gear) while no automaton exists
     parameters: {drivetrain: {kcg: 3000}}        # overrides, parameter-file format
+    checks: [...]                                # acceptance, see below
+
+`initial:` keys: engine_speed_rpm (rpm) or omega_e (rad/s), one of them;
+gear 0..6; clutch locked | slipping | open; steady (default true); and
+optionally omega_w (rad/s, the vehicle speed referred to the secondary shaft,
+MODEL.md §1; default ωe/r_gear, or ωe/r1 in neutral) for a clutch that is not
+locked or a box in neutral, e.g. a standing start `omega_w: 0`. With the
+clutch locked and a gear engaged the speeds are tied and omega_w is an error.
+
+`checks:` is a list of acceptance checks that `amtsim simulate` evaluates on
+the run (model/ScenarioChecks) and reports in summary.json. Each check is a
+map with an optional `name` and exactly one kind key:
+
+    - name: first gear out                      # default: "<kind> <n>"
+      event: {subsystem: gearbox, from: Disengagement1, to: Neutral}
+      window: [0.085, 0.115]       # s: a matching event lies in [t0, t1]
+    - count: {subsystem: clutch}   # from/to optional, as for event
+      range: [1, 4]                # number of matching events in the run
+    - value: omega_e               # a signal (MODEL.md §9 name) ...
+      at: 0.6                      # s, linear between samples
+      range: [300, 330]            # accepted [lo, hi]; or below: / above:
+    - max: x_p                     # max / min over a window
+      window: [0.2, 0.6]
+      below: 0.0125
+    - difference: {a: omega_e, b: omega_w, factor: gearbox.r2}
+      at: 0.6                      # |a − factor·b| at a time, or its max
+      below: 1.0                   #   over window: [t0, t1]
+    - oscillation: {a: omega_e, b: omega_w, factor: gearbox.r2}
+      measure: frequency           # frequency [Hz] | damping [-] | amplitude
+      window: [0.05, 0.4]          #   (half the largest swing, signal units)
+      range: [8, 12]
+    - final: gear_state            # gear_state | clutch_state at the end
+      equals: Engaged2
+
+A quantity (value, max, min, oscillation) is a signal name or a map
+{a, b, factor} meaning a − factor·b; factor is a number or a parameter key
+(default 1). Bounds are inclusive: `range: [lo, hi]`, or `below:` and/or
+`above:`. Times lie in [0, duration]. Signal names are checked against the
+run's trace when the checks are evaluated (which signals exist depends on
+the inputs), all else when the file is read.
 
 Every error is an InputError naming file, line, key and rule. */
 #pragma once
@@ -19,6 +59,7 @@ Every error is an InputError naming file, line, key and rule. */
 #include "model/Parameters.h"
 #include "model/Table.h"
 
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -27,6 +68,31 @@ Every error is an InputError naming file, line, key and rule. */
 #include <yaml-cpp/yaml.h>
 
 namespace amt {
+
+/** One entry of a scenario's `checks:` block, as parsed (see the file
+comment for the format); model/ScenarioChecks evaluates it on a run. */
+struct ScenarioCheck {
+    enum class Kind { Event, Count, Value, Max, Min, Difference, Oscillation, Final };
+    Kind kind = Kind::Value;
+    std::string name;     ///< label in summary.json (default "<kind> <n>")
+    std::string key;      ///< "checks[n]" (1-based), for messages
+    int line = 0;         ///< line of the check in the file; 0 if unknown
+    /// Event, Count: subsystem (`clutch`, `gearbox`, `contact:<name>`); from/to empty match any state.
+    std::string subsystem, from, to;
+    /// Value, Max, Min, Difference, Oscillation: the quantity a − factor·b (b empty: a alone).
+    std::string a, b;
+    double factor = 1.0;    ///< [-] multiplies b, unless factorKey is set
+    std::string factorKey;  ///< parameter key whose value is the factor (e.g. gearbox.r2)
+    std::optional<double> at;     ///< evaluation time [s] (Value; Difference without window)
+    double t0 = 0.0, t1 = 0.0;    ///< window [s] (Event, Max, Min, Oscillation; Difference with window)
+    /// Oscillation: `frequency` [Hz], `damping` (ratio ζ [-]) or `amplitude` (units of the quantity).
+    std::string measure;
+    double lo = -HUGE_VAL, hi = HUGE_VAL;  ///< accepted values, inclusive (event: the window)
+    std::string equals;                    ///< Final: the expected discrete state name
+
+    /// "event", "count", "value", "max", "min", "difference", "oscillation" or "final".
+    static const char* kindName(Kind k);
+};
 
 struct Scenario {
     std::string name;                  ///< scenario name (defaults to the file's stem)
@@ -37,6 +103,8 @@ struct Scenario {
     int gear0 = 0;                     ///< initial gear, 0 = neutral, 1..6
     std::string clutch0 = "locked";    ///< initial clutch state: locked | slipping | open
     bool steady = true;                ///< start from the steady state of the inputs at t = 0
+    /// Initial vehicle speed referred to the secondary shaft [rad/s]; unset: ωe/r (see the file comment).
+    std::optional<double> omegaW0;
     /** Input time tables by name (see knownInputs()); units: T_e, T_w, T_cM in
         N·m, n_c in N, p_cp in Pa, i_1, i_2 in A, rank dimensionless; time in s.
         Held constant after the last row. */
@@ -45,6 +113,8 @@ struct Scenario {
     std::vector<std::pair<double, int>> gearSchedule;
     /// The `parameters:` block as parsed (null if absent); marks point into the file.
     YAML::Node parameterOverrides;
+    /// The `checks:` block, in file order (empty if absent).
+    std::vector<ScenarioCheck> checks;
     /// File path or origin label the scenario came from (for error messages).
     std::string origin;
 

@@ -2,6 +2,7 @@
 
 #include "model/OutputFiles.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace amt {
@@ -17,30 +18,82 @@ SolverOptions solverOptionsFrom(const Parameters& p, const Scenario& sc) {
 }
 
 namespace {
+const char* channelName(EnergyChannel c) {
+    switch (c) {
+        case EnergyChannel::Input: return "input";
+        case EnergyChannel::Damping: return "damping";
+        case EnergyChannel::ClutchSlip: return "clutch_slip";
+        case EnergyChannel::Friction: return "friction";
+        case EnergyChannel::Hydraulic: return "hydraulic";
+        case EnergyChannel::Exchange: return "exchange";
+    }
+    return "other";
+}
+
+/** The "energy" block of summary.json (see ScenarioRun.h): the totals, every
+labelled term, the boundary and the residual relative to the throughput. */
 nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
     const double stored = e1.stored() - e0.stored();
-    const double residual = e1.inputWork - stored - e1.dissipated();
-    const double scale = std::max({std::abs(e1.inputWork), std::abs(stored), e1.dissipated(), 1e-300});
-    return {{"input_work_J", e1.inputWork},
-            {"stored_change_J", stored},
-            {"kinetic_initial_J", e0.kinetic},
-            {"kinetic_final_J", e1.kinetic},
-            {"elastic_initial_J", e0.elastic},
-            {"elastic_final_J", e1.elastic},
-            {"fluid_initial_J", e0.fluid},
-            {"fluid_final_J", e1.fluid},
-            {"damping_loss_J", e1.dampingLoss},
-            {"clutch_slip_loss_J", e1.clutchLoss},
-            {"friction_loss_J", e1.frictionLoss},
-            {"hydraulic_loss_J", e1.hydraulicLoss},
-            {"impulse_loss_J", e1.impulseLoss},
-            {"residual_J", residual},
-            {"relative_residual", std::abs(residual) / scale}};
+    const double residual = e1.residual(e0);
+    nlohmann::json j = {{"input_work_J", e1.inputWork},
+                        {"boundary_work_J", e1.boundaryWork},
+                        {"exchange_work_J", e1.exchangeWork},
+                        {"stored_change_J", stored},
+                        {"kinetic_initial_J", e0.kinetic},
+                        {"kinetic_final_J", e1.kinetic},
+                        {"elastic_initial_J", e0.elastic},
+                        {"elastic_final_J", e1.elastic},
+                        {"fluid_initial_J", e0.fluid},
+                        {"fluid_final_J", e1.fluid},
+                        {"damping_loss_J", e1.dampingLoss},
+                        {"clutch_slip_loss_J", e1.clutchLoss},
+                        {"friction_loss_J", e1.frictionLoss},
+                        {"hydraulic_loss_J", e1.hydraulicLoss},
+                        {"impulse_loss_J", e1.impulseLoss},
+                        {"throughput_J", e1.throughput(e0)},
+                        {"residual_J", residual},
+                        {"relative_residual", e1.relativeResidual(e0)}};
+    // The breakdown: a labelled term as "<label>_J" (stores: _initial_J and
+    // _final_J); a channel's unlabelled rest as "<channel>_other_J" when the
+    // channel also has labelled terms (else its total above is that rest).
+    std::string inputs, exchange;
+    for (std::size_t i = 0; i < e1.terms.size(); ++i) {
+        const EnergyTerm& t = e1.terms[i];
+        const double v0 = i < e0.terms.size() ? e0.terms[i].value : 0.0;
+        if (t.kind == EnergyTerm::Kind::Store) {
+            if (t.label.empty()) continue;
+            j[t.label + "_initial_J"] = v0;
+            j[t.label + "_final_J"] = t.value;
+            continue;
+        }
+        std::string key = t.label;
+        if (key.empty()) {
+            const bool labelledSibling = std::any_of(e1.terms.begin(), e1.terms.end(), [&](const EnergyTerm& u) {
+                return !u.label.empty() && u.kind == t.kind && (t.kind == EnergyTerm::Kind::Impulse || u.channel == t.channel);
+            });
+            if (!labelledSibling) continue;
+            key = t.kind == EnergyTerm::Kind::Impulse ? "impulse_other" : std::string(channelName(t.channel)) + "_other";
+        }
+        j[key + "_J"] = t.value - v0;
+        if (t.kind == EnergyTerm::Kind::Power && t.channel == EnergyChannel::Input)
+            inputs += (inputs.empty() ? "" : ", ") + key;
+        if (t.kind == EnergyTerm::Kind::Power && t.channel == EnergyChannel::Exchange)
+            exchange += (exchange.empty() ? "" : ", ") + key;
+    }
+    j["boundary"] =
+        "inputs = work across the plant boundary only (" + (inputs.empty() ? std::string("input") : inputs) +
+        "): engine and load torques, imposed pressures on pistons, valve supply/tank ports ps*q_s - p0*q_t and "
+        "solenoid forces kf*|i|*v_v; ports between elements (valve -> line -> chamber, oil -> piston) are "
+        "internal; exchange = work the model's equations create without a store or loss (" +
+        (exchange.empty() ? std::string("none") : exchange) +
+        "), counted in input_work_J; residual = input_work - stored_change - losses; relative_residual = "
+        "|residual| / throughput, throughput = sum of |work| of every input, exchange, loss and impulse term";
+    return j;
 }
 } // namespace
 
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
-                              const Simulation::Progress& progress) {
+                              const Simulation::Progress& progress, const std::vector<double>& sampleTimes) {
     Driveline dl(p, sc);
     SimTK::State s = dl.makeInitialState();
     ScenarioRunResult r;
@@ -50,7 +103,8 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
     Simulation sim(dl.getNetwork().getSystem(), opt);
     sim.setModeDescriber([&dl](const SimTK::State& st) { return dl.describeMode(st); });
     if (progress) sim.setProgress(progress);
-    r.stats = sim.run(s, sc.duration, [&r](const SimTK::State& st) { r.trace.sample(st); });
+    const auto sampler = [&r](const SimTK::State& st) { r.trace.sample(st); };
+    r.stats = sampleTimes.empty() ? sim.run(s, sc.duration, sampler) : sim.runAt(s, sampleTimes, sampler);
     r.finalEnergy = dl.getNetwork().getEnergy(s);
     r.events = dl.getNetwork().getEventLog();
 
@@ -71,6 +125,7 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
           {"projections", r.stats.projections},
           {"error_test_failures", r.stats.errorTestFailures},
           {"convergence_failures", r.stats.convergenceFailures},
+          {"newton_iterations", r.stats.newtonIterations},
           {"wall_time_s", r.stats.wallSeconds},
           {"real_time_factor", r.stats.realTimeFactor()}}},
         {"events",
@@ -82,6 +137,10 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
         {"final", fin},
         {"samples", r.trace.getNumRows()},
     };
+    if (!sampleTimes.empty()) {
+        r.summary["duration_s"] = sampleTimes.back();
+        r.summary["sampling"] = "given";
+    }
     return r;
 }
 

@@ -20,7 +20,14 @@ struct ScenarioRunResult {
     EventLog events;
     RunStats stats;
     EnergyAccount initialEnergy, finalEnergy;
-    nlohmann::json summary;  ///< what summary.json holds
+    /** What summary.json holds. Its "energy" block is the plant's account
+    (model/Plant.h) from t = 0 to the end: the totals (input_work_J =
+    boundary_work_J + exchange_work_J, stored_change_J, each loss), every
+    labelled term ("<label>_J"; stores "<label>_initial_J"/"_final_J"), a
+    "boundary" string naming the inputs, residual_J = input − Δstored −
+    losses and relative_residual = |residual| / throughput_J, the throughput
+    being Σ |work| over every input, exchange, loss and impulse term. */
+    nlohmann::json summary;
 };
 
 /** Solver options from the `solver` parameter section. */
@@ -28,9 +35,14 @@ SolverOptions solverOptionsFrom(const Parameters& p, const Scenario& sc);
 
 /** Builds the driveline, runs the scenario and fills the result. Parameters
 must already include the scenario's overrides and be validated. Throws
-SimulationError on solver failure. */
+SimulationError on solver failure. With `sampleTimes` (strictly increasing,
+from the scenario's start t = 0; replay of measured data) the trace has one
+row at exactly each of them and the run ends at the last one instead of
+every output_dt up to the duration; summary.json then says
+"sampling": "given" and "samples" their count. */
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
-                              const Simulation::Progress& progress = {});
+                              const Simulation::Progress& progress = {},
+                              const std::vector<double>& sampleTimes = {});
 
 /** Writes DIR/trace.csv, DIR/events.csv and DIR/summary.json, each atomically. */
 void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir);

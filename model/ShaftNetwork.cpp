@@ -34,7 +34,8 @@ const ShaftSpringDamper& ShaftNetwork::addShaft(const std::string& name, int a, 
         throw std::invalid_argument("ShaftNetwork: shaft '" + name + "' needs k > 0, c >= 0");
     auto* impl = new ShaftSpringDamper(bodies_.at(a), bodies_.at(b), p);
     Force::Custom(plant_.updForces(), impl);
-    plant_.addPower(EnergyChannel::Damping, [impl](const State& s) { return impl->getDissipatedPower(s); });
+    plant_.addPower(EnergyChannel::Damping, [impl](const State& s) { return impl->getDissipatedPower(s); },
+                    "shaft_damping_loss");
     shafts_.push_back(impl);
     shaftA_.push_back(a);
     shaftB_.push_back(b);
@@ -46,7 +47,8 @@ const ViscousLoss& ShaftNetwork::addViscousLoss(const std::string& name, int bod
     if (!(b >= 0)) throw std::invalid_argument("ShaftNetwork: loss '" + name + "' needs b >= 0");
     auto* impl = new ViscousLoss(bodies_.at(body), b);
     Force::Custom(plant_.updForces(), impl);
-    plant_.addPower(EnergyChannel::Damping, [impl](const State& s) { return impl->getDissipatedPower(s); });
+    plant_.addPower(EnergyChannel::Damping, [impl](const State& s) { return impl->getDissipatedPower(s); },
+                    "bearing_damping_loss");
     return *impl;
 }
 
@@ -55,7 +57,7 @@ const ExternalTorque& ShaftNetwork::addTorque(const std::string& name, int body,
     plant_.requireOpen("addTorque");
     auto* impl = new ExternalTorque(bodies_.at(body), std::move(torque), sign);
     Force::Custom(plant_.updForces(), impl);
-    plant_.addPower(EnergyChannel::Input, [impl](const State& s) { return impl->getPower(s); });
+    plant_.addPower(EnergyChannel::Input, [impl](const State& s) { return impl->getPower(s); }, name + "_work");
     return *impl;
 }
 

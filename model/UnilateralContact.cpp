@@ -29,7 +29,8 @@ Constraint::CoordinateCoupler makeCoupler(SimbodyMatterSubsystem& matter, const 
 }
 } // namespace
 
-/** Open: witness g falling through zero (an impact). */
+/** Open: witness g falling through zero (an impact); g + h while disarmed
+(see the class comment: a witness that starts at 0 shows no transition). */
 class UnilateralContact::Touch : public TriggeredEventHandler {
 public:
     explicit Touch(const UnilateralContact& c) : TriggeredEventHandler(Stage::Position), c_(c) {
@@ -37,12 +38,13 @@ public:
         getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
     }
     Real getValue(const State& s) const override {
-        return c_.isClosed(s) ? 1.0 : c_.getGap(s);
+        if (c_.isClosed(s)) return 1.0;
+        return c_.isArmed(s) ? c_.getGap(s) : c_.getGap(s) + c_.spec_.touchHysteresis;
     }
     void handleEvent(State& s, Real, bool&) const override {
         if (c_.isClosed(s)) return;
         c_.zeno_.check(s.getTime());
-        c_.touch(s);
+        c_.touch(s, true);
         // The impulse may leave another contact inconsistent (MODEL.md §4.3: a
         // tappet stopped while it carried the piston): see Plant::restoreConsistency.
         c_.plant_.restoreConsistency(s);
@@ -70,7 +72,7 @@ public:
     void handleEvent(State& s, Real, bool&) const override {
         if (!c_.isClosed(s)) return;
         c_.zeno_.check(s.getTime());
-        c_.setClosed(s, false);
+        c_.open(s);
         c_.log(s.getTime(), "closed", "open");
         c_.plant_.restoreConsistency(s);
     }
@@ -79,11 +81,14 @@ private:
     const UnilateralContact& c_;
 };
 
-/** Open: witness ġ falling through zero, i.e. the apex of a hop (no-op
-handler). Without it a hop shorter than one integrator step — the late
-bounces of a restitution sequence — is stepped over and the bodies pass
-through each other: the apex event cuts the step there, so the witness g of
-Touch is positive at the start of the descent and its zero crossing is seen. */
+/** Open: witness ġ falling through zero, i.e. the apex of a hop. Without it
+a hop shorter than one integrator step — the late bounces of a restitution
+sequence — is stepped over and the bodies pass through each other: the apex
+event cuts the step there, so the witness g of Touch is positive at the start
+of the descent and its zero crossing is seen. Every return to contact passes
+an apex, so this is also where a disarmed contact that has cleared the
+hysteresis (g > h) is armed. (A separate witness h − g would come and go
+unseen inside the one step that spans a short hop.) */
 class UnilateralContact::Apex : public TriggeredEventHandler {
 public:
     explicit Apex(const UnilateralContact& c) : TriggeredEventHandler(Stage::Velocity), c_(c) {
@@ -91,7 +96,10 @@ public:
         getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
     }
     Real getValue(const State& s) const override { return c_.isClosed(s) ? 1.0 : c_.getGapRate(s); }
-    void handleEvent(State&, Real, bool&) const override {}
+    void handleEvent(State& s, Real, bool&) const override {
+        if (c_.stop_ || c_.isClosed(s) || c_.isArmed(s)) return;
+        c_.setArmed(s);
+    }
 
 private:
     const UnilateralContact& c_;
@@ -102,24 +110,35 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
                                      const UnilateralContactSpec& spec)
     : name_(std::move(name)), plant_(plant), gap_(std::move(bodies), std::move(coef), offset),
       spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, 0)),
+      armed_(plant.updAux().addMode("contact:" + name_ + ":armed", 1)),
       constraint_(makeCoupler(plant.updMatter(), gap_)),
       zeno_("contact " + name_, spec.zenoLimit, spec.zenoWindow) {
     if (!(spec_.restitution >= 0 && spec_.restitution <= 1))
         throw std::invalid_argument("contact " + name_ + ": restitution must be in [0, 1]");
     if (!(spec_.captureSpeed >= 0))
         throw std::invalid_argument("contact " + name_ + ": capture speed must be >= 0");
+    if (!(spec_.touchHysteresis > 0))
+        throw std::invalid_argument("contact " + name_ + ": touch hysteresis must be > 0");
     if (spec_.law == UnilateralContactSpec::Law::Compliant) {
         auto* f = new CompliantStop(gap_.bodies(), gap_.coef(), gap_.offset(), spec_.compliant);
         Force::Custom(plant.updForces(), f);
         stop_ = f;
         plant.addPower(EnergyChannel::Damping, [f](const State& s) { return f->getDissipatedPower(s); });
     }
-    if (spec_.law == UnilateralContactSpec::Law::Rigid)
+    if (spec_.law == UnilateralContactSpec::Law::Rigid) {
         plant.addReleasable({[this](const State& s) { return isClosed(s) ? getForce(s) : SimTK::Infinity; },
                              [this](State& s) {
-                                 setClosed(s, false);
+                                 open(s);
                                  log(s.getTime(), "closed", "open");
+                             },
+                             // Left open at a shut gap by another element's event (e.g. a
+                             // piston stopped at its tappet by the tappet's own stop): its
+                             // witness cannot see the penetration, so resolve it now.
+                             [this](State& s) {
+                                 if (isClosed(s) || getGap(s) > spec_.touchHysteresis) return false;
+                                 return touch(s, false);
                              }});
+    }
     plant.updSystem().addEventHandler(new Touch(*this));
     plant.updSystem().addEventHandler(new Release(*this));
     plant.updSystem().addEventHandler(new Apex(*this));
@@ -128,6 +147,13 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
 AuxStateSubsystem& UnilateralContact::aux() const { return plant_.updAux(); }
 
 bool UnilateralContact::isClosed(const State& s) const { return plant_.getAux().getMode(s, mode_) != 0; }
+
+bool UnilateralContact::isArmed(const State& s) const { return plant_.getAux().getMode(s, armed_) != 0; }
+
+void UnilateralContact::setArmed(State& s) const {
+    const int armed = getGap(s) > spec_.touchHysteresis ? 1 : 0;
+    if (plant_.getAux().getMode(s, armed_) != armed) plant_.updAux().setMode(s, armed_, armed);
+}
 
 double UnilateralContact::getGap(const State& s) const { return gap_.value(s); }
 
@@ -152,8 +178,22 @@ double UnilateralContact::calcClosedForce(const State& s) const {
 void UnilateralContact::setClosed(State& s, bool closed) const {
     plant_.updAux().setMode(s, mode_, closed ? 1 : 0);
     if (stop_) return;  // the compliant law has no constraint
-    if (closed) constraint_.enable(s);
-    else constraint_.disable(s);
+    if (closed) {
+        constraint_.enable(s);
+    } else {
+        constraint_.disable(s);
+        setArmed(s);
+    }
+}
+
+void UnilateralContact::open(State& s) const {
+    setClosed(s, false);
+    if (stop_ || getGap(s) >= 0) return;
+    // Released inside the constraint tolerance on the penetrating side: a
+    // witness g + h that starts below h would see less than h of a later
+    // penetration, so start from the surface.
+    projectOntoContact(s);
+    setArmed(s);
 }
 
 Vector UnilateralContact::gapRow(const State& s) const { return gap_.row(s); }
@@ -189,16 +229,46 @@ void UnilateralContact::initialize(State& s, double tol) const {
     else setClosed(s, false);
 }
 
-void UnilateralContact::touch(State& s) const {
+bool UnilateralContact::touch(State& s, bool located) const {
     plant_.getSystem().realize(s, Stage::Velocity);
     const double v = -getGapRate(s);  // approach speed
+    if (spec_.law == UnilateralContactSpec::Law::Compliant) {
+        ++impacts_;
+        peakSpeed_ = std::max(peakSpeed_, v);
+        aux().setMode(s, mode_, 1);
+        plant_.updEventLog().add(s.getTime(), "contact:" + name_, "open", "closed", v, std::nan(""));
+        return true;
+    }
+    if (v <= restSpeed()) {
+        // Not approaching: the gap shut at (near) zero relative speed, or
+        // another impulse at the same instant already turned the bodies apart
+        // (e.g. a tappet reaching its stop just as the piston it carries
+        // bounces off the other tappet). An inelastic impulse here would pull
+        // them together. A located penetration at rest closes if pressed
+        // together; a merely shut gap after some other event stays open and
+        // disarmed — its closed force is round-off there (a contact just
+        // released at F = 0, re-projected against a stiff spring, would flip
+        // back), and a real push shows as a penetration of h soon after.
+        if (located && v >= -restSpeed() && calcClosedForce(s) > 0) {
+            closeWithImpulse(s);
+            log(s.getTime(), "open", "closed");
+            return true;
+        }
+        if (getGap(s) < 0) projectOntoContact(s);  // located at g = −h when disarmed
+        setArmed(s);
+        return false;
+    }
     ++impacts_;
     peakSpeed_ = std::max(peakSpeed_, v);
-    if (spec_.law == UnilateralContactSpec::Law::Compliant) {
-        aux().setMode(s, mode_, 1);
-        log(s.getTime(), "open", "closed");
-        return;
-    }
+    // The impulse from the kinetic energy ΔE the impact removes: with every
+    // other constraint kept the gap is one effective mass m, ΔE = m·v²(1 − e²)/2
+    // and J = m·v(1 + e), so J = 2ΔE/(v(1 − e)) (events, model/ShiftMetrics).
+    const int lossSlot = plant_.getImpulseLossSlot();
+    const double loss0 = aux().getZ(s)[lossSlot];
+    auto logImpact = [&](const char* to, double e) {
+        const double J = e < 1 ? 2 * (aux().getZ(s)[lossSlot] - loss0) / (v * (1 - e)) : std::nan("");
+        plant_.updEventLog().add(s.getTime(), "contact:" + name_, "open", to, v, J);
+    };
     if (v > spec_.captureSpeed && spec_.restitution > 0) {
         // Newton restitution: ġ⁺ = −e·ġ⁻ with every enabled constraint kept.
         // The event leaves g ≈ −ε: put it on g = 0 first, or a small hop
@@ -207,19 +277,21 @@ void UnilateralContact::touch(State& s) const {
         const double loss = applyImpulse(plant_.getSystem(), s, 1e-12,
                                          {{gapRow(s), spec_.restitution * v}});
         aux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
-        log(s.getTime(), "open", "open");
-        return;
+        setArmed(s);  // leaves from g = 0: disarmed until clear of h
+        logImpact("open", spec_.restitution);
+        return true;
     }
     closeWithImpulse(s);
     // Captured under a force that pulls the bodies apart: the contact
     // cannot hold it (F < 0), so it stays open with ġ = 0, g = 0.
     plant_.getSystem().realize(s, Stage::Acceleration);
     if (getForce(s) < 0) {
-        setClosed(s, false);
-        log(s.getTime(), "open", "open");
-        return;
+        open(s);
+        logImpact("open", 0.0);
+        return true;
     }
-    log(s.getTime(), "open", "closed");
+    logImpact("closed", 0.0);
+    return true;
 }
 
 void UnilateralContact::log(double t, const char* from, const char* to) const {

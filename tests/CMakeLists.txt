@@ -38,3 +38,12 @@ add_test(NAME ndebug_absent_from_build
          COMMAND ${CMAKE_COMMAND} -DDB=${CMAKE_BINARY_DIR}/compile_commands.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_ndebug.cmake)
 set_tests_properties(ndebug_absent_from_build PROPERTIES LABELS unit)
+
+# `mpirun -np 2 amtsim sweep` gathers the threaded run's cases.csv (AMT_WITH_MPI only).
+if(AMT_WITH_MPI)
+  add_test(NAME sweep_mpi_matches_threads
+           COMMAND ${CMAKE_COMMAND} -DAMTSIM=$<TARGET_FILE:amtsim> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                   -DSOURCE=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_BINARY_DIR}/sweep_mpi_compare
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi_compare.cmake)
+  set_tests_properties(sweep_mpi_matches_threads PROPERTIES LABELS unit TIMEOUT 600)
+endif()

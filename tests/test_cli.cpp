@@ -1,5 +1,7 @@
 // End-to-end checks of the amtsim program: outputs of the default run, and
 // bad input -> one clear message, non-zero exit, nothing written.
+#include "hydraulics/GnuplotPng.h"
+
 #define AMT_CLI_SUITE "test_cli"
 #include "CliHarness.h"
 
@@ -41,6 +43,11 @@ TEST(Cli, DefaultRunWritesTraceEventsAndSummary) {
     EXPECT_EQ(summary["scenario"], "upshift_1_2");
     EXPECT_LT(summary["energy"]["relative_residual"].get<double>(), 1e-4);
     EXPECT_EQ(summary["samples"].get<int>(), 601);
+    if (amt::gnuplotAvailable()) {  // the paper's Fig. 8 panels
+        const std::string png = slurp(d / "out/fig8.png");
+        EXPECT_GT(png.size(), 20000u);
+        EXPECT_EQ(png.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
+    }
     for (const auto& f : fs::directory_iterator(d / "out"))
         EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << "left over " << f.path();
 }

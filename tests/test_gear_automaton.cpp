@@ -5,8 +5,11 @@
 // visits Engaged1 → Disengagement1 → Neutral → Synchro2 → Engaged2 with each
 // transition at its analytic condition; the synchroniser torque is kgS·|fg|;
 // reversals of the holding force return to Engaged1 / Neutral; rank 2 picks
-// gears 3/4; the energy account of the coupled plant closes; bad input is a
-// one-line InputError.
+// gears 3/4; the 2nd → 1st downshift mirrors it (Disengagement2 at xD2,
+// Synchro1 entered from the right, the cone speeding the main shaft up); a
+// rank change in neutral gives Synchro3, while rank changes outside neutral
+// are ignored; the energy account of the coupled plant closes; bad input is
+// a one-line InputError.
 #include "model/Driveline.h"
 #include "model/InputError.h"
 #include "model/Scenario.h"
@@ -163,41 +166,48 @@ TEST(GearAutomaton, UpshiftVisitsEveryStateInOrder) {
     EXPECT_LT(r.wall, 60.0);
 }
 
-TEST(GearAutomaton, TransitionsHappenAtTheirAnalyticConditions) {
-    const Outcome& r = upshift();
+namespace {
+
+/** The located conditions of a shift from gear `from` to gear `to` (MODEL.md
+§5; odd gears left, even right): Engaged → Disengagement when the piston
+reaches xD(from) moving toward neutral; Disengagement → Neutral at |fg| =
+kgD·|Tg| with the detent resisting the push, the piston still at xD;
+Neutral → Synchro when it reaches xS(to) moving away from neutral;
+Synchro → Engaged at zero slip ωg1 − r·ωg2, still at xS; in that order. */
+void expectShiftConditions(const Outcome& r, int from, int to) {
     const ActuatorParams& a = r.P.actuator;
-    const GearboxParams& g = r.P.gearbox;
-    // Engaged1 → Disengagement1: the piston reaches xD1 moving toward neutral.
-    const Transition* d = r.find("Engaged1", "Disengagement1");
-    ASSERT_TRUE(d);
-    EXPECT_NEAR(d->xp, a.xD1, 1e-8);
-    EXPECT_GT(d->vp, 0.0);
-    // Disengagement1 → Neutral: |fg| = kgD·|Tg| (located), the piston still at xD1.
-    const Transition* n = r.find("Disengagement1", "Neutral");
-    ASSERT_TRUE(n);
-    EXPECT_LT(rel(std::abs(n->fg), g.kgD * std::abs(n->Tg)), 1e-6) << "fg " << n->fg << " Tg " << n->Tg;
+    const double xD = from % 2 ? a.xD1 : a.xD2, xS = to % 2 ? a.xS1 : a.xS2;
+    const double towardNeutral = from % 2 ? 1.0 : -1.0, awayFromNeutral = to % 2 ? -1.0 : 1.0;
+    const std::string f = std::to_string(from), t = std::to_string(to);
+    const Transition* d = r.find("Engaged" + f, "Disengagement" + f);
+    ASSERT_TRUE(d) << r.sequence();
+    EXPECT_NEAR(d->xp, xD, 1e-8);
+    EXPECT_GT(towardNeutral * d->vp, 0.0);
+    const Transition* n = r.find("Disengagement" + f, "Neutral");
+    ASSERT_TRUE(n) << r.sequence();
+    EXPECT_LT(rel(std::abs(n->fg), r.P.gearbox.kgD * std::abs(n->Tg)), 1e-6) << "fg " << n->fg << " Tg " << n->Tg;
     EXPECT_GT(std::abs(n->Tg), 10.0);  // a real crossing, not a trivially unloaded box
-    EXPECT_NEAR(n->xp, a.xD1, 1e-10);
-    EXPECT_LT(n->fg, 0.0);  // the detent resists the push toward neutral
-    // Neutral → Synchro2: the piston reaches xS2 moving right.
-    const Transition* sy = r.find("Neutral", "Synchro2");
-    ASSERT_TRUE(sy);
-    EXPECT_NEAR(sy->xp, a.xS2, 1e-8);
-    EXPECT_GT(sy->vp, 0.0);
-    // Synchro2 → Engaged2: the slip ωg1 − r2·ωg2 has reached zero (from ~100 rad/s).
-    const Transition* e = r.find("Synchro2", "Engaged2");
-    ASSERT_TRUE(e);
-    double slip0 = 0;
-    for (const auto& x : r.transitions)
-        if (x.from == "Synchro2") slip0 = x.slip;
-    EXPECT_NEAR(e->xp, a.xS2, 1e-10);
+    EXPECT_NEAR(n->xp, xD, 1e-10);
+    EXPECT_LT(towardNeutral * n->fg, 0.0);  // the detent resists the push toward neutral
+    const Transition* sy = r.find("Neutral", "Synchro" + t);
+    ASSERT_TRUE(sy) << r.sequence();
+    EXPECT_NEAR(sy->xp, xS, 1e-8);
+    EXPECT_GT(awayFromNeutral * sy->vp, 0.0);
+    const Transition* e = r.find("Synchro" + t, "Engaged" + t);
+    ASSERT_TRUE(e) << r.sequence();
+    EXPECT_NEAR(e->xp, xS, 1e-10);
     EXPECT_LT(std::abs(e->slip), 1e-3) << "slip at engagement";
-    // Order in time and the piston travels on to the right end in Engaged2.
     EXPECT_LT(d->t, n->t);
     EXPECT_LT(n->t, sy->t);
     EXPECT_LT(sy->t, e->t);
-    EXPECT_NEAR(r.samples.back().xp, a.x2_max, 1e-6);
-    (void)slip0;
+}
+
+} // namespace
+
+TEST(GearAutomaton, TransitionsHappenAtTheirAnalyticConditions) {
+    const Outcome& r = upshift();
+    expectShiftConditions(r, 1, 2);
+    EXPECT_NEAR(r.samples.back().xp, r.P.actuator.x2_max, 1e-6);  // on to the right end in Engaged2
 }
 
 TEST(GearAutomaton, HoldingForceEstimateEqualsHoldMultiplier) {
@@ -315,6 +325,80 @@ TEST(GearAutomaton, RankTwoSelectsGearsThreeAndFour) {
     EXPECT_EQ(names[1], "Disengagement3>Neutral");
     EXPECT_EQ(names[2], "Neutral>Synchro4");
     if (names.size() > 3) EXPECT_EQ(names[3], "Synchro4>Engaged4");
+}
+
+/** 2nd → 1st, the mirror of kUpshift: i2 1.0 A presses the piston onto the
+second-gear detent at xD2 while the locked clutch transmits 90 N·m
+(kgD·|Tg| ≈ 900 N > 680 N); the clutch capacity ramps down from 0.12 s until
+|fg| = kgD·|Tg|; then i2 2 A drives the piston left across neutral to xS1,
+where first gear is synchronised from the right: the main shaft must be
+sped up to r1·ωg2 (negative slip). */
+std::string downshift(const std::string& rank = "") {
+    return R"(
+duration: 0.35
+initial: {engine_speed_rpm: 2500, gear: 2, clutch: locked, steady: true}
+inputs:
+  T_e: 90
+  T_w: 20
+  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]
+  i_1: 0
+  i_2: [[0, 0], [0.01, 0], [0.02, 1.0], [0.15, 1.0], [0.16, 2.0]]
+)" + rank;
+}
+
+std::vector<std::string> gearSequence(const Outcome& r) {
+    std::vector<std::string> names;
+    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    return names;
+}
+
+TEST(GearAutomaton, DownshiftSynchronisesFirstGearFromTheRight) {
+    const Outcome r = simulate(downshift(), 0.35);
+    EXPECT_EQ(gearSequence(r), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
+                                                         "Neutral>Synchro1", "Synchro1>Engaged1"}))
+        << r.sequence();
+    expectShiftConditions(r, 2, 1);
+    const double kgS = r.P.gearbox.kgS;
+    int held = 0;
+    for (const auto& m : r.samples) {
+        if (m.state != "Synchro1") continue;
+        ++held;
+        // The main shaft is slower than r1·ωg2: the cone drives it forward,
+        // Tg1 < 0 (−Tg1 acts on g1), |Tg1| = kgS·|fg|; the hold resists the push left.
+        EXPECT_LT(m.syncTorque, 0.0) << "t " << m.t;
+        EXPECT_LT(rel(std::abs(m.syncTorque), kgS * std::abs(m.fg)), 1e-6) << "t " << m.t;
+        EXPECT_GT(m.fg, 0.0);
+    }
+    EXPECT_GT(held, 10);
+    EXPECT_NEAR(r.samples.back().xp, r.P.actuator.x1_min, 1e-6);  // on to the first-gear end
+    EXPECT_GT(r.e1.frictionLoss, 1.0);                             // the cone dissipated the slip energy
+}
+
+TEST(GearAutomaton, RankChangeInNeutralSelectsThirdGear) {
+    // Rank 2 from 0.18 s, while the piston crosses neutral (0.154 → 0.22 s).
+    const Outcome r = simulate(downshift("  rank: [[0, 1], [0.18, 1], [0.181, 2]]\n"), 0.35);
+    EXPECT_EQ(gearSequence(r), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
+                                                         "Neutral>Synchro3", "Synchro3>Engaged3"}))
+        << r.sequence();
+    expectShiftConditions(r, 2, 3);  // third gear on the left, like first
+    EXPECT_GT(r.find("Neutral", "Synchro3")->t, 0.181);
+    for (const auto& m : r.samples)
+        if (m.state == "Synchro3") EXPECT_GT(m.syncTorque, 0.0);  // 2 → 3 upshift: the main shaft is braked
+}
+
+TEST(GearAutomaton, RankCountsOnlyWhenThePistonLeavesNeutral) {
+    // Rank 2 while second gear is engaged and disengaged (ignored: the gear
+    // of the Engaged and Disengagement states is the one engaged), back to 1
+    // in neutral, 3 during Synchro1 (ignored: the synchroniser is engaged).
+    const Outcome r = simulate(
+        downshift("  rank: [[0, 2], [0.17, 2], [0.171, 1], [0.23, 1], [0.231, 3]]\n"), 0.35);
+    EXPECT_EQ(gearSequence(r), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
+                                                         "Neutral>Synchro1", "Synchro1>Engaged1"}))
+        << r.sequence();
+    const Transition* sy = r.find("Neutral", "Synchro1");
+    ASSERT_TRUE(sy);
+    EXPECT_LT(sy->t, 0.23);  // the rank-3 change comes during Synchro1
+    EXPECT_GT(r.find("Synchro1", "Engaged1")->t, 0.231);
 }
 
 TEST(GearAutomaton, InputErrors) {

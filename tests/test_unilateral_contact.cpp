@@ -3,7 +3,10 @@
 // capture, closed force = applied force, multiplier sign), a two-body contact
 // (force m2/(m1+m2)·F), release at the analytic instant of a reversing force,
 // capture under a force that pulls away (must not stick in tension),
-// compliant → rigid as k grows, energy balance with impulse losses.
+// compliant → rigid as k grows, energy balance with impulse losses,
+// simultaneous impacts that must not leave a contact open at a shut gap
+// (the piston passing through its tappet), and a release at zero gap under
+// zero force followed by a landing (touch hysteresis, armed at the apex).
 #include "model/FrictionClutch.h"  // eventWindowFor
 #include "model/Simulation.h"
 #include "model/UnilateralContact.h"
@@ -284,4 +287,89 @@ TEST(UnilateralContact, CompliantConvergesToRigidAsStiffnessGrows) {
         std::printf("compliant k = %.0e: max |x - x_rigid| = %.3e m, impacts %d\n", k, err, d.stop->getNumImpacts());
     }
     EXPECT_LT(prevErr, 3e-5);
+}
+
+TEST(UnilateralContact, SimultaneousImpactsLeaveNoContactOpenIntoPenetration) {
+    // A piston P pushed by F reaches, at x = 0, a wall A and at the same
+    // instant a tappet T resting on its own stop at x = 0 (MODEL.md §4.3: the
+    // tappet-1 assembly reaching its internal stop as the piston meets tappet
+    // 2). Resolved one after the other, the first impact turns P back; the
+    // second contact then finds the bodies separating and must apply no
+    // impulse (an inelastic one would pull them together and leave P at rest
+    // at a zero gap, pressed in, where a witness g starting at 0 never sees
+    // the penetration). P then hops and returns until captured, pressed onto
+    // x = 0 with the contact forces summing to F.
+    const double mP = 0.3, mT = 0.06, F = 10, FT = 2, L = 1e-3, v0 = 0.05;
+    Plant plant;
+    auto P = addSlider(plant, mP), T = addSlider(plant, mT);
+    UnilateralContactSpec spec;
+    spec.restitution = 0.5;
+    spec.localizationWindow = eventWindowFor(plant.getSystem(), 1e-12, 1e-9);
+    UnilateralContact wall("wall", plant, {P}, {-1.0}, 0.0, spec);          // g = −xP
+    UnilateralContact pair("pair", plant, {T, P}, {1.0, -1.0}, 0.0, spec);  // g = xT − xP
+    UnilateralContact stop("stop", plant, {T}, {1.0}, 0.0, spec);           // g = xT
+    addForce(plant, P, [F](const State&) { return F; });
+    addForce(plant, T, [FT](const State&) { return -FT; });
+    State s = plant.finalize();
+    P.setOneQ(s, 0, -L);
+    P.setOneU(s, 0, v0);
+    T.setOneQ(s, 0, 0);
+    for (const UnilateralContact* c : {&wall, &pair, &stop}) c->initialize(s);
+    plant.updAux().applyZWeights(s);
+    ASSERT_TRUE(stop.isClosed(s));
+    ASSERT_FALSE(wall.isClosed(s) || pair.isClosed(s));
+    double minGap = 0, minForce = 0;
+    Simulation(plant.getSystem(), opts()).run(s, 0.1, [&](const State& st) {
+        for (const UnilateralContact* c : {&wall, &pair, &stop}) {
+            minGap = std::min(minGap, c->getGap(st));
+            minForce = std::min(minForce, c->getForce(st));
+        }
+    });
+    const double vArrive = std::sqrt(v0 * v0 + 2 * F / mP * L);
+    EXPECT_NEAR(std::max(wall.getPeakImpactSpeed(), pair.getPeakImpactSpeed()), vArrive, 1e-6 * vArrive);
+    EXPECT_GE(minGap, -1e-9);
+    EXPECT_GE(minForce, -1e-9);
+    EXPECT_NEAR(P.getOneQ(s, 0), 0, 1e-9);
+    EXPECT_NEAR(T.getOneQ(s, 0), 0, 1e-9);
+    plant.getSystem().realize(s, Stage::Acceleration);
+    EXPECT_NEAR(wall.getForce(s) + pair.getForce(s), F, 1e-6 * F);
+    std::printf("simultaneous impacts: wall %d, pair %d, stop %d impacts; min gap %.2e m; events %d\n",
+                wall.getNumImpacts(), pair.getNumImpacts(), stop.getNumImpacts(), minGap,
+                int(plant.getEventLog().getEvents().size()));
+}
+
+TEST(UnilateralContact, ReleaseAtZeroGapUnderZeroForceThenLandingIsLocated) {
+    // Resting on the stop under an applied force along +g that turns away
+    // for δ only: f(t) = κ·(t − t1)·(t2 − t), t2 = t1 + δ, capped at −F0. The
+    // contact releases at t1 with g = ġ = 0 and F = 0 (opened disarmed); the
+    // body hops g(s) = (κ/m)·(δ·s³/6 − s⁴/12), s = t − t1, to 0.21·vLand·δ =
+    // 21 nm > h at s = 1.5δ, where the apex arms it, and lands at s = 2δ with
+    // ġ = −vLand = −(2/3)(κ/m)δ³: located at g = 0, not h/vLand = 10 ns late.
+    const double m = 0.5, t1 = 0.01, delta = 1e-5, vLand = 0.01, F0 = 5e3;
+    const double kappa = 1.5 * m * vLand / (delta * delta * delta);
+    Plant plant;
+    auto b = addSlider(plant, m);
+    UnilateralContactSpec spec;
+    spec.restitution = 0;  // plastic landing: one impact, then closed
+    spec.localizationWindow = eventWindowFor(plant.getSystem(), 1e-12, 1e-9);
+    UnilateralContact c("stop", plant, {b}, {1.0}, 0.0, spec);
+    auto f = [=](double t) { return std::max(kappa * (t - t1) * (t1 + delta - t), -F0); };
+    addForce(plant, b, [f](const State& s) { return f(s.getTime()); });
+    State s = plant.finalize();
+    b.setOneQ(s, 0, 0);
+    c.initialize(s);
+    plant.updAux().applyZWeights(s);
+    ASSERT_TRUE(c.isClosed(s));
+    double minGap = 0;
+    Simulation(plant.getSystem(), opts()).run(s, 0.02, [&](const State& st) { minGap = std::min(minGap, c.getGap(st)); });
+    const EventLog& log = plant.getEventLog();
+    ASSERT_EQ(log.count("contact:stop"), 2) << log.toCsv();
+    EXPECT_NEAR(log.firstTime("contact:stop", "closed", "open"), t1, 1e-9);
+    EXPECT_NEAR(log.firstTime("contact:stop", "open", "closed"), t1 + 2 * delta, 1e-9);
+    EXPECT_NEAR(c.getPeakImpactSpeed(), vLand, 1e-3 * vLand);
+    EXPECT_TRUE(c.isClosed(s));
+    EXPECT_GE(minGap, -1e-12);
+    EXPECT_NEAR(b.getOneQ(s, 0), 0, 1e-12);
+    plant.getSystem().realize(s, Stage::Acceleration);
+    EXPECT_NEAR(c.getForce(s), F0, 1e-9 * F0);
 }

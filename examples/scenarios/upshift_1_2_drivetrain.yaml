@@ -2,10 +2,11 @@
 # 4020 rpm with 200 N·m of engine torque and a 20 N·m load, clutch locked.
 #
 # Drivetrain-level version: the clutch capacity T_cM and the gear changes are
-# imposed directly (the clutch actuator and the gearbox hydraulics drive them
-# once those subsystems are coupled in). Every time table is piecewise linear,
+# imposed directly, without the clutch actuator and the gearbox hydraulics
+# (upshift_1_2.yaml, the default run, has them). Ten times cheaper; use it to
+# study the shafts alone. Every time table is piecewise linear,
 # [[t (s), value], ...]; the solver stops at every breakpoint.
-name: upshift_1_2
+name: upshift_1_2_drivetrain
 description: "Paper Fig. 8: 1st -> 2nd upshift, 4020 rpm, 200 N·m, drivetrain level"
 duration: 0.6
 output_dt: 1.0e-3
@@ -27,3 +28,27 @@ inputs:
 # Gear out at 0.10 s (paper), second gear in at 0.20 s (end of synchronisation
 # in the paper). Without the synchroniser the engagement is an impulse.
 gear_schedule: [[0.10, 0], [0.20, 2]]
+# What this variant is for: the imposed timeline is followed exactly and the
+# clutch unloads the box before the gear comes out. (Without the fuel cut of
+# upshift_1_2.yaml the open engine flares to ≈ 5000 rpm, and the lock at the
+# full 576 N·m capacity rings the shafts past 0.6 s: |ωe − r2·ωw| ≈ 4 rad/s
+# at the end, so no synchronism check here.)
+checks:
+  - name: clutch slips before first gear comes out
+    event: {subsystem: clutch, from: locked, to: slipping}
+    window: [0.02, 0.10]
+  - name: neutral at the scheduled 0.10 s
+    event: {subsystem: gearbox, from: Engaged1, to: Neutral}
+    window: [0.1, 0.1]
+  - name: second gear at the scheduled 0.20 s
+    event: {subsystem: gearbox, from: Neutral, to: Engaged2}
+    window: [0.2, 0.2]
+  - name: clutch locked again as its capacity returns
+    event: {subsystem: clutch, from: slipping, to: locked}
+    window: [0.45, 0.55]
+  - name: ends in second gear
+    final: gear_state
+    equals: Engaged2
+  - name: ends with the clutch locked
+    final: clutch_state
+    equals: locked

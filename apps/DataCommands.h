@@ -1,0 +1,44 @@
+/** @file
+`amtsim synth` and `amtsim effects`: synthetic test-rig data (model/Synth.h)
+and the effects catalogue with its computed signatures
+(model/Effects.h, model/EffectSignatures.h).
+
+    amtsim synth [--scenario S] [--params F] [--set k=v ...] --effect NAME:param=value[,...] [--effect ...]
+                 [--perturb SEED] [--noise SEED] [--channels vehicle|bench|all|a,b,c]
+                 --out data.csv [--truth-out truth.json] [--quiet]
+    amtsim effects [--signatures [--scenario S] [--threshold X] [--threads N]] [--json]
+
+Errors are thrown to amtsim's main (InputError: exit 2, nothing written). */
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace amt {
+
+class DataCommands {
+public:
+    /** Registers `synth` and `effects` on `app`. */
+    explicit DataCommands(CLI::App& app);
+    /// True if the command line chose one of them.
+    bool chosen() const { return synth_->parsed() || effects_->parsed(); }
+    /** Runs the chosen command; returns the exit status. */
+    int run() const;
+
+private:
+    int runSynth() const;
+    int runEffects() const;
+    CLI::App *synth_, *effects_;
+    std::string scenarioFile_, paramsFile_, outFile_, truthOut_, channels_ = "vehicle";
+    std::vector<std::string> sets_, effectSpecs_;
+    long long perturbSeed_ = -1, noiseSeed_ = -1;
+    bool quiet_ = false;
+    std::string effScenario_;
+    bool signatures_ = false, json_ = false;
+    double threshold_ = 3.0;
+    int threads_ = 0;
+};
+
+}  // namespace amt

@@ -1,0 +1,70 @@
+// Effect signatures: computed by simulation. An effect at its off value moves
+// nothing (same code path: score exactly 0); the sensor delay, which leaves
+// the model untouched, moves the channels that change fast in the phases
+// where they change, and not those it cannot: a delay of a constant is the
+// constant.
+#include "model/EffectSignatures.h"
+#include "model/Parameters.h"
+#include "model/Scenario.h"
+
+#define AMT_CLI_SUITE "test_signatures"
+#include "CliHarness.h"
+#include "PaperScenario.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace amt::testing;
+
+namespace {
+double score(const amt::EffectSignature& e, const std::string& ch, const std::string& ph) {
+    for (const amt::SignatureCell& c : e.cells)
+        if (c.channel == ch && c.phase == ph) return c.score;
+    return -1;
+}
+}  // namespace
+
+TEST(Signatures, OffEffectMovesNothingAndSensorDelayMovesFastChannels) {
+    const amt::Scenario sc = paperUpshift();
+    const amt::Parameters p = paramsOf(sc);
+    amt::SignatureOptions o;
+    o.effects = {"sensor_delay:delay=0", "sensor_delay"};
+    o.threads = 2;
+    const amt::SignatureResult r = amt::computeSignatures(p, sc, o);
+    ASSERT_EQ(r.effects.size(), 2u);
+    for (const amt::EffectSignature& e : r.effects) ASSERT_TRUE(e.error.empty()) << e.error;
+    ASSERT_FALSE(r.effects[0].cells.empty());
+    for (const amt::SignatureCell& c : r.effects[0].cells) EXPECT_EQ(c.score, 0.0) << c.channel << " " << c.phase;
+    EXPECT_TRUE(r.effects[0].above(r.threshold).empty());
+
+    const amt::EffectSignature& d = r.effects[1];
+    // The piston crosses neutral (~12 mm in ~50 ms): 10 ms late is millimetres against a 10 µm sensor.
+    EXPECT_GT(score(d, "x_p", "neutral"), 50.0);
+    // The engine is pulled down by the slipping clutch: tens of rad/s per 0.1 s.
+    EXPECT_GT(score(d, "omega_e", "clutch_closing"), 3.0);
+    // i_2 = 0 throughout: valve 2 stays at tank and its line sees only the small flow the
+    // piston displaces from chamber 2, so a delay moves p_u2 by less than the sensor noise.
+    EXPECT_LT(score(d, "p_u2", "engaged_before"), 1.0);
+    const auto moved = d.above(r.threshold);
+    ASSERT_FALSE(moved.empty());
+    for (std::size_t k = 1; k < moved.size(); ++k) EXPECT_GE(moved[k - 1].score, moved[k].score);
+    const nlohmann::json j = r.toJson();
+    EXPECT_EQ(j["effects"][1]["effect"], "sensor_delay");
+    EXPECT_EQ(j["effects"][1]["moves"].size(), moved.size());
+}
+
+// `amtsim effects` lists every catalogue effect with its keys, units and ranges.
+TEST(Signatures, EffectsListing) {
+    const fs::path d = scratch("list");
+    const Result r = run("effects", d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    for (const char* s : {"backlash [drivetrain]", "effects.backlash_lash", "sensor_delay [sensors]", "valve_hysteresis",
+                          "seal_friction", "typical"})
+        EXPECT_NE(r.out.find(s), std::string::npos) << s;
+    const Result j = run("effects --json", d);
+    ASSERT_EQ(j.status, 0) << j.err;
+    const auto js = nlohmann::json::parse(j.out);
+    EXPECT_GE(js.size(), 10u);
+    EXPECT_EQ(js[0]["params"][0]["key"], "effects.backlash_lash");
+}
