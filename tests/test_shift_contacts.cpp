@@ -36,10 +36,11 @@ namespace {
 // an open one left at a shut gap penetrates by the touch hysteresis (1e-10 m)
 // before its event is located. F is a multiplier that crosses zero at a
 // located release (measured −8e-13 N); it is 0 exactly while open, so |g·F|
-// is bounded by the gap tolerance times the largest contact force (< 2 kN).
+// is bounded by the gap tolerance times the contact force: the actuator's
+// contacts carry < 2 kN (the clutch plate's 8 kN clamp sits within 1e-13 m).
 constexpr double kGapTol = 1e-8;      // m
 constexpr double kForceTol = 1e-9;    // N (Plant::restoreConsistency's release threshold)
-constexpr double kProductTol = 2e-5;  // N·m, |g·F| ≤ kGapTol · 2 kN
+constexpr double kProductTol = 2e-5;  // N·m, kGapTol · 2 kN (measured 1.5e-6)
 
 /** Worst complementarity values of one contact over a run. */
 struct ContactWorst {
@@ -78,24 +79,22 @@ std::string defaultScenarioText() {
     return text;
 }
 
-/** The scenario with a current table replaced or extended: rows are
-appended after the table's last row (which must come earlier). */
+/** The scenario with an input table replaced by, or extended with, `rows`
+(appended after the table's last row, which must come earlier; a constant
+input becomes the table [[0, value]] first). */
 std::string withCurrent(const std::string& text, const std::string& input,
                         const std::vector<std::pair<double, double>>& rows, bool replace) {
     YAML::Node doc = YAML::Load(text);
-    YAML::Node in = doc["inputs"][input];
+    const YAML::Node in = doc["inputs"][input];
     YAML::Node table(YAML::NodeType::Sequence);
-    double tLast = -1, vLast = 0;
-    if (!replace) {
-        if (in.IsScalar()) {
-            vLast = in.as<double>();
-            table.push_back(std::vector<double>{0.0, vLast});
-            tLast = 0;
-        } else {
-            for (const auto& r : in) {
-                table.push_back(std::vector<double>{r[0].as<double>(), r[1].as<double>()});
-                tLast = r[0].as<double>(), vLast = r[1].as<double>();
-            }
+    double tLast = -1;
+    if (!replace && in.IsScalar()) {
+        table.push_back(std::vector<double>{0.0, in.as<double>()});
+        tLast = 0;
+    } else if (!replace) {
+        for (const auto& r : in) {
+            table.push_back(std::vector<double>{r[0].as<double>(), r[1].as<double>()});
+            tLast = r[0].as<double>();
         }
     }
     for (const auto& [t, v] : rows) {
@@ -103,16 +102,15 @@ std::string withCurrent(const std::string& text, const std::string& input,
         table.push_back(std::vector<double>{t, v});
         tLast = t;
     }
-    (void)vLast;
     doc["inputs"][input] = table;
     YAML::Emitter out;
     out << doc;
     return out.c_str();
 }
 
-/** Runs a scenario text with the given actuator stop law, checking every
-contact at every internal step and after every event (the integrator's own
-states, not interpolations), with the solver settings of the default run. */
+/** Runs a scenario text with the given actuator stop law and the solver
+settings of the default run, checking every contact at every internal step
+of the integrator, after every event and at every output time. */
 ShiftRun runShift(const std::string& text, const std::string& origin, const std::string& stopLaw) {
     const Scenario sc = Scenario::loadString(text, origin);
     Parameters p;
@@ -260,10 +258,11 @@ TEST(ShiftContacts, CurrentReversalReturnsToFirstComplementary) {
 TEST(ShiftContacts, CompliantStopsStayCloseToRigid) {
     // The same default run with every actuator stop compliant (k = 1e8 N/m,
     // c = 2e3 N·s/m): it must complete, pass the automaton through the same
-    // states at nearly the same instants (measured: within 0.43 ms; the gear
-    // comes out at once at the detent because the stops' spring force counts
-    // in the hold) and follow the rigid piston and tappets to within 0.1 mm
-    // (measured 4.7e-5 m; penetrations F/k reach 1.7e-5 m).
+    // states at nearly the same instants (measured: within 0.43 ms — with
+    // compliant stops the gear comes out at the very instant the piston is
+    // held at the detent, 0.44 ms before the rigid run) and follow the rigid
+    // piston and tappets to within 0.1 mm (measured 4.7e-5 m at 0.096 s;
+    // penetrations F/k reach 1.7e-5 m).
     const ShiftRun& rigid = rigidDefault();
     const ShiftRun c = runShift(defaultScenarioText(), "upshift_1_2.yaml", "compliant");
     report("compliant", c);
