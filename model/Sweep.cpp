@@ -469,7 +469,8 @@ void plotKey(const SweepStudy& study, const std::map<std::size_t, std::string>& 
     const int panels = int(std::count(has.begin(), has.end(), true));
     if (panels == 0) return;
     const int cols = 2, rowsN = (panels + 1) / 2;
-    std::string cmd = data + "set termoption noenhanced\nset datafile missing '?'\nset grid\nset key off\n";
+    std::string cmd = data + "set termoption noenhanced\nset datafile missing '?'\nset grid\nset key off\n"
+                             "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
     if (ax.logScale) cmd += "set logscale x\n";
     cmd += fmt::format("set multiplot layout {},{} title '{} — {} sweep of {}'\n", rowsN, cols,
                        study.getScenario().name, spec.kindName(), ax.key);

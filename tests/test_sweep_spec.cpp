@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -173,4 +174,14 @@ TEST(SweepSpec, BadGridFilesNameFileLineAndKey) {
         }
     }
     EXPECT_THROW(SweepSpec::loadFile("/nonexistent/grid.yaml"), InputError);
+}
+
+TEST(SweepSpec, ExampleGridFilesLoad) {
+    int n = 0;
+    for (const auto& f : std::filesystem::directory_iterator(std::string(AMT_SOURCE_DIR) + "/examples/sweeps")) {
+        const SweepSpec s = SweepSpec::loadFile(f.path().string());
+        EXPECT_GT(s.numCases(), 1u) << f.path();
+        ++n;
+    }
+    EXPECT_GE(n, 3);
 }
