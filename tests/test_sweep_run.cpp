@@ -43,16 +43,14 @@ SweepOptions options(const fs::path& dir, int threads) {
     return o;
 }
 
-/** cases.csv of the uninterrupted single-thread run of kGrid (computed once). */
-const std::string& referenceCsv() {
-    static const std::string csv = [] {
-        const fs::path d = scratch("reference");
-        const SweepOutcome r = runSweep(study(kGrid), options(d, 1));
-        EXPECT_TRUE(r.complete);
-        EXPECT_EQ(r.ran, 4u);
-        return slurp(d / "cases.csv");
-    }();
-    return csv;
+/** DIR/cases.csv of an uninterrupted single-thread run of kGrid in DIR =
+scratch(name) (ctest runs each test in its own process, at the same time). */
+std::string referenceCsv(const std::string& name) {
+    const fs::path d = scratch(name);
+    const SweepOutcome r = runSweep(study(kGrid), options(d, 1));
+    EXPECT_TRUE(r.complete);
+    EXPECT_EQ(r.ran, 4u);
+    return slurp(d / "cases.csv");
 }
 
 nlohmann::json withoutThroughput(const fs::path& summary) {
@@ -64,13 +62,13 @@ nlohmann::json withoutThroughput(const fs::path& summary) {
 }  // namespace
 
 TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
-    const std::string& ref = referenceCsv();
+    const std::string ref = referenceCsv("threads1");
     const fs::path d = scratch("threads2");
     const SweepOutcome r = runSweep(study(kGrid), options(d, 2));
     EXPECT_TRUE(r.complete);
     EXPECT_EQ(r.threads, 2);
     EXPECT_EQ(slurp(d / "cases.csv"), ref);
-    EXPECT_EQ(withoutThroughput(d / "summary.json"), withoutThroughput(fs::path(AMT_BINARY_DIR) / "test_sweep_run/reference/summary.json"));
+    EXPECT_EQ(withoutThroughput(d / "summary.json"), withoutThroughput(fs::path(AMT_BINARY_DIR) / "test_sweep_run/threads1/summary.json"));
     // Header, one sorted row per case, every case ok with its metrics.
     std::istringstream in(ref);
     std::string line;
@@ -145,7 +143,7 @@ TEST(Sweep, FailedCasesAreRecordedAndTheSweepGoesOn) {
 }
 
 TEST(Sweep, InterruptedSweepResumesToTheSameFile) {
-    const std::string& ref = referenceCsv();
+    const std::string ref = referenceCsv("uninterrupted");
     const fs::path d = scratch("resume");
     SweepOptions o = options(d, 2);
     o.maxNewCases = 1;  // stop after one case, as if killed
