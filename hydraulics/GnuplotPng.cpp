@@ -9,6 +9,19 @@
 
 namespace amt {
 
+std::string gnuplotQuote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
+    return q + "'";
+}
+
+std::string gnuplotLevelTics(const std::vector<std::string>& names) {
+    std::string tics;
+    for (std::size_t l = 0; l < names.size(); ++l)
+        tics += (l ? ", " : "") + gnuplotQuote(names[l]) + " " + std::to_string(l);
+    return "(" + tics + ")";
+}
+
 bool gnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 namespace {

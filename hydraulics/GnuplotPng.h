@@ -5,8 +5,15 @@ hydraulic examples. */
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace amt {
+
+/** `s` as a gnuplot single-quoted string literal ('' escapes a quote). */
+std::string gnuplotQuote(const std::string& s);
+
+/** A gnuplot tic list `('a' 0, 'b' 1, …)`: each name at its index. */
+std::string gnuplotLevelTics(const std::vector<std::string>& names);
 
 /** True if `gnuplot` is on PATH. */
 bool gnuplotAvailable();

@@ -1,6 +1,7 @@
 #include "model/EffectSignatures.h"
 
 #include "model/Effects.h"
+#include "model/ParallelFor.h"
 #include "model/ScenarioRun.h"
 #include "model/SensorModel.h"
 
@@ -8,9 +9,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 namespace amt {
 
@@ -71,39 +70,32 @@ SignatureResult computeSignatures(const Parameters& p, const Scenario& sc, const
     r.phases = ShiftPhases::fromTrace(nominal.trace);
     const std::vector<int> phaseOf = r.phases.indexOf(nominal.data.time());
 
-    std::atomic<std::size_t> next{0};
-    auto worker = [&]() {
-        for (std::size_t k = next++; k < specs.size(); k = next++) {
-            EffectSignature& sig = r.effects[k];
-            try {
-                const Recorded eff = record(params[k], sc, channels);
-                for (const std::string& c : channels) {
-                    const std::vector<double>& a = nominal.data.channel(c).values;
-                    const std::vector<double>& b = eff.data.channel(c).values;
-                    const double sigma = findSensor(c)->totalSigma();
-                    for (std::size_t ph = 0; ph < r.phases.phases().size(); ++ph) {
-                        double sum = 0;
-                        long n = 0;
-                        for (std::size_t i = 0; i < a.size(); ++i)
-                            if (phaseOf[i] == int(ph)) {
-                                const double d = (b[i] - a[i]) / sigma;
-                                sum += d * d;
-                                ++n;
-                            }
-                        if (n > 0) sig.cells.push_back({c, r.phases.phases()[ph].name, std::sqrt(sum / double(n))});
-                    }
+    // One effect per job; each job catches its own errors into its signature.
+    parallelFor(int(specs.size()), o.threads, [&](int job) {
+        const std::size_t k = std::size_t(job);
+        EffectSignature& sig = r.effects[k];
+        try {
+            const Recorded eff = record(params[k], sc, channels);
+            for (const std::string& c : channels) {
+                const std::vector<double>& a = nominal.data.channel(c).values;
+                const std::vector<double>& b = eff.data.channel(c).values;
+                const double sigma = findSensor(c)->totalSigma();
+                for (std::size_t ph = 0; ph < r.phases.phases().size(); ++ph) {
+                    double sum = 0;
+                    long n = 0;
+                    for (std::size_t i = 0; i < a.size(); ++i)
+                        if (phaseOf[i] == int(ph)) {
+                            const double d = (b[i] - a[i]) / sigma;
+                            sum += d * d;
+                            ++n;
+                        }
+                    if (n > 0) sig.cells.push_back({c, r.phases.phases()[ph].name, std::sqrt(sum / double(n))});
                 }
-            } catch (const std::exception& e) {
-                sig.error = e.what();
             }
+        } catch (const std::exception& e) {
+            sig.error = e.what();
         }
-    };
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t nThreads = std::min<std::size_t>(specs.size(), o.threads > 0 ? std::size_t(o.threads) : hw);
-    std::vector<std::thread> pool;
-    for (std::size_t i = 1; i < nThreads; ++i) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
+    });
     return r;
 }
 

@@ -13,11 +13,6 @@ namespace {
 
 constexpr double kRpmPerRadS = 60.0 / (2.0 * 3.14159265358979323846);
 
-std::string gpString(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
-    return q + "'";
-}
 
 /** One curve: a column scaled by `factor` (SI → plotted unit). */
 struct Curve {
@@ -45,11 +40,20 @@ int columnOf(const std::vector<std::string>& present, const std::string& s) {
     return it == present.end() ? -1 : int(it - present.begin()) + 2;
 }
 
-std::string discreteTics(const TraceColumn& c) {
-    std::string tics;
-    for (std::size_t l = 0; l < c.levels.size(); ++l)
-        tics += fmt::format("{}{} {}", l ? ", " : "", gpString(c.levels[l]), l);
-    return "(" + tics + ")";
+
+/** The gnuplot curves (", "-joined) of those `curves` that data block `block`
+(columns `cols`) has; `color` and `suffix`, when given, replace each curve's
+colour and extend its title. */
+std::string curveList(const std::string& block, const std::vector<std::string>& cols, const std::vector<Curve>& curves,
+                      const std::string& color = "", const std::string& suffix = "") {
+    std::string plot;
+    for (const Curve& c : curves) {
+        const int col = columnOf(cols, c.signal);
+        if (col < 0) continue;
+        plot += fmt::format("{}${} using 1:(${}*{:.17g}) with lines lw 1.5 lc rgb '{}' title {}", plot.empty() ? "" : ", ",
+                            block, col, c.factor, color.empty() ? c.color : color, gnuplotQuote(c.title + suffix));
+    }
+    return plot;
 }
 
 }  // namespace
@@ -85,25 +89,17 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     // and for the second y axis of panel (i).
     g += fmt::format("set multiplot layout 3,3 columnsfirst margins 0.05,0.95,0.05,0.92 spacing 0.08,0.11 "
                      "title {} font ',13'\n",
-                     gpString(title));
+                     gnuplotQuote(title));
     g += fmt::format("set xrange [{:.10g}:{:.10g}]\nset grid\nset key top right opaque box\n", t0, t1);
     g += "set xlabel 'time [s]'\n";
 
     // Measured curves first (black) so the simulated ones stay visible on top.
     auto panel = [&](const std::string& heading, const std::string& ylabel, const std::vector<Curve>& curves,
                      bool withMeasured) {
-        std::string plot;
-        auto add = [&](const std::string& block, const std::vector<std::string>& cols, const Curve& c,
-                       const std::string& color, const std::string& title) {
-            const int col = columnOf(cols, c.signal);
-            if (col < 0) return;
-            plot += fmt::format("{}${} using 1:(${}*{:.17g}) with lines lw 1.5 lc rgb '{}' title {}",
-                                plot.empty() ? "" : ", ", block, col, c.factor, color, gpString(title));
-        };
-        if (measured && withMeasured)
-            for (const Curve& c : curves) add("meas", measCols, c, "black", c.title + " real");
-        for (const Curve& c : curves) add("sim", simCols, c, c.color, c.title);
-        return fmt::format("set title {}\nset ylabel {}\nplot {}\n", gpString(heading), gpString(ylabel), plot);
+        std::string plot = measured && withMeasured ? curveList("meas", measCols, curves, "black", " real") : "";
+        const std::string sim = curveList("sim", simCols, curves);
+        plot += (plot.empty() || sim.empty() ? "" : ", ") + sim;
+        return fmt::format("set title {}\nset ylabel {}\nplot {}\n", gnuplotQuote(heading), gnuplotQuote(ylabel), plot);
     };
     const std::string blue = "#1f4fd8", red = "#d62728", magenta = "#c020c0";
     g += panel("(a) Engine torque", "T_e [N·m]", {{"T_e", "T_e", blue, 1}}, true);
@@ -122,13 +118,7 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
                                     {"omega_w", "r2·ωw", red, k * r2}};
     if (measured) {
         // The paper's layout: (h) measured speeds, (i) simulated speeds.
-        std::string plot;
-        for (const Curve& c : speeds) {
-            const int col = columnOf(measCols, c.signal);
-            if (col < 0) continue;
-            plot += fmt::format("{}$meas using 1:(${}*{:.17g}) with lines lw 1.5 lc rgb '{}' title {}",
-                                plot.empty() ? "" : ", ", col, c.factor, c.color, gpString(c.title));
-        }
+        const std::string plot = curveList("meas", measCols, speeds);
         g += "set title '(h) Real speeds'\nset ylabel 'speed [rpm]'\n";
         g += plot.empty() ? "set label 1 'no measured speeds' at graph 0.3,0.5\nplot NaN notitle\nunset label 1\n"
                           : "plot " + plot + "\n";
@@ -140,8 +130,8 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     const TraceColumn& gear = sim.column("gear_state");
     const TraceColumn& clutch = sim.column("clutch_state");
     g += "set title '(i) Gear and clutch states'\nset ylabel ''\nset y2label ''\n";
-    g += fmt::format("set ytics {} nomirror\nset yrange [-0.5:{}]\n", discreteTics(gear), gear.levels.size() - 0.5);
-    g += fmt::format("set y2tics {}\nset y2range [-0.7:{}]\n", discreteTics(clutch), clutch.levels.size() - 0.3);
+    g += fmt::format("set ytics {} nomirror\nset yrange [-0.5:{}]\n", gnuplotLevelTics(gear.levels), gear.levels.size() - 0.5);
+    g += fmt::format("set y2tics {}\nset y2range [-0.7:{}]\n", gnuplotLevelTics(clutch.levels), clutch.levels.size() - 0.3);
     g += fmt::format("plot $sim using 1:{} axes x1y1 with steps lw 2 lc rgb '{}' title 'gear_state', "
                      "$sim using 1:{} axes x1y2 with steps lw 2 dt 2 lc rgb '{}' title 'clutch_state'\n",
                      columnOf(simCols, "gear_state"), blue, columnOf(simCols, "clutch_state"), red);

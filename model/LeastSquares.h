@@ -22,6 +22,8 @@ Jacobian is below 1e-6 of the largest or a correlation exceeds 0.95 in
 magnitude. */
 #pragma once
 
+#include "model/ParallelFor.h"
+
 #include <Eigen/Dense>
 
 #include <functional>
@@ -79,10 +81,5 @@ std::invalid_argument for bad bounds or an initial value outside them, and
 std::runtime_error if the initial point cannot be evaluated. */
 FitResult fitLeastSquares(const std::vector<FitParameter>& params, const ResidualFunction& residuals,
                           const FitOptions& options = {});
-
-/** Runs f(0..n−1) on up to `threads` threads (0 = all cores); the first
-exception is rethrown after all have finished. Used for parallel Jacobians
-and independent fits. */
-void parallelFor(int n, int threads, const std::function<void(int)>& f);
 
 }  // namespace amt

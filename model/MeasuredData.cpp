@@ -1,6 +1,7 @@
 #include "model/MeasuredData.h"
 
 #include "model/InputError.h"
+#include "model/Parameters.h"
 #include "model/OutputFiles.h"
 
 #include <fmt/format.h>
@@ -9,8 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace amt {
 
@@ -39,24 +38,14 @@ const std::vector<UnitFactor>& unitsOf(const std::string& si) {
     return it == table.end() ? none : it->second;
 }
 
-std::string slurpFile(const std::string& path, const char* what) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", std::string("cannot open the ") + what + " (missing or unreadable)");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
-
 double finiteNumber(const YAML::Node& n, const std::string& origin, const std::string& key) {
     double v = 0;
     try {
         v = n.as<double>();
     } catch (const YAML::Exception&) {
-        throw InputError(origin, lineOf(n), key, "must be a number");
+        throw InputError(origin, detail::lineOf(n), key, "must be a number");
     }
-    if (!std::isfinite(v)) throw InputError(origin, lineOf(n), key, "must be finite (no NaN or inf)");
+    if (!std::isfinite(v)) throw InputError(origin, detail::lineOf(n), key, "must be finite (no NaN or inf)");
     return v;
 }
 
@@ -90,16 +79,19 @@ std::string MeasuredData::sidecarPath(const std::string& csvPath) {
 }
 
 MeasuredData MeasuredData::readFile(const std::string& csvPath) {
-    const std::string csv = slurpFile(csvPath, "data file");
     const std::string side = sidecarPath(csvPath);
     std::error_code ec;
-    const std::string sideText = std::filesystem::exists(side, ec) ? slurpFile(side, "data sidecar") : "";
-    return readString(csv, csvPath, sideText, side);
+    const std::string sideText = std::filesystem::exists(side, ec) ? detail::readTextFile(side) : "";
+    return fromTable(TraceTable::readFile(csvPath), sideText, side);
 }
 
 MeasuredData MeasuredData::readString(const std::string& csv, const std::string& origin, const std::string& sidecar,
                                       const std::string& sidecarOrigin) {
-    const TraceTable t = TraceTable::readString(csv, origin);
+    return fromTable(TraceTable::readString(csv, origin), sidecar, sidecarOrigin);
+}
+
+MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sidecar, const std::string& sidecarOrigin) {
+    const std::string& origin = t.origin();
     const std::vector<std::string>& known = knownChannels();
     for (const TraceColumn& c : t.columns())
         if (std::find(known.begin(), known.end(), c.name) == known.end())
@@ -112,13 +104,8 @@ MeasuredData MeasuredData::readString(const std::string& csv, const std::string&
 
     if (sidecar.empty()) return d;
     const std::string so = sidecarOrigin.empty() ? origin + " (sidecar)" : sidecarOrigin;
-    YAML::Node root;
-    try {
-        root = YAML::Load(sidecar);
-    } catch (const YAML::ParserException& e) {
-        throw InputError(so, e.mark.line + 1, "", "malformed YAML: " + e.msg);
-    }
-    if (!root.IsMap()) throw InputError(so, lineOf(root), "", "the sidecar must be a map (source, sample_time, channels)");
+    const YAML::Node root = detail::parseYaml(sidecar, so);
+    if (!root.IsMap()) throw InputError(so, detail::lineOf(root), "", "the sidecar must be a map (source, sample_time, channels)");
     double timeFactor = 1;
     for (const auto& kv : root) {
         const std::string key = kv.first.as<std::string>();
@@ -126,24 +113,24 @@ MeasuredData MeasuredData::readString(const std::string& csv, const std::string&
             d.source_ = kv.second.as<std::string>();
         } else if (key == "sample_time") {
             const double ts = finiteNumber(kv.second, so, key);
-            if (!(ts > 0)) throw InputError(so, lineOf(kv.second), key, "must be > 0 [s]");
+            if (!(ts > 0)) throw InputError(so, detail::lineOf(kv.second), key, "must be > 0 [s]");
             d.sampleTime_ = ts;
         } else if (key == "time_unit") {
             const std::string u = kv.second.as<std::string>();
             bool ok = false;
             for (const UnitFactor& f : unitsOf("s"))
                 if (u == f.name) timeFactor = f.toSI, ok = true;
-            if (!ok) throw InputError(so, lineOf(kv.second), key, "unknown unit '" + u + "' (accepted: s, ms)");
+            if (!ok) throw InputError(so, detail::lineOf(kv.second), key, "unknown unit '" + u + "' (accepted: s, ms)");
         } else if (key == "channels") {
-            if (!kv.second.IsMap()) throw InputError(so, lineOf(kv.second), key, "must be a map channel: {unit, sigma}");
+            if (!kv.second.IsMap()) throw InputError(so, detail::lineOf(kv.second), key, "must be a map channel: {unit, sigma}");
             for (const auto& ch : kv.second) {
                 const std::string name = ch.first.as<std::string>();
                 auto it = std::find_if(d.channels_.begin(), d.channels_.end(),
                                        [&](const MeasuredChannel& c) { return c.name == name; });
                 if (it == d.channels_.end())
-                    throw InputError(so, lineOf(ch.first), "channels." + name, "channel not in " + origin);
+                    throw InputError(so, detail::lineOf(ch.first), "channels." + name, "channel not in " + origin);
                 if (!ch.second.IsMap())
-                    throw InputError(so, lineOf(ch.second), "channels." + name, "must be a map {unit, sigma}");
+                    throw InputError(so, detail::lineOf(ch.second), "channels." + name, "must be a map {unit, sigma}");
                 double factor = 1;
                 for (const auto& f : ch.second) {
                     const std::string fk = f.first.as<std::string>();
@@ -157,16 +144,16 @@ MeasuredData MeasuredData::readString(const std::string& csv, const std::string&
                         if (!ok) {
                             std::string list;
                             for (const std::string& a : acc) list += (list.empty() ? "" : ", ") + a;
-                            throw InputError(so, lineOf(f.second), field,
+                            throw InputError(so, detail::lineOf(f.second), field,
                                              "unknown unit '" + u + "' for this channel (accepted: " +
                                                  (list.empty() ? std::string("none, it is a state") : list) + ")");
                         }
                         it->fileUnit = u;
                     } else if (fk == "sigma") {
                         it->sigma = finiteNumber(f.second, so, field);
-                        if (it->sigma < 0) throw InputError(so, lineOf(f.second), field, "must be >= 0");
+                        if (it->sigma < 0) throw InputError(so, detail::lineOf(f.second), field, "must be >= 0");
                     } else {
-                        throw InputError(so, lineOf(f.first), field, "unknown key (expected unit, sigma)");
+                        throw InputError(so, detail::lineOf(f.first), field, "unknown key (expected unit, sigma)");
                     }
                 }
                 it->sigma *= factor;
@@ -174,7 +161,7 @@ MeasuredData MeasuredData::readString(const std::string& csv, const std::string&
                     for (double& v : it->values) v *= factor;
             }
         } else {
-            throw InputError(so, lineOf(kv.first), key, "unknown key (expected source, sample_time, time_unit, channels)");
+            throw InputError(so, detail::lineOf(kv.first), key, "unknown key (expected source, sample_time, time_unit, channels)");
         }
     }
     for (double& tt : d.time_) tt *= timeFactor;

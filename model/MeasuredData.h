@@ -90,6 +90,8 @@ public:
 
 private:
     MeasuredData() = default;
+    /** The checked CSV `t` plus its sidecar text (may be empty). */
+    static MeasuredData fromTable(const TraceTable& t, const std::string& sidecar, const std::string& sidecarOrigin);
     std::string origin_, source_;
     std::optional<double> sampleTime_;
     std::vector<double> time_;

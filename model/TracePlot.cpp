@@ -13,12 +13,6 @@ namespace amt {
 
 namespace {
 
-/** A gnuplot single-quoted string literal ('' escapes a quote). */
-std::string gpString(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
-    return q + "'";
-}
 
 struct Panel {
     std::vector<int> cols;  ///< indices into the table's columns
@@ -110,7 +104,7 @@ std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string
     double t0 = t.time().front(), t1 = t.time().back();
     if (!(t1 > t0)) t0 -= 0.5, t1 += 0.5;
     const std::string title = o.title.empty() ? t.origin() : o.title;
-    g += fmt::format("set multiplot layout {},1 title {}\n", ps.size(), gpString(title));
+    g += fmt::format("set multiplot layout {},1 title {}\n", ps.size(), gnuplotQuote(title));
     g += fmt::format("set xrange [{:.10g}:{:.10g}]\nset grid\nset key top right opaque box width 2\n", t0, t1);
     g += "set lmargin 14\nset rmargin 3\nset tmargin 1\nset bmargin 1.5\n";
     for (std::size_t k = 0; k < ps.size(); ++k) {
@@ -120,21 +114,18 @@ std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string
         std::string plot = "plot ";
         if (p.discrete) {
             const TraceColumn& col = t.columns()[std::size_t(p.cols[0])];
-            std::string tics;
-            for (std::size_t l = 0; l < col.levels.size(); ++l)
-                tics += fmt::format("{}{} {}", l ? ", " : "", gpString(col.levels[l]), l);
-            g += "set ytics (" + tics + ")\n";
+            g += "set ytics " + gnuplotLevelTics(col.levels) + "\n";
             g += fmt::format("set yrange [-0.5:{}]\nset ylabel 'state'\n", double(col.levels.size()) - 0.5);
-            plot += fmt::format("$trace using 1:{} with steps lw 2 title {}", dataColumn(p.cols[0]), gpString(col.name));
+            plot += fmt::format("$trace using 1:{} with steps lw 2 title {}", dataColumn(p.cols[0]), gnuplotQuote(col.name));
         } else {
             double factor = 1;
             std::string label;
             scaleFor(t, p, factor, label);
-            g += "set ytics autofreq\nset autoscale y\nset format y '%g'\nset ylabel " + gpString(label) + "\n";
+            g += "set ytics autofreq\nset autoscale y\nset format y '%g'\nset ylabel " + gnuplotQuote(label) + "\n";
             for (std::size_t j = 0; j < p.cols.size(); ++j) {
                 const TraceColumn& col = t.columns()[std::size_t(p.cols[j])];
                 plot += fmt::format("{}$trace using 1:(${}*{:.17g}) with lines lw 1.5 title {}", j ? ", " : "",
-                                    dataColumn(p.cols[j]), factor, gpString(col.name));
+                                    dataColumn(p.cols[j]), factor, gnuplotQuote(col.name));
             }
         }
         g += plot + "\n";
