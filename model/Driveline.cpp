@@ -1,5 +1,6 @@
 #include "model/Driveline.h"
 
+#include "model/InputEffects.h"
 #include "model/SimTKUsing.h"
 
 #include <fmt/format.h>
@@ -33,18 +34,31 @@ private:
 };
 
 Driveline::Driveline(const Parameters& params, const Scenario& scenario)
-    : p_(params), sc_(scenario), plant_(std::make_unique<Plant>()), net_(*plant_) {
+    : p_(params), sc_(scenario), acting_(actingInputs(scenario, params.effects)),
+      plant_(std::make_unique<Plant>()), net_(*plant_) {
     const DrivetrainParams& d = p_.drivetrain;
+    const EffectsParams& fx = p_.effects;
+    // `tyre` effect (MODEL.md §8): the wheels keep a share of Jw, the rest is
+    // the vehicle behind the tyre/road compliance; off, Jw is one body.
+    const bool tyre = fx.tyre_stiffness > 0;
+    const double Jwheel = tyre ? fx.tyre_wheel_fraction * d.Jw : d.Jw;
     const int e = net_.addInertia("e", d.Je), c1 = net_.addInertia("c1", d.Jc1),
               c2 = net_.addInertia("c2", d.Jc2), g1 = net_.addInertia("g1", d.Jg1),
-              g2 = net_.addInertia("g2", d.Jg2), w = net_.addInertia("w", d.Jw);
+              g2 = net_.addInertia("g2", d.Jg2), w = net_.addInertia("w", Jwheel);
     ec_ = &net_.addShaft("ec", e, c1, {d.kec, d.bec});  // crankshaft, paper eq. 2
     cg_ = &net_.addShaft("cg", c2, g1, {d.kcg, d.bcg});  // main shaft
-    gw_ = &net_.addShaft("gw", g2, w, {d.kgw, d.bgw});   // secondary + axle shafts
+    // Secondary + axle shafts, with the `backlash` free play (0: paper eq. 2).
+    gw_ = &net_.addShaft("gw", g2, w, {d.kgw, d.bgw, fx.backlash_lash});
     bg_ = &net_.addViscousLoss("bg", g1, d.bg);          // paper eq. 1: −bg·ωg1
-    const Scenario* sc = &sc_;
+    int load = w;
+    if (tyre) {
+        vehicle_ = net_.addInertia("v", (1 - fx.tyre_wheel_fraction) * d.Jw);
+        tyre_ = &net_.addShaft("tyre", w, vehicle_, {fx.tyre_stiffness, fx.tyre_damping});
+        load = vehicle_;  // the road load acts on the vehicle
+    }
+    const Scenario* sc = &acting_;  // the inputs as the plant sees them (model/InputEffects)
     Te_ = &net_.addTorque("T_e", e, [sc](double t) { return sc->hasInput("T_e") ? sc->input("T_e", t) : 0.0; });
-    Tw_ = &net_.addTorque("T_w", w, [sc](double t) { return sc->hasInput("T_w") ? sc->input("T_w", t) : 0.0; },
+    Tw_ = &net_.addTorque("T_w", load, [sc](double t) { return sc->hasInput("T_w") ? sc->input("T_w", t) : 0.0; },
                           -1.0);
     FrictionClutchSpec spec;
     spec.peak = p_.clutch.peak;
@@ -81,8 +95,11 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
             [sc](double t) { return sc->input("i_2", t); }, GearboxHydraulicsSpec::from(p_));
         // MODEL.md §5 / paper Fig. 5: the automaton on the same piston and gear pair.
         const GearActuator* act = &hydraulics_->actuator();
+        // `sync_mu` effect: the cone friction, hence kgS, scaled (1: nominal).
+        GearboxParams gb = p_.gearbox;
+        gb.kgS *= p_.effects.sync_mu_factor;
         automaton_ = std::make_unique<GearAutomaton>(
-            *plant_, *gears_, act->getPiston(), p_.actuator, p_.gearbox, [sc](double t) {
+            *plant_, *gears_, act->getPiston(), p_.actuator, gb, [sc](double t) {
                 return sc->hasInput("rank") ? int(std::lround(sc->input("rank", t))) : 1;
             });
         // Quasi-static fork force: the held piston assembly does not accelerate,
@@ -90,7 +107,7 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
         automaton_->setHoldingForceEstimate([act](const State& s) { return -act->calcPistonAssemblyForce(s); });
     }
     std::vector<double> bps;
-    for (const auto& [name, table] : sc_.inputs)
+    for (const auto& [name, table] : acting_.inputs)
         for (double t : table.x()) bps.push_back(t);
     net_.addBreakpoints(bps);
     if (!sc_.gearSchedule.empty()) net_.updSystem().addEventHandler(new GearSchedule(*this, net_.updEventLog()));
@@ -100,10 +117,16 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
 
 double Driveline::capacity(const State& s) const {
     const double t = s.getTime();
-    if (sc_.hasInput("T_cM")) return sc_.input("T_cM", t);
-    if (sc_.hasInput("n_c")) return p_.clutchCapacity(sc_.input("n_c", t));  // MODEL.md §2
-    if (actuator_) return actuator_->getCapacity(s);                          // TcM(nc), MODEL.md §2–3
-    return p_.clutchCapacity(p_.clutch.fc0);
+    double T;
+    if (sc_.hasInput("T_cM")) T = sc_.input("T_cM", t);
+    else if (sc_.hasInput("n_c")) T = p_.clutchCapacity(sc_.input("n_c", t));  // MODEL.md §2
+    else if (actuator_) T = actuator_->getCapacity(s);                          // TcM(nc), MODEL.md §2–3
+    else T = p_.clutchCapacity(p_.clutch.fc0);
+    // `clutch_mu_slip` effect: μ = μc·(1 + slope·|Δω|), so TcM scales with it;
+    // at zero slip (locked, and the lock/unlock tests) it is the nominal TcM.
+    const double slope = p_.effects.clutch_mu_slip_slope;
+    if (slope != 0) T *= std::max(0.0, 1 + slope * std::abs(net_.getSpeed(s, C1) - net_.getSpeed(s, C2)));
+    return T;
 }
 
 State Driveline::makeInitialState() {
@@ -124,6 +147,7 @@ State Driveline::makeInitialState() {
     net_.setSpeed(s, G1, wg1);
     net_.setSpeed(s, G2, ww);
     net_.setSpeed(s, W, ww);
+    if (vehicle_ >= 0) net_.setSpeed(s, vehicle_, ww);
     gears_->setGear(s, g);
     if (locked) clutch_->setMode(s, ClutchMode::Locked);
     else clutch_->setMode(s, we >= wg1 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);  // eq. 4: slip sign
@@ -210,6 +234,10 @@ void Driveline::buildSignals() {
         {"clutch_state", "-", [this](const State& s) { return double(clutch_->getMode(s)); },
          [this](const State& s) { return clutch_->getStateName(s); }},
     };
+    if (tyre_) {  // `tyre` effect: the vehicle behind the tyre compliance
+        signals_.push_back({"omega_v", "rad/s", speed(vehicle_)});
+        signals_.push_back({"T_t", "N*m", [this](const State& s) { return tyre_->getTorque(s); }});
+    }
     if (const ClutchActuator* a = actuator_.get()) {  // MODEL.md §9 clutch signals
         signals_.push_back({"p_cp", "Pa", [a](const State& s) { return a->getPressure(s); }});
         signals_.push_back({"x_c1", "m", [a](const State& s) { return a->getPistonPosition(s); }});

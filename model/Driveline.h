@@ -99,6 +99,7 @@ private:
 
     Parameters p_;
     Scenario sc_;
+    Scenario acting_;  // sc_ with the input effects (model/InputEffects)
     std::unique_ptr<Plant> plant_;  // one system for shafts and actuators
     ShaftNetwork net_;
     std::unique_ptr<ClutchActuator> actuator_;  // with a p_cp input
@@ -107,6 +108,8 @@ private:
     const ShaftSpringDamper* ec_ = nullptr;
     const ShaftSpringDamper* cg_ = nullptr;
     const ShaftSpringDamper* gw_ = nullptr;
+    const ShaftSpringDamper* tyre_ = nullptr;  // `tyre` effect only
+    int vehicle_ = -1;                          // its vehicle inertia, else −1
     const ViscousLoss* bg_ = nullptr;
     const ExternalTorque* Te_ = nullptr;
     const ExternalTorque* Tw_ = nullptr;

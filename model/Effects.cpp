@@ -29,7 +29,7 @@ const std::vector<EffectInfo>& effectCatalogue() {
         {"valve_hysteresis", "gearbox", "magnetic hysteresis of both valves: a play of the given width on the current",
          {{"width", "effects.valve_hysteresis_width", "A", 0, 0, 0.3, 0.1}}, {"width"}},
         {"seal_friction", "gearbox", "Coulomb seal friction on the gear actuator piston",
-         {{"force", "effects.seal_friction_force", "N", 0, 0, 200, 60}}, {"force"}},
+         {{"force", "effects.seal_friction_force", "N", 0, 0, 100, 20}}, {"force"}},
         {"sync_mu", "gearbox", "synchroniser cone friction variation: torque kgS |fg| scaled by factor",
          {{"factor", "effects.sync_mu_factor", "-", 1, 0.4, 1.6, 0.7}}, {"factor"}},
         {"sensor_delay", "sensors", "delay of every measured channel (acquisition latency)",

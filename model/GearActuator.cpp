@@ -67,6 +67,17 @@ GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const Actuator
         plant.addPower(EnergyChannel::Damping, [d](const State& s) { return d->getDissipatedPower(s); });
     }
 
+    // `seal_friction` effect: Coulomb friction of the piston seals (not in eq. 9).
+    if (spec.sealFriction != 0) {
+        if (!(spec.sealFriction > 0) || !(spec.sealSmoothing > 0))
+            throw std::invalid_argument("GearActuator: seal friction and its smoothing speed must be > 0");
+        auto* f = new ActuatorFriction(piston_, {0.0, spec.sealFriction, spec.sealSmoothing});
+        Force::Custom(plant.updForces(), f);
+        seal_ = f;
+        plant.addPower(EnergyChannel::Friction, [f](const State& s) { return f->getCoulombPower(s); },
+                       "seal_friction_loss");
+    }
+
     // Fork force fg (+fg on the piston, paper eq. 9).
     auto* fork = new ForkForce(piston_, fgHolder_);
     Force::Custom(plant.updForces(), fork);
@@ -100,6 +111,7 @@ double GearActuator::calcPistonAssemblyForce(const State& s) const {
     // its contact force λkp being internal to the assembly.
     const ChamberPressureForces& pf = *pressureForces_;
     double f = pf.getPistonForce(s) + dampers_[0]->getTorque(s) + getForkForce(s);
+    if (seal_) f += seal_->getForce(s);
     if (contacts_[GearActuatorSpec::PistonTappet1]->isClosed(s))
         f += pf.getTappet1Force(s) + dampers_[1]->getTorque(s);
     if (contacts_[GearActuatorSpec::PistonTappet2]->isClosed(s))

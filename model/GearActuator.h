@@ -4,6 +4,7 @@ GearActuator: the gearbox's hydraulic actuator (paper eqs. 9–10, MODEL.md
 friction, the four oil chambers, and the six unilateral contacts. */
 #pragma once
 
+#include "forces/ActuatorFriction.h"
 #include "forces/ChamberPressureForces.h"
 #include "forces/ViscousLoss.h"
 #include "hydraulics/ActuatorChambers.h"
@@ -37,6 +38,10 @@ struct GearActuatorSpec {
     std::array<UnilateralContactSpec, NumContacts> contacts;
     /** Initial pressures {p1, p2, p1i, p2i} [Pa]. */
     std::array<double, 4> initialPressures{{0, 0, 0, 0}};
+    /** Coulomb seal friction on the piston [N] (the `seal_friction` effect,
+    MODEL.md §8), smoothed as tanh(ẋp/sealSmoothing); 0 = not built. */
+    double sealFriction = 0;
+    double sealSmoothing = 1e-3;  ///< [m/s], > 0
 
     /** Every contact from the parameter file (actuator.restitution,
     capture_speed, stop_stiffness, stop_damping) with the given law. */
@@ -126,6 +131,7 @@ private:
     const ChamberPressureForces* pressureForces_ = nullptr;
     std::shared_ptr<StateFunction> fgHolder_;
     std::array<const ViscousLoss*, 3> dampers_{};  // piston, tappet 1, tappet 2
+    const ActuatorFriction* seal_ = nullptr;        // `seal_friction` effect only
     std::array<std::unique_ptr<UnilateralContact>, GearActuatorSpec::NumContacts> contacts_;
 };
 

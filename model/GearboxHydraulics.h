@@ -20,10 +20,13 @@ struct GearboxHydraulicsSpec {
     PressureControlValveOptions valve;
     PipelineOptions pipeline;
     OilModelOptions oil;
-    /** From the parameter file's actuator section (rigid contacts). */
+    /** From the parameter file's actuator section (its stop law) and the
+    gearbox effects of the `effects` section. */
     static GearboxHydraulicsSpec from(const Parameters& p) {
         GearboxHydraulicsSpec s;
         s.actuator = GearActuatorSpec::from(p.actuator);
+        s.actuator.sealFriction = p.effects.seal_friction_force;  // `seal_friction` effect
+        s.oil.airFraction = p.effects.oil_air_fraction;            // `oil_air` effect
         return s;
     }
 };

@@ -30,8 +30,8 @@ int ShaftNetwork::addInertia(const std::string& name, double J) {
 const ShaftSpringDamper& ShaftNetwork::addShaft(const std::string& name, int a, int b,
                                                 const ShaftSpringDamperParams& p) {
     plant_.requireOpen("addShaft");
-    if (!(p.k > 0) || !(p.c >= 0))
-        throw std::invalid_argument("ShaftNetwork: shaft '" + name + "' needs k > 0, c >= 0");
+    if (!(p.k > 0) || !(p.c >= 0) || !(p.lash >= 0))
+        throw std::invalid_argument("ShaftNetwork: shaft '" + name + "' needs k > 0, c >= 0, lash >= 0");
     auto* impl = new ShaftSpringDamper(bodies_.at(a), bodies_.at(b), p);
     Force::Custom(plant_.updForces(), impl);
     plant_.addPower(EnergyChannel::Damping, [impl](const State& s) { return impl->getDissipatedPower(s); },
@@ -114,16 +114,30 @@ void ShaftNetwork::settleShafts(State& s) const {
             r[i] = getAcceleration(st, shaftA_[i]) - getAcceleration(st, shaftB_[i]);
         return r;
     };
-    // Twists enter linearly, so two Newton passes reach rounding level.
-    for (int pass = 0; pass < 2; ++pass) {
+    // Twists enter linearly, so two Newton passes reach rounding level. With
+    // free play the Jacobian is taken on the linearised shafts (a chord: the
+    // dead zone has no slope), which converges in a few more passes.
+    const bool play = std::any_of(shafts_.begin(), shafts_.end(),
+                                  [](const ShaftSpringDamper* f) { return f->getParams().lash > 0; });
+    auto linearise = [&](bool on) {
+        for (const ShaftSpringDamper* f : shafts_) f->setLinearised(on);
+    };
+    for (int pass = 0; pass < (play ? 30 : 2); ++pass) {
+        s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
         const Eigen::VectorXd r0 = residual(s);
+        if (play && pass >= 2 && r0.lpNorm<Eigen::Infinity>() < 1e-9) break;  // rad/s²; rounding is ~1e-12
         Eigen::MatrixXd J(ns, nb);
+        linearise(play);
+        s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
+        const Eigen::VectorXd rLin = play ? residual(s) : r0;
         for (int j = 0; j < nb; ++j) {
             State t = s;
             const double h = 1e-4;
             bodies_[j].setOneQ(t, 0, bodies_[j].getOneQ(s, 0) + h);
-            J.col(j) = (residual(t) - r0) / h;
+            J.col(j) = (residual(t) - rLin) / h;
         }
+        linearise(false);
+        s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
         // Minimum-norm step: one angle per connected component is free.
         const Eigen::VectorXd dq = J.completeOrthogonalDecomposition().solve(-r0);
         for (int j = 0; j < nb; ++j) bodies_[j].setOneQ(s, 0, bodies_[j].getOneQ(s, 0) + dq[j]);

@@ -201,8 +201,7 @@ Vector UnilateralContact::gapRow(const State& s) const { return gap_.row(s); }
 void UnilateralContact::closeWithImpulse(State& s) const {
     setClosed(s, true);
     const MultibodySystem& sys = plant_.getSystem();
-    sys.realize(s, Stage::Position);
-    sys.projectQ(s, 1e-12);  // the event leaves g ≈ −ε: put it on g = 0
+    projectQBooked(s);  // the event leaves g ≈ −ε: put it on g = 0
     const double loss = applyInelasticImpulse(sys, s, 1e-12);
     plant_.updAux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
 }
@@ -212,10 +211,20 @@ void UnilateralContact::projectOntoContact(State& s) const {
     // constraint kept), through the contact's own constraint enabled briefly.
     const MultibodySystem& sys = plant_.getSystem();
     constraint_.enable(s);
-    sys.realize(s, Stage::Position);
-    sys.projectQ(s, 1e-12);
+    projectQBooked(s);
     constraint_.disable(s);
     sys.realize(s, Stage::Velocity);
+}
+
+void UnilateralContact::projectQBooked(State& s) const {
+    const MultibodySystem& sys = plant_.getSystem();
+    const double before = plant_.getEnergy(s).stored();
+    sys.realize(s, Stage::Position);
+    sys.projectQ(s, 1e-12);
+    // A projection is not physics: it moves springs by up to h (1e-10 m).
+    // Booking the change with the impact losses keeps the balance exact
+    // (a term of its own would add a state to the integrator's error norm).
+    aux().updZ(s)[plant_.getImpulseLossSlot()] += before - plant_.getEnergy(s).stored();
 }
 
 void UnilateralContact::initialize(State& s, double tol) const {

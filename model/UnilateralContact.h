@@ -112,6 +112,10 @@ private:
     void open(SimTK::State& s) const;
     void setArmed(SimTK::State& s) const;
     void projectOntoContact(SimTK::State& s) const;
+    /** System::projectQ to 1e-12 with the change of stored energy it makes
+    (springs moved by up to the touch hysteresis) booked with the impulse
+    losses, so that the account still closes. */
+    void projectQBooked(SimTK::State& s) const;
     void log(double t, const char* from, const char* to) const;
     /** |ġ| [m/s] below which a shut contact counts as at rest (round-off of
     projections and impulses), a millionth of the capture speed. */

@@ -236,8 +236,13 @@ TEST(GearActuator, CavitationPinsPressureAtVapourLimitAndConservesMass) {
     EXPECT_GT(r.pMin, P.oil.p_vapour);
     EXPECT_LT(r.pMin, P.oil.p_vapour + 1e3);
     // Exact in the ODE; the integrator's error shows where ρ(p) is steep
-    // (≈ 4e-9 at accuracy 1e-8, 1.6e-9 at 1e-9).
-    EXPECT_LT(r.worstRel, 1e-8);
+    // (4e-9 … 1.2e-8 at accuracy 1e-8 depending on the step sequence, which
+    // every contact event restarts), and shrinks with the accuracy.
+    EXPECT_LT(r.worstRel, 3e-8);
+    const MassRun tight = runClosed({{0, 0, 0, 0}}, 1500.0, 0.03, 1e-9);
+    std::printf("cavitation at accuracy 1e-9: |dm|/m %.3e, steps %ld\n", tight.worstRel, tight.stats.steps);
+    EXPECT_LT(tight.worstRel, 0.5 * r.worstRel);
+    EXPECT_LT(tight.worstRel, 5e-9);
 }
 
 TEST(GearActuator, CompliantStopsConvergeToRigidAsStiffnessGrows) {

@@ -4,6 +4,7 @@
 // where they change, and not those it cannot: a delay of a constant is the
 // constant.
 #include "model/EffectSignatures.h"
+#include "model/Effects.h"
 #include "model/Parameters.h"
 #include "model/Scenario.h"
 
@@ -13,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <string>
 
 using namespace amt::testing;
@@ -67,4 +70,44 @@ TEST(Signatures, EffectsListing) {
     const auto js = nlohmann::json::parse(j.out);
     EXPECT_GE(js.size(), 10u);
     EXPECT_EQ(js[0]["params"][0]["key"], "effects.backlash_lash");
+}
+
+// Every model effect at its typical size moves the channels its physics
+// reaches, and not those it cannot: the clutch actuator is driven by p_cp
+// alone (nothing feeds back into x_c2), the synchroniser scale cannot act
+// before the first Synchro state, and a slip-dependent μ not before the
+// clutch first slips.
+TEST(Signatures, EachEffectMovesWhatItReachesAndNothingElse) {
+    const amt::Scenario sc = paperUpshift();
+    const amt::Parameters p = paramsOf(sc);
+    amt::SignatureOptions o;
+    for (const amt::EffectInfo& e : amt::effectCatalogue())
+        if (e.name != "sensor_delay") o.effects.push_back(e.name);
+    o.threads = 2;
+    const amt::SignatureResult r = amt::computeSignatures(p, sc, o);
+    ASSERT_EQ(r.effects.size(), o.effects.size());
+    auto maxOver = [](const amt::EffectSignature& e, const std::string& ch, const std::vector<std::string>& phases) {
+        double m = 0;
+        for (const amt::SignatureCell& c : e.cells)
+            if ((ch.empty() || c.channel == ch) && (phases.empty() || std::count(phases.begin(), phases.end(), c.phase)))
+                m = std::max(m, c.score);
+        return m;
+    };
+    // What each effect must move (channel, any phase), from where it acts.
+    const std::map<std::string, std::vector<std::string>> reaches{
+        {"backlash", {"omega_g1"}},        {"tyre", {"omega_w"}},     {"engine_delay", {"omega_e"}},
+        {"clutch_mu_slip", {"omega_e"}},   {"oil_air", {"x_p", "p_1"}}, {"valve_deadtime", {"x_p", "p_1"}},
+        {"valve_hysteresis", {"x_p"}},     {"seal_friction", {"x_p"}}, {"sync_mu", {"omega_g1"}}};
+    for (const amt::EffectSignature& e : r.effects) {
+        ASSERT_TRUE(e.error.empty()) << e.effect << ": " << e.error;
+        for (const std::string& ch : reaches.at(e.effect))
+            EXPECT_GT(maxOver(e, ch, {}), r.threshold) << e.effect << " should move " << ch;
+        // Numerical noise of a different step sequence only: far below the sensor σ.
+        EXPECT_LT(maxOver(e, "x_c2", {}), 0.1) << e.effect << " cannot reach the clutch plate";
+    }
+    const std::vector<std::string> beforeSynchro{"engaged_before", "clutch_opening", "disengagement", "neutral"};
+    for (const amt::EffectSignature& e : r.effects) {
+        if (e.effect == "sync_mu") EXPECT_LT(maxOver(e, "", beforeSynchro), 1e-9);
+        if (e.effect == "clutch_mu_slip") EXPECT_LT(maxOver(e, "", {"engaged_before", "disengagement"}), 1e-9);
+    }
 }

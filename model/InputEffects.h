@@ -1,0 +1,36 @@
+/** @file
+InputEffects: the catalogue effects that act on the imposed inputs before the
+plant sees them (MODEL.md §8): the engine's torque delay (`engine_delay`),
+the valves' current dead time (`valve_deadtime`) and their magnetic
+hysteresis (`valve_hysteresis`). A test rig records the commanded signals
+(the scenario's tables, model/SensorModel); the plant is driven by the acting
+ones returned here. Each transformation is exact on a piecewise-linear
+table, so the integrator still stops at every kink, and each returns the
+table unchanged (bit for bit) at its off value. */
+#pragma once
+
+#include "model/Parameters.h"
+#include "model/Scenario.h"
+#include "model/Table.h"
+
+namespace amt {
+
+/** u(t − delay) [same units]: every breakpoint moved later by `delay` [s]
+(>= 0); before the first one the table's clamped start value holds. */
+Table1D delayTable(const Table1D& u, double delay);
+
+/** Play (backlash) operator of total width `width` (>= 0, units of u) on a
+piecewise-linear input: the output y stays put while |u − y| < width/2 and
+is dragged at u ∓ width/2 beyond, starting centred (y = u at the first
+breakpoint, so a steady start is unchanged). Reversals of u get a dead band
+of `width`; the output is again piecewise linear (breakpoints where it
+starts to follow). */
+Table1D playTable(const Table1D& u, double width);
+
+/** The scenario's inputs as the plant sees them with the effects of p:
+T_e delayed by effects.engine_delay; i_1, i_2 delayed by
+effects.valve_deadtime and then passed through the play of
+effects.valve_hysteresis_width. Other inputs and fields are copied. */
+Scenario actingInputs(const Scenario& sc, const EffectsParams& e);
+
+}  // namespace amt
