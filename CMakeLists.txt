@@ -23,7 +23,8 @@ find_package(Threads REQUIRED)
 file(GLOB AMT_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/model/*.cpp
      ${CMAKE_SOURCE_DIR}/forces/*.cpp
-     ${CMAKE_SOURCE_DIR}/hydraulics/*.cpp)
+     ${CMAKE_SOURCE_DIR}/hydraulics/*.cpp
+     ${CMAKE_SOURCE_DIR}/diagnosis/*.cpp)
 add_library(amtcore STATIC ${AMT_CORE_SOURCES})
 target_include_directories(amtcore PUBLIC ${CMAKE_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
 target_link_libraries(amtcore PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen yaml-cpp
@@ -45,7 +46,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AMT_DEFAULT_SCE
 file(READ ${AMT_DEFAULT_SCENARIO_FILE} AMT_DEFAULT_SCENARIO)
 configure_file(cmake/DefaultScenario.h.in ${CMAKE_BINARY_DIR}/generated/DefaultScenario.h @ONLY)
 add_executable(amtsim apps/amtsim.cpp)
-target_sources(amtsim PRIVATE apps/SweepCommand.cpp apps/DataCommands.cpp)
+target_sources(amtsim PRIVATE apps/SweepCommand.cpp apps/DataCommands.cpp apps/IdentifyCommand.cpp
+               apps/DiagnoseCommand.cpp)
 target_include_directories(amtsim PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(amtsim PRIVATE amtcore CLI11::CLI11)
 

@@ -16,11 +16,10 @@
 
 namespace amt {
 
-namespace {
 Scenario loadScenario(const std::string& file) {
     return file.empty() ? Scenario::loadString(defaultScenarioText(), "<default upshift_1_2>") : Scenario::loadFile(file);
 }
-/** defaults -> --params -> scenario overrides -> --set -> validate (as simulate). */
+
 Parameters parameters(const std::string& file, const Scenario& sc, const std::vector<std::string>& sets) {
     Parameters p = Parameters::defaults();
     if (!file.empty()) p.loadFile(file);
@@ -29,7 +28,6 @@ Parameters parameters(const std::string& file, const Scenario& sc, const std::ve
     p.validate();
     return p;
 }
-}  // namespace
 
 DataCommands::DataCommands(CLI::App& app) {
     synth_ = app.add_subcommand("synth", "Synthetic test-rig data from a truth model with withheld effects");
@@ -41,6 +39,8 @@ DataCommands::DataCommands(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     synth_->add_option("--noise", noiseSeed_, "Seed: add sensor noise and quantisation")->check(CLI::NonNegativeNumber);
     synth_->add_option("--channels", channels_, "vehicle (default), bench, all, or a comma-separated list");
+    synth_->add_option("--sample-time", sampleTime_, "Sampling interval of the record [s] (default 0.005, the paper's rig)")
+        ->check(CLI::Range(1e-6, 1.0));
     synth_->add_option("--out", outFile_, "Data CSV to write (and its .meta.yaml sidecar)")->required();
     synth_->add_option("--truth-out", truthOut_, "JSON with the truth: scenario, effects, parameters, seeds");
     synth_->add_flag("--quiet", quiet_, "No summary line");
@@ -66,6 +66,7 @@ int DataCommands::runSynth() const {
     if (perturbSeed_ >= 0) o.perturbSeed = std::uint64_t(perturbSeed_);
     if (noiseSeed_ >= 0) o.noiseSeed = std::uint64_t(noiseSeed_);
     o.channels = channels_;
+    o.sampleTime = sampleTime_;
     o.origin = outFile_;
     std::error_code ec;
     if (fs::is_directory(outFile_, ec)) throw InputError("--out", 0, outFile_, "is a directory; give the CSV file to write");

@@ -4,7 +4,7 @@ and the effects catalogue with its computed signatures
 (model/Effects.h, model/EffectSignatures.h).
 
     amtsim synth [--scenario S] [--params F] [--set k=v ...] --effect NAME:param=value[,...] [--effect ...]
-                 [--perturb SEED] [--noise SEED] [--channels vehicle|bench|all|a,b,c]
+                 [--perturb SEED] [--noise SEED] [--channels vehicle|bench|all|a,b,c] [--sample-time S]
                  --out data.csv [--truth-out truth.json] [--quiet]
     amtsim effects [--signatures [--scenario S] [--threshold X] [--threads N]] [--json]
 
@@ -17,6 +17,14 @@ Errors are thrown to amtsim's main (InputError: exit 2, nothing written). */
 #include <vector>
 
 namespace amt {
+
+struct Parameters;
+struct Scenario;
+
+/** The scenario file, or the embedded default upshift_1_2 for "". @throws InputError */
+Scenario loadScenario(const std::string& file);
+/** defaults -> --params `file` -> scenario overrides -> --set -> validate (as simulate). @throws InputError */
+Parameters parameters(const std::string& file, const Scenario& sc, const std::vector<std::string>& sets);
 
 class DataCommands {
 public:
@@ -34,6 +42,7 @@ private:
     std::string scenarioFile_, paramsFile_, outFile_, truthOut_, channels_ = "vehicle";
     std::vector<std::string> sets_, effectSpecs_;
     long long perturbSeed_ = -1, noiseSeed_ = -1;
+    double sampleTime_ = 0.005;  ///< synth --sample-time [s]
     bool quiet_ = false;
     std::string effScenario_;
     bool signatures_ = false, json_ = false;

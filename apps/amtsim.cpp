@@ -15,6 +15,8 @@
 #include "model/Fig8Plot.h"
 #include "SweepCommand.h"
 #include "DataCommands.h"
+#include "DiagnoseCommand.h"
+#include "IdentifyCommand.h"
 #include "model/MeasuredData.h"
 #include "model/Replay.h"
 
@@ -197,6 +199,8 @@ int main(int argc, char** argv) {
 
     const amt::SweepCommand sweep(app);  // apps/SweepCommand: batch studies
     const amt::DataCommands data(app);   // apps/DataCommands: synth, effects
+    const amt::IdentifyCommand identify(app);  // apps/IdentifyCommand: parameter identification
+    const amt::DiagnoseCommand diagnose(app);  // apps/DiagnoseCommand: sim-to-real gap diagnosis
 
     try {
         app.parse(argc, argv);
@@ -208,6 +212,8 @@ int main(int argc, char** argv) {
         if (*sim)
             return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet, !noPlot, strict, inputsFile);
         if (data.chosen()) return data.run();
+        if (identify.chosen()) return identify.run();
+        if (diagnose.chosen()) return diagnose.run();
         if (sweep.chosen()) return sweep.run();
         if (*plt) return runPlot(traceFile, plotSignals, layout, plotTitle, plotOut, plotQuiet);
         if (*par) {

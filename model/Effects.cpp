@@ -31,7 +31,7 @@ const std::vector<EffectInfo>& effectCatalogue() {
         {"seal_friction", "gearbox", "Coulomb seal friction on the gear actuator piston",
          {{"force", "effects.seal_friction_force", "N", 0, 0, 100, 20}}, {"force"}},
         {"sync_mu", "gearbox", "synchroniser cone friction variation: torque kgS |fg| scaled by factor",
-         {{"factor", "effects.sync_mu_factor", "-", 1, 0.4, 1.6, 0.7}}, {"factor"}},
+         {{"factor", "effects.sync_mu_factor", "-", 1, 0.4, 1.6, 0.7, 0.1}}, {"factor"}},  // kgS is known to ±5 %: twice that
         {"sensor_delay", "sensors", "delay of every measured channel (acquisition latency)",
          {{"delay", "effects.sensor_delay", "s", 0, 0, 0.03, 0.01}}, {"delay"}},
     };

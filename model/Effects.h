@@ -25,6 +25,10 @@ struct EffectParam {
     double off;         ///< the value that switches the effect off
     double min, max;    ///< physically sensible range (fit bounds)
     double typical;     ///< a typical magnitude (signatures, a bare NAME)
+    /** Half-width around `off` that the nominal parameters' tolerance already
+    covers (an effect that rescales a nominal parameter, e.g. sync_mu on
+    kgS ±5 %); a diagnosis names the effect only beyond it. 0: none. */
+    double toleranceBand = 0;
 };
 
 /** One effect of the catalogue. */

@@ -779,6 +779,42 @@ double Parameters::get(const std::string& key) const {
     return scalarOf(*pi, *this);
 }
 
+std::pair<double, double> Parameters::fitRange(const std::string& key, double x0) {
+    const ParamInfo* pi = info(key);
+    if (!pi) throw InputError("--fit", 0, key, "unknown parameter" + detail::didYouMean(key, allKeys()));
+    if (pi->type != Ty::Scalar)
+        throw InputError("--fit", 0, key, std::string(pi->type == Ty::Table    ? "is a table"
+                                                      : pi->type == Ty::Vector ? "is a list"
+                                                                               : "is a name") +
+                                              "; only scalar parameters can be fitted");
+    const std::string sec = pi->section(), sym = pi->symbol();
+    if (sec == "solver") throw InputError("--fit", 0, key, "is a solver setting, not a physical parameter");
+    if (sec == "effects")
+        throw InputError("--fit", 0, key, "is an effect parameter (MODEL.md §8); effects are fitted by diagnosis");
+    if (sec == "gearbox" && sym.size() == 2 && sym[0] == 'r')
+        throw InputError("--fit", 0, key, "is a gear ratio (exact tooth counts), not fittable");
+    using R = ParamInfo::Rule;
+    if (pi->rule == R::Fraction01) return {0.0, 1.0};
+    if (pi->rule == R::FractionHalfOpen01) return {0.0, 0.999};
+    if (x0 == 0)
+        throw InputError("--fit", 0, key,
+                         "starts at 0, which gives no relative fit range [x0/3, 3*x0]; start it elsewhere with --set");
+    switch (pi->rule) {
+        case R::Positive:
+        case R::NonNegative:
+            return {x0 / 3, 3 * x0};
+        case R::AtLeastOne:
+            return {std::max(1.0, x0 / 3), 3 * x0};
+        case R::Negative:
+            return {3 * x0, x0 / 3};
+        case R::Finite:
+            return {x0 - 2 * std::abs(x0), x0 + 2 * std::abs(x0)};
+        default:
+            throw InputError("--fit", 0, key, std::string("has the rule '") + ParamInfo::ruleText(pi->rule) +
+                                                  "', which gives no fit range");
+    }
+}
+
 std::string Parameters::toYaml() const {
     std::ostringstream out;
     out << "# amtsim parameter set (MODEL.md). SI units, gauge pressures.\n"

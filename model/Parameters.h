@@ -280,6 +280,18 @@ struct Parameters {
     /// Scalar value by key. @throws InputError for an unknown or non-scalar key
     double get(const std::string& key) const;
 
+    /** Fit bounds [lower, upper] of `key` for `amtsim identify`, from the
+        key's rule and its starting value x0 (SI): Positive, NonNegative (x0 >
+        0) and AtLeastOne keys [x0/3, 3·x0] (AtLeastOne clipped to ≥ 1);
+        Negative [3·x0, x0/3]; Finite [x0 − 2|x0|, x0 + 2|x0|]; Fraction01
+        [0, 1]; FractionHalfOpen01 [0, 0.999]. Not fittable (InputError
+        `--fit: KEY: ...`): unknown keys (with "did you mean"), tables,
+        vectors and strings, the solver and effects sections (effects are
+        fitted by diagnosis), the gear ratios r1..r6 (exact tooth counts), and
+        a zero starting value (no relative range: set one with --set).
+        @throws InputError */
+    static std::pair<double, double> fitRange(const std::string& key, double x0);
+
     /// The effective set as YAML, nested by section, each line commented with
     /// its unit and source; loadString(toYaml()) reproduces the set exactly.
     std::string toYaml() const;

@@ -79,6 +79,13 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
     if (!n.IsDefined() || n.IsNull())
         throw InputError(file, e.line, "initial", "expected a map {engine_speed_rpm | omega_e, gear, clutch}, got nothing");
     if (!n.IsMap()) throw InputError(file, valueLine(e), "initial", "expected a map, got " + describe(n));
+    if (s.model != "driveline") {  // a bench: only the gear actuator's starting stop
+        const auto m = entries(n, {"gear"}, file, "initial", "initial-state key of a bench (model: " + s.model + ")");
+        if (m.count("gear"))
+            s.gear0 = gearOf(detail::toNumber(m.at("gear").value, file, valueLine(m.at("gear")), "initial.gear"), file,
+                             valueLine(m.at("gear")), "initial.gear", "");
+        return;
+    }
     static const std::vector<std::string> allowed{"engine_speed_rpm", "omega_e", "omega_w", "gear", "clutch",
                                                   "steady"};
     const auto m = entries(n, allowed, file, "initial", "initial-state key");
@@ -387,8 +394,19 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
 
     static const std::vector<std::string> allowed{"name",    "description", "duration",      "output_dt",
                                                   "initial", "inputs",      "gear_schedule", "parameters",
-                                                  "checks"};
+                                                  "checks",  "model"};
     const auto m = entries(root, allowed, file, "", "scenario key");
+
+    if (m.count("model")) {
+        s.model = toText(m.at("model"), file, "model");
+        const auto& models = Scenario::knownModels();
+        if (std::find(models.begin(), models.end(), s.model) == models.end()) {
+            std::string list;
+            for (const std::string& k : models) list += (list.empty() ? "" : ", ") + k;
+            throw InputError(file, valueLine(m.at("model")), "model",
+                             "unknown model '" + s.model + "'" + detail::didYouMean(s.model, models) + "; known: " + list);
+        }
+    }
 
     if (m.count("name")) {
         s.name = toText(m.at("name"), file, "name");
@@ -403,9 +421,10 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     s.duration = positive(m.at("duration"), file, "duration", "s");
     if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
 
-    if (!m.count("initial"))
+    // A bench (model: valve_bench | gear_actuator | clutch_actuator) has no shafts: initial is optional.
+    if (!m.count("initial") && s.model == "driveline")
         throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
-    parseInitial(m.at("initial"), file, s);
+    if (m.count("initial")) parseInitial(m.at("initial"), file, s);
 
     if (m.count("inputs")) {
         const Entry& ie = m.at("inputs");
@@ -471,6 +490,11 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
 const char* ScenarioCheck::kindName(Kind k) {
     static const char* names[] = {"event", "count", "value", "max", "min", "difference", "oscillation", "final"};
     return names[int(k)];
+}
+
+const std::vector<std::string>& Scenario::knownModels() {
+    static const std::vector<std::string> n{"driveline", "valve_bench", "gear_actuator", "clutch_actuator"};
+    return n;
 }
 
 const std::vector<std::string>& Scenario::knownInputs() {

@@ -95,6 +95,14 @@ struct ScenarioCheck {
 };
 
 struct Scenario {
+    /** What the scenario drives (key `model:`, default driveline): the whole
+        driveline, or a bench of one subsystem (model/SubsystemReplay.h):
+        valve_bench (valve k → line k → blocked outer chamber k, inputs i_1
+        and/or i_2), gear_actuator (both circuits and the free piston and
+        tappets, no automaton; inputs i_1, i_2; start from initial.gear's
+        stop) or clutch_actuator (the clutch actuator alone, input p_cp).
+        A bench needs no `initial:` block. */
+    std::string model = "driveline";
     std::string name;                  ///< scenario name (defaults to the file's stem)
     std::string description;           ///< free text, may be empty
     double duration = 0.0;             ///< simulated time span [s], > 0
@@ -123,6 +131,8 @@ struct Scenario {
     /// As loadFile, from memory; `origin` names the text in error messages.
     static Scenario loadString(const std::string& text, const std::string& origin);
 
+    /// Values of `model:`: driveline valve_bench gear_actuator clutch_actuator.
+    static const std::vector<std::string>& knownModels();
     /// Input names a scenario may give: T_e T_w T_cM n_c p_cp i_1 i_2 rank.
     static const std::vector<std::string>& knownInputs();
 

@@ -3,6 +3,7 @@
 #include "model/Effects.h"
 #include "model/InputError.h"
 #include "model/ScenarioRun.h"
+#include "model/SubsystemReplay.h"
 
 #include <fmt/format.h>
 
@@ -66,7 +67,8 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
 
     const std::vector<double> grid = sampleGrid(sc.duration, o.sampleTime);
     const double delay = p.effects.sensor_delay;
-    const ScenarioRunResult run = runScenario(p, sc, {}, truthSampleTimes(grid, delay));
+    // A bench scenario (model: valve_bench | gear_actuator | clutch_actuator) runs on its own plant.
+    const ScenarioRunResult run = runModelScenario(p, sc, truthSampleTimes(grid, delay));
 
     std::vector<std::string> channels;
     for (const std::string& c : wanted) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 namespace amt {
 
@@ -139,6 +140,29 @@ void plotTrace(const TraceTable& t, const std::vector<std::string>& signals, con
     const std::string commands = tracePlotCommands(t, signals, o);  // validates first
     const int n = tracePlotPanels(t, signals, o);
     renderPngWithGnuplot(pngPath, commands, o.width, std::max(400, 80 + n * o.panelHeight));
+}
+
+std::string overlayPlotCommands(const std::vector<double>& t, const std::vector<double>& measured,
+                                const std::vector<std::vector<double>>& curves, const std::vector<std::string>& names,
+                                const std::string& channel, const std::string& title) {
+    static const char* colours[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
+    std::ostringstream g;
+    g << "$D << EOD\n";
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        g << fmt::format("{:.10g} {:.10g}", t[k], measured[k]);
+        for (const auto& c : curves) g << fmt::format(" {:.10g}", c[k]);
+        g << "\n";
+    }
+    g << "EOD\n";
+    g << "set title " << gnuplotQuote(title) << " noenhanced\n";
+    g << "set xlabel 'time [s]'\nset ylabel " << gnuplotQuote(channel + " [" + signalUnit(channel) + "]")
+      << " noenhanced\nset grid\nset key outside right top\n";
+    g << "plot $D using 1:2 with points pt 7 ps 0.5 lc rgb '#000000' title 'measured'";
+    for (std::size_t c = 0; c < curves.size(); ++c)
+        g << fmt::format(", $D using 1:{} with lines lw 1.5 {} lc rgb '{}' title {}", c + 3, c == 0 ? "dt 2" : "",
+                         colours[c % 4], gnuplotQuote(names[c]));
+    g << "\n";
+    return g.str();
 }
 
 }  // namespace amt

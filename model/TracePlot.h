@@ -43,4 +43,12 @@ or fails. */
 void plotTrace(const TraceTable& t, const std::vector<std::string>& signals, const std::string& pngPath,
                const TracePlotOptions& o = {});
 
+/** gnuplot commands (for renderPngWithGnuplot) of a time overlay of one
+channel: `measured` as points, then each of `curves` as a line named by
+`names` (the first dashed), y label the channel's SI unit. Used for measured
+vs simulated overlays (identify: before/after; diagnose: nominal/corrected). */
+std::string overlayPlotCommands(const std::vector<double>& t, const std::vector<double>& measured,
+                                const std::vector<std::vector<double>>& curves, const std::vector<std::string>& names,
+                                const std::string& channel, const std::string& title);
+
 }  // namespace amt

@@ -54,8 +54,9 @@ private:
     const UnilateralContact& c_;
 };
 
-/** Closed: witness F falling through zero (rigid) or g rising through zero
-(compliant): the contact separates. */
+/** Closed: witness F falling through zero (rigid), F + tol while disarmed —
+closed at |F| ≤ tol, see UnilateralContactSpec::releaseTolerance — or g
+rising through zero (compliant): the contact separates. */
 class UnilateralContact::Release : public TriggeredEventHandler {
 public:
     explicit Release(const UnilateralContact& c)
@@ -67,7 +68,8 @@ public:
     }
     Real getValue(const State& s) const override {
         if (!c_.isClosed(s)) return 1.0;
-        return c_.spec_.law == UnilateralContactSpec::Law::Rigid ? c_.getForce(s) : -c_.getGap(s);
+        if (c_.spec_.law != UnilateralContactSpec::Law::Rigid) return -c_.getGap(s);
+        return c_.isArmed(s) ? c_.getForce(s) : c_.getForce(s) + c_.spec_.releaseTolerance;
     }
     void handleEvent(State& s, Real, bool&) const override {
         if (!c_.isClosed(s)) return;
@@ -75,6 +77,26 @@ public:
         c_.open(s);
         c_.log(s.getTime(), "closed", "open");
         c_.plant_.restoreConsistency(s);
+    }
+
+private:
+    const UnilateralContact& c_;
+};
+
+/** Closed and disarmed (rigid): witness F − tol rising through zero arms the
+release witness F (the mirror of the open side's hysteresis). */
+class UnilateralContact::ReleaseArm : public TriggeredEventHandler {
+public:
+    explicit ReleaseArm(const UnilateralContact& c) : TriggeredEventHandler(Stage::Acceleration), c_(c) {
+        getTriggerInfo().setTriggerOnFallingSignTransition(false);
+        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
+    }
+    Real getValue(const State& s) const override {
+        if (!c_.isClosed(s) || c_.isArmed(s)) return -1.0;
+        return c_.getForce(s) - c_.spec_.releaseTolerance;
+    }
+    void handleEvent(State& s, Real, bool&) const override {
+        if (c_.isClosed(s) && !c_.isArmed(s)) c_.plant_.updAux().setMode(s, c_.armed_, 1);
     }
 
 private:
@@ -119,6 +141,8 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
         throw std::invalid_argument("contact " + name_ + ": capture speed must be >= 0");
     if (!(spec_.touchHysteresis > 0))
         throw std::invalid_argument("contact " + name_ + ": touch hysteresis must be > 0");
+    if (!(spec_.releaseTolerance > 0))
+        throw std::invalid_argument("contact " + name_ + ": release tolerance must be > 0");
     if (spec_.law == UnilateralContactSpec::Law::Compliant) {
         auto* f = new CompliantStop(gap_.bodies(), gap_.coef(), gap_.offset(), spec_.compliant);
         Force::Custom(plant.updForces(), f);
@@ -142,6 +166,7 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
     plant.updSystem().addEventHandler(new Touch(*this));
     plant.updSystem().addEventHandler(new Release(*this));
     plant.updSystem().addEventHandler(new Apex(*this));
+    if (spec_.law == UnilateralContactSpec::Law::Rigid) plant.updSystem().addEventHandler(new ReleaseArm(*this));
 }
 
 AuxStateSubsystem& UnilateralContact::aux() const { return plant_.updAux(); }
@@ -204,6 +229,9 @@ void UnilateralContact::closeWithImpulse(State& s) const {
     projectQBooked(s);  // the event leaves g ≈ −ε: put it on g = 0
     const double loss = applyInelasticImpulse(sys, s, 1e-12);
     plant_.updAux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+    // Release armed only if the contact force clearly pushes (else F + tol).
+    sys.realize(s, Stage::Acceleration);
+    plant_.updAux().setMode(s, armed_, getForce(s) > spec_.releaseTolerance ? 1 : 0);
 }
 
 void UnilateralContact::projectOntoContact(State& s) const {

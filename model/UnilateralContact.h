@@ -29,6 +29,13 @@ struct UnilateralContactSpec {
     exceed the position-projection error (~1e-12) and be negligible against
     the stroke. */
     double touchHysteresis = 1e-10;
+    /** Release tolerance [N] (N·m for a Pin gap), rigid law: a contact
+    closed with F ≤ tol (at rest under no load, F = ±round-off) opens when F
+    falls through −tol, until F has risen past tol; then when F falls through
+    0. Watching F alone, a start at −1e-20 would never show the sign change
+    when a load pulls the bodies apart (Simbody triggers on transitions
+    only). Must exceed the multiplier round-off, negligible against loads. */
+    double releaseTolerance = 1e-6;
 };
 
 /** Gap g = Σ coef_i·q_i + offset over one-coordinate mobilizers; the contact
@@ -97,6 +104,7 @@ public:
 private:
     class Touch;
     class Release;
+    class ReleaseArm;
     class Apex;
     SimTK::Vector gapRow(const SimTK::State& s) const;
     AuxStateSubsystem& aux() const;

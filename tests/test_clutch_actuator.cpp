@@ -340,7 +340,11 @@ void checkCharacteristic(const Parameters& p, const ClutchCharacteristicResult& 
                 "min x_c2 %.3g m; max|nc*xc2| %.3g; energy residual %.3g J of %.3g J\n",
                 what, r.liftOffPressure, r.liftOffPiston, xStar, r.landingPressure, r.plateEvents, minX2, maxCompl,
                 res, r.energyScale());
-    EXPECT_LT(std::abs(res), 1e-5 * r.energyScale() + 1e-6) << what;
+    // Integration error of the loss integrals at accuracy 1e-8: 8e-5 of the
+    // throughput without seal friction (3.2e-5 J at 1e-7, 4.5e-6 J at 1e-8,
+    // 5e-7 J at 1e-9, examples/clutch_characteristic); the convergence itself
+    // is tested in ClutchActuatorEnergy.BalanceClosesOverStepsWithImpactsAndFriction.
+    EXPECT_LT(std::abs(res), 2e-4 * r.energyScale() + 1e-6) << what;
 }
 }  // namespace
 

@@ -39,7 +39,8 @@ namespace {
 // is bounded by the gap tolerance times the contact force: the actuator's
 // contacts carry < 2 kN (the clutch plate's 8 kN clamp sits within 1e-13 m).
 constexpr double kGapTol = 1e-8;      // m
-constexpr double kForceTol = 1e-9;    // N (Plant::restoreConsistency's release threshold)
+constexpr double kForceTol = 1e-6;    // N: UnilateralContactSpec::releaseTolerance (a contact closed at rest
+                                       // under no load opens when F falls through −tol)
 constexpr double kProductTol = 2e-5;  // N·m, kGapTol · 2 kN (measured 1.5e-6)
 
 /** Worst complementarity values of one contact over a run. */
@@ -224,8 +225,9 @@ TEST(ShiftContacts, DefaultUpshiftIsComplementaryThroughout) {
     EXPECT_EQ(r.finalGear, "Engaged2");
     // The piston carries tappet 2 to its external stop (x2 = x̄2) in second.
     const Parameters p;
-    EXPECT_NEAR(r.x2.back(), p.actuator.x2_max, 1e-9);
-    EXPECT_NEAR(r.xp.back(), p.actuator.x2_max, 1e-9);
+    // Within Simbody's position-constraint tolerance (two closed contacts in series drift ~1e-9 m).
+    EXPECT_NEAR(r.x2.back(), p.actuator.x2_max, 1e-8);
+    EXPECT_NEAR(r.xp.back(), p.actuator.x2_max, 1e-8);
     EXPECT_GT(r.events.count("contact:piston_tappet2"), 0);
 }
 

@@ -373,3 +373,30 @@ TEST(UnilateralContact, ReleaseAtZeroGapUnderZeroForceThenLandingIsLocated) {
     plant.getSystem().realize(s, Stage::Acceleration);
     EXPECT_NEAR(c.getForce(s), F0, 1e-9 * F0);
 }
+
+TEST(UnilateralContact, ClosedAtRestUnderNoLoadReleasesWhenPulled) {
+    // At rest on the stop with no applied force, the contact force is round-off
+    // around 0; a pull f = k·(t − t0) along +g from t0 must open the contact
+    // (a witness F starting at −0 shows no sign change: the release tolerance
+    // catches it) and the body then follows x = k(t − t0)³/(6m).
+    const double m = 0.3, k = 2e3, t0 = 0.01;
+    Plant plant;
+    auto b = addSlider(plant, m);
+    UnilateralContactSpec spec;
+    spec.localizationWindow = eventWindowFor(plant.getSystem(), 1e-12, 1e-9);
+    UnilateralContact c("stop", plant, {b}, {1.0}, 0.0, spec);
+    addForce(plant, b, [=](const State& s) { return std::max(0.0, k * (s.getTime() - t0)); });
+    State s = plant.finalize();
+    b.setOneQ(s, 0, 0);
+    c.initialize(s);
+    plant.updAux().applyZWeights(s);
+    ASSERT_TRUE(c.isClosed(s));
+    Simulation(plant.getSystem(), opts()).run(s, 0.03, [](const State&) {});
+    const double tRel = plant.getEventLog().firstTime("contact:stop", "closed", "open");
+    std::printf("released at %.9g s (pull from %.3g s, tolerance %.0e N reached after %.1e s)\n", tRel, t0,
+                spec.releaseTolerance, spec.releaseTolerance / k);
+    EXPECT_NEAR(tRel, t0, 2 * spec.releaseTolerance / k + 1e-9);
+    EXPECT_FALSE(c.isClosed(s));
+    const double dt = s.getTime() - t0;
+    EXPECT_NEAR(b.getOneQ(s, 0), k * dt * dt * dt / (6 * m), 1e-6 * k * dt * dt * dt / (6 * m));
+}

@@ -1,0 +1,92 @@
+#include "DiagnoseCommand.h"
+
+#include "DataCommands.h"
+#include "diagnosis/Diagnosis.h"
+#include "diagnosis/DiagnosisPlots.h"
+#include "hydraulics/GnuplotPng.h"
+#include "model/InputError.h"
+#include "model/OutputFiles.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+namespace amt {
+
+DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
+    cmd_ = app.add_subcommand("diagnose",
+                              "Where the model and measured data disagree, which unmodelled effect causes it, "
+                              "and how far fitting it shrinks the held-out gap (docs/diagnosis.md)");
+    cmd_->add_option("--train", train_, "Training data CSV(s), each FILE.csv or FILE.csv@SCENARIO.yaml")
+        ->required()
+        ->expected(1, -1);
+    cmd_->add_option("--holdout", holdout_, "Held-out data CSV(s) (same form), never used to fit")->expected(1, -1);
+    cmd_->add_option("--exclude", exclude_, "Catalogue effect not to consider (repeatable; `amtsim effects` lists them)")
+        ->expected(1, -1);
+    cmd_->add_option("--scenario", scenarioFile_, "Manoeuvre of files without @SCENARIO (default: embedded upshift_1_2)");
+    cmd_->add_option("--params", paramsFile_, "Nominal parameter file (YAML or JSON, any subset)");
+    cmd_->add_option("--set", sets_, "Override one nominal parameter: section.symbol=value (repeatable)");
+    cmd_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(CLI::NonNegativeNumber);
+    cmd_->add_option("--tolerance-samples", tolSamples_,
+                     "Perturbed replays per file for the parameter-tolerance band (default 4; 0 = sensor noise only)")
+        ->check(CLI::NonNegativeNumber);
+    cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
+        ->check(CLI::PositiveNumber);
+    cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(CLI::PositiveNumber);
+    cmd_->add_option("--out", outDir_, "Output directory (report.json, report.md, PNGs)")->required();
+    cmd_->add_flag("--no-plot", noPlot_, "Do not write the PNGs");
+    cmd_->add_flag("--quiet", quiet_, "No progress on stderr and no summary line");
+}
+
+namespace {
+DiagnosisFile loadFile(const std::string& spec, const Scenario& fallback) {
+    const std::size_t at = spec.rfind('@');
+    const std::string path = at == std::string::npos ? spec : spec.substr(0, at);
+    Scenario base = at == std::string::npos ? fallback : loadScenario(spec.substr(at + 1));
+    return DiagnosisFile{path, MeasuredData::readFile(path), std::move(base)};
+}
+}  // namespace
+
+int DiagnoseCommand::run() const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(outDir_, ec) && !fs::is_directory(outDir_, ec))
+        throw InputError("--out", 0, outDir_, "is a file; give the directory to write");
+    if (!noPlot_ && !gnuplotAvailable())
+        throw InputError("--out", 0, "gnuplot", "gnuplot is not installed (apt-get install gnuplot-nox) or use --no-plot");
+    const Scenario sc = loadScenario(scenarioFile_);
+    const Parameters p = parameters(paramsFile_, Scenario{}, sets_);
+    std::vector<DiagnosisFile> train, hold;
+    for (const std::string& s : train_) train.push_back(loadFile(s, sc));
+    for (const std::string& s : holdout_) hold.push_back(loadFile(s, sc));
+    DiagnosisOptions o;
+    o.exclude = exclude_;
+    o.threads = threads_;
+    o.toleranceSamples = tolSamples_;
+    o.refine = refine_;
+    o.maxEvaluations = maxEvals_;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!quiet_)
+        o.progress = [t0](const std::string& s) {
+            const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::cerr << fmt::format("[{:6.1f} s] {}\n", el, s);
+        };
+    const DiagnosisResult r = diagnose(p, train, hold, o);
+    ensureDirectory(outDir_);
+    writeFileAtomically(outDir_ + "/report.json", r.report.dump(2) + "\n");
+    writeFileAtomically(outDir_ + "/report.md", r.markdown);
+    if (!noPlot_) writeDiagnosisPlots(r, outDir_);
+    if (!quiet_) {
+        const auto& v = r.report["verdict"];
+        const auto& top = r.report["where"]["top"];
+        std::cout << fmt::format("verdict: {} (held-out shrink {:.0f} %); largest gap {} in {} ({}); wrote {}/report.json\n",
+                                 v["effect"].get<std::string>(), 100 * v["holdout_shrink"].get<double>(),
+                                 top["signal"].get<std::string>(), top["phase"].get<std::string>(),
+                                 top["subsystem"].get<std::string>(), outDir_);
+    }
+    return 0;
+}
+
+}  // namespace amt

@@ -1,0 +1,38 @@
+/** @file
+`amtsim diagnose`: the sim-to-real gap of measured files (diagnosis/Diagnosis.h,
+docs/diagnosis.md).
+
+    amtsim diagnose --train A.csv[@S.yaml] [B.csv ...] --holdout C.csv [D.csv ...]
+                    [--exclude EFFECT ...] [--scenario S] [--params F] [--set k=v ...]
+                    [--threads N] [--tolerance-samples N] [--refine K] [--max-evals N]
+                    [--no-plot] [--quiet] --out DIR
+
+A file may name its manoeuvre as FILE.csv@SCENARIO.yaml (initial state, and
+inputs the file lacks); otherwise --scenario (default: the embedded
+upshift_1_2) applies. Writes DIR/report.json, DIR/report.md, DIR/gap_map.png
+and DIR/trace_<signal>.png, each atomically, after the diagnosis; progress on
+stderr. Errors are thrown to amtsim's main (InputError: exit 2, nothing written). */
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace amt {
+
+class DiagnoseCommand {
+public:
+    explicit DiagnoseCommand(CLI::App& app);
+    bool chosen() const { return cmd_->parsed(); }
+    int run() const;
+
+private:
+    CLI::App* cmd_;
+    std::vector<std::string> train_, holdout_, exclude_, sets_;
+    std::string scenarioFile_, paramsFile_, outDir_;
+    int threads_ = 0, tolSamples_ = 4, refine_ = 3, maxEvals_ = 10;
+    bool quiet_ = false, noPlot_ = false;
+};
+
+}  // namespace amt

@@ -1,0 +1,115 @@
+#include "IdentifyCommand.h"
+
+#include "DataCommands.h"
+#include "hydraulics/GnuplotPng.h"
+#include "model/Identification.h"
+#include "model/InputError.h"
+#include "model/OutputFiles.h"
+#include "model/Parameters.h"
+#include "model/Scenario.h"
+#include "model/TraceCsv.h"
+#include "model/TracePlot.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace amt {
+
+namespace {
+
+FitOptions::Loss lossOf(const std::string& s) {
+    return s == "linear" ? FitOptions::Loss::Linear : s == "cauchy" ? FitOptions::Loss::Cauchy : FitOptions::Loss::Huber;
+}
+
+}  // namespace
+
+IdentifyCommand::IdentifyCommand(CLI::App& app) {
+    cmd_ = app.add_subcommand("identify", "Fit model parameters to measured data (least squares, docs/identify.md)");
+    cmd_->add_option("--data", data_, "Measured data CSV(s) (+ .meta.yaml sidecars)")->required()->expected(1, -1);
+    cmd_->add_option("--fit", fit_, "Parameter keys to fit, comma-separated (e.g. actuator.bvp,pipeline.beta_p)")
+        ->required()
+        ->delimiter(',');
+    cmd_->add_option("--subsystem", subsystem_,
+                     "Drive one subsystem alone from the measured boundary: gearbox, clutch or drivetrain "
+                     "(default: the whole model)");
+    cmd_->add_option("--scenario", scenarioFile_,
+                     "Scenario for the initial state and parameters (a bench: model: valve_bench|gear_actuator|"
+                     "clutch_actuator); default: embedded upshift_1_2");
+    cmd_->add_option("--params", paramsFile_, "Starting parameter file (YAML or JSON, any subset)");
+    cmd_->add_option("--set", sets_, "Override one starting parameter: section.symbol=value (repeatable)");
+    cmd_->add_option("--threads", threads_, "Parallel Jacobian columns (default: the number of cores)")
+        ->check(CLI::NonNegativeNumber);
+    cmd_->add_option("--max-evals", maxEvals_, "Budget of model evaluations (default 60)")->check(CLI::PositiveNumber);
+    cmd_->add_option("--loss", loss_, "huber (default, c = 3 sigma), linear or cauchy")
+        ->check(CLI::IsMember({"huber", "linear", "cauchy"}));
+    cmd_->add_option("--out", outDir_, "Output directory (params.yaml, identify.json, identify.md, PNGs)")->required();
+    cmd_->add_flag("--no-plot", noPlot_, "Do not write the PNG overlays");
+    cmd_->add_flag("--quiet", quiet_, "No progress on stderr and no summary line");
+}
+
+int IdentifyCommand::run() const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(outDir_, ec) && !fs::is_directory(outDir_, ec))
+        throw InputError("--out", 0, outDir_, "is a file; give the directory to write");
+    const Scenario sc = loadScenario(scenarioFile_);
+    const Parameters start = parameters(paramsFile_, sc, sets_);
+    IdentifyOptions o;
+    o.subsystem = parseSubsystem(subsystem_);
+    o.keys = fit_;
+    // Every key is checked before any data file is read or simulated.
+    for (const std::string& k : o.keys) {
+        const ParamInfo* pi = Parameters::info(k);
+        (void)Parameters::fitRange(k, pi && pi->type == ParamInfo::Type::Scalar ? start.get(k) : 1.0);
+    }
+    std::vector<MeasuredData> data;
+    for (const std::string& f : data_) data.push_back(MeasuredData::readFile(f));
+    o.fit.loss = lossOf(loss_);
+    o.fit.maxEvaluations = maxEvals_;
+    o.fit.threads = threads_;
+    if (!quiet_) o.log = [](const std::string& s) { std::cerr << "amtsim identify: " << s << "\n"; };
+    const IdentifyResult r = identifyParameters(start, sc, data, o);
+
+    // Render everything, then write (each file atomically).
+    const std::string yaml = r.paramsYaml(), json = r.toJson().dump(2) + "\n", md = r.toMarkdown();
+    ensureDirectory(outDir_);
+    writeFileAtomically(outDir_ + "/params.yaml", yaml);
+    writeFileAtomically(outDir_ + "/identify.json", json);
+    writeFileAtomically(outDir_ + "/identify.md", md);
+    int pngs = 0;
+    if (!noPlot_ && !gnuplotAvailable())
+        std::cerr << "amtsim: warning: overlay PNGs not written: gnuplot is not installed (apt-get install gnuplot-nox)\n";
+    else if (!noPlot_)
+        for (const ChannelFit& c : r.channels) {
+            const MeasuredData& d = data[c.file];
+            const std::string stem = fs::path(d.origin()).stem().string();
+            const std::string title = fmt::format("{}: {} (RMS {:.3g} -> {:.3g} {})", stem, c.channel, c.rmsBefore,
+                                                  c.rmsAfter, signalUnit(c.channel));
+            renderPngWithGnuplot(outDir_ + "/" + stem + "_" + c.channel + ".png",
+                                 overlayPlotCommands(d.time(), d.channel(c.channel).values,
+                                                     {r.before[c.file].trace.getColumn(c.channel),
+                                                      r.after[c.file].trace.getColumn(c.channel)},
+                                                     {"before", "after"}, c.channel, title),
+                                 1000, 450);
+            ++pngs;
+        }
+    if (!quiet_) {
+        std::cout << fmt::format("identify ({}): {} evaluations, RMS {:.4g} -> {:.4g} sigma\n", subsystemName(r.subsystem),
+                                 r.fit.evaluations, r.fit.rmsInitial, r.fit.rms);
+        for (std::size_t j = 0; j < r.fit.names.size(); ++j)
+            std::cout << (r.fit.identifiable[j]
+                              ? fmt::format("  {} = {:.6g} +- {:.3g} {} (start {:.6g})\n", r.fit.names[j], r.fit.value[j],
+                                            r.fit.stdError[j], r.units[j], r.fit.initial[j])
+                              : fmt::format("  {}: NOT identifiable from these data (kept at {:.6g})\n", r.fit.names[j],
+                                            r.fit.initial[j]));
+        for (const std::string& w : r.fit.warnings) std::cout << "  warning: " << w << "\n";
+        std::cout << fmt::format("wrote {}/params.yaml, identify.json, identify.md{}\n", outDir_,
+                                 pngs ? fmt::format(", {} PNG(s)", pngs) : "");
+    }
+    return 0;
+}
+
+}  // namespace amt

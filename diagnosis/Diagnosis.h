@@ -1,0 +1,89 @@
+/** @file
+Diagnosis: the sim-to-real gap of measured shifts (`amtsim diagnose`) —
+where it lies (signal × phase, event timing, subsystem), which unmodelled
+effect of the catalogue (model/Effects.h) causes it, and how far the
+held-out gap shrinks once that effect is fitted.
+
+Method (docs/diagnosis.md has the full account):
+1. Every file is replayed through the nominal model from its measured inputs
+   (model/Replay.h, the file's manoeuvre as base scenario) and recorded like
+   the rig records (model/SensorModel.h, noise-free) at its sample times.
+2. Normalised residual of output channel c at sample i:
+   z = (y_meas − y_sim) / σ_tot, σ_tot² = σ_sensor² + σ_tol(c, phase)², with
+   σ_sensor from the file's sidecar and σ_tol the spread the nominal
+   parameters' documented ±5 % tolerance gives (model/Synth.h
+   perturbParameters; `toleranceSamples` perturbed replays of the file, RMS
+   deviation from nominal per channel × phase). A gap is then measured in
+   units of what noise and parameter tolerance explain: ≈ 1 for a right model.
+3. Where: gap(c, phase) = RMS of z over the phase's samples (phases of the
+   nominal replay, model/ShiftPhases.h); event times (gear out, synchro
+   start/end, clutch lock) detected by the same rules on measured and
+   simulated channels, their offsets reported apart; the amplitude gap after
+   aligning those events (piecewise-linear time map); the subsystem: the
+   channel's owner, tested by replaying the clutch actuator (from p_cp) and
+   the gear actuator (from the currents) alone (model/SubsystemReplay.h).
+4. Which: every catalogue effect not excluded is screened on the training
+   files (one run at its typical size: the linearised optimal scale α and the
+   predicted cost), the best `refine` are fitted by model/LeastSquares
+   (Huber, bounded by the catalogue ranges; primary parameters only) and
+   evaluated on the held-out files. An effect is named only if the held-out
+   nominal gap exceeds `noneGap` (noise and tolerance do not explain it), the
+   training fit passes BIC (Δχ² > k·ln n), the held-out gap shrinks by at
+   least `minShrink` and the fitted size lies beyond the catalogue's
+   toleranceBand; else the verdict is `none` when the held-out gap is within
+   `noneGap`, `unexplained` otherwise. */
+#pragma once
+
+#include "model/MeasuredData.h"
+#include "model/Parameters.h"
+#include "model/Scenario.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace amt {
+
+/** One measured file and the manoeuvre it records. */
+struct DiagnosisFile {
+    std::string path;  ///< for messages and the report
+    MeasuredData data;
+    Scenario base;     ///< initial state and any inputs the file lacks (model/Replay.h)
+};
+
+struct DiagnosisOptions {
+    std::vector<std::string> exclude;  ///< effects not to consider
+    int threads = 0;                   ///< 0: all cores
+    int toleranceSamples = 4;          ///< perturbed replays per file for σ_tol (0: sensor noise only)
+    std::uint64_t toleranceSeed = 1000;
+    int refine = 3;                    ///< screened candidates fitted by least squares
+    int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
+    double minShrink = 0.5;            ///< held-out gap reduction an effect must reach [-]
+    double noneGap = 2.0;              ///< held-out overall gap [σ_tot] below which the verdict is "none"
+    /// One line per step (stderr in the CLI).
+    std::function<void(const std::string&)> progress;
+};
+
+/** The report (report.json) plus what the plots need. */
+struct DiagnosisResult {
+    nlohmann::json report;
+    std::string markdown;  ///< report.md
+    /** Worst cells' traces: for each, time, measured, nominal and corrected. */
+    struct Trace {
+        std::string file, channel, phase;
+        std::vector<double> t, measured, nominal, corrected;
+    };
+    std::vector<Trace> traces;
+};
+
+/** Runs the diagnosis. `p`: the nominal parameters (validated; each file's
+base scenario adds its own overrides). @throws InputError for bad files or
+options (an unknown --exclude name, no training file), SimulationError if a
+nominal replay fails. */
+DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& train,
+                         const std::vector<DiagnosisFile>& holdout, const DiagnosisOptions& o);
+
+}  // namespace amt

@@ -1,0 +1,115 @@
+// Sim-to-real diagnosis on synthetic rig data whose truth the diagnoser is
+// not told (the default-suite subset; the blind harness over the whole
+// catalogue is study_diagnosis). Each case restricts the candidates so that
+// a case costs a few dozen replays.
+#include "diagnosis/Diagnosis.h"
+#include "model/Effects.h"
+#include "model/Synth.h"
+
+#define AMT_CLI_SUITE "test_diagnosis"
+#include "CliHarness.h"
+#include "PaperScenario.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+using namespace amt;
+using namespace amt::testing;
+
+namespace {
+Scenario library(const std::string& name) {
+    return Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/" + name + ".yaml");
+}
+
+DiagnosisFile synthFile(const std::string& scenario, const std::vector<std::string>& effects,
+                        std::optional<std::uint64_t> perturb, std::uint64_t noise) {
+    Scenario sc = library(scenario);
+    sc.duration = 0.45;  // past the clutch lock of both upshifts: the phases that matter, 25 % cheaper
+    SynthOptions o;
+    o.effects = effects;
+    o.perturbSeed = perturb;
+    o.noiseSeed = noise;
+    o.origin = scenario + ".csv";
+    SynthResult r = synthesize(paramsOf(sc), sc, o);
+    return DiagnosisFile{scenario + ".csv", std::move(r.data), sc};
+}
+
+DiagnosisOptions only(const std::vector<std::string>& allowed) {
+    DiagnosisOptions o;
+    for (const EffectInfo& e : effectCatalogue())
+        if (std::find(allowed.begin(), allowed.end(), e.name) == allowed.end()) o.exclude.push_back(e.name);
+    o.threads = 2;
+    o.refine = 1;
+    o.maxEvaluations = 6;
+    return o;
+}
+}  // namespace
+
+TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
+    // Truth: μ rising 3e-3 per rad/s of slip. Train on the paper's upshift,
+    // hold out the 260 N·m one; the diagnoser sees three candidates.
+    const std::vector<DiagnosisFile> train{synthFile("upshift_1_2", {"clutch_mu_slip:slope=0.003"}, {}, 11)};
+    const std::vector<DiagnosisFile> hold{synthFile("upshift_1_2_high", {"clutch_mu_slip:slope=0.003"}, {}, 12)};
+    DiagnosisOptions o = only({"clutch_mu_slip", "engine_delay", "sync_mu"});
+    o.toleranceSamples = 0;  // exact nominal parameters: the sensor noise is the only scale
+    const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
+    const auto& v = r.report["verdict"];
+    const auto& top = r.report["where"]["top"];
+    std::printf("verdict %s, slope %.4g +- %.2g, held-out shrink %.3f; top gap %s in %s (%s) %.3g\n",
+                v["effect"].get<std::string>().c_str(),
+                v["params"].contains("slope") ? v["params"]["slope"]["value"].get<double>() : NAN,
+                v["params"].contains("slope") ? v["params"]["slope"]["std_error"].get<double>() : NAN,
+                v["holdout_shrink"].get<double>(), top["signal"].get<std::string>().c_str(),
+                top["phase"].get<std::string>().c_str(), top["subsystem"].get<std::string>().c_str(),
+                top["gap"].get<double>());
+    ASSERT_EQ(v["effect"], "clutch_mu_slip");
+    EXPECT_NEAR(v["params"]["slope"]["value"].get<double>(), 3e-3, 0.3e-3);
+    EXPECT_GE(v["holdout_shrink"].get<double>(), 0.7);
+    // The clutch slips while it closes: that is where the engine speed parts from the model.
+    EXPECT_EQ(top["signal"], "omega_e");
+    EXPECT_EQ(top["phase"], "clutch_closing");
+    EXPECT_FALSE(r.report["how_far"]["cells"].empty());
+    EXPECT_FALSE(r.markdown.empty());
+}
+
+TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
+    // Truth: the nominal model with its parameters drawn within ±5 % and no
+    // effect. The gap, measured against noise and parameter tolerance, is "none".
+    const std::vector<DiagnosisFile> train{synthFile("upshift_1_2", {}, 5, 21)};
+    const std::vector<DiagnosisFile> hold{synthFile("upshift_1_2_high", {}, 5, 22)};
+    DiagnosisOptions o = only({"engine_delay", "sync_mu"});
+    o.toleranceSamples = 2;
+    const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
+    std::printf("null: held-out gap %.3g, verdict %s\n", r.report["how_far"]["holdout_gap_before"].get<double>(),
+                r.report["verdict"].dump().c_str());
+    EXPECT_EQ(r.report["verdict"]["effect"], "none");
+
+    // Truth: a slip-dependent μ; the diagnoser may not consider it.
+    const std::vector<DiagnosisFile> t2{synthFile("upshift_1_2", {"clutch_mu_slip:slope=0.003"}, {}, 31)};
+    const std::vector<DiagnosisFile> h2{synthFile("upshift_1_2_high", {"clutch_mu_slip:slope=0.003"}, {}, 32)};
+    DiagnosisOptions x = only({"sync_mu", "valve_deadtime"});
+    x.toleranceSamples = 0;
+    const DiagnosisResult u = diagnose(paramsOf(library("upshift_1_2")), t2, h2, x);
+    std::printf("excluded cause: verdict %s (%s)\n", u.report["verdict"]["effect"].get<std::string>().c_str(),
+                u.report["verdict"].value("confidence", "").c_str());
+    const std::string verdict = u.report["verdict"]["effect"];
+    EXPECT_TRUE(verdict == "unexplained" || u.report["verdict"].value("confidence", "") == "low") << verdict;
+}
+
+TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
+    const fs::path d = scratch("bad");
+    const Result a = run("diagnose --train " + (d / "missing.csv").string() + " --out " + (d / "out").string(), d);
+    EXPECT_EQ(a.status, 2) << a.err;
+    EXPECT_NE(a.err.find("missing.csv"), std::string::npos) << a.err;
+    EXPECT_EQ(std::count(a.err.begin(), a.err.end(), '\n'), 1) << a.err;
+    // A real file, but an unknown effect to exclude.
+    const Result s = run("synth --quiet --out " + (d / "a.csv").string(), d);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const Result b = run("diagnose --train " + (d / "a.csv").string() + " --exclude backlashh --out " +
+                             (d / "out").string(), d);
+    EXPECT_EQ(b.status, 2);
+    EXPECT_NE(b.err.find("backlashh"), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("unknown effect"), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
+}
