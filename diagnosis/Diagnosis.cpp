@@ -215,16 +215,29 @@ Parameters withValues(const Parameters& base, const Candidate& c, const std::vec
 
 /** Stacked residuals of the files for candidate values x (nominal: c == nullptr). */
 Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, const std::vector<double>& x,
-                        std::vector<Eigen::VectorXd>* each = nullptr, std::vector<MeasuredData>* records = nullptr) {
-    std::vector<Eigen::VectorXd> zs;
+                        int threads, std::vector<Eigen::VectorXd>* each = nullptr,
+                        std::vector<MeasuredData>* records = nullptr) {
+    // The files are independent replays: in parallel (a one-parameter fit
+    // has a single Jacobian column, so this is where its parallelism is).
+    std::vector<Eigen::VectorXd> zs(files.size());
+    std::vector<MeasuredData> recs(files.size(), MeasuredData("", {}, {}));
+    std::vector<std::string> errors(files.size());
+    parallelFor(int(files.size()), threads, [&](int k) {
+        const Prepared& f = files[std::size_t(k)];
+        try {
+            const Parameters q = c ? withValues(f.params, *c, x) : f.params;
+            Replayed r = replayRecord(q, f);
+            zs[std::size_t(k)] = residuals(f, r.record);
+            recs[std::size_t(k)] = std::move(r.record);
+        } catch (const std::exception& e) {
+            errors[std::size_t(k)] = f.file->path + ": " + e.what();
+        }
+    });
+    for (const std::string& e : errors)
+        if (!e.empty()) throw std::runtime_error(e);
+    if (records) *records = std::move(recs);
     Eigen::Index n = 0;
-    for (const Prepared& f : files) {
-        const Parameters q = c ? withValues(f.params, *c, x) : f.params;
-        const Replayed r = replayRecord(q, f);
-        zs.push_back(residuals(f, r.record));
-        if (records) records->push_back(r.record);
-        n += zs.back().size();
-    }
+    for (const Eigen::VectorXd& v : zs) n += v.size();
     Eigen::VectorXd z(n);
     Eigen::Index o = 0;
     for (const Eigen::VectorXd& v : zs) {
@@ -469,7 +482,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         for (const EffectParam* ep : c.params) x.push_back(ep->typical);
         try {
             // Non-typical parameters (e.g. tyre damping) stay at their typical value.
-            const Eigen::VectorXd z1 = stacked(trainP, &c, x);
+            const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1);  // candidates already run in parallel
             const Eigen::VectorXd dz = z1 - z0;
             const double dd = dz.squaredNorm();
             c.alpha = dd > 0 ? -z0.dot(dz) / dd : 0.0;
@@ -521,7 +534,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         fo.threads = threads;
         fo.relativeStep = 1e-2;
         try {
-            c.fit = fitLeastSquares(fp, [&](const std::vector<double>& x) { return stacked(trainP, &c, x); }, fo);
+            c.fit = fitLeastSquares(fp, [&](const std::vector<double>& x) { return stacked(trainP, &c, x, threads); }, fo);
             c.fitted = true;
             c.trainN = long(c.fit.residuals.size());
             c.trainCostNominal = 0.5 * z0.squaredNorm();
@@ -531,7 +544,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.bicPass = 2 * (c.trainCostNominal - c.trainCost) / s2 > double(c.params.size()) * std::log(double(c.trainN));
             if (!holdP.empty()) {
                 std::vector<Eigen::VectorXd> each;
-                stacked(holdP, &c, c.fit.value, &each);
+                stacked(holdP, &c, c.fit.value, threads, &each);
                 c.holdZ = each;
                 c.holdBefore = holdGap0;
                 c.holdAfter = pooledRms(each);
@@ -568,6 +581,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             j["holdout_gap_after"] = c.holdAfter;
             j["shrink"] = c.shrink;
             j["bic_pass"] = c.bicPass;
+            j["training_gain"] = c.trainCostNominal > 0 ? 1 - c.trainCost / c.trainCostNominal : 0.0;
             j["evaluations"] = c.fit.evaluations;
             j["warnings"] = c.fit.warnings;
         }
@@ -589,8 +603,14 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             if (std::abs(c.fit.value[k] - c.params[k]->off) > c.params[k]->toleranceBand) return true;
         return false;
     };
-    // An effect is named only for a gap that noise and tolerance do not explain.
-    if (holdGap0 > o.noneGap && best && best->bicPass && best->shrink >= o.minShrink && beyondTolerance(*best)) {
+    // An effect is named only for a held-out gap that noise and tolerance do
+    // not explain, with training evidence (BIC) and a held-out shrink of at
+    // least `minShrink`, its size beyond the tolerance band. (Naming an effect
+    // on training evidence alone was tried: on a null case with ±5 % draws the
+    // synchroniser scale then "explains" 48 % of the training cost — the
+    // perturbed synchro time — and is a false alarm.)
+    const bool holdSignificant = holdGap0 > o.noneGap;
+    if (holdSignificant && best && best->bicPass && best->shrink >= o.minShrink && beyondTolerance(*best)) {
         verdictName = best->effect->name;
         Json params = Json::object();
         for (std::size_t k = 0; k < best->params.size(); ++k)
@@ -603,23 +623,33 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 second = std::max(second, cands[idx].shrink);
                 break;
             }
+        const double gain = 1 - best->trainCost / best->trainCostNominal;
         verdict = {{"effect", verdictName},
                    {"params", params},
                    {"holdout_shrink", best->shrink},
+                   {"training_gain", gain},
                    {"confidence", best->shrink - second >= 0.2 ? "high" : "low"},
                    {"runner_up_shrink", second}};
     } else {
-        verdictName = holdGap0 <= o.noneGap ? "none" : "unexplained";
+        // "none" only if neither the training nor the held-out files show a
+        // gap beyond noise and tolerance; else no allowed candidate removes it.
+        const double trainGap = rms(z0);
+        verdictName = std::max(holdGap0, trainGap) <= o.noneGap ? "none" : "unexplained";
         verdict = {{"effect", verdictName},
                    {"params", Json::object()},
                    {"holdout_shrink", best ? best->shrink : 0.0},
                    {"holdout_gap", holdGap0},
+                   {"training_gap", trainGap},
                    {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
                    {"reason", verdictName == "none"
-                                  ? fmt::format("held-out gap {:.3g} is within {:.3g} (sensor noise and parameter tolerance)",
-                                                holdGap0, o.noneGap)
-                                  : fmt::format("no allowed effect shrinks the held-out gap by {:.0f} % (best {:.0f} %)",
-                                                100 * o.minShrink, 100 * (best ? best->shrink : 0.0))}};
+                                  ? fmt::format("training gap {:.3g} and held-out gap {:.3g} are within {:.3g} (sensor noise "
+                                                "and parameter tolerance) and no candidate passes",
+                                                trainGap, holdGap0, o.noneGap)
+                                  : fmt::format("no allowed effect removes the gap (best: {}, training gain {:.0f} %, "
+                                                "held-out shrink {:.0f} %)",
+                                                best ? best->effect->name : "-",
+                                                best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
+                                                100 * (best ? best->shrink : 0.0))}};
     }
 
     // 6. How far: per signal × phase on the held-out files, before and after.
@@ -644,7 +674,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     {
         const Candidate* corr = (best && verdictName == best->effect->name) ? best : nullptr;
         std::vector<MeasuredData> corrected;
-        if (corr) stacked(trainP, corr, corr->fit.value, nullptr, &corrected);
+        if (corr) stacked(trainP, corr, corr->fit.value, threads, nullptr, &corrected);
         std::set<std::string> done;
         for (const Cell& c : sorted) {
             if (done.size() >= 3) break;

@@ -30,8 +30,8 @@ Method (docs/diagnosis.md has the full account):
    nominal gap exceeds `noneGap` (noise and tolerance do not explain it), the
    training fit passes BIC (Δχ² > k·ln n), the held-out gap shrinks by at
    least `minShrink` and the fitted size lies beyond the catalogue's
-   toleranceBand; else the verdict is `none` when the held-out gap is within
-   `noneGap`, `unexplained` otherwise. */
+   toleranceBand; else the verdict is `none` when neither the training nor
+   the held-out gap exceeds `noneGap`, `unexplained` otherwise. */
 #pragma once
 
 #include "model/MeasuredData.h"

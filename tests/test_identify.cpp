@@ -114,10 +114,10 @@ TEST(Identify, ValveAndLineParametersFromAPressureStepBench) {
 TEST(Identify, PistonFrictionFromThePistonPosition) {
     amt::Scenario sc = amt::Scenario::loadFile(kBenches + "gear_actuator_stroke.yaml");
     sc.duration = 0.1;  // the first stroke only: keeps the test fast
-    // Compliant stops: with rigid ones most ±5 % draws leave the piston stuck
-    // on its start stop (docs/identify.md, known issue), not a fit question.
-    amt::Parameters truth = truthParameters(8);
-    truth.actuator.stop_law = "compliant";
+    // Rigid stops (the default): a contact closed at rest under no load
+    // releases once the pressures pull it apart (UnilateralContact's release
+    // hysteresis); before that fix most ±5 % draws left the piston stuck.
+    const amt::Parameters truth = truthParameters(8);
     const amt::MeasuredData d = record(truth, sc, "x_p,i_1,i_2", 2e-3);
     const std::vector<std::string> keys{"actuator.bvp"};
     const amt::IdentifyResult r =

@@ -1,9 +1,10 @@
 # Gear actuator on the bench with the fork free (no synchroniser, no detent;
 # model/GearboxHydraulics.h): both valves, lines, the four chambers, the
-# piston and the two tappets. From first gear's stop (left) circuit 1 pushes
-# the piston across to the right stop (chamber 1 drives +x), then circuit 2
-# back to the left: the free strokes are set by the piston and tappet
-# friction (actuator.bvp, bvk) against the chamber pressures. Record it with
+# piston and the two tappets. From first gear's stop (left, -12.2 mm) circuit 1
+# pushes the piston towards the right (chamber 1 drives +x; it reaches about
+# +3 mm by 0.16 s), then circuit 2 drives it back to the left: the strokes
+# are set by the piston and tappet friction (actuator.bvp, bvk) against the
+# chamber pressures. Record it with
 # `amtsim synth --scenario examples/benches/gear_actuator_stroke.yaml
 # --channels bench --sample-time 0.001`.
 model: gear_actuator
