@@ -279,13 +279,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         f.params.validate();
         f.replay = makeReplay(f.file->base, f.file->data);
         for (const MeasuredChannel& c : f.file->data.channels()) {
-            const auto& in = MeasuredData::inputChannels();
-            if (c.discrete || std::find(in.begin(), in.end(), c.name) != in.end()) continue;
-            const SensorSpec* s = findSensor(c.name);
-            const double sig = c.sigma > 0 ? c.sigma : (s ? s->totalSigma() : 0.0);
-            if (!(sig > 0)) continue;  // no scale to judge a gap by
+            if (c.discrete || MeasuredData::isInputChannel(c.name)) continue;
+            const ChannelNoise n = channelNoise(c);
+            if (!(n.sigma > 0)) continue;  // no scale to judge a gap by
             f.outputs.push_back(c.name);
-            f.sigmaSensor.push_back(sig);
+            f.sigmaSensor.push_back(n.sigma);
         }
         if (f.outputs.empty())
             throw InputError(f.file->path, 1, "channels", "no measured output channel with a known sigma to compare");

@@ -24,18 +24,13 @@ Parameters withValues(const Parameters& start, const std::vector<std::string>& k
     return q;
 }
 
-/** Residual scale of a channel and where it comes from (see the header). */
+/** Residual scale of a channel and where it comes from (see the header):
+channelNoise, else 1 % of the channel's range. */
 std::pair<double, std::string> channelSigma(const MeasuredChannel& c) {
-    if (c.sigma > 0) return {c.sigma, "sidecar"};
-    if (const SensorSpec* s = findSensor(c.name); s && s->totalSigma() > 0) return {s->totalSigma(), "sensor model"};
+    if (const ChannelNoise n = channelNoise(c); n.sigma > 0) return {n.sigma, n.source};
     const auto [lo, hi] = std::minmax_element(c.values.begin(), c.values.end());
     const double range = c.values.empty() ? 0.0 : *hi - *lo;
     return {range > 0 ? 0.01 * range : 1.0, "1 % of range"};
-}
-
-bool isCommandedInput(const std::string& c) {
-    const auto& in = MeasuredData::inputChannels();
-    return std::find(in.begin(), in.end(), c) != in.end();
 }
 
 }  // namespace
@@ -81,7 +76,7 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
         const Recorder& tr = r.before.back().trace;
         std::size_t n = 0;
         for (const MeasuredChannel& c : data[f].channels()) {
-            if (c.discrete || isCommandedInput(c.name) || tr.findSignal(c.name) < 0) continue;
+            if (c.discrete || MeasuredData::isInputChannel(c.name) || tr.findSignal(c.name) < 0) continue;
             if (std::find(su.imposed.begin(), su.imposed.end(), c.name) != su.imposed.end()) continue;
             const auto [sigma, source] = channelSigma(c);
             targets.push_back({f, c.name, &c.values, sigma});

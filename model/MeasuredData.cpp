@@ -66,6 +66,11 @@ const std::vector<std::string>& MeasuredData::inputChannels() {
     return k;
 }
 
+bool MeasuredData::isInputChannel(const std::string& name) {
+    const auto& in = inputChannels();
+    return std::find(in.begin(), in.end(), name) != in.end();
+}
+
 std::vector<std::string> MeasuredData::acceptedUnits(const std::string& channel) {
     std::vector<std::string> u;
     for (const UnitFactor& f : unitsOf(signalUnit(channel))) u.push_back(f.name);

@@ -62,6 +62,8 @@ public:
     static const std::vector<std::string>& knownChannels();
     /** The channels that drive the model in replay: T_e, T_w, p_cp, i_1, i_2. */
     static const std::vector<std::string>& inputChannels();
+    /** True if `name` is one of inputChannels(). */
+    static bool isInputChannel(const std::string& name);
     /** Units accepted for `channel` (the SI one first). */
     static std::vector<std::string> acceptedUnits(const std::string& channel);
 

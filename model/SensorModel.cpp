@@ -87,6 +87,12 @@ TruthLookup traceLookup(const Recorder& r) {
     };
 }
 
+ChannelNoise channelNoise(const MeasuredChannel& c) {
+    if (c.sigma > 0) return {c.sigma, "sidecar"};
+    if (const SensorSpec* s = findSensor(c.name); s && s->totalSigma() > 0) return {s->totalSigma(), "sensor model"};
+    return {};
+}
+
 MeasuredData recordChannels(const std::vector<std::string>& channels, const std::vector<double>& grid,
                             const Scenario& sc, const TruthLookup& truth, const SensorOptions& o,
                             const std::string& origin, const std::string& source) {

@@ -46,6 +46,15 @@ struct SensorSpec {
     double totalSigma() const;
 };
 
+/** Noise scale of a measured channel [SI] and where it comes from: the data
+sidecar's σ ("sidecar"), else the sensor model's total σ ("sensor model");
+{0, ""} if neither knows it. */
+struct ChannelNoise {
+    double sigma = 0;
+    std::string source;
+};
+ChannelNoise channelNoise(const MeasuredChannel& c);
+
 /** The channels a sensor model can record, in a fixed order. */
 const std::vector<SensorSpec>& sensorSpecs();
 /** The spec of `channel`, or nullptr. */

@@ -123,21 +123,25 @@ void ShaftNetwork::settleShafts(State& s) const {
         for (const ShaftSpringDamper* f : shafts_) f->setLinearised(on);
     };
     for (int pass = 0; pass < (play ? 30 : 2); ++pass) {
-        s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
         const Eigen::VectorXd r0 = residual(s);
         if (play && pass >= 2 && r0.lpNorm<Eigen::Infinity>() < 1e-9) break;  // rad/s²; rounding is ~1e-12
+        Eigen::VectorXd rLin = r0;
+        if (play) {  // the forces change law: the cached ones of s are stale
+            linearise(true);
+            s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
+            rLin = residual(s);
+        }
         Eigen::MatrixXd J(ns, nb);
-        linearise(play);
-        s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
-        const Eigen::VectorXd rLin = play ? residual(s) : r0;
         for (int j = 0; j < nb; ++j) {
             State t = s;
             const double h = 1e-4;
             bodies_[j].setOneQ(t, 0, bodies_[j].getOneQ(s, 0) + h);
             J.col(j) = (residual(t) - rLin) / h;
         }
-        linearise(false);
-        s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
+        if (play) {
+            linearise(false);
+            s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
+        }
         // Minimum-norm step: one angle per connected component is free.
         const Eigen::VectorXd dq = J.completeOrthogonalDecomposition().solve(-r0);
         for (int j = 0; j < nb; ++j) bodies_[j].setOneQ(s, 0, bodies_[j].getOneQ(s, 0) + dq[j]);
