@@ -11,6 +11,21 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Sanitizer and fuzzing builds (README "Robustness"), each in its own build
+# directory, e.g. -DCMAKE_CXX_COMPILER=clang++ -DAMT_SANITIZE=ON -DAMT_FUZZ=ON.
+option(AMT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(AMT_FUZZ "Also build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(AMT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(AMT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AMT_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Simbody REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -45,11 +60,14 @@ set(AMT_DEFAULT_SCENARIO_FILE ${CMAKE_SOURCE_DIR}/examples/scenarios/upshift_1_2
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AMT_DEFAULT_SCENARIO_FILE})
 file(READ ${AMT_DEFAULT_SCENARIO_FILE} AMT_DEFAULT_SCENARIO)
 configure_file(cmake/DefaultScenario.h.in ${CMAKE_BINARY_DIR}/generated/DefaultScenario.h @ONLY)
-add_executable(amtsim apps/amtsim.cpp)
-target_sources(amtsim PRIVATE apps/SweepCommand.cpp apps/DataCommands.cpp apps/IdentifyCommand.cpp
-               apps/DiagnoseCommand.cpp)
-target_include_directories(amtsim PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(amtsim PRIVATE amtcore CLI11::CLI11)
+# The program is a library (amtsimMain, apps/Amtsim.h) plus main(), so the
+# command-line fuzz target (tests/fuzz) can drive it in-process.
+add_library(amtapps STATIC apps/amtsim.cpp apps/SweepCommand.cpp apps/DataCommands.cpp
+            apps/IdentifyCommand.cpp apps/DiagnoseCommand.cpp)
+target_include_directories(amtapps PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(amtapps PUBLIC amtcore CLI11::CLI11)
+add_executable(amtsim apps/main.cpp)
+target_link_libraries(amtsim PRIVATE amtapps)
 
 # ---- examples ----------------------------------------------------------------
 file(GLOB AMT_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.cpp)

@@ -11,6 +11,7 @@
 #include "model/TracePlot.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <iostream>
@@ -79,6 +80,8 @@ int IdentifyCommand::run() const {
     writeFileAtomically(outDir_ + "/params.yaml", yaml);
     writeFileAtomically(outDir_ + "/identify.json", json);
     writeFileAtomically(outDir_ + "/identify.md", md);
+    writeFileAtomically(outDir_ + "/timing.json",
+                        nlohmann::json{{"wall_time_s", r.wallSeconds}, {"threads", threads_}}.dump(2) + "\n");
     int pngs = 0;
     if (!noPlot_ && !gnuplotAvailable())
         std::cerr << "amtsim: warning: overlay PNGs not written: gnuplot is not installed (apt-get install gnuplot-nox)\n";
@@ -106,7 +109,7 @@ int IdentifyCommand::run() const {
                               : fmt::format("  {}: NOT identifiable from these data (kept at {:.6g})\n", r.fit.names[j],
                                             r.fit.initial[j]));
         for (const std::string& w : r.fit.warnings) std::cout << "  warning: " << w << "\n";
-        std::cout << fmt::format("wrote {}/params.yaml, identify.json, identify.md{}\n", outDir_,
+        std::cout << fmt::format("wrote {}/params.yaml, identify.json, identify.md, timing.json{}\n", outDir_,
                                  pngs ? fmt::format(", {} PNG(s)", pngs) : "");
     }
     return 0;

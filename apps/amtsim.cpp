@@ -1,6 +1,7 @@
-// amtsim: command-line front end. Parses arguments, calls the library, maps
+// amtsim: command-line front end (amtsimMain; main() is apps/main.cpp). Parses arguments, calls the library, maps
 // errors to exit codes (0 ok, 1 internal, 2 bad input, 3 solver failure,
 // 4 a failed scenario check with --strict).
+#include "Amtsim.h"
 #include "DefaultScenario.h"
 #include "model/InputError.h"
 #include "model/Parameters.h"
@@ -71,7 +72,7 @@ std::string writeFig8(const std::string& outDir, const amt::Parameters& p, const
 
 int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
                 const std::string& integrator, double accuracy, const std::string& outDir,
-                bool quiet, bool plot, bool strict, const std::string& inputsFile = "") {
+                bool quiet, bool plot, bool strict, const std::string& inputsFile, bool checkOnly) {
     const amt::Scenario base = scenarioFile.empty()
                                    ? amt::Scenario::loadString(amt::defaultScenarioText(),
                                                                "<default upshift_1_2>")
@@ -84,6 +85,13 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     if (!integrator.empty()) o.sets.push_back("solver.integrator=" + integrator);
     if (accuracy > 0) o.sets.push_back(fmt::format("solver.accuracy={:.17g}", accuracy));
     const amt::Parameters p = effectiveParameters(o, &sc);
+    if (checkOnly) {  // every input read and checked; nothing simulated or written
+        if (!quiet)
+            std::cout << fmt::format("{}: scenario, parameters{} checked: {} model, {} s, {} input table(s), {} check(s)\n",
+                                     sc.name, inputsFile.empty() ? "" : " and inputs", sc.model, sc.duration,
+                                     sc.inputs.size(), sc.checks.size());
+        return 0;
+    }
     // Progress on stderr: a live line on a terminal; in a log, one line per
     // 10 % but only once the run has taken more than 2 s of wall time.
     int lastDecile = -1;
@@ -152,7 +160,7 @@ int runPlot(const std::string& traceFile, const std::vector<std::string>& signal
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int amtsimMain(int argc, char** argv) {
     CLI::App app{"amtsim: car driveline / AMT gear-shift simulator (Lucente, Montanari, Rossi model)"};
     app.require_subcommand(1);
 
@@ -176,6 +184,9 @@ int main(int argc, char** argv) {
     sim->add_flag("--quiet", quiet, "No progress or summary line");
     sim->add_flag("--no-plot", noPlot, "Do not write fig8.png (the paper's Fig. 8 panels)");
     sim->add_flag("--strict", strict, "Exit 4 if a check of the scenario's checks: block fails (outputs are written)");
+    bool checkOnly = false;
+    sim->add_flag("--check", checkOnly,
+                  "Read and check the scenario, parameters and inputs, then exit without simulating (0: all valid)");
 
     CLI::App* par = app.add_subcommand("params", "Print the effective parameter set");
     addParameterOptions(par, parCommon);
@@ -210,7 +221,8 @@ int main(int argc, char** argv) {
 
     try {
         if (*sim)
-            return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet, !noPlot, strict, inputsFile);
+            return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet, !noPlot, strict, inputsFile,
+                               checkOnly);
         if (data.chosen()) return data.run();
         if (identify.chosen()) return identify.run();
         if (diagnose.chosen()) return diagnose.run();

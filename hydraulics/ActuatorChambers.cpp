@@ -1,6 +1,9 @@
 #include "hydraulics/ActuatorChambers.h"
 
 #include "model/SimTKUsing.h"
+#include "model/StateLimit.h"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -146,6 +149,20 @@ ActuatorChambers::ActuatorChambers(Plant& plant, const ActuatorChambersParams& p
                    "chamber_area_mismatch_work");
     plant.addPower(EnergyChannel::Exchange, [this](const State& s) { return getCompressibilityPower(s); },
                    "compressibility_work");
+    // Parameters validate only the stroke between rigid stops; compliant stops
+    // let a tappet or the piston go past them, and a chamber could then empty
+    // (README "Robustness"): the run stops there with the chamber named.
+    static const char* rules[] = {"V_1' = V10 + A1*x1 + beta*C/2 > 0", "V_2' = V20 - A2*x2 + beta*C/2 > 0",
+                                  "V_1i = V1i0 + A1i*(xp - x1) > 0", "V_2i = V2i0 + A2i*(x2 - xp) > 0"};
+    for (int j = 0; j < 4; ++j) {
+        const Chamber c = Chamber(j);
+        addStateLimit(plant, {std::string("effective volume of chamber ") + name(c), "m^3", rules[j],
+                              [this, c](const State& s) { return getEffectiveVolume(s, c); }, 0.0,
+                              [this](const State& s) {
+                                  return fmt::format("x_p = {:.6g} m, x_1 = {:.6g} m, x_2 = {:.6g} m", x(s, 0),
+                                                     x(s, 1), x(s, 2));
+                              }});
+    }
 }
 
 void ActuatorChambers::setInflow(int k, std::function<double(const State&)> q, bool external) {

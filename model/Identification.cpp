@@ -193,8 +193,7 @@ nlohmann::json IdentifyResult::toJson() const {
             {"converged", fit.converged},
             {"status", fit.status},
             {"condition_number", std::isfinite(fit.conditionNumber) ? nlohmann::json(fit.conditionNumber) : nlohmann::json("inf")},
-            {"warnings", fit.warnings},
-            {"wall_time_s", wallSeconds}};
+            {"warnings", fit.warnings}};
 }
 
 std::string IdentifyResult::toMarkdown() const {
@@ -203,8 +202,8 @@ std::string IdentifyResult::toMarkdown() const {
     md << fmt::format("Subsystem: **{}**. Data: ", subsystemName(subsystem));
     for (std::size_t f = 0; f < files.size(); ++f)
         md << (f ? ", " : "") << "`" << files[f] << "` (" << setups[f].scenario.model << ")";
-    md << fmt::format(".\n\n{} residual evaluations in {} iterations, {:.1f} s; {}{}.\n", fit.evaluations,
-                      fit.iterations, wallSeconds, fit.status, fit.converged ? "" : " (not converged)");
+    md << fmt::format(".\n\n{} residual evaluations in {} iterations; {}{}.\n", fit.evaluations,
+                      fit.iterations, fit.status, fit.converged ? "" : " (not converged)");
     md << fmt::format("Normalised RMS residual {:.4g} σ → {:.4g} σ at the optimiser's point (cost {:.6g} → {:.6g}).\n\n", fit.rmsInitial, fit.rms,
                       fit.costInitial, fit.cost);
     md << "| parameter | unit | start | fitted | std. error | range | identifiable |\n|---|---|---|---|---|---|---|\n";

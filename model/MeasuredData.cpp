@@ -49,6 +49,13 @@ double finiteNumber(const YAML::Node& n, const std::string& origin, const std::s
     return v;
 }
 
+/** A plain scalar as text (a key or a value such as a unit). */
+std::string text(const YAML::Node& n, const std::string& origin, const std::string& key) {
+    if (!n.IsDefined() || !n.IsScalar())
+        throw InputError(origin, detail::lineOf(n), key, "expected text, got " + detail::describe(n));
+    return n.Scalar();
+}
+
 }  // namespace
 
 const std::vector<std::string>& MeasuredData::knownChannels() {
@@ -113,15 +120,15 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
     if (!root.IsMap()) throw InputError(so, detail::lineOf(root), "", "the sidecar must be a map (source, sample_time, channels)");
     double timeFactor = 1;
     for (const auto& kv : root) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = text(kv.first, so, "");
         if (key == "source") {
-            d.source_ = kv.second.as<std::string>();
+            d.source_ = text(kv.second, so, key);
         } else if (key == "sample_time") {
             const double ts = finiteNumber(kv.second, so, key);
             if (!(ts > 0)) throw InputError(so, detail::lineOf(kv.second), key, "must be > 0 [s]");
             d.sampleTime_ = ts;
         } else if (key == "time_unit") {
-            const std::string u = kv.second.as<std::string>();
+            const std::string u = text(kv.second, so, key);
             bool ok = false;
             for (const UnitFactor& f : unitsOf("s"))
                 if (u == f.name) timeFactor = f.toSI, ok = true;
@@ -129,7 +136,7 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
         } else if (key == "channels") {
             if (!kv.second.IsMap()) throw InputError(so, detail::lineOf(kv.second), key, "must be a map channel: {unit, sigma}");
             for (const auto& ch : kv.second) {
-                const std::string name = ch.first.as<std::string>();
+                const std::string name = text(ch.first, so, "channels");
                 auto it = std::find_if(d.channels_.begin(), d.channels_.end(),
                                        [&](const MeasuredChannel& c) { return c.name == name; });
                 if (it == d.channels_.end())
@@ -138,10 +145,10 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
                     throw InputError(so, detail::lineOf(ch.second), "channels." + name, "must be a map {unit, sigma}");
                 double factor = 1;
                 for (const auto& f : ch.second) {
-                    const std::string fk = f.first.as<std::string>();
+                    const std::string fk = text(f.first, so, "channels." + name);
                     const std::string field = "channels." + name + "." + fk;
                     if (fk == "unit") {
-                        const std::string u = f.second.as<std::string>();
+                        const std::string u = text(f.second, so, field);
                         const std::vector<std::string> acc = acceptedUnits(name);
                         bool ok = false;
                         for (const UnitFactor& uf : unitsOf(signalUnit(name)))

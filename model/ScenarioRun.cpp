@@ -2,6 +2,8 @@
 
 #include "model/OutputFiles.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -102,6 +104,7 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
     const SolverOptions opt = solverOptionsFrom(p, sc);
     Simulation sim(dl.getNetwork().getSystem(), opt);
     sim.setModeDescriber([&dl](const SimTK::State& st) { return dl.describeMode(st); });
+    sim.setStateDescriber([&dl](const SimTK::State& st) { return describeSignals(dl, st); });
     if (progress) sim.setProgress(progress);
     const auto sampler = [&r](const SimTK::State& st) { r.trace.sample(st); };
     r.stats = sampleTimes.empty() ? sim.run(s, sc.duration, sampler) : sim.runAt(s, sampleTimes, sampler);
@@ -125,9 +128,7 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
           {"projections", r.stats.projections},
           {"error_test_failures", r.stats.errorTestFailures},
           {"convergence_failures", r.stats.convergenceFailures},
-          {"newton_iterations", r.stats.newtonIterations},
-          {"wall_time_s", r.stats.wallSeconds},
-          {"real_time_factor", r.stats.realTimeFactor()}}},
+          {"newton_iterations", r.stats.newtonIterations}}},
         {"events",
          {{"total", r.events.getEvents().size()},
           {"clutch", r.events.count("clutch")},
@@ -137,6 +138,7 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
         {"final", fin},
         {"samples", r.trace.getNumRows()},
     };
+    r.timing = timingJson(r.stats);
     if (!sampleTimes.empty()) {
         r.summary["duration_s"] = sampleTimes.back();
         r.summary["sampling"] = "given";
@@ -144,14 +146,44 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
     return r;
 }
 
+std::string describeSignals(const Driveline& dl, const SimTK::State& failed) {
+    SimTK::State s = failed;
+    std::string bad, rest;
+    try {
+        dl.getNetwork().getSystem().realize(s, SimTK::Stage::Acceleration);
+    } catch (const std::exception&) {  // the failure itself says why
+        rest = "(the state does not realize to accelerations; forces may be missing) ";
+    }
+    for (const Signal& sg : dl.getSignals()) {
+        if (sg.text) continue;
+        std::string item;
+        try {
+            const double v = sg.value(s);
+            item = fmt::format("{} = {:.6g} {}", sg.name, v, sg.unit);
+            (std::isfinite(v) ? rest : bad) += item + ", ";
+        } catch (const std::exception&) {
+            rest += sg.name + " = ?, ";
+        }
+    }
+    std::string text = (bad.empty() ? "" : "non-finite: " + bad) + rest;
+    if (text.size() > 2) text.resize(text.size() - 2);
+    if (text.size() > 900) text = text.substr(0, 900) + "...";
+    return text;
+}
+
+nlohmann::json timingJson(const RunStats& stats) {
+    return {{"wall_time_s", stats.wallSeconds}, {"real_time_factor", stats.realTimeFactor()}};
+}
+
 void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir) {
     ensureDirectory(dir);
     // Render everything first so a failure leaves no partial set behind.
     const std::string trace = r.trace.toCsv(), events = r.events.toCsv(),
-                      summary = r.summary.dump(2) + "\n";
+                      summary = r.summary.dump(2) + "\n", timing = r.timing.dump(2) + "\n";
     writeFileAtomically(dir + "/trace.csv", trace);
     writeFileAtomically(dir + "/events.csv", events);
     writeFileAtomically(dir + "/summary.json", summary);
+    writeFileAtomically(dir + "/timing.json", timing);
 }
 
 } // namespace amt

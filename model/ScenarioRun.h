@@ -28,7 +28,18 @@ struct ScenarioRunResult {
     losses and relative_residual = |residual| / throughput_J, the throughput
     being Σ |work| over every input, exchange, loss and impulse term. */
     nlohmann::json summary;
+    /** What timing.json holds: wall_time_s and real_time_factor, the only
+    figures that differ between two runs of the same input (README
+    "Robustness": every other output is byte-identical). */
+    nlohmann::json timing;
 };
+
+/** The driveline's signals at a (failed) state, "name = value unit, ...",
+the non-finite ones first: what a solver-failure message names. */
+std::string describeSignals(const Driveline& dl, const SimTK::State& s);
+
+/** {"wall_time_s", "real_time_factor"} of a run's statistics. */
+nlohmann::json timingJson(const RunStats& stats);
 
 /** Solver options from the `solver` parameter section. */
 SolverOptions solverOptionsFrom(const Parameters& p, const Scenario& sc);
@@ -44,7 +55,7 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
                               const Simulation::Progress& progress = {},
                               const std::vector<double>& sampleTimes = {});
 
-/** Writes DIR/trace.csv, DIR/events.csv and DIR/summary.json, each atomically. */
+/** Writes DIR/trace.csv, DIR/events.csv, DIR/summary.json and DIR/timing.json, each atomically. */
 void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir);
 
 } // namespace amt

@@ -2,6 +2,7 @@
 #include "model/SimTKUsing.h"
 
 #include "model/SimulationError.h"
+#include "model/StateLimit.h"
 
 #include <chrono>
 #include <cmath>
@@ -82,7 +83,7 @@ RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bo
     const double t0 = state.getTime();
     auto fail = [&](const State& s, const std::string& what) {
         throw SimulationError(s.getTime(), describe_ ? describe_(s) : "?",
-                              what + "; offending state " + describeState(s));
+                              what + "; offending state " + (describeState_ ? describeState_(s) : describeState(s)));
     };
     try {
         ts.initialize(state);
@@ -105,6 +106,8 @@ RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bo
             }
         } catch (const SimulationError&) {
             throw;
+        } catch (const ImpossibleState& e) {  // names its variable itself
+            throw SimulationError(e.getTime(), describe_ ? describe_(integ->getState()) : "?", e.what());
         } catch (const std::exception& e) {
             fail(integ->getState(), e.what());
         }

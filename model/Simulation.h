@@ -52,6 +52,9 @@ public:
     ~Simulation();
 
     void setModeDescriber(ModeDescriber d) { describe_ = std::move(d); }
+    /** Describes the continuous state for failure messages (e.g. named
+    signals, non-finite ones first); unset: the raw state vector y. */
+    void setStateDescriber(ModeDescriber d) { describeState_ = std::move(d); }
     void setProgress(Progress p) { progress_ = std::move(p); }
 
     /** Integrates `state` to tEnd; on return `state` is the final state.
@@ -75,7 +78,7 @@ private:
                       const Sampler& sample);
     const SimTK::MultibodySystem& system_;
     SolverOptions opt_;
-    ModeDescriber describe_;
+    ModeDescriber describe_, describeState_;
     Progress progress_;
 };
 

@@ -235,9 +235,10 @@ ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc, cons
     r.summary = {{"scenario", sc.name},
                  {"model", sc.model},
                  {"duration_s", times.empty() ? sc.duration : times.back()},
-                 {"stats", {{"steps", r.stats.steps}, {"wall_time_s", r.stats.wallSeconds}}},
+                 {"stats", {{"steps", r.stats.steps}}},
                  {"events", {{"total", r.events.getEvents().size()}}},
                  {"samples", r.trace.getNumRows()}};
+    r.timing = timingJson(r.stats);
     return r;
 }
 

@@ -145,8 +145,9 @@ std::vector<std::string> splitCsvRow(const std::string& row) {
 // ---------------------------------------------------------------------------
 // Journal
 // ---------------------------------------------------------------------------
-SweepJournal::SweepJournal(const std::string& path, const std::string& fingerprint, bool restart) : path_(path) {
-    const std::string head = kJournalTag + fingerprint + "\n";
+SweepJournal::SweepJournal(const std::string& path, const std::string& fingerprint, bool restart)
+    : path_(path), head_(kJournalTag + fingerprint + "\n") {
+    const std::string& head = head_;
     std::string text;
     if (!restart && std::filesystem::exists(path)) text = detail::readTextFile(path);
     std::size_t keep = 0;  // bytes of the existing file that stay
@@ -216,6 +217,13 @@ void SweepJournal::append(std::size_t id, const std::string& row) {
     }
     if (::fsync(fd_) != 0) throw std::runtime_error(path_ + ": journal fsync failed: " + std::strerror(errno));
     rows_.emplace(id, row);
+}
+
+void SweepJournal::rewriteSorted() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string text = head_;
+    for (const auto& [id, row] : rows_) text += row + "\n";
+    writeFileAtomically(path_, text);  // the old inode keeps this process's lock until close
 }
 
 // ---------------------------------------------------------------------------
@@ -320,6 +328,7 @@ std::unique_ptr<SweepJournal> openSweepJournal(const SweepStudy& study, const Sw
         std::error_code ec;
         std::filesystem::remove(o.outDir + "/cases.csv", ec);
         std::filesystem::remove(o.outDir + "/summary.json", ec);
+        std::filesystem::remove(o.outDir + "/timing.json", ec);
         std::filesystem::remove_all(o.outDir + "/plots", ec);
     }
     return std::make_unique<SweepJournal>(o.outDir + "/journal.csv", study.fingerprint(), o.restart);
@@ -340,11 +349,14 @@ std::function<void(std::size_t, const std::string&)> sweepRecorder(const SweepSt
     };
 }
 
-void finishSweep(const SweepStudy& study, const SweepJournal& j, SweepOutcome& r, const SweepOptions& o) {
+void finishSweep(const SweepStudy& study, SweepJournal& j, SweepOutcome& r, const SweepOptions& o) {
     r.complete = j.rows().size() == r.cases;
     r.failed = 0;
     for (const auto& [id, row] : j.rows()) r.failed += study.rowFailed(row);
-    if (r.complete) writeSweepOutputs(study, j.rows(), r, o);
+    if (r.complete) {
+        writeSweepOutputs(study, j.rows(), r, o);
+        j.rewriteSorted();
+    }
 }
 
 SweepOutcome runSweep(const SweepStudy& study, const SweepOptions& o) {
@@ -433,13 +445,16 @@ nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t,
         stats[metrics[m].name] = s;
     }
     j["metrics"] = stats;
-    j["throughput"] = {{"session_cases", outcome.ran},
-                       {"resumed_cases", outcome.resumed},
-                       {"session_wall_s", outcome.wallSeconds},
-                       {"cases_per_s", outcome.wallSeconds > 0 ? double(outcome.ran) / outcome.wallSeconds : 0.0},
-                       {"threads_per_rank", outcome.threads},
-                       {"ranks", outcome.ranks}};
     return j;
+}
+
+nlohmann::json sweepTiming(const SweepOutcome& outcome) {
+    return {{"session_cases", outcome.ran},
+            {"resumed_cases", outcome.resumed},
+            {"session_wall_s", outcome.wallSeconds},
+            {"cases_per_s", outcome.wallSeconds > 0 ? double(outcome.ran) / outcome.wallSeconds : 0.0},
+            {"threads_per_rank", outcome.threads},
+            {"ranks", outcome.ranks}};
 }
 
 namespace {
@@ -500,6 +515,7 @@ void writeSweepOutputs(const SweepStudy& study, const std::map<std::size_t, std:
     summary["plots"] = plots;
     writeFileAtomically(o.outDir + "/cases.csv", csv);
     writeFileAtomically(o.outDir + "/summary.json", summary.dump(2) + "\n");
+    writeFileAtomically(o.outDir + "/timing.json", sweepTiming(outcome).dump(2) + "\n");
     if (o.plots && !canPlot && summary["ok"].get<std::size_t>() > 0 && !o.quiet)
         std::fprintf(stderr, "amtsim sweep: gnuplot is not installed, no plots written\n");
     if (plots.empty()) return;
@@ -520,7 +536,7 @@ std::string sweepReportLine(const SweepOutcome& r, const std::string& outDir) {
                            "continue\n",
                            r.resumed + r.ran, r.cases, r.ran);
     return fmt::format("sweep: {} cases ({} resumed, {} run in {:.1f} s, {:.2f} cases/s, {} rank(s) x {} "
-                       "thread(s)), {} failed\nwrote {}/cases.csv, summary.json, plots/\n",
+                       "thread(s)), {} failed\nwrote {}/cases.csv, summary.json, timing.json, plots/\n",
                        r.cases, r.resumed, r.ran, r.wallSeconds, rate, r.ranks, r.threads, r.failed, outDir);
 }
 

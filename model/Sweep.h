@@ -7,7 +7,9 @@ files:
     DIR/cases.csv     one row per case, sorted by case id: case, the varied
                       values, status, the metrics of model/ShiftMetrics.h,
                       solver steps, error text
-    DIR/summary.json  counts, failed cases, statistics of every metric, throughput
+    DIR/summary.json  counts, failed cases, statistics of every metric
+    DIR/timing.json   this session's throughput: cases run and resumed, wall
+                      time, cases/s, threads per rank, ranks
     DIR/plots/<key>.png  every metric against each numeric varied key (gnuplot)
     DIR/journal.csv   the finished rows in completion order, each appended and
                       fsync'd as its case ends; its first line is a fingerprint
@@ -109,9 +111,13 @@ public:
     /** Appends one row (thread-safe), write(2) of the whole line then fsync.
     @throws std::runtime_error on an I/O error */
     void append(std::size_t id, const std::string& row);
+    /** Rewrites the journal atomically with its rows sorted by case id, so a
+    finished sweep's files do not depend on the order the threads or ranks
+    finished in. @throws std::runtime_error on an I/O error */
+    void rewriteSorted();
 
 private:
-    std::string path_;
+    std::string path_, head_;
     int fd_ = -1;
     std::mutex mutex_;
     std::map<std::size_t, std::string> rows_;
@@ -196,16 +202,20 @@ std::function<void(std::size_t, const std::string&)> sweepRecorder(const SweepSt
                                                                    SweepProgress& progress);
 
 /** After the cases of a session: counts the failed rows and, if every case
-has its row, writes the final files (o.complete set). */
-void finishSweep(const SweepStudy& study, const SweepJournal& j, SweepOutcome& r, const SweepOptions& o);
+has its row, writes the final files (o.complete set) and sorts the journal. */
+void finishSweep(const SweepStudy& study, SweepJournal& j, SweepOutcome& r, const SweepOptions& o);
 
 /** Threaded sweep: journal, workers, final files. @throws InputError on a bad
 journal, std::runtime_error on I/O errors */
 SweepOutcome runSweep(const SweepStudy& study, const SweepOptions& o);
 
-/** summary.json of a finished set of rows (by id). */
+/** summary.json of a finished set of rows (by id): what was computed, the
+same for any thread or rank count. */
 nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t, std::string>& rows,
                             const SweepOutcome& outcome);
+/** timing.json: this session's cases, resumed cases, wall time, rate,
+threads per rank and ranks (the only sweep output that differs between runs). */
+nlohmann::json sweepTiming(const SweepOutcome& outcome);
 
 /** Writes cases.csv and summary.json atomically, then the plots (skipped
 with a note on stderr when gnuplot is missing). */

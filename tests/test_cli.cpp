@@ -117,3 +117,15 @@ TEST(Cli, UnwritableOutputIsAnError) {
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find("afile"), std::string::npos) << r.err;
 }
+
+TEST(Cli, CheckReadsEverythingAndSimulatesNothing) {
+    const fs::path d = scratch("check");
+    const Result ok = run("simulate --check --out " + (d / "out").string(), d);
+    EXPECT_EQ(ok.status, 0) << ok.err;
+    EXPECT_NE(ok.out.find("upshift_1_2: scenario, parameters checked: driveline model, 0.6 s"), std::string::npos)
+        << ok.out;
+    EXPECT_FALSE(fs::exists(d / "out"));
+    const Result bad = run("simulate --check --set drivetrain.Jw=0 --out " + (d / "out").string(), d);
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.err.find("drivetrain.Jw"), std::string::npos) << bad.err;
+}

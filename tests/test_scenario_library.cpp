@@ -3,7 +3,7 @@
 // `checks:` block, with a finite trace, an energy balance closed to 1e-3 of
 // the largest term and every actuator contact complementary (gaps >= 0).
 // The directory is globbed, so a new file is covered without editing this
-// test. tipin_2's shuffle is compared with the second-gear torsional mode
+// test (files longer than 10 s simulated are soak cycles: tests/study_soak). tipin_2's shuffle is compared with the second-gear torsional mode
 // computed here from the inertias, stiffnesses and dampings.
 #include "model/Scenario.h"
 #include "model/ScenarioChecks.h"
@@ -30,8 +30,12 @@ const fs::path kDir = fs::path(AMT_SOURCE_DIR) / "examples" / "scenarios";
 
 std::vector<std::string> libraryStems() {
     std::vector<std::string> out;
+    // Soak cycles (longer than kSoakSeconds simulated, e.g. drive_cycle_120s:
+    // ~4 min wall) run with the same checks in the study suite (study_soak).
+    constexpr double kSoakSeconds = 10;
     for (const auto& f : fs::directory_iterator(kDir))
-        if (f.path().extension() == ".yaml") out.push_back(f.path().stem().string());
+        if (f.path().extension() == ".yaml" && Scenario::loadFile(f.path().string()).duration <= kSoakSeconds)
+            out.push_back(f.path().stem().string());
     std::sort(out.begin(), out.end());
     return out;
 }

@@ -113,7 +113,8 @@ TEST(SweepCli, ChangedGridNeedsRestartAndOutputsAreComplete) {
     EXPECT_EQ(s["kind"], "grid");
     EXPECT_EQ(s["parameters"][0]["key"], "drivetrain.kcg");
     EXPECT_EQ(s["metrics"]["shift_time"]["unit"], "s");
-    EXPECT_EQ(s["throughput"]["session_cases"], 2);
+    EXPECT_FALSE(s.contains("throughput"));  // session figures live in timing.json
+    EXPECT_EQ(nlohmann::json::parse(slurp(d / "out/timing.json"))["session_cases"], 2);
     if (amt::gnuplotAvailable()) {
         const std::string png = slurp(d / "out/plots/drivetrain.kcg.png");
         EXPECT_EQ(png.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);

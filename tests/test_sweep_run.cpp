@@ -53,12 +53,6 @@ std::string referenceCsv(const std::string& name) {
     return slurp(d / "cases.csv");
 }
 
-nlohmann::json withoutThroughput(const fs::path& summary) {
-    nlohmann::json j = nlohmann::json::parse(slurp(summary));
-    j.erase("throughput");
-    return j;
-}
-
 }  // namespace
 
 TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
@@ -68,7 +62,12 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
     EXPECT_TRUE(r.complete);
     EXPECT_EQ(r.threads, 2);
     EXPECT_EQ(slurp(d / "cases.csv"), ref);
-    EXPECT_EQ(withoutThroughput(d / "summary.json"), withoutThroughput(fs::path(AMT_BINARY_DIR) / "test_sweep_run/threads1/summary.json"));
+    // Every output but timing.json is byte-identical (README "Robustness"): the
+    // journal is sorted by case id once the sweep is complete.
+    const fs::path one = fs::path(AMT_BINARY_DIR) / "test_sweep_run/threads1";
+    EXPECT_EQ(slurp(d / "summary.json"), slurp(one / "summary.json"));
+    EXPECT_EQ(slurp(d / "journal.csv"), slurp(one / "journal.csv"));
+    EXPECT_EQ(nlohmann::json::parse(slurp(d / "timing.json"))["threads_per_rank"], 2);
     // Header, one sorted row per case, every case ok with its metrics.
     std::istringstream in(ref);
     std::string line;
