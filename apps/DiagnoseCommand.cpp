@@ -35,6 +35,14 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
         ->check(CLI::PositiveNumber);
     cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(CLI::PositiveNumber);
+    cmd_->add_flag("--calibrate,!--no-calibrate", calibrate_,
+                   "Fit the nuisance parameters jointly with each candidate (prior: their ±5 % tolerance) and judge "
+                   "candidates against the nuisance-only null (docs/diagnosis.md)");
+    cmd_->add_option("--nuisance", nuisance_, "Nuisance parameter key for --calibrate (repeatable; default: the documented list)")
+        ->expected(1, -1);
+    cmd_->add_option("--nuisance-prior", nuisancePrior_,
+                     "Prior sd of each nuisance key's relative change (default 0.05/sqrt(3): uniform ±5 %)")
+        ->check(CLI::PositiveNumber);
     cmd_->add_option("--out", outDir_, "Output directory (report.json, report.md, PNGs)")->required();
     cmd_->add_flag("--no-plot", noPlot_, "Do not write the PNGs");
     cmd_->add_flag("--quiet", quiet_, "No progress on stderr and no summary line");
@@ -67,6 +75,9 @@ int DiagnoseCommand::run() const {
     o.toleranceSamples = tolSamples_;
     o.refine = refine_;
     o.maxEvaluations = maxEvals_;
+    o.calibrate = calibrate_;
+    o.nuisance = nuisance_;
+    if (nuisancePrior_ > 0) o.nuisancePrior = nuisancePrior_;
     const auto t0 = std::chrono::steady_clock::now();
     if (!quiet_)
         o.progress = [t0](const std::string& s) {

@@ -5,6 +5,7 @@ docs/diagnosis.md).
     amtsim diagnose --train A.csv[@S.yaml] [B.csv ...] --holdout C.csv [D.csv ...]
                     [--exclude EFFECT ...] [--scenario S] [--params F] [--set k=v ...]
                     [--threads N] [--tolerance-samples N] [--refine K] [--max-evals N]
+                    [--calibrate] [--nuisance KEY ...] [--nuisance-prior S]
                     [--no-plot] [--quiet] --out DIR
 
 A file may name its manoeuvre as FILE.csv@SCENARIO.yaml (initial state, and
@@ -29,10 +30,11 @@ public:
 
 private:
     CLI::App* cmd_;
-    std::vector<std::string> train_, holdout_, exclude_, sets_;
+    std::vector<std::string> train_, holdout_, exclude_, sets_, nuisance_;
     std::string scenarioFile_, paramsFile_, outDir_;
     int threads_ = 0, tolSamples_ = 4, refine_ = 3, maxEvals_ = 10;
-    bool quiet_ = false, noPlot_ = false;
+    double nuisancePrior_ = -1;
+    bool quiet_ = false, noPlot_ = false, calibrate_ = false;
 };
 
 }  // namespace amt

@@ -102,6 +102,43 @@ std::vector<std::vector<double>> cellGaps(const Prepared& f, const Eigen::Vector
 
 double rms(const Eigen::VectorXd& z) { return z.size() ? std::sqrt(z.squaredNorm() / double(z.size())) : 0.0; }
 
+/** measured − sim for every output × sample, stacked like residuals() [SI]. */
+Eigen::VectorXd physResiduals(const Prepared& f, const MeasuredData& sim) {
+    const std::size_t n = f.file->data.numSamples();
+    Eigen::VectorXd r(Eigen::Index(f.outputs.size() * n));
+    for (std::size_t k = 0; k < f.outputs.size(); ++k) {
+        const std::vector<double>& m = f.file->data.channel(f.outputs[k]).values;
+        const std::vector<double>& s = sim.channel(f.outputs[k]).values;
+        for (std::size_t i = 0; i < n; ++i) r[Eigen::Index(k * n + i)] = m[i] - s[i];
+    }
+    return r;
+}
+
+/** σ per stacked row: sqrt(σ_sensor² + (ρ_c·σ_tol)²), ρ per output (empty: 1). */
+Eigen::VectorXd sigmaRows(const Prepared& f, const std::vector<double>& rho = {}) {
+    const std::size_t n = f.file->data.numSamples();
+    Eigen::VectorXd s(Eigen::Index(f.outputs.size() * n));
+    for (std::size_t k = 0; k < f.outputs.size(); ++k)
+        for (std::size_t i = 0; i < n; ++i) {
+            const int ph = f.phaseOf[i];
+            const double tol = (ph >= 0 ? f.sigmaTol[k][std::size_t(ph)] : 0.0) * (rho.empty() ? 1.0 : rho[k]);
+            s[Eigen::Index(k * n + i)] = std::sqrt(f.sigmaSensor[k] * f.sigmaSensor[k] + tol * tol);
+        }
+    return s;
+}
+
+Eigen::VectorXd concat(const std::vector<Eigen::VectorXd>& v) {
+    Eigen::Index n = 0;
+    for (const Eigen::VectorXd& x : v) n += x.size();
+    Eigen::VectorXd z(n);
+    Eigen::Index o = 0;
+    for (const Eigen::VectorXd& x : v) {
+        z.segment(o, x.size()) = x;
+        o += x.size();
+    }
+    return z;
+}
+
 // ---- event detection (same rules on measured and simulated channels) -----
 
 /** Event times [s] from x_p, omega_e, omega_g1 (absent channels: no event). */
@@ -204,6 +241,15 @@ struct Candidate {
     bool bicPass = false;
     double holdBefore = 0, holdAfter = 0, shrink = 0;
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
+    Eigen::VectorXd dz;                       // screening: z(typical) − z(nominal), training, σ_tot units
+    // nuisance calibration (o.calibrate)
+    double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
+    bool calFitted = false, holdPass = false;
+    double alphaCal = 0, alphaStd = 0;        // scale of (typical − off)
+    Eigen::VectorXd uCal;                     // nuisance relative changes
+    double chi2Cal = 0, priorCal = 0;         // Σz² and Σ(u/s)² at the fit (training)
+    double holdNominalCal = 0, holdNullCal = 0, shrinkVsNominal = 0;
+    int calEvals = 0;
 };
 
 Parameters withValues(const Parameters& base, const Candidate& c, const std::vector<double>& x) {
@@ -257,6 +303,12 @@ std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
 
 }  // namespace
 
+const std::vector<std::string>& defaultNuisanceKeys() {
+    static const std::vector<std::string> keys{"clutch.Acp", "clutch.cr0", "clutch.fc0", "valve.kf", "actuator.x1_min", "actuator.x2_max",
+                                                  "valve.Ac", "actuator.Ap", "clutch.kc", "actuator.bvp", "clutch.mu_c", "gearbox.kgS"};
+    return keys;
+}
+
 DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& train,
                          const std::vector<DiagnosisFile>& holdout, const DiagnosisOptions& o) {
     if (train.empty()) throw InputError("--train", 0, "train", "at least one training file is needed");
@@ -305,7 +357,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     for (std::size_t k = 0; k < prep.size(); ++k)
         if (!errors[k].empty()) throw InputError(prep[k].file->path, 0, "replay", "nominal replay failed: " + errors[k]);
 
-    // 2. Tolerance band σ_tol per file × output × phase.
+    // 2. Tolerance band σ_tol per file × output × phase (the draws' deviations kept for the calibration).
+    std::vector<std::vector<Eigen::VectorXd>> tolDev;  // [file][draw], empty if the draw failed
     say(fmt::format("tolerance band: {} perturbed replays per file", o.toleranceSamples));
     for (Prepared& f : prep)
         f.sigmaTol.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
@@ -318,6 +371,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             cnt[k].assign(prep[k].outputs.size(), std::vector<long>(prep[k].phases.phases().size(), 0));
         }
         std::mutex m;
+        tolDev.assign(prep.size(), std::vector<Eigen::VectorXd>(std::size_t(std::max(0, o.toleranceSamples))));
         parallelFor(jobs, threads, [&](int job) {
             const std::size_t k = std::size_t(job / std::max(1, o.toleranceSamples));
             const int s = job % std::max(1, o.toleranceSamples);
@@ -331,6 +385,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 return;  // a draw the manoeuvre cannot run contributes nothing
             }
             std::lock_guard<std::mutex> lock(m);
+            tolDev[k][std::size_t(s)] = physResiduals(f, f.nominal) - physResiduals(f, rec);  // sim_draw − sim_nominal
             for (std::size_t c = 0; c < f.outputs.size(); ++c) {
                 const auto& a = rec.channel(f.outputs[c]).values;
                 const auto& b = f.nominal.channel(f.outputs[c]).values;
@@ -482,6 +537,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             // Non-typical parameters (e.g. tyre damping) stay at their typical value.
             const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1);  // candidates already run in parallel
             const Eigen::VectorXd dz = z1 - z0;
+            c.dz = dz;
             const double dd = dz.squaredNorm();
             c.alpha = dd > 0 ? -z0.dot(dz) / dd : 0.0;
             c.screenCost = std::min(0.5 * z1.squaredNorm(), cost0 - 0.5 * (dd > 0 ? z0.dot(dz) * z0.dot(dz) / dd : 0.0));
@@ -512,7 +568,361 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     };
     const double holdGap0 = holdP.empty() ? rms(z0) : pooledRms(holdZ0);
 
-    const int nRefine = std::min<int>(o.refine, int(cands.size()));
+    // 4b. Nuisance calibration (o.calibrate): a linearised, Bayesian treatment
+    // of the parameter tolerance. Every candidate is fitted jointly with the
+    // relative changes u of a few nuisance keys (prior u ~ N(0, s²)) and judged
+    // against the nuisance-only null on the training and the held-out files.
+    const bool cal = o.calibrate;
+    std::vector<std::string> nKeys;
+    std::vector<Eigen::VectorXd> sigCal;  // per prep file: σ_cal rows
+    std::map<std::string, double> rhoOf;  // residual tolerance fraction per channel
+    Eigen::MatrixXd Gtr;                  // training d(sim)/du / σ_cal, stacked
+    Eigen::VectorXd z0c;                  // training nominal residual [σ_cal]
+    std::vector<Eigen::VectorXd> holdZ0c;
+    double holdGap0c = 0;
+    const double sPrior = o.nuisancePrior;
+    struct CalOut {
+        Eigen::VectorXd theta, z;  // [α,] u; training residual [σ_cal]
+        Eigen::MatrixXd A;         // the Broyden-updated Jacobian
+        double chi2 = 0, prior = 0;
+        Eigen::MatrixXd cov;
+        int evals = 0;
+        std::vector<Eigen::VectorXd> holdZ;
+        std::string error;
+    };
+    CalOut nullFit;
+    Json calJson;
+    std::vector<std::string> calWarnings;
+    auto effectValue = [](const EffectParam* ep, double a) {
+        return std::clamp(ep->off + a * (ep->typical - ep->off), ep->min, ep->max);
+    };
+    auto paramsAt = [&](const Prepared& f, const Candidate* c, const Eigen::VectorXd& th) {
+        Parameters q = f.params;
+        const int off = c ? 1 : 0;
+        for (std::size_t k = 0; k < nKeys.size(); ++k)
+            q.set(fmt::format("{}={:.17g}", nKeys[k], f.params.get(nKeys[k]) * (1 + th[Eigen::Index(off + int(k))])));
+        if (c)
+            for (const EffectParam* ep : c->params) q.set(fmt::format("{}={:.17g}", ep->key, effectValue(ep, th[0])));
+        q.validate();
+        return q;
+    };
+    // Replays files [first, first + count) of prep at θ (files on `thr` threads); σ_cal residuals.
+    auto replayCal = [&](std::size_t first, std::size_t count, const Candidate* c, const Eigen::VectorXd& th,
+                         std::vector<MeasuredData>* recs = nullptr, int thr = 1) {
+        std::vector<Eigen::VectorXd> zs(count);
+        std::vector<MeasuredData> rs(count, MeasuredData("", {}, {}));
+        parallelFor(int(count), thr, [&](int j) {
+            const std::size_t k = first + std::size_t(j);
+            const Prepared& f = prep[k];
+            Replayed r = replayRecord(paramsAt(f, c, th), f);
+            zs[std::size_t(j)] = physResiduals(f, r.record).cwiseQuotient(sigCal[k]);
+            rs[std::size_t(j)] = std::move(r.record);
+        });
+        if (recs)
+            for (MeasuredData& m : rs) recs->push_back(std::move(m));
+        return zs;
+    };
+    if (cal) {
+        nKeys = o.nuisance.empty() ? defaultNuisanceKeys() : o.nuisance;
+        for (const std::string& k : nKeys) {
+            try {
+                if (!(std::abs(p.get(k)) > 0)) throw std::runtime_error("zero nominal value (no relative change)");
+                if (k.rfind("effects.", 0) == 0 || k.rfind("solver.", 0) == 0)
+                    throw std::runtime_error("not a physical parameter");
+            } catch (const std::exception& e) {
+                throw InputError("--nuisance", 0, k, e.what());
+            }
+        }
+        const std::size_t K = nKeys.size(), nT = trainP.size();
+        const double h = sPrior > 0 ? sPrior : 0.03;
+        say(fmt::format("nuisance calibration: {} keys, {} sensitivity replays", K, K * nT));
+        std::vector<std::vector<Eigen::VectorXd>> G(nT, std::vector<Eigen::VectorXd>(K));
+        parallelFor(int(nT * K), threads, [&](int job) {
+            const std::size_t f = std::size_t(job) / K, k = std::size_t(job) % K;
+            const Prepared& F = trainP[f];
+            try {
+                Parameters q = F.params;
+                q.set(fmt::format("{}={:.17g}", nKeys[k], F.params.get(nKeys[k]) * (1 + h)));
+                q.validate();
+                const MeasuredData rec = replayRecord(q, F).record;
+                G[f][k] = (physResiduals(F, F.nominal) - physResiduals(F, rec)) / h;
+            } catch (const std::exception&) {
+                G[f][k] = Eigen::VectorXd::Zero(Eigen::Index(F.outputs.size() * F.file->data.numSamples()));
+            }
+        });
+        for (std::size_t f = 0; f < nT; ++f)
+            for (std::size_t k = 0; k < K; ++k)
+                if (G[f][k].squaredNorm() == 0)
+                    calWarnings.push_back(fmt::format("{}: no sensitivity to {} (replay failed or no effect)",
+                                                      trainP[f].file->path, nKeys[k]));
+        // Residual tolerance after calibration: each tolerance draw (one
+        // "vehicle" over all files) projected on the nuisance columns (MAP with
+        // the prior, σ_tot weights); ρ_c = RMS of what is left / RMS of the draw.
+        std::vector<Eigen::VectorXd> sT;
+        for (const Prepared& f : trainP) sT.push_back(sigmaRows(f));
+        const Eigen::VectorXd sTs = concat(sT);
+        auto stackG = [&](const Eigen::VectorXd& sig) {
+            Eigen::MatrixXd M(sig.size(), Eigen::Index(K));
+            for (std::size_t k = 0; k < K; ++k) {
+                std::vector<Eigen::VectorXd> col;
+                for (std::size_t f = 0; f < nT; ++f) col.push_back(G[f][k]);
+                M.col(Eigen::Index(k)) = concat(col).cwiseQuotient(sig);
+            }
+            return M;
+        };
+        const Eigen::MatrixXd GT = stackG(sTs);
+        const Eigen::MatrixXd Pn = Eigen::MatrixXd::Identity(Eigen::Index(K), Eigen::Index(K)) / (sPrior * sPrior);
+        std::map<std::string, std::pair<double, double>> acc;  // channel: (left², draw²)
+        int drawsUsed = 0;
+        for (int s = 0; s < o.toleranceSamples; ++s) {
+            std::vector<Eigen::VectorXd> d;
+            for (std::size_t f = 0; f < nT; ++f)
+                if (tolDev[f][std::size_t(s)].size()) d.push_back(tolDev[f][std::size_t(s)]);
+            if (d.size() != nT) continue;
+            ++drawsUsed;
+            const Eigen::VectorXd dz = concat(d).cwiseQuotient(sTs);
+            const Eigen::VectorXd u = (GT.transpose() * GT + Pn).ldlt().solve(GT.transpose() * dz);
+            const Eigen::VectorXd left = (dz - GT * u).cwiseProduct(sTs);
+            Eigen::Index o0 = 0;
+            for (std::size_t f = 0; f < nT; ++f) {
+                const std::size_t n = trainP[f].file->data.numSamples();
+                for (std::size_t c = 0; c < trainP[f].outputs.size(); ++c) {
+                    auto& a = acc[trainP[f].outputs[c]];
+                    a.first += left.segment(o0 + Eigen::Index(c * n), Eigen::Index(n)).squaredNorm();
+                    a.second += d[f].segment(Eigen::Index(c * n), Eigen::Index(n)).squaredNorm();
+                }
+                o0 += d[f].size();
+            }
+        }
+        Json rhoJson = Json::object();
+        for (const auto& [c, a] : acc) {
+            rhoOf[c] = a.second > 0 ? std::clamp(std::sqrt(a.first / a.second), 0.05, 1.0) : 1.0;
+            rhoJson[c] = rhoOf[c];
+        }
+        for (const Prepared& f : prep) {
+            std::vector<double> rho;
+            for (const std::string& c : f.outputs) rho.push_back(rhoOf.count(c) ? rhoOf[c] : 1.0);
+            sigCal.push_back(sigmaRows(f, rho));
+        }
+        std::vector<Eigen::VectorXd> sC(sigCal.begin(), sigCal.begin() + long(nT));
+        const Eigen::VectorXd sCs = concat(sC);
+        Gtr = stackG(sCs);
+        {
+            std::vector<Eigen::VectorXd> z;
+            for (std::size_t f = 0; f < nT; ++f) z.push_back(physResiduals(trainP[f], trainP[f].nominal).cwiseQuotient(sC[f]));
+            z0c = concat(z);
+        }
+        for (std::size_t h2 = 0; h2 < holdP.size(); ++h2)
+            holdZ0c.push_back(physResiduals(holdP[h2], holdP[h2].nominal).cwiseQuotient(sigCal[nT + h2]));
+        holdGap0c = holdP.empty() ? rms(z0c) : pooledRms(holdZ0c);
+
+        // Effect columns in σ_cal units (screening: z at typical − z nominal = ∂z/∂α).
+        const Eigen::VectorXd ratio = sTs.cwiseQuotient(sCs);
+        auto columnsOf = [&](const Candidate* c) {
+            const Eigen::Index np = Eigen::Index(K) + (c ? 1 : 0);
+            Eigen::MatrixXd A(z0c.size(), np);
+            if (c) A.col(0) = c->dz.cwiseProduct(ratio);
+            A.rightCols(Eigen::Index(K)) = -Gtr;
+            return A;
+        };
+        auto priorOf = [&](const Candidate* c) {
+            Eigen::VectorXd d = Eigen::VectorXd::Constant(Eigen::Index(K) + (c ? 1 : 0), 1 / (sPrior * sPrior));
+            if (c) d[0] = 1e-9;
+            return d;
+        };
+        // Linearised screening with the nuisance: the MAP cost of each candidate.
+        auto linearCost = [&](const Candidate* c) {
+            const Eigen::MatrixXd A = columnsOf(c);
+            const Eigen::VectorXd P = priorOf(c);
+            const Eigen::MatrixXd M = A.transpose() * A + Eigen::MatrixXd(P.asDiagonal());
+            const Eigen::VectorXd th = M.ldlt().solve(-A.transpose() * z0c);
+            return 0.5 * ((z0c + A * th).squaredNorm() + th.dot(P.cwiseProduct(th)));
+        };
+        for (Candidate& c : cands)
+            if (c.error.empty() && c.dz.size() == z0c.size()) c.screenCal = linearCost(&c);
+        std::sort(order.begin(), order.end(),
+                  [&](std::size_t a, std::size_t b) { return cands[a].screenCal < cands[b].screenCal; });
+
+        // Joint fit: Gauss–Newton on the MAP cost from the nominal point, each
+        // step replayed on the training files, the Jacobian (nuisance columns
+        // and the screening's effect column) Broyden-updated after each step.
+        // A candidate starts from the null's point and Jacobian (nested: its cost
+        // never exceeds the null's), its effect column re-measured there.
+        auto fitCal = [&](const Candidate* c, const CalOut* start, int iters, int thr) {
+            CalOut r;
+            Eigen::MatrixXd A = columnsOf(c);
+            const Eigen::VectorXd P = priorOf(c);
+            const Eigen::Index np = A.cols();
+            Eigen::VectorXd th = Eigen::VectorXd::Zero(np), z = z0c;
+            if (start && start->theta.size() == Eigen::Index(nKeys.size())) {
+                th.tail(Eigen::Index(nKeys.size())) = start->theta;
+                z = start->z;
+                A.rightCols(Eigen::Index(nKeys.size())) = start->A;
+                if (c) {
+                    Eigen::VectorXd t1 = th;
+                    t1[0] = 1;
+                    try {
+                        A.col(0) = concat(replayCal(0, trainP.size(), c, t1, nullptr, thr)) - z;
+                        r.evals += int(trainP.size());
+                    } catch (const std::exception&) {
+                        // keep the screening's column
+                    }
+                }
+            }
+            double alo = -1e9, ahi = 1e9;
+            if (c)
+                for (const EffectParam* ep : c->params) {
+                    const double span = ep->typical - ep->off;
+                    double a1 = (ep->min - ep->off) / span, a2 = (ep->max - ep->off) / span;
+                    if (a1 > a2) std::swap(a1, a2);
+                    alo = std::max(alo, a1);
+                    ahi = std::min(ahi, a2);
+                }
+            // Huber (c = 3, as the uncalibrated fit) by reweighting: the event
+            // samples (clutch lock, synchro), the least linear, weigh less.
+            auto huber2 = [](const Eigen::VectorXd& v) {
+                double s = 0;
+                for (Eigen::Index i = 0; i < v.size(); ++i) {
+                    const double a = std::abs(v[i]);
+                    s += a <= 3 ? a * a : 6 * a - 9;
+                }
+                return s;
+            };
+            double cost = huber2(z) + th.dot(P.cwiseProduct(th));
+            for (int it = 0; it < iters; ++it) {
+                const Eigen::VectorXd w = z.cwiseAbs().unaryExpr([](double a) { return a <= 3 ? 1.0 : 3 / a; });
+                const Eigen::MatrixXd WA = w.asDiagonal() * A;
+                const Eigen::MatrixXd M = A.transpose() * WA + Eigen::MatrixXd(P.asDiagonal());
+                Eigen::VectorXd tn = M.ldlt().solve(WA.transpose() * (A * th - z));
+                if (c) tn[0] = std::clamp(tn[0], alo, ahi);
+                // Within the prior's support (uniform ±√3·s = ±5 %).
+                const double umax = std::sqrt(3.0) * sPrior;
+                for (Eigen::Index k = c ? 1 : 0; k < np; ++k) tn[k] = std::clamp(tn[k], -umax, umax);
+                Eigen::VectorXd zn;
+                try {
+                    zn = concat(replayCal(0, trainP.size(), c, tn, nullptr, thr));
+                } catch (const std::exception& e) {
+                    r.error = e.what();
+                    break;
+                }
+                r.evals += int(trainP.size());
+                const Eigen::VectorXd dt = tn - th;
+                if (dt.squaredNorm() > 0) A += ((zn - z) - A * dt) * dt.transpose() / dt.squaredNorm();
+                const double cn = huber2(zn) + tn.dot(P.cwiseProduct(tn));
+                {
+                    std::string t;
+                    for (Eigen::Index k = 0; k < tn.size(); ++k) t += fmt::format(" {:.4g}", tn[k]);
+                    say(fmt::format("  {} step {}: cost {:.6g} -> {:.6g} at [{}]", c ? c->effect->name : "null", it + 1,
+                                    cost, cn, t));
+                }
+                if (cn < cost) {  // else keep the best point; the updated Jacobian gives the next step
+                    cost = cn;
+                    th = tn;
+                    z = zn;
+                }
+            }
+            r.theta = th;
+            r.z = z;
+            r.A = A.rightCols(Eigen::Index(nKeys.size()));
+            r.chi2 = z.squaredNorm();
+            r.prior = th.dot(P.cwiseProduct(th));
+            const double s2 = std::max(1.0, r.chi2 / double(std::max<Eigen::Index>(1, z.size() - np)));
+            r.cov = s2 * (A.transpose() * A + Eigen::MatrixXd(P.asDiagonal())).inverse();
+            if (!holdP.empty()) {
+                try {
+                    r.holdZ = replayCal(trainP.size(), holdP.size(), c, th, nullptr, thr);
+                    r.evals += int(holdP.size());
+                } catch (const std::exception& e) {
+                    r.error = e.what();
+                }
+            }
+            return r;
+        };
+        const int nRef = std::min<int>(o.refine, int(cands.size()));
+        std::vector<const Candidate*> jobs{nullptr};
+        for (int r = 0; r < nRef; ++r)
+            if (cands[order[std::size_t(r)]].error.empty() && std::isfinite(cands[order[std::size_t(r)]].screenCal))
+                jobs.push_back(&cands[order[std::size_t(r)]]);
+        say("calibrated fit: nuisance-only null");
+        std::vector<CalOut> outs(jobs.size());
+        outs[0] = fitCal(nullptr, nullptr, o.calibrationIterations, threads);
+        say(fmt::format("calibrated fits: {} candidates from the null's point", jobs.size() - 1));
+        parallelFor(int(jobs.size()) - 1, threads, [&](int j) {
+            outs[std::size_t(j) + 1] = fitCal(jobs[std::size_t(j) + 1], &outs[0], std::max(1, o.calibrationIterations - 1), 1);
+        });
+        nullFit = outs[0];
+        const double n = double(z0c.size());
+        const double s2 = std::max(1.0, nullFit.chi2 / n);
+        double holdNull2 = 0, nHoldRows = 0;
+        for (const auto& v : nullFit.holdZ) {
+            holdNull2 += v.squaredNorm();
+            nHoldRows += double(v.size());
+        }
+        const double holdGapNull = holdP.empty() ? rms(nullFit.z) : (nHoldRows ? std::sqrt(holdNull2 / nHoldRows) : 0.0);
+        const double s2h = nHoldRows ? std::max(1.0, holdNull2 / nHoldRows) : 1.0;
+        for (std::size_t j = 1; j < jobs.size(); ++j) {
+            Candidate& c = *const_cast<Candidate*>(jobs[j]);
+            const CalOut& r = outs[j];
+            if (!r.error.empty() && r.holdZ.size() != holdP.size()) {
+                c.error = r.error;
+                continue;
+            }
+            c.fitted = c.calFitted = true;
+            c.alphaCal = r.theta[0];
+            c.alphaStd = std::sqrt(std::max(0.0, r.cov(0, 0)));
+            c.uCal = r.theta.tail(Eigen::Index(nKeys.size()));
+            c.chi2Cal = r.chi2;
+            c.priorCal = r.prior;
+            c.calEvals = r.evals;
+            c.fit.value.clear();
+            c.fit.stdError.clear();
+            for (const EffectParam* ep : c.params) {
+                c.fit.value.push_back(effectValue(ep, c.alphaCal));
+                c.fit.stdError.push_back(std::abs(ep->typical - ep->off) * c.alphaStd);
+            }
+            c.fit.evaluations = r.evals;
+            c.fit.warnings = calWarnings;
+            if (!r.error.empty()) c.fit.warnings.push_back(r.error);
+            c.trainN = long(n);
+            c.trainCostNominal = 0.5 * (nullFit.chi2 + nullFit.prior);  // the nuisance-only null
+            c.trainCost = 0.5 * (r.chi2 + r.prior);
+            c.bicPass = 2 * (c.trainCostNominal - c.trainCost) / s2 > double(1) * std::log(n);
+            c.holdNominalCal = holdGap0c;
+            c.holdBefore = holdGapNull;
+            if (!holdP.empty()) {
+                c.holdZ = r.holdZ;
+                c.holdAfter = pooledRms(r.holdZ);
+                double after2 = 0;
+                for (const auto& v : r.holdZ) after2 += v.squaredNorm();
+                c.holdPass = (holdNull2 - after2) / s2h > std::log(std::max(2.0, nHoldRows));
+            } else {
+                c.holdAfter = rms(r.z);
+                c.holdPass = c.bicPass;
+            }
+            c.shrink = c.holdBefore > 0 ? 1 - c.holdAfter / c.holdBefore : 0;
+            c.shrinkVsNominal = holdGap0c > 0 ? 1 - c.holdAfter / holdGap0c : 0;
+        }
+        Json nullU = Json::object();
+        for (std::size_t k = 0; k < nKeys.size(); ++k)
+            nullU[nKeys[k]] = {{"relative_change", nullFit.theta[Eigen::Index(k)]},
+                               {"std_error", std::sqrt(std::max(0.0, nullFit.cov(Eigen::Index(k), Eigen::Index(k))))}};
+        calJson = {{"nuisance_keys", nKeys},
+                   {"prior_sd", sPrior},
+                   {"residual_tolerance_fraction", rhoJson},
+                   {"tolerance_draws_used", drawsUsed},
+                   {"iterations", o.calibrationIterations},
+                   {"training_gap_nominal", rms(z0c)},
+                   {"training_gap_nuisance_only", rms(nullFit.z)},
+                   {"holdout_gap_nominal", holdGap0c},
+                   {"holdout_gap_nuisance_only", holdGapNull},
+                   {"null_fit", nullU},
+                   {"null_evaluations", nullFit.evals},
+                   {"warnings", calWarnings},
+                   {"gap_unit", "RMS of (measured - model) / sqrt(sigma_sensor^2 + (rho * sigma_tolerance)^2)"}};
+        if (!nullFit.error.empty()) calJson["null_error"] = nullFit.error;
+    }
+
+    const int nRefine = cal ? 0 : std::min<int>(o.refine, int(cands.size()));
     for (int r = 0; r < nRefine; ++r) {
         Candidate& c = cands[order[std::size_t(r)]];
         if (!c.error.empty()) continue;
@@ -583,6 +993,20 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             j["evaluations"] = c.fit.evaluations;
             j["warnings"] = c.fit.warnings;
         }
+        if (std::isfinite(c.screenCal)) j["screen_cost_calibrated"] = c.screenCal;
+        if (c.calFitted) {
+            Json u = Json::object();
+            for (std::size_t k = 0; k < nKeys.size(); ++k) u[nKeys[k]] = c.uCal[Eigen::Index(k)];
+            j["calibrated"] = {{"scale", c.alphaCal},
+                               {"scale_std_error", c.alphaStd},
+                               {"nuisance", u},
+                               {"training_chi2", c.chi2Cal},
+                               {"training_prior", c.priorCal},
+                               {"holdout_gap_nominal", c.holdNominalCal},
+                               {"holdout_gap_nuisance_only", c.holdBefore},
+                               {"shrink_vs_nominal", c.shrinkVsNominal},
+                               {"holdout_pass", c.holdPass}};
+        }
         ranking.push_back(j);
     }
 
@@ -607,8 +1031,12 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     // on training evidence alone was tried: on a null case with ±5 % draws the
     // synchroniser scale then "explains" 48 % of the training cost — the
     // perturbed synchro time — and is a false alarm.)
-    const bool holdSignificant = holdGap0 > o.noneGap;
-    if (holdSignificant && best && best->bicPass && best->shrink >= o.minShrink && beyondTolerance(*best)) {
+    // Calibrated: the candidate must beat the nuisance-only null on training
+    // (BIC), improve the held-out gap over that null beyond noise (holdPass)
+    // by at least `minShrink`, and lie beyond the tolerance band.
+    const bool holdSignificant = cal ? true : holdGap0 > o.noneGap;
+    if (holdSignificant && best && best->bicPass && (!cal || best->holdPass) && best->shrink >= o.minShrink &&
+        beyondTolerance(*best)) {
         verdictName = best->effect->name;
         Json params = Json::object();
         for (std::size_t k = 0; k < best->params.size(); ++k)
@@ -628,23 +1056,33 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                    {"training_gain", gain},
                    {"confidence", best->shrink - second >= 0.2 ? "high" : "low"},
                    {"runner_up_shrink", second}};
+        if (cal) {
+            verdict["holdout_shrink_vs_nominal"] = best->shrinkVsNominal;
+            verdict["holdout_gap_nuisance_only"] = best->holdBefore;
+            verdict["holdout_gap_after"] = best->holdAfter;
+            verdict["scale"] = best->alphaCal;
+            verdict["scale_std_error"] = best->alphaStd;
+        }
     } else {
         // "none" only if neither the training nor the held-out files show a
         // gap beyond noise and tolerance; else no allowed candidate removes it.
-        const double trainGap = rms(z0);
-        verdictName = std::max(holdGap0, trainGap) <= o.noneGap ? "none" : "unexplained";
+        // Calibrated: the gaps left by the nuisance-only null decide.
+        const double trainGap = cal ? rms(nullFit.z) : rms(z0);
+        const double holdGapV = cal ? (holdP.empty() ? trainGap : pooledRms(nullFit.holdZ)) : holdGap0;
+        verdictName = std::max(holdGapV, trainGap) <= o.noneGap ? "none" : "unexplained";
         verdict = {{"effect", verdictName},
                    {"params", Json::object()},
                    {"holdout_shrink", best ? best->shrink : 0.0},
-                   {"holdout_gap", holdGap0},
+                   {"holdout_gap", holdGapV},
                    {"training_gap", trainGap},
                    {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
                    {"reason", verdictName == "none"
                                   ? fmt::format("training gap {:.3g} and held-out gap {:.3g} are within {:.3g} (sensor noise "
                                                 "and parameter tolerance) and no candidate passes",
-                                                trainGap, holdGap0, o.noneGap)
-                                  : fmt::format("no allowed effect removes the gap (best: {}, training gain {:.0f} %, "
+                                                trainGap, holdGapV, o.noneGap)
+                                  : fmt::format("no allowed effect removes the gap{} (best: {}, training gain {:.0f} %, "
                                                 "held-out shrink {:.0f} %)",
+                                                cal ? " left by the nuisance-only null" : "",
                                                 best ? best->effect->name : "-",
                                                 best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
                                                 100 * (best ? best->shrink : 0.0))}};
@@ -656,23 +1094,35 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     if (best && verdictName == best->effect->name && !holdP.empty()) {
         for (std::size_t h = 0; h < holdP.size(); ++h) {
             const Prepared& f = holdP[h];
-            const auto before = cellGaps(f, holdZ0[h]);
+            // Calibrated: before = nominal model, both in σ_cal units, plus the nuisance-only null.
+            const auto before = cellGaps(f, cal ? holdZ0c[h] : holdZ0[h]);
             const auto after = cellGaps(f, best->holdZ[h]);
+            const auto nullG = cal && h < nullFit.holdZ.size() ? cellGaps(f, nullFit.holdZ[h]) : before;
             for (std::size_t k = 0; k < f.outputs.size(); ++k)
                 for (std::size_t ph = 0; ph < f.phases.phases().size(); ++ph)
-                    if (before[k][ph] >= 0)
-                        howFar.push_back({{"file", f.file->path},
-                                          {"signal", f.outputs[k]},
-                                          {"phase", f.phases.phases()[ph].name},
-                                          {"gap_before", before[k][ph]},
-                                          {"gap_after", after[k][ph]}});
+                    if (before[k][ph] >= 0) {
+                        Json cell = {{"file", f.file->path},
+                                     {"signal", f.outputs[k]},
+                                     {"phase", f.phases.phases()[ph].name},
+                                     {"gap_before", before[k][ph]},
+                                     {"gap_after", after[k][ph]}};
+                        if (cal) cell["gap_nuisance_only"] = nullG[k][ph];
+                        howFar.push_back(cell);
+                    }
         }
     }
     // Traces of the worst training cells: measured, nominal, corrected.
     {
         const Candidate* corr = (best && verdictName == best->effect->name) ? best : nullptr;
         std::vector<MeasuredData> corrected;
-        if (corr) stacked(trainP, corr, corr->fit.value, threads, nullptr, &corrected);
+        if (corr && cal) {
+            Eigen::VectorXd th(Eigen::Index(1 + nKeys.size()));
+            th[0] = corr->alphaCal;
+            th.tail(Eigen::Index(nKeys.size())) = corr->uCal;
+            replayCal(0, 1, corr, th, &corrected);
+        } else if (corr) {
+            stacked(trainP, corr, corr->fit.value, threads, nullptr, &corrected);
+        }
         std::set<std::string> done;
         for (const Cell& c : sorted) {
             if (done.size() >= 3) break;
@@ -706,7 +1156,19 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                 {"refine", o.refine},
                                 {"min_shrink", o.minShrink},
                                 {"none_gap", o.noneGap},
-                                {"max_evaluations", o.maxEvaluations}}}};
+                                {"max_evaluations", o.maxEvaluations},
+                                {"calibrate", o.calibrate}}}};
+    if (cal) {
+        out.report["calibration"] = calJson;
+        out.report["how_far"]["calibrated"] = {
+            {"holdout_gap_nominal", holdGap0c},
+            {"holdout_gap_nuisance_only", calJson["holdout_gap_nuisance_only"]},
+            {"holdout_gap_after", best && verdictName == best->effect->name ? best->holdAfter
+                                                                            : calJson["holdout_gap_nuisance_only"].get<double>()}};
+        out.report["settings"]["nuisance"] = nKeys;
+        out.report["settings"]["nuisance_prior_sd"] = sPrior;
+        out.report["settings"]["calibration_iterations"] = o.calibrationIterations;
+    }
 
     // report.md
     std::string md = "# Sim-to-real gap diagnosis\n\n";
@@ -723,6 +1185,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                               best->fit.stdError[k], best->params[k]->unit);
         md += "\n";
     }
+    if (cal)
+        md += fmt::format("Nuisance calibration ({} keys, prior sd {:.3g} relative): held-out gap nominal {:.3g}, "
+                          "nuisance-only {:.3g} (σ_cal units); a candidate's shrink is measured against the "
+                          "nuisance-only null.\n\n",
+                          nKeys.size(), sPrior, holdGap0c, calJson["holdout_gap_nuisance_only"].get<double>());
     md += fmt::format("## Where\n\nLargest gap: **{}** in **{}** ({:.3g}), subsystem **{}**.\n\n", top.channel,
                       top.phase, std::sqrt(top.sum / double(top.n)), subsystem);
     md += "| signal | phase | gap | after event alignment |\n|---|---|---|---|\n";

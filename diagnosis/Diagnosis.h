@@ -63,6 +63,14 @@ struct DiagnosisOptions {
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
     double minShrink = 0.5;            ///< held-out gap reduction an effect must reach [-]
     double noneGap = 2.0;              ///< held-out overall gap [σ_tot] below which the verdict is "none"
+    /** Nuisance calibration (docs/diagnosis.md "Nuisance calibration"): the
+    nuisance parameters are fitted jointly with each candidate (linearised,
+    Gaussian prior of the ±5 % tolerance) and every candidate is judged
+    against the nuisance-only null instead of the nominal model. */
+    bool calibrate = false;
+    std::vector<std::string> nuisance;  ///< nuisance keys; empty: defaultNuisanceKeys()
+    double nuisancePrior = 0.05 / 1.7320508075688772;  ///< prior sd of each key's relative change (uniform ±5 %)
+    int calibrationIterations = 3;      ///< replayed (Broyden-updated) Gauss–Newton steps per fit
     /// One line per step (stderr in the CLI).
     std::function<void(const std::string&)> progress;
 };
@@ -78,6 +86,10 @@ struct DiagnosisResult {
     };
     std::vector<Trace> traces;
 };
+
+/** The documented nuisance list (the keys that dominate the vehicle
+channels' response to the ±5 % tolerance, study_diagnosis' sensitivity scan). */
+const std::vector<std::string>& defaultNuisanceKeys();
 
 /** Runs the diagnosis. `p`: the nominal parameters (validated; each file's
 base scenario adds its own overrides). @throws InputError for bad files or

@@ -10,6 +10,7 @@
 #include "CliHarness.h"
 #include "PaperScenario.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,7 +24,8 @@ Scenario library(const std::string& name) {
 }
 
 DiagnosisFile synthFile(const std::string& scenario, const std::vector<std::string>& effects,
-                        std::optional<std::uint64_t> perturb, std::uint64_t noise) {
+                        std::optional<std::uint64_t> perturb, std::uint64_t noise,
+                        const std::vector<std::string>& sets = {}) {
     Scenario sc = library(scenario);
     sc.duration = 0.45;  // past the clutch lock of both upshifts: the phases that matter, 25 % cheaper
     SynthOptions o;
@@ -31,7 +33,10 @@ DiagnosisFile synthFile(const std::string& scenario, const std::vector<std::stri
     o.perturbSeed = perturb;
     o.noiseSeed = noise;
     o.origin = scenario + ".csv";
-    SynthResult r = synthesize(paramsOf(sc), sc, o);
+    Parameters p = paramsOf(sc);
+    for (const std::string& a : sets) p.set(a);
+    p.validate();
+    SynthResult r = synthesize(p, sc, o);
     return DiagnosisFile{scenario + ".csv", std::move(r.data), sc};
 }
 
@@ -95,6 +100,41 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
                 u.report["verdict"].value("confidence", "").c_str());
     const std::string verdict = u.report["verdict"]["effect"];
     EXPECT_TRUE(verdict == "unexplained" || u.report["verdict"].value("confidence", "") == "low") << verdict;
+}
+
+TEST(Diagnosis, NuisanceCalibrationRecoversTheEffectSizeUnderAPerturbedParameter) {
+    // Truth: μ rising 2e-3 per rad/s of slip on a vehicle whose clutch
+    // friction coefficient is 5 % above nominal (one nuisance parameter off).
+    // Fitted alone, the slope absorbs the larger μ_c; fitted jointly with the
+    // nuisance keys (prior: the ±5 % tolerance) it is recovered.
+    const Parameters nominal = paramsOf(library("upshift_1_2"));
+    const std::string muc = fmt::format("clutch.mu_c={:.17g}", 1.05 * nominal.get("clutch.mu_c"));
+    const std::vector<DiagnosisFile> train{synthFile("upshift_1_2", {"clutch_mu_slip:slope=0.002"}, {}, 41, {muc})};
+    const std::vector<DiagnosisFile> hold{synthFile("upshift_1_2_high", {"clutch_mu_slip:slope=0.002"}, {}, 42, {muc})};
+    DiagnosisOptions o = only({"clutch_mu_slip"});
+    o.toleranceSamples = 0;
+    const DiagnosisResult plain = diagnose(nominal, train, hold, o);
+    o.calibrate = true;
+    o.nuisance = {"clutch.mu_c", "drivetrain.Je", "drivetrain.kcg"};
+    const DiagnosisResult cal = diagnose(nominal, train, hold, o);
+    auto slopeOf = [](const DiagnosisResult& r) {
+        for (const auto& j : r.report["ranking"])
+            if (j["effect"] == "clutch_mu_slip" && j["fitted"].get<bool>()) return j["params"]["slope"]["value"].get<double>();
+        return double(NAN);
+    };
+    const double s0 = slopeOf(plain), s1 = slopeOf(cal);
+    const auto& c = cal.report["ranking"][0]["calibrated"];
+    std::printf("slope alone %.4g, calibrated %.4g (mu_c %+.4f), verdict %s, shrink vs null %.3f, vs nominal %.3f\n", s0,
+                s1, c["nuisance"]["clutch.mu_c"].get<double>(), cal.report["verdict"]["effect"].get<std::string>().c_str(),
+                cal.report["ranking"][0]["shrink"].get<double>(), c["shrink_vs_nominal"].get<double>());
+    // Measured: alone 2.77e-3 (+38 %), calibrated 2.26e-3 (+13 %), μ_c +0.6 %.
+    // Not within 10 %: with one training file μ_c and the slope are nearly
+    // collinear (both scale the clutch torque while it slips), and the prior
+    // (sd 2.9 %) pulls μ_c towards nominal, the slope takes the rest.
+    EXPECT_NEAR(s1, 0.002, 0.0003);
+    EXPECT_GT(std::abs(s0 - 0.002), 2 * std::abs(s1 - 0.002));
+    EXPECT_EQ(cal.report["verdict"]["effect"], "clutch_mu_slip");
+    EXPECT_TRUE(cal.report.contains("calibration"));
 }
 
 TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
