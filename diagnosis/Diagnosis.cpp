@@ -282,14 +282,7 @@ Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, 
     for (const std::string& e : errors)
         if (!e.empty()) throw std::runtime_error(e);
     if (records) *records = std::move(recs);
-    Eigen::Index n = 0;
-    for (const Eigen::VectorXd& v : zs) n += v.size();
-    Eigen::VectorXd z(n);
-    Eigen::Index o = 0;
-    for (const Eigen::VectorXd& v : zs) {
-        z.segment(o, v.size()) = v;
-        o += v.size();
-    }
+    Eigen::VectorXd z = concat(zs);
     if (each) *each = zs;
     return z;
 }
@@ -516,17 +509,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             if (std::count(e.primary.begin(), e.primary.end(), ep.name)) c.params.push_back(&ep);
         cands.push_back(c);
     }
-    Eigen::VectorXd z0(0);
-    {
-        Eigen::Index n = 0;
-        for (const auto& v : trainZ) n += v.size();
-        z0.resize(n);
-        Eigen::Index off = 0;
-        for (const auto& v : trainZ) {
-            z0.segment(off, v.size()) = v;
-            off += v.size();
-        }
-    }
+    const Eigen::VectorXd z0 = concat(trainZ);
     const double cost0 = 0.5 * z0.squaredNorm();
     say(fmt::format("screening {} candidate effects on {} training files", cands.size(), trainP.size()));
     parallelFor(int(cands.size()), threads, [&](int k) {

@@ -377,8 +377,7 @@ SweepOutcome runSweep(const SweepStudy& study, const SweepOptions& o) {
     return r;
 }
 
-nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t, std::string>& rows,
-                            const SweepOutcome& outcome) {
+nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t, std::string>& rows) {
     const SweepSpec& spec = study.getSpec();
     const std::size_t statusAt = spec.axes.size() + 1;
     nlohmann::json j;
@@ -505,7 +504,7 @@ void writeSweepOutputs(const SweepStudy& study, const std::map<std::size_t, std:
                        const SweepOutcome& outcome, const SweepOptions& o) {
     std::string csv = study.header() + "\n";
     for (const auto& [id, row] : rows) csv += row + "\n";
-    nlohmann::json summary = sweepSummary(study, rows, outcome);
+    nlohmann::json summary = sweepSummary(study, rows);
     const SweepSpec& spec = study.getSpec();
     std::vector<std::string> plots;
     const bool canPlot = o.plots && summary["ok"].get<std::size_t>() > 0 && gnuplotAvailable();

@@ -211,8 +211,7 @@ SweepOutcome runSweep(const SweepStudy& study, const SweepOptions& o);
 
 /** summary.json of a finished set of rows (by id): what was computed, the
 same for any thread or rank count. */
-nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t, std::string>& rows,
-                            const SweepOutcome& outcome);
+nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t, std::string>& rows);
 /** timing.json: this session's cases, resumed cases, wall time, rate,
 threads per rank and ranks (the only sweep output that differs between runs). */
 nlohmann::json sweepTiming(const SweepOutcome& outcome);
