@@ -25,6 +25,9 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--holdout", holdout_, "Held-out data CSV(s) (same form), never used to fit")->expected(1, -1);
     cmd_->add_option("--exclude", exclude_, "Catalogue effect not to consider (repeatable; `amtsim effects` lists them)")
         ->expected(1, -1);
+    cmd_->add_option("--evaluate", evaluate_,
+                     "Effect spec NAME:param=value evaluated as given, not fitted (repeatable; report key evaluated)")
+        ->expected(1, -1);
     cmd_->add_option("--scenario", scenarioFile_, "Manoeuvre of files without @SCENARIO (default: embedded upshift_1_2)");
     cmd_->add_option("--params", paramsFile_, "Nominal parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one nominal parameter: section.symbol=value (repeatable)");
@@ -71,6 +74,7 @@ int DiagnoseCommand::run() const {
     for (const std::string& s : holdout_) hold.push_back(loadFile(s, sc));
     DiagnosisOptions o;
     o.exclude = exclude_;
+    o.evaluate = evaluate_;
     o.threads = threads_;
     o.toleranceSamples = tolSamples_;
     o.refine = refine_;

@@ -30,7 +30,7 @@ public:
 
 private:
     CLI::App* cmd_;
-    std::vector<std::string> train_, holdout_, exclude_, sets_, nuisance_;
+    std::vector<std::string> train_, holdout_, exclude_, evaluate_, sets_, nuisance_;
     std::string scenarioFile_, paramsFile_, outDir_;
     int threads_ = 0, tolSamples_ = 4, refine_ = 3, maxEvals_ = 10;
     double nuisancePrior_ = -1;

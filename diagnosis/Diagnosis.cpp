@@ -19,6 +19,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
 
 namespace amt {
 
@@ -63,6 +64,81 @@ Replayed replayRecord(const Parameters& q, const Prepared& f) {
     MeasuredData rec = recordChannels(f.outputs, f.replay.sampleTimes, f.replay.scenario, traceLookup(run.trace), so,
                                       f.file->path, "diagnose replay");
     return Replayed{std::move(rec), TraceTable::readString(run.trace.toCsv(), f.file->path + " (replay)")};
+}
+
+/** Everything a replay depends on, as bytes: the parameters, the manoeuvre
+(initial state, inputs, gear schedule), the sample times and the outputs. */
+std::string replayKey(const Parameters& q, const Prepared& f) {
+    std::string k = q.toJson().dump();
+    auto put = [&](const auto& v) { k.append(reinterpret_cast<const char*>(&v), sizeof v); };
+    auto putV = [&](const std::vector<double>& v) {
+        put(v.size());
+        if (!v.empty()) k.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+    };
+    const Scenario& s = f.replay.scenario;
+    k += '\x1f' + s.model + '\x1f' + s.clutch0 + '\x1f';
+    put(s.duration);
+    put(s.outputDt.value_or(-1.0));
+    put(s.omegaE0);
+    put(s.gear0);
+    put(s.steady);
+    put(s.omegaW0.value_or(std::numeric_limits<double>::quiet_NaN()));
+    for (const auto& [name, t] : s.inputs) {
+        k += name + '\x1f';
+        putV(t.x());
+        putV(t.y());
+    }
+    for (const auto& [t, g] : s.gearSchedule) {
+        put(t);
+        put(g);
+    }
+    putV(f.replay.sampleTimes);
+    for (const std::string& c : f.outputs) k += c + '\x1f';
+    return k;
+}
+
+}  // namespace
+
+struct ReplayCache::Impl {
+    std::mutex m;
+    std::map<std::string, std::shared_ptr<const Replayed>> replays;
+    long hits = 0, misses = 0;
+};
+
+ReplayCache::ReplayCache() : impl_(std::make_unique<Impl>()) {}
+ReplayCache::~ReplayCache() = default;
+std::size_t ReplayCache::size() const {
+    std::lock_guard<std::mutex> lock(impl_->m);
+    return impl_->replays.size();
+}
+long ReplayCache::getHits() const {
+    std::lock_guard<std::mutex> lock(impl_->m);
+    return impl_->hits;
+}
+long ReplayCache::getMisses() const {
+    std::lock_guard<std::mutex> lock(impl_->m);
+    return impl_->misses;
+}
+
+namespace {
+
+/** replayRecord through the cache (null: no cache). A failed replay is not stored. */
+Replayed replayCached(const Parameters& q, const Prepared& f, ReplayCache* cache) {
+    if (!cache) return replayRecord(q, f);
+    const std::string key = replayKey(q, f);
+    ReplayCache::Impl& c = cache->upd();
+    {
+        std::lock_guard<std::mutex> lock(c.m);
+        const auto it = c.replays.find(key);
+        if (it != c.replays.end()) {
+            ++c.hits;
+            return *it->second;
+        }
+    }
+    Replayed r = replayRecord(q, f);
+    std::lock_guard<std::mutex> lock(c.m);
+    if (c.replays.emplace(key, std::make_shared<const Replayed>(r)).second) ++c.misses;
+    return r;
 }
 
 /** z for every output × sample of one file (σ_tot normalised), stacked. */
@@ -154,9 +230,12 @@ std::map<std::string, double> detectEvents(const std::vector<double>& t,
         while (i < x.size() && (left ? x[i] <= xd : x[i] >= xd)) ++i;
         if (i < x.size() && i > 0) {
             ev["gear_out"] = t[i];
-            // Synchro: the piston held within 0.3 mm of a synchro position.
+            // Synchro: the piston held within 0.3 mm of the target gear's
+            // synchro position, on the far side from the start (the near
+            // side's is only passed on the way out, between two samples or not).
             std::size_t j = i;
-            auto atSync = [&](double v) { return std::abs(v - a.xS1) < 3e-4 || std::abs(v - a.xS2) < 3e-4; };
+            const double xs = left ? a.xS2 : a.xS1;
+            auto atSync = [&](double v) { return std::abs(v - xs) < 3e-4; };
             while (j < x.size() && !atSync(x[j])) ++j;
             if (j < x.size()) {
                 ev["synchro_start"] = t[j];
@@ -240,6 +319,7 @@ struct Candidate {
     long trainN = 0;
     bool bicPass = false;
     double holdBefore = 0, holdAfter = 0, shrink = 0;
+    double excessShrink = 0;                  // of the gap beyond the noise-and-tolerance floor
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
     Eigen::VectorXd dz;                       // screening: z(typical) − z(nominal), training, σ_tot units
     // nuisance calibration (o.calibrate)
@@ -262,7 +342,7 @@ Parameters withValues(const Parameters& base, const Candidate& c, const std::vec
 /** Stacked residuals of the files for candidate values x (nominal: c == nullptr). */
 Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, const std::vector<double>& x,
                         int threads, std::vector<Eigen::VectorXd>* each = nullptr,
-                        std::vector<MeasuredData>* records = nullptr) {
+                        std::vector<MeasuredData>* records = nullptr, ReplayCache* cache = nullptr) {
     // The files are independent replays: in parallel (a one-parameter fit
     // has a single Jacobian column, so this is where its parallelism is).
     std::vector<Eigen::VectorXd> zs(files.size());
@@ -272,7 +352,7 @@ Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, 
         const Prepared& f = files[std::size_t(k)];
         try {
             const Parameters q = c ? withValues(f.params, *c, x) : f.params;
-            Replayed r = replayRecord(q, f);
+            Replayed r = replayCached(q, f, cache);
             zs[std::size_t(k)] = residuals(f, r.record);
             recs[std::size_t(k)] = std::move(r.record);
         } catch (const std::exception& e) {
@@ -285,6 +365,16 @@ Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, 
     Eigen::VectorXd z = concat(zs);
     if (each) *each = zs;
     return z;
+}
+
+/** Shrink of the part of a gap that noise and tolerance do not explain: a
+gap g (RMS of z, floor 1 for a right model) holds √(g² − 1) beyond the
+floor, and a correction can remove only that part (a perfect one leaves
+g ≈ 1, a raw shrink of only 1 − 1/g). */
+double excessShrinkOf(double before, double after) {
+    const double eb = std::sqrt(std::max(before * before - 1, 0.0));
+    const double ea = std::sqrt(std::max(after * after - 1, 0.0));
+    return eb > 0 ? 1 - ea / eb : 0.0;
 }
 
 std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
@@ -306,6 +396,10 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                          const std::vector<DiagnosisFile>& holdout, const DiagnosisOptions& o) {
     if (train.empty()) throw InputError("--train", 0, "train", "at least one training file is needed");
     for (const std::string& e : o.exclude) findEffect(e, "--exclude");
+    for (const std::string& e : o.evaluate) {
+        Parameters q = p;
+        applyEffectSpec(q, e, "--evaluate");
+    }
     auto say = [&](const std::string& s) {
         if (o.progress) o.progress(s);
     };
@@ -338,7 +432,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     parallelFor(int(prep.size()), threads, [&](int k) {
         Prepared& f = prep[std::size_t(k)];
         try {
-            Replayed r = replayRecord(f.params, f);
+            Replayed r = replayCached(f.params, f, o.cache.get());
             f.nominal = std::move(r.record);
             f.nominalTrace = std::move(r.trace);
             f.phases = ShiftPhases::fromTrace(f.nominalTrace);
@@ -373,7 +467,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             perturbParameters(q, o.toleranceSeed + std::uint64_t(s));
             MeasuredData rec("", {}, {});
             try {
-                rec = replayRecord(q, f).record;
+                rec = replayCached(q, f, o.cache.get()).record;
             } catch (const std::exception&) {
                 return;  // a draw the manoeuvre cannot run contributes nothing
             }
@@ -518,7 +612,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         for (const EffectParam* ep : c.params) x.push_back(ep->typical);
         try {
             // Non-typical parameters (e.g. tyre damping) stay at their typical value.
-            const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1);  // candidates already run in parallel
+            const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
             const Eigen::VectorXd dz = z1 - z0;
             c.dz = dz;
             const double dd = dz.squaredNorm();
@@ -627,7 +721,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 Parameters q = F.params;
                 q.set(fmt::format("{}={:.17g}", nKeys[k], F.params.get(nKeys[k]) * (1 + h)));
                 q.validate();
-                const MeasuredData rec = replayRecord(q, F).record;
+                const MeasuredData rec = replayCached(q, F, o.cache.get()).record;
                 G[f][k] = (physResiduals(F, F.nominal) - physResiduals(F, rec)) / h;
             } catch (const std::exception&) {
                 G[f][k] = Eigen::VectorXd::Zero(Eigen::Index(F.outputs.size() * F.file->data.numSamples()));
@@ -883,6 +977,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 c.holdPass = c.bicPass;
             }
             c.shrink = c.holdBefore > 0 ? 1 - c.holdAfter / c.holdBefore : 0;
+            c.excessShrink = excessShrinkOf(c.holdBefore, c.holdAfter);
             c.shrinkVsNominal = holdGap0c > 0 ? 1 - c.holdAfter / holdGap0c : 0;
         }
         Json nullU = Json::object();
@@ -906,9 +1001,16 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     }
 
     const int nRefine = cal ? 0 : std::min<int>(o.refine, int(cands.size()));
-    for (int r = 0; r < nRefine; ++r) {
+    // The fits are independent: run them side by side, each replaying its
+    // files on the threads left (three fits of three files on two cores keep
+    // both busy, where one fit at a time leaves a core idle for its third file).
+    const int cores = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int fitThreads = cores > 1 ? nRefine : 1;
+    const int replayThreads = std::max(1, cores / std::max(1, nRefine));
+    if (nRefine > 0) say(fmt::format("fitting the best {} candidates", nRefine));
+    parallelFor(nRefine, fitThreads, [&](int r) {
         Candidate& c = cands[order[std::size_t(r)]];
-        if (!c.error.empty()) continue;
+        if (!c.error.empty()) return;
         say(fmt::format("fitting {} ({}/{})", c.effect->name, r + 1, nRefine));
         std::vector<FitParameter> fp;
         for (const EffectParam* ep : c.params) {
@@ -922,10 +1024,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         fo.loss = FitOptions::Loss::Huber;
         fo.lossScale = 3;
         fo.maxEvaluations = o.maxEvaluations;
-        fo.threads = threads;
+        fo.threads = replayThreads;
         fo.relativeStep = 1e-2;
+        fo.tolerance = o.fitTolerance;
         try {
-            c.fit = fitLeastSquares(fp, [&](const std::vector<double>& x) { return stacked(trainP, &c, x, threads); }, fo);
+            c.fit = fitLeastSquares(fp, [&](const std::vector<double>& x) { return stacked(trainP, &c, x, replayThreads); }, fo);
             c.fitted = true;
             c.trainN = long(c.fit.residuals.size());
             c.trainCostNominal = 0.5 * z0.squaredNorm();
@@ -935,7 +1038,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.bicPass = 2 * (c.trainCostNominal - c.trainCost) / s2 > double(c.params.size()) * std::log(double(c.trainN));
             if (!holdP.empty()) {
                 std::vector<Eigen::VectorXd> each;
-                stacked(holdP, &c, c.fit.value, threads, &each);
+                stacked(holdP, &c, c.fit.value, replayThreads, &each);
                 c.holdZ = each;
                 c.holdBefore = holdGap0;
                 c.holdAfter = pooledRms(each);
@@ -944,8 +1047,46 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 c.holdAfter = rms(c.fit.residuals);
             }
             c.shrink = c.holdBefore > 0 ? 1 - c.holdAfter / c.holdBefore : 0;
+            c.excessShrink = excessShrinkOf(c.holdBefore, c.holdAfter);
         } catch (const std::exception& e) {
             c.error = e.what();
+        }
+    });
+
+    // Hypotheses evaluated as given (o.evaluate): every file replayed with the spec.
+    Json evaluated = Json::array();
+    if (!o.evaluate.empty()) {
+        say(fmt::format("evaluating {} given hypotheses", o.evaluate.size()));
+        const std::size_t nF = prep.size();
+        std::vector<Eigen::VectorXd> ez(o.evaluate.size() * nF);
+        std::vector<std::string> eerr(o.evaluate.size());
+        parallelFor(int(ez.size()), threads, [&](int job) {
+            const std::size_t h = std::size_t(job) / nF, k = std::size_t(job) % nF;
+            try {
+                Parameters q = prep[k].params;
+                applyEffectSpec(q, o.evaluate[h], "--evaluate");
+                q.validate();
+                ez[std::size_t(job)] = residuals(prep[k], replayRecord(q, prep[k]).record);
+            } catch (const std::exception& e) {
+                eerr[h] = prep[k].file->path + ": " + e.what();
+            }
+        });
+        for (std::size_t h = 0; h < o.evaluate.size(); ++h) {
+            Json j = {{"spec", o.evaluate[h]}};
+            if (!eerr[h].empty()) {
+                j["error"] = eerr[h];
+            } else {
+                const std::vector<Eigen::VectorXd> tz(ez.begin() + long(h * nF), ez.begin() + long(h * nF + trainP.size()));
+                const std::vector<Eigen::VectorXd> hz(ez.begin() + long(h * nF + trainP.size()), ez.begin() + long((h + 1) * nF));
+                const double after = holdP.empty() ? pooledRms(tz) : pooledRms(hz);
+                j["training_gap_before"] = rms(z0);
+                j["training_gap"] = pooledRms(tz);
+                j["holdout_gap_before"] = holdGap0;
+                j["holdout_gap_after"] = after;
+                j["shrink"] = holdGap0 > 0 ? 1 - after / holdGap0 : 0.0;
+                j["excess_shrink"] = excessShrinkOf(holdGap0, after);
+            }
+            evaluated.push_back(j);
         }
     }
 
@@ -971,6 +1112,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             j["holdout_gap_before"] = c.holdBefore;
             j["holdout_gap_after"] = c.holdAfter;
             j["shrink"] = c.shrink;
+            j["excess_shrink"] = c.excessShrink;
             j["bic_pass"] = c.bicPass;
             j["training_gain"] = c.trainCostNominal > 0 ? 1 - c.trainCost / c.trainCostNominal : 0.0;
             j["evaluations"] = c.fit.evaluations;
@@ -1009,16 +1151,16 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         return false;
     };
     // An effect is named only for a held-out gap that noise and tolerance do
-    // not explain, with training evidence (BIC) and a held-out shrink of at
-    // least `minShrink`, its size beyond the tolerance band. (Naming an effect
-    // on training evidence alone was tried: on a null case with ±5 % draws the
+    // not explain, with training evidence (BIC), a held-out shrink of at
+    // least `minShrink` of the gap beyond the floor of 1 and its size beyond
+    // the tolerance band. (Naming an effect on training evidence alone was tried: on a null case with ±5 % draws the
     // synchroniser scale then "explains" 48 % of the training cost — the
     // perturbed synchro time — and is a false alarm.)
     // Calibrated: the candidate must beat the nuisance-only null on training
     // (BIC), improve the held-out gap over that null beyond noise (holdPass)
     // by at least `minShrink`, and lie beyond the tolerance band.
     const bool holdSignificant = cal ? true : holdGap0 > o.noneGap;
-    if (holdSignificant && best && best->bicPass && (!cal || best->holdPass) && best->shrink >= o.minShrink &&
+    if (holdSignificant && best && best->bicPass && (!cal || best->holdPass) && best->excessShrink >= o.minShrink &&
         beyondTolerance(*best)) {
         verdictName = best->effect->name;
         Json params = Json::object();
@@ -1036,6 +1178,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         verdict = {{"effect", verdictName},
                    {"params", params},
                    {"holdout_shrink", best->shrink},
+                   {"holdout_excess_shrink", best->excessShrink},
                    {"training_gain", gain},
                    {"confidence", best->shrink - second >= 0.2 ? "high" : "low"},
                    {"runner_up_shrink", second}};
@@ -1056,6 +1199,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         verdict = {{"effect", verdictName},
                    {"params", Json::object()},
                    {"holdout_shrink", best ? best->shrink : 0.0},
+                   {"holdout_excess_shrink", best ? best->excessShrink : 0.0},
                    {"holdout_gap", holdGapV},
                    {"training_gap", trainGap},
                    {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
@@ -1132,6 +1276,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                   {"where", where},
                   {"ranking", ranking},
                   {"verdict", verdict},
+                  {"evaluated", evaluated},
                   {"how_far", {{"holdout_gap_before", holdGap0},
                                {"holdout_gap_after", best && verdictName == best->effect->name ? best->holdAfter : holdGap0},
                                {"cells", howFar}}},

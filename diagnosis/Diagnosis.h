@@ -28,9 +28,9 @@ Method (docs/diagnosis.md has the full account):
    (Huber, bounded by the catalogue ranges; primary parameters only) and
    evaluated on the held-out files. An effect is named only if the held-out
    nominal gap exceeds `noneGap` (noise and tolerance do not explain it), the
-   training fit passes BIC (Δχ² > k·ln n), the held-out gap shrinks by at
-   least `minShrink` and the fitted size lies beyond the catalogue's
-   toleranceBand; else the verdict is `none` when neither the training nor
+   training fit passes BIC (Δχ² > k·ln n), the held-out gap beyond the
+   noise-and-tolerance floor shrinks by at least `minShrink` and the fitted
+   size lies beyond the catalogue's toleranceBand; else the verdict is `none` when neither the training nor
    the held-out gap exceeds `noneGap`, `unexplained` otherwise. */
 #pragma once
 
@@ -42,6 +42,7 @@ Method (docs/diagnosis.md has the full account):
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,30 @@ struct DiagnosisFile {
     Scenario base;     ///< initial state and any inputs the file lacks (model/Replay.h)
 };
 
+/** Replays shared between diagnoses in one process. A replay at a point that
+does not depend on the measured outputs — the nominal model, the tolerance
+draws, the screening runs at each effect's typical size, the nuisance
+sensitivities — is a function of the parameters, the manoeuvre, the file's
+inputs and its sample times only. Records of the same commanded manoeuvres
+(the blind harness; a fleet of vehicles on one test schedule) then share
+them. Fits are never cached (their points depend on the measurements).
+Thread-safe; entries are the replay's record and trace (~0.5 MB each). */
+class ReplayCache {
+public:
+    ReplayCache();
+    ~ReplayCache();
+    ReplayCache(const ReplayCache&) = delete;
+    ReplayCache& operator=(const ReplayCache&) = delete;
+    std::size_t size() const;  ///< stored replays
+    long getHits() const;      ///< replays served from the cache
+    long getMisses() const;    ///< replays run and stored
+    struct Impl;
+    Impl& upd() { return *impl_; }
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
 struct DiagnosisOptions {
     std::vector<std::string> exclude;  ///< effects not to consider
     int threads = 0;                   ///< 0: all cores
@@ -61,7 +86,12 @@ struct DiagnosisOptions {
     std::uint64_t toleranceSeed = 1000;
     int refine = 3;                    ///< screened candidates fitted by least squares
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
-    double minShrink = 0.5;            ///< held-out gap reduction an effect must reach [-]
+    /// Relative cost and step tolerance of a fit: 1e-3 of the step is far below
+    /// a fitted size's standard error, and each evaluation is a replay of every training file.
+    double fitTolerance = 1e-3;
+    /// Held-out reduction an effect must reach [-], of the gap beyond the
+    /// noise-and-tolerance floor: 1 − √(g_after² − 1)/√(g_before² − 1).
+    double minShrink = 0.5;
     double noneGap = 2.0;              ///< held-out overall gap [σ_tot] below which the verdict is "none"
     /** Nuisance calibration (docs/diagnosis.md "Nuisance calibration"): the
     nuisance parameters are fitted jointly with each candidate (linearised,
@@ -71,6 +101,12 @@ struct DiagnosisOptions {
     std::vector<std::string> nuisance;  ///< nuisance keys; empty: defaultNuisanceKeys()
     double nuisancePrior = 0.05 / 1.7320508075688772;  ///< prior sd of each key's relative change (uniform ±5 %)
     int calibrationIterations = 3;      ///< replayed (Broyden-updated) Gauss–Newton steps per fit
+    /** Hypotheses evaluated as given, not fitted: effect specs
+    (`NAME:param=value`, model/Effects.h) added to the nominal model and
+    replayed on every file; report key `evaluated[]`. */
+    std::vector<std::string> evaluate;
+    /// Optional replay cache shared with other diagnoses (null: none).
+    std::shared_ptr<ReplayCache> cache;
     /// One line per step (stderr in the CLI).
     std::function<void(const std::string&)> progress;
 };

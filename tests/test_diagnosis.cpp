@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 
 using namespace amt;
 using namespace amt::testing;
@@ -58,6 +60,7 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     const std::vector<DiagnosisFile> hold{synthFile("upshift_1_2_high", {"clutch_mu_slip:slope=0.003"}, {}, 12)};
     DiagnosisOptions o = only({"clutch_mu_slip", "engine_delay", "sync_mu"});
     o.toleranceSamples = 0;  // exact nominal parameters: the sensor noise is the only scale
+    o.evaluate = {"clutch_mu_slip:slope=0.003", "engine_delay:delay=0.015"};  // the truth and a wrong guess, as given
     const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
     const auto& v = r.report["verdict"];
     const auto& top = r.report["where"]["top"];
@@ -76,6 +79,22 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_EQ(top["phase"], "clutch_closing");
     EXPECT_FALSE(r.report["how_far"]["cells"].empty());
     EXPECT_FALSE(r.markdown.empty());
+    // Shrink of the gap beyond the floor of 1 (noise): 1 − √(a² − 1)/√(b² − 1).
+    const double b = r.report["how_far"]["holdout_gap_before"], a = r.report["how_far"]["holdout_gap_after"];
+    EXPECT_NEAR(v["holdout_excess_shrink"].get<double>(), 1 - std::sqrt(std::max(a * a - 1, 0.0)) / std::sqrt(b * b - 1), 1e-12);
+    EXPECT_GE(v["holdout_excess_shrink"].get<double>(), v["holdout_shrink"].get<double>());
+    // The truth given as a hypothesis leaves the sensor noise (gap ≈ 1 on
+    // both files); the wrong guess removes nothing of the held-out gap.
+    const auto& ev = r.report["evaluated"];
+    ASSERT_EQ(ev.size(), 2u);
+    std::printf("evaluated truth: training %.3g, held-out %.3g -> %.3g (excess shrink %.3f); engine delay: %.3g\n",
+                ev[0]["training_gap"].get<double>(), ev[0]["holdout_gap_before"].get<double>(),
+                ev[0]["holdout_gap_after"].get<double>(), ev[0]["excess_shrink"].get<double>(),
+                ev[1]["holdout_gap_after"].get<double>());
+    EXPECT_NEAR(ev[0]["training_gap"].get<double>(), 1.0, 0.1);
+    EXPECT_NEAR(ev[0]["holdout_gap_after"].get<double>(), 1.0, 0.1);
+    EXPECT_GE(ev[0]["excess_shrink"].get<double>(), 0.9);
+    EXPECT_LT(ev[1]["excess_shrink"].get<double>(), 0.2);
 }
 
 TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
@@ -85,10 +104,26 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     const std::vector<DiagnosisFile> hold{synthFile("upshift_1_2_high", {}, 5, 22)};
     DiagnosisOptions o = only({"engine_delay", "sync_mu"});
     o.toleranceSamples = 2;
+    o.cache = std::make_shared<ReplayCache>();
     const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
     std::printf("null: held-out gap %.3g, verdict %s\n", r.report["how_far"]["holdout_gap_before"].get<double>(),
                 r.report["verdict"].dump().c_str());
     EXPECT_EQ(r.report["verdict"]["effect"], "none");
+    // The same commanded manoeuvres on another vehicle: the replays that do
+    // not depend on the measurements (nominal 2, tolerance draws 2 × 2,
+    // screening 2 candidates × 1 training file) come from the cache, the fit
+    // does not, and the report is what a diagnosis without the cache gives.
+    const long missesFirst = o.cache->getMisses();
+    EXPECT_EQ(o.cache->getHits(), 0);
+    EXPECT_EQ(missesFirst, 2 + 4 + 2);
+    const std::vector<DiagnosisFile> trainB{synthFile("upshift_1_2", {}, 6, 23)};
+    const std::vector<DiagnosisFile> holdB{synthFile("upshift_1_2_high", {}, 6, 24)};
+    const DiagnosisResult cached = diagnose(paramsOf(library("upshift_1_2")), trainB, holdB, o);
+    EXPECT_EQ(o.cache->getHits(), 8);
+    EXPECT_EQ(o.cache->getMisses(), missesFirst);
+    DiagnosisOptions plain = o;
+    plain.cache = nullptr;
+    EXPECT_EQ(cached.report.dump(), diagnose(paramsOf(library("upshift_1_2")), trainB, holdB, plain).report.dump());
 
     // Truth: a slip-dependent μ; the diagnoser may not consider it.
     const std::vector<DiagnosisFile> t2{synthFile("upshift_1_2", {"clutch_mu_slip:slope=0.003"}, {}, 31)};
@@ -137,6 +172,30 @@ TEST(Diagnosis, NuisanceCalibrationRecoversTheEffectSizeUnderAPerturbedParameter
     EXPECT_TRUE(cal.report.contains("calibration"));
 }
 
+TEST(Diagnosis, EventTimesOfARightModelAgreeWithTheAutomaton) {
+    // The nominal model's own record (noise on, exact parameters): each event
+    // detected in the measured channels lies within two samples of the same
+    // event in the replay, and the synchro starts where the automaton enters
+    // Synchro2 (the paper's window), not where the piston passes the first
+    // gear's synchro position on its way out (which a 5 ms sampling may or
+    // may not catch).
+    const std::vector<DiagnosisFile> train{synthFile("upshift_1_2", {}, {}, 51)};
+    DiagnosisOptions o = only({"sync_mu"});
+    o.toleranceSamples = 0;
+    o.refine = 0;
+    const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, {}, o);
+    const auto& ev = r.report["where"]["events"].at(0)["events"];
+    std::printf("events: %s\n", ev.dump().c_str());
+    for (const char* e : {"gear_out", "synchro_start", "synchro_end", "clutch_lock"}) {
+        ASSERT_TRUE(ev.contains(e)) << e;
+        EXPECT_LE(std::abs(ev[e]["offset_s"].get<double>()), 0.0101) << e;
+    }
+    const double ts = ev["synchro_start"]["nominal_s"];
+    EXPECT_GE(ts, 0.125);
+    EXPECT_LE(ts, 0.170);
+    EXPECT_GT(ev["synchro_end"]["nominal_s"].get<double>(), ts + 0.02);
+}
+
 TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     const fs::path d = scratch("bad");
     const Result a = run("diagnose --train " + (d / "missing.csv").string() + " --out " + (d / "out").string(), d);
@@ -151,5 +210,13 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     EXPECT_EQ(b.status, 2);
     EXPECT_NE(b.err.find("backlashh"), std::string::npos) << b.err;
     EXPECT_NE(b.err.find("unknown effect"), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
+    // A non-physical hypothesis (negative free play) is refused before any replay.
+    const Result e = run("diagnose --train " + (d / "a.csv").string() + " --evaluate backlash:lash=-0.01 --no-plot --out " +
+                             (d / "out").string(), d);
+    EXPECT_EQ(e.status, 2) << e.err;
+    EXPECT_NE(e.err.find("--evaluate"), std::string::npos) << e.err;
+    EXPECT_NE(e.err.find("lash"), std::string::npos) << e.err;
+    EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
     EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
 }
