@@ -629,11 +629,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
 
     // Held-out nominal gap.
     std::vector<Eigen::VectorXd> holdZ0;
-    Eigen::Index nHold = 0;
-    for (const Prepared& f : holdP) {
-        holdZ0.push_back(residuals(f, f.nominal));
-        nHold += holdZ0.back().size();
-    }
+    for (const Prepared& f : holdP) holdZ0.push_back(residuals(f, f.nominal));
     auto pooledRms = [](const std::vector<Eigen::VectorXd>& zs) {
         double s = 0;
         long n = 0;
