@@ -1336,6 +1336,18 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         else
             md += fmt::format("| {} | screened | | | | | {} |\n", c.effect->name, c.error.empty() ? "" : "run failed");
     }
+    if (!evaluated.empty()) {
+        md += "\n## Given hypotheses (evaluated as given, not fitted)\n\n| effect spec | training gap | held-out gap "
+              "before → after | shrink | beyond the floor |\n|---|---|---|---|---|\n";
+        for (const Json& e : evaluated)
+            md += e.contains("error")
+                      ? fmt::format("| {} | run failed: {} | | | |\n", e["spec"].get<std::string>(), e["error"].get<std::string>())
+                      : fmt::format("| {} | {:.3g} → {:.3g} | {:.3g} → {:.3g} | {:.0f} % | {:.0f} % |\n",
+                                    e["spec"].get<std::string>(), e["training_gap_before"].get<double>(),
+                                    e["training_gap"].get<double>(), e["holdout_gap_before"].get<double>(),
+                                    e["holdout_gap_after"].get<double>(), 100 * e["shrink"].get<double>(),
+                                    100 * e["excess_shrink"].get<double>());
+    }
     out.report["markdown"] = nullptr;
     out.report.erase("markdown");
     out.markdown = md;

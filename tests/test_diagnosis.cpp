@@ -95,6 +95,7 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_NEAR(ev[0]["holdout_gap_after"].get<double>(), 1.0, 0.1);
     EXPECT_GE(ev[0]["excess_shrink"].get<double>(), 0.9);
     EXPECT_LT(ev[1]["excess_shrink"].get<double>(), 0.2);
+    EXPECT_NE(r.markdown.find("| clutch_mu_slip:slope=0.003 |"), std::string::npos) << r.markdown;
 }
 
 TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
