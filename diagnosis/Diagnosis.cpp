@@ -141,23 +141,6 @@ Replayed replayCached(const Parameters& q, const Prepared& f, ReplayCache* cache
     return r;
 }
 
-/** z for every output × sample of one file (σ_tot normalised), stacked. */
-Eigen::VectorXd residuals(const Prepared& f, const MeasuredData& sim) {
-    const std::size_t n = f.file->data.numSamples();
-    Eigen::VectorXd z(Eigen::Index(f.outputs.size() * n));
-    for (std::size_t k = 0; k < f.outputs.size(); ++k) {
-        const std::vector<double>& m = f.file->data.channel(f.outputs[k]).values;
-        const std::vector<double>& s = sim.channel(f.outputs[k]).values;
-        for (std::size_t i = 0; i < n; ++i) {
-            const int ph = f.phaseOf[i];
-            const double tol = ph >= 0 ? f.sigmaTol[k][std::size_t(ph)] : 0.0;
-            const double sig = std::sqrt(f.sigmaSensor[k] * f.sigmaSensor[k] + tol * tol);
-            z[Eigen::Index(k * n + i)] = (m[i] - s[i]) / sig;
-        }
-    }
-    return z;
-}
-
 /** RMS of z per output × phase (−1 for an empty cell). */
 std::vector<std::vector<double>> cellGaps(const Prepared& f, const Eigen::VectorXd& z) {
     const std::size_t n = f.file->data.numSamples(), np = f.phases.phases().size();
@@ -201,6 +184,11 @@ Eigen::VectorXd sigmaRows(const Prepared& f, const std::vector<double>& rho = {}
             s[Eigen::Index(k * n + i)] = std::sqrt(f.sigmaSensor[k] * f.sigmaSensor[k] + tol * tol);
         }
     return s;
+}
+
+/** z for every output × sample of one file (σ_tot normalised), stacked. */
+Eigen::VectorXd residuals(const Prepared& f, const MeasuredData& sim) {
+    return physResiduals(f, sim).cwiseQuotient(sigmaRows(f));
 }
 
 Eigen::VectorXd concat(const std::vector<Eigen::VectorXd>& v) {
@@ -328,8 +316,7 @@ struct Candidate {
     double alphaCal = 0, alphaStd = 0;        // scale of (typical − off)
     Eigen::VectorXd uCal;                     // nuisance relative changes
     double chi2Cal = 0, priorCal = 0;         // Σz² and Σ(u/s)² at the fit (training)
-    double holdNominalCal = 0, holdNullCal = 0, shrinkVsNominal = 0;
-    int calEvals = 0;
+    double holdNominalCal = 0, shrinkVsNominal = 0;
 };
 
 Parameters withValues(const Parameters& base, const Candidate& c, const std::vector<double>& x) {
@@ -946,7 +933,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.uCal = r.theta.tail(Eigen::Index(nKeys.size()));
             c.chi2Cal = r.chi2;
             c.priorCal = r.prior;
-            c.calEvals = r.evals;
             c.fit.value.clear();
             c.fit.stdError.clear();
             for (const EffectParam* ep : c.params) {
