@@ -308,6 +308,7 @@ struct Candidate {
     bool bicPass = false;
     double holdBefore = 0, holdAfter = 0, shrink = 0;
     double excessShrink = 0;                  // of the gap beyond the noise-and-tolerance floor
+    double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
     Eigen::VectorXd dz;                       // screening: z(typical) − z(nominal), training, σ_tot units
     // nuisance calibration (o.calibrate)
@@ -358,12 +359,6 @@ Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, 
 gap g (RMS of z, floor 1 for a right model) holds √(g² − 1) beyond the
 floor, and a correction can remove only that part (a perfect one leaves
 g ≈ 1, a raw shrink of only 1 − 1/g). */
-double excessShrinkOf(double before, double after) {
-    const double eb = std::sqrt(std::max(before * before - 1, 0.0));
-    const double ea = std::sqrt(std::max(after * after - 1, 0.0));
-    return eb > 0 ? 1 - ea / eb : 0.0;
-}
-
 std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
     std::string s;
     for (std::size_t k = 0; k < c.params.size(); ++k)
@@ -372,6 +367,19 @@ std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
 }
 
 }  // namespace
+
+double excessShrinkOf(double before, double after) {
+    const double eb = std::sqrt(std::max(before * before - 1, 0.0));
+    const double ea = std::sqrt(std::max(after * after - 1, 0.0));
+    return eb > 0 ? 1 - ea / eb : 0.0;
+}
+
+bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o) {
+    const bool holdSignificant = e.judgedAgainstNull || e.holdoutGapBefore > o.noneGap;
+    return holdSignificant && e.bicPass && e.holdoutPass && e.beyondTolerance &&
+           excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
+           excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink;
+}
 
 const std::vector<std::string>& defaultNuisanceKeys() {
     static const std::vector<std::string> keys{"clutch.Acp", "clutch.cr0", "clutch.fc0", "valve.kf", "actuator.x1_min", "actuator.x2_max",
@@ -946,6 +954,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.trainCostNominal = 0.5 * (nullFit.chi2 + nullFit.prior);  // the nuisance-only null
             c.trainCost = 0.5 * (r.chi2 + r.prior);
             c.bicPass = 2 * (c.trainCostNominal - c.trainCost) / s2 > double(1) * std::log(n);
+            c.trainGapBefore = rms(nullFit.z);
+            c.trainGapAfter = rms(r.z);
             c.holdNominalCal = holdGap0c;
             c.holdBefore = holdGapNull;
             if (!holdP.empty()) {
@@ -1018,6 +1028,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             // BIC with the residuals' own scale (they hold model tolerance, not white noise only).
             const double s2 = std::max(1.0, z0.squaredNorm() / double(c.trainN));
             c.bicPass = 2 * (c.trainCostNominal - c.trainCost) / s2 > double(c.params.size()) * std::log(double(c.trainN));
+            c.trainGapBefore = rms(z0);
+            c.trainGapAfter = rms(c.fit.residuals);
             if (!holdP.empty()) {
                 std::vector<Eigen::VectorXd> each;
                 stacked(holdP, &c, c.fit.value, replayThreads, &each);
@@ -1067,6 +1079,25 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 j["holdout_gap_after"] = after;
                 j["shrink"] = holdGap0 > 0 ? 1 - after / holdGap0 : 0.0;
                 j["excess_shrink"] = excessShrinkOf(holdGap0, after);
+                // The verdict's own tests, as if this hypothesis had been fitted:
+                // the harness calls a case observable when its truth passes them.
+                Parameters q = p;
+                const EffectInfo& info = applyEffectSpec(q, o.evaluate[h], "--evaluate");
+                NamingEvidence e;
+                e.trainingGapBefore = rms(z0);
+                e.trainingGapAfter = pooledRms(tz);
+                e.holdoutGapBefore = holdGap0;
+                e.holdoutGapAfter = after;
+                double chi2 = 0;
+                for (const auto& v : tz) chi2 += v.squaredNorm();
+                const double n = double(z0.size()), s2 = std::max(1.0, z0.squaredNorm() / n);
+                e.bicPass = (z0.squaredNorm() - chi2) / s2 > double(info.primary.size()) * std::log(n);
+                for (const EffectParam& ep : info.params)
+                    if (std::count(info.primary.begin(), info.primary.end(), ep.name))
+                        e.beyondTolerance = e.beyondTolerance || std::abs(q.get(ep.key) - ep.off) > ep.toleranceBand;
+                j["training_excess_shrink"] = excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter);
+                j["bic_pass"] = e.bicPass;
+                j["passes_verdict_tests"] = passesVerdictTests(e, o);
             }
             evaluated.push_back(j);
         }
@@ -1097,6 +1128,9 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             j["excess_shrink"] = c.excessShrink;
             j["bic_pass"] = c.bicPass;
             j["training_gain"] = c.trainCostNominal > 0 ? 1 - c.trainCost / c.trainCostNominal : 0.0;
+            j["training_gap_before"] = c.trainGapBefore;
+            j["training_gap_after"] = c.trainGapAfter;
+            j["training_excess_shrink"] = excessShrinkOf(c.trainGapBefore, c.trainGapAfter);
             j["evaluations"] = c.fit.evaluations;
             j["warnings"] = c.fit.warnings;
         }
@@ -1132,18 +1166,28 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             if (std::abs(c.fit.value[k] - c.params[k]->off) > c.params[k]->toleranceBand) return true;
         return false;
     };
-    // An effect is named only for a held-out gap that noise and tolerance do
-    // not explain, with training evidence (BIC), a held-out shrink of at
-    // least `minShrink` of the gap beyond the floor of 1 and its size beyond
-    // the tolerance band. (Naming an effect on training evidence alone was tried: on a null case with ±5 % draws the
-    // synchroniser scale then "explains" 48 % of the training cost — the
-    // perturbed synchro time — and is a false alarm.)
-    // Calibrated: the candidate must beat the nuisance-only null on training
-    // (BIC), improve the held-out gap over that null beyond noise (holdPass)
-    // by at least `minShrink`, and lie beyond the tolerance band.
-    const bool holdSignificant = cal ? true : holdGap0 > o.noneGap;
-    if (holdSignificant && best && best->bicPass && (!cal || best->holdPass) && best->excessShrink >= o.minShrink &&
-        beyondTolerance(*best)) {
+    // An effect is named only when it passes passesVerdictTests (Diagnosis.h):
+    // a held-out gap that noise and tolerance do not explain, training evidence
+    // (BIC, and half the training gap beyond the floor removed), a held-out
+    // excess shrink of at least `minShrink` and a size beyond the tolerance
+    // band. (Naming an effect on training evidence alone was tried: on a null
+    // case with ±5 % draws the synchroniser scale then "explains" 48 % of the
+    // training cost — the perturbed synchro time — and is a false alarm.)
+    // Calibrated: the gaps are the nuisance-only null's, and the candidate
+    // must also improve the held-out gap over that null beyond noise (holdPass).
+    auto evidenceOf = [&](const Candidate& c) {
+        NamingEvidence e;
+        e.trainingGapBefore = c.trainGapBefore;
+        e.trainingGapAfter = c.trainGapAfter;
+        e.holdoutGapBefore = c.holdBefore;
+        e.holdoutGapAfter = c.holdAfter;
+        e.bicPass = c.bicPass;
+        e.holdoutPass = !cal || c.holdPass;
+        e.beyondTolerance = beyondTolerance(c);
+        e.judgedAgainstNull = cal;
+        return e;
+    };
+    if (best && passesVerdictTests(evidenceOf(*best), o)) {
         verdictName = best->effect->name;
         Json params = Json::object();
         for (std::size_t k = 0; k < best->params.size(); ++k)
@@ -1162,6 +1206,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                    {"holdout_shrink", best->shrink},
                    {"holdout_excess_shrink", best->excessShrink},
                    {"training_gain", gain},
+                   {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
                    {"confidence", best->shrink - second >= 0.2 ? "high" : "low"},
                    {"runner_up_shrink", second}};
         if (cal) {
@@ -1190,10 +1235,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                                 "and parameter tolerance) and no candidate passes",
                                                 trainGap, holdGapV, o.noneGap)
                                   : fmt::format("no allowed effect removes the gap{} (best: {}, training gain {:.0f} %, "
-                                                "held-out shrink {:.0f} %)",
+                                                "training excess shrink {:.0f} %, held-out shrink {:.0f} %)",
                                                 cal ? " left by the nuisance-only null" : "",
                                                 best ? best->effect->name : "-",
                                                 best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
+                                                best ? 100 * excessShrinkOf(best->trainGapBefore, best->trainGapAfter) : 0.0,
                                                 100 * (best ? best->shrink : 0.0))}};
     }
 
@@ -1312,27 +1358,29 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         for (const auto& [name, e] : f["events"].items())
             md += fmt::format("- {} {}: {:+.1f} ms\n", f["file"].get<std::string>(), name,
                               1e3 * e["offset_s"].get<double>());
-    md += "\n## Which: candidates\n\n| effect | fitted | params | held-out before | after | shrink | BIC |\n|---|---|---|---|---|---|---|\n";
+    md += "\n## Which: candidates\n\n| effect | fitted | params | training gap before → after | held-out before | after "
+          "| shrink | BIC |\n|---|---|---|---|---|---|---|---|\n";
     for (std::size_t idx : ranked) {
         const Candidate& c = cands[idx];
         if (c.fitted)
-            md += fmt::format("| {} | yes | {} | {:.3g} | {:.3g} | {:.0f} % | {} |\n", c.effect->name,
-                              fmtParams(c, c.fit.value), c.holdBefore, c.holdAfter, 100 * c.shrink,
-                              c.bicPass ? "pass" : "fail");
+            md += fmt::format("| {} | yes | {} | {:.3g} → {:.3g} | {:.3g} | {:.3g} | {:.0f} % | {} |\n", c.effect->name,
+                              fmtParams(c, c.fit.value), c.trainGapBefore, c.trainGapAfter, c.holdBefore, c.holdAfter,
+                              100 * c.shrink, c.bicPass ? "pass" : "fail");
         else
-            md += fmt::format("| {} | screened | | | | | {} |\n", c.effect->name, c.error.empty() ? "" : "run failed");
+            md += fmt::format("| {} | screened | | | | | | {} |\n", c.effect->name, c.error.empty() ? "" : "run failed");
     }
     if (!evaluated.empty()) {
         md += "\n## Given hypotheses (evaluated as given, not fitted)\n\n| effect spec | training gap | held-out gap "
-              "before → after | shrink | beyond the floor |\n|---|---|---|---|---|\n";
+              "before → after | shrink | beyond the floor | passes the verdict's tests |\n|---|---|---|---|---|---|\n";
         for (const Json& e : evaluated)
             md += e.contains("error")
-                      ? fmt::format("| {} | run failed: {} | | | |\n", e["spec"].get<std::string>(), e["error"].get<std::string>())
-                      : fmt::format("| {} | {:.3g} → {:.3g} | {:.3g} → {:.3g} | {:.0f} % | {:.0f} % |\n",
+                      ? fmt::format("| {} | run failed: {} | | | | |\n", e["spec"].get<std::string>(), e["error"].get<std::string>())
+                      : fmt::format("| {} | {:.3g} → {:.3g} | {:.3g} → {:.3g} | {:.0f} % | {:.0f} % | {} |\n",
                                     e["spec"].get<std::string>(), e["training_gap_before"].get<double>(),
                                     e["training_gap"].get<double>(), e["holdout_gap_before"].get<double>(),
                                     e["holdout_gap_after"].get<double>(), 100 * e["shrink"].get<double>(),
-                                    100 * e["excess_shrink"].get<double>());
+                                    100 * e["excess_shrink"].get<double>(),
+                                    e["passes_verdict_tests"].get<bool>() ? "yes" : "no");
     }
     out.report["markdown"] = nullptr;
     out.report.erase("markdown");

@@ -26,10 +26,11 @@ Method (docs/diagnosis.md has the full account):
    files (one run at its typical size: the linearised optimal scale α and the
    predicted cost), the best `refine` are fitted by model/LeastSquares
    (Huber, bounded by the catalogue ranges; primary parameters only) and
-   evaluated on the held-out files. An effect is named only if the held-out
-   nominal gap exceeds `noneGap` (noise and tolerance do not explain it), the
-   training fit passes BIC (Δχ² > k·ln n), the held-out gap beyond the
-   noise-and-tolerance floor shrinks by at least `minShrink` and the fitted
+   evaluated on the held-out files. An effect is named only if it passes
+   passesVerdictTests: the held-out nominal gap exceeds `noneGap` (noise and
+   tolerance do not explain it), the training fit passes BIC (Δχ² > k·ln n),
+   the training gap and the held-out gap beyond the noise-and-tolerance
+   floor each shrink by at least `minShrink` and the fitted
    size lies beyond the catalogue's toleranceBand; else the verdict is `none` when neither the training nor
    the held-out gap exceeds `noneGap`, `unexplained` otherwise. */
 #pragma once
@@ -122,6 +123,30 @@ struct DiagnosisResult {
     };
     std::vector<Trace> traces;
 };
+
+/** Shrink of the gap beyond the noise-and-tolerance floor of 1 [-]:
+1 − √(after² − 1)/√(before² − 1) (gaps in σ_tot units; 0 if before ≤ 1). */
+double excessShrinkOf(double before, double after);
+
+/** What the verdict weighs for one hypothesis, fitted or given (gaps: RMS in
+σ_tot units; calibrated: σ_cal, against the nuisance-only null). */
+struct NamingEvidence {
+    double trainingGapBefore = 0, trainingGapAfter = 0;
+    double holdoutGapBefore = 0, holdoutGapAfter = 0;
+    bool bicPass = false;            ///< training: Δχ²/s² > k·ln n
+    bool holdoutPass = true;         ///< calibrated: held-out likelihood test against the null
+    bool beyondTolerance = false;    ///< the size lies beyond the catalogue's toleranceBand
+    bool judgedAgainstNull = false;  ///< calibrated: the noneGap test on the nominal gap does not apply
+};
+
+/** The verdict's tests for naming an effect: a held-out nominal gap above
+`noneGap`, BIC on training, the excess shrink of the training gap *and* of
+the held-out gap at least `minShrink` each, and a size beyond the tolerance
+band. The training test keeps an effect that barely moves the files it was
+fitted on from taking the credit for a held-out gap of another origin (a
+vehicle whose timing is off: a 8 ms sensor delay removing 2 % of the
+training gap and 73 % of the held-out one). */
+bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
 
 /** The documented nuisance list (the keys that dominate the vehicle
 channels' response to the ±5 % tolerance, study_diagnosis' sensitivity scan). */

@@ -37,7 +37,7 @@ struct Case {
     std::vector<std::string> exclude;
 };
 
-DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions o) {
+DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions o, bool perturb = true) {
     const char* trainS[] = {"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"};
     const char* holdS[] = {"upshift_2_3", "downshift_2_1"};
     std::vector<const char*> names(std::begin(trainS), std::end(trainS));
@@ -47,7 +47,7 @@ DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions
         const Scenario sc = library(names[std::size_t(k)]);
         SynthOptions so;
         so.effects = c.effects;
-        so.perturbSeed = seed;
+        if (perturb) so.perturbSeed = seed;
         so.noiseSeed = 100 * seed + std::uint64_t(k) + 1;
         SynthResult r = synthesize(paramsOf(sc), sc, so);
         files[std::size_t(k)] = DiagnosisFile{std::string(names[std::size_t(k)]) + ".csv", std::move(r.data), sc};
@@ -127,11 +127,15 @@ diagnoser sees every effect (the excluded cases: all but the cause) and is
 not told the label. The harness alone knows the truth, and uses it twice:
 (1) observability — the true effect at its true size is also handed to the
 diagnoser as a given hypothesis (DiagnosisOptions::evaluate, not fitted):
-if even the truth does not take the held-out gap beyond noise and tolerance
-(held-out nominal gap > noneGap and excess shrink ≥ minShrink), no diagnoser
-can name it on this evidence and the case is counted apart; (2) scoring.
-Env: AMT_HARNESS_CASES=0,5,21 runs a subset (indices as in the table).
-Writes AMT_BINARY_DIR/study_diagnosis.md after every case. */
+if even the truth does not pass the verdict's tests (passesVerdictTests:
+held-out nominal gap > noneGap, BIC, and the excess shrink of the training
+and of the held-out gap ≥ minShrink), no diagnoser can name it on this
+evidence and the case is counted apart; (2) scoring.
+Env: AMT_HARNESS_CASES=0,5,21 runs a subset (indices as in the table);
+AMT_HARNESS_PERTURB=0 records every case on the exact nominal vehicle (the
+diagnoser still assumes the ±5 % tolerance): it tells the method's own
+limits from those the tolerance sets. Writes AMT_BINARY_DIR/study_diagnosis.md
+(…_exact.md without perturbation) after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     std::vector<Case> cases;
     for (const EffectInfo& e : effectCatalogue()) {
@@ -154,10 +158,13 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             a = b + 1;
         }
     }
+    const char* perturbEnv = std::getenv("AMT_HARNESS_PERTURB");
+    const bool perturb = !perturbEnv || std::string(perturbEnv) != "0";
+    const std::string suffix = perturb ? "" : "_exact";
     const auto cache = std::make_shared<ReplayCache>();
     const DiagnosisOptions defaults;
     const std::string header =
-        "| # | truth | value | observable | verdict | confidence | true effect's rank | fitted | size error "
+        "| # | truth | value | observable (truth's excess shrink training / held-out) | verdict | confidence | true effect's rank | fitted | size error "
         "| held-out gap nominal / fitted / truth | shrink | excess shrink | wall s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::string rows;
@@ -165,7 +172,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     int effectCases = 0, top1 = 0, observable = 0, top1Obs = 0, named = 0, namedObs = 0, nulls = 0, falseAlarms = 0,
         excl = 0, exclOk = 0;
     double excessObs = 0, sizeErrTop = 0;  // sums over top-1 observable cases / top-1 cases
-    int nTopFitted = 0;
+    int nTopFitted = 0, wrong = 0, wrongHigh = 0;
     std::string summary;
     for (std::size_t i = 0; i < cases.size(); ++i) {
         if (!only.empty() && !only.count(i)) continue;
@@ -176,19 +183,21 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.cache = cache;
         o.evaluate = c.effects;
         const auto t0 = std::chrono::steady_clock::now();
-        const DiagnosisResult r = runDiagnosis(c, std::uint64_t(i + 1), o);
+        const DiagnosisResult r = runDiagnosis(c, std::uint64_t(i + 1), o, perturb);
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        writeFileAtomically(fmt::format("{}/study_harness_case{}.json", AMT_BINARY_DIR, i), r.report.dump(1));
+        writeFileAtomically(fmt::format("{}/study_harness_case{}{}.json", AMT_BINARY_DIR, i, suffix), r.report.dump(1));
         const auto& v = r.report["verdict"];
         const std::string verdict = v["effect"];
         const double gapBefore = r.report["how_far"]["holdout_gap_before"];
         // Observability: the truth given as a hypothesis.
-        double gapTruth = NAN, truthExcess = NAN;
+        double gapTruth = NAN, truthExcess = NAN, truthTrainExcess = NAN;
         bool obs = false;
         if (!c.effects.empty() && !r.report["evaluated"].empty() && r.report["evaluated"][0].contains("excess_shrink")) {
-            gapTruth = r.report["evaluated"][0]["holdout_gap_after"];
-            truthExcess = r.report["evaluated"][0]["excess_shrink"];
-            obs = gapBefore > defaults.noneGap && truthExcess >= defaults.minShrink;
+            const auto& ev = r.report["evaluated"][0];
+            gapTruth = ev["holdout_gap_after"];
+            truthExcess = ev["excess_shrink"];
+            truthTrainExcess = ev["training_excess_shrink"];
+            obs = ev["passes_verdict_tests"];
         }
         // The true effect's place in the ranking and its fitted size.
         int rank = 0;
@@ -217,6 +226,10 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         const double sizeErr = (fitted - c.truthValue) / c.truthValue;
         if (isEffect) {
             ++effectCases;
+            if (verdict != c.label && verdict != "none" && verdict != "unexplained") {
+                ++wrong;
+                wrongHigh += v.value("confidence", "") == "high";
+            }
             observable += obs;
             named += verdict == c.label;
             namedObs += obs && verdict == c.label;
@@ -242,7 +255,9 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         const std::string row = fmt::format(
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} / {} | {} | {} | {:.0f} |\n", i, c.label,
             g(c.truthValue),
-            c.effects.empty() ? std::string("-") : fmt::format("{} ({:.0f} %)", obs ? "yes" : "no", 100 * truthExcess),
+            c.effects.empty() ? std::string("-")
+                              : fmt::format("{} ({:.0f} % / {:.0f} %)", obs ? "yes" : "no", 100 * truthTrainExcess,
+                                            100 * truthExcess),
             verdict, v.value("confidence", std::string("-")), rank ? std::to_string(rank) : std::string("-"), g(fitted),
             std::isfinite(sizeErr) ? fmt::format("{:+.0f} %", 100 * sizeErr) : std::string("-"), g3(gapBefore),
             g3(gapAfter), g3(gapTruth), gp(shrink), gp(excess), secs);
@@ -251,15 +266,15 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         auto pc = [](int a, int b) { return b ? fmt::format("{:.0f} %", 100.0 * a / b) : std::string("-"); };
         summary = fmt::format(
             "\nEffect cases {}: top-1 (truth heads the ranking) {} ({}), mean |size error| there {:.0f} %; verdict names "
-            "the truth {} ({}). Observable (the truth given as a hypothesis passes the held-out test) {}: top-1 {} ({}), "
+            "the truth {} ({}). Observable (the truth given as a hypothesis passes the verdict's tests) {}: top-1 {} ({}), "
             "mean held-out excess shrink of the fitted truth {:.0f} %, verdict names it {} ({}). Null vehicles {}: false "
             "alarms {} ({}). Excluded cause {}: unexplained, none or low confidence {}. Replays cached across cases: {} "
-            "({} hits).\n",
+            "({} hits). Wrong effect named: {} (high confidence {}).\n",
             effectCases, top1, pc(top1, effectCases), nTopFitted ? 100 * sizeErrTop / nTopFitted : 0.0, named,
             pc(named, effectCases), observable, top1Obs, pc(top1Obs, observable),
             top1Obs ? 100 * excessObs / top1Obs : 0.0, namedObs, pc(namedObs, observable), nulls, falseAlarms,
-            pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits());
-        writeFileAtomically(std::string(AMT_BINARY_DIR) + "/study_diagnosis.md", header + rows + summary);
+            pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh);
+        writeFileAtomically(std::string(AMT_BINARY_DIR) + "/study_diagnosis" + suffix + ".md", header + rows + summary);
     }
     std::printf("%s%s%s", header.c_str(), rows.c_str(), summary.c_str());
     if (observable) EXPECT_GE(double(top1Obs) / observable, 0.9);

@@ -95,7 +95,52 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_NEAR(ev[0]["holdout_gap_after"].get<double>(), 1.0, 0.1);
     EXPECT_GE(ev[0]["excess_shrink"].get<double>(), 0.9);
     EXPECT_LT(ev[1]["excess_shrink"].get<double>(), 0.2);
+    EXPECT_GE(ev[0]["training_excess_shrink"].get<double>(), 0.9);
+    EXPECT_TRUE(ev[0]["passes_verdict_tests"].get<bool>());
+    EXPECT_FALSE(ev[1]["passes_verdict_tests"].get<bool>());
     EXPECT_NE(r.markdown.find("| clutch_mu_slip:slope=0.003 |"), std::string::npos) << r.markdown;
+}
+
+TEST(Diagnosis, VerdictAsksTheFitToExplainItsOwnTrainingFilesToo) {
+    // Blind-harness case 13 (hysteresis 0.2 A on a ±5 % vehicle): a 8.45 ms
+    // sensor delay fitted on training removed 73 % of the held-out excess gap
+    // but only 2 % of the training one — the held-out gap was the vehicle's
+    // timing, not the effect. Case 19 (sensor delay 20 ms): both shrink.
+    DiagnosisOptions o;
+    NamingEvidence e;
+    e.bicPass = true;
+    e.beyondTolerance = true;
+    e.trainingGapBefore = 6.83;
+    e.trainingGapAfter = 6.76;
+    e.holdoutGapBefore = 9.22;
+    e.holdoutGapAfter = 2.65;
+    EXPECT_NEAR(excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter), 0.73, 0.01);
+    EXPECT_FALSE(passesVerdictTests(e, o));
+    e.trainingGapBefore = 2.60;
+    e.trainingGapAfter = 0.97;  // below the floor: all of the excess removed
+    EXPECT_DOUBLE_EQ(excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter), 1.0);
+    EXPECT_TRUE(passesVerdictTests(e, o));
+    // Each of the other tests alone refuses it.
+    NamingEvidence f = e;
+    f.holdoutGapBefore = 1.9;  // noise and tolerance explain the held-out files
+    f.holdoutGapAfter = 1.0;
+    EXPECT_FALSE(passesVerdictTests(f, o));
+    f.judgedAgainstNull = true;  // calibrated: gaps are the null's, the nominal-gap test does not apply
+    EXPECT_TRUE(passesVerdictTests(f, o));
+    f = e;
+    f.bicPass = false;
+    EXPECT_FALSE(passesVerdictTests(f, o));
+    f = e;
+    f.beyondTolerance = false;
+    EXPECT_FALSE(passesVerdictTests(f, o));
+    f = e;
+    f.holdoutPass = false;
+    EXPECT_FALSE(passesVerdictTests(f, o));
+    f = e;
+    f.holdoutGapAfter = 0.8 * f.holdoutGapBefore;  // 20 % raw, 20.5 % of the excess
+    EXPECT_FALSE(passesVerdictTests(f, o));
+    o.minShrink = 0.2;
+    EXPECT_TRUE(passesVerdictTests(f, o));
 }
 
 TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
