@@ -355,10 +355,6 @@ Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, 
     return z;
 }
 
-/** Shrink of the part of a gap that noise and tolerance do not explain: a
-gap g (RMS of z, floor 1 for a right model) holds √(g² − 1) beyond the
-floor, and a correction can remove only that part (a perfect one leaves
-g ≈ 1, a raw shrink of only 1 − 1/g). */
 std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
     std::string s;
     for (std::size_t k = 0; k < c.params.size(); ++k)
@@ -366,8 +362,33 @@ std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
     return s;
 }
 
+/** The effect's primary parameters (the ones a fit moves). */
+std::vector<const EffectParam*> primaryParams(const EffectInfo& e) {
+    std::vector<const EffectParam*> ps;
+    for (const EffectParam& ep : e.params)
+        if (std::count(e.primary.begin(), e.primary.end(), ep.name)) ps.push_back(&ep);
+    return ps;
+}
+
+/** Beyond the band the nominal tolerance already covers (e.g. sync_mu vs kgS ±5 %). */
+bool beyondToleranceBand(const std::vector<const EffectParam*>& ps, const std::vector<double>& values) {
+    for (std::size_t k = 0; k < ps.size(); ++k)
+        if (std::abs(values[k] - ps[k]->off) > ps[k]->toleranceBand) return true;
+    return false;
+}
+
+/** BIC of k added parameters with the residuals' own scale (they hold model
+tolerance, not white noise only): Δχ²/s² > k·ln n, s² = max(1, χ²_nominal/n). */
+bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n) {
+    const double s2 = std::max(1.0, chi2Nominal / n);
+    return (chi2Nominal - chi2) / s2 > double(k) * std::log(n);
+}
+
 }  // namespace
 
+// A gap g (RMS of z, floor 1 for a right model) holds √(g² − 1) beyond the
+// floor, and a correction can remove only that part (a perfect one leaves
+// g ≈ 1, a raw shrink of only 1 − 1/g).
 double excessShrinkOf(double before, double after) {
     const double eb = std::sqrt(std::max(before * before - 1, 0.0));
     const double ea = std::sqrt(std::max(after * after - 1, 0.0));
@@ -594,8 +615,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         if (std::count(o.exclude.begin(), o.exclude.end(), e.name)) continue;
         Candidate c;
         c.effect = &e;
-        for (const EffectParam& ep : e.params)
-            if (std::count(e.primary.begin(), e.primary.end(), ep.name)) c.params.push_back(&ep);
+        c.params = primaryParams(e);
         cands.push_back(c);
     }
     const Eigen::VectorXd z0 = concat(trainZ);
@@ -1025,9 +1045,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.trainN = long(c.fit.residuals.size());
             c.trainCostNominal = 0.5 * z0.squaredNorm();
             c.trainCost = 0.5 * c.fit.residuals.squaredNorm();
-            // BIC with the residuals' own scale (they hold model tolerance, not white noise only).
-            const double s2 = std::max(1.0, z0.squaredNorm() / double(c.trainN));
-            c.bicPass = 2 * (c.trainCostNominal - c.trainCost) / s2 > double(c.params.size()) * std::log(double(c.trainN));
+            c.bicPass = bicPasses(z0.squaredNorm(), c.fit.residuals.squaredNorm(), c.params.size(), double(c.trainN));
             c.trainGapBefore = rms(z0);
             c.trainGapAfter = rms(c.fit.residuals);
             if (!holdP.empty()) {
@@ -1090,11 +1108,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 e.holdoutGapAfter = after;
                 double chi2 = 0;
                 for (const auto& v : tz) chi2 += v.squaredNorm();
-                const double n = double(z0.size()), s2 = std::max(1.0, z0.squaredNorm() / n);
-                e.bicPass = (z0.squaredNorm() - chi2) / s2 > double(info.primary.size()) * std::log(n);
-                for (const EffectParam& ep : info.params)
-                    if (std::count(info.primary.begin(), info.primary.end(), ep.name))
-                        e.beyondTolerance = e.beyondTolerance || std::abs(q.get(ep.key) - ep.off) > ep.toleranceBand;
+                const std::vector<const EffectParam*> ps = primaryParams(info);
+                e.bicPass = bicPasses(z0.squaredNorm(), chi2, ps.size(), double(z0.size()));
+                std::vector<double> values;
+                for (const EffectParam* ep : ps) values.push_back(q.get(ep->key));
+                e.beyondTolerance = beyondToleranceBand(ps, values);
                 j["training_excess_shrink"] = excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter);
                 j["bic_pass"] = e.bicPass;
                 j["passes_verdict_tests"] = passesVerdictTests(e, o);
@@ -1160,12 +1178,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         }
     Json verdict;
     std::string verdictName;
-    // Beyond the band the nominal tolerance already covers (e.g. sync_mu vs kgS ±5 %).
-    auto beyondTolerance = [](const Candidate& c) {
-        for (std::size_t k = 0; k < c.params.size(); ++k)
-            if (std::abs(c.fit.value[k] - c.params[k]->off) > c.params[k]->toleranceBand) return true;
-        return false;
-    };
     // An effect is named only when it passes passesVerdictTests (Diagnosis.h):
     // a held-out gap that noise and tolerance do not explain, training evidence
     // (BIC, and half the training gap beyond the floor removed), a held-out
@@ -1183,7 +1195,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         e.holdoutGapAfter = c.holdAfter;
         e.bicPass = c.bicPass;
         e.holdoutPass = !cal || c.holdPass;
-        e.beyondTolerance = beyondTolerance(c);
+        e.beyondTolerance = beyondToleranceBand(c.params, c.fit.value);
         e.judgedAgainstNull = cal;
         return e;
     };
