@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -52,6 +53,8 @@ struct Prepared {
     MeasuredData nominal{"", {}, {}};   // nominal record
     TraceTable nominalTrace;
     std::vector<std::vector<double>> sigmaTol;  // [output][phase]
+    std::map<std::string, double> nominalEvents;               // [s], of the nominal record
+    std::map<std::string, std::vector<double>> drawEventOffsets;  // per event: each draw's offset [s], NaN: lost
     std::vector<double> meas(const std::string& c) const { return file->data.channel(c).values; }
 };
 
@@ -101,7 +104,9 @@ std::string replayKey(const Parameters& q, const Prepared& f) {
 
 struct ReplayCache::Impl {
     std::mutex m;
-    std::map<std::string, std::shared_ptr<const Replayed>> replays;
+    // A replay in flight is already in the map: a second request for the
+    // same key waits for it instead of running it twice.
+    std::map<std::string, std::shared_future<std::shared_ptr<const Replayed>>> replays;
     long hits = 0, misses = 0;
 };
 
@@ -122,23 +127,40 @@ long ReplayCache::getMisses() const {
 
 namespace {
 
-/** replayRecord through the cache (null: no cache). A failed replay is not stored. */
+/** replayRecord through the cache (null: no cache). One replay per key: a
+request for a key in flight waits for it (a hit). A failed replay is not
+stored; its waiters get its error. */
 Replayed replayCached(const Parameters& q, const Prepared& f, ReplayCache* cache) {
     if (!cache) return replayRecord(q, f);
     const std::string key = replayKey(q, f);
     ReplayCache::Impl& c = cache->upd();
+    std::promise<std::shared_ptr<const Replayed>> mine;
+    std::shared_future<std::shared_ptr<const Replayed>> theirs;
     {
         std::lock_guard<std::mutex> lock(c.m);
         const auto it = c.replays.find(key);
         if (it != c.replays.end()) {
             ++c.hits;
-            return *it->second;
+            theirs = it->second;  // a copy: wait outside the lock
+        } else {
+            c.replays.emplace(key, mine.get_future().share());
+            ++c.misses;
         }
     }
-    Replayed r = replayRecord(q, f);
-    std::lock_guard<std::mutex> lock(c.m);
-    if (c.replays.emplace(key, std::make_shared<const Replayed>(r)).second) ++c.misses;
-    return r;
+    if (theirs.valid()) return *theirs.get();
+    try {
+        auto r = std::make_shared<const Replayed>(replayRecord(q, f));
+        mine.set_value(r);
+        return *r;
+    } catch (...) {
+        {
+            std::lock_guard<std::mutex> lock(c.m);
+            c.replays.erase(key);
+            --c.misses;
+        }
+        mine.set_exception(std::current_exception());
+        throw;
+    }
 }
 
 /** RMS of z per output × phase (−1 for an empty cell). */
@@ -402,6 +424,47 @@ bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o) {
            excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink;
 }
 
+std::vector<EventCheck> checkEvents(const std::map<std::string, double>& measured,
+                                    const std::map<std::string, double>& nominal,
+                                    const std::map<std::string, std::vector<double>>& drawOffsets, double dt) {
+    std::vector<EventCheck> out;
+    for (const auto& [name, tn] : nominal) {
+        EventCheck e;
+        e.event = name;
+        e.nominal = tn;
+        double s2 = 0;
+        int n = 0;
+        if (const auto it = drawOffsets.find(name); it != drawOffsets.end())
+            for (double d : it->second) {
+                if (std::isnan(d)) {
+                    ++e.drawsMissing;
+                } else {
+                    s2 += d * d;
+                    ++n;
+                }
+            }
+        e.tolerance = n ? std::sqrt(s2 / n) : 0.0;
+        if (const auto m = measured.find(name); m != measured.end()) {
+            e.measured = m->second;
+            // 3 σ of the draws (four draws underestimate the tails) plus the
+            // detection's quantisation of one sample on either record.
+            if (std::abs(e.measured - tn) > 3 * e.tolerance + 2 * dt) e.kind = "beyond_tolerance";
+        } else if (e.drawsMissing == 0) {
+            e.kind = "missing";
+        }
+        out.push_back(e);
+    }
+    for (const auto& [name, tm] : measured)
+        if (!nominal.count(name)) {
+            EventCheck e;
+            e.event = name;
+            e.measured = tm;
+            e.kind = "extra";
+            out.push_back(e);
+        }
+    return out;
+}
+
 const std::vector<std::string>& defaultNuisanceKeys() {
     static const std::vector<std::string> keys{"clutch.Acp", "clutch.cr0", "clutch.fc0", "valve.kf", "actuator.x1_min", "actuator.x2_max",
                                                   "valve.Ac", "actuator.Ap", "clutch.kc", "actuator.bvp", "clutch.mu_c", "gearbox.kgS"};
@@ -453,6 +516,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             f.nominalTrace = std::move(r.trace);
             f.phases = ShiftPhases::fromTrace(f.nominalTrace);
             f.phaseOf = f.phases.indexOf(f.file->data.time());
+            f.nominalEvents = eventsOfRecord(f.nominal, f.params.actuator);
         } catch (const std::exception& e) {
             errors[std::size_t(k)] = e.what();
         }
@@ -466,18 +530,17 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     for (Prepared& f : prep)
         f.sigmaTol.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
     {
-        const int jobs = int(prep.size()) * o.toleranceSamples;
-        std::vector<std::vector<std::vector<double>>> acc(prep.size());
-        std::vector<std::vector<std::vector<long>>> cnt(prep.size());
-        for (std::size_t k = 0; k < prep.size(); ++k) {
-            acc[k] = prep[k].sigmaTol;
-            cnt[k].assign(prep[k].outputs.size(), std::vector<long>(prep[k].phases.phases().size(), 0));
-        }
-        std::mutex m;
+        const int S = std::max(1, o.toleranceSamples), jobs = int(prep.size()) * o.toleranceSamples;
+        // Each draw sums into its own slot and the slots are added in draw
+        // order afterwards: summing in completion order made σ_tol, and so
+        // the report, depend on thread timing in the last bits.
+        std::vector<std::vector<std::vector<double>>> accD(std::size_t(std::max(0, jobs)));
+        std::vector<std::vector<std::vector<long>>> cntD(accD.size());
+        std::vector<std::map<std::string, double>> evD(accD.size());
         tolDev.assign(prep.size(), std::vector<Eigen::VectorXd>(std::size_t(std::max(0, o.toleranceSamples))));
         parallelFor(jobs, threads, [&](int job) {
-            const std::size_t k = std::size_t(job / std::max(1, o.toleranceSamples));
-            const int s = job % std::max(1, o.toleranceSamples);
+            const std::size_t k = std::size_t(job / S);
+            const int s = job % S;
             const Prepared& f = prep[k];
             Parameters q = f.params;
             perturbParameters(q, o.toleranceSeed + std::uint64_t(s));
@@ -487,22 +550,43 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             } catch (const std::exception&) {
                 return;  // a draw the manoeuvre cannot run contributes nothing
             }
-            std::lock_guard<std::mutex> lock(m);
             tolDev[k][std::size_t(s)] = physResiduals(f, f.nominal) - physResiduals(f, rec);  // sim_draw − sim_nominal
+            evD[std::size_t(job)] = eventsOfRecord(rec, f.params.actuator);
+            auto& acc = accD[std::size_t(job)];
+            auto& cnt = cntD[std::size_t(job)];
+            acc.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
+            cnt.assign(f.outputs.size(), std::vector<long>(f.phases.phases().size(), 0));
             for (std::size_t c = 0; c < f.outputs.size(); ++c) {
                 const auto& a = rec.channel(f.outputs[c]).values;
                 const auto& b = f.nominal.channel(f.outputs[c]).values;
                 for (std::size_t i = 0; i < a.size(); ++i)
                     if (f.phaseOf[i] >= 0) {
-                        acc[k][c][std::size_t(f.phaseOf[i])] += (a[i] - b[i]) * (a[i] - b[i]);
-                        ++cnt[k][c][std::size_t(f.phaseOf[i])];
+                        acc[c][std::size_t(f.phaseOf[i])] += (a[i] - b[i]) * (a[i] - b[i]);
+                        ++cnt[c][std::size_t(f.phaseOf[i])];
                     }
             }
         });
         for (std::size_t k = 0; k < prep.size(); ++k)
             for (std::size_t c = 0; c < prep[k].outputs.size(); ++c)
-                for (std::size_t ph = 0; ph < acc[k][c].size(); ++ph)
-                    if (cnt[k][c][ph]) prep[k].sigmaTol[c][ph] = std::sqrt(acc[k][c][ph] / double(cnt[k][c][ph]));
+                for (std::size_t ph = 0; ph < prep[k].sigmaTol[c].size(); ++ph) {
+                    double sum = 0;
+                    long n = 0;
+                    for (int s = 0; s < o.toleranceSamples; ++s) {
+                        const std::size_t job = k * std::size_t(S) + std::size_t(s);
+                        if (accD[job].empty()) continue;  // a failed draw
+                        sum += accD[job][c][ph];
+                        n += cntD[job][c][ph];
+                    }
+                    if (n) prep[k].sigmaTol[c][ph] = std::sqrt(sum / double(n));
+                }
+        for (std::size_t k = 0; k < prep.size(); ++k)
+            for (const auto& [name, tn] : prep[k].nominalEvents)
+                for (int s = 0; s < o.toleranceSamples; ++s) {
+                    const std::size_t job = k * std::size_t(S) + std::size_t(s);
+                    if (accD[job].empty()) continue;  // a failed draw
+                    const auto it = evD[job].find(name);
+                    prep[k].drawEventOffsets[name].push_back(it == evD[job].end() ? NAN : it->second - tn);
+                }
     }
 
     const std::vector<Prepared> trainP(prep.begin(), prep.begin() + long(train.size()));
@@ -522,12 +606,15 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         const Eigen::VectorXd z = residuals(f, f.nominal);
         trainZ.push_back(z);
         const auto evM = eventsOfRecord(f.file->data, f.params.actuator);
-        const auto evS = eventsOfRecord(f.nominal, f.params.actuator);
+        const auto& evS = f.nominalEvents;
         const Eigen::VectorXd za = alignedResiduals(f, f.nominal, evM, evS);
         Json ev = Json::object();
-        for (const auto& [name, tm] : evM)
-            if (auto it = evS.find(name); it != evS.end())
-                ev[name] = {{"measured_s", tm}, {"nominal_s", it->second}, {"offset_s", tm - it->second}};
+        for (const EventCheck& e : checkEvents(evM, evS, f.drawEventOffsets, 0.0))
+            if (!std::isnan(e.measured) && !std::isnan(e.nominal))
+                ev[e.event] = {{"measured_s", e.measured},
+                               {"nominal_s", e.nominal},
+                               {"offset_s", e.measured - e.nominal},
+                               {"tolerance_s", e.tolerance}};
         eventsJson.push_back({{"file", f.file->path}, {"events", ev}});
         const std::size_t n = f.file->data.numSamples();
         for (std::size_t k = 0; k < f.outputs.size(); ++k)
@@ -606,6 +693,39 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                     {"gap", std::sqrt(top.sum / double(top.n))}};
     where["table"] = table;
     where["events"] = eventsJson;
+    // Shift events no parameter tolerance explains, on every file (a failed or
+    // re-timed shift dominates that file's gap; no catalogue effect is fitted
+    // to it any better than the tolerance is).
+    Json eventFlags = Json::array();
+    for (const Prepared& f : prep) {
+        const std::vector<double>& t = f.file->data.time();
+        const double dt = t.size() > 1 ? (t.back() - t.front()) / double(t.size() - 1) : 0.0;
+        for (const EventCheck& e : checkEvents(eventsOfRecord(f.file->data, f.params.actuator), f.nominalEvents,
+                                               f.drawEventOffsets, dt)) {
+            if (e.kind.empty()) continue;
+            auto num = [](double x) { return std::isnan(x) ? Json(nullptr) : Json(x); };
+            std::string msg;
+            if (e.kind == "missing")
+                msg = fmt::format("{}: {} (nominal {:.3f} s) not seen in the measured record: a failed or unfinished shift",
+                                  f.file->path, e.event, e.nominal);
+            else if (e.kind == "extra")
+                msg = fmt::format("{}: {} at {:.3f} s in the measured record, none in the nominal replay", f.file->path,
+                                  e.event, e.measured);
+            else
+                msg = fmt::format("{}: {} {:+.1f} ms from nominal, beyond the tolerance draws' ±{:.1f} ms: a re-timed shift",
+                                  f.file->path, e.event, 1e3 * (e.measured - e.nominal), 1e3 * e.tolerance);
+            eventFlags.push_back({{"file", f.file->path},
+                                  {"role", &f - prep.data() < std::ptrdiff_t(train.size()) ? "train" : "holdout"},
+                                  {"event", e.event},
+                                  {"kind", e.kind},
+                                  {"measured_s", num(e.measured)},
+                                  {"nominal_s", num(e.nominal)},
+                                  {"tolerance_s", e.tolerance},
+                                  {"draws_missing", e.drawsMissing},
+                                  {"message", msg}});
+        }
+    }
+    where["event_flags"] = eventFlags;
     where["subsystem_alone"] = alone;
     where["gap_unit"] = "RMS of (measured - model) / sqrt(sigma_sensor^2 + sigma_tolerance^2)";
 
@@ -1368,8 +1488,12 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     md += "\nEvent timing (measured − nominal):\n\n";
     for (const Json& f : eventsJson)
         for (const auto& [name, e] : f["events"].items())
-            md += fmt::format("- {} {}: {:+.1f} ms\n", f["file"].get<std::string>(), name,
-                              1e3 * e["offset_s"].get<double>());
+            md += fmt::format("- {} {}: {:+.1f} ms (tolerance ±{:.1f} ms)\n", f["file"].get<std::string>(), name,
+                              1e3 * e["offset_s"].get<double>(), 1e3 * e["tolerance_s"].get<double>());
+    if (!eventFlags.empty()) {
+        md += "\nShift events beyond the parameter tolerance (those files' gaps are dominated by timing):\n\n";
+        for (const Json& e : eventFlags) md += "- " + e["message"].get<std::string>() + "\n";
+    }
     md += "\n## Which: candidates\n\n| effect | fitted | params | training gap before → after | held-out before | after "
           "| shrink | BIC |\n|---|---|---|---|---|---|---|---|\n";
     for (std::size_t idx : ranked) {

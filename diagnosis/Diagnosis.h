@@ -41,8 +41,10 @@ Method (docs/diagnosis.md has the full account):
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,7 +65,8 @@ sensitivities — is a function of the parameters, the manoeuvre, the file's
 inputs and its sample times only. Records of the same commanded manoeuvres
 (the blind harness; a fleet of vehicles on one test schedule) then share
 them. Fits are never cached (their points depend on the measurements).
-Thread-safe; entries are the replay's record and trace (~0.5 MB each). */
+Thread-safe, one replay per key (a request for a key in flight waits for
+it and counts as a hit); entries are the replay's record and trace (~0.5 MB each). */
 class ReplayCache {
 public:
     ReplayCache();
@@ -147,6 +150,27 @@ fitted on from taking the credit for a held-out gap of another origin (a
 vehicle whose timing is off: a 8 ms sensor delay removing 2 % of the
 training gap and 73 % of the held-out one). */
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
+
+/** One shift event of a measured record against the nominal replay. */
+struct EventCheck {
+    std::string event;                       ///< gear_out, synchro_start, synchro_end, clutch_lock
+    double measured = NAN, nominal = NAN;    ///< [s]; NaN: not seen in that record
+    double tolerance = 0;                    ///< [s] RMS offset of the tolerance draws (0: none ran)
+    int drawsMissing = 0;                    ///< tolerance draws in which the event did not occur
+    std::string kind;                        ///< "missing", "extra", "beyond_tolerance" or "" (within)
+};
+
+/** Compares a record's event times with the nominal replay's: an event the
+nominal has and the record lacks is `missing` (a failed or unfinished shift,
+unless a tolerance draw also lost it), one the record has alone `extra`, and
+an offset beyond 3 × the tolerance draws' RMS offset + 2 samples `dt` [s]
+`beyond_tolerance` (a re-timed shift the ±5 % tolerance does not explain).
+`drawOffsets[e]`: each successful draw's offset of event e (NaN where the
+draw lost it). Such a record's gap is dominated by the timing, not by an
+amplitude error an effect of the catalogue would make. */
+std::vector<EventCheck> checkEvents(const std::map<std::string, double>& measured,
+                                    const std::map<std::string, double>& nominal,
+                                    const std::map<std::string, std::vector<double>>& drawOffsets, double dt);
 
 /** The documented nuisance list (the keys that dominate the vehicle
 channels' response to the ±5 % tolerance, study_diagnosis' sensitivity scan). */

@@ -37,11 +37,27 @@ struct Case {
     std::vector<std::string> exclude;
 };
 
-DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions o, bool perturb = true) {
-    const char* trainS[] = {"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"};
-    const char* holdS[] = {"upshift_2_3", "downshift_2_1"};
-    std::vector<const char*> names(std::begin(trainS), std::end(trainS));
-    names.insert(names.end(), std::begin(holdS), std::end(holdS));
+/** The harness's manoeuvres: three train, two are held out. */
+struct Design {
+    std::vector<std::string> train{"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"};
+    std::vector<std::string> hold{"upshift_2_3", "downshift_2_1"};
+};
+
+/** Comma-separated list (empty string: none). */
+std::vector<std::string> splitList(const std::string& t) {
+    std::vector<std::string> v;
+    for (std::size_t a = 0; a < t.size();) {
+        const std::size_t b = std::min(t.find(',', a), t.size());
+        if (b > a) v.push_back(t.substr(a, b - a));
+        a = b + 1;
+    }
+    return v;
+}
+
+DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions o, bool perturb = true,
+                             const Design& d = {}) {
+    std::vector<std::string> names = d.train;
+    names.insert(names.end(), d.hold.begin(), d.hold.end());
     std::vector<DiagnosisFile> files(names.size(), DiagnosisFile{"", MeasuredData("", {}, {}), Scenario{}});
     parallelFor(int(names.size()), 0, [&](int k) {
         const Scenario sc = library(names[std::size_t(k)]);
@@ -50,9 +66,10 @@ DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions
         if (perturb) so.perturbSeed = seed;
         so.noiseSeed = 100 * seed + std::uint64_t(k) + 1;
         SynthResult r = synthesize(paramsOf(sc), sc, so);
-        files[std::size_t(k)] = DiagnosisFile{std::string(names[std::size_t(k)]) + ".csv", std::move(r.data), sc};
+        files[std::size_t(k)] = DiagnosisFile{names[std::size_t(k)] + ".csv", std::move(r.data), sc};
     });
-    std::vector<DiagnosisFile> train(files.begin(), files.begin() + 3), hold(files.begin() + 3, files.end());
+    const long nT = long(d.train.size());
+    std::vector<DiagnosisFile> train(files.begin(), files.begin() + nT), hold(files.begin() + nT, files.end());
     o.exclude = c.exclude;
     return diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
 }
@@ -121,6 +138,63 @@ TEST(DiagnosisStudy, CalibratedBlindCases) {
     std::printf("%s", md.c_str());
 }
 
+namespace {
+/** The harness's cases: every catalogue effect at its typical size and twice
+it (clamped to the range), four null vehicles, two excluded causes. */
+std::vector<Case> harnessCases() {
+    std::vector<Case> cases;
+    for (const EffectInfo& e : effectCatalogue()) {
+        const EffectParam& p = e.params.front();
+        for (double m : {1.0, 2.0}) {
+            const double v = std::clamp(p.off + m * (p.typical - p.off), p.min, p.max);
+            cases.push_back({e.name, {fmt::format("{}:{}={:.6g}", e.name, p.name, v)}, v, {}});
+        }
+    }
+    for (int k = 0; k < 4; ++k) cases.push_back({"none", {}, NAN, {}});
+    cases.push_back({"excluded:clutch_mu_slip", {"clutch_mu_slip:slope=0.003"}, 0.003, {"clutch_mu_slip"}});
+    cases.push_back({"excluded:oil_air", {"oil_air:fraction=0.02"}, 0.02, {"oil_air"}});
+    return cases;
+}
+
+/** AMT_HARNESS_CASES=0,5,21: the indices to run (empty: all). */
+std::set<std::size_t> selectedCases() {
+    std::set<std::size_t> only;
+    if (const char* sel = std::getenv("AMT_HARNESS_CASES"))
+        for (const std::string& t : splitList(sel)) only.insert(std::size_t(std::stoul(t)));
+    return only;
+}
+
+/** AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD=name,name: library manoeuvres instead of the default design. */
+Design designFromEnv() {
+    Design d;
+    if (const char* t = std::getenv("AMT_HARNESS_TRAIN")) d.train = splitList(t);
+    if (const char* h = std::getenv("AMT_HARNESS_HOLD")) d.hold = splitList(h);
+    return d;
+}
+
+/** The report's event flags, short: "upshift_1_2_high synchro_end missing; …" ("-": none). */
+std::string flagsOf(const nlohmann::json& report) {
+    std::string s;
+    for (const auto& f : report["where"]["event_flags"]) {
+        std::string file = f["file"];
+        if (file.size() > 4 && file.compare(file.size() - 4, 4, ".csv") == 0) file.resize(file.size() - 4);
+        const std::string kind = f["kind"] == "beyond_tolerance" ? fmt::format("{:+.0f} ms", 1e3 * (f["measured_s"].get<double>() - f["nominal_s"].get<double>()))
+                                                                 : f["kind"].get<std::string>();
+        s += fmt::format("{}{} {} {}", s.empty() ? "" : "; ", file, f["event"].get<std::string>(), kind);
+    }
+    return s.empty() ? "-" : s;
+}
+
+std::string describe(const Design& d) {
+    auto join = [](const std::vector<std::string>& v) {
+        std::string s;
+        for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
+        return s;
+    };
+    return fmt::format("training {}; held out {}", join(d.train), join(d.hold));
+}
+}  // namespace
+
 /** The blind harness. Every case is a ±5 % vehicle (its own perturbation
 seed) with the truth effect, recording the five manoeuvres with noise; the
 diagnoser sees every effect (the excluded cases: all but the cause) and is
@@ -137,27 +211,9 @@ diagnoser still assumes the ±5 % tolerance): it tells the method's own
 limits from those the tolerance sets. Writes AMT_BINARY_DIR/study_diagnosis.md
 (…_exact.md without perturbation) after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
-    std::vector<Case> cases;
-    for (const EffectInfo& e : effectCatalogue()) {
-        const EffectParam& p = e.params.front();
-        for (double m : {1.0, 2.0}) {
-            const double v = std::clamp(p.off + m * (p.typical - p.off), p.min, p.max);
-            cases.push_back({e.name, {fmt::format("{}:{}={:.6g}", e.name, p.name, v)}, v, {}});
-        }
-    }
-    for (int k = 0; k < 4; ++k) cases.push_back({"none", {}, NAN, {}});
-    cases.push_back({"excluded:clutch_mu_slip", {"clutch_mu_slip:slope=0.003"}, 0.003, {"clutch_mu_slip"}});
-    cases.push_back({"excluded:oil_air", {"oil_air:fraction=0.02"}, 0.02, {"oil_air"}});
-
-    std::set<std::size_t> only;
-    if (const char* sel = std::getenv("AMT_HARNESS_CASES")) {
-        std::string t(sel);
-        for (std::size_t a = 0; a < t.size();) {
-            const std::size_t b = std::min(t.find(',', a), t.size());
-            if (b > a) only.insert(std::size_t(std::stoul(t.substr(a, b - a))));
-            a = b + 1;
-        }
-    }
+    const std::vector<Case> cases = harnessCases();
+    const std::set<std::size_t> only = selectedCases();
+    const Design design = designFromEnv();
     const char* perturbEnv = std::getenv("AMT_HARNESS_PERTURB");
     const bool perturb = !perturbEnv || std::string(perturbEnv) != "0";
     const std::string suffix = perturb ? "" : "_exact";
@@ -165,8 +221,8 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const DiagnosisOptions defaults;
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | verdict | confidence | true effect's rank | fitted | size error "
-        "| held-out gap nominal / fitted / truth | shrink | excess shrink | wall s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| held-out gap nominal / fitted / truth | shrink | excess shrink | event flags | wall s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::string rows;
     // Top-1: the truth heads the ranking (fitted candidates by held-out shrink).
     int effectCases = 0, top1 = 0, observable = 0, top1Obs = 0, named = 0, namedObs = 0, nulls = 0, falseAlarms = 0,
@@ -183,7 +239,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.cache = cache;
         o.evaluate = c.effects;
         const auto t0 = std::chrono::steady_clock::now();
-        const DiagnosisResult r = runDiagnosis(c, std::uint64_t(i + 1), o, perturb);
+        const DiagnosisResult r = runDiagnosis(c, std::uint64_t(i + 1), o, perturb, design);
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         writeFileAtomically(fmt::format("{}/study_harness_case{}{}.json", AMT_BINARY_DIR, i, suffix), r.report.dump(1));
         const auto& v = r.report["verdict"];
@@ -253,18 +309,18 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         auto gp = [](double x) { return std::isfinite(x) ? fmt::format("{:.0f} %", 100 * x) : std::string("-"); };
         auto g3 = [](double x) { return std::isfinite(x) ? fmt::format("{:.3g}", x) : std::string("-"); };
         const std::string row = fmt::format(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} / {} | {} | {} | {:.0f} |\n", i, c.label,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} / {} | {} | {} | {} | {:.0f} |\n", i, c.label,
             g(c.truthValue),
             c.effects.empty() ? std::string("-")
                               : fmt::format("{} ({:.0f} % / {:.0f} %)", obs ? "yes" : "no", 100 * truthTrainExcess,
                                             100 * truthExcess),
             verdict, v.value("confidence", std::string("-")), rank ? std::to_string(rank) : std::string("-"), g(fitted),
             std::isfinite(sizeErr) ? fmt::format("{:+.0f} %", 100 * sizeErr) : std::string("-"), g3(gapBefore),
-            g3(gapAfter), g3(gapTruth), gp(shrink), gp(excess), secs);
+            g3(gapAfter), g3(gapTruth), gp(shrink), gp(excess), flagsOf(r.report), secs);
         rows += row;
         std::fprintf(stderr, "%s", row.c_str());  // progress: the study runs for over an hour
         auto pc = [](int a, int b) { return b ? fmt::format("{:.0f} %", 100.0 * a / b) : std::string("-"); };
-        summary = fmt::format(
+        summary = "\n" + describe(design) + ".\n" + fmt::format(
             "\nEffect cases {}: top-1 (truth heads the ranking) {} ({}), mean |size error| there {:.0f} %; verdict names "
             "the truth {} ({}). Observable (the truth given as a hypothesis passes the verdict's tests) {}: top-1 {} ({}), "
             "mean held-out excess shrink of the fitted truth {:.0f} %, verdict names it {} ({}). Null vehicles {}: false "
@@ -281,6 +337,55 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     if (top1Obs) EXPECT_GE(excessObs / top1Obs, 0.7);
     if (nulls) EXPECT_LE(double(falseAlarms) / nulls, 0.05);
     EXPECT_EQ(exclOk, excl);
+}
+
+/** Design of experiments for the harness: which manoeuvre sets make the
+effects observable on these vehicles. The effect cases of the harness (same
+vehicles and noise seeds), each diagnosed with every candidate excluded and
+the truth given as a hypothesis (no fits, ~10 replays a case once the
+tolerance draws are cached): the count whose truth passes the verdict's tests
+bounds what any diagnoser can name from that design. Env as the harness
+(AMT_HARNESS_TRAIN, AMT_HARNESS_HOLD, AMT_HARNESS_CASES, AMT_HARNESS_PERTURB).
+Run with --gtest_also_run_disabled_tests --gtest_filter='*Observability*'. */
+TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
+    const std::vector<Case> cases = harnessCases();
+    const std::set<std::size_t> only = selectedCases();
+    const Design design = designFromEnv();
+    const char* perturbEnv = std::getenv("AMT_HARNESS_PERTURB");
+    const bool perturb = !perturbEnv || std::string(perturbEnv) != "0";
+    const auto cache = std::make_shared<ReplayCache>();
+    std::string md = describe(design) + "\n\n| # | truth | value | held-out gap nominal / truth | training gap nominal / truth "
+                     "| excess shrink training / held-out | observable | event flags |\n|---|---|---|---|---|---|---|---|\n";
+    int n = 0, obs = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const Case& c = cases[i];
+        if ((!only.empty() && !only.count(i)) || c.effects.empty() || !c.exclude.empty()) continue;
+        DiagnosisOptions o;
+        o.cache = cache;
+        o.evaluate = c.effects;
+        for (const EffectInfo& e : effectCatalogue()) o.exclude.push_back(e.name);
+        Case blind = c;
+        blind.exclude = o.exclude;
+        const DiagnosisResult r = runDiagnosis(blind, std::uint64_t(i + 1), o, perturb, design);
+        const auto& ev = r.report["evaluated"][0];
+        if (!ev.contains("excess_shrink")) {
+            md += fmt::format("| {} | {} | {:.4g} | error: {} | | | | |\n", i, c.label, c.truthValue, ev.value("error", "?"));
+            continue;
+        }
+        const bool ok = ev["passes_verdict_tests"];
+        ++n;
+        obs += ok;
+        const std::string row = fmt::format(
+            "| {} | {} | {:.4g} | {:.3g} / {:.3g} | {:.3g} / {:.3g} | {:.0f} % / {:.0f} % | {} | {} |\n", i, c.label,
+            c.truthValue, ev["holdout_gap_before"].get<double>(), ev["holdout_gap_after"].get<double>(),
+            ev["training_gap_before"].get<double>(), ev["training_gap"].get<double>(),
+            100 * ev["training_excess_shrink"].get<double>(), 100 * ev["excess_shrink"].get<double>(), ok ? "yes" : "no",
+            flagsOf(r.report));
+        md += row;
+        std::fprintf(stderr, "%s", row.c_str());
+    }
+    md += fmt::format("\nObservable {} of {}.\n", obs, n);
+    std::printf("%s", md.c_str());
 }
 
 // One-off sensitivity scan behind the diagnosis' nuisance list (docs/diagnosis.md):

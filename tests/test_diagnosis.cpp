@@ -143,6 +143,45 @@ TEST(Diagnosis, VerdictAsksTheFitToExplainItsOwnTrainingFilesToo) {
     EXPECT_TRUE(passesVerdictTests(f, o));
 }
 
+TEST(Diagnosis, ShiftEventsBeyondTheToleranceDrawsAreFlagged) {
+    // Four draws moved the synchro end by ±2 ms RMS and the lock by 10 ms;
+    // samples 1 ms apart, so the band is 3·σ + 2 ms.
+    const std::map<std::string, double> nominal{{"gear_out", 0.100}, {"synchro_end", 0.210}, {"clutch_lock", 0.410}};
+    const std::map<std::string, std::vector<double>> draws{{"gear_out", {0.001, -0.001, 0.001, -0.001}},
+                                                           {"synchro_end", {0.002, -0.002, 0.002, -0.002}},
+                                                           {"clutch_lock", {0.010, -0.010, 0.010, -0.010}}};
+    auto kindOf = [](const std::vector<EventCheck>& v, const std::string& e) {
+        for (const EventCheck& c : v)
+            if (c.event == e) return c.kind;
+        return std::string("(absent)");
+    };
+    // Within: synchro end 7.9 ms late (band 8 ms), lock 31 ms early (band 32 ms).
+    std::vector<EventCheck> v = checkEvents({{"gear_out", 0.1049}, {"synchro_end", 0.2179}, {"clutch_lock", 0.379}},
+                                            nominal, draws, 1e-3);
+    ASSERT_EQ(v.size(), 3u);
+    for (const EventCheck& c : v) EXPECT_EQ(c.kind, "") << c.event;
+    EXPECT_NEAR(v[0].tolerance, 0.010, 1e-12);  // map order: clutch_lock, gear_out, synchro_end
+    EXPECT_EQ(v[0].event, "clutch_lock");
+    // Beyond: synchro end 8.5 ms late; the lock 100 ms early.
+    v = checkEvents({{"gear_out", 0.100}, {"synchro_end", 0.2185}, {"clutch_lock", 0.310}}, nominal, draws, 1e-3);
+    EXPECT_EQ(kindOf(v, "synchro_end"), "beyond_tolerance");
+    EXPECT_EQ(kindOf(v, "clutch_lock"), "beyond_tolerance");
+    EXPECT_EQ(kindOf(v, "gear_out"), "");
+    // A synchro that never ends is a failed shift, unless a draw lost it too;
+    // an event only the record has is extra.
+    v = checkEvents({{"gear_out", 0.100}, {"clutch_lock", 0.410}, {"synchro_start", 0.16}}, nominal, draws, 1e-3);
+    EXPECT_EQ(kindOf(v, "synchro_end"), "missing");
+    EXPECT_EQ(kindOf(v, "synchro_start"), "extra");
+    auto lost = draws;
+    lost["synchro_end"][3] = NAN;
+    v = checkEvents({{"gear_out", 0.100}, {"clutch_lock", 0.410}}, nominal, lost, 1e-3);
+    EXPECT_EQ(kindOf(v, "synchro_end"), "");
+    EXPECT_EQ(v[2].drawsMissing, 1);
+    // Without tolerance draws only the sampling band is left.
+    v = checkEvents({{"gear_out", 0.1025}}, {{"gear_out", 0.100}}, {}, 1e-3);
+    EXPECT_EQ(v[0].kind, "beyond_tolerance");
+}
+
 TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     // Truth: the nominal model with its parameters drawn within ±5 % and no
     // effect. The gap, measured against noise and parameter tolerance, is "none".
@@ -155,6 +194,7 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     std::printf("null: held-out gap %.3g, verdict %s\n", r.report["how_far"]["holdout_gap_before"].get<double>(),
                 r.report["verdict"].dump().c_str());
     EXPECT_EQ(r.report["verdict"]["effect"], "none");
+    EXPECT_TRUE(r.report["where"]["event_flags"].empty()) << r.report["where"]["event_flags"].dump();
     // The same commanded manoeuvres on another vehicle: the replays that do
     // not depend on the measurements (nominal 2, tolerance draws 2 × 2,
     // screening 2 candidates × 1 training file) come from the cache, the fit
@@ -181,6 +221,29 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
                 u.report["verdict"].value("confidence", "").c_str());
     const std::string verdict = u.report["verdict"]["effect"];
     EXPECT_TRUE(verdict == "unexplained" || u.report["verdict"].value("confidence", "") == "low") << verdict;
+}
+
+TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
+    // Three files with the same commanded manoeuvre and sample times (one
+    // record under three names) share every replay key; the nominal replays
+    // run in parallel, so two threads ask for the same key at once. Each key
+    // must be replayed once and every other request served as a hit: keys
+    // nominal 1 and screening 1 (engine_delay at its typical size on the two
+    // training files); requests 3 + 2. Before, both threads replayed and
+    // neither counted a hit.
+    const DiagnosisFile a = synthFile("upshift_1_2", {}, {}, 41);
+    DiagnosisFile b = a, c = a;
+    b.path = "b.csv";
+    c.path = "c.csv";
+    DiagnosisOptions o = only({"engine_delay"});
+    o.toleranceSamples = 0;
+    o.refine = 0;  // no fits (never cached)
+    o.cache = std::make_shared<ReplayCache>();
+    const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), {a, b}, {c}, o);
+    EXPECT_EQ(o.cache->getMisses(), 2);
+    EXPECT_EQ(o.cache->getHits(), 3);
+    EXPECT_EQ(o.cache->size(), 2u);
+    EXPECT_EQ(r.report["verdict"]["effect"], "none");  // the nominal model made the record
 }
 
 TEST(Diagnosis, NuisanceCalibrationRecoversTheEffectSizeUnderAPerturbedParameter) {
