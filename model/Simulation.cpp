@@ -98,32 +98,55 @@ RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bo
         sample(s);
     };
     if (sampleStart) emit();
+    RunStats done;  // statistics of the integrator runs before a restart
+    auto bank = [&]() {
+        done.steps += integ->getNumStepsTaken();
+        done.attempts += integ->getNumStepsAttempted();
+        done.realizations += integ->getNumRealizations();
+        done.projections += integ->getNumProjections();
+        done.errorTestFailures += integ->getNumErrorTestFailures();
+        done.convergenceFailures += integ->getNumConvergenceTestFailures();
+        done.newtonIterations += integ->getNumIterations();
+    };
+    double lastRestart = -HUGE_VAL;
     for (const double tOut : times) {
-        try {
-            while (ts.getTime() < tOut) {
-                const Integrator::SuccessfulStepStatus st = ts.stepTo(tOut);
-                if (st == Integrator::EndOfSimulation) break;
+        for (;;) {
+            try {
+                while (ts.getTime() < tOut) {
+                    const Integrator::SuccessfulStepStatus st = ts.stepTo(tOut);
+                    if (st == Integrator::EndOfSimulation) break;
+                }
+                break;
+            } catch (const SimulationError&) {
+                throw;
+            } catch (const ImpossibleState& e) {  // names its variable itself
+                throw SimulationError(e.getTime(), describe_ ? describe_(integ->getState()) : "?", e.what());
+            } catch (const std::exception& e) {
+                // A BDF step that fails at the minimum step size (CPodes'
+                // error test, usually on the order and step history it
+                // carried into a kink of the right-hand side) is retried once
+                // from the last accepted state with the history cleared: the
+                // integrator restarts at order 1 with its initial step. A
+                // second failure without progress is reported.
+                const State last = integ->getState();
+                if (done.restarts >= kMaxRestarts || !(last.getTime() > lastRestart)) fail(last, e.what());
+                lastRestart = last.getTime();
+                bank();
+                ++done.restarts;
+                try {
+                    ts.initialize(last);
+                } catch (const std::exception& e2) {
+                    fail(last, std::string(e.what()) + "; restart failed: " + e2.what());
+                }
             }
-        } catch (const SimulationError&) {
-            throw;
-        } catch (const ImpossibleState& e) {  // names its variable itself
-            throw SimulationError(e.getTime(), describe_ ? describe_(integ->getState()) : "?", e.what());
-        } catch (const std::exception& e) {
-            fail(integ->getState(), e.what());
         }
         if (ts.getTime() < tOut - 1e-12) fail(integ->getState(), "integration ended early");
         emit();
         if (progress_) progress_(ts.getTime(), tEnd);
     }
     state = ts.getState();
-    RunStats r;
-    r.steps = integ->getNumStepsTaken();
-    r.attempts = integ->getNumStepsAttempted();
-    r.realizations = integ->getNumRealizations();
-    r.projections = integ->getNumProjections();
-    r.errorTestFailures = integ->getNumErrorTestFailures();
-    r.convergenceFailures = integ->getNumConvergenceTestFailures();
-    r.newtonIterations = integ->getNumIterations();
+    bank();
+    RunStats r = done;
     r.simulatedSeconds = ts.getTime() - t0;
     r.wallSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -33,6 +33,7 @@ struct RunStats {
     Jacobian costs one right-hand side per state and is included in `realizations`. */
     long newtonIterations = 0;
     long eventsHandled = 0;  ///< triggered + scheduled events handled by Simbody
+    int restarts = 0;        ///< integrator restarts after a failed step (Simulation::kMaxRestarts at most)
     double wallSeconds = 0;
     double simulatedSeconds = 0;
     double realTimeFactor() const { return wallSeconds > 0 ? simulatedSeconds / wallSeconds : 0; }
@@ -45,6 +46,8 @@ class Simulation {
 public:
     using Sampler = std::function<void(const SimTK::State&)>;
     using Progress = std::function<void(double t, double tEnd)>;
+    /// Restarts of the integrator from the last accepted state after a failed step, per run.
+    static constexpr int kMaxRestarts = 2;
     /** Describes the discrete mode of a state for failure messages. */
     using ModeDescriber = std::function<std::string(const SimTK::State&)>;
 

@@ -185,13 +185,23 @@ std::string flagsOf(const nlohmann::json& report) {
     return s.empty() ? "-" : s;
 }
 
+/** Case i's vehicle (perturbation seed; its noise seeds follow from it):
+i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
+vehicles, on which a design chosen with the default set is checked blind. */
+std::uint64_t vehicleSeed(std::size_t i) {
+    const char* b = std::getenv("AMT_HARNESS_SEED_BASE");
+    return std::uint64_t(i + 1) + (b ? std::stoull(b) : 0ull);
+}
+
 std::string describe(const Design& d) {
     auto join = [](const std::vector<std::string>& v) {
         std::string s;
         for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
         return s;
     };
-    return fmt::format("training {}; held out {}", join(d.train), join(d.hold));
+    const char* b = std::getenv("AMT_HARNESS_SEED_BASE");
+    return fmt::format("training {}; held out {}; vehicle seeds case + 1{}", join(d.train), join(d.hold),
+                       b ? std::string(" + ") + b : std::string());
 }
 }  // namespace
 
@@ -208,8 +218,10 @@ evidence and the case is counted apart; (2) scoring.
 Env: AMT_HARNESS_CASES=0,5,21 runs a subset (indices as in the table);
 AMT_HARNESS_PERTURB=0 records every case on the exact nominal vehicle (the
 diagnoser still assumes the ±5 % tolerance): it tells the method's own
-limits from those the tolerance sets. Writes AMT_BINARY_DIR/study_diagnosis.md
-(…_exact.md without perturbation) after every case. */
+limits from those the tolerance sets; AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD
+replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed).
+Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation)
+after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
     const std::set<std::size_t> only = selectedCases();
@@ -218,7 +230,6 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const bool perturb = !perturbEnv || std::string(perturbEnv) != "0";
     const std::string suffix = perturb ? "" : "_exact";
     const auto cache = std::make_shared<ReplayCache>();
-    const DiagnosisOptions defaults;
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | verdict | confidence | true effect's rank | fitted | size error "
         "| held-out gap nominal / fitted / truth | shrink | excess shrink | event flags | wall s |\n"
@@ -239,7 +250,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.cache = cache;
         o.evaluate = c.effects;
         const auto t0 = std::chrono::steady_clock::now();
-        const DiagnosisResult r = runDiagnosis(c, std::uint64_t(i + 1), o, perturb, design);
+        const DiagnosisResult r = runDiagnosis(c, vehicleSeed(i), o, perturb, design);
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         writeFileAtomically(fmt::format("{}/study_harness_case{}{}.json", AMT_BINARY_DIR, i, suffix), r.report.dump(1));
         const auto& v = r.report["verdict"];
@@ -366,7 +377,16 @@ TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
         for (const EffectInfo& e : effectCatalogue()) o.exclude.push_back(e.name);
         Case blind = c;
         blind.exclude = o.exclude;
-        const DiagnosisResult r = runDiagnosis(blind, std::uint64_t(i + 1), o, perturb, design);
+        DiagnosisResult r;
+        try {
+            r = runDiagnosis(blind, vehicleSeed(i), o, perturb, design);
+        } catch (const std::exception& e) {  // e.g. this vehicle cannot run one of the manoeuvres
+            const std::string row = fmt::format("| {} | {} | {:.4g} | failed: {} | | | | |\n", i, c.label, c.truthValue,
+                                                std::string(e.what()).substr(0, 200));
+            md += row;
+            std::fprintf(stderr, "%s", row.c_str());
+            continue;
+        }
         const auto& ev = r.report["evaluated"][0];
         if (!ev.contains("excess_shrink")) {
             md += fmt::format("| {} | {} | {:.4g} | error: {} | | | | |\n", i, c.label, c.truthValue, ev.value("error", "?"));

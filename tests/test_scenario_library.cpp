@@ -8,6 +8,7 @@
 #include "model/Scenario.h"
 #include "model/ScenarioChecks.h"
 #include "model/ScenarioRun.h"
+#include "model/Synth.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -172,4 +173,29 @@ TEST(ScenarioLibraryContents, TipIn2ShuffleIsTheSecondGearTorsionalMode) {
     EXPECT_NEAR(out.damping, zeta, 0.02 * zeta);
     // The linear driveline answers the 200 N·m tip-in and tip-out alike.
     EXPECT_NEAR(in.amplitude, out.amplitude, 0.01 * in.amplitude);
+}
+
+/** A vehicle of the diagnosis harness (±5 % draw, seed 17) with a 30 % weaker
+synchroniser, sampled like the rig (every 5 ms): the rev-matched downshift
+closes its clutch at 0.1 rad/s of slip, and there CPodes' BDF failed its
+error test down to the minimum step at 0.2924 s. The run goes on after one
+restart of the integrator from the last accepted state (Simulation) and
+completes the shift. */
+TEST(ScenarioLibraryContents, RevMatchedDownshiftOnADrawnVehicleRunsThroughTheSolverRestart) {
+    Outcome x{Scenario::loadFile((kDir / "downshift_2_1_low.yaml").string()), Parameters::defaults(), {}};
+    x.sc.applyParameterOverrides(x.p);
+    perturbParameters(x.p, 17);
+    x.p.set("effects.sync_mu_factor=0.7");
+    x.p.validate();
+    std::vector<double> times;
+    for (int k = 0; k <= 120; ++k) times.push_back(0.005 * k);
+    x.r = runScenario(x.p, x.sc, {}, times);
+    const auto& st = x.r.summary["stats"];
+    std::printf("  steps %ld, integrator restarts %d\n", st["steps"].get<long>(), st["integrator_restarts"].get<int>());
+    EXPECT_LE(st["integrator_restarts"].get<int>(), Simulation::kMaxRestarts);
+    EXPECT_EQ(x.r.summary["final"]["gear_state"], "Engaged1");
+    EXPECT_EQ(x.r.summary["final"]["clutch_state"], "locked");
+    const std::vector<double>& we = x.r.trace.getColumn("omega_e");
+    const std::vector<double>& ww = x.r.trace.getColumn("omega_w");
+    EXPECT_LT(std::abs(we.back() - x.p.gearbox.r1 * ww.back()), 1.0);  // rad/s: synchronous with first gear
 }
