@@ -185,6 +185,12 @@ std::string flagsOf(const nlohmann::json& report) {
     return s.empty() ? "-" : s;
 }
 
+/** AMT_HARNESS_PERTURB=0: exact nominal vehicles (default: each case's ±5 % draw). */
+bool perturbFromEnv() {
+    const char* e = std::getenv("AMT_HARNESS_PERTURB");
+    return !e || std::string(e) != "0";
+}
+
 /** Case i's vehicle (perturbation seed; its noise seeds follow from it):
 i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
 vehicles, on which a design chosen with the default set is checked blind. */
@@ -226,8 +232,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
     const std::set<std::size_t> only = selectedCases();
     const Design design = designFromEnv();
-    const char* perturbEnv = std::getenv("AMT_HARNESS_PERTURB");
-    const bool perturb = !perturbEnv || std::string(perturbEnv) != "0";
+    const bool perturb = perturbFromEnv();
     const std::string suffix = perturb ? "" : "_exact";
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
@@ -362,8 +367,7 @@ TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
     const std::vector<Case> cases = harnessCases();
     const std::set<std::size_t> only = selectedCases();
     const Design design = designFromEnv();
-    const char* perturbEnv = std::getenv("AMT_HARNESS_PERTURB");
-    const bool perturb = !perturbEnv || std::string(perturbEnv) != "0";
+    const bool perturb = perturbFromEnv();
     const auto cache = std::make_shared<ReplayCache>();
     std::string md = describe(design) + "\n\n| # | truth | value | held-out gap nominal / truth | training gap nominal / truth "
                      "| excess shrink training / held-out | observable | event flags |\n|---|---|---|---|---|---|---|---|\n";
