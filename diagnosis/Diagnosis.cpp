@@ -709,8 +709,9 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 msg = fmt::format("{}: {} (nominal {:.3f} s) not seen in the measured record: a failed or unfinished shift",
                                   f.file->path, e.event, e.nominal);
             else if (e.kind == "extra")
-                msg = fmt::format("{}: {} at {:.3f} s in the measured record, none in the nominal replay", f.file->path,
-                                  e.event, e.measured);
+                msg = fmt::format("{}: {} at {:.3f} s in the measured record, none in the nominal replay of {} "
+                                  "(is that the file's manoeuvre? FILE.csv@SCENARIO.yaml names it)",
+                                  f.file->path, e.event, e.measured, f.file->base.name);
             else
                 msg = fmt::format("{}: {} {:+.1f} ms from nominal, beyond the tolerance draws' ±{:.1f} ms: a re-timed shift",
                                   f.file->path, e.event, 1e3 * (e.measured - e.nominal), 1e3 * e.tolerance);
