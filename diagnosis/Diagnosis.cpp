@@ -53,8 +53,10 @@ struct Prepared {
     MeasuredData nominal{"", {}, {}};   // nominal record
     TraceTable nominalTrace;
     std::vector<std::vector<double>> sigmaTol;  // [output][phase]
-    std::map<std::string, double> nominalEvents;               // [s], of the nominal record
+    const char* role = "train";         // "train" | "holdout"
+    std::map<std::string, double> measuredEvents, nominalEvents;  // [s], of the file and of the nominal record
     std::map<std::string, std::vector<double>> drawEventOffsets;  // per event: each draw's offset [s], NaN: lost
+    std::vector<EventCheck> eventChecks;                          // measured against nominal (checkEvents)
     std::vector<double> meas(const std::string& c) const { return file->data.channel(c).values; }
 };
 
@@ -492,6 +494,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     for (std::size_t k = 0; k < all.size(); ++k) {
         Prepared& f = prep[k];
         f.file = all[k];
+        f.role = k < train.size() ? "train" : "holdout";
         f.params = p;
         f.file->base.applyParameterOverrides(f.params);
         f.params.validate();
@@ -517,6 +520,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             f.phases = ShiftPhases::fromTrace(f.nominalTrace);
             f.phaseOf = f.phases.indexOf(f.file->data.time());
             f.nominalEvents = eventsOfRecord(f.nominal, f.params.actuator);
+            f.measuredEvents = eventsOfRecord(f.file->data, f.params.actuator);
         } catch (const std::exception& e) {
             errors[std::size_t(k)] = e.what();
         }
@@ -566,27 +570,30 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                     }
             }
         });
-        for (std::size_t k = 0; k < prep.size(); ++k)
-            for (std::size_t c = 0; c < prep[k].outputs.size(); ++c)
-                for (std::size_t ph = 0; ph < prep[k].sigmaTol[c].size(); ++ph) {
-                    double sum = 0;
-                    long n = 0;
-                    for (int s = 0; s < o.toleranceSamples; ++s) {
-                        const std::size_t job = k * std::size_t(S) + std::size_t(s);
-                        if (accD[job].empty()) continue;  // a failed draw
-                        sum += accD[job][c][ph];
-                        n += cntD[job][c][ph];
+        for (std::size_t k = 0; k < prep.size(); ++k) {
+            Prepared& f = prep[k];
+            std::vector<std::vector<double>> sum(f.sigmaTol.size(), std::vector<double>(f.phases.phases().size(), 0.0));
+            std::vector<std::vector<long>> n(f.sigmaTol.size(), std::vector<long>(f.phases.phases().size(), 0));
+            for (int s = 0; s < o.toleranceSamples; ++s) {
+                const std::size_t job = k * std::size_t(S) + std::size_t(s);
+                if (accD[job].empty()) continue;  // a failed draw
+                for (std::size_t c = 0; c < sum.size(); ++c)
+                    for (std::size_t ph = 0; ph < sum[c].size(); ++ph) {
+                        sum[c][ph] += accD[job][c][ph];
+                        n[c][ph] += cntD[job][c][ph];
                     }
-                    if (n) prep[k].sigmaTol[c][ph] = std::sqrt(sum / double(n));
-                }
-        for (std::size_t k = 0; k < prep.size(); ++k)
-            for (const auto& [name, tn] : prep[k].nominalEvents)
-                for (int s = 0; s < o.toleranceSamples; ++s) {
-                    const std::size_t job = k * std::size_t(S) + std::size_t(s);
-                    if (accD[job].empty()) continue;  // a failed draw
+                for (const auto& [name, tn] : f.nominalEvents) {
                     const auto it = evD[job].find(name);
-                    prep[k].drawEventOffsets[name].push_back(it == evD[job].end() ? NAN : it->second - tn);
+                    f.drawEventOffsets[name].push_back(it == evD[job].end() ? NAN : it->second - tn);
                 }
+            }
+            for (std::size_t c = 0; c < sum.size(); ++c)
+                for (std::size_t ph = 0; ph < sum[c].size(); ++ph)
+                    if (n[c][ph]) f.sigmaTol[c][ph] = std::sqrt(sum[c][ph] / double(n[c][ph]));
+            const std::vector<double>& t = f.file->data.time();
+            const double dt = t.size() > 1 ? (t.back() - t.front()) / double(t.size() - 1) : 0.0;
+            f.eventChecks = checkEvents(f.measuredEvents, f.nominalEvents, f.drawEventOffsets, dt);
+        }
     }
 
     const std::vector<Prepared> trainP(prep.begin(), prep.begin() + long(train.size()));
@@ -605,11 +612,9 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     for (const Prepared& f : trainP) {
         const Eigen::VectorXd z = residuals(f, f.nominal);
         trainZ.push_back(z);
-        const auto evM = eventsOfRecord(f.file->data, f.params.actuator);
-        const auto& evS = f.nominalEvents;
-        const Eigen::VectorXd za = alignedResiduals(f, f.nominal, evM, evS);
+        const Eigen::VectorXd za = alignedResiduals(f, f.nominal, f.measuredEvents, f.nominalEvents);
         Json ev = Json::object();
-        for (const EventCheck& e : checkEvents(evM, evS, f.drawEventOffsets, 0.0))
+        for (const EventCheck& e : f.eventChecks)
             if (!std::isnan(e.measured) && !std::isnan(e.nominal))
                 ev[e.event] = {{"measured_s", e.measured},
                                {"nominal_s", e.nominal},
@@ -698,10 +703,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     // to it any better than the tolerance is).
     Json eventFlags = Json::array();
     for (const Prepared& f : prep) {
-        const std::vector<double>& t = f.file->data.time();
-        const double dt = t.size() > 1 ? (t.back() - t.front()) / double(t.size() - 1) : 0.0;
-        for (const EventCheck& e : checkEvents(eventsOfRecord(f.file->data, f.params.actuator), f.nominalEvents,
-                                               f.drawEventOffsets, dt)) {
+        for (const EventCheck& e : f.eventChecks) {
             if (e.kind.empty()) continue;
             auto num = [](double x) { return std::isnan(x) ? Json(nullptr) : Json(x); };
             std::string msg;
@@ -716,7 +718,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 msg = fmt::format("{}: {} {:+.1f} ms from nominal, beyond the tolerance draws' ±{:.1f} ms: a re-timed shift",
                                   f.file->path, e.event, 1e3 * (e.measured - e.nominal), 1e3 * e.tolerance);
             eventFlags.push_back({{"file", f.file->path},
-                                  {"role", &f - prep.data() < std::ptrdiff_t(train.size()) ? "train" : "holdout"},
+                                  {"role", f.role},
                                   {"event", e.event},
                                   {"kind", e.kind},
                                   {"measured_s", num(e.measured)},
@@ -1427,7 +1429,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     Json files = Json::array();
     for (const Prepared& f : prep)
         files.push_back({{"file", f.file->path},
-                         {"role", &f < &prep[0] + long(train.size()) ? "train" : "holdout"},
+                         {"role", f.role},
                          {"scenario", f.file->base.name},
                          {"samples", f.file->data.numSamples()},
                          {"outputs", f.outputs},

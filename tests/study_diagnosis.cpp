@@ -194,10 +194,11 @@ bool perturbFromEnv() {
 /** Case i's vehicle (perturbation seed; its noise seeds follow from it):
 i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
 vehicles, on which a design chosen with the default set is checked blind. */
-std::uint64_t vehicleSeed(std::size_t i) {
+std::uint64_t seedBase() {
     const char* b = std::getenv("AMT_HARNESS_SEED_BASE");
-    return std::uint64_t(i + 1) + (b ? std::stoull(b) : 0ull);
+    return b ? std::stoull(b) : 0ull;
 }
+std::uint64_t vehicleSeed(std::size_t i) { return std::uint64_t(i + 1) + seedBase(); }
 
 std::string describe(const Design& d) {
     auto join = [](const std::vector<std::string>& v) {
@@ -205,9 +206,8 @@ std::string describe(const Design& d) {
         for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
         return s;
     };
-    const char* b = std::getenv("AMT_HARNESS_SEED_BASE");
     return fmt::format("training {}; held out {}; vehicle seeds case + 1{}", join(d.train), join(d.hold),
-                       b ? std::string(" + ") + b : std::string());
+                       seedBase() ? fmt::format(" + {}", seedBase()) : std::string());
 }
 }  // namespace
 
@@ -378,9 +378,8 @@ TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
         DiagnosisOptions o;
         o.cache = cache;
         o.evaluate = c.effects;
-        for (const EffectInfo& e : effectCatalogue()) o.exclude.push_back(e.name);
-        Case blind = c;
-        blind.exclude = o.exclude;
+        Case blind = c;  // runDiagnosis takes the exclusions from the case
+        for (const EffectInfo& e : effectCatalogue()) blind.exclude.push_back(e.name);
         DiagnosisResult r;
         try {
             r = runDiagnosis(blind, vehicleSeed(i), o, perturb, design);
