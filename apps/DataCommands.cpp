@@ -91,7 +91,7 @@ int DataCommands::runEffects() const {
                 nlohmann::json ps = nlohmann::json::array();
                 for (const EffectParam& q : e.params)
                     ps.push_back({{"name", q.name}, {"key", q.key}, {"unit", q.unit}, {"off", q.off},
-                                  {"min", q.min}, {"max", q.max}, {"typical", q.typical}});
+                                  {"min", q.min}, {"max", q.max}, {"typical", q.typical}, {"inverse", q.inverse}});
                 j.push_back({{"effect", e.name}, {"subsystem", e.subsystem}, {"doc", e.doc}, {"params", ps},
                              {"primary", e.primary}});
             }
@@ -101,8 +101,9 @@ int DataCommands::runEffects() const {
         for (const EffectInfo& e : effectCatalogue()) {
             std::cout << fmt::format("{} [{}]: {}\n", e.name, e.subsystem, e.doc);
             for (const EffectParam& q : e.params)
-                std::cout << fmt::format("  {:<10} {:<32} {:<10} off {:<6g} range [{:g}, {:g}]  typical {:g}\n", q.name,
-                                         q.key, q.unit, q.off, q.min, q.max, q.typical);
+                std::cout << fmt::format("  {:<10} {:<32} {:<10} off {:<6g} range [{:g}, {:g}]  typical {:g}{}\n", q.name,
+                                         q.key, q.unit, q.off, q.min, q.max, q.typical,
+                                         q.inverse ? " (the effect grows as it falls)" : "");
         }
         std::cout << "spec: NAME:param=value[,param=value] (a bare NAME: every parameter at its typical value)\n";
         return 0;

@@ -318,6 +318,9 @@ Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
 
 // ---- candidates -----------------------------------------------------------
 
+/// The screening's second size, times the typical effect (valueAtMagnitude).
+constexpr double kScreenMagnitude = 4.0;
+
 struct Candidate {
     const EffectInfo* effect = nullptr;
     std::vector<const EffectParam*> params;  // primary only
@@ -335,6 +338,14 @@ struct Candidate {
     double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
     Eigen::VectorXd dz;                       // screening: z(typical) − z(nominal), training, σ_tot units
+    struct Screen {                           // one screening size
+        std::vector<double> values;           // the primary parameters' values run
+        Eigen::VectorXd dz;                   // z(values) − z(nominal), training
+        double alpha = 0, cost = 0;           // linearised scale of (values − off), predicted ½Σz²
+        std::string error;
+    };
+    Screen screens[2];                        // typical, kScreenMagnitude × typical
+    std::vector<double> screenValues;         // the size whose prediction was kept
     // nuisance calibration (o.calibrate)
     double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
     bool calFitted = false, holdPass = false;
@@ -400,6 +411,21 @@ bool beyondToleranceBand(const std::vector<const EffectParam*>& ps, const std::v
         if (std::abs(values[k] - ps[k]->off) > ps[k]->toleranceBand) return true;
     return false;
 }
+
+}  // namespace
+
+std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps, const std::vector<double>& values) {
+    std::vector<std::string> out;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+        const EffectParam& e = *ps[k];
+        const double tol = 1e-3 * (e.max - e.min);
+        if ((values[k] - e.min < tol && e.min != e.off) || (e.max - values[k] < tol && e.max != e.off))
+            out.push_back(e.name);
+    }
+    return out;
+}
+
+namespace {
 
 /** BIC of k added parameters with the residuals' own scale (they hold model
 tolerance, not white noise only): Δχ²/s² > k·ln n, s² = max(1, χ²_nominal/n). */
@@ -744,23 +770,44 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     const Eigen::VectorXd z0 = concat(trainZ);
     const double cost0 = 0.5 * z0.squaredNorm();
     say(fmt::format("screening {} candidate effects on {} training files", cands.size(), trainP.size()));
-    parallelFor(int(cands.size()), threads, [&](int k) {
-        Candidate& c = cands[std::size_t(k)];
+    // Two sizes a candidate: its typical one and kScreenMagnitude times it
+    // (valueAtMagnitude), the better prediction kept. A linearisation at the
+    // typical size misjudges a nonlinear effect far from it (a 5000 N·m/rad
+    // tyre seen from 2e4 ranked fifth; 4 % entrained air from 1 %).
+    const std::vector<double> sizes{1.0, kScreenMagnitude};
+    parallelFor(int(cands.size() * sizes.size()), threads, [&](int job) {
+        Candidate& c = cands[std::size_t(job) / sizes.size()];
+        const double m = sizes[std::size_t(job) % sizes.size()];
         std::vector<double> x;
-        for (const EffectParam* ep : c.params) x.push_back(ep->typical);
+        for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, m));
+        Candidate::Screen& sc = c.screens[std::size_t(job) % sizes.size()];
+        sc.values = x;
         try {
             // Non-typical parameters (e.g. tyre damping) stay at their typical value.
             const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
-            const Eigen::VectorXd dz = z1 - z0;
-            c.dz = dz;
-            const double dd = dz.squaredNorm();
-            c.alpha = dd > 0 ? -z0.dot(dz) / dd : 0.0;
-            c.screenCost = std::min(0.5 * z1.squaredNorm(), cost0 - 0.5 * (dd > 0 ? z0.dot(dz) * z0.dot(dz) / dd : 0.0));
+            sc.dz = z1 - z0;
+            const double dd = sc.dz.squaredNorm();
+            sc.alpha = dd > 0 ? -z0.dot(sc.dz) / dd : 0.0;
+            sc.cost = std::min(0.5 * z1.squaredNorm(), cost0 - 0.5 * (dd > 0 ? z0.dot(sc.dz) * z0.dot(sc.dz) / dd : 0.0));
         } catch (const std::exception& e) {
-            c.error = e.what();
-            c.screenCost = std::numeric_limits<double>::infinity();
+            sc.error = e.what();
         }
     });
+    for (Candidate& c : cands) {
+        const Candidate::Screen& typ = c.screens[0];
+        c.error = typ.error;  // the typical size must run; a failing larger one is only not used
+        c.dz = typ.dz;        // ∂z/∂α at the typical size (nuisance calibration)
+        c.screenCost = std::numeric_limits<double>::infinity();
+        if (!c.error.empty()) continue;
+        for (const Candidate::Screen& sc : c.screens) {
+            if (!sc.error.empty() || sc.cost >= c.screenCost) continue;
+            c.screenCost = sc.cost;
+            c.screenValues = sc.values;
+            // The linearised optimum as a scale of (typical − off), the fit's start.
+            const EffectParam& ep = *c.params.front();
+            c.alpha = sc.alpha * (sc.values.front() - ep.off) / (ep.typical - ep.off);
+        }
+    }
     std::vector<std::size_t> order(cands.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cands[a].screenCost < cands[b].screenCost; });
@@ -1150,7 +1197,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         std::vector<FitParameter> fp;
         for (const EffectParam* ep : c.params) {
             const double span = ep->typical - ep->off;
-            const double x0 = std::clamp(ep->off + std::clamp(c.alpha, -2.0, 3.0) * span, ep->min, ep->max);
+            const double x0 = std::clamp(ep->off + std::clamp(c.alpha, -2.0, kScreenMagnitude + 1) * span, ep->min, ep->max);
             // Start strictly inside the bounds (the sine transform is flat at them).
             const double lo = ep->min, hi = ep->max, pad = 0.02 * (hi - lo);
             fp.push_back({ep->key, std::clamp(x0, lo + pad, hi - pad), lo, hi, std::abs(span)});
@@ -1256,6 +1303,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         Json j = {{"effect", c.effect->name}, {"subsystem", c.effect->subsystem},
                   {"screen_cost", std::isfinite(c.screenCost) ? Json(c.screenCost) : Json(nullptr)},
                   {"fitted", c.fitted}};
+        if (!c.screenValues.empty()) j["screen_value"] = c.screenValues.front();  // the screened size kept
         if (!c.error.empty()) j["error"] = c.error;
         if (c.fitted) {
             Json params = Json::object();
@@ -1336,14 +1384,16 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 break;
             }
         const double gain = 1 - best->trainCost / best->trainCostNominal;
+        const std::vector<std::string> atEdge = paramsAtRangeEdge(best->params, best->fit.value);
         verdict = {{"effect", verdictName},
                    {"params", params},
                    {"holdout_shrink", best->shrink},
                    {"holdout_excess_shrink", best->excessShrink},
                    {"training_gain", gain},
                    {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
-                   {"confidence", best->shrink - second >= 0.2 ? "high" : "low"},
-                   {"runner_up_shrink", second}};
+                   {"confidence", best->shrink - second >= 0.2 && atEdge.empty() ? "high" : "low"},
+                   {"runner_up_shrink", second},
+                   {"at_range_edge", atEdge}};
         if (cal) {
             verdict["holdout_shrink_vs_nominal"] = best->shrinkVsNominal;
             verdict["holdout_gap_nuisance_only"] = best->holdBefore;
@@ -1474,6 +1524,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         for (std::size_t k = 0; k < best->params.size(); ++k)
             md += fmt::format("- {} = {:.4g} ± {:.2g} {}\n", best->params[k]->key, best->fit.value[k],
                               best->fit.stdError[k], best->params[k]->unit);
+        for (const auto& name : verdict["at_range_edge"])
+            md += fmt::format("- {} lies at an edge of its plausible range: the data ask for more than this effect "
+                              "gives, so another effect may stand in for the cause (confidence low; the ± is not "
+                              "reliable at a bound).\n",
+                              name.get<std::string>());
         md += "\n";
     }
     if (cal)

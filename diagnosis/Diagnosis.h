@@ -35,6 +35,7 @@ Method (docs/diagnosis.md has the full account):
    the held-out gap exceeds `noneGap`, `unexplained` otherwise. */
 #pragma once
 
+#include "model/Effects.h"
 #include "model/MeasuredData.h"
 #include "model/Parameters.h"
 #include "model/Scenario.h"
@@ -150,6 +151,15 @@ fitted on from taking the credit for a held-out gap of another origin (a
 vehicle whose timing is off: a 8 ms sensor delay removing 2 % of the
 training gap and 73 % of the held-out one). */
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
+
+/** Names of the primary parameters `ps` whose fitted `values` lie at an edge
+of the catalogue's range (within 1e-3 of its width, the bound test of
+model/LeastSquares), an edge that is not the off value: the data ask for more
+than the effect plausibly gives — another effect may stand in for the cause
+(4 % entrained air fitted as a 30 ms valve dead time) — and a standard error
+from the local curvature means little at an active bound. A verdict on such
+a fit has low confidence. */
+std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps, const std::vector<double>& values);
 
 /** One shift event of a measured record against the nominal replay. */
 struct EventCheck {

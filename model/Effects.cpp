@@ -15,7 +15,7 @@ const std::vector<EffectInfo>& effectCatalogue() {
         {"backlash", "drivetrain", "free play (dead zone) in the secondary/axle shaft gw, total angle referred to the secondary shaft",
          {{"lash", "effects.backlash_lash", "rad", 0, 0, 0.2, 0.04}}, {"lash"}},
         {"tyre", "drivetrain", "tyre/road compliance: wheels (a share of Jw) and vehicle joined by a spring-damper",
-         {{"stiffness", "effects.tyre_stiffness", "N m/rad", 0, 2e3, 2e5, 2e4},
+         {{"stiffness", "effects.tyre_stiffness", "N m/rad", 0, 2e3, 2e5, 2e4, 0, true},  // compliance is the size
           {"damping", "effects.tyre_damping", "N m s/rad", 0, 0, 2e3, 200}},
          {"stiffness"}},
         {"engine_delay", "drivetrain", "engine torque delay: the engine delivers Te(t - delay)",
@@ -36,6 +36,11 @@ const std::vector<EffectInfo>& effectCatalogue() {
          {{"delay", "effects.sensor_delay", "s", 0, 0, 0.03, 0.01}}, {"delay"}},
     };
     return c;
+}
+
+double valueAtMagnitude(const EffectParam& p, double m) {
+    const double v = p.inverse ? p.typical / m : p.off + m * (p.typical - p.off);
+    return std::clamp(v, p.min, p.max);
 }
 
 const EffectInfo& findEffect(const std::string& name, const std::string& origin) {

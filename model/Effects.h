@@ -29,6 +29,9 @@ struct EffectParam {
     covers (an effect that rescales a nominal parameter, e.g. sync_mu on
     kgS ±5 %); a diagnosis names the effect only beyond it. 0: none. */
     double toleranceBand = 0;
+    /** The effect grows as the value falls toward `min` (a stiffness whose
+    `off` = 0 means rigid): twice the effect is half the value. */
+    bool inverse = false;
 };
 
 /** One effect of the catalogue. */
@@ -41,6 +44,10 @@ struct EffectInfo {
     damping) only shape it. An effect is on when any of these is off-value. */
     std::vector<std::string> primary;
 };
+
+/** The value of `p` at `m` times its typical effect, clamped to the range:
+off + m·(typical − off), or typical/m for an `inverse` parameter. */
+double valueAtMagnitude(const EffectParam& p, double m);
 
 /** The catalogue, in a fixed order. */
 const std::vector<EffectInfo>& effectCatalogue();

@@ -20,7 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <set>
+#include <map>
 
 using namespace amt;
 using namespace amt::testing;
@@ -35,6 +35,7 @@ struct Case {
     std::vector<std::string> effects;  // truth specs
     double truthValue = NAN;         // primary parameter
     std::vector<std::string> exclude;
+    double magnitude = NAN;          // times the typical effect (valueAtMagnitude)
 };
 
 /** The harness's manoeuvres: three train, two are held out. */
@@ -140,28 +141,38 @@ TEST(DiagnosisStudy, CalibratedBlindCases) {
 
 namespace {
 /** The harness's cases: every catalogue effect at its typical size and twice
-it (clamped to the range), four null vehicles, two excluded causes. */
+it (valueAtMagnitude: half the stiffness of the tyre), four null vehicles,
+two excluded causes, then each effect at four times its typical size where
+the range allows more than twice (cases 26 on, appended so the earlier
+cases keep their vehicles). */
 std::vector<Case> harnessCases() {
     std::vector<Case> cases;
-    for (const EffectInfo& e : effectCatalogue()) {
+    auto at = [](const EffectInfo& e, double m) {
         const EffectParam& p = e.params.front();
-        for (double m : {1.0, 2.0}) {
-            const double v = std::clamp(p.off + m * (p.typical - p.off), p.min, p.max);
-            cases.push_back({e.name, {fmt::format("{}:{}={:.6g}", e.name, p.name, v)}, v, {}});
-        }
-    }
+        const double v = valueAtMagnitude(p, m);
+        return Case{e.name, {fmt::format("{}:{}={:.6g}", e.name, p.name, v)}, v, {}, m};
+    };
+    for (const EffectInfo& e : effectCatalogue())
+        for (double m : {1.0, 2.0}) cases.push_back(at(e, m));
     for (int k = 0; k < 4; ++k) cases.push_back({"none", {}, NAN, {}});
     cases.push_back({"excluded:clutch_mu_slip", {"clutch_mu_slip:slope=0.003"}, 0.003, {"clutch_mu_slip"}});
     cases.push_back({"excluded:oil_air", {"oil_air:fraction=0.02"}, 0.02, {"oil_air"}});
+    for (const EffectInfo& e : effectCatalogue())
+        if (valueAtMagnitude(e.params.front(), 4.0) != valueAtMagnitude(e.params.front(), 2.0)) cases.push_back(at(e, 4.0));
     return cases;
 }
 
-/** AMT_HARNESS_CASES=0,5,21: the indices to run (empty: all). */
-std::set<std::size_t> selectedCases() {
-    std::set<std::size_t> only;
-    if (const char* sel = std::getenv("AMT_HARNESS_CASES"))
-        for (const std::string& t : splitList(sel)) only.insert(std::size_t(std::stoul(t)));
-    return only;
+/** AMT_HARNESS_CASES=26,20,5: the indices to run, in that order (unset: all
+n in order), so the cases that matter most finish first in a long run. */
+std::vector<std::size_t> caseOrder(std::size_t n) {
+    std::vector<std::size_t> order;
+    if (const char* sel = std::getenv("AMT_HARNESS_CASES")) {
+        for (const std::string& t : splitList(sel))
+            if (std::stoul(t) < n) order.push_back(std::size_t(std::stoul(t)));
+    } else {
+        for (std::size_t i = 0; i < n; ++i) order.push_back(i);
+    }
+    return order;
 }
 
 /** AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD=name,name: library manoeuvres instead of the default design. */
@@ -230,7 +241,6 @@ Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
-    const std::set<std::size_t> only = selectedCases();
     const Design design = designFromEnv();
     const bool perturb = perturbFromEnv();
     const std::string suffix = perturb ? "" : "_exact";
@@ -245,9 +255,12 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         excl = 0, exclOk = 0;
     double excessObs = 0, sizeErrTop = 0;  // sums over top-1 observable cases / top-1 cases
     int nTopFitted = 0, wrong = 0, wrongHigh = 0;
+    struct Tier {
+        int cases = 0, top1 = 0, observable = 0, named = 0;
+    };
+    std::map<double, Tier> byMagnitude;  // effect cases by times the typical effect
     std::string summary;
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-        if (!only.empty() && !only.count(i)) continue;
+    for (std::size_t i : caseOrder(cases.size())) {
         const Case& c = cases[i];
         const bool isEffect = c.label != "none" && c.label.rfind("excluded:", 0) != 0;
         const std::string truthName = c.label.rfind("excluded:", 0) == 0 ? c.label.substr(9) : c.label;
@@ -304,6 +317,11 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             }
             observable += obs;
             named += verdict == c.label;
+            Tier& t = byMagnitude[c.magnitude];
+            ++t.cases;
+            t.top1 += rank == 1;
+            t.observable += obs;
+            t.named += verdict == c.label;
             namedObs += obs && verdict == c.label;
             if (rank == 1) {
                 ++top1;
@@ -346,6 +364,10 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             pc(named, effectCases), observable, top1Obs, pc(top1Obs, observable),
             top1Obs ? 100 * excessObs / top1Obs : 0.0, namedObs, pc(namedObs, observable), nulls, falseAlarms,
             pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh);
+        for (const auto& [m, t] : byMagnitude)
+            summary += fmt::format("{} {:g} × typical: {} cases, top-1 {} ({}), observable {}, named {}.", byMagnitude.begin()->first == m ? "\nBy size:" : "",
+                                   m, t.cases, t.top1, pc(t.top1, t.cases), t.observable, t.named);
+        summary += "\n";
         writeFileAtomically(std::string(AMT_BINARY_DIR) + "/study_diagnosis" + suffix + ".md", header + rows + summary);
     }
     std::printf("%s%s%s", header.c_str(), rows.c_str(), summary.c_str());
@@ -365,16 +387,15 @@ bounds what any diagnoser can name from that design. Env as the harness
 Run with --gtest_also_run_disabled_tests --gtest_filter='*Observability*'. */
 TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
     const std::vector<Case> cases = harnessCases();
-    const std::set<std::size_t> only = selectedCases();
     const Design design = designFromEnv();
     const bool perturb = perturbFromEnv();
     const auto cache = std::make_shared<ReplayCache>();
     std::string md = describe(design) + "\n\n| # | truth | value | held-out gap nominal / truth | training gap nominal / truth "
                      "| excess shrink training / held-out | observable | event flags |\n|---|---|---|---|---|---|---|---|\n";
     int n = 0, obs = 0;
-    for (std::size_t i = 0; i < cases.size(); ++i) {
+    for (std::size_t i : caseOrder(cases.size())) {
         const Case& c = cases[i];
-        if ((!only.empty() && !only.count(i)) || c.effects.empty() || !c.exclude.empty()) continue;
+        if (c.effects.empty() || !c.exclude.empty()) continue;
         DiagnosisOptions o;
         o.cache = cache;
         o.evaluate = c.effects;

@@ -143,6 +143,23 @@ TEST(Diagnosis, VerdictAsksTheFitToExplainItsOwnTrainingFilesToo) {
     EXPECT_TRUE(passesVerdictTests(f, o));
 }
 
+TEST(Diagnosis, AFitAtAnEdgeOfTheCatalogueRangeIsFlagged) {
+    // Blind-harness case 29 (4 % entrained air on a ±5 % vehicle): the data
+    // were fitted by a valve dead time of 29.996 ms, its range ending at 30 ms —
+    // named with high confidence before this test existed.
+    const EffectInfo& dead = findEffect("valve_deadtime");
+    const std::vector<const EffectParam*> d{&dead.params.front()};
+    EXPECT_EQ(paramsAtRangeEdge(d, {0.029996}), std::vector<std::string>{"delay"});
+    EXPECT_TRUE(paramsAtRangeEdge(d, {0.0299}).empty());  // 1e-4 s inside: 3.3e-3 of the range
+    EXPECT_TRUE(paramsAtRangeEdge(d, {0.0}).empty());     // the off value is not an edge the data push against
+    // An edge on the other side of off: the synchroniser scale at its 0.4 floor.
+    const EffectInfo& sync = findEffect("sync_mu");
+    const std::vector<const EffectParam*> s{&sync.params.front()};
+    EXPECT_EQ(paramsAtRangeEdge(s, {0.4006}), std::vector<std::string>{"factor"});
+    EXPECT_TRUE(paramsAtRangeEdge(s, {0.41}).empty());
+    EXPECT_EQ(paramsAtRangeEdge(s, {1.6}), std::vector<std::string>{"factor"});
+}
+
 TEST(Diagnosis, ShiftEventsBeyondTheToleranceDrawsAreFlagged) {
     // Four draws moved the synchro end by ±2 ms RMS and the lock by 10 ms;
     // samples 1 ms apart, so the band is 3·σ + 2 ms.
@@ -197,15 +214,15 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     EXPECT_TRUE(r.report["where"]["event_flags"].empty()) << r.report["where"]["event_flags"].dump();
     // The same commanded manoeuvres on another vehicle: the replays that do
     // not depend on the measurements (nominal 2, tolerance draws 2 × 2,
-    // screening 2 candidates × 1 training file) come from the cache, the fit
+    // screening 2 candidates × 2 sizes × 1 training file) come from the cache, the fit
     // does not, and the report is what a diagnosis without the cache gives.
     const long missesFirst = o.cache->getMisses();
     EXPECT_EQ(o.cache->getHits(), 0);
-    EXPECT_EQ(missesFirst, 2 + 4 + 2);
+    EXPECT_EQ(missesFirst, 2 + 4 + 4);
     const std::vector<DiagnosisFile> trainB{synthFile("upshift_1_2", {}, 6, 23)};
     const std::vector<DiagnosisFile> holdB{synthFile("upshift_1_2_high", {}, 6, 24)};
     const DiagnosisResult cached = diagnose(paramsOf(library("upshift_1_2")), trainB, holdB, o);
-    EXPECT_EQ(o.cache->getHits(), 8);
+    EXPECT_EQ(o.cache->getHits(), 10);
     EXPECT_EQ(o.cache->getMisses(), missesFirst);
     DiagnosisOptions plain = o;
     plain.cache = nullptr;
@@ -228,9 +245,9 @@ TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     // record under three names) share every replay key; the nominal replays
     // run in parallel, so two threads ask for the same key at once. Each key
     // must be replayed once and every other request served as a hit: keys
-    // nominal 1 and screening 1 (engine_delay at its typical size on the two
-    // training files); requests 3 + 2. Before, both threads replayed and
-    // neither counted a hit.
+    // nominal 1 and screening 2 (engine_delay at its typical size and four
+    // times it, on the two training files); requests 3 + 4. Before, both
+    // threads replayed and neither counted a hit.
     const DiagnosisFile a = synthFile("upshift_1_2", {}, {}, 41);
     DiagnosisFile b = a, c = a;
     b.path = "b.csv";
@@ -240,9 +257,9 @@ TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     o.refine = 0;  // no fits (never cached)
     o.cache = std::make_shared<ReplayCache>();
     const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), {a, b}, {c}, o);
-    EXPECT_EQ(o.cache->getMisses(), 2);
-    EXPECT_EQ(o.cache->getHits(), 3);
-    EXPECT_EQ(o.cache->size(), 2u);
+    EXPECT_EQ(o.cache->getMisses(), 3);
+    EXPECT_EQ(o.cache->getHits(), 4);
+    EXPECT_EQ(o.cache->size(), 3u);
     EXPECT_EQ(r.report["verdict"]["effect"], "none");  // the nominal model made the record
 }
 

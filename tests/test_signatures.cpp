@@ -12,9 +12,11 @@
 #include "CliHarness.h"
 #include "PaperScenario.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -110,4 +112,35 @@ TEST(Signatures, EachEffectMovesWhatItReachesAndNothingElse) {
         if (e.effect == "sync_mu") EXPECT_LT(maxOver(e, "", beforeSynchro), 1e-9);
         if (e.effect == "clutch_mu_slip") EXPECT_LT(maxOver(e, "", {"engaged_before", "disengagement"}), 1e-9);
     }
+}
+
+// valueAtMagnitude's "twice the effect" for a stiffness: the tyre's effect
+// is its compliance, so its magnitude 2 is half the stiffness and moves the
+// recorded channels more (pooled RMS over every channel × phase), while
+// twice the stiffness — what "twice" gave before `inverse` — moves them less.
+// (No such test across the catalogue: backlash 0.08 rad moves the pooled
+// channels of this upshift less than 0.04 does, its re-timing is not monotonic.)
+TEST(Signatures, HalfTheTyreStiffnessIsTheLargerEffect) {
+    const amt::Scenario sc = paperUpshift();
+    const amt::Parameters p = paramsOf(sc);
+    const amt::EffectParam& k = amt::findEffect("tyre").params.front();
+    EXPECT_DOUBLE_EQ(amt::valueAtMagnitude(k, 2), k.typical / 2);
+    EXPECT_DOUBLE_EQ(amt::valueAtMagnitude(k, 100), k.min);  // clamped
+    EXPECT_DOUBLE_EQ(amt::valueAtMagnitude(amt::findEffect("backlash").params.front(), 2), 0.08);
+    EXPECT_DOUBLE_EQ(amt::valueAtMagnitude(amt::findEffect("sync_mu").params.front(), 4), 0.4);  // clamped
+    amt::SignatureOptions o;
+    for (double v : {amt::valueAtMagnitude(k, 1), amt::valueAtMagnitude(k, 2), 2 * k.typical})
+        o.effects.push_back(fmt::format("tyre:stiffness={:.17g}", v));
+    o.threads = 2;
+    const amt::SignatureResult r = amt::computeSignatures(p, sc, o);
+    ASSERT_EQ(r.effects.size(), 3u);
+    auto pooled = [](const amt::EffectSignature& e) {
+        EXPECT_TRUE(e.error.empty()) << e.spec << ": " << e.error;
+        double s2 = 0;
+        for (const amt::SignatureCell& c : e.cells) s2 += c.score * c.score;
+        return std::sqrt(s2 / double(std::max<std::size_t>(e.cells.size(), 1)));
+    };
+    const double typical = pooled(r.effects[0]), twice = pooled(r.effects[1]), stiffer = pooled(r.effects[2]);
+    EXPECT_GT(twice, 1.2 * typical);
+    EXPECT_LT(stiffer, typical);
 }
