@@ -769,12 +769,13 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     }
     const Eigen::VectorXd z0 = concat(trainZ);
     const double cost0 = 0.5 * z0.squaredNorm();
-    say(fmt::format("screening {} candidate effects on {} training files", cands.size(), trainP.size()));
     // Two sizes a candidate: its typical one and kScreenMagnitude times it
     // (valueAtMagnitude), the better prediction kept. A linearisation at the
     // typical size misjudges a nonlinear effect far from it (a 5000 N·m/rad
     // tyre seen from 2e4 ranked fifth; 4 % entrained air from 1 %).
     const std::vector<double> sizes{1.0, kScreenMagnitude};
+    say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), sizes.size(),
+                    trainP.size()));
     parallelFor(int(cands.size() * sizes.size()), threads, [&](int job) {
         Candidate& c = cands[std::size_t(job) / sizes.size()];
         const double m = sizes[std::size_t(job) % sizes.size()];
