@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <future>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -318,8 +319,10 @@ Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
 
 // ---- candidates -----------------------------------------------------------
 
-/// The screening's second size, times the typical effect (valueAtMagnitude).
-constexpr double kScreenMagnitude = 4.0;
+/// The screening's sizes, times the typical effect (valueAtMagnitude): the
+/// typical one first (its run is the calibration's effect column).
+constexpr double kScreenSizes[] = {1.0, 4.0};
+constexpr std::size_t kNumScreenSizes = std::size(kScreenSizes);
 
 struct Candidate {
     const EffectInfo* effect = nullptr;
@@ -337,14 +340,13 @@ struct Candidate {
     double excessShrink = 0;                  // of the gap beyond the noise-and-tolerance floor
     double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
-    Eigen::VectorXd dz;                       // screening: z(typical) − z(nominal), training, σ_tot units
     struct Screen {                           // one screening size
         std::vector<double> values;           // the primary parameters' values run
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
         double alpha = 0, cost = 0;           // linearised scale of (values − off), predicted ½Σz²
         std::string error;
     };
-    Screen screens[2];                        // typical, kScreenMagnitude × typical
+    Screen screens[kNumScreenSizes];          // one per kScreenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
     std::vector<double> screenValues;         // the size whose prediction was kept
     // nuisance calibration (o.calibrate)
     double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
@@ -418,9 +420,8 @@ std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>
     std::vector<std::string> out;
     for (std::size_t k = 0; k < ps.size(); ++k) {
         const EffectParam& e = *ps[k];
-        const double tol = 1e-3 * (e.max - e.min);
-        if ((values[k] - e.min < tol && e.min != e.off) || (e.max - values[k] < tol && e.max != e.off))
-            out.push_back(e.name);
+        const int side = boundSide(values[k], e.min, e.max);
+        if ((side < 0 && e.min != e.off) || (side > 0 && e.max != e.off)) out.push_back(e.name);
     }
     return out;
 }
@@ -769,19 +770,18 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     }
     const Eigen::VectorXd z0 = concat(trainZ);
     const double cost0 = 0.5 * z0.squaredNorm();
-    // Two sizes a candidate: its typical one and kScreenMagnitude times it
+    // Two sizes a candidate (kScreenSizes): its typical one and four times it
     // (valueAtMagnitude), the better prediction kept. A linearisation at the
     // typical size misjudges a nonlinear effect far from it (a 5000 N·m/rad
     // tyre seen from 2e4 ranked fifth; 4 % entrained air from 1 %).
-    const std::vector<double> sizes{1.0, kScreenMagnitude};
-    say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), sizes.size(),
+    say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), kNumScreenSizes,
                     trainP.size()));
-    parallelFor(int(cands.size() * sizes.size()), threads, [&](int job) {
-        Candidate& c = cands[std::size_t(job) / sizes.size()];
-        const double m = sizes[std::size_t(job) % sizes.size()];
+    parallelFor(int(cands.size() * kNumScreenSizes), threads, [&](int job) {
+        Candidate& c = cands[std::size_t(job) / kNumScreenSizes];
+        const std::size_t size = std::size_t(job) % kNumScreenSizes;
         std::vector<double> x;
-        for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, m));
-        Candidate::Screen& sc = c.screens[std::size_t(job) % sizes.size()];
+        for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, kScreenSizes[size]));
+        Candidate::Screen& sc = c.screens[size];
         sc.values = x;
         try {
             // Non-typical parameters (e.g. tyre damping) stay at their typical value.
@@ -797,7 +797,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     for (Candidate& c : cands) {
         const Candidate::Screen& typ = c.screens[0];
         c.error = typ.error;  // the typical size must run; a failing larger one is only not used
-        c.dz = typ.dz;        // ∂z/∂α at the typical size (nuisance calibration)
         c.screenCost = std::numeric_limits<double>::infinity();
         if (!c.error.empty()) continue;
         for (const Candidate::Screen& sc : c.screens) {
@@ -980,7 +979,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         auto columnsOf = [&](const Candidate* c) {
             const Eigen::Index np = Eigen::Index(K) + (c ? 1 : 0);
             Eigen::MatrixXd A(z0c.size(), np);
-            if (c) A.col(0) = c->dz.cwiseProduct(ratio);
+            if (c) A.col(0) = c->screens[0].dz.cwiseProduct(ratio);
             A.rightCols(Eigen::Index(K)) = -Gtr;
             return A;
         };
@@ -998,7 +997,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             return 0.5 * ((z0c + A * th).squaredNorm() + th.dot(P.cwiseProduct(th)));
         };
         for (Candidate& c : cands)
-            if (c.error.empty() && c.dz.size() == z0c.size()) c.screenCal = linearCost(&c);
+            if (c.error.empty() && c.screens[0].dz.size() == z0c.size()) c.screenCal = linearCost(&c);
         std::sort(order.begin(), order.end(),
                   [&](std::size_t a, std::size_t b) { return cands[a].screenCal < cands[b].screenCal; });
 
@@ -1198,7 +1197,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         std::vector<FitParameter> fp;
         for (const EffectParam* ep : c.params) {
             const double span = ep->typical - ep->off;
-            const double x0 = std::clamp(ep->off + std::clamp(c.alpha, -2.0, kScreenMagnitude + 1) * span, ep->min, ep->max);
+            const double x0 = std::clamp(ep->off + std::clamp(c.alpha, -2.0, kScreenSizes[kNumScreenSizes - 1] + 1) * span, ep->min, ep->max);
             // Start strictly inside the bounds (the sine transform is flat at them).
             const double lo = ep->min, hi = ep->max, pad = 0.02 * (hi - lo);
             fp.push_back({ep->key, std::clamp(x0, lo + pad, hi - pad), lo, hi, std::abs(span)});

@@ -133,6 +133,13 @@ double cost(const FitOptions& o, const Eigen::VectorXd& r) {
 
 }  // namespace
 
+int boundSide(double value, double lower, double upper) {
+    const double tol = 1e-3 * (upper - lower);
+    if (value - lower < tol) return -1;
+    if (upper - value < tol) return 1;
+    return 0;
+}
+
 FitResult fitLeastSquares(const std::vector<FitParameter>& params, const ResidualFunction& residuals,
                           const FitOptions& options) {
     const int n = int(params.size());
@@ -248,12 +255,10 @@ FitResult fitLeastSquares(const std::vector<FitParameter>& params, const Residua
             res.warnings.push_back(res.names[std::size_t(i)] +
                                    " does not change the residuals measurably: not identifiable from these data");
         const FitParameter& p = params[std::size_t(i)];
-        if (bounded(p)) {
-            const double span = p.upper - p.lower, v = res.value[std::size_t(i)];
-            if (v - p.lower < 1e-3 * span || p.upper - v < 1e-3 * span)
-                res.warnings.push_back(fmt::format("{} = {:.6g} is at a bound of [{:.6g}, {:.6g}]", p.name, v, p.lower,
-                                                   p.upper));
-        }
+        const double v = res.value[std::size_t(i)];
+        if (bounded(p) && boundSide(v, p.lower, p.upper) != 0)
+            res.warnings.push_back(fmt::format("{} = {:.6g} is at a bound of [{:.6g}, {:.6g}]", p.name, v, p.lower,
+                                               p.upper));
     }
     res.evaluations = evaluations.load();
     return res;

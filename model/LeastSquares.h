@@ -76,6 +76,10 @@ struct FitResult {
     int dof() const { return int(residuals.size()) - int(value.size()); }
 };
 
+/** The bound of [lower, upper] that `value` lies at, within 1e-3 of the
+range (FitResult's bound warning uses it): −1 lower, +1 upper, 0 neither. */
+int boundSide(double value, double lower, double upper);
+
 /** Minimises ½Σρ(rᵢ(x)) over the bounded parameters. @throws
 std::invalid_argument for bad bounds or an initial value outside them, and
 std::runtime_error if the initial point cannot be evaluated. */

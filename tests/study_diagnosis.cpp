@@ -168,7 +168,7 @@ std::vector<std::size_t> caseOrder(std::size_t n) {
     std::vector<std::size_t> order;
     if (const char* sel = std::getenv("AMT_HARNESS_CASES")) {
         for (const std::string& t : splitList(sel))
-            if (std::stoul(t) < n) order.push_back(std::size_t(std::stoul(t)));
+            if (const std::size_t i = std::stoul(t); i < n) order.push_back(i);
     } else {
         for (std::size_t i = 0; i < n; ++i) order.push_back(i);
     }
@@ -364,9 +364,10 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             pc(named, effectCases), observable, top1Obs, pc(top1Obs, observable),
             top1Obs ? 100 * excessObs / top1Obs : 0.0, namedObs, pc(namedObs, observable), nulls, falseAlarms,
             pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh);
+        if (!byMagnitude.empty()) summary += "\nBy size:";
         for (const auto& [m, t] : byMagnitude)
-            summary += fmt::format("{} {:g} × typical: {} cases, top-1 {} ({}), observable {}, named {}.", byMagnitude.begin()->first == m ? "\nBy size:" : "",
-                                   m, t.cases, t.top1, pc(t.top1, t.cases), t.observable, t.named);
+            summary += fmt::format(" {:g} × typical: {} cases, top-1 {} ({}), observable {}, named {}.", m, t.cases, t.top1,
+                                   pc(t.top1, t.cases), t.observable, t.named);
         summary += "\n";
         writeFileAtomically(std::string(AMT_BINARY_DIR) + "/study_diagnosis" + suffix + ".md", header + rows + summary);
     }
