@@ -343,7 +343,7 @@ struct Candidate {
     struct Screen {                           // one screening size
         std::vector<double> values;           // the primary parameters' values run
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
-        double alpha = 0, cost = 0;           // linearised scale of (values − off), predicted ½Σz²
+        double alpha = 0, cost = 0;           // predicted optimum as a scale of (typical − off), its ½Σz²
         std::string error;
     };
     Screen screens[kNumScreenSizes];          // one per kScreenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
@@ -440,6 +440,15 @@ bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n) {
 // A gap g (RMS of z, floor 1 for a right model) holds √(g² − 1) beyond the
 // floor, and a correction can remove only that part (a perfect one leaves
 // g ≈ 1, a raw shrink of only 1 − 1/g).
+LinePrediction predictAlong(const Eigen::VectorXd& a, const Eigen::VectorXd& d, bool between) {
+    const double dd = d.squaredNorm();
+    LinePrediction out;
+    out.t = dd > 0 ? -a.dot(d) / dd : 0.0;
+    if (between) out.t = std::clamp(out.t, 0.0, 1.0);
+    out.cost = std::min(0.5 * (a + d).squaredNorm(), 0.5 * (a + out.t * d).squaredNorm());
+    return out;
+}
+
 double excessShrinkOf(double before, double after) {
     const double eb = std::sqrt(std::max(before * before - 1, 0.0));
     const double ea = std::sqrt(std::max(after * after - 1, 0.0));
@@ -769,11 +778,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         cands.push_back(c);
     }
     const Eigen::VectorXd z0 = concat(trainZ);
-    const double cost0 = 0.5 * z0.squaredNorm();
     // Two sizes a candidate (kScreenSizes): its typical one and four times it
-    // (valueAtMagnitude), the better prediction kept. A linearisation at the
-    // typical size misjudges a nonlinear effect far from it (a 5000 N·m/rad
-    // tyre seen from 2e4 ranked fifth; 4 % entrained air from 1 %).
+    // (valueAtMagnitude), the better prediction (predictAlong) kept. A
+    // linearisation at the typical size misjudges a nonlinear effect far from
+    // it (a 5000 N·m/rad tyre seen from 2e4 ranked fifth; 4 % entrained air
+    // from 1 %).
     say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), kNumScreenSizes,
                     trainP.size()));
     parallelFor(int(cands.size() * kNumScreenSizes), threads, [&](int job) {
@@ -787,9 +796,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             // Non-typical parameters (e.g. tyre damping) stay at their typical value.
             const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
             sc.dz = z1 - z0;
-            const double dd = sc.dz.squaredNorm();
-            sc.alpha = dd > 0 ? -z0.dot(sc.dz) / dd : 0.0;
-            sc.cost = std::min(0.5 * z1.squaredNorm(), cost0 - 0.5 * (dd > 0 ? z0.dot(sc.dz) * z0.dot(sc.dz) / dd : 0.0));
         } catch (const std::exception& e) {
             sc.error = e.what();
         }
@@ -799,13 +805,22 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         c.error = typ.error;  // the typical size must run; a failing larger one is only not used
         c.screenCost = std::numeric_limits<double>::infinity();
         if (!c.error.empty()) continue;
-        for (const Candidate::Screen& sc : c.screens) {
-            if (!sc.error.empty() || sc.cost >= c.screenCost) continue;
+        const EffectParam& ep = *c.params.front();
+        for (std::size_t k = 0; k < kNumScreenSizes; ++k) {
+            Candidate::Screen& sc = c.screens[k];
+            if (!sc.error.empty()) continue;
+            // From the previous run (or nominal) along d to this run: z(t) = a + t·d.
+            const bool fromNominal = k == 0 || !c.screens[k - 1].error.empty();
+            const Eigen::VectorXd a = fromNominal ? z0 : Eigen::VectorXd(z0 + c.screens[k - 1].dz);
+            const Eigen::VectorXd d = fromNominal ? sc.dz : Eigen::VectorXd(sc.dz - c.screens[k - 1].dz);
+            const LinePrediction lp = predictAlong(a, d, k > 0);
+            const double from = fromNominal ? ep.off : c.screens[k - 1].values.front();
+            sc.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
+            sc.cost = lp.cost;
+            if (sc.cost >= c.screenCost) continue;
             c.screenCost = sc.cost;
             c.screenValues = sc.values;
-            // The linearised optimum as a scale of (typical − off), the fit's start.
-            const EffectParam& ep = *c.params.front();
-            c.alpha = sc.alpha * (sc.values.front() - ep.off) / (ep.typical - ep.off);
+            c.alpha = sc.alpha;  // the fit's start
         }
     }
     std::vector<std::size_t> order(cands.size());

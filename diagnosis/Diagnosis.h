@@ -23,8 +23,9 @@ Method (docs/diagnosis.md has the full account):
    channel's owner, tested by replaying the clutch actuator (from p_cp) and
    the gear actuator (from the currents) alone (model/SubsystemReplay.h).
 4. Which: every catalogue effect not excluded is screened on the training
-   files (one run at its typical size: the linearised optimal scale α and the
-   predicted cost), the best `refine` are fitted by model/LeastSquares
+   files (runs at its typical size and at four times its typical effect, the
+   cost predicted along the line through them: predictAlong), the best
+   `refine` are fitted by model/LeastSquares
    (Huber, bounded by the catalogue ranges; primary parameters only) and
    evaluated on the held-out files. An effect is named only if it passes
    passesVerdictTests: the held-out nominal gap exceeds `noneGap` (noise and
@@ -40,6 +41,7 @@ Method (docs/diagnosis.md has the full account):
 #include "model/Parameters.h"
 #include "model/Scenario.h"
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -131,6 +133,20 @@ struct DiagnosisResult {
 /** Shrink of the gap beyond the noise-and-tolerance floor of 1 [-]:
 1 − √(after² − 1)/√(before² − 1) (gaps in σ_tot units; 0 if before ≤ 1). */
 double excessShrinkOf(double before, double after);
+
+/** The screening's prediction along the residuals z(t) = a + t·d [σ_tot]:
+the t of least ½|z|² and that cost, never above the end run's own ½|a + d|².
+The typical size predicts along the line from nominal (a = z(nominal)) through
+its run, t free (the classic linearised screen); a larger size only
+`between` the previous size's run (a) and its own (a + d), t in [0, 1]: the
+line from nominal through a far run crosses states no run has seen, and for
+an effect far from linear in its size (a play, a delay that re-times a
+shift) it can promise a cost no size reaches. */
+struct LinePrediction {
+    double t = 0;     ///< [-] along d
+    double cost = 0;  ///< predicted ½|z|²
+};
+LinePrediction predictAlong(const Eigen::VectorXd& a, const Eigen::VectorXd& d, bool between);
 
 /** What the verdict weighs for one hypothesis, fitted or given (gaps: RMS in
 σ_tot units; calibrated: σ_cal, against the nuisance-only null). */

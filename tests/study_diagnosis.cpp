@@ -202,6 +202,12 @@ bool perturbFromEnv() {
     return !e || std::string(e) != "0";
 }
 
+/** AMT_HARNESS_TOLERANCE_SAMPLES=n: tolerance draws per file (default: the diagnoser's). */
+int toleranceSamplesFromEnv(int fallback) {
+    const char* e = std::getenv("AMT_HARNESS_TOLERANCE_SAMPLES");
+    return e ? std::stoi(e) : fallback;
+}
+
 /** Case i's vehicle (perturbation seed; its noise seeds follow from it):
 i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
 vehicles, on which a design chosen with the default set is checked blind. */
@@ -236,7 +242,8 @@ Env: AMT_HARNESS_CASES=0,5,21 runs a subset (indices as in the table);
 AMT_HARNESS_PERTURB=0 records every case on the exact nominal vehicle (the
 diagnoser still assumes the ±5 % tolerance): it tells the method's own
 limits from those the tolerance sets; AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD
-replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed).
+replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed),
+AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file.
 Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
@@ -266,6 +273,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         const std::string truthName = c.label.rfind("excluded:", 0) == 0 ? c.label.substr(9) : c.label;
         DiagnosisOptions o;
         o.cache = cache;
+        o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
         o.evaluate = c.effects;
         const auto t0 = std::chrono::steady_clock::now();
         const DiagnosisResult r = runDiagnosis(c, vehicleSeed(i), o, perturb, design);

@@ -160,6 +160,34 @@ TEST(Diagnosis, AFitAtAnEdgeOfTheCatalogueRangeIsFlagged) {
     EXPECT_EQ(paramsAtRangeEdge(s, {1.6}), std::vector<std::string>{"factor"});
 }
 
+TEST(Diagnosis, AFarScreenPredictsOnlyBetweenRunsItHasSeen) {
+    // Nominal z0 = (1, 0); the typical run (1, 1); the far run (−1, 0). The
+    // line from nominal through the far run passes the origin: it promises a
+    // cost of 0 that no run supports (the effect turned away between the two
+    // sizes). Between the two runs the least ½|z|² is at t = 3/5,
+    // z = (−0.2, 0.4): 0.1.
+    const Eigen::Vector2d z0(1, 0), z1(1, 1), z4(-1, 0);
+    const LinePrediction chord = predictAlong(z0, z4 - z0, false);
+    EXPECT_NEAR(chord.t, 0.5, 1e-15);
+    EXPECT_NEAR(chord.cost, 0.0, 1e-15);
+    const LinePrediction seg = predictAlong(z1, z4 - z1, true);
+    EXPECT_NEAR(seg.t, 0.6, 1e-15);
+    EXPECT_NEAR(seg.cost, 0.1, 1e-15);
+    // Between runs t stays in [0, 1]: a far run that moves away from the
+    // optimum is predicted at the nearer run, never extrapolated behind it.
+    const LinePrediction past = predictAlong(Eigen::Vector2d(3, 0), Eigen::Vector2d(1, 0), true);
+    EXPECT_EQ(past.t, 0.0);
+    EXPECT_NEAR(past.cost, 4.5, 1e-15);
+    // The typical size's screen is the classic free line search, and no
+    // prediction is above the run's own cost (an effect that does nothing: d = 0).
+    const LinePrediction free = predictAlong(Eigen::Vector2d(3, 0), Eigen::Vector2d(1, 0), false);
+    EXPECT_NEAR(free.t, -3.0, 1e-15);
+    EXPECT_NEAR(free.cost, 0.0, 1e-15);
+    const LinePrediction still = predictAlong(Eigen::Vector2d(2, 0), Eigen::Vector2d::Zero(), false);
+    EXPECT_EQ(still.t, 0.0);
+    EXPECT_NEAR(still.cost, 2.0, 1e-15);
+}
+
 TEST(Diagnosis, ShiftEventsBeyondTheToleranceDrawsAreFlagged) {
     // Four draws moved the synchro end by ±2 ms RMS and the lock by 10 ms;
     // samples 1 ms apart, so the band is 3·σ + 2 ms.
