@@ -437,9 +437,6 @@ bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n) {
 
 }  // namespace
 
-// A gap g (RMS of z, floor 1 for a right model) holds √(g² − 1) beyond the
-// floor, and a correction can remove only that part (a perfect one leaves
-// g ≈ 1, a raw shrink of only 1 − 1/g).
 LinePrediction predictAlong(const Eigen::VectorXd& a, const Eigen::VectorXd& d, bool between) {
     const double dd = d.squaredNorm();
     LinePrediction out;
@@ -449,6 +446,9 @@ LinePrediction predictAlong(const Eigen::VectorXd& a, const Eigen::VectorXd& d, 
     return out;
 }
 
+// A gap g (RMS of z, floor 1 for a right model) holds √(g² − 1) beyond the
+// floor, and a correction can remove only that part (a perfect one leaves
+// g ≈ 1, a raw shrink of only 1 − 1/g).
 double excessShrinkOf(double before, double after) {
     const double eb = std::sqrt(std::max(before * before - 1, 0.0));
     const double ea = std::sqrt(std::max(after * after - 1, 0.0));
