@@ -328,7 +328,7 @@ struct Candidate {
     const EffectInfo* effect = nullptr;
     std::vector<const EffectParam*> params;  // primary only
     double screenCost = 0;                    // predicted ½Σz² at the linearised optimum
-    double alpha = 1;                         // linearised scale of (typical − off)
+    double alpha = 1;                         // screened optimum as a scale of (typical − off): the fit's start
     std::string error;
     // fit
     bool fitted = false;
@@ -343,7 +343,6 @@ struct Candidate {
     struct Screen {                           // one screening size
         std::vector<double> values;           // the primary parameters' values run
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
-        double alpha = 0, cost = 0;           // predicted optimum as a scale of (typical − off), its ½Σz²
         std::string error;
     };
     Screen screens[kNumScreenSizes];          // one per kScreenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
@@ -807,20 +806,19 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         if (!c.error.empty()) continue;
         const EffectParam& ep = *c.params.front();
         for (std::size_t k = 0; k < kNumScreenSizes; ++k) {
-            Candidate::Screen& sc = c.screens[k];
+            const Candidate::Screen& sc = c.screens[k];
             if (!sc.error.empty()) continue;
             // From the previous run (or nominal) along d to this run: z(t) = a + t·d.
             const bool fromNominal = k == 0 || !c.screens[k - 1].error.empty();
             const Eigen::VectorXd a = fromNominal ? z0 : Eigen::VectorXd(z0 + c.screens[k - 1].dz);
             const Eigen::VectorXd d = fromNominal ? sc.dz : Eigen::VectorXd(sc.dz - c.screens[k - 1].dz);
             const LinePrediction lp = predictAlong(a, d, k > 0);
+            if (lp.cost >= c.screenCost) continue;
             const double from = fromNominal ? ep.off : c.screens[k - 1].values.front();
-            sc.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
-            sc.cost = lp.cost;
-            if (sc.cost >= c.screenCost) continue;
-            c.screenCost = sc.cost;
+            c.screenCost = lp.cost;
             c.screenValues = sc.values;
-            c.alpha = sc.alpha;  // the fit's start
+            // The predicted optimum as a scale of (typical − off): the fit's start.
+            c.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
         }
     }
     std::vector<std::size_t> order(cands.size());

@@ -24,7 +24,8 @@ Method (docs/diagnosis.md has the full account):
    the gear actuator (from the currents) alone (model/SubsystemReplay.h).
 4. Which: every catalogue effect not excluded is screened on the training
    files (runs at its typical size and at four times its typical effect, the
-   cost predicted along the line through them: predictAlong), the best
+   least cost predicted from nominal through the first and between the two
+   runs: predictAlong), the best
    `refine` are fitted by model/LeastSquares
    (Huber, bounded by the catalogue ranges; primary parameters only) and
    evaluated on the held-out files. An effect is named only if it passes
