@@ -340,6 +340,7 @@ struct Candidate {
     double excessShrink = 0;                  // of the gap beyond the noise-and-tolerance floor
     double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
+    Eigen::VectorXd trainZ;                   // training, stacked, corrected
     struct Screen {                           // one screening size
         std::vector<double> values;           // the primary parameters' values run
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
@@ -454,11 +455,47 @@ double excessShrinkOf(double before, double after) {
     return eb > 0 ? 1 - ea / eb : 0.0;
 }
 
+LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd& after, const std::vector<int>& cellOf) {
+    if (before.size() != after.size() || std::size_t(before.size()) != cellOf.size())
+        throw std::invalid_argument("leaveOneCellOut: before, after and cellOf differ in length");
+    std::map<int, double> gain;
+    double total = 0;
+    for (Eigen::Index r = 0; r < before.size(); ++r) {
+        const double g = before[r] * before[r] - after[r] * after[r];
+        total += g;
+        if (cellOf[std::size_t(r)] >= 0) gain[cellOf[std::size_t(r)]] += g;
+    }
+    LeftOutCell out;
+    double most = 0;
+    for (const auto& [cell, g] : gain)
+        if (g > most) {
+            most = g;
+            out.cell = cell;
+        }
+    out.reduction = total > 0 ? most / total : 0.0;
+    double b2 = 0, a2 = 0;
+    long n = 0;
+    for (Eigen::Index r = 0; r < before.size(); ++r)
+        if (out.cell < 0 || cellOf[std::size_t(r)] != out.cell) {
+            b2 += before[r] * before[r];
+            a2 += after[r] * after[r];
+            ++n;
+        }
+    out.gapBefore = n ? std::sqrt(b2 / double(n)) : 0.0;
+    out.gapAfter = n ? std::sqrt(a2 / double(n)) : 0.0;
+    return out;
+}
+
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o) {
     const bool holdSignificant = e.judgedAgainstNull || e.holdoutGapBefore > o.noneGap;
+    // NaN: the rest was not checked (a caller without cells).
+    auto restPasses = [&](double before, double after) {
+        return std::isnan(before) || excessShrinkOf(before, after) >= o.minShrink;
+    };
     return holdSignificant && e.bicPass && e.holdoutPass && e.beyondTolerance &&
            excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
-           excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink;
+           excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink &&
+           restPasses(e.trainingRestBefore, e.trainingRestAfter) && restPasses(e.holdoutRestBefore, e.holdoutRestAfter);
 }
 
 std::vector<EventCheck> checkEvents(const std::map<std::string, double>& measured,
@@ -633,6 +670,26 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
 
     const std::vector<Prepared> trainP(prep.begin(), prep.begin() + long(train.size()));
     const std::vector<Prepared> holdP(prep.begin() + long(train.size()), prep.end());
+    // Each stacked row's cell (file × signal × phase) for the left-out-cell test.
+    struct CellName {
+        std::string file, signal, phase;
+    };
+    std::vector<CellName> cellNames;
+    auto cellsOf = [&](const std::vector<Prepared>& files) {
+        std::vector<int> of;
+        for (const Prepared& f : files) {
+            const std::size_t n = f.file->data.numSamples(), np = f.phases.phases().size();
+            const int first = int(cellNames.size());
+            for (std::size_t k = 0; k < f.outputs.size(); ++k)
+                for (std::size_t ph = 0; ph < np; ++ph)
+                    cellNames.push_back({f.file->path, f.outputs[k], f.phases.phases()[ph].name});
+            for (std::size_t k = 0; k < f.outputs.size(); ++k)
+                for (std::size_t i = 0; i < n; ++i)
+                    of.push_back(f.phaseOf[i] < 0 ? -1 : first + int(k * np) + f.phaseOf[i]);
+        }
+        return of;
+    };
+    const std::vector<int> trainCellOf = cellsOf(trainP), holdCellOf = cellsOf(holdP);
 
     // 3. Where: the gap table of the training files (pooled per cell), events, alignment.
     Json where;
@@ -1159,6 +1216,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.bicPass = 2 * (c.trainCostNominal - c.trainCost) / s2 > double(1) * std::log(n);
             c.trainGapBefore = rms(nullFit.z);
             c.trainGapAfter = rms(r.z);
+            c.trainZ = r.z;
             c.holdNominalCal = holdGap0c;
             c.holdBefore = holdGapNull;
             if (!holdP.empty()) {
@@ -1231,6 +1289,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.bicPass = bicPasses(z0.squaredNorm(), c.fit.residuals.squaredNorm(), c.params.size(), double(c.trainN));
             c.trainGapBefore = rms(z0);
             c.trainGapAfter = rms(c.fit.residuals);
+            c.trainZ = c.fit.residuals;
             if (!holdP.empty()) {
                 std::vector<Eigen::VectorXd> each;
                 stacked(holdP, &c, c.fit.value, replayThreads, &each);
@@ -1247,6 +1306,54 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.error = e.what();
         }
     });
+
+    // The left-out-cell test of a hypothesis (leaveOneCellOut): its training
+    // rows and its held-out rows (none held out: the training's) against
+    // `before` (nominal; calibrated fits: the nuisance-only null). Rows that do
+    // not match (a failed replay) leave the test unchecked (NaN).
+    struct LeftOut {
+        LeftOutCell train, hold;
+        bool checked = false;
+    };
+    auto leftOutOf = [&](const Eigen::VectorXd& trainBefore, const Eigen::VectorXd& trainAfter,
+                         const std::vector<Eigen::VectorXd>& holdBefore, const std::vector<Eigen::VectorXd>& holdAfter) {
+        LeftOut l;
+        const Eigen::VectorXd hb = concat(holdBefore), ha = concat(holdAfter);
+        if (trainBefore.size() != trainAfter.size() || std::size_t(trainAfter.size()) != trainCellOf.size() ||
+            hb.size() != ha.size() || std::size_t(ha.size()) != holdCellOf.size())
+            return l;
+        l.train = leaveOneCellOut(trainBefore, trainAfter, trainCellOf);
+        l.hold = holdP.empty() ? l.train : leaveOneCellOut(hb, ha, holdCellOf);
+        l.checked = true;
+        return l;
+    };
+    auto addLeftOut = [](NamingEvidence& e, const LeftOut& l) {
+        if (!l.checked) return;
+        e.trainingRestBefore = l.train.gapBefore;
+        e.trainingRestAfter = l.train.gapAfter;
+        e.holdoutRestBefore = l.hold.gapBefore;
+        e.holdoutRestAfter = l.hold.gapAfter;
+    };
+    auto leftOutJson = [&](const LeftOut& l) {
+        if (!l.checked) return Json(nullptr);
+        auto one = [&](const LeftOutCell& c) {
+            Json j = {{"share", c.reduction},
+                      {"gap_before", c.gapBefore},
+                      {"gap_after", c.gapAfter},
+                      {"excess_shrink", excessShrinkOf(c.gapBefore, c.gapAfter)}};
+            if (c.cell >= 0) {
+                const CellName& n = cellNames[std::size_t(c.cell)];
+                j["file"] = n.file;
+                j["signal"] = n.signal;
+                j["phase"] = n.phase;
+            }
+            return j;
+        };
+        return Json{{"training", one(l.train)}, {"holdout", one(l.hold)}};
+    };
+    auto leftOutOfCandidate = [&](const Candidate& c) {
+        return cal ? leftOutOf(nullFit.z, c.trainZ, nullFit.holdZ, c.holdZ) : leftOutOf(z0, c.trainZ, holdZ0, c.holdZ);
+    };
 
     // Hypotheses evaluated as given (o.evaluate): every file replayed with the spec.
     Json evaluated = Json::array();
@@ -1296,7 +1403,10 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 std::vector<double> values;
                 for (const EffectParam* ep : ps) values.push_back(q.get(ep->key));
                 e.beyondTolerance = beyondToleranceBand(ps, values);
+                const LeftOut lo = leftOutOf(z0, concat(tz), holdZ0, hz);
+                addLeftOut(e, lo);
                 j["training_excess_shrink"] = excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter);
+                j["left_out_cell"] = leftOutJson(lo);
                 j["bic_pass"] = e.bicPass;
                 j["passes_verdict_tests"] = passesVerdictTests(e, o);
             }
@@ -1333,6 +1443,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             j["training_gap_before"] = c.trainGapBefore;
             j["training_gap_after"] = c.trainGapAfter;
             j["training_excess_shrink"] = excessShrinkOf(c.trainGapBefore, c.trainGapAfter);
+            j["left_out_cell"] = leftOutJson(leftOutOfCandidate(c));
             j["evaluations"] = c.fit.evaluations;
             j["warnings"] = c.fit.warnings;
         }
@@ -1381,7 +1492,22 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         e.holdoutPass = !cal || c.holdPass;
         e.beyondTolerance = beyondToleranceBand(c.params, c.fit.value);
         e.judgedAgainstNull = cal;
+        addLeftOut(e, leftOutOfCandidate(c));
         return e;
+    };
+    // Whether the best candidate fails on its left-out cell alone: it passes
+    // every test until one set's strongest cell is left out.
+    const LeftOut bestLeftOut = best ? leftOutOfCandidate(*best) : LeftOut{};
+    bool failsOnOneCell = false;
+    if (best && !passesVerdictTests(evidenceOf(*best), o)) {
+        NamingEvidence whole = evidenceOf(*best);
+        whole.trainingRestBefore = whole.trainingRestAfter = whole.holdoutRestBefore = whole.holdoutRestAfter = NAN;
+        failsOnOneCell = passesVerdictTests(whole, o);
+    }
+    auto cellText = [&](const LeftOutCell& c) {
+        if (c.cell < 0) return std::string("-");
+        const CellName& n = cellNames[std::size_t(c.cell)];
+        return fmt::format("{} {} in {}", n.file, n.signal, n.phase);
     };
     if (best && passesVerdictTests(evidenceOf(*best), o)) {
         verdictName = best->effect->name;
@@ -1406,7 +1532,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                    {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
                    {"confidence", best->shrink - second >= 0.2 && atEdge.empty() ? "high" : "low"},
                    {"runner_up_shrink", second},
-                   {"at_range_edge", atEdge}};
+                   {"at_range_edge", atEdge},
+                   {"left_out_cell", leftOutJson(bestLeftOut)}};
         if (cal) {
             verdict["holdout_shrink_vs_nominal"] = best->shrinkVsNominal;
             verdict["holdout_gap_nuisance_only"] = best->holdBefore;
@@ -1421,6 +1548,16 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         const double trainGap = cal ? rms(nullFit.z) : rms(z0);
         const double holdGapV = cal ? (holdP.empty() ? trainGap : pooledRms(nullFit.holdZ)) : holdGap0;
         verdictName = std::max(holdGapV, trainGap) <= o.noneGap ? "none" : "unexplained";
+        std::string oneCell;
+        if (failsOnOneCell) {
+            const bool holdFails = excessShrinkOf(bestLeftOut.hold.gapBefore, bestLeftOut.hold.gapAfter) < o.minShrink;
+            const LeftOutCell& c = holdFails ? bestLeftOut.hold : bestLeftOut.train;
+            oneCell = fmt::format("; {} passes every test but rests on one cell: without {} ({:.0f} % of its {} "
+                                  "reduction) the {} gap {:.3g} → {:.3g} shrinks by {:.0f} % of its excess",
+                                  best->effect->name, cellText(c), 100 * c.reduction, holdFails ? "held-out" : "training",
+                                  holdFails ? "held-out" : "training", c.gapBefore, c.gapAfter,
+                                  100 * excessShrinkOf(c.gapBefore, c.gapAfter));
+        }
         verdict = {{"effect", verdictName},
                    {"params", Json::object()},
                    {"holdout_shrink", best ? best->shrink : 0.0},
@@ -1428,6 +1565,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                    {"holdout_gap", holdGapV},
                    {"training_gap", trainGap},
                    {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
+                   {"rests_on_one_cell", failsOnOneCell},
+                   {"left_out_cell", leftOutJson(bestLeftOut)},
                    {"reason", verdictName == "none"
                                   ? fmt::format("training gap {:.3g} and held-out gap {:.3g} are within {:.3g} (sensor noise "
                                                 "and parameter tolerance) and no candidate passes",
@@ -1438,7 +1577,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                                 best ? best->effect->name : "-",
                                                 best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
                                                 best ? 100 * excessShrinkOf(best->trainGapBefore, best->trainGapAfter) : 0.0,
-                                                100 * (best ? best->shrink : 0.0))}};
+                                                100 * (best ? best->shrink : 0.0)) +
+                                      oneCell}};
     }
 
     // 6. How far: per signal × phase on the held-out files, before and after.
@@ -1537,6 +1677,13 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         for (std::size_t k = 0; k < best->params.size(); ++k)
             md += fmt::format("- {} = {:.4g} ± {:.2g} {}\n", best->params[k]->key, best->fit.value[k],
                               best->fit.stdError[k], best->params[k]->unit);
+        if (bestLeftOut.checked)
+            md += fmt::format("- without its strongest cell ({}, {:.0f} % of the held-out reduction) the held-out gap "
+                              "{:.3g} → {:.3g}, the training gap {:.3g} → {:.3g} without {}: its signature is more than "
+                              "one cell\n",
+                              cellText(bestLeftOut.hold), 100 * bestLeftOut.hold.reduction, bestLeftOut.hold.gapBefore,
+                              bestLeftOut.hold.gapAfter, bestLeftOut.train.gapBefore, bestLeftOut.train.gapAfter,
+                              cellText(bestLeftOut.train));
         for (const auto& name : verdict["at_range_edge"])
             md += fmt::format("- {} lies at an edge of its plausible range: the data ask for more than this effect "
                               "gives, so another effect may stand in for the cause (confidence low; the ± is not "

@@ -32,7 +32,8 @@ Method (docs/diagnosis.md has the full account):
    passesVerdictTests: the held-out nominal gap exceeds `noneGap` (noise and
    tolerance do not explain it), the training fit passes BIC (Δχ² > k·ln n),
    the training gap and the held-out gap beyond the noise-and-tolerance
-   floor each shrink by at least `minShrink` and the fitted
+   floor each shrink by at least `minShrink`, also without the one cell
+   (file, signal, phase) that gains most (leaveOneCellOut), and the fitted
    size lies beyond the catalogue's toleranceBand; else the verdict is `none` when neither the training nor
    the held-out gap exceeds `noneGap`, `unexplained` otherwise. */
 #pragma once
@@ -158,15 +159,33 @@ struct NamingEvidence {
     bool holdoutPass = true;         ///< calibrated: held-out likelihood test against the null
     bool beyondTolerance = false;    ///< the size lies beyond the catalogue's toleranceBand
     bool judgedAgainstNull = false;  ///< calibrated: the noneGap test on the nominal gap does not apply
+    /// The same gaps without each set's strongest cell (leaveOneCellOut); NaN: not checked.
+    double trainingRestBefore = NAN, trainingRestAfter = NAN;
+    double holdoutRestBefore = NAN, holdoutRestAfter = NAN;
 };
+
+/** The gap without the cell that carries most of a hypothesis's reduction.
+A cell is one file's signal × phase; `cellOf[r]` names row r's (−1: no
+phase, never left out). */
+struct LeftOutCell {
+    int cell = -1;             ///< the cell of largest Σ(before² − after²) (−1: no cell reduces)
+    double reduction = 0;      ///< its share of the whole Σ(before² − after²) [-]
+    double gapBefore = 0;      ///< RMS of the other rows, before [σ_tot]
+    double gapAfter = 0;       ///< and after
+};
+LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd& after, const std::vector<int>& cellOf);
 
 /** The verdict's tests for naming an effect: a held-out nominal gap above
 `noneGap`, BIC on training, the excess shrink of the training gap *and* of
-the held-out gap at least `minShrink` each, and a size beyond the tolerance
-band. The training test keeps an effect that barely moves the files it was
-fitted on from taking the credit for a held-out gap of another origin (a
-vehicle whose timing is off: a 8 ms sensor delay removing 2 % of the
-training gap and 73 % of the held-out one). */
+the held-out gap at least `minShrink` each, also with each set's strongest
+cell left out (where checked), and a size beyond the tolerance band. The
+training test keeps an effect that barely moves the files it was fitted on
+from taking the credit for a held-out gap of another origin (a vehicle whose
+timing is off: a 8 ms sensor delay removing 2 % of the training gap and 73 %
+of the held-out one). The left-out cell keeps an effect from being named for
+one cell it happens to fit (a seal-friction vehicle's clutch travel after
+the lock of one downshift, 19 σ_tot, which a 5.9 ms sensor delay shifts into
+place): an effect's signature is more than one file's signal × phase. */
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
 
 /** Names of the primary parameters `ps` whose fitted `values` lie at an edge

@@ -1,7 +1,7 @@
 // Blind harness of the diagnosis (ctest -L study; hours on 2 cores): for every
 // catalogue effect at two magnitudes, a "vehicle" (nominal parameters drawn
 // within ±5 %, one seed per case) records five manoeuvres with sensor noise;
-// three train, two are held out; the diagnoser sees every effect and is never
+// three train, two are held out (Design); the diagnoser sees every effect and is never
 // told the label. Null cases (no effect) and excluded-cause cases complete it.
 // Writes the table to AMT_BINARY_DIR/study_diagnosis.md and prints it.
 #include "diagnosis/Diagnosis.h"
@@ -38,10 +38,16 @@ struct Case {
     double magnitude = NAN;          // times the typical effect (valueAtMagnitude)
 };
 
-/** The harness's manoeuvres: three train, two are held out. */
+/** The harness's manoeuvres: three train, two are held out. Default: design
+D (docs/diagnosis.md), a 1→2 and a 2→3 upshift and a 2→1 downshift to train,
+their low-throttle 2→3 and 2→1 held out. */
 struct Design {
-    std::vector<std::string> train{"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"};
-    std::vector<std::string> hold{"upshift_2_3", "downshift_2_1"};
+    std::vector<std::string> train{"upshift_1_2", "upshift_2_3", "downshift_2_1"};
+    std::vector<std::string> hold{"upshift_2_3_low", "downshift_2_1_low"};
+    /// The first design (three 1→2 upshifts to train): the calibrated study's documented figures.
+    static Design upshifts12() {
+        return {{"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"}, {"upshift_2_3", "downshift_2_1"}};
+    }
 };
 
 /** Comma-separated list (empty string: none). */
@@ -105,7 +111,7 @@ TEST(DiagnosisStudy, CalibratedBlindCases) {
         o.calibrate = calibrate;
         o.threads = 2;
         const auto t0 = std::chrono::steady_clock::now();
-        const DiagnosisResult r = runDiagnosis(k.c, k.seed, o);
+        const DiagnosisResult r = runDiagnosis(k.c, k.seed, o, true, Design::upshifts12());
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const auto& v = r.report["verdict"];
         // The true effect's own row of the ranking (fitted or not).
@@ -236,7 +242,8 @@ not told the label. The harness alone knows the truth, and uses it twice:
 diagnoser as a given hypothesis (DiagnosisOptions::evaluate, not fitted):
 if even the truth does not pass the verdict's tests (passesVerdictTests:
 held-out nominal gap > noneGap, BIC, and the excess shrink of the training
-and of the held-out gap ≥ minShrink), no diagnoser can name it on this
+and of the held-out gap ≥ minShrink, also without each set's strongest
+cell), no diagnoser can name it on this
 evidence and the case is counted apart; (2) scoring.
 Env: AMT_HARNESS_CASES=0,5,21 runs a subset (indices as in the table);
 AMT_HARNESS_PERTURB=0 records every case on the exact nominal vehicle (the

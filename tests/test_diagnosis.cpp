@@ -101,6 +101,62 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_NE(r.markdown.find("| clutch_mu_slip:slope=0.003 |"), std::string::npos) << r.markdown;
 }
 
+TEST(Diagnosis, AnEffectNamedForOneCellItHappensToFitIsRefused) {
+    // Design D's seal-friction vehicles: one downshift's clutch travel after
+    // the lock (19 σ_tot) carried a 5.9 ms sensor delay's whole shrink. Here:
+    // cell 0 a gap of 5 that the hypothesis removes, cell 1 a gap of 2, and
+    // rows outside any phase at the floor (10 rows each).
+    Eigen::VectorXd before(30), after(30);
+    std::vector<int> cellOf(30);
+    for (int r = 0; r < 30; ++r) {
+        cellOf[std::size_t(r)] = r < 10 ? 0 : r < 20 ? 1 : -1;
+        before[r] = r < 10 ? 5 : r < 20 ? 2 : 1;
+        after[r] = r < 10 ? 1 : before[r];
+    }
+    LeftOutCell one = leaveOneCellOut(before, after, cellOf);
+    EXPECT_EQ(one.cell, 0);
+    EXPECT_DOUBLE_EQ(one.reduction, 1.0);               // all of Σ(b² − a²) = 240 is cell 0's
+    EXPECT_DOUBLE_EQ(one.gapBefore, std::sqrt(2.5));    // (10·4 + 10·1)/20
+    EXPECT_DOUBLE_EQ(one.gapAfter, std::sqrt(2.5));
+    // The whole gap √10 → √2 passes (excess shrink 1 − 1/3); the rest does not.
+    DiagnosisOptions o;
+    NamingEvidence e;
+    e.bicPass = e.beyondTolerance = true;
+    e.trainingGapBefore = e.holdoutGapBefore = std::sqrt(10.0);
+    e.trainingGapAfter = e.holdoutGapAfter = std::sqrt(2.0);
+    EXPECT_NEAR(excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter), 2.0 / 3.0, 1e-12);
+    EXPECT_TRUE(passesVerdictTests(e, o));  // unchecked rest (NaN)
+    e.holdoutRestBefore = one.gapBefore;
+    e.holdoutRestAfter = one.gapAfter;
+    EXPECT_FALSE(passesVerdictTests(e, o));
+    // The same hypothesis on the held-out files alone is not enough: the
+    // training rest is checked too.
+    NamingEvidence t = e;
+    t.holdoutRestBefore = t.holdoutRestAfter = NAN;
+    t.trainingRestBefore = one.gapBefore;
+    t.trainingRestAfter = one.gapAfter;
+    EXPECT_FALSE(passesVerdictTests(t, o));
+
+    // A signature: cell 1 is removed as well. Cell 0 still gains most
+    // (240 of 270), and the rest (cell 1 and the floor rows) falls to 1.
+    for (int r = 10; r < 20; ++r) after[r] = 1;
+    LeftOutCell spread = leaveOneCellOut(before, after, cellOf);
+    EXPECT_EQ(spread.cell, 0);
+    EXPECT_NEAR(spread.reduction, 240.0 / 270.0, 1e-12);
+    EXPECT_DOUBLE_EQ(spread.gapAfter, 1.0);
+    EXPECT_DOUBLE_EQ(excessShrinkOf(spread.gapBefore, spread.gapAfter), 1.0);
+    e.holdoutRestBefore = spread.gapBefore;
+    e.holdoutRestAfter = spread.gapAfter;
+    EXPECT_TRUE(passesVerdictTests(e, o));
+
+    // Nothing reduces: no cell is left out, the rest is the whole.
+    LeftOutCell none = leaveOneCellOut(before, before, cellOf);
+    EXPECT_EQ(none.cell, -1);
+    EXPECT_DOUBLE_EQ(none.reduction, 0.0);
+    EXPECT_DOUBLE_EQ(none.gapBefore, std::sqrt(10.0));
+    EXPECT_THROW(leaveOneCellOut(before, after.head(29), cellOf), std::invalid_argument);
+}
+
 TEST(Diagnosis, VerdictAsksTheFitToExplainItsOwnTrainingFilesToo) {
     // Blind-harness case 13 (hysteresis 0.2 A on a ±5 % vehicle): a 8.45 ms
     // sensor delay fitted on training removed 73 % of the held-out excess gap
