@@ -83,6 +83,16 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     const double b = r.report["how_far"]["holdout_gap_before"], a = r.report["how_far"]["holdout_gap_after"];
     EXPECT_NEAR(v["holdout_excess_shrink"].get<double>(), 1 - std::sqrt(std::max(a * a - 1, 0.0)) / std::sqrt(b * b - 1), 1e-12);
     EXPECT_GE(v["holdout_excess_shrink"].get<double>(), v["holdout_shrink"].get<double>());
+    // More than one cell: with the held-out cell that gains most left out,
+    // the rest of the rows still loses half of its gap beyond the noise.
+    const auto& lo = v["left_out_cell"]["holdout"];
+    std::printf("left-out cell %s\n", v["left_out_cell"].dump().c_str());
+    EXPECT_EQ(lo["file"], "upshift_1_2_high.csv");
+    EXPECT_GT(lo["share"].get<double>(), 0.0);
+    EXPECT_LT(lo["gap_before"].get<double>(), b);  // the cell left out held more than the average
+    EXPECT_GE(lo["excess_shrink"].get<double>(), o.minShrink);
+    EXPECT_NEAR(lo["excess_shrink"].get<double>(), excessShrinkOf(lo["gap_before"], lo["gap_after"]), 1e-12);
+    EXPECT_FALSE(v.contains("rests_on_one_cell"));  // only an unnamed verdict carries it
     // The truth given as a hypothesis leaves the sensor noise (gap ≈ 1 on
     // both files); the wrong guess removes nothing of the held-out gap.
     const auto& ev = r.report["evaluated"];
