@@ -167,6 +167,68 @@ TEST(Diagnosis, AnEffectNamedForOneCellItHappensToFitIsRefused) {
     EXPECT_THROW(leaveOneCellOut(before, after.head(29), cellOf), std::invalid_argument);
 }
 
+namespace {
+/** `f` with its clutch plate x_c2 recorded `lag` [s] late from the start of
+its final travel on (where x_c2 first falls below half its maximum after it):
+a gap in that one signal × phase, which a sensor delay can shift into place. */
+DiagnosisFile withLateFinalClutchTravel(DiagnosisFile f, double lag) {
+    const std::vector<double>& t = f.data.time();
+    std::vector<MeasuredChannel> ch = f.data.channels();
+    for (MeasuredChannel& c : ch) {
+        if (c.name != "x_c2") continue;
+        const std::vector<double> x = c.values;
+        const std::size_t peak = std::size_t(std::max_element(x.begin(), x.end()) - x.begin());
+        std::size_t from = peak;
+        while (from < x.size() && x[from] > 0.5 * x[peak]) ++from;
+        from = from > 2 ? from - 2 : 0;  // the travel's start, a sample or two before half way
+        for (std::size_t i = from; i < x.size(); ++i) {
+            const double tl = t[i] - lag;
+            std::size_t k = std::size_t(std::upper_bound(t.begin(), t.end(), tl) - t.begin());
+            k = std::clamp<std::size_t>(k, 1, t.size() - 1);
+            const double w = std::clamp((tl - t[k - 1]) / (t[k] - t[k - 1]), 0.0, 1.0);
+            c.values[i] = (1 - w) * x[k - 1] + w * x[k];
+        }
+    }
+    f.data = MeasuredData(f.data.origin(), t, ch, f.data.source(), f.data.getSampleTime());
+    return f;
+}
+}  // namespace
+
+TEST(Diagnosis, ADelayThatFitsOneCellOnlyIsNotNamed) {
+    // A right vehicle whose clutch plate alone reads late in its final travel
+    // after the downshift's engagement: a sensor delay fitted to it removes
+    // that cell's gap, but the rest of the rows has nothing for it to remove.
+    std::vector<DiagnosisFile> train{withLateFinalClutchTravel(synthFile("downshift_2_1", {}, {}, 31), 0.01)};
+    std::vector<DiagnosisFile> hold{withLateFinalClutchTravel(synthFile("downshift_2_1_low", {}, {}, 32), 0.01)};
+    DiagnosisOptions o = only({"sensor_delay"});
+    o.toleranceSamples = 2;
+    const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
+    const auto& v = r.report["verdict"];
+    std::printf("verdict %s\n", v.dump().c_str());
+    // The delay fits the lag (10 ms) and passes every test on the whole...
+    const auto& best = r.report["ranking"][0];
+    ASSERT_EQ(best["effect"], "sensor_delay");
+    ASSERT_TRUE(best["fitted"].get<bool>());
+    EXPECT_NEAR(best["params"]["delay"]["value"].get<double>(), 0.01, 1e-3);
+    EXPECT_TRUE(best["bic_pass"].get<bool>());
+    EXPECT_GE(best["excess_shrink"].get<double>(), o.minShrink);
+    EXPECT_GE(best["training_excess_shrink"].get<double>(), o.minShrink);
+    // ...but all of its reduction is x_c2 after the engagement, and the rest
+    // of the rows gets worse with it: not named.
+    EXPECT_EQ(v["effect"], "unexplained");
+    EXPECT_EQ(v["best_candidate"], "sensor_delay");
+    EXPECT_TRUE(v["rests_on_one_cell"].get<bool>());
+    for (const char* set : {"training", "holdout"}) {
+        const auto& lo = v["left_out_cell"][set];
+        EXPECT_EQ(lo["signal"], "x_c2") << set;
+        EXPECT_EQ(lo["phase"], "engaged_after") << set;
+        EXPECT_GT(lo["share"].get<double>(), 0.9) << set;
+        EXPECT_LT(lo["excess_shrink"].get<double>(), o.minShrink) << set;
+    }
+    EXPECT_EQ(v["left_out_cell"]["holdout"]["file"], "downshift_2_1_low.csv");
+    EXPECT_NE(v["reason"].get<std::string>().find("rests on one cell"), std::string::npos) << v["reason"];
+}
+
 TEST(Diagnosis, VerdictAsksTheFitToExplainItsOwnTrainingFilesToo) {
     // Blind-harness case 13 (hysteresis 0.2 A on a ±5 % vehicle): a 8.45 ms
     // sensor delay fitted on training removed 73 % of the held-out excess gap
