@@ -324,6 +324,13 @@ Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
 constexpr double kScreenSizes[] = {1.0, 4.0};
 constexpr std::size_t kNumScreenSizes = std::size(kScreenSizes);
 
+/** A hypothesis's left-out-cell test (leaveOneCellOut) on its training and
+its held-out rows; unchecked (the verdict skips it) when a replay failed. */
+struct LeftOut {
+    LeftOutCell train, hold;
+    bool checked = false;
+};
+
 struct Candidate {
     const EffectInfo* effect = nullptr;
     std::vector<const EffectParam*> params;  // primary only
@@ -341,6 +348,7 @@ struct Candidate {
     double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
     Eigen::VectorXd trainZ;                   // training, stacked, corrected
+    LeftOut leftOut;                          // of the fit (set once the fits are done)
     struct Screen {                           // one screening size
         std::vector<double> values;           // the primary parameters' values run
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
@@ -1311,10 +1319,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     // rows and its held-out rows (none held out: the training's) against
     // `before` (nominal; calibrated fits: the nuisance-only null). Rows that do
     // not match (a failed replay) leave the test unchecked (NaN).
-    struct LeftOut {
-        LeftOutCell train, hold;
-        bool checked = false;
-    };
     auto leftOutOf = [&](const Eigen::VectorXd& trainBefore, const Eigen::VectorXd& trainAfter,
                          const std::vector<Eigen::VectorXd>& holdBefore, const std::vector<Eigen::VectorXd>& holdAfter) {
         LeftOut l;
@@ -1351,9 +1355,9 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         };
         return Json{{"training", one(l.train)}, {"holdout", one(l.hold)}};
     };
-    auto leftOutOfCandidate = [&](const Candidate& c) {
-        return cal ? leftOutOf(nullFit.z, c.trainZ, nullFit.holdZ, c.holdZ) : leftOutOf(z0, c.trainZ, holdZ0, c.holdZ);
-    };
+    for (Candidate& c : cands)
+        if (c.fitted)
+            c.leftOut = cal ? leftOutOf(nullFit.z, c.trainZ, nullFit.holdZ, c.holdZ) : leftOutOf(z0, c.trainZ, holdZ0, c.holdZ);
 
     // Hypotheses evaluated as given (o.evaluate): every file replayed with the spec.
     Json evaluated = Json::array();
@@ -1443,7 +1447,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             j["training_gap_before"] = c.trainGapBefore;
             j["training_gap_after"] = c.trainGapAfter;
             j["training_excess_shrink"] = excessShrinkOf(c.trainGapBefore, c.trainGapAfter);
-            j["left_out_cell"] = leftOutJson(leftOutOfCandidate(c));
+            j["left_out_cell"] = leftOutJson(c.leftOut);
             j["evaluations"] = c.fit.evaluations;
             j["warnings"] = c.fit.warnings;
         }
@@ -1492,15 +1496,17 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         e.holdoutPass = !cal || c.holdPass;
         e.beyondTolerance = beyondToleranceBand(c.params, c.fit.value);
         e.judgedAgainstNull = cal;
-        addLeftOut(e, leftOutOfCandidate(c));
+        addLeftOut(e, c.leftOut);
         return e;
     };
+    const NamingEvidence bestEvidence = best ? evidenceOf(*best) : NamingEvidence{};
+    const bool bestPasses = best && passesVerdictTests(bestEvidence, o);
+    const LeftOut bestLeftOut = best ? best->leftOut : LeftOut{};
     // Whether the best candidate fails on its left-out cell alone: it passes
     // every test until one set's strongest cell is left out.
-    const LeftOut bestLeftOut = best ? leftOutOfCandidate(*best) : LeftOut{};
     bool failsOnOneCell = false;
-    if (best && !passesVerdictTests(evidenceOf(*best), o)) {
-        NamingEvidence whole = evidenceOf(*best);
+    if (best && !bestPasses) {
+        NamingEvidence whole = bestEvidence;
         whole.trainingRestBefore = whole.trainingRestAfter = whole.holdoutRestBefore = whole.holdoutRestAfter = NAN;
         failsOnOneCell = passesVerdictTests(whole, o);
     }
@@ -1509,7 +1515,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         const CellName& n = cellNames[std::size_t(c.cell)];
         return fmt::format("{} {} in {}", n.file, n.signal, n.phase);
     };
-    if (best && passesVerdictTests(evidenceOf(*best), o)) {
+    if (bestPasses) {
         verdictName = best->effect->name;
         Json params = Json::object();
         for (std::size_t k = 0; k < best->params.size(); ++k)

@@ -3,6 +3,7 @@
 // catalogue is study_diagnosis). Each case restricts the candidates so that
 // a case costs a few dozen replays.
 #include "diagnosis/Diagnosis.h"
+#include "model/CoupledClutches.h"  // interpolateTrace
 #include "model/Effects.h"
 #include "model/Synth.h"
 
@@ -181,13 +182,7 @@ DiagnosisFile withLateFinalClutchTravel(DiagnosisFile f, double lag) {
         std::size_t from = peak;
         while (from < x.size() && x[from] > 0.5 * x[peak]) ++from;
         from = from > 2 ? from - 2 : 0;  // the travel's start, a sample or two before half way
-        for (std::size_t i = from; i < x.size(); ++i) {
-            const double tl = t[i] - lag;
-            std::size_t k = std::size_t(std::upper_bound(t.begin(), t.end(), tl) - t.begin());
-            k = std::clamp<std::size_t>(k, 1, t.size() - 1);
-            const double w = std::clamp((tl - t[k - 1]) / (t[k] - t[k - 1]), 0.0, 1.0);
-            c.values[i] = (1 - w) * x[k - 1] + w * x[k];
-        }
+        for (std::size_t i = from; i < x.size(); ++i) c.values[i] = interpolateTrace(t, x, t[i] - lag);
     }
     f.data = MeasuredData(f.data.origin(), t, ch, f.data.source(), f.data.getSampleTime());
     return f;
