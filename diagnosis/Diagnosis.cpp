@@ -921,6 +921,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         Eigen::VectorXd theta, z;  // [α,] u; training residual [σ_cal]
         Eigen::MatrixXd A;         // the Broyden-updated Jacobian
         double chi2 = 0, prior = 0;
+        double cost = 0;  // the MAP cost Σρ_Huber(z) + θᵀPθ at theta
         Eigen::MatrixXd cov;
         int evals = 0;
         std::vector<Eigen::VectorXd> holdZ;
@@ -929,8 +930,22 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     CalOut nullFit;
     Json calJson;
     std::vector<std::string> calWarnings;
+    // The effect's size a (times the typical one, valueAtMagnitude) → its
+    // value: linear, or for an inverse parameter (a stiffness whose off is
+    // rigid) typical/a, so a is the compliance and a = 0 switches it off.
     auto effectValue = [](const EffectParam* ep, double a) {
+        if (ep->inverse) return a <= 0 ? ep->off : valueAtMagnitude(*ep, a);
         return std::clamp(ep->off + a * (ep->typical - ep->off), ep->min, ep->max);
+    };
+    auto effectRange = [](const EffectParam* ep) {  // [a_min, a_max] of the parameter's bounds
+        if (ep->inverse) return std::pair<double, double>(0.0, ep->typical / ep->min);
+        const double span = ep->typical - ep->off;
+        const double a1 = (ep->min - ep->off) / span, a2 = (ep->max - ep->off) / span;
+        return std::pair<double, double>(std::min(a1, a2), std::max(a1, a2));
+    };
+    auto effectStdError = [](const EffectParam* ep, double a, double aStd) {  // of the value, from a's
+        if (ep->inverse) return a > 0 ? ep->typical / (a * a) * aStd : double(INFINITY);
+        return std::abs(ep->typical - ep->off) * aStd;
     };
     auto paramsAt = [&](const Prepared& f, const Candidate* c, const Eigen::VectorXd& th) {
         Parameters q = f.params;
@@ -1084,33 +1099,33 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         // and the screening's effect column) Broyden-updated after each step.
         // A candidate starts from the null's point and Jacobian (nested: its cost
         // never exceeds the null's), its effect column re-measured there.
-        auto fitCal = [&](const Candidate* c, const CalOut* start, int iters, int thr) {
+        // The held-out files replayed at a fit's θ (the vehicle's u is the same in every file).
+        auto replayHoldout = [&](CalOut& r, const Candidate* c, int thr) {
+            if (holdP.empty()) return;
+            try {
+                r.holdZ = replayCal(trainP.size(), holdP.size(), c, r.theta, nullptr, thr);
+                r.evals += int(holdP.size());
+            } catch (const std::exception& e) {
+                r.error = e.what();
+            }
+        };
+        // The screening's size (Candidate::alpha, linear in the value) as the calibrated scale α.
+        auto screenedScale = [&](const Candidate* c) {
+            const EffectParam* ep = c->params.front();
+            if (!ep->inverse) return c->alpha;
+            const double v = std::clamp(ep->off + c->alpha * (ep->typical - ep->off), ep->min, ep->max);
+            return ep->typical / v;
+        };
+        auto fitCal = [&](const Candidate* c, const CalOut* start, int iters, int thr, bool holdout = true) {
             CalOut r;
             Eigen::MatrixXd A = columnsOf(c);
             const Eigen::VectorXd P = priorOf(c);
             const Eigen::Index np = A.cols();
             Eigen::VectorXd th = Eigen::VectorXd::Zero(np), z = z0c;
-            if (start && start->theta.size() == Eigen::Index(nKeys.size())) {
-                th.tail(Eigen::Index(nKeys.size())) = start->theta;
-                z = start->z;
-                A.rightCols(Eigen::Index(nKeys.size())) = start->A;
-                if (c) {
-                    Eigen::VectorXd t1 = th;
-                    t1[0] = 1;
-                    try {
-                        A.col(0) = concat(replayCal(0, trainP.size(), c, t1, nullptr, thr)) - z;
-                        r.evals += int(trainP.size());
-                    } catch (const std::exception&) {
-                        // keep the screening's column
-                    }
-                }
-            }
             double alo = -1e9, ahi = 1e9;
             if (c)
                 for (const EffectParam* ep : c->params) {
-                    const double span = ep->typical - ep->off;
-                    double a1 = (ep->min - ep->off) / span, a2 = (ep->max - ep->off) / span;
-                    if (a1 > a2) std::swap(a1, a2);
+                    const auto [a1, a2] = effectRange(ep);
                     alo = std::max(alo, a1);
                     ahi = std::min(ahi, a2);
                 }
@@ -1124,16 +1139,54 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 }
                 return s;
             };
+            if (start && start->theta.size() == Eigen::Index(nKeys.size())) {
+                th.tail(Eigen::Index(nKeys.size())) = start->theta;
+                z = start->z;
+                A.rightCols(Eigen::Index(nKeys.size())) = start->A;
+                if (c) {
+                    // The effect's column re-measured at the null's point as the
+                    // chord to the screening's size (a chord to the typical size
+                    // can point the wrong way: the tyre's resonance moves with
+                    // √k), and that point kept as the start when it is better.
+                    Eigen::VectorXd t1 = th;
+                    t1[0] = std::clamp(screenedScale(c), alo, ahi);
+                    if (!(std::abs(t1[0]) > 0.05)) t1[0] = 1;
+                    try {
+                        const Eigen::VectorXd z1 = concat(replayCal(0, trainP.size(), c, t1, nullptr, thr));
+                        r.evals += int(trainP.size());
+                        A.col(0) = (z1 - z) / t1[0];
+                        if (huber2(z1) + t1.dot(P.cwiseProduct(t1)) < huber2(z) + th.dot(P.cwiseProduct(th))) {
+                            th = t1;
+                            z = z1;
+                        }
+                    } catch (const std::exception&) {
+                        // keep the screening's column
+                    }
+                }
+            }
+            // Levenberg–Marquardt (Nielsen's damping, Marquardt's diagonal
+            // scaling): a rejected trial raises the damping and is retried from
+            // the same point, so a step the linearisation oversells (the clutch
+            // lock moving) shortens instead of ending the fit. Every trial is a
+            // replay of the training files and updates the Jacobian (Broyden).
+            const double umax = std::sqrt(3.0) * sPrior;  // the prior's support (uniform ±√3·s = ±5 %)
+            Eigen::VectorXd lo = Eigen::VectorXd::Constant(np, -umax), hi = Eigen::VectorXd::Constant(np, umax);
+            if (c) {
+                lo[0] = alo;
+                hi[0] = ahi;
+            }
             double cost = huber2(z) + th.dot(P.cwiseProduct(th));
+            double lambda = 1e-3, nu = 2;  // relative to diag(H) (Marquardt): dimensionless
             for (int it = 0; it < iters; ++it) {
                 const Eigen::VectorXd w = z.cwiseAbs().unaryExpr([](double a) { return a <= 3 ? 1.0 : 3 / a; });
                 const Eigen::MatrixXd WA = w.asDiagonal() * A;
-                const Eigen::MatrixXd M = A.transpose() * WA + Eigen::MatrixXd(P.asDiagonal());
-                Eigen::VectorXd tn = M.ldlt().solve(WA.transpose() * (A * th - z));
-                if (c) tn[0] = std::clamp(tn[0], alo, ahi);
-                // Within the prior's support (uniform ±√3·s = ±5 %).
-                const double umax = std::sqrt(3.0) * sPrior;
-                for (Eigen::Index k = c ? 1 : 0; k < np; ++k) tn[k] = std::clamp(tn[k], -umax, umax);
+                const Eigen::MatrixXd H = A.transpose() * WA + Eigen::MatrixXd(P.asDiagonal());
+                const Eigen::VectorXd g = WA.transpose() * z + P.cwiseProduct(th);
+                const Eigen::VectorXd tn = dampedBoundedStep(H, g, lambda, th, lo, hi);
+                const Eigen::VectorXd dt = tn - th;
+                if (dt.norm() < 1e-6 * std::max(1.0, th.norm())) break;  // at a bound or converged
+                // Reduction the (reweighted) quadratic model predicts for the clamped step.
+                const double predicted = -2 * g.dot(dt) - dt.dot(H * dt);
                 Eigen::VectorXd zn;
                 try {
                     zn = concat(replayCal(0, trainP.size(), c, tn, nullptr, thr));
@@ -1142,36 +1195,37 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                     break;
                 }
                 r.evals += int(trainP.size());
-                const Eigen::VectorXd dt = tn - th;
-                if (dt.squaredNorm() > 0) A += ((zn - z) - A * dt) * dt.transpose() / dt.squaredNorm();
+                A += ((zn - z) - A * dt) * dt.transpose() / dt.squaredNorm();
                 const double cn = huber2(zn) + tn.dot(P.cwiseProduct(tn));
+                const double gain = predicted > 0 ? (cost - cn) / predicted : NAN;  // NaN: the model predicted no gain
                 {
                     std::string t;
                     for (Eigen::Index k = 0; k < tn.size(); ++k) t += fmt::format(" {:.4g}", tn[k]);
-                    say(fmt::format("  {} step {}: cost {:.6g} -> {:.6g} at [{}]", c ? c->effect->name : "null", it + 1,
-                                    cost, cn, t));
+                    say(fmt::format("  {} trial {}: cost {:.6g} -> {:.6g} (gain {:.2f}, damping {:.3g}) at [{}]",
+                                    c ? c->effect->name : "null", it + 1, cost, cn, gain, lambda, t));
                 }
-                if (cn < cost) {  // else keep the best point; the updated Jacobian gives the next step
+                if (cn < cost) {
+                    const double rel = (cost - cn) / cost;
                     cost = cn;
                     th = tn;
                     z = zn;
+                    if (std::isfinite(gain)) lambda *= std::max(1.0 / 3.0, 1 - std::pow(2 * std::min(gain, 1.0) - 1, 3));
+                    nu = 2;
+                    if (rel < 1e-4) break;
+                } else {
+                    lambda *= nu;
+                    nu *= 2;
                 }
             }
             r.theta = th;
             r.z = z;
+            r.cost = cost;
             r.A = A.rightCols(Eigen::Index(nKeys.size()));
             r.chi2 = z.squaredNorm();
             r.prior = th.dot(P.cwiseProduct(th));
             const double s2 = std::max(1.0, r.chi2 / double(std::max<Eigen::Index>(1, z.size() - np)));
             r.cov = s2 * (A.transpose() * A + Eigen::MatrixXd(P.asDiagonal())).inverse();
-            if (!holdP.empty()) {
-                try {
-                    r.holdZ = replayCal(trainP.size(), holdP.size(), c, th, nullptr, thr);
-                    r.evals += int(holdP.size());
-                } catch (const std::exception& e) {
-                    r.error = e.what();
-                }
-            }
+            if (holdout) replayHoldout(r, c, thr);
             return r;
         };
         const int nRef = std::min<int>(o.refine, int(cands.size()));
@@ -1181,10 +1235,66 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 jobs.push_back(&cands[order[std::size_t(r)]]);
         say("calibrated fit: nuisance-only null");
         std::vector<CalOut> outs(jobs.size());
-        outs[0] = fitCal(nullptr, nullptr, o.calibrationIterations, threads);
-        say(fmt::format("calibrated fits: {} candidates from the null's point", jobs.size() - 1));
+        outs[0] = fitCal(nullptr, nullptr, o.calibrationIterations, threads, !o.calibrationRefresh);
+        if (o.calibrationRefresh && outs[0].error.empty() && outs[0].theta.size() == Eigen::Index(nKeys.size())) {
+            // The nuisance sensitivities re-measured at the null's point (the
+            // nominal point's are a chord away once the keys moved by their
+            // tolerance), then the null fitted on from there.
+            say(fmt::format("calibrated fit: sensitivities refreshed at the null's point ({} replays)", nKeys.size() * trainP.size()));
+            const std::size_t K = nKeys.size(), nT = trainP.size();
+            const double h = sPrior > 0 ? sPrior : 0.03;
+            std::vector<std::vector<Eigen::VectorXd>> zk(K, std::vector<Eigen::VectorXd>(nT));
+            std::vector<Eigen::VectorXd> z0f(nT);  // the null's training residual per file
+            for (std::size_t f = 0, o0 = 0; f < nT; ++f) {
+                const std::size_t nf = trainP[f].outputs.size() * trainP[f].file->data.numSamples();
+                z0f[f] = outs[0].z.segment(Eigen::Index(o0), Eigen::Index(nf));
+                o0 += nf;
+            }
+            auto stepOf = [&](std::size_t k) { return outs[0].theta[Eigen::Index(k)] > 0 ? -h : h; };  // within the support
+            parallelFor(int(nT * K), threads, [&](int job) {
+                const std::size_t f = std::size_t(job) / K, k = std::size_t(job) % K;
+                Eigen::VectorXd th = outs[0].theta;
+                th[Eigen::Index(k)] += stepOf(k);
+                try {
+                    zk[k][f] = replayCal(f, 1, nullptr, th)[0];
+                } catch (const std::exception&) {
+                }
+            });
+            CalOut start = outs[0];
+            for (std::size_t k = 0; k < K; ++k) {
+                std::vector<Eigen::VectorXd> col;
+                bool ok = true;
+                for (std::size_t f = 0; f < nT; ++f) {
+                    if (zk[k][f].size() != z0f[f].size()) ok = false;
+                    else col.push_back((zk[k][f] - z0f[f]) / stepOf(k));
+                }
+                if (ok) start.A.col(Eigen::Index(k)) = concat(col);
+            }
+            start.evals += int(nT * K);
+            CalOut more = fitCal(nullptr, &start, o.calibrationIterations, threads);
+            more.evals += start.evals;
+            outs[0] = std::move(more);
+        }
+        if (outs[0].holdZ.size() != holdP.size() && outs[0].error.empty()) replayHoldout(outs[0], nullptr, threads);
+        // Two starts per candidate, the better kept: the null's point (nested:
+        // never worse than the null) and the nominal one, whose first step is
+        // the linearised joint fit — from the null's point the keys that took
+        // up the effect's signature (at their bounds) may not come back.
+        say(fmt::format("calibrated fits: {} candidates, each from the null's point and from the nominal one",
+                        jobs.size() - 1));
+        std::vector<CalOut> tries(2 * (jobs.size() - 1));
+        parallelFor(int(tries.size()), threads, [&](int j) {
+            tries[std::size_t(j)] = fitCal(jobs[std::size_t(j) / 2 + 1], j % 2 ? nullptr : &outs[0],
+                                           std::max(1, o.calibrationIterations - 1), 1, false);
+        });
         parallelFor(int(jobs.size()) - 1, threads, [&](int j) {
-            outs[std::size_t(j) + 1] = fitCal(jobs[std::size_t(j) + 1], &outs[0], std::max(1, o.calibrationIterations - 1), 1);
+            CalOut& a = tries[2 * std::size_t(j)];
+            CalOut& b = tries[2 * std::size_t(j) + 1];
+            const bool useB = b.error.empty() && (!a.error.empty() || b.cost < a.cost);
+            CalOut& r = useB ? b : a;
+            r.evals = a.evals + b.evals;
+            if (r.error.empty()) replayHoldout(r, jobs[std::size_t(j) + 1], 1);
+            outs[std::size_t(j) + 1] = std::move(r);
         });
         nullFit = outs[0];
         const double n = double(z0c.size());
@@ -1213,7 +1323,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.fit.stdError.clear();
             for (const EffectParam* ep : c.params) {
                 c.fit.value.push_back(effectValue(ep, c.alphaCal));
-                c.fit.stdError.push_back(std::abs(ep->typical - ep->off) * c.alphaStd);
+                c.fit.stdError.push_back(effectStdError(ep, c.alphaCal, c.alphaStd));
             }
             c.fit.evaluations = r.evals;
             c.fit.warnings = calWarnings;
@@ -1668,6 +1778,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         out.report["settings"]["nuisance"] = nKeys;
         out.report["settings"]["nuisance_prior_sd"] = sPrior;
         out.report["settings"]["calibration_iterations"] = o.calibrationIterations;
+        out.report["settings"]["calibration_refresh"] = o.calibrationRefresh;
     }
 
     // report.md

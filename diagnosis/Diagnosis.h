@@ -109,7 +109,9 @@ struct DiagnosisOptions {
     bool calibrate = false;
     std::vector<std::string> nuisance;  ///< nuisance keys; empty: defaultNuisanceKeys()
     double nuisancePrior = 0.05 / 1.7320508075688772;  ///< prior sd of each key's relative change (uniform ±5 %)
-    int calibrationIterations = 3;      ///< replayed (Broyden-updated) Gauss–Newton steps per fit
+    int calibrationIterations = 6;      ///< replayed Levenberg–Marquardt trials per fit (Broyden-updated Jacobian)
+    /// Re-measure the nuisance sensitivities at the null's point and fit the null on from there.
+    bool calibrationRefresh = true;
     /** Hypotheses evaluated as given, not fitted: effect specs
     (`NAME:param=value`, model/Effects.h) added to the nominal model and
     replayed on every file; report key `evaluated[]`. */

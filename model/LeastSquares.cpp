@@ -140,6 +140,29 @@ int boundSide(double value, double lower, double upper) {
     return 0;
 }
 
+Eigen::VectorXd dampedBoundedStep(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double lambda,
+                                  const Eigen::VectorXd& x, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+    std::vector<Eigen::Index> freeIdx;
+    for (Eigen::Index k = 0; k < x.size(); ++k)
+        if (!((x[k] <= lo[k] && g[k] > 0) || (x[k] >= hi[k] && g[k] < 0))) freeIdx.push_back(k);
+    const Eigen::Index nf = Eigen::Index(freeIdx.size());
+    Eigen::MatrixXd Hf(nf, nf);
+    Eigen::VectorXd gf(nf);
+    for (Eigen::Index i = 0; i < nf; ++i) {
+        const Eigen::Index a = freeIdx[std::size_t(i)];
+        gf[i] = g[a];
+        for (Eigen::Index j = 0; j < nf; ++j) Hf(i, j) = H(a, freeIdx[std::size_t(j)]);
+        Hf(i, i) += lambda * std::max(H(a, a), 1e-12);
+    }
+    const Eigen::VectorXd df = Hf.ldlt().solve(-gf);
+    Eigen::VectorXd xn = x;
+    for (Eigen::Index i = 0; i < nf; ++i) {
+        const Eigen::Index a = freeIdx[std::size_t(i)];
+        xn[a] = std::clamp(x[a] + df[i], lo[a], hi[a]);
+    }
+    return xn;
+}
+
 FitResult fitLeastSquares(const std::vector<FitParameter>& params, const ResidualFunction& residuals,
                           const FitOptions& options) {
     const int n = int(params.size());

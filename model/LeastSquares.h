@@ -80,6 +80,17 @@ struct FitResult {
 range (FitResult's bound warning uses it): −1 lower, +1 upper, 0 neither. */
 int boundSide(double value, double lower, double upper);
 
+/** One Levenberg–Marquardt step on the quadratic model gᵀδ + ½δᵀHδ of a cost
+at x, within the box [lo, hi]: a parameter at its bound whose gradient g
+pushes it outwards is held there (the active set), the step
+(H + λ·diag(H))δ = −g is solved for the others (Marquardt's scaling: λ is
+dimensionless) and the new point clamped to the box. For fits whose
+residual is too costly for fitLeastSquares's finite differences (the
+diagnosis's calibrated fits update their Jacobian by Broyden). Returns the
+new point. */
+Eigen::VectorXd dampedBoundedStep(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double lambda,
+                                  const Eigen::VectorXd& x, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);
+
 /** Minimises ½Σρ(rᵢ(x)) over the bounded parameters. @throws
 std::invalid_argument for bad bounds or an initial value outside them, and
 std::runtime_error if the initial point cannot be evaluated. */

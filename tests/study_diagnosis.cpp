@@ -223,6 +223,12 @@ std::uint64_t seedBase() {
 }
 std::uint64_t vehicleSeed(std::size_t i) { return std::uint64_t(i + 1) + seedBase(); }
 
+/** AMT_HARNESS_CALIBRATE=1: the diagnoser with the nuisance calibration (DiagnosisOptions::calibrate). */
+bool calibrateFromEnv() {
+    const char* e = std::getenv("AMT_HARNESS_CALIBRATE");
+    return e && std::string(e) == "1";
+}
+
 std::string describe(const Design& d) {
     auto join = [](const std::vector<std::string>& v) {
         std::string s;
@@ -250,14 +256,16 @@ AMT_HARNESS_PERTURB=0 records every case on the exact nominal vehicle (the
 diagnoser still assumes the ±5 % tolerance): it tells the method's own
 limits from those the tolerance sets; AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD
 replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed),
-AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file.
-Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation)
+AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file,
+AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on.
+Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
     const Design design = designFromEnv();
     const bool perturb = perturbFromEnv();
-    const std::string suffix = perturb ? "" : "_exact";
+    const bool calibrate = calibrateFromEnv();
+    const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "");
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | verdict | confidence | true effect's rank | fitted | size error "
@@ -282,6 +290,8 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.cache = cache;
         o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
         o.evaluate = c.effects;
+        o.calibrate = calibrate;
+        if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
         const auto t0 = std::chrono::steady_clock::now();
         const DiagnosisResult r = runDiagnosis(c, vehicleSeed(i), o, perturb, design);
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

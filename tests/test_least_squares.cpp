@@ -142,3 +142,38 @@ TEST(LeastSquares, InfeasiblePointsAreAvoidedAndParallelEqualsSerial) {
     EXPECT_EQ(a.evaluations, b.evaluations);
     EXPECT_LE(a.evaluations, serial.maxEvaluations + 3);
 }
+
+TEST(LeastSquares, DampedBoundedStepHoldsTheActiveBoundAndSolvesTheRest) {
+    // Quadratic cost gᵀδ + ½δᵀHδ, its minimum at x* = x − H⁻¹g.
+    Eigen::MatrixXd H(3, 3);
+    H << 4, 1, 0, 1, 3, 1, 0, 1, 2;
+    const Eigen::VectorXd x = Eigen::Vector3d(0.0, 0.0, 0.0);
+    const Eigen::VectorXd g = Eigen::Vector3d(-1.0, 2.0, -0.5);
+    const Eigen::VectorXd wide = Eigen::VectorXd::Constant(3, 10);
+    // Undamped, inside the box: the Newton point.
+    const Eigen::VectorXd newton = x - H.ldlt().solve(g);
+    EXPECT_LT((amt::dampedBoundedStep(H, g, 0, x, -wide, wide) - newton).norm(), 1e-12);
+    // Heavy damping: the step tends to −g/(λ·diag H), a scaled gradient step.
+    const double lam = 1e6;
+    const Eigen::VectorXd s = amt::dampedBoundedStep(H, g, lam, x, -wide, wide) - x;
+    for (Eigen::Index k = 0; k < 3; ++k) EXPECT_NEAR(s[k] * lam * H(k, k) / -g[k], 1.0, 1e-4);
+    // Parameter 1 at its lower bound with the gradient pushing it down (g > 0):
+    // held, and the other two solve their own 2 × 2 system.
+    Eigen::VectorXd lo = -wide;
+    lo[1] = 0;
+    const Eigen::VectorXd held = amt::dampedBoundedStep(H, g, 0, x, lo, wide);
+    EXPECT_EQ(held[1], 0.0);
+    Eigen::Matrix2d Hr;
+    Hr << 4, 0, 0, 2;
+    const Eigen::Vector2d r = -Hr.inverse() * Eigen::Vector2d(g[0], g[2]);
+    EXPECT_NEAR(held[0], r[0], 1e-12);
+    EXPECT_NEAR(held[2], r[1], 1e-12);
+    // The same bound with the gradient pointing inwards frees it again.
+    Eigen::VectorXd gIn = g;
+    gIn[1] = -2;
+    EXPECT_GT(amt::dampedBoundedStep(H, gIn, 0, x, lo, wide)[1], 0.0);
+    // A free step that overshoots a bound is clamped to it.
+    Eigen::VectorXd tight = wide;
+    tight[0] = 0.1;
+    EXPECT_EQ(amt::dampedBoundedStep(H, g, 0, x, -wide, tight)[0], 0.1);
+}
