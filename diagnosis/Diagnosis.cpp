@@ -1109,13 +1109,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 r.error = e.what();
             }
         };
-        // The screening's size (Candidate::alpha, linear in the value) as the calibrated scale α.
-        auto screenedScale = [&](const Candidate* c) {
-            const EffectParam* ep = c->params.front();
-            if (!ep->inverse) return c->alpha;
-            const double v = std::clamp(ep->off + c->alpha * (ep->typical - ep->off), ep->min, ep->max);
-            return ep->typical / v;
-        };
         auto fitCal = [&](const Candidate* c, const CalOut* start, int iters, int thr, bool holdout = true) {
             CalOut r;
             Eigen::MatrixXd A = columnsOf(c);
@@ -1144,21 +1137,14 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 z = start->z;
                 A.rightCols(Eigen::Index(nKeys.size())) = start->A;
                 if (c) {
-                    // The effect's column re-measured at the null's point as the
-                    // chord to the screening's size (a chord to the typical size
-                    // can point the wrong way: the tyre's resonance moves with
-                    // √k), and that point kept as the start when it is better.
+                    // The effect's column re-measured at the null's point (the chord
+                    // to the typical size; a chord to the screening's size was tried:
+                    // it lost hysteresis 0.2 A and did not find the tyre 1e4).
                     Eigen::VectorXd t1 = th;
-                    t1[0] = std::clamp(screenedScale(c), alo, ahi);
-                    if (!(std::abs(t1[0]) > 0.05)) t1[0] = 1;
+                    t1[0] = 1;
                     try {
-                        const Eigen::VectorXd z1 = concat(replayCal(0, trainP.size(), c, t1, nullptr, thr));
+                        A.col(0) = concat(replayCal(0, trainP.size(), c, t1, nullptr, thr)) - z;
                         r.evals += int(trainP.size());
-                        A.col(0) = (z1 - z) / t1[0];
-                        if (huber2(z1) + t1.dot(P.cwiseProduct(t1)) < huber2(z) + th.dot(P.cwiseProduct(th))) {
-                            th = t1;
-                            z = z1;
-                        }
                     } catch (const std::exception&) {
                         // keep the screening's column
                     }

@@ -440,7 +440,7 @@ TEST(Diagnosis, NuisanceCalibrationRecoversTheEffectSizeUnderAPerturbedParameter
     std::printf("slope alone %.4g, calibrated %.4g (mu_c %+.4f), verdict %s, shrink vs null %.3f, vs nominal %.3f\n", s0,
                 s1, u, cal.report["verdict"]["effect"].get<std::string>().c_str(),
                 cal.report["ranking"][0]["shrink"].get<double>(), c["shrink_vs_nominal"].get<double>());
-    // Measured: alone 2.78e-3 (+39 %), calibrated 2.07e-3 (+4 %), μ_c +4.6 %:
+    // Measured: alone 2.78e-3 (+39 %), calibrated 2.02e-3 (+1 %), μ_c +4.9 %:
     // the fit from the null's point (μ_c at +5 %, where the null put it) wins
     // over the one from the nominal point (slope 3e-3, μ_c −1.5 %, 2 × the cost).
     // With Je and kcg as decoys the fit stops at their bounds (Je −5 %, kcg
