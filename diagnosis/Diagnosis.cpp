@@ -1094,11 +1094,10 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         std::sort(order.begin(), order.end(),
                   [&](std::size_t a, std::size_t b) { return cands[a].screenCal < cands[b].screenCal; });
 
-        // Joint fit: Gauss–Newton on the MAP cost from the nominal point, each
-        // step replayed on the training files, the Jacobian (nuisance columns
-        // and the screening's effect column) Broyden-updated after each step.
-        // A candidate starts from the null's point and Jacobian (nested: its cost
-        // never exceeds the null's), its effect column re-measured there.
+        // Joint fit (Levenberg–Marquardt below) on the MAP cost, each trial
+        // replayed on the training files, the Jacobian (nuisance columns and
+        // the screening's effect column) Broyden-updated after each trial. With
+        // a start (the null's point and Jacobian) its effect column is re-measured there.
         // The held-out files replayed at a fit's θ (the vehicle's u is the same in every file).
         auto replayHoldout = [&](CalOut& r, const Candidate* c, int thr) {
             if (holdP.empty()) return;
@@ -1227,8 +1226,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             // nominal point's are a chord away once the keys moved by their
             // tolerance), then the null fitted on from there.
             say(fmt::format("calibrated fit: sensitivities refreshed at the null's point ({} replays)", nKeys.size() * trainP.size()));
-            const std::size_t K = nKeys.size(), nT = trainP.size();
-            const double h = sPrior > 0 ? sPrior : 0.03;
             std::vector<std::vector<Eigen::VectorXd>> zk(K, std::vector<Eigen::VectorXd>(nT));
             std::vector<Eigen::VectorXd> z0f(nT);  // the null's training residual per file
             for (std::size_t f = 0, o0 = 0; f < nT; ++f) {
