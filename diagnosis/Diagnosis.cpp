@@ -407,6 +407,16 @@ std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
     return s;
 }
 
+/** Where a fit of `ep` starts from the screened optimum `alpha` (a scale of
+typical − off): clamped to a few typical sizes and strictly inside the bounds
+(the sine transform is flat at them). */
+double fitStartValue(const EffectParam& ep, double alpha) {
+    const double span = ep.typical - ep.off;
+    const double x0 = std::clamp(ep.off + std::clamp(alpha, -2.0, kScreenSizes[kNumScreenSizes - 1] + 1) * span, ep.min, ep.max);
+    const double pad = 0.02 * (ep.max - ep.min);
+    return std::clamp(x0, ep.min + pad, ep.max - pad);
+}
+
 /** The effect's primary parameters (the ones a fit moves). */
 std::vector<const EffectParam*> primaryParams(const EffectInfo& e) {
     std::vector<const EffectParam*> ps;
@@ -1108,7 +1118,10 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 r.error = e.what();
             }
         };
-        auto fitCal = [&](const Candidate* c, const CalOut* start, int iters, int thr, bool holdout = true) {
+        // start: the null's fit (its u and Jacobian); aStart (no start): the
+        // effect at that size with u = 0, its column the local derivative there.
+        auto fitCal = [&](const Candidate* c, const CalOut* start, int iters, int thr, bool holdout = true,
+                          double aStart = NAN) {
             CalOut r;
             Eigen::MatrixXd A = columnsOf(c);
             const Eigen::VectorXd P = priorOf(c);
@@ -1149,6 +1162,24 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                     }
                 }
             }
+            if (!start && c && std::isfinite(aStart) && std::clamp(aStart, alo, ahi) == 0)
+                r.error = "effect-first start at off (the nominal start)";  // not run, never kept
+            else if (!start && c && std::isfinite(aStart)) {
+                th[0] = std::clamp(aStart, alo, ahi);
+                try {
+                    z = concat(replayCal(0, trainP.size(), c, th, nullptr, thr));
+                    // The effect's local derivative there (one-sided, inwards).
+                    Eigen::VectorXd t2 = th;
+                    const double d = 0.05 * std::abs(th[0]);
+                    t2[0] += th[0] + d <= ahi ? d : -d;
+                    A.col(0) = (concat(replayCal(0, trainP.size(), c, t2, nullptr, thr)) - z) / (t2[0] - th[0]);
+                    r.evals += 2 * int(trainP.size());
+                } catch (const std::exception& e) {
+                    r.error = e.what();
+                    th[0] = 0;
+                    z = z0c;
+                }
+            }
             // Levenberg–Marquardt (Nielsen's damping, Marquardt's diagonal
             // scaling): a rejected trial raises the damping and is retried from
             // the same point, so a step the linearisation oversells (the clutch
@@ -1162,14 +1193,33 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             }
             double cost = huber2(z) + th.dot(P.cwiseProduct(th));
             double lambda = 1e-3, nu = 2;  // relative to diag(H) (Marquardt): dimensionless
-            for (int it = 0; it < iters; ++it) {
+            if (!r.error.empty()) iters = 0;
+            // From aStart the effect is first fitted alone (u held at 0, as the
+            // uncalibrated fit), then jointly: a resonance-matching effect far
+            // from its size is found along its own axis, not with 12 keys moving.
+            const bool alone = !start && c && th[0] != 0;
+            const Eigen::VectorXd loJoint = lo, hiJoint = hi;
+            if (alone) lo.tail(np - 1).setZero(), hi.tail(np - 1).setZero();
+            for (int it = 0, phaseEnd = alone ? iters : 0; it < iters + phaseEnd; ++it) {
+                if (alone && it == phaseEnd) {  // the joint phase
+                    lo = loJoint;
+                    hi = hiJoint;
+                    lambda = 1e-3;
+                    nu = 2;
+                }
                 const Eigen::VectorXd w = z.cwiseAbs().unaryExpr([](double a) { return a <= 3 ? 1.0 : 3 / a; });
                 const Eigen::MatrixXd WA = w.asDiagonal() * A;
                 const Eigen::MatrixXd H = A.transpose() * WA + Eigen::MatrixXd(P.asDiagonal());
                 const Eigen::VectorXd g = WA.transpose() * z + P.cwiseProduct(th);
                 const Eigen::VectorXd tn = dampedBoundedStep(H, g, lambda, th, lo, hi);
                 const Eigen::VectorXd dt = tn - th;
-                if (dt.norm() < 1e-6 * std::max(1.0, th.norm())) break;  // at a bound or converged
+                if (dt.norm() < 1e-6 * std::max(1.0, th.norm())) {  // at a bound or converged
+                    if (it < phaseEnd) {
+                        it = phaseEnd - 1;
+                        continue;
+                    }
+                    break;
+                }
                 // Reduction the (reweighted) quadratic model predicts for the clamped step.
                 const double predicted = -2 * g.dot(dt) - dt.dot(H * dt);
                 Eigen::VectorXd zn;
@@ -1196,7 +1246,13 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                     z = zn;
                     if (std::isfinite(gain)) lambda *= std::max(1.0 / 3.0, 1 - std::pow(2 * std::min(gain, 1.0) - 1, 3));
                     nu = 2;
-                    if (rel < 1e-4) break;
+                    if (rel < 1e-4) {
+                        if (it < phaseEnd) {
+                            it = phaseEnd - 1;
+                            continue;
+                        }
+                        break;
+                    }
                 } else {
                     lambda *= nu;
                     nu *= 2;
@@ -1259,23 +1315,37 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             outs[0] = std::move(more);
         }
         if (outs[0].holdZ.size() != holdP.size() && outs[0].error.empty()) replayHoldout(outs[0], nullptr, threads);
-        // Two starts per candidate, the better kept: the null's point (nested:
-        // never worse than the null) and the nominal one, whose first step is
-        // the linearised joint fit — from the null's point the keys that took
-        // up the effect's signature (at their bounds) may not come back.
-        say(fmt::format("calibrated fits: {} candidates, each from the null's point and from the nominal one",
-                        jobs.size() - 1));
-        std::vector<CalOut> tries(2 * (jobs.size() - 1));
+        // Three starts per candidate, the lowest MAP cost kept: the null's
+        // point (nested: never worse than the null); the nominal one, whose
+        // first step is the linearised joint fit (from the null's point the
+        // keys that took up the effect's signature, at their bounds, may not
+        // come back); and the uncalibrated fit's start with u = 0, for an
+        // effect the chord from off predicts badly (a tyre's resonance moves:
+        // rigid → 2e4 points to a negative compliance, and from the other two
+        // starts the 1e4 N·m/rad tyre fitted rigid).
+        constexpr int kStarts = 3;
+        auto sizeOf = [](const EffectParam& ep, double v) {  // effectValue's inverse
+            return ep.inverse ? (v > 0 ? ep.typical / v : 0.0) : (v - ep.off) / (ep.typical - ep.off);
+        };
+        say(fmt::format("calibrated fits: {} candidates, each from the null's point, the nominal one and the "
+                        "uncalibrated fit's start", jobs.size() - 1));
+        std::vector<CalOut> tries(kStarts * (jobs.size() - 1));
         parallelFor(int(tries.size()), threads, [&](int j) {
-            tries[std::size_t(j)] = fitCal(jobs[std::size_t(j) / 2 + 1], j % 2 ? nullptr : &outs[0],
-                                           std::max(1, o.calibrationIterations - 1), 1, false);
+            const Candidate* c = jobs[std::size_t(j) / kStarts + 1];
+            const int s = j % kStarts;
+            tries[std::size_t(j)] = fitCal(c, s == 0 ? &outs[0] : nullptr, std::max(1, o.calibrationIterations - 1), 1,
+                                           false, s == 2 ? sizeOf(*c->params.front(), fitStartValue(*c->params.front(), c->alpha)) : NAN);
         });
         parallelFor(int(jobs.size()) - 1, threads, [&](int j) {
-            CalOut& a = tries[2 * std::size_t(j)];
-            CalOut& b = tries[2 * std::size_t(j) + 1];
-            const bool useB = b.error.empty() && (!a.error.empty() || b.cost < a.cost);
-            CalOut& r = useB ? b : a;
-            r.evals = a.evals + b.evals;
+            CalOut* best = nullptr;
+            int evals = 0;
+            for (int s = 0; s < kStarts; ++s) {
+                CalOut& t = tries[kStarts * std::size_t(j) + std::size_t(s)];
+                evals += t.evals;
+                if (t.error.empty() && (!best || t.cost < best->cost)) best = &t;
+            }
+            CalOut& r = best ? *best : tries[kStarts * std::size_t(j)];
+            r.evals = evals;
             if (r.error.empty()) replayHoldout(r, jobs[std::size_t(j) + 1], 1);
             outs[std::size_t(j) + 1] = std::move(r);
         });
@@ -1367,13 +1437,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         if (!c.error.empty()) return;
         say(fmt::format("fitting {} ({}/{})", c.effect->name, r + 1, nRefine));
         std::vector<FitParameter> fp;
-        for (const EffectParam* ep : c.params) {
-            const double span = ep->typical - ep->off;
-            const double x0 = std::clamp(ep->off + std::clamp(c.alpha, -2.0, kScreenSizes[kNumScreenSizes - 1] + 1) * span, ep->min, ep->max);
-            // Start strictly inside the bounds (the sine transform is flat at them).
-            const double lo = ep->min, hi = ep->max, pad = 0.02 * (hi - lo);
-            fp.push_back({ep->key, std::clamp(x0, lo + pad, hi - pad), lo, hi, std::abs(span)});
-        }
+        for (const EffectParam* ep : c.params)
+            fp.push_back({ep->key, fitStartValue(*ep, c.alpha), ep->min, ep->max, std::abs(ep->typical - ep->off)});
         FitOptions fo;
         fo.loss = FitOptions::Loss::Huber;
         fo.lossScale = 3;

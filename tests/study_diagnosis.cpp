@@ -145,6 +145,27 @@ TEST(DiagnosisStudy, CalibratedBlindCases) {
     std::printf("%s", md.c_str());
 }
 
+/** The calibrated fit on a resonance-shifting effect: harness case 3 (a
+1e4 N·m/rad tyre on vehicle 4, design D), the tyre the only candidate. From
+rigid, the typical tyre (2e4) runs worse than none, so the chord points to a
+negative compliance; from the null's point and from the nominal one the fit
+stayed rigid (`unexplained`). The third start, the tyre fitted alone from the
+uncalibrated fit's start and then jointly, finds it (measured 9439, −6 %). */
+TEST(DiagnosisStudy, CalibratedFitFindsTheSofterTyre) {
+    std::vector<std::string> others;
+    for (const EffectInfo& e : effectCatalogue())
+        if (e.name != "tyre") others.push_back(e.name);
+    DiagnosisOptions o;
+    o.calibrate = true;
+    o.refine = 1;
+    const DiagnosisResult r = runDiagnosis({"tyre", {"tyre:stiffness=10000"}, 1e4, others, 2.0}, 4, o);
+    const auto& v = r.report["verdict"];
+    ASSERT_EQ(v["effect"], "tyre") << v.dump(1);
+    const double k = v["params"]["stiffness"]["value"];
+    EXPECT_NEAR(k, 1e4, 1e3);
+    EXPECT_GT(v["holdout_shrink"].get<double>(), 0.5);  // against the nuisance-only null
+}
+
 namespace {
 /** The harness's cases: every catalogue effect at its typical size and twice
 it (valueAtMagnitude: half the stiffness of the tyre), four null vehicles,
