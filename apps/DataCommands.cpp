@@ -1,6 +1,7 @@
 #include "DataCommands.h"
 
 #include "DefaultScenario.h"
+#include "CliChecks.h"
 #include "model/EffectSignatures.h"
 #include "model/Effects.h"
 #include "model/InputError.h"
@@ -36,8 +37,8 @@ DataCommands::DataCommands(CLI::App& app) {
     synth_->add_option("--set", sets_, "Override one parameter: section.symbol=value (repeatable)");
     synth_->add_option("--effect", effectSpecs_, "Effect of the truth model, NAME[:param=value[,...]] (repeatable)");
     synth_->add_option("--perturb", perturbSeed_, "Seed: draw the nominal physical parameters within +-5 %")
-        ->check(CLI::NonNegativeNumber);
-    synth_->add_option("--noise", noiseSeed_, "Seed: add sensor noise and quantisation")->check(CLI::NonNegativeNumber);
+        ->check(nonNegativeNumber());
+    synth_->add_option("--noise", noiseSeed_, "Seed: add sensor noise and quantisation")->check(nonNegativeNumber());
     synth_->add_option("--channels", channels_, "vehicle (default), bench, all, or a comma-separated list");
     synth_->add_option("--sample-time", sampleTime_, "Sampling interval of the record [s] (default 0.005, the paper's rig)")
         ->check(CLI::Range(1e-6, 1.0));
@@ -50,8 +51,8 @@ DataCommands::DataCommands(CLI::App& app) {
                        "Simulate each effect at its typical magnitude and list the channels x phases it moves");
     effects_->add_option("--scenario", effScenario_, "Scenario for --signatures; default: embedded upshift_1_2");
     effects_->add_option("--threshold", threshold_, "Listing threshold of the normalised RMS difference [sigma]")
-        ->check(CLI::PositiveNumber);
-    effects_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(CLI::NonNegativeNumber);
+        ->check(positiveNumber());
+    effects_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(nonNegativeNumber());
     effects_->add_flag("--json", json_, "JSON instead of text");
 }
 

@@ -4,6 +4,7 @@
 #include "diagnosis/Diagnosis.h"
 #include "diagnosis/DiagnosisPlots.h"
 #include "hydraulics/GnuplotPng.h"
+#include "CliChecks.h"
 #include "model/InputError.h"
 #include "model/OutputFiles.h"
 
@@ -31,13 +32,13 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--scenario", scenarioFile_, "Manoeuvre of files without @SCENARIO (default: embedded upshift_1_2)");
     cmd_->add_option("--params", paramsFile_, "Nominal parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one nominal parameter: section.symbol=value (repeatable)");
-    cmd_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(CLI::NonNegativeNumber);
+    cmd_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(nonNegativeNumber());
     cmd_->add_option("--tolerance-samples", tolSamples_,
                      "Perturbed replays per file for the parameter-tolerance band (default 4; 0 = sensor noise only)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(nonNegativeNumber());
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
-        ->check(CLI::PositiveNumber);
-    cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(CLI::PositiveNumber);
+        ->check(positiveNumber());
+    cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(positiveNumber());
     cmd_->add_flag("--calibrate,!--no-calibrate", calibrate_,
                    "Fit the nuisance parameters jointly with each candidate (prior: their ±5 % tolerance) and judge "
                    "candidates against the nuisance-only null (docs/diagnosis.md)");
@@ -45,7 +46,12 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
         ->expected(1, -1);
     cmd_->add_option("--nuisance-prior", nuisancePrior_,
                      "Prior sd of each nuisance key's relative change (default 0.05/sqrt(3): uniform ±5 %)")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveNumber());
+    cmd_->add_option("--calibration-iterations", calIters_,
+                     "Replayed Levenberg–Marquardt trials of the --calibrate null fit (default 6; a candidate's fit one fewer, per phase)")
+        ->check(positiveNumber());
+    cmd_->add_flag("!--no-calibration-refresh", calRefresh_,
+                   "Keep the screening's nuisance sensitivities instead of re-measuring them at the null's point");
     cmd_->add_option("--out", outDir_, "Output directory (report.json, report.md, PNGs)")->required();
     cmd_->add_flag("--no-plot", noPlot_, "Do not write the PNGs");
     cmd_->add_flag("--quiet", quiet_, "No progress on stderr and no summary line");
@@ -82,6 +88,8 @@ int DiagnoseCommand::run() const {
     o.calibrate = calibrate_;
     o.nuisance = nuisance_;
     if (nuisancePrior_ > 0) o.nuisancePrior = nuisancePrior_;
+    o.calibrationIterations = calIters_;
+    o.calibrationRefresh = calRefresh_;
     const auto t0 = std::chrono::steady_clock::now();
     if (!quiet_)
         o.progress = [t0](const std::string& s) {

@@ -2,6 +2,7 @@
 
 #include "DataCommands.h"
 #include "hydraulics/GnuplotPng.h"
+#include "CliChecks.h"
 #include "model/Identification.h"
 #include "model/InputError.h"
 #include "model/OutputFiles.h"
@@ -42,8 +43,8 @@ IdentifyCommand::IdentifyCommand(CLI::App& app) {
     cmd_->add_option("--params", paramsFile_, "Starting parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one starting parameter: section.symbol=value (repeatable)");
     cmd_->add_option("--threads", threads_, "Parallel Jacobian columns (default: the number of cores)")
-        ->check(CLI::NonNegativeNumber);
-    cmd_->add_option("--max-evals", maxEvals_, "Budget of model evaluations (default 60)")->check(CLI::PositiveNumber);
+        ->check(nonNegativeNumber());
+    cmd_->add_option("--max-evals", maxEvals_, "Budget of model evaluations (default 60)")->check(positiveNumber());
     cmd_->add_option("--loss", loss_, "huber (default, c = 3 sigma), linear or cauchy")
         ->check(CLI::IsMember({"huber", "linear", "cauchy"}));
     cmd_->add_option("--out", outDir_, "Output directory (params.yaml, identify.json, identify.md, PNGs)")->required();

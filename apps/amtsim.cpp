@@ -163,6 +163,8 @@ int runPlot(const std::string& traceFile, const std::vector<std::string>& signal
 int amtsimMain(int argc, char** argv) {
     CLI::App app{"amtsim: car driveline / AMT gear-shift simulator (Lucente, Montanari, Rossi model)"};
     app.require_subcommand(1);
+    // Bad input is one line on stderr (the rule for every input error).
+    app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string(e.what()) + " (see --help)\n"; });
 
     CommonOptions simCommon, parCommon;
     std::string scenarioFile, integrator, outDir, format = "yaml";

@@ -2,6 +2,7 @@
 
 #include "model/Effects.h"
 #include "model/InputError.h"
+#include "model/Interpolate.h"
 #include "model/LeastSquares.h"
 #include "model/ParallelFor.h"
 #include "model/Replay.h"
@@ -282,16 +283,6 @@ std::map<std::string, double> eventsOfRecord(const MeasuredData& d, const Actuat
     return detectEvents(d.time(), [&](const std::string& c) { return d.has(c) ? &d.channel(c).values : nullptr; }, a);
 }
 
-/** y(t) linear in the samples (clamped). */
-double interp(const std::vector<double>& t, const std::vector<double>& y, double x) {
-    if (x <= t.front()) return y.front();
-    if (x >= t.back()) return y.back();
-    const auto it = std::upper_bound(t.begin(), t.end(), x);
-    const std::size_t i = std::size_t(it - t.begin());
-    const double w = (x - t[i - 1]) / (t[i] - t[i - 1]);
-    return y[i - 1] + w * (y[i] - y[i - 1]);
-}
-
 /** Residuals after mapping measured time onto simulated time through the matched events. */
 Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
                                  const std::map<std::string, double>& meas, const std::map<std::string, double>& simEv) {
@@ -311,7 +302,7 @@ Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
     for (const std::string& c : f.outputs) {
         MeasuredChannel mc = sim.channel(c);
         for (std::size_t i = 0; i < mc.values.size(); ++i)
-            mc.values[i] = interp(sim.time(), sim.channel(c).values, interp(km, ks, f.file->data.time()[i]));
+            mc.values[i] = interpolateTrace(sim.time(), sim.channel(c).values, interpolateTrace(km, ks, f.file->data.time()[i]));
         chans.push_back(mc);
     }
     return residuals(f, MeasuredData(sim.origin(), sim.time(), chans));
@@ -356,6 +347,8 @@ struct Candidate {
     };
     Screen screens[kNumScreenSizes];          // one per kScreenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
     std::vector<double> screenValues;         // the size whose prediction was kept
+    std::vector<std::pair<double, double>> signature;  // (magnitude, training RMS of dz [σ_tot]) per screen run
+    double detectable = NAN;                  // detectableMagnitude (NaN: not within the range)
     // nuisance calibration (o.calibrate)
     double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
     bool calFitted = false, holdPass = false;
@@ -433,6 +426,21 @@ bool beyondToleranceBand(const std::vector<const EffectParam*>& ps, const std::v
 }
 
 }  // namespace
+
+double detectableMagnitude(const std::vector<std::pair<double, double>>& screened, double threshold, double mMax) {
+    if (!(threshold > 0)) return 0;
+    double m0 = 0, s0 = 0, slope = 0;
+    for (const auto& [m, s] : screened) {
+        if (!(m > m0) || !std::isfinite(s)) continue;
+        if (s >= threshold) return m0 + (threshold - s0) / (s - s0) * (m - m0);
+        slope = (s - s0) / (m - m0);
+        m0 = m;
+        s0 = s;
+    }
+    if (!(slope > 0)) return NAN;
+    const double m = m0 + (threshold - s0) / slope;
+    return m <= mMax ? m : NAN;
+}
 
 std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps, const std::vector<double>& values) {
     std::vector<std::string> out;
@@ -857,6 +865,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     // linearisation at the typical size misjudges a nonlinear effect far from
     // it (a 5000 N·m/rad tyre seen from 2e4 ranked fifth; 4 % entrained air
     // from 1 %).
+    // The signature RMS at which an effect alone lifts a within-tolerance gap to noneGap.
+    const double detectThr = std::sqrt(std::max(0.0, o.noneGap * o.noneGap - 1));
     say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), kNumScreenSizes,
                     trainP.size()));
     parallelFor(int(cands.size() * kNumScreenSizes), threads, [&](int job) {
@@ -895,6 +905,14 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             // The predicted optimum as a scale of (typical − off): the fit's start.
             c.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
         }
+        // What the training files can see of this effect: its signature at
+        // each screened size and the smallest size that lifts the gap to noneGap.
+        for (const Candidate::Screen& sc : c.screens)
+            if (sc.error.empty() && sc.dz.size() > 0)
+                c.signature.emplace_back(magnitudeOf(ep, sc.values.front()), sc.dz.norm() / std::sqrt(double(sc.dz.size())));
+        const double end = ep.inverse ? ep.min : (ep.typical > ep.off ? ep.max : ep.min);
+        c.detectable = detectableMagnitude(c.signature, detectThr,
+                                           magnitudeOf(ep, end));
     }
     std::vector<std::size_t> order(cands.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -1192,72 +1210,63 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 hi[0] = ahi;
             }
             double cost = huber2(z) + th.dot(P.cwiseProduct(th));
-            double lambda = 1e-3, nu = 2;  // relative to diag(H) (Marquardt): dimensionless
-            if (!r.error.empty()) iters = 0;
+            // One phase: at most n trials within [bl, bh], numbered from first;
+            // it returns when converged, at a bound or when a replay fails (r.error).
+            auto trials = [&](int first, int n, const Eigen::VectorXd& bl, const Eigen::VectorXd& bh) {
+                double lambda = 1e-3, nu = 2;  // relative to diag(H) (Marquardt): dimensionless
+                for (int it = first; it < first + n; ++it) {
+                    const Eigen::VectorXd w = z.cwiseAbs().unaryExpr([](double a) { return a <= 3 ? 1.0 : 3 / a; });
+                    const Eigen::MatrixXd WA = w.asDiagonal() * A;
+                    const Eigen::MatrixXd H = A.transpose() * WA + Eigen::MatrixXd(P.asDiagonal());
+                    const Eigen::VectorXd g = WA.transpose() * z + P.cwiseProduct(th);
+                    const Eigen::VectorXd tn = dampedBoundedStep(H, g, lambda, th, bl, bh);
+                    const Eigen::VectorXd dt = tn - th;
+                    if (dt.norm() < 1e-6 * std::max(1.0, th.norm())) return;  // at a bound or converged
+                    // Reduction the (reweighted) quadratic model predicts for the clamped step.
+                    const double predicted = -2 * g.dot(dt) - dt.dot(H * dt);
+                    Eigen::VectorXd zn;
+                    try {
+                        zn = concat(replayCal(0, trainP.size(), c, tn, nullptr, thr));
+                    } catch (const std::exception& e) {
+                        r.error = e.what();
+                        return;
+                    }
+                    r.evals += int(trainP.size());
+                    A += ((zn - z) - A * dt) * dt.transpose() / dt.squaredNorm();
+                    const double cn = huber2(zn) + tn.dot(P.cwiseProduct(tn));
+                    const double gain = predicted > 0 ? (cost - cn) / predicted : NAN;  // NaN: the model predicted no gain
+                    {
+                        std::string t;
+                        for (Eigen::Index k = 0; k < tn.size(); ++k) t += fmt::format(" {:.4g}", tn[k]);
+                        say(fmt::format("  {} trial {}: cost {:.6g} -> {:.6g} (gain {:.2f}, damping {:.3g}) at [{}]",
+                                        c ? c->effect->name : "null", it + 1, cost, cn, gain, lambda, t));
+                    }
+                    if (cn < cost) {
+                        const double rel = (cost - cn) / cost;
+                        cost = cn;
+                        th = tn;
+                        z = zn;
+                        if (std::isfinite(gain))
+                            lambda *= std::max(1.0 / 3.0, 1 - std::pow(2 * std::min(gain, 1.0) - 1, 3));
+                        nu = 2;
+                        if (rel < 1e-4) return;
+                    } else {
+                        lambda *= nu;
+                        nu *= 2;
+                    }
+                }
+            };
             // From aStart the effect is first fitted alone (u held at 0, as the
             // uncalibrated fit), then jointly: a resonance-matching effect far
             // from its size is found along its own axis, not with 12 keys moving.
             const bool alone = !start && c && th[0] != 0;
-            const Eigen::VectorXd loJoint = lo, hiJoint = hi;
-            if (alone) lo.tail(np - 1).setZero(), hi.tail(np - 1).setZero();
-            for (int it = 0, phaseEnd = alone ? iters : 0; it < iters + phaseEnd; ++it) {
-                if (alone && it == phaseEnd) {  // the joint phase
-                    lo = loJoint;
-                    hi = hiJoint;
-                    lambda = 1e-3;
-                    nu = 2;
-                }
-                const Eigen::VectorXd w = z.cwiseAbs().unaryExpr([](double a) { return a <= 3 ? 1.0 : 3 / a; });
-                const Eigen::MatrixXd WA = w.asDiagonal() * A;
-                const Eigen::MatrixXd H = A.transpose() * WA + Eigen::MatrixXd(P.asDiagonal());
-                const Eigen::VectorXd g = WA.transpose() * z + P.cwiseProduct(th);
-                const Eigen::VectorXd tn = dampedBoundedStep(H, g, lambda, th, lo, hi);
-                const Eigen::VectorXd dt = tn - th;
-                if (dt.norm() < 1e-6 * std::max(1.0, th.norm())) {  // at a bound or converged
-                    if (it < phaseEnd) {
-                        it = phaseEnd - 1;
-                        continue;
-                    }
-                    break;
-                }
-                // Reduction the (reweighted) quadratic model predicts for the clamped step.
-                const double predicted = -2 * g.dot(dt) - dt.dot(H * dt);
-                Eigen::VectorXd zn;
-                try {
-                    zn = concat(replayCal(0, trainP.size(), c, tn, nullptr, thr));
-                } catch (const std::exception& e) {
-                    r.error = e.what();
-                    break;
-                }
-                r.evals += int(trainP.size());
-                A += ((zn - z) - A * dt) * dt.transpose() / dt.squaredNorm();
-                const double cn = huber2(zn) + tn.dot(P.cwiseProduct(tn));
-                const double gain = predicted > 0 ? (cost - cn) / predicted : NAN;  // NaN: the model predicted no gain
-                {
-                    std::string t;
-                    for (Eigen::Index k = 0; k < tn.size(); ++k) t += fmt::format(" {:.4g}", tn[k]);
-                    say(fmt::format("  {} trial {}: cost {:.6g} -> {:.6g} (gain {:.2f}, damping {:.3g}) at [{}]",
-                                    c ? c->effect->name : "null", it + 1, cost, cn, gain, lambda, t));
-                }
-                if (cn < cost) {
-                    const double rel = (cost - cn) / cost;
-                    cost = cn;
-                    th = tn;
-                    z = zn;
-                    if (std::isfinite(gain)) lambda *= std::max(1.0 / 3.0, 1 - std::pow(2 * std::min(gain, 1.0) - 1, 3));
-                    nu = 2;
-                    if (rel < 1e-4) {
-                        if (it < phaseEnd) {
-                            it = phaseEnd - 1;
-                            continue;
-                        }
-                        break;
-                    }
-                } else {
-                    lambda *= nu;
-                    nu *= 2;
-                }
+            if (r.error.empty() && alone) {
+                Eigen::VectorXd loAlone = lo, hiAlone = hi;
+                loAlone.tail(np - 1).setZero();
+                hiAlone.tail(np - 1).setZero();
+                trials(0, iters, loAlone, hiAlone);
             }
+            if (r.error.empty()) trials(alone ? iters : 0, iters, lo, hi);
             r.theta = th;
             r.z = z;
             r.cost = cost;
@@ -1324,9 +1333,6 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         // rigid → 2e4 points to a negative compliance, and from the other two
         // starts the 1e4 N·m/rad tyre fitted rigid).
         constexpr int kStarts = 3;
-        auto sizeOf = [](const EffectParam& ep, double v) {  // effectValue's inverse
-            return ep.inverse ? (v > 0 ? ep.typical / v : 0.0) : (v - ep.off) / (ep.typical - ep.off);
-        };
         say(fmt::format("calibrated fits: {} candidates, each from the null's point, the nominal one and the "
                         "uncalibrated fit's start", jobs.size() - 1));
         std::vector<CalOut> tries(kStarts * (jobs.size() - 1));
@@ -1334,7 +1340,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             const Candidate* c = jobs[std::size_t(j) / kStarts + 1];
             const int s = j % kStarts;
             tries[std::size_t(j)] = fitCal(c, s == 0 ? &outs[0] : nullptr, std::max(1, o.calibrationIterations - 1), 1,
-                                           false, s == 2 ? sizeOf(*c->params.front(), fitStartValue(*c->params.front(), c->alpha)) : NAN);
+                                           false, s == 2 ? magnitudeOf(*c->params.front(), fitStartValue(*c->params.front(), c->alpha)) : NAN);
         });
         parallelFor(int(jobs.size()) - 1, threads, [&](int j) {
             CalOut* best = nullptr;
@@ -1589,6 +1595,18 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                   {"screen_cost", std::isfinite(c.screenCost) ? Json(c.screenCost) : Json(nullptr)},
                   {"fitted", c.fitted}};
         if (!c.screenValues.empty()) j["screen_value"] = c.screenValues.front();  // the screened size kept
+        if (!c.signature.empty()) {
+            Json sig = Json::array();
+            for (const auto& [m, s] : c.signature) sig.push_back({{"magnitude", m}, {"rms", s}});
+            Json det = {{"signature", sig}, {"threshold", detectThr},
+                        {"magnitude", std::isfinite(c.detectable) ? Json(c.detectable) : Json(nullptr)}};
+            if (std::isfinite(c.detectable)) {
+                Json v = Json::object();
+                for (const EffectParam* ep : c.params) v[ep->name] = valueAtMagnitude(*ep, c.detectable);
+                det["values"] = v;
+            }
+            j["detectability"] = det;
+        }
         if (!c.error.empty()) j["error"] = c.error;
         if (c.fitted) {
             Json params = Json::object();
@@ -1887,6 +1905,26 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                               100 * c.shrink, c.bicPass ? "pass" : "fail");
         else
             md += fmt::format("| {} | screened | | | | | | {} |\n", c.effect->name, c.error.empty() ? "" : "run failed");
+    }
+    md += fmt::format("\n## What the training files can see\n\nAn effect's signature is the RMS change it makes to the "
+                      "training residuals, in σ_tot; from {:.3g} on, the effect alone lifts the gap of a vehicle within its "
+                      "tolerance to {:.3g}, where the verdict stops saying `none`. Smaller effects of these kinds are not "
+                      "told apart from noise and tolerance by these files.\n\n"
+                      "| effect | signature at the screened sizes (× typical: σ_tot) | smallest size seen |\n|---|---|---|\n",
+                      detectThr, o.noneGap);
+    for (std::size_t idx : ranked) {
+        const Candidate& c = cands[idx];
+        if (c.signature.empty()) continue;
+        std::string sig;
+        for (const auto& [m, s] : c.signature) sig += fmt::format("{}{:.3g}: {:.3g}", sig.empty() ? "" : ", ", m, s);
+        std::string seen = "not within the catalogue range";
+        if (std::isfinite(c.detectable)) {
+            std::string v;
+            for (const EffectParam* ep : c.params)
+                v += fmt::format("{}{} = {:.3g} {}", v.empty() ? "" : ", ", ep->name, valueAtMagnitude(*ep, c.detectable), ep->unit);
+            seen = fmt::format("{:.3g} × typical ({})", c.detectable, v);
+        }
+        md += fmt::format("| {} | {} | {} |\n", c.effect->name, sig, seen);
     }
     if (!evaluated.empty()) {
         md += "\n## Given hypotheses (evaluated as given, not fitted)\n\n| effect spec | training gap | held-out gap "

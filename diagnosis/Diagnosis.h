@@ -152,6 +152,16 @@ struct LinePrediction {
 };
 LinePrediction predictAlong(const Eigen::VectorXd& a, const Eigen::VectorXd& d, bool between);
 
+/** The smallest size of an effect these files can see: the magnitude m
+(times the typical effect, valueAtMagnitude) at which its signature — the
+RMS change it makes to the training residuals [σ_tot] — reaches `threshold`.
+s(m) is taken piecewise linear through (0, 0) and the `screened` (m, s)
+pairs (ascending m), and beyond the last one along the last segment up to
+`mMax` (the catalogue range's end). NaN when s does not reach the threshold
+by mMax. The diagnosis uses threshold √(noneGap² − 1): an effect that size,
+alone on a vehicle within its tolerance, lifts the gap to noneGap. */
+double detectableMagnitude(const std::vector<std::pair<double, double>>& screened, double threshold, double mMax);
+
 /** What the verdict weighs for one hypothesis, fitted or given (gaps: RMS in
 σ_tot units; calibrated: σ_cal, against the nuisance-only null). */
 struct NamingEvidence {

@@ -1,4 +1,5 @@
 #include "model/CoupledClutches.h"
+#include "model/Interpolate.h"
 #include "model/SimTKUsing.h"
 
 #include <algorithm>
@@ -195,17 +196,6 @@ std::vector<SpotRow> readSpotValues(const std::string& path) {
         rows.push_back(std::move(r));
     }
     return rows;
-}
-
-double interpolateTrace(const std::vector<double>& t, const std::vector<double>& y, double tq) {
-    if (t.empty() || t.size() != y.size())
-        throw std::invalid_argument("interpolateTrace: empty trace or size mismatch");
-    if (tq <= t.front()) return y.front();
-    if (tq >= t.back()) return y.back();
-    const std::size_t i = std::size_t(std::upper_bound(t.begin(), t.end(), tq) - t.begin());  // t[i-1] <= tq < t[i]
-    const double t0 = t[i - 1], t1 = t[i];
-    if (t1 == t0) return y[i];
-    return y[i - 1] + (y[i] - y[i - 1]) * (tq - t0) / (t1 - t0);
 }
 
 double SpotDeviation::overall() const { return *std::max_element(maxAbs.begin(), maxAbs.end()); }

@@ -82,9 +82,6 @@ struct SpotRow {
 order). Throws std::runtime_error on a missing file, column or bad number. */
 std::vector<SpotRow> readSpotValues(const std::string& path);
 
-/** Linear interpolation of (t, y) at tq; t ascending, clamped at the ends. */
-double interpolateTrace(const std::vector<double>& t, const std::vector<double>& y, double tq);
-
 /** Largest deviation of a run from one tool's spot values. */
 struct SpotDeviation {
     std::string tool;

@@ -43,6 +43,11 @@ double valueAtMagnitude(const EffectParam& p, double m) {
     return std::clamp(v, p.min, p.max);
 }
 
+double magnitudeOf(const EffectParam& p, double v) {
+    if (p.inverse) return v > 0 ? p.typical / v : 0.0;
+    return (v - p.off) / (p.typical - p.off);
+}
+
 const EffectInfo& findEffect(const std::string& name, const std::string& origin) {
     for (const EffectInfo& e : effectCatalogue())
         if (e.name == name) return e;

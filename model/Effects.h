@@ -49,6 +49,10 @@ struct EffectInfo {
 off + m·(typical − off), or typical/m for an `inverse` parameter. */
 double valueAtMagnitude(const EffectParam& p, double m);
 
+/** valueAtMagnitude's inverse, unclamped: (v − off)/(typical − off), or
+typical/v for an `inverse` parameter (0 at v ≤ 0, rigid). */
+double magnitudeOf(const EffectParam& p, double v);
+
 /** The catalogue, in a fixed order. */
 const std::vector<EffectInfo>& effectCatalogue();
 

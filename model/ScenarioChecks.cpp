@@ -1,6 +1,7 @@
 #include "model/ScenarioChecks.h"
 
 #include "model/InputError.h"
+#include "model/Interpolate.h"
 
 #include <fmt/format.h>
 
@@ -15,24 +16,14 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 
-/// y at time `at`, linear between samples (clamped to the ends).
-double interpolate(const std::vector<double>& t, const std::vector<double>& y, double at) {
-    if (t.empty()) return kNaN;
-    if (at <= t.front()) return y.front();
-    if (at >= t.back()) return y.back();
-    const std::size_t i = std::upper_bound(t.begin(), t.end(), at) - t.begin();  // t[i-1] <= at < t[i]
-    const double w = (at - t[i - 1]) / (t[i] - t[i - 1]);
-    return y[i - 1] + w * (y[i] - y[i - 1]);
-}
-
 /// The samples in [t0, t1] with the interpolated values at both ends.
 void window(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1,
             std::vector<double>& tw, std::vector<double>& yw) {
     tw = {t0};
-    yw = {interpolate(t, y, t0)};
+    yw = {interpolateTrace(t, y, t0)};
     for (std::size_t i = 0; i < t.size(); ++i)
         if (t[i] > t0 && t[i] < t1) tw.push_back(t[i]), yw.push_back(y[i]);
-    if (t1 > t0) tw.push_back(t1), yw.push_back(interpolate(t, y, t1));
+    if (t1 > t0) tw.push_back(t1), yw.push_back(interpolateTrace(t, y, t1));
 }
 
 std::string num(double v) { return fmt::format("{:.6g}", v); }
@@ -114,7 +105,7 @@ CheckResult evaluate(const ScenarioCheck& c, const Scenario& sc, const Parameter
     case K::Value: {
         std::string unit;
         const std::vector<double> q = quantity(r, sc, p, c, unit);
-        out.value = interpolate(t, q, *c.at);
+        out.value = interpolateTrace(t, q, *c.at);
         out.passed = within(out.value, c.lo, c.hi);
         out.limit = rangeText(c.lo, c.hi, unit) + " at " + num(*c.at) + " s";
         break;
@@ -134,7 +125,7 @@ CheckResult evaluate(const ScenarioCheck& c, const Scenario& sc, const Parameter
         std::string unit;
         const std::vector<double> q = quantity(r, sc, p, c, unit);
         if (c.at) {
-            out.value = std::abs(interpolate(t, q, *c.at));
+            out.value = std::abs(interpolateTrace(t, q, *c.at));
             out.limit = "<= " + num(c.hi) + " " + unit + " at " + num(*c.at) + " s";
         } else {
             std::vector<double> tw, yw;

@@ -1,6 +1,7 @@
 #include "model/SensorModel.h"
 
 #include "model/InputError.h"
+#include "model/Interpolate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -77,13 +78,7 @@ std::vector<double> truthSampleTimes(const std::vector<double>& grid, double del
 
 TruthLookup traceLookup(const Recorder& r) {
     return [&r](const std::string& name, double x) {
-        const std::vector<double>& t = r.getTime();
-        const std::vector<double>& y = r.getColumn(name);
-        if (x <= t.front()) return y.front();
-        if (x >= t.back()) return y.back();
-        const std::size_t k = std::size_t(std::upper_bound(t.begin(), t.end(), x) - t.begin());
-        const double a = (x - t[k - 1]) / (t[k] - t[k - 1]);
-        return a == 0.0 ? y[k - 1] : y[k - 1] + a * (y[k] - y[k - 1]);
+        return interpolateTrace(r.getTime(), r.getColumn(name), x);
     };
 }
 

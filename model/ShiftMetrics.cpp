@@ -1,4 +1,5 @@
 #include "model/ShiftMetrics.h"
+#include "model/Interpolate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,23 +19,13 @@ const std::vector<std::string>& requestInputs() {
 
 bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
-/** Linear interpolation of column y at time t (clamped). */
-double interp(const std::vector<double>& t, const std::vector<double>& y, double x) {
-    if (t.empty()) return kNaN;
-    if (x <= t.front()) return y.front();
-    if (x >= t.back()) return y.back();
-    const std::size_t k = std::size_t(std::upper_bound(t.begin(), t.end(), x) - t.begin());
-    const double u = (x - t[k - 1]) / (t[k] - t[k - 1]);
-    return y[k - 1] + u * (y[k] - y[k - 1]);
-}
-
 /** Time within [a, b] during which the piecewise-linear y(t) is below thr. */
 double timeBelow(const std::vector<double>& t, const std::vector<double>& y, double thr, double a, double b) {
     double total = 0;
     for (std::size_t k = 0; k + 1 < t.size(); ++k) {
         const double t0 = std::max(t[k], a), t1 = std::min(t[k + 1], b);
         if (!(t1 > t0)) continue;
-        const double y0 = interp(t, y, t0) - thr, y1 = interp(t, y, t1) - thr;
+        const double y0 = interpolateTrace(t, y, t0) - thr, y1 = interpolateTrace(t, y, t1) - thr;
         if (y0 < 0 && y1 < 0) total += t1 - t0;
         else if (y0 < 0) total += (t1 - t0) * y0 / (y0 - y1);  // up-crossing inside
         else if (y1 < 0) total += (t1 - t0) * y1 / (y1 - y0);  // down-crossing inside
@@ -128,7 +119,7 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
 
     // Torque interruption: T_gw below a fraction of its value at the request.
     if (!t.empty() && !std::isnan(m.requestTime)) {
-        const double ref = interp(t, Tgw, m.requestTime);
+        const double ref = interpolateTrace(t, Tgw, m.requestTime);
         if (ref > 0) {
             const double until = std::isnan(m.endTime) ? t.back() : m.endTime;
             m.torqueInterruptionTime = timeBelow(t, Tgw, o.interruptionFraction * ref, m.requestTime, until);

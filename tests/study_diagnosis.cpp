@@ -44,9 +44,11 @@ their low-throttle 2→3 and 2→1 held out. */
 struct Design {
     std::vector<std::string> train{"upshift_1_2", "upshift_2_3", "downshift_2_1"};
     std::vector<std::string> hold{"upshift_2_3_low", "downshift_2_1_low"};
+    /// What the records hold (synth --channels): vehicle, or all (with the bench's pressures).
+    std::string channels = "vehicle";
     /// The first design (three 1→2 upshifts to train): the calibrated study's documented figures.
     static Design upshifts12() {
-        return {{"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"}, {"upshift_2_3", "downshift_2_1"}};
+        return {{"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"}, {"upshift_2_3", "downshift_2_1"}, "vehicle"};
     }
 };
 
@@ -71,6 +73,7 @@ DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions
         SynthOptions so;
         so.effects = c.effects;
         if (perturb) so.perturbSeed = seed;
+        so.channels = d.channels;
         so.noiseSeed = 100 * seed + std::uint64_t(k) + 1;
         SynthResult r = synthesize(paramsOf(sc), sc, so);
         files[std::size_t(k)] = DiagnosisFile{names[std::size_t(k)] + ".csv", std::move(r.data), sc};
@@ -202,11 +205,13 @@ std::vector<std::size_t> caseOrder(std::size_t n) {
     return order;
 }
 
-/** AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD=name,name: library manoeuvres instead of the default design. */
+/** AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD=name,name: library manoeuvres instead of the default design;
+AMT_HARNESS_CHANNELS=all: the records hold the bench channels (pressures) too. */
 Design designFromEnv() {
     Design d;
     if (const char* t = std::getenv("AMT_HARNESS_TRAIN")) d.train = splitList(t);
     if (const char* h = std::getenv("AMT_HARNESS_HOLD")) d.hold = splitList(h);
+    if (const char* c = std::getenv("AMT_HARNESS_CHANNELS")) d.channels = c;
     return d;
 }
 
@@ -256,8 +261,8 @@ std::string describe(const Design& d) {
         for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
         return s;
     };
-    return fmt::format("training {}; held out {}; vehicle seeds case + 1{}", join(d.train), join(d.hold),
-                       seedBase() ? fmt::format(" + {}", seedBase()) : std::string());
+    return fmt::format("training {}; held out {}; channels {}; vehicle seeds case + 1{}", join(d.train), join(d.hold),
+                       d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string());
 }
 }  // namespace
 
@@ -286,18 +291,21 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const Design design = designFromEnv();
     const bool perturb = perturbFromEnv();
     const bool calibrate = calibrateFromEnv();
-    const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "");
+    const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
+                               (design.channels == "vehicle" ? "" : "_" + design.channels);
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
-        "| # | truth | value | observable (truth's excess shrink training / held-out) | verdict | confidence | true effect's rank | fitted | size error "
+        "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
+        "| verdict | confidence | true effect's rank | fitted | size error "
         "| held-out gap nominal / fitted / truth | shrink | excess shrink | event flags | wall s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::string rows;
     // Top-1: the truth heads the ranking (fitted candidates by held-out shrink).
     int effectCases = 0, top1 = 0, observable = 0, top1Obs = 0, named = 0, namedObs = 0, nulls = 0, falseAlarms = 0,
         excl = 0, exclOk = 0;
     double excessObs = 0, sizeErrTop = 0;  // sums over top-1 observable cases / top-1 cases
     int nTopFitted = 0, wrong = 0, wrongHigh = 0;
+    int visible = 0, top1Vis = 0, obsVis = 0;  // effect cases the diagnoser says its training files can see
     struct Tier {
         int cases = 0, top1 = 0, observable = 0, named = 0;
     };
@@ -333,10 +341,13 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         // The true effect's place in the ranking and its fitted size.
         int rank = 0;
         double fitted = NAN, shrink = NAN, excess = NAN, gapAfter = NAN;
+        double visibleFrom = NAN;  // the truth's smallest visible size, as the diagnoser reports it (NaN: none in range)
         for (std::size_t k = 0; k < r.report["ranking"].size(); ++k) {
             const auto& j = r.report["ranking"][k];
             if (j["effect"] != truthName) continue;
             rank = int(k) + 1;
+            if (j.contains("detectability") && j["detectability"]["magnitude"].is_number())
+                visibleFrom = j["detectability"]["magnitude"];
             if (j.value("fitted", false)) {
                 fitted = j["params"].begin().value()["value"].get<double>();
                 shrink = j["shrink"];
@@ -363,6 +374,11 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             }
             observable += obs;
             named += verdict == c.label;
+            if (visibleFrom <= c.magnitude) {
+                ++visible;
+                top1Vis += rank == 1;
+                obsVis += obs;
+            }
             Tier& t = byMagnitude[c.magnitude];
             ++t.cases;
             t.top1 += rank == 1;
@@ -389,11 +405,14 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         auto gp = [](double x) { return std::isfinite(x) ? fmt::format("{:.0f} %", 100 * x) : std::string("-"); };
         auto g3 = [](double x) { return std::isfinite(x) ? fmt::format("{:.3g}", x) : std::string("-"); };
         const std::string row = fmt::format(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} / {} | {} | {} | {} | {:.0f} |\n", i, c.label,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} / {} | {} | {} | {} | {:.0f} |\n", i, c.label,
             g(c.truthValue),
             c.effects.empty() ? std::string("-")
                               : fmt::format("{} ({:.0f} % / {:.0f} %)", obs ? "yes" : "no", 100 * truthTrainExcess,
                                             100 * truthExcess),
+            !isEffect ? std::string("-")
+                      : fmt::format("{} ({:g})", std::isfinite(visibleFrom) ? fmt::format("{:.2g}", visibleFrom) : "beyond range",
+                                    c.magnitude),
             verdict, v.value("confidence", std::string("-")), rank ? std::to_string(rank) : std::string("-"), g(fitted),
             std::isfinite(sizeErr) ? fmt::format("{:+.0f} %", 100 * sizeErr) : std::string("-"), g3(gapBefore),
             g3(gapAfter), g3(gapTruth), gp(shrink), gp(excess), flagsOf(r.report), secs);
@@ -405,11 +424,13 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             "the truth {} ({}). Observable (the truth given as a hypothesis passes the verdict's tests) {}: top-1 {} ({}), "
             "mean held-out excess shrink of the fitted truth {:.0f} %, verdict names it {} ({}). Null vehicles {}: false "
             "alarms {} ({}). Excluded cause {}: unexplained, none or low confidence {}. Replays cached across cases: {} "
-            "({} hits). Wrong effect named: {} (high confidence {}).\n",
+            "({} hits). Wrong effect named: {} (high confidence {}). Visible (the truth's size at least the smallest "
+            "one the diagnoser reports its training files can see) {}: top-1 {} ({}), observable {}.\n",
             effectCases, top1, pc(top1, effectCases), nTopFitted ? 100 * sizeErrTop / nTopFitted : 0.0, named,
             pc(named, effectCases), observable, top1Obs, pc(top1Obs, observable),
             top1Obs ? 100 * excessObs / top1Obs : 0.0, namedObs, pc(namedObs, observable), nulls, falseAlarms,
-            pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh);
+            pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh, visible, top1Vis,
+            pc(top1Vis, visible), obsVis);
         if (!byMagnitude.empty()) summary += "\nBy size:";
         for (const auto& [m, t] : byMagnitude)
             summary += fmt::format(" {:g} × typical: {} cases, top-1 {} ({}), observable {}, named {}.", m, t.cases, t.top1,
@@ -430,7 +451,7 @@ vehicles and noise seeds), each diagnosed with every candidate excluded and
 the truth given as a hypothesis (no fits, ~10 replays a case once the
 tolerance draws are cached): the count whose truth passes the verdict's tests
 bounds what any diagnoser can name from that design. Env as the harness
-(AMT_HARNESS_TRAIN, AMT_HARNESS_HOLD, AMT_HARNESS_CASES, AMT_HARNESS_PERTURB).
+(AMT_HARNESS_TRAIN, AMT_HARNESS_HOLD, AMT_HARNESS_CHANNELS, AMT_HARNESS_CASES, AMT_HARNESS_PERTURB).
 Run with --gtest_also_run_disabled_tests --gtest_filter='*Observability*'. */
 TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
     const std::vector<Case> cases = harnessCases();

@@ -3,6 +3,7 @@
 // the FMI cross-check (reference/coupled_clutches/SOURCE.md), closed-form
 // solutions of its first phases, its clutch events and its energy balance.
 #include "model/CoupledClutches.h"
+#include "model/Interpolate.h"
 
 #include <gtest/gtest.h>
 
@@ -88,6 +89,9 @@ TEST(CoupledClutches, InterpolateTrace) {
     EXPECT_DOUBLE_EQ(interpolateTrace(t, y, 1.5), 5.0);
     EXPECT_DOUBLE_EQ(interpolateTrace(t, y, -1), 0.0);
     EXPECT_DOUBLE_EQ(interpolateTrace(t, y, 3), 0.0);
+    EXPECT_DOUBLE_EQ(interpolateTrace({0, 1, 1, 2}, {0, 10, 20, 0}, 1.0), 20.0);  // repeated time: the later sample
+    EXPECT_TRUE(std::isnan(interpolateTrace({}, {}, 0.5)));
+    EXPECT_THROW(interpolateTrace(t, {0, 1}, 0.5), std::invalid_argument);
 }
 
 TEST(CoupledClutches, MatchesModelicaToolsAtEverySpotTime) {

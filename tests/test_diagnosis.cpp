@@ -3,7 +3,7 @@
 // catalogue is study_diagnosis). Each case restricts the candidates so that
 // a case costs a few dozen replays.
 #include "diagnosis/Diagnosis.h"
-#include "model/CoupledClutches.h"  // interpolateTrace
+#include "model/Interpolate.h"
 #include "model/Effects.h"
 #include "model/Synth.h"
 
@@ -110,6 +110,45 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_TRUE(ev[0]["passes_verdict_tests"].get<bool>());
     EXPECT_FALSE(ev[1]["passes_verdict_tests"].get<bool>());
     EXPECT_NE(r.markdown.find("| clutch_mu_slip:slope=0.003 |"), std::string::npos) << r.markdown;
+    // What the training file can see: the truth (3e-3) is the screen's far
+    // size clamped to the range (1.5 × typical), so its signature is the part
+    // of the training gap the truth removes, √(g_nominal² − g_truth²) but for
+    // the noise × signature cross term; its smallest visible size lies below.
+    const nlohmann::json* mu = nullptr;
+    for (const nlohmann::json& c : r.report["ranking"])
+        if (c["effect"] == "clutch_mu_slip") mu = &c;
+    ASSERT_NE(mu, nullptr);
+    const nlohmann::json& det = (*mu)["detectability"];
+    ASSERT_EQ(det["signature"].size(), 2u) << det.dump();
+    EXPECT_DOUBLE_EQ(det["signature"][1]["magnitude"].get<double>(), 1.5);
+    const double sig = det["signature"][1]["rms"], g0 = ev[0]["training_gap_before"], gt = ev[0]["training_gap"];
+    std::printf("signature at 1.5 x typical %.3g, truth removes sqrt(%.3g^2 - %.3g^2) = %.3g; visible from %s\n", sig, g0,
+                gt, std::sqrt(g0 * g0 - gt * gt), det["magnitude"].dump().c_str());
+    EXPECT_NEAR(sig, std::sqrt(g0 * g0 - gt * gt), 0.1 * sig);
+    EXPECT_NEAR(det["threshold"].get<double>(), std::sqrt(3.0), 1e-12);  // noneGap 2
+    ASSERT_TRUE(det["magnitude"].is_number());
+    EXPECT_LT(det["magnitude"].get<double>(), 1.5);
+    EXPECT_NEAR(det["values"]["slope"].get<double>(), 2e-3 * det["magnitude"].get<double>(), 1e-12);
+    EXPECT_NE(r.markdown.find("## What the training files can see"), std::string::npos);
+}
+
+TEST(Diagnosis, DetectableSizeIsWhereTheSignatureReachesTheThreshold) {
+    const double thr = std::sqrt(3.0);
+    // A signature linear in the size, s = 0.5 m: seen from m = thr / 0.5.
+    EXPECT_NEAR(detectableMagnitude({{1, 0.5}, {4, 2}}, thr, 10), thr / 0.5, 1e-12);
+    // Reached before the typical size: along the line from (0, 0).
+    EXPECT_NEAR(detectableMagnitude({{1, 2}, {4, 8}}, thr, 10), thr / 2, 1e-12);
+    // Between two screens that bend: on the segment joining them.
+    EXPECT_NEAR(detectableMagnitude({{1, 1}, {4, 2.5}}, 2, 10), 1 + 3 * (2 - 1) / 1.5, 1e-12);
+    // Beyond the last screen along its segment, up to the range's end.
+    EXPECT_NEAR(detectableMagnitude({{1, 0.1}, {4, 0.4}}, thr, 20), thr / 0.1, 1e-12);
+    EXPECT_TRUE(std::isnan(detectableMagnitude({{1, 0.1}, {4, 0.4}}, thr, 10)));
+    // A signature that falls off with size is never seen beyond its screens.
+    EXPECT_TRUE(std::isnan(detectableMagnitude({{1, 0.5}, {4, 0.3}}, thr, 100)));
+    EXPECT_TRUE(std::isnan(detectableMagnitude({}, thr, 100)));
+    // A failed (NaN) screen is skipped; no threshold: seen at once.
+    EXPECT_NEAR(detectableMagnitude({{1, NAN}, {4, 2}}, 1, 10), 2, 1e-12);
+    EXPECT_EQ(detectableMagnitude({{1, 0.5}}, 0, 10), 0);
 }
 
 TEST(Diagnosis, AnEffectNamedForOneCellItHappensToFitIsRefused) {
@@ -499,5 +538,12 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     EXPECT_NE(e.err.find("--evaluate"), std::string::npos) << e.err;
     EXPECT_NE(e.err.find("lash"), std::string::npos) << e.err;
     EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
+    EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
+    // A numeric option out of its range: one line naming the option and the rule.
+    const Result n = run("diagnose --train " + (d / "a.csv").string() + " --calibrate --calibration-iterations 0 --out " +
+                             (d / "out").string(), d);
+    EXPECT_EQ(n.status, 2) << n.err;
+    EXPECT_NE(n.err.find("--calibration-iterations: must be a number > 0, got '0'"), std::string::npos) << n.err;
+    EXPECT_EQ(std::count(n.err.begin(), n.err.end(), '\n'), 1) << n.err;
     EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
 }
