@@ -1117,10 +1117,28 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             const Eigen::VectorXd th = M.ldlt().solve(-A.transpose() * z0c);
             return 0.5 * ((z0c + A * th).squaredNorm() + th.dot(P.cwiseProduct(th)));
         };
+        double calLo = INFINITY, calHi = -INFINITY;
+        int calScreened = 0;
         for (Candidate& c : cands)
-            if (c.error.empty() && c.screens[0].dz.size() == z0c.size()) c.screenCal = linearCost(&c);
-        std::sort(order.begin(), order.end(),
-                  [&](std::size_t a, std::size_t b) { return cands[a].screenCal < cands[b].screenCal; });
+            if (c.error.empty() && c.screens[0].dz.size() == z0c.size()) {
+                c.screenCal = linearCost(&c);
+                calLo = std::min(calLo, c.screenCal);
+                calHi = std::max(calHi, c.screenCal);
+                ++calScreened;
+            }
+        // A linearised joint screen whose costs all agree within 1 % cannot
+        // order the candidates (a failed shift the linearisation cannot reach:
+        // sync_mu 0.4, 142 σ_cal of nominal training gap, every cost within
+        // 0.3 %, the truth fourth and never fitted); the plain screen's order,
+        // from replays at each size, is kept then.
+        if (calScreened >= 2 && calHi - calLo < 1e-2 * calLo) {
+            calWarnings.push_back(fmt::format("calibrated screen flat (costs {:.6g} to {:.6g}): the plain screen's order kept",
+                                              calLo, calHi));
+            say(calWarnings.back());
+        } else {
+            std::sort(order.begin(), order.end(),
+                      [&](std::size_t a, std::size_t b) { return cands[a].screenCal < cands[b].screenCal; });
+        }
 
         // Joint fit (Levenberg–Marquardt below) on the MAP cost, each trial
         // replayed on the training files, the Jacobian (nuisance columns and
