@@ -410,6 +410,14 @@ double fitStartValue(const EffectParam& ep, double alpha) {
     return std::clamp(x0, ep.min + pad, ep.max - pad);
 }
 
+/** [m_min, m_max]: the parameter's bounds as magnitudes (valueAtMagnitude's
+scale; for an inverse parameter the compliance, 0 = rigid). */
+std::pair<double, double> magnitudeRange(const EffectParam& ep) {
+    if (ep.inverse) return {0.0, ep.typical / ep.min};
+    const double a1 = magnitudeOf(ep, ep.min), a2 = magnitudeOf(ep, ep.max);
+    return {std::min(a1, a2), std::max(a1, a2)};
+}
+
 /** The effect's primary parameters (the ones a fit moves). */
 std::vector<const EffectParam*> primaryParams(const EffectInfo& e) {
     std::vector<const EffectParam*> ps;
@@ -910,9 +918,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         for (const Candidate::Screen& sc : c.screens)
             if (sc.error.empty() && sc.dz.size() > 0)
                 c.signature.emplace_back(magnitudeOf(ep, sc.values.front()), sc.dz.norm() / std::sqrt(double(sc.dz.size())));
-        const double end = ep.inverse ? ep.min : (ep.typical > ep.off ? ep.max : ep.min);
-        c.detectable = detectableMagnitude(c.signature, detectThr,
-                                           magnitudeOf(ep, end));
+        c.detectable = detectableMagnitude(c.signature, detectThr, magnitudeRange(ep).second);
     }
     std::vector<std::size_t> order(cands.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -962,14 +968,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     // value: linear, or for an inverse parameter (a stiffness whose off is
     // rigid) typical/a, so a is the compliance and a = 0 switches it off.
     auto effectValue = [](const EffectParam* ep, double a) {
-        if (ep->inverse) return a <= 0 ? ep->off : valueAtMagnitude(*ep, a);
-        return std::clamp(ep->off + a * (ep->typical - ep->off), ep->min, ep->max);
-    };
-    auto effectRange = [](const EffectParam* ep) {  // [a_min, a_max] of the parameter's bounds
-        if (ep->inverse) return std::pair<double, double>(0.0, ep->typical / ep->min);
-        const double span = ep->typical - ep->off;
-        const double a1 = (ep->min - ep->off) / span, a2 = (ep->max - ep->off) / span;
-        return std::pair<double, double>(std::min(a1, a2), std::max(a1, a2));
+        return ep->inverse && a <= 0 ? ep->off : valueAtMagnitude(*ep, a);
     };
     auto effectStdError = [](const EffectParam* ep, double a, double aStd) {  // of the value, from a's
         if (ep->inverse) return a > 0 ? ep->typical / (a * a) * aStd : double(INFINITY);
@@ -1166,7 +1165,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             double alo = -1e9, ahi = 1e9;
             if (c)
                 for (const EffectParam* ep : c->params) {
-                    const auto [a1, a2] = effectRange(ep);
+                    const auto [a1, a2] = magnitudeRange(*ep);
                     alo = std::max(alo, a1);
                     ahi = std::min(ahi, a2);
                 }
