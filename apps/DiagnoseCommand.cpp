@@ -34,7 +34,7 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--set", sets_, "Override one nominal parameter: section.symbol=value (repeatable)");
     cmd_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(nonNegativeNumber());
     cmd_->add_option("--tolerance-samples", tolSamples_,
-                     "Perturbed replays per file for the parameter-tolerance band (default 4; 0 = sensor noise only)")
+                     "Perturbed replays per file for the parameter-tolerance band (default 12; 0 = sensor noise only)")
         ->check(nonNegativeNumber());
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
         ->check(positiveNumber());

@@ -532,6 +532,13 @@ bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o) {
            restPasses(e.trainingRestBefore, e.trainingRestAfter) && restPasses(e.holdoutRestBefore, e.holdoutRestAfter);
 }
 
+std::vector<std::size_t> notToldApart(const std::vector<VerdictStanding>& c, std::size_t best, double margin) {
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < c.size(); ++k)
+        if (k != best && c[k].passes && c[best].holdoutShrink - c[k].holdoutShrink < margin) out.push_back(k);
+    return out;
+}
+
 std::vector<EventCheck> checkEvents(const std::map<std::string, double>& measured,
                                     const std::map<std::string, double>& nominal,
                                     const std::map<std::string, std::vector<double>>& drawOffsets, double dt) {
@@ -1605,6 +1612,14 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         if (cands[a].fitted != cands[b].fitted) return cands[a].fitted;
         return cands[a].fitted ? cands[a].shrink > cands[b].shrink : false;
     });
+    // A fitted candidate's parameters: {name: {value, std_error, unit, key}}.
+    auto fittedParams = [](const Candidate& c) {
+        Json p = Json::object();
+        for (std::size_t k = 0; k < c.params.size(); ++k)
+            p[c.params[k]->name] = {{"value", c.fit.value[k]}, {"std_error", c.fit.stdError[k]},
+                                    {"unit", c.params[k]->unit}, {"key", c.params[k]->key}};
+        return p;
+    };
     Json ranking = Json::array();
     for (std::size_t idx : ranked) {
         const Candidate& c = cands[idx];
@@ -1626,11 +1641,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         }
         if (!c.error.empty()) j["error"] = c.error;
         if (c.fitted) {
-            Json params = Json::object();
-            for (std::size_t k = 0; k < c.params.size(); ++k)
-                params[c.params[k]->name] = {{"value", c.fit.value[k]}, {"std_error", c.fit.stdError[k]},
-                                             {"unit", c.params[k]->unit}, {"key", c.params[k]->key}};
-            j["params"] = params;
+            j["params"] = fittedParams(c);
             j["holdout_gap_before"] = c.holdBefore;
             j["holdout_gap_after"] = c.holdAfter;
             j["shrink"] = c.shrink;
@@ -1710,10 +1721,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     };
     if (bestPasses) {
         verdictName = best->effect->name;
-        Json params = Json::object();
-        for (std::size_t k = 0; k < best->params.size(); ++k)
-            params[best->params[k]->name] = {{"value", best->fit.value[k]}, {"std_error", best->fit.stdError[k]},
-                                             {"unit", best->params[k]->unit}};
+        const Json params = fittedParams(*best);
         // Confidence: the margin over the runner-up's shrink.
         double second = 0;
         for (std::size_t idx : ranked)
@@ -1721,6 +1729,26 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 second = std::max(second, cands[idx].shrink);
                 break;
             }
+        // Candidates these files cannot tell from the named one (calibrated,
+        // entrained air and valve dead time on one vehicle: held-out shrink
+        // 0.363 vs 0.366): named so the engineer tests them apart.
+        std::vector<const Candidate*> fittedC;
+        std::vector<VerdictStanding> standing;
+        std::size_t bestAt = 0;
+        for (std::size_t idx : ranked)
+            if (cands[idx].fitted) {
+                if (&cands[idx] == best) bestAt = fittedC.size();
+                fittedC.push_back(&cands[idx]);
+                standing.push_back({cands[idx].shrink, passesVerdictTests(evidenceOf(cands[idx]), o)});
+            }
+        Json ambiguous = Json::array();
+        for (std::size_t k : notToldApart(standing, bestAt, o.confidenceMargin)) {
+            const Candidate& c = *fittedC[k];
+            ambiguous.push_back({{"effect", c.effect->name},
+                                 {"params", fittedParams(c)},
+                                 {"holdout_shrink", c.shrink},
+                                 {"holdout_excess_shrink", c.excessShrink}});
+        }
         const double gain = 1 - best->trainCost / best->trainCostNominal;
         const std::vector<std::string> atEdge = paramsAtRangeEdge(best->params, best->fit.value);
         verdict = {{"effect", verdictName},
@@ -1729,8 +1757,9 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                    {"holdout_excess_shrink", best->excessShrink},
                    {"training_gain", gain},
                    {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
-                   {"confidence", best->shrink - second >= 0.2 && atEdge.empty() ? "high" : "low"},
+                   {"confidence", best->shrink - second >= o.confidenceMargin && atEdge.empty() ? "high" : "low"},
                    {"runner_up_shrink", second},
+                   {"ambiguous_with", ambiguous},
                    {"at_range_edge", atEdge},
                    {"left_out_cell", leftOutJson(bestLeftOut)}};
         if (cal) {
@@ -1884,6 +1913,17 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                               cellText(bestLeftOut.hold), 100 * bestLeftOut.hold.reduction, bestLeftOut.hold.gapBefore,
                               bestLeftOut.hold.gapAfter, bestLeftOut.train.gapBefore, bestLeftOut.train.gapAfter,
                               cellText(bestLeftOut.train));
+        for (const Json& a : verdict["ambiguous_with"]) {
+            std::string vals;
+            for (const auto& [name, v] : a["params"].items())
+                vals += fmt::format("{}{} = {:.4g} {}", vals.empty() ? "" : ", ", name, v["value"].get<double>(),
+                                    v["unit"].get<std::string>());
+            md += fmt::format("- **not told apart from {}** ({}): it passes every test too and its held-out shrink "
+                              "{:.0f} % is within {:.0f} points of this one's; a manoeuvre or channel that separates "
+                              "the two decides (confidence low)\n",
+                              a["effect"].get<std::string>(), vals, 100 * a["holdout_shrink"].get<double>(),
+                              100 * o.confidenceMargin);
+        }
         for (const auto& name : verdict["at_range_edge"])
             md += fmt::format("- {} lies at an edge of its plausible range: the data ask for more than this effect "
                               "gives, so another effect may stand in for the cause (confidence low; the ± is not "

@@ -91,7 +91,11 @@ private:
 struct DiagnosisOptions {
     std::vector<std::string> exclude;  ///< effects not to consider
     int threads = 0;                   ///< 0: all cores
-    int toleranceSamples = 4;          ///< perturbed replays per file for σ_tol (0: sensor noise only)
+    /// Perturbed replays per file for σ_tol (0: sensor noise only). Four left
+    /// 5 of 20 fresh null vehicles `unexplained` (gaps to 4.4: a draw in the
+    /// tail of a cell the four missed); twelve give all 20 `none` (gaps ≤ 1.25,
+    /// study_diagnosis NullGapDistribution).
+    int toleranceSamples = 12;
     std::uint64_t toleranceSeed = 1000;
     int refine = 3;                    ///< screened candidates fitted by least squares
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
@@ -102,6 +106,10 @@ struct DiagnosisOptions {
     /// noise-and-tolerance floor: 1 − √(g_after² − 1)/√(g_before² − 1).
     double minShrink = 0.5;
     double noneGap = 2.0;              ///< held-out overall gap [σ_tot] below which the verdict is "none"
+    /// A named effect has high confidence when the runner-up's held-out shrink
+    /// is this much lower [-]; passing candidates closer than this are reported
+    /// as not told apart (verdict.ambiguous_with, notToldApart).
+    double confidenceMargin = 0.2;
     /** Nuisance calibration (docs/diagnosis.md "Nuisance calibration"): the
     nuisance parameters are fitted jointly with each candidate (linearised,
     Gaussian prior of the ±5 % tolerance) and every candidate is judged
@@ -199,6 +207,20 @@ one cell it happens to fit (a seal-friction vehicle's clutch travel after
 the lock of one downshift, 19 σ_tot, which a 5.9 ms sensor delay shifts into
 place): an effect's signature is more than one file's signal × phase. */
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
+
+/** A fitted candidate as the verdict weighs it against the one it names. */
+struct VerdictStanding {
+    double holdoutShrink = 0;  ///< of the held-out gap [-]
+    bool passes = false;       ///< passesVerdictTests
+};
+
+/** The candidates (indices into `c`) these files cannot tell apart from the
+named one `c[best]`: every other that passes the verdict's tests too and
+whose held-out shrink is less than `margin` below best's (the margin under
+which the verdict's confidence is low). Under the nuisance calibration a
+1 % entrained-air vehicle gives valve dead time 0.366 and the air 0.363: the
+verdict names the dead time and says it cannot rule out the air. */
+std::vector<std::size_t> notToldApart(const std::vector<VerdictStanding>& c, std::size_t best, double margin);
 
 /** Names of the primary parameters `ps` whose fitted `values` lie at an edge
 of the catalogue's range (within 1e-3 of its width, the bound test of

@@ -304,7 +304,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     int effectCases = 0, top1 = 0, observable = 0, top1Obs = 0, named = 0, namedObs = 0, nulls = 0, falseAlarms = 0,
         excl = 0, exclOk = 0;
     double excessObs = 0, sizeErrTop = 0;  // sums over top-1 observable cases / top-1 cases
-    int nTopFitted = 0, wrong = 0, wrongHigh = 0;
+    int nTopFitted = 0, wrong = 0, wrongHigh = 0, wrongTruthAlso = 0;
     int visible = 0, top1Vis = 0, obsVis = 0;  // effect cases the diagnoser says its training files can see
     struct Tier {
         int cases = 0, top1 = 0, observable = 0, named = 0;
@@ -327,6 +327,14 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         writeFileAtomically(fmt::format("{}/study_harness_case{}{}.json", AMT_BINARY_DIR, i, suffix), r.report.dump(1));
         const auto& v = r.report["verdict"];
         const std::string verdict = v["effect"];
+        // The candidates the verdict says it cannot tell apart from the named one.
+        std::string alsoNamed;
+        bool truthAmongAlso = false;
+        for (const auto& a : v.value("ambiguous_with", nlohmann::json::array())) {
+            alsoNamed += (alsoNamed.empty() ? " (or " : ", ") + a["effect"].get<std::string>();
+            truthAmongAlso = truthAmongAlso || a["effect"] == truthName;
+        }
+        if (!alsoNamed.empty()) alsoNamed += ")";
         const double gapBefore = r.report["how_far"]["holdout_gap_before"];
         // Observability: the truth given as a hypothesis.
         double gapTruth = NAN, truthExcess = NAN, truthTrainExcess = NAN;
@@ -371,6 +379,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             if (verdict != c.label && verdict != "none" && verdict != "unexplained") {
                 ++wrong;
                 wrongHigh += v.value("confidence", "") == "high";
+                wrongTruthAlso += truthAmongAlso;
             }
             observable += obs;
             named += verdict == c.label;
@@ -413,7 +422,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             !isEffect ? std::string("-")
                       : fmt::format("{} ({:g})", std::isfinite(visibleFrom) ? fmt::format("{:.2g}", visibleFrom) : "beyond range",
                                     c.magnitude),
-            verdict, v.value("confidence", std::string("-")), rank ? std::to_string(rank) : std::string("-"), g(fitted),
+            verdict + alsoNamed, v.value("confidence", std::string("-")), rank ? std::to_string(rank) : std::string("-"), g(fitted),
             std::isfinite(sizeErr) ? fmt::format("{:+.0f} %", 100 * sizeErr) : std::string("-"), g3(gapBefore),
             g3(gapAfter), g3(gapTruth), gp(shrink), gp(excess), flagsOf(r.report), secs);
         rows += row;
@@ -424,12 +433,12 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
             "the truth {} ({}). Observable (the truth given as a hypothesis passes the verdict's tests) {}: top-1 {} ({}), "
             "mean held-out excess shrink of the fitted truth {:.0f} %, verdict names it {} ({}). Null vehicles {}: false "
             "alarms {} ({}). Excluded cause {}: unexplained, none or low confidence {}. Replays cached across cases: {} "
-            "({} hits). Wrong effect named: {} (high confidence {}). Visible (the truth's size at least the smallest "
+            "({} hits). Wrong effect named: {} (high confidence {}; the truth among the candidates the verdict says it cannot tell apart {}). Visible (the truth's size at least the smallest "
             "one the diagnoser reports its training files can see) {}: top-1 {} ({}), observable {}.\n",
             effectCases, top1, pc(top1, effectCases), nTopFitted ? 100 * sizeErrTop / nTopFitted : 0.0, named,
             pc(named, effectCases), observable, top1Obs, pc(top1Obs, observable),
             top1Obs ? 100 * excessObs / top1Obs : 0.0, namedObs, pc(namedObs, observable), nulls, falseAlarms,
-            pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh, visible, top1Vis,
+            pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh, wrongTruthAlso, visible, top1Vis,
             pc(top1Vis, visible), obsVis);
         if (!byMagnitude.empty()) summary += "\nBy size:";
         for (const auto& [m, t] : byMagnitude)
@@ -498,6 +507,68 @@ TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
     }
     md += fmt::format("\nObservable {} of {}.\n", obs, n);
     std::printf("%s", md.c_str());
+}
+
+/** What a right model's gaps are: fresh null vehicles (±5 % draws, no
+effect, noise) recorded on the harness's manoeuvres and replayed through the
+nominal model with the tolerance band, every candidate excluded (no fits,
+~25 replays a vehicle). The training and held-out gaps of these vehicles are
+the distribution `noneGap` must clear: a null whose gap exceeds it would be
+called `unexplained`, and an effect whose gap stays below it cannot be named.
+Env: AMT_NULL_VEHICLES=n (default 20) or AMT_NULL_SEEDS=s,s,…, AMT_HARNESS_SEED_BASE (default here
+200: vehicle seeds 201…, none of the harness's), AMT_HARNESS_TRAIN/HOLD/CHANNELS,
+AMT_HARNESS_TOLERANCE_SAMPLES.
+Run with --gtest_also_run_disabled_tests --gtest_filter='*NullGap*'. */
+TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
+    const Design design = designFromEnv();
+    const char* nEnv = std::getenv("AMT_NULL_VEHICLES");
+    const int n = nEnv ? std::stoi(nEnv) : 20;
+    const std::uint64_t base = std::getenv("AMT_HARNESS_SEED_BASE") ? seedBase() : 200;
+    std::vector<std::uint64_t> seeds;
+    if (const char* l = std::getenv("AMT_NULL_SEEDS"))
+        for (const std::string& t : splitList(l)) seeds.push_back(std::stoull(t));
+    else
+        for (int k = 0; k < n; ++k) seeds.push_back(base + std::uint64_t(k) + 1);
+    Case null{"none", {}, NAN, {}};
+    for (const EffectInfo& e : effectCatalogue()) null.exclude.push_back(e.name);
+    const auto cache = std::make_shared<ReplayCache>();
+    std::string list;
+    for (std::uint64_t v : seeds) list += (list.empty() ? "" : ", ") + std::to_string(v);
+    std::string md = describe(design) + fmt::format(" (null vehicles: seeds {}; {} tolerance draws a file)\n\n| seed "
+                                                    "| training gap | held-out gap | verdict | event flags |\n"
+                                                    "|---|---|---|---|---|\n",
+                                                    list, toleranceSamplesFromEnv(DiagnosisOptions{}.toleranceSamples));
+    std::vector<double> train, hold;
+    for (const std::uint64_t seed : seeds) {
+        DiagnosisOptions o;
+        o.cache = cache;
+        o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
+        const DiagnosisResult r = runDiagnosis(null, seed, o, true, design);
+        writeFileAtomically(fmt::format("{}/study_null_{}_tol{}.json", AMT_BINARY_DIR, seed, o.toleranceSamples),
+                            r.report.dump(1));
+        const auto& v = r.report["verdict"];
+        train.push_back(v["training_gap"]);
+        hold.push_back(v["holdout_gap"]);
+        const std::string row = fmt::format("| {} | {:.3g} | {:.3g} | {} | {} |\n", seed, train.back(), hold.back(),
+                                            v["effect"].get<std::string>(), flagsOf(r.report));
+        md += row;
+        std::fprintf(stderr, "%s", row.c_str());
+    }
+    auto stats = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        double m = 0;
+        for (double x : v) m += x / double(v.size());
+        return fmt::format("mean {:.3g}, median {:.3g}, max {:.3g}", m, v[v.size() / 2], v.back());
+    };
+    md += fmt::format("\nTraining gap: {}. Held-out gap: {}.\n", stats(train), stats(hold));
+    std::printf("%s", md.c_str());
+    const int draws = toleranceSamplesFromEnv(DiagnosisOptions{}.toleranceSamples);
+    writeFileAtomically(fmt::format("{}/study_null_gaps{}.md", AMT_BINARY_DIR,
+                                    draws == DiagnosisOptions{}.toleranceSamples ? "" : fmt::format("_tol{}", draws)),
+                        md);
+    for (std::size_t k = 0; k < hold.size(); ++k) {
+        EXPECT_TRUE(std::isfinite(train[k]) && std::isfinite(hold[k]));
+    }
 }
 
 // One-off sensitivity scan behind the diagnosis' nuisance list (docs/diagnosis.md):

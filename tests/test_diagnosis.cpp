@@ -94,6 +94,9 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_GE(lo["excess_shrink"].get<double>(), o.minShrink);
     EXPECT_NEAR(lo["excess_shrink"].get<double>(), excessShrinkOf(lo["gap_before"], lo["gap_after"]), 1e-12);
     EXPECT_FALSE(v.contains("rests_on_one_cell"));  // only an unnamed verdict carries it
+    // engine_delay and sync_mu do not pass the tests: nothing stands beside the truth.
+    ASSERT_TRUE(v["ambiguous_with"].is_array());
+    EXPECT_TRUE(v["ambiguous_with"].empty()) << v["ambiguous_with"].dump();
     // The truth given as a hypothesis leaves the sensor noise (gap ≈ 1 on
     // both files); the wrong guess removes nothing of the held-out gap.
     const auto& ev = r.report["evaluated"];
@@ -149,6 +152,20 @@ TEST(Diagnosis, DetectableSizeIsWhereTheSignatureReachesTheThreshold) {
     // A failed (NaN) screen is skipped; no threshold: seen at once.
     EXPECT_NEAR(detectableMagnitude({{1, NAN}, {4, 2}}, 1, 10), 2, 1e-12);
     EXPECT_EQ(detectableMagnitude({{1, 0.5}}, 0, 10), 0);
+}
+
+TEST(Diagnosis, CandidatesThatPassAndComeWithinTheMarginAreNotToldApart) {
+    // The calibrated 1 % entrained-air vehicle (harness case 8): dead time
+    // named at 0.366, the air 0.363 and hysteresis 0.341 pass too; a fourth
+    // within the margin fails a test; a fifth passes but far below.
+    const std::vector<VerdictStanding> c{{0.366, true}, {0.363, true}, {0.341, true}, {0.35, false}, {0.10, true}};
+    EXPECT_EQ(notToldApart(c, 0, 0.2), (std::vector<std::size_t>{1, 2}));
+    // As for the confidence, a shrink exactly `margin` below is told apart.
+    EXPECT_EQ(notToldApart({{0.75, true}, {0.5, true}}, 0, 0.25), std::vector<std::size_t>{});
+    EXPECT_EQ(notToldApart({{0.75, true}, {0.5000001, true}}, 0, 0.25), std::vector<std::size_t>{1});
+    // The named one need not head the list; it is never its own alternative.
+    EXPECT_EQ(notToldApart(c, 2, 0.05), (std::vector<std::size_t>{0, 1}));
+    EXPECT_EQ(notToldApart({{0.5, true}}, 0, 0.2), std::vector<std::size_t>{});
 }
 
 TEST(Diagnosis, AnEffectNamedForOneCellItHappensToFitIsRefused) {
