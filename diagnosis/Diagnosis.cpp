@@ -1722,27 +1722,21 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     if (bestPasses) {
         verdictName = best->effect->name;
         const Json params = fittedParams(*best);
-        // Confidence: the margin over the runner-up's shrink.
-        double second = 0;
-        for (std::size_t idx : ranked)
-            if (&cands[idx] != best && cands[idx].fitted) {
-                second = std::max(second, cands[idx].shrink);
-                break;
-            }
-        // Candidates these files cannot tell from the named one (calibrated,
-        // entrained air and valve dead time on one vehicle: held-out shrink
-        // 0.363 vs 0.366): named so the engineer tests them apart.
+        // The fitted candidates in ranking order: `best` is the first.
         std::vector<const Candidate*> fittedC;
         std::vector<VerdictStanding> standing;
-        std::size_t bestAt = 0;
         for (std::size_t idx : ranked)
             if (cands[idx].fitted) {
-                if (&cands[idx] == best) bestAt = fittedC.size();
                 fittedC.push_back(&cands[idx]);
                 standing.push_back({cands[idx].shrink, passesVerdictTests(evidenceOf(cands[idx]), o)});
             }
+        // Confidence: the margin over the runner-up's shrink.
+        const double second = fittedC.size() > 1 ? std::max(0.0, fittedC[1]->shrink) : 0.0;
+        // Candidates these files cannot tell from the named one (calibrated,
+        // entrained air and valve dead time on one vehicle: held-out shrink
+        // 0.363 vs 0.366): named so the engineer tests them apart.
         Json ambiguous = Json::array();
-        for (std::size_t k : notToldApart(standing, bestAt, o.confidenceMargin)) {
+        for (std::size_t k : notToldApart(standing, 0, o.confidenceMargin)) {
             const Candidate& c = *fittedC[k];
             ambiguous.push_back({{"effect", c.effect->name},
                                  {"params", fittedParams(c)},

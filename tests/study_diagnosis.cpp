@@ -532,17 +532,18 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     Case null{"none", {}, NAN, {}};
     for (const EffectInfo& e : effectCatalogue()) null.exclude.push_back(e.name);
     const auto cache = std::make_shared<ReplayCache>();
+    const int draws = toleranceSamplesFromEnv(DiagnosisOptions{}.toleranceSamples);
     std::string list;
     for (std::uint64_t v : seeds) list += (list.empty() ? "" : ", ") + std::to_string(v);
     std::string md = describe(design) + fmt::format(" (null vehicles: seeds {}; {} tolerance draws a file)\n\n| seed "
                                                     "| training gap | held-out gap | verdict | event flags |\n"
                                                     "|---|---|---|---|---|\n",
-                                                    list, toleranceSamplesFromEnv(DiagnosisOptions{}.toleranceSamples));
+                                                    list, draws);
     std::vector<double> train, hold;
     for (const std::uint64_t seed : seeds) {
         DiagnosisOptions o;
         o.cache = cache;
-        o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
+        o.toleranceSamples = draws;
         const DiagnosisResult r = runDiagnosis(null, seed, o, true, design);
         writeFileAtomically(fmt::format("{}/study_null_{}_tol{}.json", AMT_BINARY_DIR, seed, o.toleranceSamples),
                             r.report.dump(1));
@@ -562,7 +563,6 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     };
     md += fmt::format("\nTraining gap: {}. Held-out gap: {}.\n", stats(train), stats(hold));
     std::printf("%s", md.c_str());
-    const int draws = toleranceSamplesFromEnv(DiagnosisOptions{}.toleranceSamples);
     writeFileAtomically(fmt::format("{}/study_null_gaps{}.md", AMT_BINARY_DIR,
                                     draws == DiagnosisOptions{}.toleranceSamples ? "" : fmt::format("_tol{}", draws)),
                         md);
