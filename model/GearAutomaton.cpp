@@ -137,21 +137,47 @@ double GearAutomaton::slipWitness(const State& s) const {
     return slipSign(s) * gears_.getMismatch(s, getGear(s));  // paper Fig. 5: ωg1 = rk·ωg2
 }
 
-void GearAutomaton::toDisengagement(State& s, int k) const {
+double GearAutomaton::turnWitness(const State& s) const {
+    // Only between the two thresholds of a side (the far threshold disarmed):
+    // positive while the piston keeps its way or rests, falling through zero
+    // when it moves back at kTurnSpeed.
+    const double v = piston_.getOneU(s, 0);
+    switch (getPhase(s)) {
+    case GearPhase::Engaged: {  // way: away from neutral
+        const bool left = getGear(s) % 2 == 1;
+        if (!isDisarmed(s, left)) return 1;
+        return (left ? -v : v) + kTurnSpeed;
+    }
+    case GearPhase::Neutral:  // way: toward neutral
+        if (isDisarmed(s, true)) return v + kTurnSpeed;
+        if (isDisarmed(s, false)) return -v + kTurnSpeed;
+        return 1;
+    default:
+        return 1;
+    }
+}
+
+int GearAutomaton::sideGear(const State& s, bool left) const {
+    // The selected rank's gear on that side of neutral.
+    const int rank = std::max(1, std::min(3, rank_(s.getTime())));
+    return left ? 2 * rank - 1 : 2 * rank;
+}
+
+void GearAutomaton::toDisengagement(State& s, int k, Hold at) const {
     const std::string from = getStateName(s);
     notify(s, "Disengagement" + std::to_string(k));
     setPhase(s, GearPhase::Disengagement, k);
-    hold(s, k % 2 ? HoldD1 : HoldD2);  // paper Fig. 5: the piston stops at xDk
+    hold(s, at);  // paper Fig. 5: the piston stops at xDk (or where it turned back)
     log(s, from);
     settle(s);
 }
 
-void GearAutomaton::toSynchro(State& s, int k) const {
+void GearAutomaton::toSynchro(State& s, int k, Hold at) const {
     const std::string from = getStateName(s);
     notify(s, "Synchro" + std::to_string(k));
     const double slip = gears_.getMismatch(s, k);
     setPhase(s, GearPhase::Synchro, k, slip >= 0 ? 1 : -1);
-    hold(s, k % 2 ? HoldS1 : HoldS2);  // paper Fig. 5: the piston stops at xSk
+    hold(s, at);  // paper Fig. 5: the piston stops at xSk (or where it turned back)
     log(s, from);
     settle(s);
 }
@@ -241,11 +267,11 @@ public:
             a_.arm(s, false), armed = true;
         if (armed) return;
         if (a_.getPhase(s) == GearPhase::Engaged) {
-            a_.toDisengagement(s, a_.getGear(s));
+            const int k = a_.getGear(s);
+            a_.toDisengagement(s, k, k % 2 ? HoldD1 : HoldD2);
         } else if (a_.getPhase(s) == GearPhase::Neutral) {
-            // The selected rank's gear on the side the piston left by.
-            const int rank = std::max(1, std::min(3, a_.rank_(s.getTime())));
-            a_.toSynchro(s, xp < 0 ? 2 * rank - 1 : 2 * rank);
+            const int k = a_.sideGear(s, xp < 0);
+            a_.toSynchro(s, k, k % 2 ? HoldS1 : HoldS2);
         }
     }
 
@@ -303,6 +329,25 @@ private:
     const GearAutomaton& a_;
 };
 
+/** A stroke turning back between the thresholds of a side: Engaged k →
+Disengagement k, Neutral → Synchro k, held where it turned (Velocity stage). */
+class GearAutomaton::PistonTurn : public TriggeredEventHandler {
+public:
+    explicit PistonTurn(const GearAutomaton& a) : TriggeredEventHandler(Stage::Velocity), a_(a) {
+        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    }
+    Real getValue(const State& s) const override { return a_.turnWitness(s); }
+    void handleEvent(State& s, Real, bool&) const override {
+        a_.zeno_.check(s.getTime());
+        if (a_.getPhase(s) == GearPhase::Engaged) a_.toDisengagement(s, a_.getGear(s), HoldHere);
+        else if (a_.getPhase(s) == GearPhase::Neutral)
+            a_.toSynchro(s, a_.sideGear(s, a_.isDisarmed(s, true)), HoldHere);
+    }
+
+private:
+    const GearAutomaton& a_;
+};
+
 GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const MobilizedBody& piston,
                              const ActuatorParams& a, const GearboxParams& g,
                              std::function<int(double)> rank)
@@ -318,6 +363,10 @@ GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const Mobilize
         h.setDisabledByDefault(true);
         holds_.push_back(h);
     }
+    MobilizedBody stroke = piston;  // a handle on the same piston (ConstantSpeed takes it non-const)
+    Constraint::ConstantSpeed here(stroke, MobilizerUIndex(0), 0.0);  // HoldHere: u = 0
+    here.setDisabledByDefault(true);
+    holds_.push_back(here);
     SynchroniserParams sp;
     sp.kgS = g.kgS;
     auto* sync = new Synchroniser(
@@ -334,6 +383,7 @@ GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const Mobilize
     plant.updSystem().addEventHandler(new HoldRelease(*this));
     plant.updSystem().addEventHandler(new Disengage(*this));
     plant.updSystem().addEventHandler(new SynchroSlip(*this));
+    plant.updSystem().addEventHandler(new PistonTurn(*this));
 }
 
 void GearAutomaton::initialize(State& s, int gear) const {

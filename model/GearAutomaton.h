@@ -31,10 +31,24 @@ enum class GearPhase { Neutral = 0, Engaged = 1, Disengagement = 2, Synchro = 3 
 Every transition is a located event logged as subsystem `gearbox`. A state
 entered with its exit condition already met (the hold force already reversed
 or above kgD·|Tg|, the slip already zero) is left at once, in the same
-handler: a witness that starts on the wrong side would never cross. */
+handler: a witness that starts on the wrong side would never cross.
+
+Strokes that turn back between the two thresholds of a side (MODEL.md §5 is
+silent; a measured current may do it): the sleeve is then part-way in, so
+- Engaged k entered at xSk whose piston turns back toward neutral before it
+  reaches xDk → Disengagement k, held where it turned (the dog teeth resist
+  from there on, released as at xDk);
+- Neutral entered at xDk whose piston turns back away from neutral before it
+  reaches xSk → Synchro k, held where it turned (the cone meets the ring).
+"Turned" is the piston speed past kTurnSpeed the other way, a hysteresis
+that keeps a piston at rest from chattering between the two states. */
 class GearAutomaton {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
+
+    /** Piston speed [m/s] the other way that counts as a stroke turning back
+    between the thresholds of a side (about 0.4 % of a stroke's 0.25 m/s). */
+    static constexpr double kTurnSpeed = 1e-3;
 
     /** @param rank selected rank 1..3 as a function of time (gears 2·rank−1, 2·rank) */
     GearAutomaton(Plant& plant, const GearPair& gears, const SimTK::MobilizedBody& piston,
@@ -76,7 +90,10 @@ private:
     class HoldRelease;
     class Disengage;
     class SynchroSlip;
-    enum Hold { HoldD1 = 0, HoldS1, HoldS2, HoldD2, NumHolds };
+    class PistonTurn;
+    /** Holds at the four thresholds, and `HoldHere` (piston speed zero) where a
+    stroke turned back between them. */
+    enum Hold { HoldD1 = 0, HoldS1, HoldS2, HoldD2, HoldHere, NumHolds };
 
     int encode(GearPhase ph, int gear, int slipSign = 1) const;
     void setPhase(SimTK::State& s, GearPhase ph, int gear, int slipSign = 1) const;
@@ -91,8 +108,8 @@ private:
     void notify(const SimTK::State& s, const std::string& to) const;
     // Transitions (each logs itself); `settle` leaves a held state whose exit
     // condition already holds on entry.
-    void toDisengagement(SimTK::State& s, int k) const;
-    void toSynchro(SimTK::State& s, int k) const;
+    void toDisengagement(SimTK::State& s, int k, Hold at) const;
+    void toSynchro(SimTK::State& s, int k, Hold at) const;
     void toNeutral(SimTK::State& s) const;
     void toEngagedFromDisengagement(SimTK::State& s) const;
     void toEngagedFromSynchro(SimTK::State& s) const;
@@ -100,6 +117,9 @@ private:
     double reversalWitness(const SimTK::State& s) const;
     double disengageWitness(const SimTK::State& s) const;
     double slipWitness(const SimTK::State& s) const;
+    double turnWitness(const SimTK::State& s) const;
+    /** The selected rank's gear on the left (odd) or right (even) side. */
+    int sideGear(const SimTK::State& s, bool left) const;
 
     Plant& plant_;
     const GearPair& gears_;
@@ -108,7 +128,7 @@ private:
     GearboxParams g_;
     std::function<int(double)> rank_;
     int mode_;
-    std::vector<SimTK::Constraint::CoordinateCoupler> holds_;  // one per Hold
+    std::vector<SimTK::Constraint> holds_;  // one per Hold
     StateFunction holdEstimate_;
     TransitionObserver observer_;
     const Synchroniser* synchro_ = nullptr;

@@ -8,8 +8,9 @@
 // gears 3/4; the 2nd → 1st downshift mirrors it (Disengagement2 at xD2,
 // Synchro1 entered from the right, the cone speeding the main shaft up); a
 // rank change in neutral gives Synchro3, while rank changes outside neutral
-// are ignored; the energy account of the coupled plant closes; bad input is
-// a one-line InputError.
+// are ignored; the energy account of the coupled plant closes; strokes that
+// turn back between xSk and xDk are held where they turned (Disengagement k
+// from Engaged k, Synchro k from Neutral); bad input is a one-line InputError.
 #include "model/Driveline.h"
 #include "model/InputError.h"
 #include "model/Scenario.h"
@@ -244,6 +245,15 @@ TEST(GearAutomaton, SynchroniserTorqueIsKgSTimesForkForce) {
     EXPECT_GT(n, 10);
 }
 
+namespace {
+/** |input work − stored change − dissipated| / the largest of the three. */
+double energyResidual(const Outcome& r) {
+    const double stored = r.e1.stored() - r.e0.stored();
+    const double scale = std::max({std::abs(r.e1.inputWork), std::abs(stored), r.e1.dissipated()});
+    return std::abs(r.e1.inputWork - stored - r.e1.dissipated()) / scale;
+}
+} // namespace
+
 TEST(GearAutomaton, CoupledPlantEnergyBalanceCloses) {
     const Outcome& r = upshift();
     const double stored = r.e1.stored() - r.e0.stored();
@@ -256,7 +266,7 @@ TEST(GearAutomaton, CoupledPlantEnergyBalanceCloses) {
                 r.e1.clutchLoss, r.e1.frictionLoss, r.e1.hydraulicLoss, r.e1.impulseLoss, residual,
                 std::abs(residual) / scale);
     EXPECT_GT(r.e1.frictionLoss, 1.0);  // the synchroniser dissipated the slip energy
-    EXPECT_LT(std::abs(residual) / scale, 1e-3);
+    EXPECT_LT(energyResidual(r), 1e-3);
 }
 
 TEST(GearAutomaton, HoldForceReversalReturnsToEngaged1) {
@@ -420,4 +430,96 @@ TEST(GearAutomaton, InputErrors) {
     EXPECT_THROW(build("inputs: {T_e: 200, i_1: 0}\n"), InputError);
     // rank without the automaton.
     EXPECT_THROW(build("inputs: {T_e: 200, rank: 1}\n"), InputError);
+}
+
+namespace {
+/** Every sample in `state` has the piston at `x` (held where it turned), and
+the speed hold's multiplier is the quasi-static fork force the synchroniser uses. */
+void expectHeldAt(const Outcome& r, const std::string& state, double x) {
+    int n = 0;
+    for (const auto& m : r.samples)
+        if (m.state == state) {
+            ++n;
+            EXPECT_NEAR(m.xp, x, 1e-9) << state << " at " << m.t;
+            EXPECT_LT(rel(m.estimate, m.fg), 1e-6) << state << " at " << m.t;
+        }
+    EXPECT_GT(n, 0) << "no sample in " << state;
+}
+} // namespace
+
+TEST(GearAutomaton, StrokeTurningBackBeforeXD2DisengagesWhereItTurned) {
+    // The 1.3 A stroke synchronises second gear slowly; its current is cut
+    // just after the engagement, before the piston reaches xD2, and i2 drives
+    // it back. The sleeve is part-way in: Disengagement2 where the piston
+    // turned, out at |fg| = kgD·|Tg| as at xD2, and on to first gear (before
+    // the turn was handled, Engaged2 stayed on through neutral to x1_min).
+    const Outcome r = simulate(scenario(R"(
+inputs:
+  T_e: [[0, 200], [0.01, 200], [0.05, 90]]
+  T_w: 20
+  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]
+  i_1: [[0, 0], [0.01, 0], [0.02, 1.0], [0.15, 1.0], [0.16, 1.3], [0.386, 1.3], [0.39, 0]]
+  i_2: [[0, 0], [0.386, 0], [0.39, 1.6]]
+)"),
+                               0.7);
+    std::vector<std::string> names;
+    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro2",
+                                               "Synchro2>Engaged2", "Engaged2>Disengagement2", "Disengagement2>Neutral",
+                                               "Neutral>Synchro1", "Synchro1>Engaged1"}));
+    const ActuatorParams& a = r.P.actuator;
+    const Transition* turn = r.find("Engaged2", "Disengagement2");
+    ASSERT_TRUE(turn) << r.sequence();
+    EXPECT_GT(turn->xp, a.xS2 + 1e-4);  // turned between the thresholds, not at one
+    EXPECT_LT(turn->xp, a.xD2 - 1e-4);
+    EXPECT_NEAR(turn->vp, -GearAutomaton::kTurnSpeed, 0.05 * GearAutomaton::kTurnSpeed);  // located turn
+    expectHeldAt(r, "Disengagement2", turn->xp);
+    const Transition* out = r.find("Disengagement2", "Neutral");
+    ASSERT_TRUE(out);
+    EXPECT_NEAR(out->xp, turn->xp, 1e-9);
+    EXPECT_GT(std::abs(out->Tg), 5.0);
+    EXPECT_LT(rel(std::abs(out->fg), r.P.gearbox.kgD * std::abs(out->Tg)), 1e-6) << "fg " << out->fg;
+    EXPECT_GT(out->fg, 0.0);  // the dog teeth resist the pull toward neutral
+    EXPECT_NEAR(r.samples.back().xp, a.x1_min, 1e-6);
+    EXPECT_EQ(r.samples.back().state, "Engaged1");
+    std::printf("  turn at xp %.4e m, vp %.4e m/s; energy residual %.2e relative\n", turn->xp, turn->vp,
+                energyResidual(r));
+    EXPECT_LT(energyResidual(r), 1e-6);  // the speed hold does no work; its enabling impulse is booked
+}
+
+TEST(GearAutomaton, StrokeTurningBackBeforeXS1ResynchronisesWhereItTurned) {
+    // First gear comes out at xD1 and the currents reverse before the piston
+    // reaches xS1: the cone meets the ring where it turned (Synchro1 held
+    // there), the slip is still small and first gear is back in (before the
+    // turn was handled, Neutral stayed on to x1_min with no ratio).
+    const Outcome r = simulate(scenario(R"(
+inputs:
+  T_e: [[0, 200], [0.01, 200], [0.05, 90]]
+  T_w: 20
+  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]
+  i_1: [[0, 0], [0.01, 0], [0.02, 1.0], [0.155, 1.0], [0.158, 0]]
+  i_2: [[0, 0], [0.155, 0], [0.158, 1.6]]
+)"),
+                               0.3);
+    std::vector<std::string> names;
+    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro1",
+                                               "Synchro1>Engaged1"}));
+    const ActuatorParams& a = r.P.actuator;
+    const Transition* turn = r.find("Neutral", "Synchro1");
+    ASSERT_TRUE(turn) << r.sequence();
+    EXPECT_GT(turn->xp, a.xD1 + 1e-4);
+    EXPECT_LT(turn->xp, a.xS1 - 1e-4);
+    EXPECT_NEAR(turn->vp, -GearAutomaton::kTurnSpeed, 0.05 * GearAutomaton::kTurnSpeed);
+    const Transition* in = r.find("Synchro1", "Engaged1");
+    ASSERT_TRUE(in);
+    EXPECT_NEAR(in->xp, turn->xp, 1e-9);  // held where it turned
+    EXPECT_LT(rel(in->estimate, in->fg), 1e-6);
+    EXPECT_LT(std::abs(in->slip), 1e-3);  // in at zero slip
+    EXPECT_GT(in->fg, 0.0);               // the cone resists the push away from neutral
+    EXPECT_NEAR(r.samples.back().xp, a.x1_min, 1e-6);
+    EXPECT_EQ(r.samples.back().state, "Engaged1");
+    std::printf("  turn at xp %.4e m, vp %.4e m/s; energy residual %.2e relative\n", turn->xp, turn->vp,
+                energyResidual(r));
+    EXPECT_LT(energyResidual(r), 1e-6);  // the speed hold does no work; its enabling impulse is booked
 }
