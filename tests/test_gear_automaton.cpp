@@ -59,6 +59,12 @@ struct Outcome {
             if (x.from == from && x.to == to) return &x;
         return nullptr;
     }
+    /** The logged gearbox transitions as "from>to". */
+    std::vector<std::string> logged() const {
+        std::vector<std::string> names;
+        for (const auto& e : gearEvents) names.push_back(e.from + ">" + e.to);
+        return names;
+    }
     std::string sequence() const {
         std::string s;
         for (const auto& x : transitions) s += (s.empty() ? x.from : std::string()) + " -> " + x.to;
@@ -156,8 +162,7 @@ double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 
 
 TEST(GearAutomaton, UpshiftVisitsEveryStateInOrder) {
     const Outcome& r = upshift();
-    std::vector<std::string> names;
-    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    const std::vector<std::string> names = r.logged();
     const std::vector<std::string> want{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro2",
                                         "Synchro2>Engaged2"};
     EXPECT_EQ(names, want) << r.sequence();
@@ -282,8 +287,7 @@ inputs:
   i_2: [[0, 0], [0.12, 0], [0.13, 1.5]]
 )"),
                            0.35);
-    std::vector<std::string> names;
-    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    const std::vector<std::string> names = r.logged();
     EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Engaged1"}));
     const Transition* back = r.find("Disengagement1", "Engaged1");
     ASSERT_TRUE(back);
@@ -309,8 +313,7 @@ inputs:
   i_2: [[0, 0], [0.22, 0], [0.23, 1.5]]
 )"),
                            0.3);
-    std::vector<std::string> names;
-    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    const std::vector<std::string> names = r.logged();
     ASSERT_GE(names.size(), 4u) << r.sequence();
     EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4),
               (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro2",
@@ -328,8 +331,7 @@ inputs:
 
 TEST(GearAutomaton, RankTwoSelectsGearsThreeAndFour) {
     const Outcome r = simulate(scenario(std::string(kUpshift) + "  rank: 2\n", 3), kUpshiftDuration);
-    std::vector<std::string> names;
-    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    const std::vector<std::string> names = r.logged();
     ASSERT_GE(names.size(), 3u) << r.sequence();
     EXPECT_EQ(names[0], "Engaged3>Disengagement3");
     EXPECT_EQ(names[1], "Disengagement3>Neutral");
@@ -356,15 +358,9 @@ inputs:
 )" + rank;
 }
 
-std::vector<std::string> gearSequence(const Outcome& r) {
-    std::vector<std::string> names;
-    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
-    return names;
-}
-
 TEST(GearAutomaton, DownshiftSynchronisesFirstGearFromTheRight) {
     const Outcome r = simulate(downshift(), 0.35);
-    EXPECT_EQ(gearSequence(r), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
+    EXPECT_EQ(r.logged(), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
                                                          "Neutral>Synchro1", "Synchro1>Engaged1"}))
         << r.sequence();
     expectShiftConditions(r, 2, 1);
@@ -387,7 +383,7 @@ TEST(GearAutomaton, DownshiftSynchronisesFirstGearFromTheRight) {
 TEST(GearAutomaton, RankChangeInNeutralSelectsThirdGear) {
     // Rank 2 from 0.18 s, while the piston crosses neutral (0.154 → 0.22 s).
     const Outcome r = simulate(downshift("  rank: [[0, 1], [0.18, 1], [0.181, 2]]\n"), 0.35);
-    EXPECT_EQ(gearSequence(r), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
+    EXPECT_EQ(r.logged(), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
                                                          "Neutral>Synchro3", "Synchro3>Engaged3"}))
         << r.sequence();
     expectShiftConditions(r, 2, 3);  // third gear on the left, like first
@@ -402,7 +398,7 @@ TEST(GearAutomaton, RankCountsOnlyWhenThePistonLeavesNeutral) {
     // in neutral, 3 during Synchro1 (ignored: the synchroniser is engaged).
     const Outcome r = simulate(
         downshift("  rank: [[0, 2], [0.17, 2], [0.171, 1], [0.23, 1], [0.231, 3]]\n"), 0.35);
-    EXPECT_EQ(gearSequence(r), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
+    EXPECT_EQ(r.logged(), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
                                                          "Neutral>Synchro1", "Synchro1>Engaged1"}))
         << r.sequence();
     const Transition* sy = r.find("Neutral", "Synchro1");
@@ -462,8 +458,7 @@ inputs:
   i_2: [[0, 0], [0.386, 0], [0.39, 1.6]]
 )"),
                                0.7);
-    std::vector<std::string> names;
-    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    const std::vector<std::string> names = r.logged();
     EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro2",
                                                "Synchro2>Engaged2", "Engaged2>Disengagement2", "Disengagement2>Neutral",
                                                "Neutral>Synchro1", "Synchro1>Engaged1"}));
@@ -501,8 +496,7 @@ inputs:
   i_2: [[0, 0], [0.155, 0], [0.158, 1.6]]
 )"),
                                0.3);
-    std::vector<std::string> names;
-    for (const auto& e : r.gearEvents) names.push_back(e.from + ">" + e.to);
+    const std::vector<std::string> names = r.logged();
     EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro1",
                                                "Synchro1>Engaged1"}));
     const ActuatorParams& a = r.P.actuator;
