@@ -441,6 +441,35 @@ void expectHeldAt(const Outcome& r, const std::string& state, double x) {
         }
     EXPECT_GT(n, 0) << "no sample in " << state;
 }
+
+/** The turn `from` → `to`, located strictly between the thresholds lo < hi
+at the piston speed −kTurnSpeed (nullptr, failed, if it did not happen). */
+const Transition* expectTurn(const Outcome& r, const std::string& from, const std::string& to, double lo, double hi) {
+    const Transition* turn = r.find(from, to);
+    if (!turn) {
+        ADD_FAILURE() << "no " << from << " -> " << to << " in " << r.sequence();
+        return nullptr;
+    }
+    EXPECT_GT(turn->xp, lo + 1e-4);  // between the thresholds, not at one
+    EXPECT_LT(turn->xp, hi - 1e-4);
+    EXPECT_NEAR(turn->vp, -GearAutomaton::kTurnSpeed, 0.05 * GearAutomaton::kTurnSpeed);  // located turn
+    return turn;
+}
+
+/** On to first gear's end stop in Engaged1, the energy account closed. */
+void expectEndsEngaged1(const Outcome& r, const Transition& turn) {
+    EXPECT_NEAR(r.samples.back().xp, r.P.actuator.x1_min, 1e-6);
+    EXPECT_EQ(r.samples.back().state, "Engaged1");
+    std::printf("  turn at xp %.4e m, vp %.4e m/s; energy residual %.2e relative\n", turn.xp, turn.vp,
+                energyResidual(r));
+    EXPECT_LT(energyResidual(r), 1e-6);  // the speed hold does no work; its enabling impulse is booked
+}
+
+/** The upshift's engine torque, load and clutch capacity (kUpshift) with other currents. */
+std::string upshiftLoads(const std::string& i1, const std::string& i2) {
+    return scenario("\ninputs:\n  T_e: [[0, 200], [0.01, 200], [0.05, 90]]\n  T_w: 20\n"
+                    "  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]\n  i_1: " + i1 + "\n  i_2: " + i2 + "\n");
+}
 } // namespace
 
 TEST(GearAutomaton, StrokeTurningBackBeforeXD2DisengagesWhereItTurned) {
@@ -449,25 +478,15 @@ TEST(GearAutomaton, StrokeTurningBackBeforeXD2DisengagesWhereItTurned) {
     // it back. The sleeve is part-way in: Disengagement2 where the piston
     // turned, out at |fg| = kgD·|Tg| as at xD2, and on to first gear (before
     // the turn was handled, Engaged2 stayed on through neutral to x1_min).
-    const Outcome r = simulate(scenario(R"(
-inputs:
-  T_e: [[0, 200], [0.01, 200], [0.05, 90]]
-  T_w: 20
-  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]
-  i_1: [[0, 0], [0.01, 0], [0.02, 1.0], [0.15, 1.0], [0.16, 1.3], [0.386, 1.3], [0.39, 0]]
-  i_2: [[0, 0], [0.386, 0], [0.39, 1.6]]
-)"),
+    const Outcome r = simulate(upshiftLoads("[[0, 0], [0.01, 0], [0.02, 1.0], [0.15, 1.0], [0.16, 1.3], [0.386, 1.3], [0.39, 0]]",
+                                            "[[0, 0], [0.386, 0], [0.39, 1.6]]"),
                                0.7);
     const std::vector<std::string> names = r.logged();
     EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro2",
                                                "Synchro2>Engaged2", "Engaged2>Disengagement2", "Disengagement2>Neutral",
                                                "Neutral>Synchro1", "Synchro1>Engaged1"}));
-    const ActuatorParams& a = r.P.actuator;
-    const Transition* turn = r.find("Engaged2", "Disengagement2");
-    ASSERT_TRUE(turn) << r.sequence();
-    EXPECT_GT(turn->xp, a.xS2 + 1e-4);  // turned between the thresholds, not at one
-    EXPECT_LT(turn->xp, a.xD2 - 1e-4);
-    EXPECT_NEAR(turn->vp, -GearAutomaton::kTurnSpeed, 0.05 * GearAutomaton::kTurnSpeed);  // located turn
+    const Transition* turn = expectTurn(r, "Engaged2", "Disengagement2", r.P.actuator.xS2, r.P.actuator.xD2);
+    ASSERT_TRUE(turn);
     expectHeldAt(r, "Disengagement2", turn->xp);
     const Transition* out = r.find("Disengagement2", "Neutral");
     ASSERT_TRUE(out);
@@ -475,11 +494,7 @@ inputs:
     EXPECT_GT(std::abs(out->Tg), 5.0);
     EXPECT_LT(rel(std::abs(out->fg), r.P.gearbox.kgD * std::abs(out->Tg)), 1e-6) << "fg " << out->fg;
     EXPECT_GT(out->fg, 0.0);  // the dog teeth resist the pull toward neutral
-    EXPECT_NEAR(r.samples.back().xp, a.x1_min, 1e-6);
-    EXPECT_EQ(r.samples.back().state, "Engaged1");
-    std::printf("  turn at xp %.4e m, vp %.4e m/s; energy residual %.2e relative\n", turn->xp, turn->vp,
-                energyResidual(r));
-    EXPECT_LT(energyResidual(r), 1e-6);  // the speed hold does no work; its enabling impulse is booked
+    expectEndsEngaged1(r, *turn);
 }
 
 TEST(GearAutomaton, StrokeTurningBackBeforeXS1ResynchronisesWhereItTurned) {
@@ -487,33 +502,19 @@ TEST(GearAutomaton, StrokeTurningBackBeforeXS1ResynchronisesWhereItTurned) {
     // reaches xS1: the cone meets the ring where it turned (Synchro1 held
     // there), the slip is still small and first gear is back in (before the
     // turn was handled, Neutral stayed on to x1_min with no ratio).
-    const Outcome r = simulate(scenario(R"(
-inputs:
-  T_e: [[0, 200], [0.01, 200], [0.05, 90]]
-  T_w: 20
-  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]
-  i_1: [[0, 0], [0.01, 0], [0.02, 1.0], [0.155, 1.0], [0.158, 0]]
-  i_2: [[0, 0], [0.155, 0], [0.158, 1.6]]
-)"),
+    const Outcome r = simulate(upshiftLoads("[[0, 0], [0.01, 0], [0.02, 1.0], [0.155, 1.0], [0.158, 0]]",
+                                            "[[0, 0], [0.155, 0], [0.158, 1.6]]"),
                                0.3);
     const std::vector<std::string> names = r.logged();
     EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro1",
                                                "Synchro1>Engaged1"}));
-    const ActuatorParams& a = r.P.actuator;
-    const Transition* turn = r.find("Neutral", "Synchro1");
-    ASSERT_TRUE(turn) << r.sequence();
-    EXPECT_GT(turn->xp, a.xD1 + 1e-4);
-    EXPECT_LT(turn->xp, a.xS1 - 1e-4);
-    EXPECT_NEAR(turn->vp, -GearAutomaton::kTurnSpeed, 0.05 * GearAutomaton::kTurnSpeed);
+    const Transition* turn = expectTurn(r, "Neutral", "Synchro1", r.P.actuator.xD1, r.P.actuator.xS1);
+    ASSERT_TRUE(turn);
     const Transition* in = r.find("Synchro1", "Engaged1");
     ASSERT_TRUE(in);
     EXPECT_NEAR(in->xp, turn->xp, 1e-9);  // held where it turned
     EXPECT_LT(rel(in->estimate, in->fg), 1e-6);
     EXPECT_LT(std::abs(in->slip), 1e-3);  // in at zero slip
     EXPECT_GT(in->fg, 0.0);               // the cone resists the push away from neutral
-    EXPECT_NEAR(r.samples.back().xp, a.x1_min, 1e-6);
-    EXPECT_EQ(r.samples.back().state, "Engaged1");
-    std::printf("  turn at xp %.4e m, vp %.4e m/s; energy residual %.2e relative\n", turn->xp, turn->vp,
-                energyResidual(r));
-    EXPECT_LT(energyResidual(r), 1e-6);  // the speed hold does no work; its enabling impulse is booked
+    expectEndsEngaged1(r, *turn);
 }
