@@ -36,6 +36,10 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--tolerance-samples", tolSamples_,
                      "Perturbed replays per file for the parameter-tolerance band (default 12; 0 = sensor noise only)")
         ->check(nonNegativeNumber());
+    cmd_->add_option("--tolerance-window", tolWindow_,
+                     "Samples each side of a local tolerance band: the larger of the cell's and the nearby samples' "
+                     "spread (default 0: the cell's alone)")
+        ->check(nonNegativeNumber());
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
         ->check(positiveNumber());
     cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(positiveNumber());
@@ -83,6 +87,7 @@ int DiagnoseCommand::run() const {
     o.evaluate = evaluate_;
     o.threads = threads_;
     o.toleranceSamples = tolSamples_;
+    o.toleranceWindow = tolWindow_;
     o.refine = refine_;
     o.maxEvaluations = maxEvals_;
     o.calibrate = calibrate_;

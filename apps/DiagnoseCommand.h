@@ -4,7 +4,7 @@ docs/diagnosis.md).
 
     amtsim diagnose --train A.csv[@S.yaml] [B.csv ...] --holdout C.csv [D.csv ...]
                     [--exclude EFFECT ...] [--scenario S] [--params F] [--set k=v ...]
-                    [--threads N] [--tolerance-samples N] [--refine K] [--max-evals N]
+                    [--threads N] [--tolerance-samples N] [--tolerance-window W] [--refine K] [--max-evals N]
                     [--calibrate] [--nuisance KEY ...] [--nuisance-prior S]
                     [--no-plot] [--quiet] --out DIR
 
@@ -32,7 +32,7 @@ private:
     CLI::App* cmd_;
     std::vector<std::string> train_, holdout_, exclude_, evaluate_, sets_, nuisance_;
     std::string scenarioFile_, paramsFile_, outDir_;
-    int threads_ = 0, tolSamples_ = 12, refine_ = 3, maxEvals_ = 10, calIters_ = 6;
+    int threads_ = 0, tolSamples_ = 12, tolWindow_ = 0, refine_ = 3, maxEvals_ = 10, calIters_ = 6;
     double nuisancePrior_ = -1;
     bool quiet_ = false, noPlot_ = false, calibrate_ = false, calRefresh_ = true;
 };

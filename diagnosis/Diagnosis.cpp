@@ -55,6 +55,7 @@ struct Prepared {
     MeasuredData nominal{"", {}, {}};   // nominal record
     TraceTable nominalTrace;
     std::vector<std::vector<double>> sigmaTol;  // [output][phase]
+    std::vector<double> sigmaTolRow;             // per stacked row (output × sample) [SI]
     const char* role = "train";         // "train" | "holdout"
     std::map<std::string, double> measuredEvents, nominalEvents;  // [s], of the file and of the nominal record
     std::map<std::string, std::vector<double>> drawEventOffsets;  // per event: each draw's offset [s], NaN: lost
@@ -199,14 +200,46 @@ Eigen::VectorXd physResiduals(const Prepared& f, const MeasuredData& sim) {
     return r;
 }
 
+} // namespace
+
+std::vector<double> localToleranceBand(const std::vector<std::vector<double>>& cellSigma,
+                                       const std::vector<int>& phaseOf, const std::vector<Eigen::VectorXd>& drawDev,
+                                       int window) {
+    const std::size_t n = phaseOf.size(), outputs = cellSigma.size();
+    std::vector<double> row(outputs * n, 0.0);
+    for (std::size_t k = 0; k < outputs; ++k)
+        for (std::size_t i = 0; i < n; ++i)
+            if (phaseOf[i] >= 0) row[k * n + i] = cellSigma[k][std::size_t(phaseOf[i])];
+    if (window <= 0) return row;
+    for (std::size_t k = 0; k < outputs; ++k)
+        for (std::size_t i = 0; i < n; ++i) {
+            if (phaseOf[i] < 0) continue;
+            const std::size_t lo = i >= std::size_t(window) ? i - std::size_t(window) : 0;
+            const std::size_t hi = std::min(n - 1, i + std::size_t(window));
+            double s2 = 0;
+            long m = 0;
+            for (const Eigen::VectorXd& d : drawDev) {
+                if (d.size() != Eigen::Index(outputs * n)) continue;  // a failed draw
+                for (std::size_t j = lo; j <= hi; ++j)
+                    if (phaseOf[j] == phaseOf[i]) {
+                        s2 += d[Eigen::Index(k * n + j)] * d[Eigen::Index(k * n + j)];
+                        ++m;
+                    }
+            }
+            if (m) row[k * n + i] = std::max(row[k * n + i], std::sqrt(s2 / double(m)));
+        }
+    return row;
+}
+
+namespace {
+
 /** σ per stacked row: sqrt(σ_sensor² + (ρ_c·σ_tol)²), ρ per output (empty: 1). */
 Eigen::VectorXd sigmaRows(const Prepared& f, const std::vector<double>& rho = {}) {
     const std::size_t n = f.file->data.numSamples();
     Eigen::VectorXd s(Eigen::Index(f.outputs.size() * n));
     for (std::size_t k = 0; k < f.outputs.size(); ++k)
         for (std::size_t i = 0; i < n; ++i) {
-            const int ph = f.phaseOf[i];
-            const double tol = (ph >= 0 ? f.sigmaTol[k][std::size_t(ph)] : 0.0) * (rho.empty() ? 1.0 : rho[k]);
+            const double tol = f.sigmaTolRow[k * n + i] * (rho.empty() ? 1.0 : rho[k]);
             s[Eigen::Index(k * n + i)] = std::sqrt(f.sigmaSensor[k] * f.sigmaSensor[k] + tol * tol);
         }
     return s;
@@ -703,6 +736,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             for (std::size_t c = 0; c < sum.size(); ++c)
                 for (std::size_t ph = 0; ph < sum[c].size(); ++ph)
                     if (n[c][ph]) f.sigmaTol[c][ph] = std::sqrt(sum[c][ph] / double(n[c][ph]));
+            f.sigmaTolRow = localToleranceBand(f.sigmaTol, f.phaseOf, tolDev[k], o.toleranceWindow);
             const std::vector<double>& t = f.file->data.time();
             const double dt = t.size() > 1 ? (t.back() - t.front()) / double(t.size() - 1) : 0.0;
             f.eventChecks = checkEvents(f.measuredEvents, f.nominalEvents, f.drawEventOffsets, dt);
@@ -802,7 +836,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                     const std::size_t N = f.file->data.numSamples();
                     for (std::size_t i = 0; i < N; ++i) {
                         if (f.phaseOf[i] < 0 || f.phases.phases()[std::size_t(f.phaseOf[i])].name != top.phase) continue;
-                        const double tol = f.sigmaTol[k][std::size_t(f.phaseOf[i])];
+                        const double tol = f.sigmaTolRow[k * N + i];
                         const double sig = std::sqrt(f.sigmaSensor[k] * f.sigmaSensor[k] + tol * tol);
                         const double za = (m[i] - look(c, f.file->data.time()[i])) / sig;
                         sA += za * za;
@@ -1869,6 +1903,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                {"holdout_gap_after", best && verdictName == best->effect->name ? best->holdAfter : holdGap0},
                                {"cells", howFar}}},
                   {"settings", {{"tolerance_samples", o.toleranceSamples},
+                                {"tolerance_window", o.toleranceWindow},
                                 {"refine", o.refine},
                                 {"min_shrink", o.minShrink},
                                 {"none_gap", o.noneGap},

@@ -96,6 +96,12 @@ struct DiagnosisOptions {
     /// tail of a cell the four missed); twelve give all 20 `none` (gaps ≤ 1.25,
     /// study_diagnosis NullGapDistribution).
     int toleranceSamples = 12;
+    /// Samples each side [-] of a local tolerance band: σ_tol at a sample is
+    /// the larger of its cell's RMS and the draws' RMS over the samples within
+    /// this many of it in the same phase (0: the cell's RMS alone). A cell's
+    /// RMS dilutes a deviation the draws make at a few samples only (a plate
+    /// lift-off near a phase boundary) over the whole phase.
+    int toleranceWindow = 0;
     std::uint64_t toleranceSeed = 1000;
     int refine = 3;                    ///< screened candidates fitted by least squares
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
@@ -145,6 +151,16 @@ struct DiagnosisResult {
 /** Shrink of the gap beyond the noise-and-tolerance floor of 1 [-]:
 1 − √(after² − 1)/√(before² − 1) (gaps in σ_tot units; 0 if before ≤ 1). */
 double excessShrinkOf(double before, double after);
+
+/** σ_tol per stacked row (output k, sample i at k·n + i) [SI]: the cell's
+RMS `cellSigma[k][phase]`, or with `window` > 0 the larger of it and the RMS
+of the draws' deviations `drawDev` (each stacked like the rows; a wrong-sized
+one, a failed draw, is skipped) over the samples within `window` of i in the
+same phase (DiagnosisOptions::toleranceWindow). Samples outside every phase
+(phaseOf −1) get 0. */
+std::vector<double> localToleranceBand(const std::vector<std::vector<double>>& cellSigma,
+                                       const std::vector<int>& phaseOf, const std::vector<Eigen::VectorXd>& drawDev,
+                                       int window);
 
 /** The screening's prediction along the residuals z(t) = a + t·d [σ_tot]:
 the t of least ½|z|² and that cost, never above the end run's own ½|a + d|².

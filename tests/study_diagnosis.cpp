@@ -240,6 +240,12 @@ int toleranceSamplesFromEnv(int fallback) {
     return e ? std::stoi(e) : fallback;
 }
 
+/** AMT_HARNESS_TOLERANCE_WINDOW=w: the local tolerance band's half-width in samples (default: the diagnoser's). */
+int toleranceWindowFromEnv(int fallback) {
+    const char* e = std::getenv("AMT_HARNESS_TOLERANCE_WINDOW");
+    return e ? std::stoi(e) : fallback;
+}
+
 /** Case i's vehicle (perturbation seed; its noise seeds follow from it):
 i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
 vehicles, on which a design chosen with the default set is checked blind. */
@@ -282,8 +288,8 @@ AMT_HARNESS_PERTURB=0 records every case on the exact nominal vehicle (the
 diagnoser still assumes the ±5 % tolerance): it tells the method's own
 limits from those the tolerance sets; AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD
 replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed),
-AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file,
-AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on.
+AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file, AMT_HARNESS_TOLERANCE_WINDOW the
+local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on.
 Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
@@ -318,6 +324,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         DiagnosisOptions o;
         o.cache = cache;
         o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
+        o.toleranceWindow = toleranceWindowFromEnv(o.toleranceWindow);
         o.evaluate = c.effects;
         o.calibrate = calibrate;
         if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
@@ -517,7 +524,7 @@ the distribution `noneGap` must clear: a null whose gap exceeds it would be
 called `unexplained`, and an effect whose gap stays below it cannot be named.
 Env: AMT_NULL_VEHICLES=n (default 20) or AMT_NULL_SEEDS=s,s,…, AMT_HARNESS_SEED_BASE (default here
 200: vehicle seeds 201…, none of the harness's), AMT_HARNESS_TRAIN/HOLD/CHANNELS,
-AMT_HARNESS_TOLERANCE_SAMPLES.
+AMT_HARNESS_TOLERANCE_SAMPLES, AMT_HARNESS_TOLERANCE_WINDOW.
 Run with --gtest_also_run_disabled_tests --gtest_filter='*NullGap*'. */
 TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     const Design design = designFromEnv();
@@ -533,19 +540,24 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     for (const EffectInfo& e : effectCatalogue()) null.exclude.push_back(e.name);
     const auto cache = std::make_shared<ReplayCache>();
     const int draws = toleranceSamplesFromEnv(DiagnosisOptions{}.toleranceSamples);
+    const int window = toleranceWindowFromEnv(DiagnosisOptions{}.toleranceWindow);
+    const std::string tag = (draws == DiagnosisOptions{}.toleranceSamples ? "" : fmt::format("_tol{}", draws)) +
+                            (window == DiagnosisOptions{}.toleranceWindow ? "" : fmt::format("_win{}", window));
     std::string list;
     for (std::uint64_t v : seeds) list += (list.empty() ? "" : ", ") + std::to_string(v);
-    std::string md = describe(design) + fmt::format(" (null vehicles: seeds {}; {} tolerance draws a file)\n\n| seed "
+    std::string md = describe(design) + fmt::format(" (null vehicles: seeds {}; {} tolerance draws a file, tolerance window {})\n\n| seed "
                                                     "| training gap | held-out gap | verdict | event flags |\n"
                                                     "|---|---|---|---|---|\n",
-                                                    list, draws);
+                                                    list, draws, window);
     std::vector<double> train, hold;
     for (const std::uint64_t seed : seeds) {
         DiagnosisOptions o;
         o.cache = cache;
         o.toleranceSamples = draws;
+        o.toleranceWindow = window;
         const DiagnosisResult r = runDiagnosis(null, seed, o, true, design);
-        writeFileAtomically(fmt::format("{}/study_null_{}_tol{}.json", AMT_BINARY_DIR, seed, o.toleranceSamples),
+        writeFileAtomically(fmt::format("{}/study_null_{}_tol{}{}.json", AMT_BINARY_DIR, seed, o.toleranceSamples,
+                                        window ? fmt::format("_win{}", window) : std::string()),
                             r.report.dump(1));
         const auto& v = r.report["verdict"];
         train.push_back(v["training_gap"]);
@@ -563,9 +575,7 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     };
     md += fmt::format("\nTraining gap: {}. Held-out gap: {}.\n", stats(train), stats(hold));
     std::printf("%s", md.c_str());
-    writeFileAtomically(fmt::format("{}/study_null_gaps{}.md", AMT_BINARY_DIR,
-                                    draws == DiagnosisOptions{}.toleranceSamples ? "" : fmt::format("_tol{}", draws)),
-                        md);
+    writeFileAtomically(fmt::format("{}/study_null_gaps{}.md", AMT_BINARY_DIR, tag), md);
     for (std::size_t k = 0; k < hold.size(); ++k) {
         EXPECT_TRUE(std::isfinite(train[k]) && std::isfinite(hold[k]));
     }

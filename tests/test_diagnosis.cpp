@@ -168,6 +168,28 @@ TEST(Diagnosis, CandidatesThatPassAndComeWithinTheMarginAreNotToldApart) {
     EXPECT_EQ(notToldApart({{0.5, true}}, 0, 0.2), std::vector<std::size_t>{});
 }
 
+TEST(Diagnosis, LocalToleranceBandWidensWhereTheDrawsDeviateAndStaysInItsPhase) {
+    // One output, samples 0-4 in phase 0 (cell σ 1), 5-8 in phase 1 (cell σ 2),
+    // sample 9 outside every phase. Of two draws one deviates by 10 at sample
+    // 4 only (a lift-off just before a phase boundary); a third has the wrong
+    // size (a failed draw) and is skipped.
+    const std::vector<std::vector<double>> cell{{1.0, 2.0}};
+    const std::vector<int> phaseOf{0, 0, 0, 0, 0, 1, 1, 1, 1, -1};
+    Eigen::VectorXd spike = Eigen::VectorXd::Zero(10), flat = Eigen::VectorXd::Zero(10);
+    spike[4] = 10;
+    const std::vector<Eigen::VectorXd> draws{spike, flat, Eigen::VectorXd::Constant(3, 99.0)};
+    const std::vector<double> cellOnly = localToleranceBand(cell, phaseOf, draws, 0);
+    EXPECT_EQ(cellOnly, (std::vector<double>{1, 1, 1, 1, 1, 2, 2, 2, 2, 0}));
+    const std::vector<double> w1 = localToleranceBand(cell, phaseOf, draws, 1);
+    EXPECT_DOUBLE_EQ(w1[2], 1.0);                     // no deviation within one sample: the cell's σ
+    EXPECT_DOUBLE_EQ(w1[3], std::sqrt(100.0 / 6.0));  // samples 2-4, two draws
+    EXPECT_DOUBLE_EQ(w1[4], std::sqrt(100.0 / 4.0));  // samples 3-4: sample 5 is in the next phase
+    EXPECT_DOUBLE_EQ(w1[5], 2.0);                     // the spike does not cross the boundary
+    EXPECT_DOUBLE_EQ(w1[9], 0.0);
+    // Never narrower than the cell's RMS.
+    for (std::size_t i = 0; i < 10; ++i) EXPECT_GE(w1[i], cellOnly[i]);
+}
+
 TEST(Diagnosis, AnEffectNamedForOneCellItHappensToFitIsRefused) {
     // Design D's seal-friction vehicles: one downshift's clutch travel after
     // the lock (19 σ_tot) carried a 5.9 ms sensor delay's whole shrink. Here:
