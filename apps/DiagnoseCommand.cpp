@@ -38,7 +38,7 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
         ->check(nonNegativeNumber());
     cmd_->add_option("--tolerance-window", tolWindow_,
                      "Samples each side of a local tolerance band: the larger of the cell's and the nearby samples' "
-                     "spread (default 0: the cell's alone)")
+                     "spread (default 2; 0: the cell's alone)")
         ->check(nonNegativeNumber());
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
         ->check(positiveNumber());

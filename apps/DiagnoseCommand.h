@@ -32,7 +32,7 @@ private:
     CLI::App* cmd_;
     std::vector<std::string> train_, holdout_, exclude_, evaluate_, sets_, nuisance_;
     std::string scenarioFile_, paramsFile_, outDir_;
-    int threads_ = 0, tolSamples_ = 12, tolWindow_ = 0, refine_ = 3, maxEvals_ = 10, calIters_ = 6;
+    int threads_ = 0, tolSamples_ = 12, tolWindow_ = 2, refine_ = 3, maxEvals_ = 10, calIters_ = 6;
     double nuisancePrior_ = -1;
     bool quiet_ = false, noPlot_ = false, calibrate_ = false, calRefresh_ = true;
 };

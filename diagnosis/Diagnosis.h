@@ -9,11 +9,12 @@ Method (docs/diagnosis.md has the full account):
    (model/Replay.h, the file's manoeuvre as base scenario) and recorded like
    the rig records (model/SensorModel.h, noise-free) at its sample times.
 2. Normalised residual of output channel c at sample i:
-   z = (y_meas − y_sim) / σ_tot, σ_tot² = σ_sensor² + σ_tol(c, phase)², with
+   z = (y_meas − y_sim) / σ_tot, σ_tot² = σ_sensor² + σ_tol(c, i)², with
    σ_sensor from the file's sidecar and σ_tol the spread the nominal
    parameters' documented ±5 % tolerance gives (model/Synth.h
    perturbParameters; `toleranceSamples` perturbed replays of the file, RMS
-   deviation from nominal per channel × phase). A gap is then measured in
+   deviation from nominal per channel × phase, widened to the RMS over the
+   samples within `toleranceWindow` where that is larger). A gap is then measured in
    units of what noise and parameter tolerance explain: ≈ 1 for a right model.
 3. Where: gap(c, phase) = RMS of z over the phase's samples (phases of the
    nominal replay, model/ShiftPhases.h); event times (gear out, synchro
@@ -100,8 +101,10 @@ struct DiagnosisOptions {
     /// the larger of its cell's RMS and the draws' RMS over the samples within
     /// this many of it in the same phase (0: the cell's RMS alone). A cell's
     /// RMS dilutes a deviation the draws make at a few samples only (a plate
-    /// lift-off near a phase boundary) over the whole phase.
-    int toleranceWindow = 0;
+    /// lift-off near a phase boundary) over the whole phase. With 0, 3 of 80
+    /// fresh null vehicles came out `unexplained` from one such cell; with 2
+    /// (±10 ms at 5 ms) all 80 are `none` (study_diagnosis NullGapDistribution).
+    int toleranceWindow = 2;
     std::uint64_t toleranceSeed = 1000;
     int refine = 3;                    ///< screened candidates fitted by least squares
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
