@@ -234,17 +234,15 @@ bool perturbFromEnv() {
     return !e || std::string(e) != "0";
 }
 
+/** An integer from the environment, or `fallback` if unset. */
+int intFromEnv(const char* name, int fallback) {
+    const char* e = std::getenv(name);
+    return e ? std::stoi(e) : fallback;
+}
 /** AMT_HARNESS_TOLERANCE_SAMPLES=n: tolerance draws per file (default: the diagnoser's). */
-int toleranceSamplesFromEnv(int fallback) {
-    const char* e = std::getenv("AMT_HARNESS_TOLERANCE_SAMPLES");
-    return e ? std::stoi(e) : fallback;
-}
-
+int toleranceSamplesFromEnv(int fallback) { return intFromEnv("AMT_HARNESS_TOLERANCE_SAMPLES", fallback); }
 /** AMT_HARNESS_TOLERANCE_WINDOW=w: the local tolerance band's half-width in samples (default: the diagnoser's). */
-int toleranceWindowFromEnv(int fallback) {
-    const char* e = std::getenv("AMT_HARNESS_TOLERANCE_WINDOW");
-    return e ? std::stoi(e) : fallback;
-}
+int toleranceWindowFromEnv(int fallback) { return intFromEnv("AMT_HARNESS_TOLERANCE_WINDOW", fallback); }
 
 /** Case i's vehicle (perturbation seed; its noise seeds follow from it):
 i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
@@ -528,8 +526,7 @@ AMT_HARNESS_TOLERANCE_SAMPLES, AMT_HARNESS_TOLERANCE_WINDOW.
 Run with --gtest_also_run_disabled_tests --gtest_filter='*NullGap*'. */
 TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     const Design design = designFromEnv();
-    const char* nEnv = std::getenv("AMT_NULL_VEHICLES");
-    const int n = nEnv ? std::stoi(nEnv) : 20;
+    const int n = intFromEnv("AMT_NULL_VEHICLES", 20);
     const std::uint64_t base = std::getenv("AMT_HARNESS_SEED_BASE") ? seedBase() : 200;
     std::vector<std::uint64_t> seeds;
     if (const char* l = std::getenv("AMT_NULL_SEEDS"))
@@ -556,8 +553,7 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
         o.toleranceSamples = draws;
         o.toleranceWindow = window;
         const DiagnosisResult r = runDiagnosis(null, seed, o, true, design);
-        writeFileAtomically(fmt::format("{}/study_null_{}_tol{}{}.json", AMT_BINARY_DIR, seed, o.toleranceSamples,
-                                        window ? fmt::format("_win{}", window) : std::string()),
+        writeFileAtomically(fmt::format("{}/study_null_{}_tol{}_win{}.json", AMT_BINARY_DIR, seed, draws, window),
                             r.report.dump(1));
         const auto& v = r.report["verdict"];
         train.push_back(v["training_gap"]);
