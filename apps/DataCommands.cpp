@@ -38,6 +38,8 @@ DataCommands::DataCommands(CLI::App& app) {
     synth_->add_option("--effect", effectSpecs_, "Effect of the truth model, NAME[:param=value[,...]] (repeatable)");
     synth_->add_option("--perturb", perturbSeed_, "Seed: draw the nominal physical parameters within +-5 %")
         ->check(nonNegativeNumber());
+    synth_->add_option("--perturb-spread", perturbSpread_,
+                       "Relative half-width of the --perturb draw (default 0.05: the documented +-5 % tolerance)");
     synth_->add_option("--noise", noiseSeed_, "Seed: add sensor noise and quantisation")->check(nonNegativeNumber());
     synth_->add_option("--channels", channels_, "vehicle (default), bench, all, or a comma-separated list");
     synth_->add_option("--sample-time", sampleTime_, "Sampling interval of the record [s] (default 0.005, the paper's rig)")
@@ -65,6 +67,7 @@ int DataCommands::runSynth() const {
     SynthOptions o;
     o.effects = effectSpecs_;
     if (perturbSeed_ >= 0) o.perturbSeed = std::uint64_t(perturbSeed_);
+    o.perturbSpread = perturbSpread_;
     if (noiseSeed_ >= 0) o.noiseSeed = std::uint64_t(noiseSeed_);
     o.channels = channels_;
     o.sampleTime = sampleTime_;

@@ -4,12 +4,14 @@ and the effects catalogue with its computed signatures
 (model/Effects.h, model/EffectSignatures.h).
 
     amtsim synth [--scenario S] [--params F] [--set k=v ...] --effect NAME:param=value[,...] [--effect ...]
-                 [--perturb SEED] [--noise SEED] [--channels vehicle|bench|all|a,b,c] [--sample-time S]
+                 [--perturb SEED] [--perturb-spread S] [--noise SEED] [--channels vehicle|bench|all|a,b,c] [--sample-time S]
                  --out data.csv [--truth-out truth.json] [--quiet]
     amtsim effects [--signatures [--scenario S] [--threshold X] [--threads N]] [--json]
 
 Errors are thrown to amtsim's main (InputError: exit 2, nothing written). */
 #pragma once
+
+#include "model/Synth.h"
 
 #include <CLI/CLI.hpp>
 
@@ -42,6 +44,7 @@ private:
     std::string scenarioFile_, paramsFile_, outFile_, truthOut_, channels_ = "vehicle";
     std::vector<std::string> sets_, effectSpecs_;
     long long perturbSeed_ = -1, noiseSeed_ = -1;
+    double perturbSpread_ = kPerturbSpread;
     double sampleTime_ = 0.005;  ///< synth --sample-time [s]
     bool quiet_ = false;
     std::string effScenario_;

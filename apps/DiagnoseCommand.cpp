@@ -40,6 +40,9 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
                      "Samples each side of a local tolerance band: the larger of the cell's and the nearby samples' "
                      "spread (default 2; 0: the cell's alone)")
         ->check(nonNegativeNumber());
+    cmd_->add_option("--tolerance-spread", tolSpread_,
+                     "Relative half-width of the nominal parameters' tolerance the band assumes (default 0.05: the "
+                     "documented +-5 %; smaller for a vehicle identified on a bench)");
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
         ->check(positiveNumber());
     cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(positiveNumber());
@@ -49,7 +52,7 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--nuisance", nuisance_, "Nuisance parameter key for --calibrate (repeatable; default: the documented list)")
         ->expected(1, -1);
     cmd_->add_option("--nuisance-prior", nuisancePrior_,
-                     "Prior sd of each nuisance key's relative change (default 0.05/sqrt(3): uniform ±5 %)")
+                     "Prior sd of each nuisance key's relative change (default: the tolerance spread/sqrt(3), the sd of its uniform draw)")
         ->check(positiveNumber());
     cmd_->add_option("--calibration-iterations", calIters_,
                      "Replayed Levenberg–Marquardt trials of the --calibrate null fit (default 6; a candidate's fit one fewer, per phase)")
@@ -88,6 +91,7 @@ int DiagnoseCommand::run() const {
     o.threads = threads_;
     o.toleranceSamples = tolSamples_;
     o.toleranceWindow = tolWindow_;
+    o.toleranceSpread = tolSpread_;
     o.refine = refine_;
     o.maxEvaluations = maxEvals_;
     o.calibrate = calibrate_;

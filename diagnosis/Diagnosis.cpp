@@ -622,6 +622,9 @@ const std::vector<std::string>& defaultNuisanceKeys() {
 DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& train,
                          const std::vector<DiagnosisFile>& holdout, const DiagnosisOptions& o) {
     if (train.empty()) throw InputError("--train", 0, "train", "at least one training file is needed");
+    if (!(o.toleranceSpread > 0 && o.toleranceSpread <= kMaxPerturbSpread))
+        throw InputError("--tolerance-spread", 0, fmt::format("{}", o.toleranceSpread),
+                         fmt::format("must be in (0, {}] (relative half-width of the parameter tolerance)", kMaxPerturbSpread));
     for (const std::string& e : o.exclude) findEffect(e, "--exclude");
     for (const std::string& e : o.evaluate) {
         Parameters q = p;
@@ -676,7 +679,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
 
     // 2. Tolerance band σ_tol per file × output × phase (the draws' deviations kept for the calibration).
     std::vector<std::vector<Eigen::VectorXd>> tolDev;  // [file][draw], empty if the draw failed
-    say(fmt::format("tolerance band: {} perturbed replays per file", o.toleranceSamples));
+    say(fmt::format("tolerance band: {} perturbed replays per file (±{:g} %)", o.toleranceSamples, 100 * o.toleranceSpread));
     for (Prepared& f : prep)
         f.sigmaTol.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
     {
@@ -693,7 +696,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             const int s = job % S;
             const Prepared& f = prep[k];
             Parameters q = f.params;
-            perturbParameters(q, o.toleranceSeed + std::uint64_t(s));
+            perturbParameters(q, o.toleranceSeed + std::uint64_t(s), o.toleranceSpread);
             MeasuredData rec("", {}, {});
             try {
                 rec = replayCached(q, f, o.cache.get()).record;
@@ -770,7 +773,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     Json where;
     struct Cell {
         std::string channel, phase;
-        double sum = 0, alignedSum = 0;
+        double sum = 0, alignedSum = 0, tolSum = 0;  // Σz², Σz² aligned, Σσ_tol² [SI²]
         long n = 0;
     };
     std::map<std::pair<std::string, std::string>, Cell> cells;
@@ -798,6 +801,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 c.phase = ph;
                 c.sum += z[Eigen::Index(k * n + i)] * z[Eigen::Index(k * n + i)];
                 c.alignedSum += za[Eigen::Index(k * n + i)] * za[Eigen::Index(k * n + i)];
+                c.tolSum += f.sigmaTolRow[k * n + i] * f.sigmaTolRow[k * n + i];
                 ++c.n;
             }
     }
@@ -810,6 +814,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                          {"phase", c.phase},
                          {"gap", std::sqrt(c.sum / double(c.n))},
                          {"gap_after_event_alignment", std::sqrt(c.alignedSum / double(c.n))},
+                         {"sigma_tolerance", std::sqrt(c.tolSum / double(c.n))},
                          {"samples", c.n}});
 
     // Subsystem: the owner of the worst cell, tested by the subsystem alone.
@@ -991,7 +996,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     Eigen::VectorXd z0c;                  // training nominal residual [σ_cal]
     std::vector<Eigen::VectorXd> holdZ0c;
     double holdGap0c = 0;
-    const double sPrior = o.nuisancePrior;
+    const double sPrior = o.nuisancePrior > 0 ? o.nuisancePrior : o.toleranceSpread / std::sqrt(3.0);
     struct CalOut {
         Eigen::VectorXd theta, z;  // [α,] u; training residual [σ_cal]
         Eigen::MatrixXd A;         // the Broyden-updated Jacobian
@@ -1904,6 +1909,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                {"cells", howFar}}},
                   {"settings", {{"tolerance_samples", o.toleranceSamples},
                                 {"tolerance_window", o.toleranceWindow},
+                                {"tolerance_spread", o.toleranceSpread},
                                 {"refine", o.refine},
                                 {"min_shrink", o.minShrink},
                                 {"none_gap", o.noneGap},

@@ -11,7 +11,7 @@ Method (docs/diagnosis.md has the full account):
 2. Normalised residual of output channel c at sample i:
    z = (y_meas − y_sim) / σ_tot, σ_tot² = σ_sensor² + σ_tol(c, i)², with
    σ_sensor from the file's sidecar and σ_tol the spread the nominal
-   parameters' documented ±5 % tolerance gives (model/Synth.h
+   parameters' tolerance (`toleranceSpread`, the documented ±5 % by default) gives (model/Synth.h
    perturbParameters; `toleranceSamples` perturbed replays of the file, RMS
    deviation from nominal per channel × phase, widened to the RMS over the
    samples within `toleranceWindow` where that is larger). A gap is then measured in
@@ -43,6 +43,7 @@ Method (docs/diagnosis.md has the full account):
 #include "model/MeasuredData.h"
 #include "model/Parameters.h"
 #include "model/Scenario.h"
+#include "model/Synth.h"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -105,6 +106,11 @@ struct DiagnosisOptions {
     /// fresh null vehicles came out `unexplained` from one such cell; with 2
     /// (±10 ms at 5 ms) all 80 are `none` (study_diagnosis NullGapDistribution).
     int toleranceWindow = 2;
+    /// Relative half-width [-] of the nominal parameters' tolerance the draws
+    /// assume (model/Synth.h perturbParameters): the documented ±5 % by
+    /// default; smaller for a vehicle whose parameters were identified on a
+    /// bench. It scales σ_tol and (when nuisancePrior is 0) the calibration's prior.
+    double toleranceSpread = kPerturbSpread;
     std::uint64_t toleranceSeed = 1000;
     int refine = 3;                    ///< screened candidates fitted by least squares
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
@@ -125,7 +131,8 @@ struct DiagnosisOptions {
     against the nuisance-only null instead of the nominal model. */
     bool calibrate = false;
     std::vector<std::string> nuisance;  ///< nuisance keys; empty: defaultNuisanceKeys()
-    double nuisancePrior = 0.05 / 1.7320508075688772;  ///< prior sd of each key's relative change (uniform ±5 %)
+    /// Prior sd of each nuisance key's relative change [-]; 0: toleranceSpread/√3 (the sd of the uniform draw).
+    double nuisancePrior = 0;
     int calibrationIterations = 6;      ///< replayed Levenberg–Marquardt trials per fit (Broyden-updated Jacobian)
     /// Re-measure the nuisance sensitivities at the null's point and fit the null on from there.
     bool calibrationRefresh = true;

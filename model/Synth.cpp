@@ -28,14 +28,17 @@ bool perturbable(const ParamInfo& i) {
 
 }  // namespace
 
-nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed) {
+nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double spread) {
+    if (!(spread > 0 && spread <= kMaxPerturbSpread))
+        throw InputError("--perturb-spread", 0, fmt::format("{}", spread),
+                         fmt::format("must be in (0, {}] (relative half-width of the tolerance draw)", kMaxPerturbSpread));
     GaussianSource rng(seed);
     for (int attempt = 0; attempt < 50; ++attempt) {
         Parameters q = p;
         nlohmann::json values = nlohmann::json::object();
         for (const ParamInfo& i : Parameters::registry()) {
             if (!perturbable(i)) continue;
-            const double f = 1.0 + kPerturbSpread * (2.0 * rng.uniform() - 1.0);
+            const double f = 1.0 + spread * (2.0 * rng.uniform() - 1.0);
             double& v = i.scalar(q);
             v *= f;
             values[i.key] = v;
@@ -61,7 +64,7 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
         effects.push_back({{"effect", e.name}, {"spec", spec}, {"params", params}});
     }
     nlohmann::json perturbed = nlohmann::json::object();
-    if (o.perturbSeed) perturbed = perturbParameters(p, *o.perturbSeed);
+    if (o.perturbSeed) perturbed = perturbParameters(p, *o.perturbSeed, o.perturbSpread);
     const std::vector<std::string> wanted = parseChannelSet(o.channels);
     const bool named = o.channels == "vehicle" || o.channels == "bench" || o.channels == "all";
 
@@ -89,7 +92,7 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
                {"scenario_origin", sc.origin},
                {"effects", effects},
                {"perturb_seed", o.perturbSeed ? nlohmann::json(*o.perturbSeed) : nlohmann::json(nullptr)},
-               {"perturb_spread", o.perturbSeed ? kPerturbSpread : 0.0},
+               {"perturb_spread", o.perturbSeed ? o.perturbSpread : 0.0},
                {"noise_seed", o.noiseSeed ? nlohmann::json(*o.noiseSeed) : nlohmann::json(nullptr)},
                {"perturbed_parameters", perturbed},
                {"channels", channels},

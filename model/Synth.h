@@ -8,7 +8,8 @@ truth (scenario, effects, perturbed values, seeds) goes to a separate JSON.
 
 Perturbation (--perturb SEED): every scalar parameter of the sections
 drivetrain, clutch, valve, pipeline, oil, actuator and gearbox is multiplied
-by an independent factor uniform in [0.95, 1.05], except the gear ratios
+by an independent factor uniform in [1 − s, 1 + s] (s = --perturb-spread,
+default kPerturbSpread = 0.05, the documented tolerance), except the gear ratios
 r1..r6 (exact tooth counts) and the integer-like/fraction rules (breakaway
 factor peak ≥ 1, fractions in [0, 1]); tables, vectors, solver and effects
 are not touched. A draw that breaks a cross-field rule (Parameters::validate)
@@ -29,9 +30,13 @@ is drawn again from the same stream, up to 50 times. */
 
 namespace amt {
 
+/** Spread of the perturbation: factors uniform in [1 − s, 1 + s]. */
+constexpr double kPerturbSpread = 0.05;
+
 struct SynthOptions {
     std::vector<std::string> effects;          ///< effect specs NAME[:param=value,...]
-    std::optional<std::uint64_t> perturbSeed;  ///< perturb the nominal parameters (±5 %)
+    std::optional<std::uint64_t> perturbSeed;  ///< perturb the nominal parameters (±perturbSpread)
+    double perturbSpread = kPerturbSpread;     ///< relative half-width of the perturbation [-]
     std::optional<std::uint64_t> noiseSeed;    ///< add sensor noise and quantisation
     std::string channels = "vehicle";          ///< --channels (SensorModel parseChannelSet)
     double sampleTime = 0.005;                 ///< [s]
@@ -44,12 +49,16 @@ struct SynthResult {
     Parameters truthParameters;
 };
 
-/** Spread of the perturbation: factors uniform in [1 − s, 1 + s]. */
-constexpr double kPerturbSpread = 0.05;
+/** Largest spread accepted: beyond ±50 % a draw is no longer "the nominal vehicle within tolerance". */
+constexpr double kMaxPerturbSpread = 0.5;
 
-/** Multiplies the perturbable parameters of p by seeded factors (see the file
-comment). Returns {key: value} of the perturbed values. @throws std::runtime_error if no valid draw */
-nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed);
+/** Multiplies the perturbable parameters of p by seeded factors uniform in
+[1 − spread, 1 + spread] (see the file comment). The stream of uniforms does
+not depend on the spread: a draw at spread s is the draw at kPerturbSpread with
+every relative change scaled by s / kPerturbSpread (unless a cross-field rule
+forced a redraw at one of the two). Returns {key: value} of the perturbed values.
+@throws InputError if spread is not in (0, kMaxPerturbSpread]; std::runtime_error if no valid draw */
+nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double spread = kPerturbSpread);
 
 /** Runs the truth and records it. `p` must include the scenario's overrides
 and be validated. @throws InputError (effects, channels), SimulationError */

@@ -73,6 +73,7 @@ DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions
         SynthOptions so;
         so.effects = c.effects;
         if (perturb) so.perturbSeed = seed;
+        so.perturbSpread = o.toleranceSpread;  // the vehicle is what the diagnoser is told it is
         so.channels = d.channels;
         so.noiseSeed = 100 * seed + std::uint64_t(k) + 1;
         SynthResult r = synthesize(paramsOf(sc), sc, so);
@@ -244,6 +245,18 @@ int toleranceSamplesFromEnv(int fallback) { return intFromEnv("AMT_HARNESS_TOLER
 /** AMT_HARNESS_TOLERANCE_WINDOW=w: the local tolerance band's half-width in samples (default: the diagnoser's). */
 int toleranceWindowFromEnv(int fallback) { return intFromEnv("AMT_HARNESS_TOLERANCE_WINDOW", fallback); }
 
+/** AMT_HARNESS_SPREAD=s: every vehicle drawn within ±s (relative) of nominal,
+and the diagnoser told so (DiagnosisOptions::toleranceSpread; default the
+documented ±5 %): how well the parameters must be known for a size to be named. */
+double spreadFromEnv(double fallback) {
+    const char* e = std::getenv("AMT_HARNESS_SPREAD");
+    return e ? std::stod(e) : fallback;
+}
+/** The output files' suffix for a non-default spread ("" at ±5 %). */
+std::string spreadSuffix(double spread) {
+    return spread == kPerturbSpread ? std::string() : fmt::format("_spread{:g}", spread);
+}
+
 /** Case i's vehicle (perturbation seed; its noise seeds follow from it):
 i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
 vehicles, on which a design chosen with the default set is checked blind. */
@@ -265,8 +278,9 @@ std::string describe(const Design& d) {
         for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
         return s;
     };
-    return fmt::format("training {}; held out {}; channels {}; vehicle seeds case + 1{}", join(d.train), join(d.hold),
-                       d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string());
+    return fmt::format("training {}; held out {}; channels {}; vehicle seeds case + 1{}; vehicles within ±{:g} %",
+                       join(d.train), join(d.hold), d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string(),
+                       100 * spreadFromEnv(kPerturbSpread));
 }
 }  // namespace
 
@@ -287,7 +301,8 @@ diagnoser still assumes the ±5 % tolerance): it tells the method's own
 limits from those the tolerance sets; AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD
 replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed),
 AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file, AMT_HARNESS_TOLERANCE_WINDOW the
-local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on.
+local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on,
+AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv).
 Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
@@ -295,8 +310,9 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const Design design = designFromEnv();
     const bool perturb = perturbFromEnv();
     const bool calibrate = calibrateFromEnv();
+    const double spread = spreadFromEnv(kPerturbSpread);
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
-                               (design.channels == "vehicle" ? "" : "_" + design.channels);
+                               (design.channels == "vehicle" ? "" : "_" + design.channels) + spreadSuffix(spread);
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
@@ -323,6 +339,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.cache = cache;
         o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
         o.toleranceWindow = toleranceWindowFromEnv(o.toleranceWindow);
+        o.toleranceSpread = spread;
         o.evaluate = c.effects;
         o.calibrate = calibrate;
         if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
@@ -522,7 +539,7 @@ the distribution `noneGap` must clear: a null whose gap exceeds it would be
 called `unexplained`, and an effect whose gap stays below it cannot be named.
 Env: AMT_NULL_VEHICLES=n (default 20) or AMT_NULL_SEEDS=s,s,…, AMT_HARNESS_SEED_BASE (default here
 200: vehicle seeds 201…, none of the harness's), AMT_HARNESS_TRAIN/HOLD/CHANNELS,
-AMT_HARNESS_TOLERANCE_SAMPLES, AMT_HARNESS_TOLERANCE_WINDOW.
+AMT_HARNESS_TOLERANCE_SAMPLES, AMT_HARNESS_TOLERANCE_WINDOW, AMT_HARNESS_SPREAD.
 Run with --gtest_also_run_disabled_tests --gtest_filter='*NullGap*'. */
 TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     const Design design = designFromEnv();
@@ -538,8 +555,10 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
     const auto cache = std::make_shared<ReplayCache>();
     const int draws = toleranceSamplesFromEnv(DiagnosisOptions{}.toleranceSamples);
     const int window = toleranceWindowFromEnv(DiagnosisOptions{}.toleranceWindow);
+    const double spread = spreadFromEnv(kPerturbSpread);
     const std::string tag = (draws == DiagnosisOptions{}.toleranceSamples ? "" : fmt::format("_tol{}", draws)) +
-                            (window == DiagnosisOptions{}.toleranceWindow ? "" : fmt::format("_win{}", window));
+                            (window == DiagnosisOptions{}.toleranceWindow ? "" : fmt::format("_win{}", window)) +
+                            spreadSuffix(spread);
     std::string list;
     for (std::uint64_t v : seeds) list += (list.empty() ? "" : ", ") + std::to_string(v);
     std::string md = describe(design) + fmt::format(" (null vehicles: seeds {}; {} tolerance draws a file, tolerance window {})\n\n| seed "
@@ -552,9 +571,11 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
         o.cache = cache;
         o.toleranceSamples = draws;
         o.toleranceWindow = window;
+        o.toleranceSpread = spread;
         const DiagnosisResult r = runDiagnosis(null, seed, o, true, design);
-        writeFileAtomically(fmt::format("{}/study_null_{}_tol{}_win{}.json", AMT_BINARY_DIR, seed, draws, window),
-                            r.report.dump(1));
+        writeFileAtomically(
+            fmt::format("{}/study_null_{}_tol{}_win{}{}.json", AMT_BINARY_DIR, seed, draws, window, spreadSuffix(spread)),
+            r.report.dump(1));
         const auto& v = r.report["verdict"];
         train.push_back(v["training_gap"]);
         hold.push_back(v["holdout_gap"]);

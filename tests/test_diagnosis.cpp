@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 
 using namespace amt;
@@ -469,6 +470,40 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     EXPECT_TRUE(verdict == "unexplained" || u.report["verdict"].value("confidence", "") == "low") << verdict;
 }
 
+// The tolerance band follows the spread it is told: a draw at ±2 % is the
+// ±5 % draw with every relative change scaled by 0.4 (perturbParameters), and
+// for changes this small the record responds linearly, so each cell's σ_tol
+// shrinks by 0.4 (the median over the cells; a few cells near a switching
+// event respond non-linearly). The spread is reported in the settings.
+TEST(Diagnosis, ToleranceBandScalesWithTheToleranceSpread) {
+    const std::vector<DiagnosisFile> train{synthFile("upshift_1_2", {}, {}, 41)};
+    DiagnosisOptions o = only({});
+    o.toleranceSamples = 3;
+    o.toleranceWindow = 0;
+    o.cache = std::make_shared<ReplayCache>();
+    const Parameters p = paramsOf(library("upshift_1_2"));
+    const DiagnosisResult wide = diagnose(p, train, {}, o);
+    o.toleranceSpread = 0.02;
+    const DiagnosisResult narrow = diagnose(p, train, {}, o);
+    EXPECT_EQ(narrow.report["settings"]["tolerance_spread"].get<double>(), 0.02);
+    std::map<std::pair<std::string, std::string>, double> sw;
+    for (const auto& c : wide.report["where"]["table"]) sw[{c["signal"], c["phase"]}] = c["sigma_tolerance"];
+    std::vector<double> ratio;
+    for (const auto& c : narrow.report["where"]["table"]) {
+        const double w = sw.at({c["signal"], c["phase"]});
+        if (w > 0) ratio.push_back(c["sigma_tolerance"].get<double>() / w);
+    }
+    ASSERT_GT(ratio.size(), 20u);
+    std::sort(ratio.begin(), ratio.end());
+    const double median = ratio[ratio.size() / 2];
+    std::printf("sigma_tol(2 %%) / sigma_tol(5 %%): median %.3f over %zu cells (%.3f .. %.3f)\n", median, ratio.size(),
+                ratio.front(), ratio.back());
+    EXPECT_NEAR(median, 0.4, 0.04);
+    // A vehicle known better has smaller gaps to explain away: the same
+    // record's nominal gap is larger against the narrower band.
+    EXPECT_GT(narrow.report["verdict"]["training_gap"].get<double>(), wide.report["verdict"]["training_gap"].get<double>());
+}
+
 TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     // Three files with the same commanded manoeuvre and sample times (one
     // record under three names) share every replay key; the nominal replays
@@ -584,5 +619,13 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     EXPECT_EQ(n.status, 2) << n.err;
     EXPECT_NE(n.err.find("--calibration-iterations: must be a number > 0, got '0'"), std::string::npos) << n.err;
     EXPECT_EQ(std::count(n.err.begin(), n.err.end(), '\n'), 1) << n.err;
-    EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
+    EXPECT_FALSE(fs::exists(d / "out" / "report.json"));    // A tolerance spread that is not a tolerance (NaN, zero, beyond ±50 %) is refused before any replay.
+    for (const std::string bad : {"nan", "0", "0.7"}) {
+        const Result t = run("diagnose --train " + (d / "a.csv").string() + " --tolerance-spread " + bad +
+                                 " --no-plot --out " + (d / "out").string(), d);
+        EXPECT_EQ(t.status, 2) << bad << ": " << t.err;
+        EXPECT_NE(t.err.find("--tolerance-spread"), std::string::npos) << t.err;
+        EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;
+        EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
+    }
 }

@@ -2,6 +2,7 @@
 // sensor noise of the documented size, the sensor delay an exact shift of
 // the measured channels and none of the commanded inputs, and the
 // perturbation within its ±5 % spread.
+#include "model/InputError.h"
 #include "model/MeasuredData.h"
 #include "model/Parameters.h"
 #include "model/Scenario.h"
@@ -127,10 +128,35 @@ TEST(Synth, PerturbationStaysWithinItsSpread) {
     EXPECT_FALSE(va.contains("solver.accuracy"));
 }
 
+// A narrower spread draws the same uniforms: every relative change of the
+// ±5 % draw scaled by 2/5, so a tighter-known vehicle is the same vehicle
+// closer to nominal. A spread outside (0, 0.5] or NaN is an input error.
+TEST(Synth, PerturbationSpreadScalesTheSameDraw) {
+    const amt::Parameters p0 = amt::Parameters::defaults();
+    amt::Parameters a = p0, b = p0;
+    const nlohmann::json wide = amt::perturbParameters(a, 3), narrow = amt::perturbParameters(b, 3, 0.02);
+    ASSERT_EQ(wide.size(), narrow.size());
+    int checked = 0;
+    for (const auto& [key, v] : wide.items()) {
+        const double n = p0.get(key);
+        if (n == 0) continue;
+        const double dw = v.get<double>() / n - 1, dn = narrow[key].get<double>() / n - 1;
+        EXPECT_LE(std::abs(dn), 0.02 * (1 + 1e-12)) << key;
+        EXPECT_NEAR(dn, 0.4 * dw, 1e-12) << key;
+        ++checked;
+    }
+    EXPECT_GT(checked, 30);
+    for (double bad : {0.0, -0.01, 0.6, std::nan("")}) {
+        amt::Parameters q = p0;
+        EXPECT_THROW(amt::perturbParameters(q, 3, bad), amt::InputError) << bad;
+    }
+}
+
 // Bad synth input: one line, exit 2, nothing written.
 TEST(Synth, BadEffectOrChannelIsExit2NothingWritten) {
     const fs::path d = scratch("bad");
-    for (const std::string args : {"--effect nosuch:x=1", "--effect backlash:lash=-1", "--channels omega_e,bogus"}) {
+    for (const std::string args : {"--effect nosuch:x=1", "--effect backlash:lash=-1", "--channels omega_e,bogus",
+                                   "--perturb 1 --perturb-spread 0", "--perturb 1 --perturb-spread nan"}) {
         const Result r = run("synth --quiet " + args + " --out " + (d / "x/data.csv").string(), d);
         EXPECT_EQ(r.status, 2) << args << ": " << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
