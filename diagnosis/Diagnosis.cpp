@@ -905,14 +905,15 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     where["gap_unit"] = "RMS of (measured - model) / sqrt(sigma_sensor^2 + sigma_tolerance^2)";
 
     // 4. Which: screen every allowed effect, refine the best, evaluate on held-out files.
-    std::vector<Candidate> cands;
-    for (const EffectInfo& e : effectCatalogue()) {
-        if (std::count(o.exclude.begin(), o.exclude.end(), e.name)) continue;
+    auto candidateOf = [](const EffectInfo& e) {
         Candidate c;
         c.effect = &e;
         c.params = primaryParams(e);
-        cands.push_back(c);
-    }
+        return c;
+    };
+    std::vector<Candidate> cands;
+    for (const EffectInfo& e : effectCatalogue())
+        if (!std::count(o.exclude.begin(), o.exclude.end(), e.name)) cands.push_back(candidateOf(e));
     const Eigen::VectorXd z0 = concat(trainZ);
     // Two sizes a candidate (kScreenSizes): its typical one and four times it
     // (valueAtMagnitude), the better prediction (predictAlong) kept. A
@@ -923,49 +924,52 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     const double detectThr = std::sqrt(std::max(0.0, o.noneGap * o.noneGap - 1));
     say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), kNumScreenSizes,
                     trainP.size()));
-    parallelFor(int(cands.size() * kNumScreenSizes), threads, [&](int job) {
-        Candidate& c = cands[std::size_t(job) / kNumScreenSizes];
-        const std::size_t size = std::size_t(job) % kNumScreenSizes;
-        std::vector<double> x;
-        for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, kScreenSizes[size]));
-        Candidate::Screen& sc = c.screens[size];
-        sc.values = x;
-        try {
-            // Non-typical parameters (e.g. tyre damping) stay at their typical value.
-            const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
-            sc.dz = z1 - z0;
-        } catch (const std::exception& e) {
-            sc.error = e.what();
+    auto screenAll = [&](std::vector<Candidate>& list) {
+        parallelFor(int(list.size() * kNumScreenSizes), threads, [&](int job) {
+            Candidate& c = list[std::size_t(job) / kNumScreenSizes];
+            const std::size_t size = std::size_t(job) % kNumScreenSizes;
+            std::vector<double> x;
+            for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, kScreenSizes[size]));
+            Candidate::Screen& sc = c.screens[size];
+            sc.values = x;
+            try {
+                // Non-typical parameters (e.g. tyre damping) stay at their typical value.
+                const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
+                sc.dz = z1 - z0;
+            } catch (const std::exception& e) {
+                sc.error = e.what();
+            }
+        });
+        for (Candidate& c : list) {
+            const Candidate::Screen& typ = c.screens[0];
+            c.error = typ.error;  // the typical size must run; a failing larger one is only not used
+            c.screenCost = std::numeric_limits<double>::infinity();
+            if (!c.error.empty()) continue;
+            const EffectParam& ep = *c.params.front();
+            for (std::size_t k = 0; k < kNumScreenSizes; ++k) {
+                const Candidate::Screen& sc = c.screens[k];
+                if (!sc.error.empty()) continue;
+                // From the previous run (or nominal) along d to this run: z(t) = a + t·d.
+                const bool fromNominal = k == 0 || !c.screens[k - 1].error.empty();
+                const Eigen::VectorXd a = fromNominal ? z0 : Eigen::VectorXd(z0 + c.screens[k - 1].dz);
+                const Eigen::VectorXd d = fromNominal ? sc.dz : Eigen::VectorXd(sc.dz - c.screens[k - 1].dz);
+                const LinePrediction lp = predictAlong(a, d, k > 0);
+                if (lp.cost >= c.screenCost) continue;
+                const double from = fromNominal ? ep.off : c.screens[k - 1].values.front();
+                c.screenCost = lp.cost;
+                c.screenValues = sc.values;
+                // The predicted optimum as a scale of (typical − off): the fit's start.
+                c.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
+            }
+            // What the training files can see of this effect: its signature at
+            // each screened size and the smallest size that lifts the gap to noneGap.
+            for (const Candidate::Screen& sc : c.screens)
+                if (sc.error.empty() && sc.dz.size() > 0)
+                    c.signature.emplace_back(magnitudeOf(ep, sc.values.front()), sc.dz.norm() / std::sqrt(double(sc.dz.size())));
+            c.detectable = detectableMagnitude(c.signature, detectThr, magnitudeRange(ep).second);
         }
-    });
-    for (Candidate& c : cands) {
-        const Candidate::Screen& typ = c.screens[0];
-        c.error = typ.error;  // the typical size must run; a failing larger one is only not used
-        c.screenCost = std::numeric_limits<double>::infinity();
-        if (!c.error.empty()) continue;
-        const EffectParam& ep = *c.params.front();
-        for (std::size_t k = 0; k < kNumScreenSizes; ++k) {
-            const Candidate::Screen& sc = c.screens[k];
-            if (!sc.error.empty()) continue;
-            // From the previous run (or nominal) along d to this run: z(t) = a + t·d.
-            const bool fromNominal = k == 0 || !c.screens[k - 1].error.empty();
-            const Eigen::VectorXd a = fromNominal ? z0 : Eigen::VectorXd(z0 + c.screens[k - 1].dz);
-            const Eigen::VectorXd d = fromNominal ? sc.dz : Eigen::VectorXd(sc.dz - c.screens[k - 1].dz);
-            const LinePrediction lp = predictAlong(a, d, k > 0);
-            if (lp.cost >= c.screenCost) continue;
-            const double from = fromNominal ? ep.off : c.screens[k - 1].values.front();
-            c.screenCost = lp.cost;
-            c.screenValues = sc.values;
-            // The predicted optimum as a scale of (typical − off): the fit's start.
-            c.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
-        }
-        // What the training files can see of this effect: its signature at
-        // each screened size and the smallest size that lifts the gap to noneGap.
-        for (const Candidate::Screen& sc : c.screens)
-            if (sc.error.empty() && sc.dz.size() > 0)
-                c.signature.emplace_back(magnitudeOf(ep, sc.values.front()), sc.dz.norm() / std::sqrt(double(sc.dz.size())));
-        c.detectable = detectableMagnitude(c.signature, detectThr, magnitudeRange(ep).second);
-    }
+    };
+    screenAll(cands);
     std::vector<std::size_t> order(cands.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cands[a].screenCost < cands[b].screenCost; });
@@ -1782,6 +1786,29 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                  {"holdout_shrink", c.shrink},
                                  {"holdout_excess_shrink", c.excessShrink}});
         }
+        // Excluded effects that could stand in for the named one: excluding the
+        // cause must not make its stand-in the confident answer (on the blind
+        // harness, entrained air excluded on a ±2 % vehicle had a valve dead
+        // time named with high confidence). Each excluded effect is screened
+        // on the training files (only now: a diagnosis that names nothing or
+        // excludes nothing pays no replay for it) and is a stand-in when its
+        // screen predicts at least (1 − confidenceMargin) of the named
+        // effect's own screened training gain.
+        Json standIns = Json::array();
+        if (!o.exclude.empty()) {
+            std::vector<Candidate> shadows;
+            for (const std::string& name : o.exclude) shadows.push_back(candidateOf(findEffect(name, "--exclude")));
+            say(fmt::format("screening the {} excluded effect(s) as stand-ins for {}", shadows.size(), verdictName));
+            screenAll(shadows);
+            const double cost0 = 0.5 * z0.squaredNorm();
+            const double bestGain = cost0 > 0 ? 1 - best->screenCost / cost0 : 0.0;
+            for (const Candidate& sh : shadows) {
+                if (!sh.error.empty() || !(cost0 > 0)) continue;
+                const double g = 1 - sh.screenCost / cost0;
+                if (bestGain > 0 && g >= (1 - o.confidenceMargin) * bestGain)
+                    standIns.push_back({{"effect", sh.effect->name}, {"screen_gain", g}, {"named_screen_gain", bestGain}});
+            }
+        }
         const double gain = 1 - best->trainCost / best->trainCostNominal;
         const std::vector<std::string> atEdge = paramsAtRangeEdge(best->params, best->fit.value);
         verdict = {{"effect", verdictName},
@@ -1790,9 +1817,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                    {"holdout_excess_shrink", best->excessShrink},
                    {"training_gain", gain},
                    {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
-                   {"confidence", best->shrink - second >= o.confidenceMargin && atEdge.empty() ? "high" : "low"},
+                   {"confidence",
+                    best->shrink - second >= o.confidenceMargin && atEdge.empty() && standIns.empty() ? "high" : "low"},
                    {"runner_up_shrink", second},
                    {"ambiguous_with", ambiguous},
+                   {"excluded_stand_ins", standIns},
                    {"at_range_edge", atEdge},
                    {"left_out_cell", leftOutJson(bestLeftOut)}};
         if (cal) {
@@ -1959,6 +1988,12 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                               a["effect"].get<std::string>(), vals, 100 * a["holdout_shrink"].get<double>(),
                               100 * o.confidenceMargin);
         }
+        for (const Json& a : verdict["excluded_stand_ins"])
+            md += fmt::format("- **may stand in for the excluded {}**: on these training files its screen predicts "
+                              "{:.0f} % of the gap's cost away against {:.0f} % for this effect; excluding it does "
+                              "not make this effect the cause (confidence low)\n",
+                              a["effect"].get<std::string>(), 100 * a["screen_gain"].get<double>(),
+                              100 * a["named_screen_gain"].get<double>());
         for (const auto& name : verdict["at_range_edge"])
             md += fmt::format("- {} lies at an edge of its plausible range: the data ask for more than this effect "
                               "gives, so another effect may stand in for the cause (confidence low; the ± is not "

@@ -504,6 +504,32 @@ TEST(Diagnosis, ToleranceBandScalesWithTheToleranceSpread) {
     EXPECT_GT(narrow.report["verdict"]["training_gap"].get<double>(), wide.report["verdict"]["training_gap"].get<double>());
 }
 
+// Entrained air and a valve dead time both delay the gear actuator. With the
+// air excluded, the dead time stands in for it and is fitted and named, but
+// the verdict may not be confident: the excluded air, screened on the same
+// training files, predicts as much of the gap away (verdict.excluded_stand_ins).
+TEST(Diagnosis, AnEffectStandingInForAnExcludedCauseIsNotConfident) {
+    const std::vector<DiagnosisFile> train{synthFile("upshift_2_3", {"oil_air:fraction=0.02"}, {}, 51)};
+    const std::vector<DiagnosisFile> hold{synthFile("downshift_2_1", {"oil_air:fraction=0.02"}, {}, 52)};
+    DiagnosisOptions o = only({"valve_deadtime"});
+    o.toleranceSamples = 0;
+    const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
+    const auto& v = r.report["verdict"];
+    std::printf("air excluded: verdict %s (%s), stand-ins %s\n", v["effect"].get<std::string>().c_str(),
+                v.value("confidence", "").c_str(), v.value("excluded_stand_ins", nlohmann::json()).dump().c_str());
+    ASSERT_EQ(v["effect"], "valve_deadtime") << v.dump();  // the stand-in is named: else this proves nothing
+    EXPECT_EQ(v["confidence"], "low");
+    bool air = false;
+    for (const auto& a : v["excluded_stand_ins"])
+        if (a["effect"] == "oil_air") {
+            air = true;
+            EXPECT_GE(a["screen_gain"].get<double>(), 0.8 * a["named_screen_gain"].get<double>());
+        }
+    EXPECT_TRUE(air) << v["excluded_stand_ins"].dump();
+    // Effects that do not touch the gearbox timing are not stand-ins.
+    for (const auto& a : v["excluded_stand_ins"]) EXPECT_NE(a["effect"], "tyre");
+}
+
 TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     // Three files with the same commanded manoeuvre and sample times (one
     // record under three names) share every replay key; the nominal replays
