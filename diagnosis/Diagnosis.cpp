@@ -622,9 +622,7 @@ const std::vector<std::string>& defaultNuisanceKeys() {
 DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& train,
                          const std::vector<DiagnosisFile>& holdout, const DiagnosisOptions& o) {
     if (train.empty()) throw InputError("--train", 0, "train", "at least one training file is needed");
-    if (!(o.toleranceSpread > 0 && o.toleranceSpread <= kMaxPerturbSpread))
-        throw InputError("--tolerance-spread", 0, fmt::format("{}", o.toleranceSpread),
-                         fmt::format("must be in (0, {}] (relative half-width of the parameter tolerance)", kMaxPerturbSpread));
+    checkPerturbSpread(o.toleranceSpread, "--tolerance-spread");  // before any replay
     for (const std::string& e : o.exclude) findEffect(e, "--exclude");
     for (const std::string& e : o.evaluate) {
         Parameters q = p;
@@ -1795,17 +1793,17 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         // screen predicts at least (1 − confidenceMargin) of the named
         // effect's own screened training gain.
         Json standIns = Json::array();
-        if (!o.exclude.empty()) {
+        const double cost0 = 0.5 * z0.squaredNorm();
+        const double bestGain = cost0 > 0 ? 1 - best->screenCost / cost0 : 0.0;
+        if (!o.exclude.empty() && bestGain > 0) {  // no screened gain: nothing can stand in
             std::vector<Candidate> shadows;
             for (const std::string& name : o.exclude) shadows.push_back(candidateOf(findEffect(name, "--exclude")));
             say(fmt::format("screening the {} excluded effect(s) as stand-ins for {}", shadows.size(), verdictName));
             screenAll(shadows);
-            const double cost0 = 0.5 * z0.squaredNorm();
-            const double bestGain = cost0 > 0 ? 1 - best->screenCost / cost0 : 0.0;
             for (const Candidate& sh : shadows) {
-                if (!sh.error.empty() || !(cost0 > 0)) continue;
+                if (!sh.error.empty()) continue;
                 const double g = 1 - sh.screenCost / cost0;
-                if (bestGain > 0 && g >= (1 - o.confidenceMargin) * bestGain)
+                if (g >= (1 - o.confidenceMargin) * bestGain)
                     standIns.push_back({{"effect", sh.effect->name}, {"screen_gain", g}, {"named_screen_gain", bestGain}});
             }
         }

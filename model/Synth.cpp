@@ -28,10 +28,14 @@ bool perturbable(const ParamInfo& i) {
 
 }  // namespace
 
-nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double spread) {
+void checkPerturbSpread(double spread, const std::string& field) {
     if (!(spread > 0 && spread <= kMaxPerturbSpread))
-        throw InputError("--perturb-spread", 0, fmt::format("{}", spread),
-                         fmt::format("must be in (0, {}] (relative half-width of the tolerance draw)", kMaxPerturbSpread));
+        throw InputError(field, 0, fmt::format("{}", spread),
+                         fmt::format("must be in (0, {}] (relative half-width of the parameter tolerance)", kMaxPerturbSpread));
+}
+
+nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double spread) {
+    checkPerturbSpread(spread, "--perturb-spread");
     GaussianSource rng(seed);
     for (int attempt = 0; attempt < 50; ++attempt) {
         Parameters q = p;

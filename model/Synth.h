@@ -52,6 +52,9 @@ struct SynthResult {
 /** Largest spread accepted: beyond ±50 % a draw is no longer "the nominal vehicle within tolerance". */
 constexpr double kMaxPerturbSpread = 0.5;
 
+/** @throws InputError naming `field` unless 0 < spread ≤ kMaxPerturbSpread (NaN fails). */
+void checkPerturbSpread(double spread, const std::string& field);
+
 /** Multiplies the perturbable parameters of p by seeded factors uniform in
 [1 − spread, 1 + spread] (see the file comment). The stream of uniforms does
 not depend on the spread: a draw at spread s is the draw at kPerturbSpread with
