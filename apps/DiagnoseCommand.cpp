@@ -43,6 +43,11 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--tolerance-spread", tolSpread_,
                      "Relative half-width of the nominal parameters' tolerance the band assumes (default 0.05: the "
                      "documented +-5 %; smaller for a vehicle identified on a bench)");
+    cmd_->add_option("--screen-sizes", screenSizes_,
+                     "Sizes, times the typical effect, each candidate is screened at: ascending, the first 1 "
+                     "(default 1,2,4; each more costs a replay per candidate and training file)")
+        ->delimiter(',')
+        ->expected(1, -1);
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
         ->check(positiveNumber());
     cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(positiveNumber());
@@ -92,6 +97,7 @@ int DiagnoseCommand::run() const {
     o.toleranceSamples = tolSamples_;
     o.toleranceWindow = tolWindow_;
     o.toleranceSpread = tolSpread_;
+    o.screenSizes = screenSizes_;
     o.refine = refine_;
     o.maxEvaluations = maxEvals_;
     o.calibrate = calibrate_;

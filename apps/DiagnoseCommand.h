@@ -4,7 +4,7 @@ docs/diagnosis.md).
 
     amtsim diagnose --train A.csv[@S.yaml] [B.csv ...] --holdout C.csv [D.csv ...]
                     [--exclude EFFECT ...] [--scenario S] [--params F] [--set k=v ...]
-                    [--threads N] [--tolerance-samples N] [--tolerance-window W] [--tolerance-spread S] [--refine K] [--max-evals N]
+                    [--threads N] [--tolerance-samples N] [--tolerance-window W] [--tolerance-spread S] [--screen-sizes 1,2,4] [--refine K] [--max-evals N]
                     [--calibrate] [--nuisance KEY ...] [--nuisance-prior S]
                     [--no-plot] [--quiet] --out DIR
 
@@ -15,6 +15,7 @@ and DIR/trace_<signal>.png, each atomically, after the diagnosis; progress on
 stderr. Errors are thrown to amtsim's main (InputError: exit 2, nothing written). */
 #pragma once
 
+#include "diagnosis/Diagnosis.h"
 #include "model/Synth.h"
 
 #include <CLI/CLI.hpp>
@@ -36,6 +37,7 @@ private:
     std::string scenarioFile_, paramsFile_, outDir_;
     int threads_ = 0, tolSamples_ = 12, tolWindow_ = 2, refine_ = 3, maxEvals_ = 10, calIters_ = 6;
     double nuisancePrior_ = -1, tolSpread_ = kPerturbSpread;
+    std::vector<double> screenSizes_ = DiagnosisOptions{}.screenSizes;
     bool quiet_ = false, noPlot_ = false, calibrate_ = false, calRefresh_ = true;
 };
 

@@ -13,6 +13,7 @@
 #include "model/Synth.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -343,11 +344,6 @@ Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
 
 // ---- candidates -----------------------------------------------------------
 
-/// The screening's sizes, times the typical effect (valueAtMagnitude): the
-/// typical one first (its run is the calibration's effect column).
-constexpr double kScreenSizes[] = {1.0, 4.0};
-constexpr std::size_t kNumScreenSizes = std::size(kScreenSizes);
-
 /** A hypothesis's left-out-cell test (leaveOneCellOut) on its training and
 its held-out rows; unchecked (the verdict skips it) when a replay failed. */
 struct LeftOut {
@@ -378,7 +374,7 @@ struct Candidate {
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
         std::string error;
     };
-    Screen screens[kNumScreenSizes];          // one per kScreenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
+    std::vector<Screen> screens;              // one per DiagnosisOptions::screenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
     std::vector<double> screenValues;         // the size whose prediction was kept
     std::vector<std::pair<double, double>> signature;  // (magnitude, training RMS of dz [σ_tot]) per screen run
     double detectable = NAN;                  // detectableMagnitude (NaN: not within the range)
@@ -434,11 +430,11 @@ std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
 }
 
 /** Where a fit of `ep` starts from the screened optimum `alpha` (a scale of
-typical − off): clamped to a few typical sizes and strictly inside the bounds
-(the sine transform is flat at them). */
-double fitStartValue(const EffectParam& ep, double alpha) {
+typical − off): clamped to a size past the largest screened one (`largest`)
+and strictly inside the bounds (the sine transform is flat at them). */
+double fitStartValue(const EffectParam& ep, double alpha, double largest) {
     const double span = ep.typical - ep.off;
-    const double x0 = std::clamp(ep.off + std::clamp(alpha, -2.0, kScreenSizes[kNumScreenSizes - 1] + 1) * span, ep.min, ep.max);
+    const double x0 = std::clamp(ep.off + std::clamp(alpha, -2.0, largest + 1) * span, ep.min, ep.max);
     const double pad = 0.02 * (ep.max - ep.min);
     return std::clamp(x0, ep.min + pad, ep.max - pad);
 }
@@ -613,6 +609,17 @@ std::vector<EventCheck> checkEvents(const std::map<std::string, double>& measure
     return out;
 }
 
+void checkScreenSizes(const std::vector<double>& sizes, const std::string& field) {
+    const std::string given = fmt::format("{}", fmt::join(sizes, ","));
+    if (sizes.empty() || sizes.size() > kMaxScreenSizes)
+        throw InputError(field, 0, given, fmt::format("give 1 to {} screening sizes", kMaxScreenSizes));
+    if (sizes.front() != 1.0)
+        throw InputError(field, 0, given, "the first screening size must be 1 (the typical effect)");
+    for (std::size_t k = 1; k < sizes.size(); ++k)
+        if (!std::isfinite(sizes[k]) || !(sizes[k] > sizes[k - 1]))
+            throw InputError(field, 0, given, "screening sizes must be finite and strictly ascending");
+}
+
 const std::vector<std::string>& defaultNuisanceKeys() {
     static const std::vector<std::string> keys{"clutch.Acp", "clutch.cr0", "clutch.fc0", "valve.kf", "actuator.x1_min", "actuator.x2_max",
                                                   "valve.Ac", "actuator.Ap", "clutch.kc", "actuator.bvp", "clutch.mu_c", "gearbox.kgS"};
@@ -623,6 +630,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                          const std::vector<DiagnosisFile>& holdout, const DiagnosisOptions& o) {
     if (train.empty()) throw InputError("--train", 0, "train", "at least one training file is needed");
     checkPerturbSpread(o.toleranceSpread, "--tolerance-spread");  // before any replay
+    checkScreenSizes(o.screenSizes, "--screen-sizes");
     for (const std::string& e : o.exclude) findEffect(e, "--exclude");
     for (const std::string& e : o.evaluate) {
         Parameters q = p;
@@ -682,12 +690,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         f.sigmaTol.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
     {
         const int S = std::max(1, o.toleranceSamples), jobs = int(prep.size()) * o.toleranceSamples;
-        // Each draw sums into its own slot and the slots are added in draw
-        // order afterwards: summing in completion order made σ_tol, and so
-        // the report, depend on thread timing in the last bits.
-        std::vector<std::vector<std::vector<double>>> accD(std::size_t(std::max(0, jobs)));
-        std::vector<std::vector<std::vector<long>>> cntD(accD.size());
-        std::vector<std::map<std::string, double>> evD(accD.size());
+        std::vector<std::map<std::string, double>> evD(std::size_t(std::max(0, jobs)));
         tolDev.assign(prep.size(), std::vector<Eigen::VectorXd>(std::size_t(std::max(0, o.toleranceSamples))));
         parallelFor(jobs, threads, [&](int job) {
             const std::size_t k = std::size_t(job / S);
@@ -701,34 +704,33 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             } catch (const std::exception&) {
                 return;  // a draw the manoeuvre cannot run contributes nothing
             }
-            tolDev[k][std::size_t(s)] = physResiduals(f, f.nominal) - physResiduals(f, rec);  // sim_draw − sim_nominal
-            evD[std::size_t(job)] = eventsOfRecord(rec, f.params.actuator);
-            auto& acc = accD[std::size_t(job)];
-            auto& cnt = cntD[std::size_t(job)];
-            acc.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
-            cnt.assign(f.outputs.size(), std::vector<long>(f.phases.phases().size(), 0));
+            const std::size_t n = f.file->data.numSamples();
+            Eigen::VectorXd& dev = tolDev[k][std::size_t(s)];  // sim_draw − sim_nominal, stacked like the rows
+            dev.resize(Eigen::Index(f.outputs.size() * n));
             for (std::size_t c = 0; c < f.outputs.size(); ++c) {
                 const auto& a = rec.channel(f.outputs[c]).values;
                 const auto& b = f.nominal.channel(f.outputs[c]).values;
-                for (std::size_t i = 0; i < a.size(); ++i)
-                    if (f.phaseOf[i] >= 0) {
-                        acc[c][std::size_t(f.phaseOf[i])] += (a[i] - b[i]) * (a[i] - b[i]);
-                        ++cnt[c][std::size_t(f.phaseOf[i])];
-                    }
+                for (std::size_t i = 0; i < n; ++i) dev[Eigen::Index(c * n + i)] = a[i] - b[i];
             }
+            evD[std::size_t(job)] = eventsOfRecord(rec, f.params.actuator);
         });
         for (std::size_t k = 0; k < prep.size(); ++k) {
             Prepared& f = prep[k];
+            const std::size_t n = f.file->data.numSamples();
+            // Each cell's RMS over the draws, summed in draw order (not in
+            // completion order: the report must not depend on thread timing).
             std::vector<std::vector<double>> sum(f.sigmaTol.size(), std::vector<double>(f.phases.phases().size(), 0.0));
-            std::vector<std::vector<long>> n(f.sigmaTol.size(), std::vector<long>(f.phases.phases().size(), 0));
+            std::vector<std::vector<long>> cnt(f.sigmaTol.size(), std::vector<long>(f.phases.phases().size(), 0));
             for (int s = 0; s < o.toleranceSamples; ++s) {
-                const std::size_t job = k * std::size_t(S) + std::size_t(s);
-                if (accD[job].empty()) continue;  // a failed draw
+                const Eigen::VectorXd& dev = tolDev[k][std::size_t(s)];
+                if (dev.size() == 0) continue;  // a failed draw
                 for (std::size_t c = 0; c < sum.size(); ++c)
-                    for (std::size_t ph = 0; ph < sum[c].size(); ++ph) {
-                        sum[c][ph] += accD[job][c][ph];
-                        n[c][ph] += cntD[job][c][ph];
-                    }
+                    for (std::size_t i = 0; i < n; ++i)
+                        if (f.phaseOf[i] >= 0) {
+                            sum[c][std::size_t(f.phaseOf[i])] += dev[Eigen::Index(c * n + i)] * dev[Eigen::Index(c * n + i)];
+                            ++cnt[c][std::size_t(f.phaseOf[i])];
+                        }
+                const std::size_t job = k * std::size_t(S) + std::size_t(s);
                 for (const auto& [name, tn] : f.nominalEvents) {
                     const auto it = evD[job].find(name);
                     f.drawEventOffsets[name].push_back(it == evD[job].end() ? NAN : it->second - tn);
@@ -736,7 +738,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             }
             for (std::size_t c = 0; c < sum.size(); ++c)
                 for (std::size_t ph = 0; ph < sum[c].size(); ++ph)
-                    if (n[c][ph]) f.sigmaTol[c][ph] = std::sqrt(sum[c][ph] / double(n[c][ph]));
+                    if (cnt[c][ph]) f.sigmaTol[c][ph] = std::sqrt(sum[c][ph] / double(cnt[c][ph]));
             f.sigmaTolRow = localToleranceBand(f.sigmaTol, f.phaseOf, tolDev[k], o.toleranceWindow);
             const std::vector<double>& t = f.file->data.time();
             const double dt = t.size() > 1 ? (t.back() - t.front()) / double(t.size() - 1) : 0.0;
@@ -913,26 +915,36 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     for (const EffectInfo& e : effectCatalogue())
         if (!std::count(o.exclude.begin(), o.exclude.end(), e.name)) cands.push_back(candidateOf(e));
     const Eigen::VectorXd z0 = concat(trainZ);
-    // Two sizes a candidate (kScreenSizes): its typical one and four times it
-    // (valueAtMagnitude), the better prediction (predictAlong) kept. A
-    // linearisation at the typical size misjudges a nonlinear effect far from
-    // it (a 5000 N·m/rad tyre seen from 2e4 ranked fifth; 4 % entrained air
-    // from 1 %).
+    // Each candidate at a few sizes (o.screenSizes: its typical one and
+    // larger ones, valueAtMagnitude), the best prediction (predictAlong) kept.
+    // A linearisation at the typical size misjudges a nonlinear effect far
+    // from it (a 5000 N·m/rad tyre seen from 2e4 ranked fifth; 4 % entrained
+    // air from 1 %), and two sizes can straddle the one a play's non-monotonic
+    // effect needs (backlash 0.08 between 0.04 and 0.16: docs/diagnosis.md).
     // The signature RMS at which an effect alone lifts a within-tolerance gap to noneGap.
     const double detectThr = std::sqrt(std::max(0.0, o.noneGap * o.noneGap - 1));
-    say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), kNumScreenSizes,
+    const std::size_t numSizes = o.screenSizes.size();
+    say(fmt::format("screening {} candidate effects at {} sizes on {} training files", cands.size(), numSizes,
                     trainP.size()));
     auto screenAll = [&](std::vector<Candidate>& list) {
-        parallelFor(int(list.size() * kNumScreenSizes), threads, [&](int job) {
-            Candidate& c = list[std::size_t(job) / kNumScreenSizes];
-            const std::size_t size = std::size_t(job) % kNumScreenSizes;
-            std::vector<double> x;
-            for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, kScreenSizes[size]));
+        for (Candidate& c : list) c.screens.assign(numSizes, Candidate::Screen{});
+        parallelFor(int(list.size() * numSizes), threads, [&](int job) {
+            Candidate& c = list[std::size_t(job) / numSizes];
+            const std::size_t size = std::size_t(job) % numSizes;
+            auto valuesAt = [&](std::size_t k) {
+                std::vector<double> x;
+                for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, o.screenSizes[k]));
+                return x;
+            };
             Candidate::Screen& sc = c.screens[size];
-            sc.values = x;
+            sc.values = valuesAt(size);
+            if (size > 0 && sc.values == valuesAt(size - 1)) {
+                sc.error = "the range clamps this size to the previous one's value";  // nothing new to run
+                return;
+            }
             try {
                 // Non-typical parameters (e.g. tyre damping) stay at their typical value.
-                const Eigen::VectorXd z1 = stacked(trainP, &c, x, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
+                const Eigen::VectorXd z1 = stacked(trainP, &c, sc.values, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
                 sc.dz = z1 - z0;
             } catch (const std::exception& e) {
                 sc.error = e.what();
@@ -944,16 +956,16 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             c.screenCost = std::numeric_limits<double>::infinity();
             if (!c.error.empty()) continue;
             const EffectParam& ep = *c.params.front();
-            for (std::size_t k = 0; k < kNumScreenSizes; ++k) {
-                const Candidate::Screen& sc = c.screens[k];
+            const Candidate::Screen* prev = nullptr;  // the last size that ran (none: from nominal)
+            for (const Candidate::Screen& sc : c.screens) {
                 if (!sc.error.empty()) continue;
                 // From the previous run (or nominal) along d to this run: z(t) = a + t·d.
-                const bool fromNominal = k == 0 || !c.screens[k - 1].error.empty();
-                const Eigen::VectorXd a = fromNominal ? z0 : Eigen::VectorXd(z0 + c.screens[k - 1].dz);
-                const Eigen::VectorXd d = fromNominal ? sc.dz : Eigen::VectorXd(sc.dz - c.screens[k - 1].dz);
-                const LinePrediction lp = predictAlong(a, d, k > 0);
+                const Eigen::VectorXd a = prev ? Eigen::VectorXd(z0 + prev->dz) : z0;
+                const Eigen::VectorXd d = prev ? Eigen::VectorXd(sc.dz - prev->dz) : sc.dz;
+                const LinePrediction lp = predictAlong(a, d, prev != nullptr);
+                const double from = prev ? prev->values.front() : ep.off;
+                prev = &sc;
                 if (lp.cost >= c.screenCost) continue;
-                const double from = fromNominal ? ep.off : c.screens[k - 1].values.front();
                 c.screenCost = lp.cost;
                 c.screenValues = sc.values;
                 // The predicted optimum as a scale of (typical − off): the fit's start.
@@ -1405,7 +1417,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             const Candidate* c = jobs[std::size_t(j) / kStarts + 1];
             const int s = j % kStarts;
             tries[std::size_t(j)] = fitCal(c, s == 0 ? &outs[0] : nullptr, std::max(1, o.calibrationIterations - 1), 1,
-                                           false, s == 2 ? magnitudeOf(*c->params.front(), fitStartValue(*c->params.front(), c->alpha)) : NAN);
+                                           false, s == 2 ? magnitudeOf(*c->params.front(), fitStartValue(*c->params.front(), c->alpha, o.screenSizes.back())) : NAN);
         });
         parallelFor(int(jobs.size()) - 1, threads, [&](int j) {
             CalOut* best = nullptr;
@@ -1509,7 +1521,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         say(fmt::format("fitting {} ({}/{})", c.effect->name, r + 1, nRefine));
         std::vector<FitParameter> fp;
         for (const EffectParam* ep : c.params)
-            fp.push_back({ep->key, fitStartValue(*ep, c.alpha), ep->min, ep->max, std::abs(ep->typical - ep->off)});
+            fp.push_back({ep->key, fitStartValue(*ep, c.alpha, o.screenSizes.back()), ep->min, ep->max, std::abs(ep->typical - ep->off)});
         FitOptions fo;
         fo.loss = FitOptions::Loss::Huber;
         fo.lossScale = 3;
@@ -1937,6 +1949,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                   {"settings", {{"tolerance_samples", o.toleranceSamples},
                                 {"tolerance_window", o.toleranceWindow},
                                 {"tolerance_spread", o.toleranceSpread},
+                                {"screen_sizes", o.screenSizes},
                                 {"refine", o.refine},
                                 {"min_shrink", o.minShrink},
                                 {"none_gap", o.noneGap},

@@ -112,6 +112,12 @@ struct DiagnosisOptions {
     /// bench. It scales σ_tol and (when nuisancePrior is 0) the calibration's prior.
     double toleranceSpread = kPerturbSpread;
     std::uint64_t toleranceSeed = 1000;
+    /// Sizes [× the typical effect] each candidate is screened at
+    /// (valueAtMagnitude; a size the range clamps to the previous one's value
+    /// is not run again): ascending, the first 1 (the typical run is the
+    /// calibration's effect column). Each added size costs one replay per
+    /// candidate and training file. checkScreenSizes states the rules.
+    std::vector<double> screenSizes = {1.0, 2.0, 4.0};
     int refine = 3;                    ///< screened candidates fitted by least squares
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
     /// Relative cost and step tolerance of a fit: 1e-3 of the step is far below
@@ -277,6 +283,11 @@ amplitude error an effect of the catalogue would make. */
 std::vector<EventCheck> checkEvents(const std::map<std::string, double>& measured,
                                     const std::map<std::string, double>& nominal,
                                     const std::map<std::string, std::vector<double>>& drawOffsets, double dt);
+
+/** Checks DiagnosisOptions::screenSizes: 1 to kMaxScreenSizes finite sizes,
+strictly ascending, the first 1. @throws InputError naming `field`. */
+constexpr std::size_t kMaxScreenSizes = 6;
+void checkScreenSizes(const std::vector<double>& sizes, const std::string& field);
 
 /** The documented nuisance list (the keys that dominate the vehicle
 channels' response to the ±5 % tolerance, study_diagnosis' sensitivity scan). */

@@ -14,6 +14,7 @@
 #include "PaperScenario.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -257,6 +258,21 @@ std::string spreadSuffix(double spread) {
     return spread == kPerturbSpread ? std::string() : fmt::format("_spread{:g}", spread);
 }
 
+/** AMT_HARNESS_SCREEN_SIZES=1,2,4: the diagnoser's screening sizes
+(DiagnosisOptions::screenSizes; default the diagnoser's). */
+std::vector<double> screenSizesFromEnv() {
+    std::vector<double> sizes = DiagnosisOptions{}.screenSizes;
+    if (const char* e = std::getenv("AMT_HARNESS_SCREEN_SIZES")) {
+        sizes.clear();
+        for (const std::string& t : splitList(e)) sizes.push_back(std::stod(t));
+    }
+    return sizes;
+}
+/** The output files' suffix for non-default screening sizes ("" for the default). */
+std::string screenSuffix(const std::vector<double>& sizes) {
+    return sizes == DiagnosisOptions{}.screenSizes ? std::string() : fmt::format("_screen{}", fmt::join(sizes, "-"));
+}
+
 /** Case i's vehicle (perturbation seed; its noise seeds follow from it):
 i + 1 + AMT_HARNESS_SEED_BASE (default 0). Another base gives a fresh set of
 vehicles, on which a design chosen with the default set is checked blind. */
@@ -302,7 +318,8 @@ limits from those the tolerance sets; AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD
 replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed),
 AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file, AMT_HARNESS_TOLERANCE_WINDOW the
 local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on,
-AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv).
+AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv),
+AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv).
 Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
@@ -312,7 +329,8 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const bool calibrate = calibrateFromEnv();
     const double spread = spreadFromEnv(kPerturbSpread);
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
-                               (design.channels == "vehicle" ? "" : "_" + design.channels) + spreadSuffix(spread);
+                               (design.channels == "vehicle" ? "" : "_" + design.channels) + spreadSuffix(spread) +
+                               screenSuffix(screenSizesFromEnv());
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
@@ -340,6 +358,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
         o.toleranceWindow = toleranceWindowFromEnv(o.toleranceWindow);
         o.toleranceSpread = spread;
+        o.screenSizes = screenSizesFromEnv();
         o.evaluate = c.effects;
         o.calibrate = calibrate;
         if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };

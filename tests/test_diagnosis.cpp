@@ -114,8 +114,9 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_TRUE(ev[0]["passes_verdict_tests"].get<bool>());
     EXPECT_FALSE(ev[1]["passes_verdict_tests"].get<bool>());
     EXPECT_NE(r.markdown.find("| clutch_mu_slip:slope=0.003 |"), std::string::npos) << r.markdown;
-    // What the training file can see: the truth (3e-3) is the screen's far
-    // size clamped to the range (1.5 × typical), so its signature is the part
+    // What the training file can see: the truth (3e-3) is the screen's twice
+    // size clamped to the range (1.5 × typical; four times is the same value,
+    // not run again), so its signature is the part
     // of the training gap the truth removes, √(g_nominal² − g_truth²) but for
     // the noise × signature cross term; its smallest visible size lies below.
     const nlohmann::json* mu = nullptr;
@@ -123,6 +124,7 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
         if (c["effect"] == "clutch_mu_slip") mu = &c;
     ASSERT_NE(mu, nullptr);
     const nlohmann::json& det = (*mu)["detectability"];
+    EXPECT_EQ(r.report["settings"]["screen_sizes"], nlohmann::json({1.0, 2.0, 4.0}));
     ASSERT_EQ(det["signature"].size(), 2u) << det.dump();
     EXPECT_DOUBLE_EQ(det["signature"][1]["magnitude"].get<double>(), 1.5);
     const double sig = det["signature"][1]["rms"], g0 = ev[0]["training_gap_before"], gt = ev[0]["training_gap"];
@@ -444,15 +446,17 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     EXPECT_TRUE(r.report["where"]["event_flags"].empty()) << r.report["where"]["event_flags"].dump();
     // The same commanded manoeuvres on another vehicle: the replays that do
     // not depend on the measurements (nominal 2, tolerance draws 2 × 2,
-    // screening 2 candidates × 2 sizes × 1 training file) come from the cache, the fit
+    // screening 1 training file at engine_delay's three sizes and sync_mu's
+    // two: its four times the typical effect is clamped to twice's value and
+    // not run again) come from the cache, the fit
     // does not, and the report is what a diagnosis without the cache gives.
     const long missesFirst = o.cache->getMisses();
     EXPECT_EQ(o.cache->getHits(), 0);
-    EXPECT_EQ(missesFirst, 2 + 4 + 4);
+    EXPECT_EQ(missesFirst, 2 + 4 + 5);
     const std::vector<DiagnosisFile> trainB{synthFile("upshift_1_2", {}, 6, 23)};
     const std::vector<DiagnosisFile> holdB{synthFile("upshift_1_2_high", {}, 6, 24)};
     const DiagnosisResult cached = diagnose(paramsOf(library("upshift_1_2")), trainB, holdB, o);
-    EXPECT_EQ(o.cache->getHits(), 10);
+    EXPECT_EQ(o.cache->getHits(), 11);
     EXPECT_EQ(o.cache->getMisses(), missesFirst);
     DiagnosisOptions plain = o;
     plain.cache = nullptr;
@@ -535,8 +539,8 @@ TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     // record under three names) share every replay key; the nominal replays
     // run in parallel, so two threads ask for the same key at once. Each key
     // must be replayed once and every other request served as a hit: keys
-    // nominal 1 and screening 2 (engine_delay at its typical size and four
-    // times it, on the two training files); requests 3 + 4. Before, both
+    // nominal 1 and screening 3 (engine_delay at its typical size, twice and
+    // four times it, on the two training files); requests 3 + 6. Before, both
     // threads replayed and neither counted a hit.
     const DiagnosisFile a = synthFile("upshift_1_2", {}, {}, 41);
     DiagnosisFile b = a, c = a;
@@ -547,9 +551,9 @@ TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     o.refine = 0;  // no fits (never cached)
     o.cache = std::make_shared<ReplayCache>();
     const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), {a, b}, {c}, o);
-    EXPECT_EQ(o.cache->getMisses(), 3);
-    EXPECT_EQ(o.cache->getHits(), 4);
-    EXPECT_EQ(o.cache->size(), 3u);
+    EXPECT_EQ(o.cache->getMisses(), 4);
+    EXPECT_EQ(o.cache->getHits(), 5);
+    EXPECT_EQ(o.cache->size(), 4u);
     EXPECT_EQ(r.report["verdict"]["effect"], "none");  // the nominal model made the record
 }
 
@@ -645,12 +649,22 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     EXPECT_EQ(n.status, 2) << n.err;
     EXPECT_NE(n.err.find("--calibration-iterations: must be a number > 0, got '0'"), std::string::npos) << n.err;
     EXPECT_EQ(std::count(n.err.begin(), n.err.end(), '\n'), 1) << n.err;
-    EXPECT_FALSE(fs::exists(d / "out" / "report.json"));    // A tolerance spread that is not a tolerance (NaN, zero, beyond ±50 %) is refused before any replay.
+    EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
+    // A tolerance spread that is not a tolerance (NaN, zero, beyond ±50 %) is refused before any replay.
     for (const std::string bad : {"nan", "0", "0.7"}) {
         const Result t = run("diagnose --train " + (d / "a.csv").string() + " --tolerance-spread " + bad +
                                  " --no-plot --out " + (d / "out").string(), d);
         EXPECT_EQ(t.status, 2) << bad << ": " << t.err;
         EXPECT_NE(t.err.find("--tolerance-spread"), std::string::npos) << t.err;
+        EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;
+        EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
+    }
+    // Screening sizes: the typical one first, then strictly larger, finite, at most six.
+    for (const std::string bad : {"2,4", "1,4,2", "1,1", "1,nan", "1,inf", "1,2,3,4,5,6,7"}) {
+        const Result t = run("diagnose --train " + (d / "a.csv").string() + " --screen-sizes " + bad +
+                                 " --no-plot --out " + (d / "out").string(), d);
+        EXPECT_EQ(t.status, 2) << bad << ": " << t.err;
+        EXPECT_NE(t.err.find("--screen-sizes"), std::string::npos) << t.err;
         EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;
         EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
     }
