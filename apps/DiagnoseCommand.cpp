@@ -45,7 +45,7 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
                      "documented +-5 %; smaller for a vehicle identified on a bench)");
     cmd_->add_option("--screen-sizes", screenSizes_,
                      "Sizes, times the typical effect, each candidate is screened at: ascending, the first 1 "
-                     "(default 1,2,4; each more costs a replay per candidate and training file)")
+                     "(default 1,4; each more costs a replay per candidate and training file)")
         ->delimiter(',')
         ->expected(1, -1);
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")

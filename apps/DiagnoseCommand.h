@@ -4,7 +4,7 @@ docs/diagnosis.md).
 
     amtsim diagnose --train A.csv[@S.yaml] [B.csv ...] --holdout C.csv [D.csv ...]
                     [--exclude EFFECT ...] [--scenario S] [--params F] [--set k=v ...]
-                    [--threads N] [--tolerance-samples N] [--tolerance-window W] [--tolerance-spread S] [--screen-sizes 1,2,4] [--refine K] [--max-evals N]
+                    [--threads N] [--tolerance-samples N] [--tolerance-window W] [--tolerance-spread S] [--screen-sizes 1,4] [--refine K] [--max-evals N]
                     [--calibrate] [--nuisance KEY ...] [--nuisance-prior S]
                     [--no-plot] [--quiet] --out DIR
 

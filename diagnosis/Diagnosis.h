@@ -117,7 +117,7 @@ struct DiagnosisOptions {
     /// is not run again): ascending, the first 1 (the typical run is the
     /// calibration's effect column). Each added size costs one replay per
     /// candidate and training file. checkScreenSizes states the rules.
-    std::vector<double> screenSizes = {1.0, 2.0, 4.0};
+    std::vector<double> screenSizes = {1.0, 4.0};
     int refine = 3;                    ///< screened candidates fitted by least squares
     int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
     /// Relative cost and step tolerance of a fit: 1e-3 of the step is far below

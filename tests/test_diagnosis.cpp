@@ -114,9 +114,8 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_TRUE(ev[0]["passes_verdict_tests"].get<bool>());
     EXPECT_FALSE(ev[1]["passes_verdict_tests"].get<bool>());
     EXPECT_NE(r.markdown.find("| clutch_mu_slip:slope=0.003 |"), std::string::npos) << r.markdown;
-    // What the training file can see: the truth (3e-3) is the screen's twice
-    // size clamped to the range (1.5 × typical; four times is the same value,
-    // not run again), so its signature is the part
+    // What the training file can see: the truth (3e-3) is the screen's far
+    // size clamped to the range (1.5 × typical), so its signature is the part
     // of the training gap the truth removes, √(g_nominal² − g_truth²) but for
     // the noise × signature cross term; its smallest visible size lies below.
     const nlohmann::json* mu = nullptr;
@@ -124,7 +123,7 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
         if (c["effect"] == "clutch_mu_slip") mu = &c;
     ASSERT_NE(mu, nullptr);
     const nlohmann::json& det = (*mu)["detectability"];
-    EXPECT_EQ(r.report["settings"]["screen_sizes"], nlohmann::json({1.0, 2.0, 4.0}));
+    EXPECT_EQ(r.report["settings"]["screen_sizes"], nlohmann::json({1.0, 4.0}));
     ASSERT_EQ(det["signature"].size(), 2u) << det.dump();
     EXPECT_DOUBLE_EQ(det["signature"][1]["magnitude"].get<double>(), 1.5);
     const double sig = det["signature"][1]["rms"], g0 = ev[0]["training_gap_before"], gt = ev[0]["training_gap"];
@@ -438,6 +437,7 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     const std::vector<DiagnosisFile> hold{synthFile("upshift_1_2_high", {}, 5, 22)};
     DiagnosisOptions o = only({"engine_delay", "sync_mu"});
     o.toleranceSamples = 2;
+    o.screenSizes = {1.0, 2.0, 4.0};
     o.cache = std::make_shared<ReplayCache>();
     const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
     std::printf("null: held-out gap %.3g, verdict %s\n", r.report["how_far"]["holdout_gap_before"].get<double>(),
@@ -539,8 +539,8 @@ TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     // record under three names) share every replay key; the nominal replays
     // run in parallel, so two threads ask for the same key at once. Each key
     // must be replayed once and every other request served as a hit: keys
-    // nominal 1 and screening 3 (engine_delay at its typical size, twice and
-    // four times it, on the two training files); requests 3 + 6. Before, both
+    // nominal 1 and screening 2 (engine_delay at its typical size and four
+    // times it, on the two training files); requests 3 + 4. Before, both
     // threads replayed and neither counted a hit.
     const DiagnosisFile a = synthFile("upshift_1_2", {}, {}, 41);
     DiagnosisFile b = a, c = a;
@@ -551,9 +551,9 @@ TEST(Diagnosis, ReplayCacheRunsEachReplayOnceWhenThreadsAskForItTogether) {
     o.refine = 0;  // no fits (never cached)
     o.cache = std::make_shared<ReplayCache>();
     const DiagnosisResult r = diagnose(paramsOf(library("upshift_1_2")), {a, b}, {c}, o);
-    EXPECT_EQ(o.cache->getMisses(), 4);
-    EXPECT_EQ(o.cache->getHits(), 5);
-    EXPECT_EQ(o.cache->size(), 4u);
+    EXPECT_EQ(o.cache->getMisses(), 3);
+    EXPECT_EQ(o.cache->getHits(), 4);
+    EXPECT_EQ(o.cache->size(), 3u);
     EXPECT_EQ(r.report["verdict"]["effect"], "none");  // the nominal model made the record
 }
 
@@ -650,21 +650,18 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     EXPECT_NE(n.err.find("--calibration-iterations: must be a number > 0, got '0'"), std::string::npos) << n.err;
     EXPECT_EQ(std::count(n.err.begin(), n.err.end(), '\n'), 1) << n.err;
     EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
-    // A tolerance spread that is not a tolerance (NaN, zero, beyond ±50 %) is refused before any replay.
-    for (const std::string bad : {"nan", "0", "0.7"}) {
-        const Result t = run("diagnose --train " + (d / "a.csv").string() + " --tolerance-spread " + bad +
-                                 " --no-plot --out " + (d / "out").string(), d);
-        EXPECT_EQ(t.status, 2) << bad << ": " << t.err;
-        EXPECT_NE(t.err.find("--tolerance-spread"), std::string::npos) << t.err;
-        EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;
-        EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
-    }
-    // Screening sizes: the typical one first, then strictly larger, finite, at most six.
-    for (const std::string bad : {"2,4", "1,4,2", "1,1", "1,nan", "1,inf", "1,2,3,4,5,6,7"}) {
-        const Result t = run("diagnose --train " + (d / "a.csv").string() + " --screen-sizes " + bad +
-                                 " --no-plot --out " + (d / "out").string(), d);
-        EXPECT_EQ(t.status, 2) << bad << ": " << t.err;
-        EXPECT_NE(t.err.find("--screen-sizes"), std::string::npos) << t.err;
+    // Refused before any replay: a tolerance spread that is not a tolerance
+    // (NaN, zero, beyond ±50 %); screening sizes that do not start at the
+    // typical one, are not strictly ascending or finite, or are more than six.
+    const std::vector<std::pair<std::string, std::string>> badOptions{
+        {"--tolerance-spread", "nan"}, {"--tolerance-spread", "0"},  {"--tolerance-spread", "0.7"},
+        {"--screen-sizes", "2,4"},     {"--screen-sizes", "1,4,2"},  {"--screen-sizes", "1,1"},
+        {"--screen-sizes", "1,nan"},   {"--screen-sizes", "1,inf"},  {"--screen-sizes", "1,2,3,4,5,6,7"}};
+    for (const auto& [option, bad] : badOptions) {
+        const Result t = run("diagnose --train " + (d / "a.csv").string() + " " + option + " " + bad + " --no-plot --out " +
+                                 (d / "out").string(), d);
+        EXPECT_EQ(t.status, 2) << option << " " << bad << ": " << t.err;
+        EXPECT_NE(t.err.find(option), std::string::npos) << t.err;
         EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;
         EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
     }
