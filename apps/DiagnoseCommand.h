@@ -16,7 +16,6 @@ stderr. Errors are thrown to amtsim's main (InputError: exit 2, nothing written)
 #pragma once
 
 #include "diagnosis/Diagnosis.h"
-#include "model/Synth.h"
 
 #include <CLI/CLI.hpp>
 

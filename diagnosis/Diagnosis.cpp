@@ -959,6 +959,10 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             const Candidate::Screen* prev = nullptr;  // the last size that ran (none: from nominal)
             for (const Candidate::Screen& sc : c.screens) {
                 if (!sc.error.empty()) continue;
+                // What the training files can see of this effect: its signature
+                // at each screened size (detectable, below).
+                if (sc.dz.size() > 0)
+                    c.signature.emplace_back(magnitudeOf(ep, sc.values.front()), sc.dz.norm() / std::sqrt(double(sc.dz.size())));
                 // From the previous run (or nominal) along d to this run: z(t) = a + t·d.
                 const Eigen::VectorXd a = prev ? Eigen::VectorXd(z0 + prev->dz) : z0;
                 const Eigen::VectorXd d = prev ? Eigen::VectorXd(sc.dz - prev->dz) : sc.dz;
@@ -971,11 +975,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 // The predicted optimum as a scale of (typical − off): the fit's start.
                 c.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
             }
-            // What the training files can see of this effect: its signature at
-            // each screened size and the smallest size that lifts the gap to noneGap.
-            for (const Candidate::Screen& sc : c.screens)
-                if (sc.error.empty() && sc.dz.size() > 0)
-                    c.signature.emplace_back(magnitudeOf(ep, sc.values.front()), sc.dz.norm() / std::sqrt(double(sc.dz.size())));
+            // The smallest size whose signature lifts the gap to noneGap.
             c.detectable = detectableMagnitude(c.signature, detectThr, magnitudeRange(ep).second);
         }
     };

@@ -328,9 +328,10 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const bool perturb = perturbFromEnv();
     const bool calibrate = calibrateFromEnv();
     const double spread = spreadFromEnv(kPerturbSpread);
+    const std::vector<double> screenSizes = screenSizesFromEnv();
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
                                (design.channels == "vehicle" ? "" : "_" + design.channels) + spreadSuffix(spread) +
-                               screenSuffix(screenSizesFromEnv());
+                               screenSuffix(screenSizes);
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
@@ -358,7 +359,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.toleranceSamples = toleranceSamplesFromEnv(o.toleranceSamples);
         o.toleranceWindow = toleranceWindowFromEnv(o.toleranceWindow);
         o.toleranceSpread = spread;
-        o.screenSizes = screenSizesFromEnv();
+        o.screenSizes = screenSizes;
         o.evaluate = c.effects;
         o.calibrate = calibrate;
         if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
