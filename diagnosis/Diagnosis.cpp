@@ -64,10 +64,26 @@ struct Prepared {
     std::vector<double> meas(const std::string& c) const { return file->data.channel(c).values; }
 };
 
+bool isBench(const Prepared& f) { return f.replay.scenario.model != "driveline"; }
+
+/** A bench has no automaton: its phases follow the commanded inputs (ShiftPhases::fromCommands). */
+ShiftPhases benchPhases(const Prepared& f) {
+    const std::vector<double>& t = f.replay.sampleTimes;
+    std::vector<std::pair<std::string, std::vector<double>>> commands;
+    for (const char* name : {"i_1", "i_2", "p_cp"}) {
+        const auto it = f.replay.scenario.inputs.find(name);
+        if (it == f.replay.scenario.inputs.end()) continue;
+        std::vector<double> u;
+        for (double ti : t) u.push_back(it->second(ti));
+        commands.emplace_back(name, std::move(u));
+    }
+    return ShiftPhases::fromCommands(t, commands);
+}
+
 Replayed replayRecord(const Parameters& q, const Prepared& f) {
     const double delay = q.effects.sensor_delay;
-    const ScenarioRunResult run =
-        runScenario(q, f.replay.scenario, {}, truthSampleTimes(f.replay.sampleTimes, delay));
+    // runModelScenario: a vehicle record on the driveline, a bench record on its bench.
+    const ScenarioRunResult run = runModelScenario(q, f.replay.scenario, truthSampleTimes(f.replay.sampleTimes, delay));
     SensorOptions so;
     so.delay = delay;
     MeasuredData rec = recordChannels(f.outputs, f.replay.sampleTimes, f.replay.scenario, traceLookup(run.trace), so,
@@ -653,7 +669,12 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         f.params = p;
         f.file->base.applyParameterOverrides(f.params);
         f.params.validate();
-        f.replay = makeReplay(f.file->base, f.file->data);
+        if (f.file->base.model == "driveline") {
+            f.replay = makeReplay(f.file->base, f.file->data);
+        } else {  // a bench record (valve bench, gear or clutch actuator) replays on its own plant
+            SubsystemSetup ss = makeSubsystemReplay(SubsystemKind::Whole, f.file->base, f.file->data);
+            f.replay = ReplaySetup{std::move(ss.scenario), std::move(ss.sampleTimes), std::move(ss.imposed)};
+        }
         for (const MeasuredChannel& c : f.file->data.channels()) {
             if (c.discrete || MeasuredData::isInputChannel(c.name)) continue;
             const ChannelNoise n = channelNoise(c);
@@ -672,7 +693,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             Replayed r = replayCached(f.params, f, o.cache.get());
             f.nominal = std::move(r.record);
             f.nominalTrace = std::move(r.trace);
-            f.phases = ShiftPhases::fromTrace(f.nominalTrace);
+            f.phases = isBench(f) ? benchPhases(f) : ShiftPhases::fromTrace(f.nominalTrace);
             f.phaseOf = f.phases.indexOf(f.file->data.time());
             f.nominalEvents = eventsOfRecord(f.nominal, f.params.actuator);
             f.measuredEvents = eventsOfRecord(f.file->data, f.params.actuator);
@@ -822,6 +843,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     std::string subsystem = ownerOf(top.channel);
     Json alone = Json::array();
     for (const Prepared& f : trainP) {
+        if (isBench(f)) continue;  // a bench is one subsystem already, driven by its measured boundary
         for (SubsystemKind sk : {SubsystemKind::Clutch, SubsystemKind::Gearbox}) {
             const std::string own = subsystemName(sk);
             std::vector<std::string> chans;

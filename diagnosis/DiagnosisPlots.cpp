@@ -27,6 +27,13 @@ std::vector<std::string> writeDiagnosisPlots(const DiagnosisResult& r, const std
                 phases.push_back(ph);
                 break;
             }
+    // A bench record's phases (ShiftPhases::fromCommands) follow, in the order the files list them.
+    for (const auto& f : r.report["files"])
+        for (const auto& ph : f["phases"]) {
+            const std::string name = ph["phase"];
+            const bool used = std::any_of(table.begin(), table.end(), [&](const auto& c) { return c["phase"] == name; });
+            if (used && std::find(phases.begin(), phases.end(), name) == phases.end()) phases.push_back(name);
+        }
     std::ostringstream g;
     g << "$M << EOD\n";
     for (std::size_t s = 0; s < signals.size(); ++s)

@@ -2,6 +2,7 @@
 
 #include "model/InputError.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -118,6 +119,42 @@ ShiftPhases ShiftPhases::fromMeasured(const MeasuredData& d) {
     };
     const std::vector<double> xp = d.has("x_p") ? d.channel("x_p").values : std::vector<double>{};
     return fromStates(d.time(), names(d.channel("gear_state")), names(d.channel("clutch_state")), xp);
+}
+
+ShiftPhases ShiftPhases::fromCommands(const std::vector<double>& time,
+                                      const std::vector<std::pair<std::string, std::vector<double>>>& commands) {
+    constexpr std::size_t kHalf = 5;     // samples either side of the slope test
+    constexpr double kMoving = 5e-3;     // of a command's range
+    ShiftPhases sp;
+    const std::size_t n = time.size();
+    if (n == 0) return sp;
+    std::vector<std::string> label(n, "hold");
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t a = i >= kHalf ? i - kHalf : 0, b = std::min(n - 1, i + kHalf);
+        for (const auto& [name, u] : commands) {
+            if (u.size() != n) continue;
+            const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
+            const double d = u[b] - u[a], range = *hi - *lo;
+            if (!(range > 0) || std::abs(d) <= kMoving * range) continue;
+            label[i] = name + (d > 0 ? "_rising" : "_falling");
+            break;
+        }
+    }
+    // Runs of labels; a short run joins the one before it.
+    std::vector<std::pair<std::size_t, std::string>> runs;  // first sample, label
+    for (std::size_t i = 0; i < n; ++i)
+        if (runs.empty() || label[i] != runs.back().second) runs.emplace_back(i, label[i]);
+    std::vector<std::pair<std::size_t, std::string>> merged;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+        const std::size_t end = k + 1 < runs.size() ? runs[k + 1].first : n;
+        if (!merged.empty() && (end - runs[k].first < kHalf || runs[k].second == merged.back().second)) continue;
+        merged.push_back(runs[k]);
+    }
+    for (std::size_t k = 0; k < merged.size(); ++k) {
+        const double t0 = time[merged[k].first], t1 = k + 1 < merged.size() ? time[merged[k + 1].first] : time[n - 1];
+        if (t1 > t0) sp.phases_.push_back(ShiftPhase{merged[k].second, t0, t1});
+    }
+    return sp;
 }
 
 const ShiftPhase* ShiftPhases::find(const std::string& name) const {

@@ -44,7 +44,7 @@ struct ShiftPhase {
 
 class ShiftPhases {
 public:
-    /** The eight phase names, in order. */
+    /** The eight phase names of a shift, in order (a bench's are made by fromCommands). */
     static const std::vector<std::string>& names();
 
     /** From per-sample states: `time` [s], `gear` and `clutch` the state
@@ -55,6 +55,16 @@ public:
     static ShiftPhases fromTrace(const TraceTable& t);
     /** From measured data with gear_state and clutch_state. @throws InputError if either is missing */
     static ShiftPhases fromMeasured(const MeasuredData& d);
+    /** A bench run's phases (a bench has no automaton): from the commanded
+    inputs `commands` ({name, value at each sample of `time` [s]}), in
+    order of precedence. A sample is in `<name>_rising` or `<name>_falling`
+    when the first command that moves there changes by more than 0.5 % of
+    its range over the five samples either side, else in `hold`; runs
+    shorter than five samples join the phase before them. So a current
+    triangle's up and down ramps are separate cells: a valve's hysteresis
+    or the seal friction differs between them, a gain error does not. */
+    static ShiftPhases fromCommands(const std::vector<double>& time,
+                                    const std::vector<std::pair<std::string, std::vector<double>>>& commands);
 
     const std::vector<ShiftPhase>& phases() const { return phases_; }
     /** The phase called `name`, or nullptr if absent. */

@@ -4,6 +4,7 @@
 #include "model/ClutchActuator.h"
 #include "model/GearboxHydraulics.h"
 #include "model/InputError.h"
+#include "model/InputEffects.h"
 #include "model/Replay.h"
 #include "model/SimTKUsing.h"
 
@@ -229,9 +230,12 @@ std::vector<std::pair<double, int>> gearScheduleFrom(const MeasuredData& data, i
 
 ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
     if (sc.model == "driveline") return runScenario(p, sc, {}, times);
-    ScenarioRunResult r = sc.model == "valve_bench"     ? runValveBench(p, sc, times)
-                          : sc.model == "gear_actuator" ? runGearActuator(p, sc, times)
-                                                        : runClutchActuator(p, sc, times);
+    // The valves' dead time and hysteresis act on the currents of a bench as on the
+    // driveline's (model/InputEffects); the driveline applies them itself.
+    const Scenario acting = actingInputs(sc, p.effects);
+    ScenarioRunResult r = sc.model == "valve_bench"     ? runValveBench(p, acting, times)
+                          : sc.model == "gear_actuator" ? runGearActuator(p, acting, times)
+                                                        : runClutchActuator(p, acting, times);
     r.summary = {{"scenario", sc.name},
                  {"model", sc.model},
                  {"duration_s", times.empty() ? sc.duration : times.back()},

@@ -27,8 +27,10 @@ using namespace amt;
 using namespace amt::testing;
 
 namespace {
+/** A manoeuvre of examples/scenarios, or with a folder ("benches/valve_reversals") of examples/. */
 Scenario library(const std::string& name) {
-    return Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/" + name + ".yaml");
+    const std::string dir = name.find('/') == std::string::npos ? "/examples/scenarios/" : "/examples/";
+    return Scenario::loadFile(std::string(AMT_SOURCE_DIR) + dir + name + ".yaml");
 }
 
 struct Case {
@@ -47,6 +49,9 @@ struct Design {
     std::vector<std::string> hold{"upshift_2_3_low", "downshift_2_1_low"};
     /// What the records hold (synth --channels): vehicle, or all (with the bench's pressures).
     std::string channels = "vehicle";
+    /// Bench records of the vehicle's own hydraulic unit (examples/benches, --channels bench),
+    /// training and held out; none in design D (AMT_HARNESS_BENCH=1: design E).
+    std::vector<std::string> benchTrain{}, benchHold{};
     /// The first design (three 1→2 upshifts to train): the calibrated study's documented figures.
     static Design upshifts12() {
         return {{"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"}, {"upshift_2_3", "downshift_2_1"}, "vehicle"};
@@ -66,8 +71,11 @@ std::vector<std::string> splitList(const std::string& t) {
 
 DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions o, bool perturb = true,
                              const Design& d = {}) {
+    // The vehicle's records first (their noise seeds as in design D), then the bench's.
     std::vector<std::string> names = d.train;
     names.insert(names.end(), d.hold.begin(), d.hold.end());
+    names.insert(names.end(), d.benchTrain.begin(), d.benchTrain.end());
+    names.insert(names.end(), d.benchHold.begin(), d.benchHold.end());
     std::vector<DiagnosisFile> files(names.size(), DiagnosisFile{"", MeasuredData("", {}, {}), Scenario{}});
     parallelFor(int(names.size()), 0, [&](int k) {
         const Scenario sc = library(names[std::size_t(k)]);
@@ -75,13 +83,17 @@ DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions
         so.effects = c.effects;
         if (perturb) so.perturbSeed = seed;
         so.perturbSpread = o.toleranceSpread;  // the vehicle is what the diagnoser is told it is
-        so.channels = d.channels;
+        so.channels = sc.model == "driveline" ? d.channels : "bench";
         so.noiseSeed = 100 * seed + std::uint64_t(k) + 1;
         SynthResult r = synthesize(paramsOf(sc), sc, so);
         files[std::size_t(k)] = DiagnosisFile{names[std::size_t(k)] + ".csv", std::move(r.data), sc};
     });
-    const long nT = long(d.train.size());
-    std::vector<DiagnosisFile> train(files.begin(), files.begin() + nT), hold(files.begin() + nT, files.end());
+    std::vector<DiagnosisFile> train, hold;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        const std::size_t nV = d.train.size() + d.hold.size();
+        const bool isTrain = k < d.train.size() || (k >= nV && k < nV + d.benchTrain.size());
+        (isTrain ? train : hold).push_back(std::move(files[k]));
+    }
     o.exclude = c.exclude;
     return diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
 }
@@ -214,6 +226,10 @@ Design designFromEnv() {
     if (const char* t = std::getenv("AMT_HARNESS_TRAIN")) d.train = splitList(t);
     if (const char* h = std::getenv("AMT_HARNESS_HOLD")) d.hold = splitList(h);
     if (const char* c = std::getenv("AMT_HARNESS_CHANNELS")) d.channels = c;
+    if (const char* b = std::getenv("AMT_HARNESS_BENCH"); b && std::string(b) == "1") {
+        d.benchTrain = {"benches/valve_reversals"};
+        d.benchHold = {"benches/valve_reversals_b"};
+    }
     return d;
 }
 
@@ -294,8 +310,11 @@ std::string describe(const Design& d) {
         for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
         return s;
     };
+    std::vector<std::string> train = d.train, hold = d.hold;
+    train.insert(train.end(), d.benchTrain.begin(), d.benchTrain.end());
+    hold.insert(hold.end(), d.benchHold.begin(), d.benchHold.end());
     return fmt::format("training {}; held out {}; channels {}; vehicle seeds case + 1{}; vehicles within ±{:g} %",
-                       join(d.train), join(d.hold), d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string(),
+                       join(train), join(hold), d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string(),
                        100 * spreadFromEnv(kPerturbSpread));
 }
 }  // namespace
@@ -319,8 +338,9 @@ replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed),
 AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file, AMT_HARNESS_TOLERANCE_WINDOW the
 local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on,
 AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv),
-AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv).
-Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated)
+AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv), AMT_HARNESS_BENCH=1 adds the
+valve bench's two records (design E, designFromEnv).
+Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated, …_bench.md design E)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
@@ -330,8 +350,8 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const double spread = spreadFromEnv(kPerturbSpread);
     const std::vector<double> screenSizes = screenSizesFromEnv();
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
-                               (design.channels == "vehicle" ? "" : "_" + design.channels) + spreadSuffix(spread) +
-                               screenSuffix(screenSizes);
+                               (design.channels == "vehicle" ? "" : "_" + design.channels) + (design.benchTrain.empty() ? "" : "_bench") +
+                               spreadSuffix(spread) + screenSuffix(screenSizes);
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <set>
 
 using namespace amt;
 using namespace amt::testing;
@@ -135,6 +136,72 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_LT(det["magnitude"].get<double>(), 1.5);
     EXPECT_NEAR(det["values"]["slope"].get<double>(), 2e-3 * det["magnitude"].get<double>(), 1e-12);
     EXPECT_NE(r.markdown.find("## What the training files can see"), std::string::npos);
+}
+
+namespace {
+/** A record of the valve bench (examples/benches/NAME.yaml) on the vehicle `perturb`, with noise. */
+DiagnosisFile benchFile(const std::string& name, const std::vector<std::string>& effects, std::uint64_t perturb,
+                        std::uint64_t noise) {
+    const Scenario sc = Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/benches/" + name + ".yaml");
+    SynthOptions o;
+    o.effects = effects;
+    o.perturbSeed = perturb;
+    o.noiseSeed = noise;
+    o.channels = "bench";
+    o.origin = name + ".csv";
+    SynthResult r = synthesize(paramsOf(sc), sc, o);
+    return DiagnosisFile{name + ".csv", std::move(r.data), sc};
+}
+}  // namespace
+
+// A bench record tells a valve's current play from a delay, which a ramp alone
+// cannot (on a ramp a play acts as a delay): the valve bench's step, ramps and
+// reversals (examples/benches/valve_reversals*.yaml) on a ±5 % unit. A play of
+// 0.2 A heads the ranking, fitted within 15 %; a 16 ms dead time on the same
+// unit puts the delays ahead of the play. The gap lies in the bench's own
+// phases (the commanded ramps), on the gearbox; nothing is named wrongly.
+TEST(Diagnosis, ABenchRecordTellsAValvePlayFromADelay) {
+    DiagnosisOptions o = only({"valve_hysteresis", "valve_deadtime", "sensor_delay"});
+    o.refine = 3;
+    o.toleranceSamples = 4;
+    const Parameters p = paramsOf(library("upshift_1_2"));
+    auto run = [&](const std::string& truth) {
+        return diagnose(p, {benchFile("valve_reversals", {truth}, 13, 1)}, {benchFile("valve_reversals_b", {truth}, 13, 2)}, o);
+    };
+    auto fitted = [](const nlohmann::json& c) {
+        const auto& ps = c["params"];
+        return ps.empty() ? NAN : ps.begin().value()["value"].get<double>();
+    };
+    const DiagnosisResult play = run("valve_hysteresis:width=0.2");
+    const DiagnosisResult dead = run("valve_deadtime:delay=0.016");
+    for (const DiagnosisResult* r : {&play, &dead}) {
+        std::printf("verdict %s; top gap %s in %s (%s)\n", r->report["verdict"]["effect"].get<std::string>().c_str(),
+                    r->report["where"]["top"]["signal"].get<std::string>().c_str(),
+                    r->report["where"]["top"]["phase"].get<std::string>().c_str(),
+                    r->report["where"]["top"]["subsystem"].get<std::string>().c_str());
+        for (const auto& c : r->report["ranking"])
+            if (c.contains("holdout_gap_after"))
+                std::printf("  %-16s %.4g  held-out gap %.3g -> %.3g\n", c["effect"].get<std::string>().c_str(), fitted(c),
+                            c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>());
+    }
+    const auto& pr = play.report["ranking"];
+    ASSERT_EQ(pr[0]["effect"], "valve_hysteresis");
+    EXPECT_NEAR(fitted(pr[0]), 0.2, 0.03);
+    EXPECT_LT(pr[0]["holdout_gap_after"].get<double>(), 0.6 * pr[1]["holdout_gap_after"].get<double>());
+    const auto& dr = dead.report["ranking"];
+    ASSERT_NE(dr[0]["effect"], "valve_hysteresis");
+    EXPECT_NEAR(fitted(dr[0]), 0.016, 0.002);
+    const std::set<std::string> playOk{"none", "unexplained", "valve_hysteresis"},
+        deadOk{"none", "unexplained", "valve_deadtime", "sensor_delay"};
+    EXPECT_TRUE(playOk.count(play.report["verdict"]["effect"])) << play.report["verdict"].dump();
+    EXPECT_TRUE(deadOk.count(dead.report["verdict"]["effect"])) << dead.report["verdict"].dump();
+    for (const DiagnosisResult* r : {&play, &dead}) {
+        const auto& top = r->report["where"]["top"];
+        EXPECT_EQ(top["subsystem"], "gearbox");
+        const std::string ph = top["phase"];
+        EXPECT_TRUE(ph == "hold" || ph.rfind("i_1_", 0) == 0) << ph;
+        EXPECT_EQ(r->report["files"][0]["phases"][1]["phase"], "i_1_rising");
+    }
 }
 
 TEST(Diagnosis, DetectableSizeIsWhereTheSignatureReachesTheThreshold) {

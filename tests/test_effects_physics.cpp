@@ -7,9 +7,11 @@
 #include "model/ScenarioRun.h"
 #include "model/ShaftNetwork.h"
 #include "model/SimTKUsing.h"
+#include "model/SubsystemReplay.h"
 
 #include "PaperScenario.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -236,4 +238,42 @@ TEST(EffectsOnModel, BacklashStartsSettledInsideThePlay) {
     // settled one drifts only as much as the nominal (integration error).
     EXPECT_LT(worst, 2 * nominal + 1e-9);
     EXPECT_GT(column(r, "T_gw", 0), 0.0);
+}
+
+// A bench sees the valves' input effects as the driveline does
+// (runModelScenario): on the valve bench a dead time d moves the whole response
+// by d, and a play of width w leaves a ramp up held at u with the steady
+// pressure of u − w/2; at their off values the run is the nominal one bit for bit.
+TEST(EffectsOnModel, ValveBenchSeesTheDeadTimeAndThePlay) {
+    auto bench = [](double peak) {
+        return Scenario::loadString(fmt::format("model: valve_bench\nname: ramp\nduration: 0.5\noutput_dt: 1.0e-3\n"
+                                                "inputs:\n  i_1: [[0, 0], [0.05, 0], [0.25, {}]]\n",
+                                                peak),
+                                    "test ramp");
+    };
+    std::vector<double> times, later;
+    for (int k = 0; k <= 400; ++k) {
+        times.push_back(1e-3 * k);
+        later.push_back(1e-3 * k + 0.01);
+    }
+    const Parameters p0 = withEffects({});
+    auto p1 = [&](const Parameters& p, double peak, const std::vector<double>& t) {
+        return runModelScenario(p, bench(peak), t).trace.getColumn("p_1");
+    };
+    const std::vector<double> nominal = p1(p0, 1.2, times);
+    EXPECT_EQ(p1(withEffects({"valve_deadtime:delay=0", "valve_hysteresis:width=0"}), 1.2, times), nominal);
+
+    const std::vector<double> dead = p1(withEffects({"valve_deadtime:delay=0.01"}), 1.2, later);
+    const double pMax = *std::max_element(nominal.begin(), nominal.end());
+    double worst = 0;
+    for (std::size_t i = 0; i < nominal.size(); ++i) worst = std::max(worst, std::abs(dead[i] - nominal[i]));
+    std::printf("valve bench, dead time 10 ms: worst |p_1(t + d) - p_1 nominal(t)| = %.3g Pa of %.3g Pa\n", worst, pMax);
+    EXPECT_LT(worst, 3e-4 * pMax);
+
+    const double played = p1(withEffects({"valve_hysteresis:width=0.1"}), 1.2, times).back();
+    const double lower = p1(p0, 1.15, times).back();
+    std::printf("valve bench, play 0.1 A held at 1.2 A: p_1 = %.6g Pa, nominal at 1.15 A %.6g Pa, at 1.2 A %.6g Pa\n",
+                played, lower, nominal.back());
+    EXPECT_NEAR(played, lower, 1e-4 * pMax);
+    EXPECT_GT(nominal.back() - played, 0.02 * pMax);  // the play is not lost in the tolerance of the check
 }

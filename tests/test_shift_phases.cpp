@@ -108,3 +108,36 @@ TEST(ShiftPhases, PaperUpshiftMatchesItsEvents) {
             EXPECT_EQ(gear.levels[std::size_t(gear.values[i - 1])], "Neutral");
         }
 }
+
+// A bench has no automaton: its phases follow the commanded inputs. A current
+// triangle on i_1 then on i_2, sampled every 5 ms: hold, each ramp its own
+// phase, hold again; a glitch in one sample makes a run shorter than five
+// samples, which joins the phase before it.
+TEST(ShiftPhases, BenchPhasesFollowTheCommandedRamps) {
+    std::vector<double> t, i1, i2;
+    for (int k = 0; k <= 400; ++k) {
+        const double tk = 0.005 * k;
+        t.push_back(tk);
+        auto tri = [](double x, double a, double peak, double b) {
+            return x <= a || x >= b ? 0.0 : x < peak ? (x - a) / (peak - a) : (b - x) / (b - peak);
+        };
+        i1.push_back(1.5 * tri(tk, 0.1, 0.5, 0.8));
+        i2.push_back(1.5 * tri(tk, 1.0, 1.4, 1.7));
+    }
+    i2[300] = 1e-3;  // one glitched sample inside i_2's falling ramp changes nothing
+    const ShiftPhases s = ShiftPhases::fromCommands(t, {{"i_1", i1}, {"i_2", i2}});
+    EXPECT_EQ(names(s), (std::vector<std::string>{"hold", "i_1_rising", "i_1_falling", "hold", "i_2_rising",
+                                                  "i_2_falling", "hold"}));
+    // Contiguous, covering the record, each ramp's boundary within the ±5 samples of the slope test.
+    ASSERT_EQ(s.phases().size(), 7u);
+    for (std::size_t k = 1; k < s.phases().size(); ++k) EXPECT_DOUBLE_EQ(s.phases()[k].t0, s.phases()[k - 1].t1);
+    EXPECT_DOUBLE_EQ(s.phases().front().t0, 0.0);
+    EXPECT_DOUBLE_EQ(s.phases().back().t1, 2.0);
+    EXPECT_NEAR(s.find("i_1_rising")->t0, 0.1, 0.026);
+    EXPECT_NEAR(s.find("i_1_falling")->t0, 0.5, 0.026);
+    EXPECT_NEAR(s.find("i_2_falling")->t1, 1.7, 0.026);
+    // A constant command is one hold; no command at all too.
+    EXPECT_EQ(names(ShiftPhases::fromCommands(t, {{"i_1", std::vector<double>(t.size(), 0.8)}})),
+              std::vector<std::string>{"hold"});
+    EXPECT_EQ(names(ShiftPhases::fromCommands(t, {})), std::vector<std::string>{"hold"});
+}
