@@ -128,15 +128,19 @@ ShiftPhases ShiftPhases::fromCommands(const std::vector<double>& time,
     ShiftPhases sp;
     const std::size_t n = time.size();
     if (n == 0) return sp;
+    std::vector<double> range;  // of each command over the record (0: unusable, never moves)
+    for (const auto& c : commands) {
+        const auto [lo, hi] = std::minmax_element(c.second.begin(), c.second.end());
+        range.push_back(c.second.size() == n ? *hi - *lo : 0.0);
+    }
     std::vector<std::string> label(n, "hold");
     for (std::size_t i = 0; i < n; ++i) {
         const std::size_t a = i >= kHalf ? i - kHalf : 0, b = std::min(n - 1, i + kHalf);
-        for (const auto& [name, u] : commands) {
-            if (u.size() != n) continue;
-            const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
-            const double d = u[b] - u[a], range = *hi - *lo;
-            if (!(range > 0) || std::abs(d) <= kMoving * range) continue;
-            label[i] = name + (d > 0 ? "_rising" : "_falling");
+        for (std::size_t c = 0; c < commands.size(); ++c) {
+            const std::vector<double>& u = commands[c].second;
+            const double d = range[c] > 0 ? u[b] - u[a] : 0.0;
+            if (!(std::abs(d) > kMoving * range[c])) continue;
+            label[i] = commands[c].first + (d > 0 ? "_rising" : "_falling");
             break;
         }
     }
