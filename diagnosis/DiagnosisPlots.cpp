@@ -41,8 +41,9 @@ std::vector<std::string> writeDiagnosisPlots(const DiagnosisResult& r, const std
             double v = NAN;
             for (const auto& c : table)
                 if (c["signal"] == signals[s] && c["phase"] == phases[p]) v = c["gap"].get<double>();
-            g << fmt::format("{} {} {:.6g} {}\n", p, s, std::isnan(v) ? 0.0 : std::log10(std::max(v, 1e-3)),
-                             std::isnan(v) ? "" : fmt::format("{:.3g}", v));
+            // A cell the records do not have (a vehicle signal in a bench phase): blank, marked "-".
+            g << fmt::format("{} {} {} {}\n", p, s, std::isnan(v) ? "NaN" : fmt::format("{:.6g}", std::log10(std::max(v, 1e-3))),
+                             std::isnan(v) ? "-" : fmt::format("{:.3g}", v));
         }
     g << "EOD\n";
     g << "set title 'normalised gap (measured - model) / sqrt(sigma_sensor^2 + sigma_tolerance^2), training files' "
