@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 namespace amt {
@@ -21,19 +22,15 @@ std::vector<std::string> writeDiagnosisPlots(const DiagnosisResult& r, const std
     for (const auto& c : table)
         if (std::find(signals.begin(), signals.end(), c["signal"].get<std::string>()) == signals.end())
             signals.push_back(c["signal"]);
-    for (const std::string& ph : ShiftPhases::names())
-        for (const auto& c : table)
-            if (c["phase"] == ph) {
-                phases.push_back(ph);
-                break;
-            }
-    // A bench record's phases (ShiftPhases::fromCommands) follow, in the order the files list them.
+    // The phases the table has: the shift's in their order, then a bench record's
+    // (ShiftPhases::fromCommands) in the order the files list them.
+    std::set<std::string> used;
+    for (const auto& c : table) used.insert(c["phase"].get<std::string>());
+    std::vector<std::string> order = ShiftPhases::names();
     for (const auto& f : r.report["files"])
-        for (const auto& ph : f["phases"]) {
-            const std::string name = ph["phase"];
-            const bool used = std::any_of(table.begin(), table.end(), [&](const auto& c) { return c["phase"] == name; });
-            if (used && std::find(phases.begin(), phases.end(), name) == phases.end()) phases.push_back(name);
-        }
+        for (const auto& ph : f["phases"]) order.push_back(ph["phase"]);
+    for (const std::string& ph : order)
+        if (used.count(ph) && std::find(phases.begin(), phases.end(), ph) == phases.end()) phases.push_back(ph);
     std::ostringstream g;
     g << "$M << EOD\n";
     for (std::size_t s = 0; s < signals.size(); ++s)

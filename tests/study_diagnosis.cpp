@@ -52,6 +52,14 @@ struct Design {
     /// Bench records of the vehicle's own hydraulic unit (examples/benches, --channels bench),
     /// training and held out; none in design D (AMT_HARNESS_BENCH=1: design E).
     std::vector<std::string> benchTrain{}, benchHold{};
+    /// Every record {manoeuvre, trains}: the vehicle's first (their noise seeds as in
+    /// design D, which has no bench), then the bench's.
+    std::vector<std::pair<std::string, bool>> records() const {
+        std::vector<std::pair<std::string, bool>> r;
+        for (const auto* list : {&train, &hold, &benchTrain, &benchHold})
+            for (const std::string& n : *list) r.emplace_back(n, list == &train || list == &benchTrain);
+        return r;
+    }
     /// The first design (three 1→2 upshifts to train): the calibrated study's documented figures.
     static Design upshifts12() {
         return {{"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high"}, {"upshift_2_3", "downshift_2_1"}, "vehicle"};
@@ -71,14 +79,11 @@ std::vector<std::string> splitList(const std::string& t) {
 
 DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions o, bool perturb = true,
                              const Design& d = {}) {
-    // The vehicle's records first (their noise seeds as in design D), then the bench's.
-    std::vector<std::string> names = d.train;
-    names.insert(names.end(), d.hold.begin(), d.hold.end());
-    names.insert(names.end(), d.benchTrain.begin(), d.benchTrain.end());
-    names.insert(names.end(), d.benchHold.begin(), d.benchHold.end());
-    std::vector<DiagnosisFile> files(names.size(), DiagnosisFile{"", MeasuredData("", {}, {}), Scenario{}});
-    parallelFor(int(names.size()), 0, [&](int k) {
-        const Scenario sc = library(names[std::size_t(k)]);
+    const std::vector<std::pair<std::string, bool>> records = d.records();
+    std::vector<DiagnosisFile> files(records.size(), DiagnosisFile{"", MeasuredData("", {}, {}), Scenario{}});
+    parallelFor(int(records.size()), 0, [&](int k) {
+        const std::string& name = records[std::size_t(k)].first;
+        const Scenario sc = library(name);
         SynthOptions so;
         so.effects = c.effects;
         if (perturb) so.perturbSeed = seed;
@@ -86,14 +91,10 @@ DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions
         so.channels = sc.model == "driveline" ? d.channels : "bench";
         so.noiseSeed = 100 * seed + std::uint64_t(k) + 1;
         SynthResult r = synthesize(paramsOf(sc), sc, so);
-        files[std::size_t(k)] = DiagnosisFile{names[std::size_t(k)] + ".csv", std::move(r.data), sc};
+        files[std::size_t(k)] = DiagnosisFile{name + ".csv", std::move(r.data), sc};
     });
     std::vector<DiagnosisFile> train, hold;
-    for (std::size_t k = 0; k < files.size(); ++k) {
-        const std::size_t nV = d.train.size() + d.hold.size();
-        const bool isTrain = k < d.train.size() || (k >= nV && k < nV + d.benchTrain.size());
-        (isTrain ? train : hold).push_back(std::move(files[k]));
-    }
+    for (std::size_t k = 0; k < files.size(); ++k) (records[k].second ? train : hold).push_back(std::move(files[k]));
     o.exclude = c.exclude;
     return diagnose(paramsOf(library("upshift_1_2")), train, hold, o);
 }
@@ -305,16 +306,14 @@ bool calibrateFromEnv() {
 }
 
 std::string describe(const Design& d) {
-    auto join = [](const std::vector<std::string>& v) {
+    auto join = [&](bool trains) {
         std::string s;
-        for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
+        for (const auto& [n, t] : d.records())
+            if (t == trains) s += (s.empty() ? "" : ", ") + n;
         return s;
     };
-    std::vector<std::string> train = d.train, hold = d.hold;
-    train.insert(train.end(), d.benchTrain.begin(), d.benchTrain.end());
-    hold.insert(hold.end(), d.benchHold.begin(), d.benchHold.end());
     return fmt::format("training {}; held out {}; channels {}; vehicle seeds case + 1{}; vehicles within ±{:g} %",
-                       join(train), join(hold), d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string(),
+                       join(true), join(false), d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string(),
                        100 * spreadFromEnv(kPerturbSpread));
 }
 }  // namespace
