@@ -20,6 +20,7 @@
 #include "IdentifyCommand.h"
 #include "model/MeasuredData.h"
 #include "model/Replay.h"
+#include "model/SubsystemReplay.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -77,9 +78,16 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
                                    ? amt::Scenario::loadString(amt::defaultScenarioText(),
                                                                "<default upshift_1_2>")
                                    : amt::Scenario::loadFile(scenarioFile);
-    // --inputs: the data file's input channels replace the scenario's (model/Replay.h).
+    // --inputs: the data file's input channels replace the scenario's (model/Replay.h; a
+    // bench's through model/SubsystemReplay.h).
+    const bool bench = base.model != "driveline";
+    auto replayOf = [&](const amt::MeasuredData& d) {
+        if (!bench) return amt::makeReplay(base, d);
+        amt::SubsystemSetup ss = amt::makeSubsystemReplay(amt::SubsystemKind::Whole, base, d);
+        return amt::ReplaySetup{std::move(ss.scenario), std::move(ss.sampleTimes), std::move(ss.imposed)};
+    };
     const amt::ReplaySetup replay =
-        inputsFile.empty() ? amt::ReplaySetup{base, {}, {}} : amt::makeReplay(base, amt::MeasuredData::readFile(inputsFile));
+        inputsFile.empty() ? amt::ReplaySetup{base, {}, {}} : replayOf(amt::MeasuredData::readFile(inputsFile));
     const amt::Scenario& sc = replay.scenario;
     CommonOptions o = common;
     if (!integrator.empty()) o.sets.push_back("solver.integrator=" + integrator);
@@ -107,7 +115,9 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
                      sc.name.c_str(), t, tEnd, 10 * decile);
         if (tty && decile >= 10) std::fprintf(stderr, "\n");
     };
-    amt::ScenarioRunResult r = amt::runScenario(p, sc, progress, replay.sampleTimes);
+    // A bench scenario runs on its own plant (it has no energy account of the driveline's form).
+    amt::ScenarioRunResult r = bench ? amt::runModelScenario(p, sc, replay.sampleTimes)
+                                     : amt::runScenario(p, sc, progress, replay.sampleTimes);
     if (!inputsFile.empty()) r.summary["replay"] = {{"inputs_file", inputsFile}, {"imposed", replay.imposed}};
     // The scenario's acceptance checks (model/ScenarioChecks), before anything is written.
     const std::vector<amt::CheckResult> checks = amt::evaluateChecks(sc, p, r);
@@ -116,11 +126,14 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     const std::string figNote = plot ? writeFig8(outDir, p, sc) : std::string();
     if (!quiet)
         std::cout << fmt::format(
-            "{}: {} samples, {} events, {} steps, {:.3f} s wall ({:.1f}x real time), "
-            "energy residual {:.2e} (relative)\nwrote {}/trace.csv, events.csv, summary.json{}\n",
-            sc.name, r.trace.getNumRows(), r.events.getEvents().size(), r.stats.steps,
-            r.stats.wallSeconds, r.stats.realTimeFactor(),
-            r.summary["energy"]["relative_residual"].get<double>(), outDir, figNote);
+            "{}: {} samples, {} events, {} steps, {:.3f} s wall ({:.1f}x real time){}\nwrote {}/trace.csv, "
+            "events.csv, summary.json{}\n",
+            sc.name, r.trace.getNumRows(), r.events.getEvents().size(), r.stats.steps, r.stats.wallSeconds,
+            r.stats.realTimeFactor(),
+            bench ? ", model " + sc.model
+                  : fmt::format(", energy residual {:.2e} (relative)",
+                                r.summary["energy"]["relative_residual"].get<double>()),
+            outDir, figNote);
     const int passed = amt::countPassed(checks);
     if (!quiet && !checks.empty()) {
         std::cout << fmt::format("checks: {}/{} passed\n", passed, checks.size());

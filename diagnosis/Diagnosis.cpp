@@ -66,15 +66,20 @@ struct Prepared {
 
 bool isBench(const Prepared& f) { return f.replay.scenario.model != "driveline"; }
 
-/** A bench has no automaton: its phases follow the commanded inputs (ShiftPhases::fromCommands). */
+/** A bench has no automaton: its phases follow the commanded inputs (ShiftPhases::fromCommands):
+the scenario's own table of each, the manoeuvre as commanded, else the record's channel that
+drives the replay. A measured pressure carries the sensor's noise (5 kPa), which over five
+samples beats the 0.5 % slope threshold and would cut a hold into rising and falling runs. */
 ShiftPhases benchPhases(const Prepared& f) {
     const std::vector<double>& t = f.replay.sampleTimes;
     std::vector<std::pair<std::string, std::vector<double>>> commands;
-    for (const char* name : {"i_1", "i_2", "p_cp"}) {
-        const auto it = f.replay.scenario.inputs.find(name);
-        if (it == f.replay.scenario.inputs.end()) continue;
+    for (const char* name : {"i_1", "i_2", "p_cp", "p_1", "p_2"}) {
+        const Table1D* command = nullptr;
+        for (const Scenario* sc : {&f.file->base, &f.replay.scenario})
+            if (!command && sc->hasInput(name)) command = &sc->inputs.at(name);
+        if (!command) continue;
         std::vector<double> u;
-        for (double ti : t) u.push_back(it->second(ti));
+        for (double ti : t) u.push_back((*command)(ti));
         commands.emplace_back(name, std::move(u));
     }
     return ShiftPhases::fromCommands(t, commands);
@@ -676,7 +681,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             f.replay = ReplaySetup{std::move(ss.scenario), std::move(ss.sampleTimes), std::move(ss.imposed)};
         }
         for (const MeasuredChannel& c : f.file->data.channels()) {
-            if (c.discrete || MeasuredData::isInputChannel(c.name)) continue;
+            // A channel the replay is driven by is no output (a bench's supply pressures).
+            const auto& imposed = f.replay.imposed;
+            if (c.discrete || MeasuredData::isInputChannel(c.name) ||
+                std::find(imposed.begin(), imposed.end(), c.name) != imposed.end())
+                continue;
             const ChannelNoise n = channelNoise(c);
             if (!(n.sigma > 0)) continue;  // no scale to judge a gap by
             f.outputs.push_back(c.name);
@@ -695,8 +704,10 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             f.nominalTrace = std::move(r.trace);
             f.phases = isBench(f) ? benchPhases(f) : ShiftPhases::fromTrace(f.nominalTrace);
             f.phaseOf = f.phases.indexOf(f.file->data.time());
-            f.nominalEvents = eventsOfRecord(f.nominal, f.params.actuator);
-            f.measuredEvents = eventsOfRecord(f.file->data, f.params.actuator);
+            if (!isBench(f)) {  // a bench runs no shift: x_p passing a synchro position is no synchro event
+                f.nominalEvents = eventsOfRecord(f.nominal, f.params.actuator);
+                f.measuredEvents = eventsOfRecord(f.file->data, f.params.actuator);
+            }
         } catch (const std::exception& e) {
             errors[std::size_t(k)] = e.what();
         }

@@ -157,7 +157,7 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
 Table1D parseInput(const std::string& name, const Entry& e, const std::string& file) {
     const std::string key = "inputs." + name;
     const bool nonNegative = (name == "T_cM" || name == "n_c");  // a capacity / normal force
-    const bool pressure = (name == "p_cp");                       // gauge pressure, above vacuum
+    const bool pressure = (name == "p_cp" || name == "p_1" || name == "p_2");  // gauge pressure, above vacuum
     const int line = valueLine(e);
     if (e.value.IsDefined() && e.value.IsScalar()) {
         const double v = detail::toNumber(e.value, file, line, key);
@@ -421,7 +421,8 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     s.duration = positive(m.at("duration"), file, "duration", "s");
     if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
 
-    // A bench (model: valve_bench | gear_actuator | clutch_actuator) has no shafts: initial is optional.
+    // A bench (model: valve_bench | gear_actuator | gear_actuator_mechanics | clutch_actuator) has no
+    // shafts: initial is optional.
     if (!m.count("initial") && s.model == "driveline")
         throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
     if (m.count("initial")) parseInitial(m.at("initial"), file, s);
@@ -437,7 +438,18 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
                 throw InputError(file, std::max(im.at("T_cM").line, im.at("n_c").line),
                                  im.at("T_cM").line > im.at("n_c").line ? "inputs.T_cM" : "inputs.n_c",
                                  "give the clutch as either T_cM (capacity) or n_c (normal force), not both");
-            for (const auto& [name, entry] : im) s.inputs[name] = parseInput(name, entry, file);
+            for (const auto& [name, entry] : im) {
+                // The supply pressures drive only the actuator-mechanics bench; elsewhere the
+                // chamber pressures are the model's own.
+                const bool supply = name == "p_1" || name == "p_2";
+                if (supply != (s.model == "gear_actuator_mechanics"))
+                    throw InputError(file, entry.line, "inputs." + name,
+                                     supply ? "a supply pressure drives model: gear_actuator_mechanics only, not " +
+                                                  s.model
+                                            : "model: gear_actuator_mechanics is driven by the supply pressures "
+                                              "p_1 and p_2 only");
+                s.inputs[name] = parseInput(name, entry, file);
+            }
         }
     }
 
@@ -493,12 +505,13 @@ const char* ScenarioCheck::kindName(Kind k) {
 }
 
 const std::vector<std::string>& Scenario::knownModels() {
-    static const std::vector<std::string> n{"driveline", "valve_bench", "gear_actuator", "clutch_actuator"};
+    static const std::vector<std::string> n{"driveline", "valve_bench", "gear_actuator", "gear_actuator_mechanics",
+                                            "clutch_actuator"};
     return n;
 }
 
 const std::vector<std::string>& Scenario::knownInputs() {
-    static const std::vector<std::string> n{"T_e", "T_w", "T_cM", "n_c", "p_cp", "i_1", "i_2", "rank"};
+    static const std::vector<std::string> n{"T_e", "T_w", "T_cM", "n_c", "p_cp", "i_1", "i_2", "rank", "p_1", "p_2"};
     return n;
 }
 

@@ -100,7 +100,11 @@ struct Scenario {
         valve_bench (valve k → line k → blocked outer chamber k, inputs i_1
         and/or i_2), gear_actuator (both circuits and the free piston and
         tappets, no automaton; inputs i_1, i_2; start from initial.gear's
-        stop) or clutch_actuator (the clutch actuator alone, input p_cp).
+        stop), gear_actuator_mechanics (the piston, tappets and four chambers
+        with each outer chamber fed by a pressure-controlled supply; inputs
+        p_1, p_2 in Pa, the only model that takes them; start from
+        initial.gear's stop) or clutch_actuator (the clutch actuator alone,
+        input p_cp).
         A bench needs no `initial:` block. */
     std::string model = "driveline";
     std::string name;                  ///< scenario name (defaults to the file's stem)
@@ -114,7 +118,8 @@ struct Scenario {
     /// Initial vehicle speed referred to the secondary shaft [rad/s]; unset: ωe/r (see the file comment).
     std::optional<double> omegaW0;
     /** Input time tables by name (see knownInputs()); units: T_e, T_w, T_cM in
-        N·m, n_c in N, p_cp in Pa, i_1, i_2 in A, rank dimensionless; time in s.
+        N·m, n_c in N, p_cp, p_1, p_2 in Pa, i_1, i_2 in A, rank dimensionless;
+        time in s.
         Held constant after the last row. */
     std::map<std::string, Table1D> inputs;
     /// Commanded gear changes (time [s], gear 0..6), times strictly increasing, <= duration.
@@ -131,9 +136,9 @@ struct Scenario {
     /// As loadFile, from memory; `origin` names the text in error messages.
     static Scenario loadString(const std::string& text, const std::string& origin);
 
-    /// Values of `model:`: driveline valve_bench gear_actuator clutch_actuator.
+    /// Values of `model:`: driveline valve_bench gear_actuator gear_actuator_mechanics clutch_actuator.
     static const std::vector<std::string>& knownModels();
-    /// Input names a scenario may give: T_e T_w T_cM n_c p_cp i_1 i_2 rank.
+    /// Input names a scenario may give: T_e T_w T_cM n_c p_cp i_1 i_2 rank p_1 p_2.
     static const std::vector<std::string>& knownInputs();
 
     bool hasInput(const std::string& inputName) const { return inputs.count(inputName) != 0; }

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -41,6 +42,7 @@ namespace {
 /** The input tables a bench model reads. */
 std::vector<std::string> benchInputs(const std::string& model) {
     if (model == "valve_bench" || model == "gear_actuator") return {"i_1", "i_2"};
+    if (model == "gear_actuator_mechanics") return {"p_1", "p_2"};
     if (model == "clutch_actuator") return {"p_cp"};
     return {};
 }
@@ -54,10 +56,13 @@ std::vector<double> inputBreakpoints(const Scenario& sc) {
     return bp;
 }
 
-/** Integrates `system` from `s` and samples into `trace` (given times, or every output interval). */
+/** Integrates `system` from `s` and samples into `trace` (given times, or every output
+interval). `mode` describes the contact modes in a failure message (none: "?"). */
 RunStats integrate(const MultibodySystem& system, State& s, const Parameters& p, const Scenario& sc,
-                   const std::vector<double>& times, const std::function<void(const State&)>& sample) {
+                   const std::vector<double>& times, const std::function<void(const State&)>& sample,
+                   Simulation::ModeDescriber mode = {}) {
     Simulation sim(system, solverOptionsFrom(p, sc));
+    if (mode) sim.setModeDescriber(std::move(mode));
     return times.empty() ? sim.run(s, sc.duration, sample) : sim.runAt(s, times, sample);
 }
 
@@ -131,6 +136,24 @@ ScenarioRunResult runValveBench(const Parameters& p, const Scenario& sc, const s
     return r;
 }
 
+/** The actuator's body and chamber signals (MODEL.md §9 names), appended to `sig`. */
+void addActuatorSignals(std::vector<Signal>& sig, const GearActuator* act) {
+    for (ActuatorChambers::Chamber c :
+         {ActuatorChambers::P1, ActuatorChambers::P2, ActuatorChambers::P1i, ActuatorChambers::P2i})
+        sig.push_back({ActuatorChambers::name(c), "Pa", [act, c](const State& st) { return act->getPressure(st, c); }});
+    sig.push_back({"x_p", "m", [act](const State& st) { return act->getPistonPosition(st); }});
+    sig.push_back({"x_1", "m", [act](const State& st) { return act->getTappet1Position(st); }});
+    sig.push_back({"x_2", "m", [act](const State& st) { return act->getTappet2Position(st); }});
+    sig.push_back({"v_p", "m/s", [act](const State& st) { return act->getPistonSpeed(st); }});
+}
+
+/** The stop of initial.gear as (xp, x1, x2) [m]: odd gears left, even right, 0 centred (as the driveline). */
+std::array<double, 3> gearStop(const ActuatorParams& a, int gear) {
+    if (gear == 0) return {{0.0, 0.0, 0.0}};
+    if (gear % 2) return {{a.x1_min, a.x1_min, 0.0}};
+    return {{a.x2_max, 0.0, a.x2_max}};
+}
+
 /** gear_actuator: both circuits and the free piston and tappets. */
 ScenarioRunResult runGearActuator(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
     requireInput(sc, "i_1", "the gear actuator needs both valve currents i_1 and i_2");
@@ -142,25 +165,59 @@ ScenarioRunResult runGearActuator(const Parameters& p, const Scenario& sc, const
     plant.addBreakpoints(inputBreakpoints(sc));
     State s = plant.finalize();
     s.setTime(0);
-    // Start at initial.gear's stop, as the driveline does (odd left, even right, 0 centred).
-    const ActuatorParams& a = p.actuator;
-    const int g = sc.gear0;
-    if (g == 0) h.initializeAtCurrents(s, 0.0, 0.0, 0.0);
-    else if (g % 2) h.initializeAtCurrents(s, a.x1_min, a.x1_min, 0.0);
-    else h.initializeAtCurrents(s, a.x2_max, 0.0, a.x2_max);
+    const std::array<double, 3> x = gearStop(p.actuator, sc.gear0);
+    h.initializeAtCurrents(s, x[0], x[1], x[2]);
     std::vector<Signal> sig;
     for (int k : {1, 2}) addCircuitSignals(sig, k, &h.valve(k), &h.pipeline(k));
     const GearActuator* act = &h.actuator();
-    for (ActuatorChambers::Chamber c :
-         {ActuatorChambers::P1, ActuatorChambers::P2, ActuatorChambers::P1i, ActuatorChambers::P2i})
-        sig.push_back({ActuatorChambers::name(c), "Pa", [act, c](const State& st) { return act->getPressure(st, c); }});
-    sig.push_back({"x_p", "m", [act](const State& st) { return act->getPistonPosition(st); }});
-    sig.push_back({"x_1", "m", [act](const State& st) { return act->getTappet1Position(st); }});
-    sig.push_back({"x_2", "m", [act](const State& st) { return act->getTappet2Position(st); }});
-    sig.push_back({"v_p", "m/s", [act](const State& st) { return act->getPistonSpeed(st); }});
+    addActuatorSignals(sig, act);
     ScenarioRunResult r;
     r.trace = Recorder(sig);
-    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); });
+    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
+                        [act](const State& st) { return act->describeContacts(st); });
+    r.events = plant.getEventLog();
+    return r;
+}
+
+/** gear_actuator_mechanics: the piston, tappets and chambers, each outer chamber k held
+at its set point p_k(t) by a pressure-controlled supply (no valves, no lines; the hoses'
+C/2 stays lumped in V′_k). The supply delivers the flow the chamber's volume change and
+orifice take plus the compliance flow that brings p_k to the set point as a first-order
+lag, ṗ_k = (p_set − p_k)/kMechanicsSupplyLag (paper eq. 10 solved for the inflow), so the
+chamber pressure does not sag with the piston's speed. Seal friction and entrained air
+act as on the vehicle. */
+ScenarioRunResult runGearActuatorMechanics(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
+    requireInput(sc, "p_1", "the actuator mechanics are driven by both supply pressures p_1 and p_2");
+    requireInput(sc, "p_2", "the actuator mechanics are driven by both supply pressures p_1 and p_2");
+    const std::array<Table1D, 2> supply{{sc.inputs.at("p_1"), sc.inputs.at("p_2")}};
+    const GearboxHydraulicsSpec spec = GearboxHydraulicsSpec::from(p);
+    Plant plant(1.0);
+    GearActuator act(plant, p.actuator, ActuatorChambersParams::from(p), makeChamberOil(OilModel(p.oil, spec.oil)),
+                     spec.actuator);
+    const ActuatorChambers* ch = &act.getChambers();
+    for (int k : {1, 2}) {
+        const auto c = k == 1 ? ActuatorChambers::P1 : ActuatorChambers::P2;
+        const Table1D set = supply[std::size_t(k - 1)];
+        act.setInflow(k, [ch, c, k, set](const State& st) {
+            const double pk = ch->getPressure(st, c);
+            const double compliance = ch->getEffectiveVolume(st, c) * ch->getOil().invBulkModulus(pk);  // V′/β [m³/Pa]
+            return ch->getOrificeFlow(st, k) + ch->getVolumeRate(st, c) +
+                   compliance * (set(st.getTime()) - pk) / kMechanicsSupplyLag;
+        });
+    }
+    plant.addBreakpoints(inputBreakpoints(sc));
+    State s = plant.finalize();
+    s.setTime(0);
+    plant.updAux().applyZWeights(s);
+    const std::array<double, 3> x = gearStop(p.actuator, sc.gear0);
+    const double p1 = supply[0](0.0), p2 = supply[1](0.0);
+    act.initialize(s, x[0], x[1], x[2], {{p1, p2, p1, p2}});
+    std::vector<Signal> sig;
+    addActuatorSignals(sig, &act);
+    ScenarioRunResult r;
+    r.trace = Recorder(sig);
+    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
+                        [&act](const State& st) { return act.describeContacts(st); });
     r.events = plant.getEventLog();
     return r;
 }
@@ -233,9 +290,10 @@ ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc, cons
     // The valves' dead time and hysteresis act on the currents of a bench as on the
     // driveline's (model/InputEffects); the driveline applies them itself.
     const Scenario acting = actingInputs(sc, p.effects);
-    ScenarioRunResult r = sc.model == "valve_bench"     ? runValveBench(p, acting, times)
-                          : sc.model == "gear_actuator" ? runGearActuator(p, acting, times)
-                                                        : runClutchActuator(p, acting, times);
+    ScenarioRunResult r = sc.model == "valve_bench"               ? runValveBench(p, acting, times)
+                          : sc.model == "gear_actuator"           ? runGearActuator(p, acting, times)
+                          : sc.model == "gear_actuator_mechanics" ? runGearActuatorMechanics(p, acting, times)
+                                                                  : runClutchActuator(p, acting, times);
     r.summary = {{"scenario", sc.name},
                  {"model", sc.model},
                  {"duration_s", times.empty() ? sc.duration : times.back()},

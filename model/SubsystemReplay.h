@@ -10,6 +10,7 @@ A run is a Scenario whose `model:` names the plant (model/Scenario.h):
 |---|---|---|---|
 | gearbox, bench data | valve_bench: valve k → line k → blocked outer chamber k (hydraulics/ValveBench.h), one bench per circuit with a current | i_1, i_2 | x_vk p_ck p_uk q_k p_k |
 | gearbox, otherwise | gear_actuator: both circuits, chambers, piston and tappets free (model/GearboxHydraulics.h), no automaton, no fork force | i_1, i_2 | the above, p_ki, x_p x_1 x_2 v_p |
+| gearbox mechanics, bench data | gear_actuator_mechanics: piston, tappets and four chambers, each outer chamber held at its set point by a pressure-controlled supply (first-order lag kMechanicsSupplyLag; no valves, no lines), no automaton, no fork force | p_1, p_2 | p_k p_ki, x_p x_1 x_2 v_p |
 | clutch | clutch_actuator: the clutch actuator alone (model/ClutchActuator.h) | p_cp | x_c1 x_c2 n_c T_cM |
 | drivetrain | driveline without the gearbox hydraulics (model/Driveline.h); the clutch from the data's p_cp through the clutch actuator, else the scenario's T_cM / n_c; gears from the scenario's gear_schedule, else from the data's gear_state | T_e, T_w, p_cp, gear_state | omega_* T_* (and x_c1 x_c2 n_c with p_cp) |
 | whole | the scenario's own model | its input channels (model/Replay.h) | every signal |
@@ -22,7 +23,8 @@ actuator. The drivetrain alone engages a gear as an inelastic dog-clutch
 impulse at the gear_state change (no synchroniser torque). A bench starts at
 rest at the tank pressure (valve_bench), at initial.gear's stop at the
 steady pressures of the currents at t = 0 (gear_actuator: odd gears left,
-even right, 0 centred), or settled statically at p_cp(0) (clutch_actuator).
+even right, 0 centred; gear_actuator_mechanics likewise, at the supply
+pressures at t = 0), or settled statically at p_cp(0) (clutch_actuator).
 
 Rules (InputError naming the data file or the scenario, one line): the data
 must hold the boundary channels the subsystem needs (the scenario may give
@@ -38,6 +40,14 @@ them instead, as in Replay); first sample at t = 0; at least two samples. */
 #include <vector>
 
 namespace amt {
+
+/** Time constant of the mechanics bench's pressure-controlled supplies [s]:
+each outer chamber follows its set point as a first-order lag, whatever its
+volume change (the supply feeds that flow forward). 0.5 ms: 0.6 kPa behind
+a 1.25 MPa/s ramp (0.35 N on the 554 mm² side), and a replay driven by a
+measured pressure sampled every 5 ms integrates a smooth chamber pressure
+instead of following every sample's kink. */
+constexpr double kMechanicsSupplyLag = 5e-4;
 
 enum class SubsystemKind { Whole, Gearbox, Clutch, Drivetrain };
 

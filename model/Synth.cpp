@@ -74,7 +74,7 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
 
     const std::vector<double> grid = sampleGrid(sc.duration, o.sampleTime);
     const double delay = p.effects.sensor_delay;
-    // A bench scenario (model: valve_bench | gear_actuator | clutch_actuator) runs on its own plant.
+    // A bench scenario (any model but driveline, model/SubsystemReplay.h) runs on its own plant.
     const ScenarioRunResult run = runModelScenario(p, sc, truthSampleTimes(grid, delay));
 
     std::vector<std::string> channels;

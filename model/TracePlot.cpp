@@ -147,6 +147,7 @@ std::string overlayPlotCommands(const std::vector<double>& t, const std::vector<
                                 const std::string& channel, const std::string& title) {
     static const char* colours[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
     std::ostringstream g;
+    g << "set termoption noenhanced\n";  // an effect's name in the key ("seal_friction") is no subscript
     g << "$D << EOD\n";
     for (std::size_t k = 0; k < t.size(); ++k) {
         g << fmt::format("{:.10g} {:.10g}", t[k], measured[k]);

@@ -49,15 +49,17 @@ struct Design {
     std::vector<std::string> hold{"upshift_2_3_low", "downshift_2_1_low"};
     /// What the records hold (synth --channels): vehicle, or all (with the bench's pressures).
     std::string channels = "vehicle";
-    /// Bench records of the vehicle's own hydraulic unit (examples/benches, --channels bench),
-    /// training and held out; none in design D (AMT_HARNESS_BENCH=1: design E).
-    std::vector<std::string> benchTrain{}, benchHold{};
+    /// Bench records {manoeuvre, trains} of the vehicle's own hydraulic unit (examples/benches,
+    /// --channels bench), in seed order; none in design D (AMT_HARNESS_BENCH=1: design E, the
+    /// valve bench; 2: design F, and the actuator mechanics on a pressure-supplied rig).
+    std::vector<std::pair<std::string, bool>> benches{};
     /// Every record {manoeuvre, trains}: the vehicle's first (their noise seeds as in
-    /// design D, which has no bench), then the bench's.
+    /// design D, which has no bench), then the benches'.
     std::vector<std::pair<std::string, bool>> records() const {
         std::vector<std::pair<std::string, bool>> r;
-        for (const auto* list : {&train, &hold, &benchTrain, &benchHold})
-            for (const std::string& n : *list) r.emplace_back(n, list == &train || list == &benchTrain);
+        for (const auto* list : {&train, &hold})
+            for (const std::string& n : *list) r.emplace_back(n, list == &train);
+        r.insert(r.end(), benches.begin(), benches.end());
         return r;
     }
     /// The first design (three 1→2 upshifts to train): the calibrated study's documented figures.
@@ -227,9 +229,11 @@ Design designFromEnv() {
     if (const char* t = std::getenv("AMT_HARNESS_TRAIN")) d.train = splitList(t);
     if (const char* h = std::getenv("AMT_HARNESS_HOLD")) d.hold = splitList(h);
     if (const char* c = std::getenv("AMT_HARNESS_CHANNELS")) d.channels = c;
-    if (const char* b = std::getenv("AMT_HARNESS_BENCH"); b && std::string(b) == "1") {
-        d.benchTrain = {"benches/valve_reversals"};
-        d.benchHold = {"benches/valve_reversals_b"};
+    const std::string b = std::getenv("AMT_HARNESS_BENCH") ? std::getenv("AMT_HARNESS_BENCH") : "";
+    if (b == "1" || b == "2") d.benches = {{"benches/valve_reversals", true}, {"benches/valve_reversals_b", false}};
+    if (b == "2") {  // appended: the valve bench's records keep design E's noise seeds
+        d.benches.emplace_back("benches/actuator_mechanics", true);
+        d.benches.emplace_back("benches/actuator_mechanics_b", false);
     }
     return d;
 }
@@ -338,8 +342,8 @@ AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file, AMT_HARNESS_TOLERANC
 local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on,
 AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv),
 AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv), AMT_HARNESS_BENCH=1 adds the
-valve bench's two records (design E, designFromEnv).
-Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated, …_bench.md design E)
+valve bench's two records (design E, designFromEnv), 2 those and the actuator mechanics' two (design F).
+Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated, …_bench.md design E, …_bench_mech.md F)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
@@ -349,7 +353,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const double spread = spreadFromEnv(kPerturbSpread);
     const std::vector<double> screenSizes = screenSizesFromEnv();
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
-                               (design.channels == "vehicle" ? "" : "_" + design.channels) + (design.benchTrain.empty() ? "" : "_bench") +
+                               (design.channels == "vehicle" ? "" : "_" + design.channels) + (design.benches.empty() ? "" : design.benches.size() > 2 ? "_bench_mech" : "_bench") +
                                spreadSuffix(spread) + screenSuffix(screenSizes);
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =

@@ -1,6 +1,7 @@
 // End-to-end checks of the amtsim program: outputs of the default run, and
 // bad input -> one clear message, non-zero exit, nothing written.
 #include "hydraulics/GnuplotPng.h"
+#include "model/TraceCsv.h"
 
 #define AMT_CLI_SUITE "test_cli"
 #include "CliHarness.h"
@@ -8,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -50,6 +53,44 @@ TEST(Cli, DefaultRunWritesTraceEventsAndSummary) {
     }
     for (const auto& f : fs::directory_iterator(d / "out"))
         EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << "left over " << f.path();
+}
+
+// A bench scenario runs on its bench, not on the driveline (before, `simulate` ran
+// the default driveline for the bench's duration): the actuator mechanics give the
+// piston's stroke from the supply pressures, and a record of it replays with --inputs.
+TEST(Cli, BenchScenarioRunsOnItsBench) {
+    const fs::path d = scratch("bench");
+    const std::string bench = std::string(AMT_SOURCE_DIR) + "/examples/benches/actuator_mechanics.yaml";
+    const Result r = run("simulate --scenario " + bench + " --out " + (d / "out").string(), d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("model gear_actuator_mechanics"), std::string::npos) << r.out;
+    const amt::TraceTable t = amt::TraceTable::readFile((d / "out/trace.csv").string());
+    const std::vector<double>& xp = t.column("x_p").values;
+    EXPECT_EQ(t.find("omega_e"), -1);
+    EXPECT_NEAR(xp.front(), -12.2e-3, 1e-9);  // first gear's stop
+    EXPECT_GT(*std::max_element(xp.begin(), xp.end()), 5e-3);  // across neutral at 0.4 MPa
+    const auto summary = nlohmann::json::parse(slurp(d / "out/summary.json"));
+    EXPECT_EQ(summary["model"], "gear_actuator_mechanics");
+    // Its record, replayed from the measured supply pressures, gives the stroke back.
+    const Result s = run("synth --scenario " + bench + " --channels bench --out " + (d / "rec.csv").string() + " --quiet", d);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const Result rr = run("simulate --scenario " + bench + " --inputs " + (d / "rec.csv").string() + " --out " +
+                              (d / "replay").string() + " --quiet",
+                          d);
+    ASSERT_EQ(rr.status, 0) << rr.err;
+    const amt::TraceTable rt = amt::TraceTable::readFile((d / "replay/trace.csv").string());
+    const amt::TraceTable rec = amt::TraceTable::readFile((d / "rec.csv").string());
+    const std::vector<double>&rx = rt.column("x_p").values, &mx = rec.column("x_p").values;
+    ASSERT_EQ(rx.size(), mx.size());
+    // Within 22 µm (the sensor's σ is 10 µm): the replay's chambers follow the
+    // recorded pressures, sampled every 5 ms, one supply lag later.
+    double worst = 0, sq = 0;
+    for (std::size_t i = 0; i < rx.size(); ++i) {
+        worst = std::max(worst, std::abs(rx[i] - mx[i]));
+        sq += (rx[i] - mx[i]) * (rx[i] - mx[i]);
+    }
+    EXPECT_LT(worst, 3e-5);
+    EXPECT_LT(std::sqrt(sq / double(rx.size())), 1e-5);
 }
 
 TEST(Cli, ParamsPrintsEffectiveSetWithOverrides) {

@@ -204,6 +204,47 @@ TEST(Diagnosis, ABenchRecordTellsAValvePlayFromADelay) {
     }
 }
 
+// A seal friction the shifts cannot see (the viscous bvp·v dominates the fast
+// strokes, and a ±5 % unit's areas and dampers move x_p by more) shows on the
+// actuator mechanics fed by pressure supplies (examples/benches/
+// actuator_mechanics*.yaml): the replay is driven by the measured chamber
+// pressures, so the valves' tolerance does not enter, and the slow strokes
+// of the piston alone lose a large share of their force to the seal. On a ±5 %
+// unit a 20 N seal heads the ranking and is named, fitted within 15 %; the
+// same unit without it is `none`. The pressures are the replay's inputs, so
+// x_p is the record's only output.
+TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
+    DiagnosisOptions o = only({"seal_friction", "sensor_delay"});
+    o.refine = 2;
+    o.toleranceSamples = 4;
+    const Parameters p = paramsOf(library("upshift_1_2"));
+    auto run = [&](const std::vector<std::string>& truth) {
+        return diagnose(p, {benchFile("actuator_mechanics", truth, 13, 1)},
+                        {benchFile("actuator_mechanics_b", truth, 13, 2)}, o);
+    };
+    const DiagnosisResult seal = run({"seal_friction:force=20"});
+    const DiagnosisResult null = run({});
+    for (const DiagnosisResult* r : {&seal, &null}) {
+        std::printf("verdict %s; top gap %s in %s\n", r->report["verdict"]["effect"].get<std::string>().c_str(),
+                    r->report["where"]["top"]["signal"].get<std::string>().c_str(),
+                    r->report["where"]["top"]["phase"].get<std::string>().c_str());
+        for (const auto& c : r->report["ranking"])
+            if (c.contains("holdout_gap_after"))
+                std::printf("  %-14s held-out gap %.3g -> %.3g\n", c["effect"].get<std::string>().c_str(),
+                            c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>());
+    }
+    EXPECT_EQ(seal.report["files"][0]["outputs"], nlohmann::json::array({"x_p"}));
+    const auto& top = seal.report["ranking"][0];
+    ASSERT_EQ(top["effect"], "seal_friction");
+    const double force = top["params"]["force"]["value"];
+    std::printf("seal fitted %.2f N\n", force);
+    EXPECT_NEAR(force, 20.0, 3.0);
+    EXPECT_EQ(seal.report["verdict"]["effect"], "seal_friction") << seal.report["verdict"].dump();
+    EXPECT_LT(top["holdout_gap_after"].get<double>(), 0.5 * top["holdout_gap_before"].get<double>());
+    EXPECT_EQ(seal.report["where"]["top"]["subsystem"], "gearbox");
+    EXPECT_EQ(null.report["verdict"]["effect"], "none") << null.report["verdict"].dump();
+}
+
 TEST(Diagnosis, DetectableSizeIsWhereTheSignatureReachesTheThreshold) {
     const double thr = std::sqrt(3.0);
     // A signature linear in the size, s = 0.5 m: seen from m = thr / 0.5.

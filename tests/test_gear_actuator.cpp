@@ -3,7 +3,9 @@
 // sequence keeps every contact complementary, equal pressures centre the
 // piston, the oil mass of the closed chambers is conserved while the piston
 // moves (also through cavitation), the compliant stops converge to the rigid
-// ones, impact counts stay bounded; the printed goa runs with CPodes.
+// ones, impact counts stay bounded; the printed goa runs with CPodes; the
+// actuator mechanics fed by pressure supplies stroke at the speed of paper
+// eq. 9 with and without a seal friction.
 #include "model/GearActuator.h"
 #include "model/Simulation.h"
 
@@ -308,4 +310,101 @@ TEST(GearboxHydraulics, ValvesLinesAndActuatorShiftLeftToNeutralToRight) {
     EXPECT_NEAR(xpRight, a.x2_max, 1e-6);
     EXPECT_GE(comp.minGap, -1e-7);
     EXPECT_GE(comp.minForce, 0.0);
+}
+
+#include "model/InputError.h"
+#include "model/Scenario.h"
+#include "model/SubsystemReplay.h"
+
+namespace {
+/** The mechanics bench centred, chamber 1 at `p1` from t = 0, chamber 2 dumped. */
+Scenario mechanicsAt(double p1) {
+    return Scenario::loadString("model: gear_actuator_mechanics\nduration: 0.5\ninitial: {gear: 0}\n"
+                                "inputs: {p_1: " + std::to_string(p1) + ", p_2: 0}\n",
+                                "mechanics.yaml");
+}
+}  // namespace
+
+// The actuator mechanics fed by pressure supplies (gear_actuator_mechanics):
+// from neutral, chamber 1 at 0.3 MPa holds tappet 1 on its internal stop and
+// the piston pushes tappet 2 out (p_2 = 0), so the pair moves at the steady
+// speed of paper eq. 9, v = (Ap·p1 − F_s)/(bvp + bvk) — 11.67 mm/s without a
+// seal, 7.96 mm/s with the 20 N seal friction of the catalogue. The supplies
+// feed the chambers' volume change forward, so p_1 does not sag with the
+// stroke; inner chamber 1 lags by A1i·v/goa ≈ 5 Pa (measured 2e-5 slower).
+TEST(GearActuatorMechanics, SteadyStrokeIsThePressureForceLessTheSealOverBothDampers) {
+    const double P = 3e5;
+    for (double seal : {0.0, 20.0}) {
+        Parameters p = Parameters::defaults();
+        p.effects.seal_friction_force = seal;
+        p.validate();
+        const ScenarioRunResult r = runModelScenario(p, mechanicsAt(P), {0, 0.1, 0.2, 0.3, 0.4, 0.5});
+        const std::vector<double>& xp = r.trace.getColumn("x_p");
+        const std::vector<double>& x1 = r.trace.getColumn("x_1");
+        const std::vector<double>& x2 = r.trace.getColumn("x_2");
+        const std::vector<double>& p1 = r.trace.getColumn("p_1");
+        const ActuatorParams& a = p.actuator;
+        const double vOracle = (a.Ap * P - seal) / (a.bvp + a.bvk);
+        const double v = (xp[5] - xp[1]) / 0.4;
+        std::printf("seal %.0f N: v %.6e m/s (oracle %.6e), x_p(0.5) %.4e m, p_1 %.2f Pa below the supply\n", seal, v,
+                    vOracle, xp[5], P - p1[3]);
+        EXPECT_NEAR(v, vOracle, 1e-4 * vOracle);
+        EXPECT_NEAR(x2[5], xp[5], 1e-9);  // tappet 2 rides on the piston
+        EXPECT_NEAR(x1[5], 0.0, 1e-9);    // tappet 1 on its internal stop
+        EXPECT_NEAR(p1[3], P, 1.0);
+    }
+}
+
+// The supply pressures are inputs of the mechanics bench only, and it needs both.
+TEST(GearActuatorMechanics, SupplyPressuresBelongToTheMechanicsBench) {
+    auto message = [](const std::string& yaml) {
+        try {
+            (void)Scenario::loadString(yaml, "s.yaml");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string driveline = message(
+        "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\ninputs: {p_1: 1.0e5}\n");
+    EXPECT_NE(driveline.find("inputs.p_1"), std::string::npos) << driveline;
+    EXPECT_NE(driveline.find("gear_actuator_mechanics only"), std::string::npos) << driveline;
+    const std::string currents = message("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {i_1: 1.0}\n");
+    EXPECT_NE(currents.find("inputs.i_1"), std::string::npos) << currents;
+    EXPECT_NE(message("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {p_1: -2.0e5, p_2: 0}\n")
+                  .find("above vacuum"),
+              std::string::npos);
+    const Scenario one = Scenario::loadString("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {p_1: 1.0e5}\n",
+                                              "one.yaml");
+    try {
+        (void)runModelScenario(Parameters::defaults(), one);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("inputs.p_2"), std::string::npos) << e.what();
+    }
+}
+
+// The mechanics bench's supply holds chamber 1 at its set point as a first-order
+// lag of kMechanicsSupplyLag whatever the piston does: a 0.3 MPa step (a 10 µs
+// ramp) that sets the piston moving is followed as the lag's exact ramp
+// response, p − p0 = ΔP·(1 − (τ/r)(e^{r/τ} − 1)·e^{−(t − t0)/τ}) after it.
+TEST(GearActuatorMechanics, SupplyFollowsItsSetPointAsAFirstOrderLag) {
+    const double t0 = 0.01, r = 1e-5, p0 = 3e4, dP = 3e5, tau = kMechanicsSupplyLag;
+    const Scenario sc = Scenario::loadString(
+        "model: gear_actuator_mechanics\nduration: 0.02\ninitial: {gear: 1}\ninputs:\n  p_1: [[0, 3.0e4], [0.01, 3.0e4], "
+        "[0.01001, 3.3e5]]\n  p_2: 3.0e4\n",
+        "step.yaml");
+    std::vector<double> times{0, t0};
+    for (int k = 1; k <= 4; ++k) times.push_back(t0 + r + k * tau);
+    const ScenarioRunResult run = runModelScenario(Parameters::defaults(), sc, times);
+    const std::vector<double>& p1 = run.trace.getColumn("p_1");
+    const std::vector<double>& xp = run.trace.getColumn("x_p");
+    EXPECT_NEAR(p1[1], p0, 1.0);
+    for (std::size_t i = 2; i < times.size(); ++i) {
+        const double oracle = p0 + dP * (1 - tau / r * std::expm1(r / tau) * std::exp(-(times[i] - t0) / tau));
+        std::printf("t - t0 = %.2f tau: p_1 %.1f Pa (oracle %.1f), x_p %.4e m\n", (times[i] - t0) / tau, p1[i], oracle,
+                    xp[i]);
+        EXPECT_NEAR(p1[i], oracle, 5.0) << i;  // measured within 1 Pa
+    }
+    EXPECT_GT(xp.back(), xp[1] + 1e-6);  // the piston is on its way
 }

@@ -59,7 +59,8 @@ TEST(Robustness, ChamberThatEmptiesStopsTheRunNamingTimeModeAndVolume) {
                          d);
     const std::string line = failureLine(r);
     EXPECT_NE(line.find("simulation failed at t = 0.14"), std::string::npos) << line;
-    EXPECT_NE(line.find("mode: gear=Engaged1"), std::string::npos) << line;
+    // On the bench itself (until simulate ran every scenario on the driveline, which named gear=Engaged1).
+    EXPECT_NE(line.find("mode: piston_tappet1 closed"), std::string::npos) << line;
     EXPECT_NE(line.find("tappet1_external closed"), std::string::npos) << line;
     EXPECT_NE(line.find("effective volume of chamber p_1"), std::string::npos) << line;
     EXPECT_NE(line.find("x_1 = -0.0123"), std::string::npos) << line;  // past x1_min = -12.2 mm
