@@ -141,8 +141,9 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
 namespace {
 /** A record of the valve bench (examples/benches/NAME.yaml) on the vehicle `perturb`, with noise. */
 DiagnosisFile benchFile(const std::string& name, const std::vector<std::string>& effects, std::uint64_t perturb,
-                        std::uint64_t noise) {
-    const Scenario sc = Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/benches/" + name + ".yaml");
+                        std::uint64_t noise, double duration = 0) {
+    Scenario sc = Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/benches/" + name + ".yaml");
+    if (duration > 0) sc.duration = duration;  // the first part only: keeps the test fast
     SynthOptions o;
     o.effects = effects;
     o.perturbSeed = perturb;
@@ -210,7 +211,9 @@ TEST(Diagnosis, ABenchRecordTellsAValvePlayFromADelay) {
 // actuator_mechanics*.yaml): the replay is driven by the measured chamber
 // pressures, so the valves' tolerance does not enter, and the slow strokes
 // of the piston alone lose a large share of their force to the seal. On a ±5 %
-// unit a 20 N seal heads the ranking and is named, fitted within 15 %; the
+// unit (the records' first 1.4 s: a stroke each way on the training record, the
+// fast one and the slow one's start held out) a 20 N seal heads the ranking
+// and is named, fitted within 15 %; the
 // same unit without it is `none`. The pressures are the replay's inputs, so
 // x_p is the record's only output.
 TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
@@ -219,8 +222,8 @@ TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
     o.toleranceSamples = 4;
     const Parameters p = paramsOf(library("upshift_1_2"));
     auto run = [&](const std::vector<std::string>& truth) {
-        return diagnose(p, {benchFile("actuator_mechanics", truth, 13, 1)},
-                        {benchFile("actuator_mechanics_b", truth, 13, 2)}, o);
+        return diagnose(p, {benchFile("actuator_mechanics", truth, 13, 1, 1.4)},
+                        {benchFile("actuator_mechanics_b", truth, 13, 2, 1.4)}, o);
     };
     const DiagnosisResult seal = run({"seal_friction:force=20"});
     const DiagnosisResult null = run({});
