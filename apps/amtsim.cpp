@@ -81,13 +81,8 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     // --inputs: the data file's input channels replace the scenario's (model/Replay.h; a
     // bench's through model/SubsystemReplay.h).
     const bool bench = base.model != "driveline";
-    auto replayOf = [&](const amt::MeasuredData& d) {
-        if (!bench) return amt::makeReplay(base, d);
-        amt::SubsystemSetup ss = amt::makeSubsystemReplay(amt::SubsystemKind::Whole, base, d);
-        return amt::ReplaySetup{std::move(ss.scenario), std::move(ss.sampleTimes), std::move(ss.imposed)};
-    };
-    const amt::ReplaySetup replay =
-        inputsFile.empty() ? amt::ReplaySetup{base, {}, {}} : replayOf(amt::MeasuredData::readFile(inputsFile));
+    const amt::ReplaySetup replay = inputsFile.empty() ? amt::ReplaySetup{base, {}, {}}
+                                                       : amt::makeModelReplay(base, amt::MeasuredData::readFile(inputsFile));
     const amt::Scenario& sc = replay.scenario;
     CommonOptions o = common;
     if (!integrator.empty()) o.sets.push_back("solver.integrator=" + integrator);

@@ -674,12 +674,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         f.params = p;
         f.file->base.applyParameterOverrides(f.params);
         f.params.validate();
-        if (f.file->base.model == "driveline") {
-            f.replay = makeReplay(f.file->base, f.file->data);
-        } else {  // a bench record (valve bench, gear or clutch actuator) replays on its own plant
-            SubsystemSetup ss = makeSubsystemReplay(SubsystemKind::Whole, f.file->base, f.file->data);
-            f.replay = ReplaySetup{std::move(ss.scenario), std::move(ss.sampleTimes), std::move(ss.imposed)};
-        }
+        f.replay = makeModelReplay(f.file->base, f.file->data);  // a bench record on its own plant
         for (const MeasuredChannel& c : f.file->data.channels()) {
             // A channel the replay is driven by is no output (a bench's supply pressures).
             const auto& imposed = f.replay.imposed;

@@ -304,6 +304,12 @@ ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc, cons
     return r;
 }
 
+ReplaySetup makeModelReplay(const Scenario& base, const MeasuredData& data) {
+    if (base.model == "driveline") return makeReplay(base, data);
+    SubsystemSetup ss = makeSubsystemReplay(SubsystemKind::Whole, base, data);
+    return ReplaySetup{std::move(ss.scenario), std::move(ss.sampleTimes), std::move(ss.imposed)};
+}
+
 SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, const MeasuredData& data) {
     checkTimes(data);
     const std::string& f = data.origin();

@@ -33,6 +33,7 @@ them instead, as in Replay); first sample at t = 0; at least two samples. */
 
 #include "model/MeasuredData.h"
 #include "model/Parameters.h"
+#include "model/Replay.h"
 #include "model/Scenario.h"
 #include "model/ScenarioRun.h"
 
@@ -66,6 +67,11 @@ struct SubsystemSetup {
 
 /** Builds the run of `sub` on `base` driven by `data`. @throws InputError */
 SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, const MeasuredData& data);
+
+/** The replay of a data file on its scenario's own model, as runModelScenario runs it: a
+driveline scenario through makeReplay (model/Replay.h), a bench through the whole-bench
+subsystem replay. @throws InputError */
+ReplaySetup makeModelReplay(const Scenario& base, const MeasuredData& data);
 
 /** Runs any scenario form: `model: driveline` through runScenario, a bench on
 its own plant (trace, events and stats filled; summary holds scenario,
