@@ -51,6 +51,10 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--refine", refine_, "Screened candidates fitted by least squares (default 3)")
         ->check(positiveNumber());
     cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(positiveNumber());
+    cmd_->add_option("--rank-by", rankBy_,
+                     "What orders the fitted candidates: holdout (their held-out shrink, default) or tolerance (that "
+                     "shrink less what their change wins on the tolerance draws, report key ranking[].tolerance_null)")
+        ->check(CLI::IsMember({"holdout", "tolerance"}));
     cmd_->add_flag("--calibrate,!--no-calibrate", calibrate_,
                    "Fit the nuisance parameters jointly with each candidate (prior: their ±5 % tolerance) and judge "
                    "candidates against the nuisance-only null (docs/diagnosis.md)");
@@ -101,6 +105,7 @@ int DiagnoseCommand::run() const {
     o.refine = refine_;
     o.maxEvaluations = maxEvals_;
     o.calibrate = calibrate_;
+    o.rankBy = rankBy_ == "tolerance" ? DiagnosisOptions::RankBy::ToleranceCorrected : DiagnosisOptions::RankBy::HoldoutShrink;
     o.nuisance = nuisance_;
     if (nuisancePrior_ > 0) o.nuisancePrior = nuisancePrior_;
     o.calibrationIterations = calIters_;

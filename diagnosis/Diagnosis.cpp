@@ -390,6 +390,8 @@ struct Candidate {
     std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
     Eigen::VectorXd trainZ;                   // training, stacked, corrected
     LeftOut leftOut;                          // of the fit (set once the fits are done)
+    ToleranceNullGain tolNull;                // held-out gain of its change on the tolerance draws
+    double tolShrink = 0;                     // held-out shrink with tolNull's mean gain taken off
     struct Screen {                           // one screening size
         std::vector<double> values;           // the primary parameters' values run
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
@@ -537,6 +539,39 @@ double excessShrinkOf(double before, double after) {
     const double eb = std::sqrt(std::max(before * before - 1, 0.0));
     const double ea = std::sqrt(std::max(after * after - 1, 0.0));
     return eb > 0 ? 1 - ea / eb : 0.0;
+}
+
+ToleranceNullGain toleranceNullGain(const Eigen::VectorXd& trainChange, const Eigen::VectorXd& holdChange,
+                                    const std::vector<Eigen::VectorXd>& trainDraws,
+                                    const std::vector<Eigen::VectorXd>& holdDraws) {
+    ToleranceNullGain out;
+    const bool onTraining = holdChange.size() == 0 && holdDraws.empty();
+    if (!onTraining && holdDraws.size() != trainDraws.size())
+        throw std::invalid_argument("toleranceNullGain: as many held-out draws as training draws are needed");
+    const double dd = trainChange.squaredNorm();
+    if (!(dd > 0)) return out;  // no change: nothing won
+    std::vector<double> g;
+    for (std::size_t s = 0; s < trainDraws.size(); ++s) {
+        const Eigen::VectorXd& dt = trainDraws[s];
+        if (dt.size() != trainChange.size()) continue;
+        const double beta = -trainChange.dot(dt) / dd;  // the change scaled to fit the draw's training rows
+        if (onTraining) {
+            g.push_back(beta * beta * dd);
+            continue;
+        }
+        const Eigen::VectorXd& dh = holdDraws[s];
+        if (dh.size() != holdChange.size()) continue;
+        g.push_back(-2 * beta * dh.dot(holdChange) - beta * beta * holdChange.squaredNorm());
+    }
+    out.draws = int(g.size());
+    if (g.empty()) return out;
+    for (double v : g) out.mean += v / double(g.size());
+    if (g.size() > 1) {
+        double ss = 0;
+        for (double v : g) ss += (v - out.mean) * (v - out.mean);
+        out.sd = std::sqrt(ss / double(g.size() - 1));
+    }
+    return out;
 }
 
 LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd& after, const std::vector<int>& cellOf) {
@@ -1628,6 +1663,41 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         if (c.fitted)
             c.leftOut = cal ? leftOutOf(nullFit.z, c.trainZ, nullFit.holdZ, c.holdZ) : leftOutOf(z0, c.trainZ, holdZ0, c.holdZ);
 
+    // The tolerance null of each fit's held-out gain (toleranceNullGain): the
+    // draws' deviations in σ_tot units, stacked like the rows (a draw that
+    // failed on any file is left out). Calibrated fits are judged against the
+    // nuisance-only null already.
+    if (!cal) {
+        auto drawsOf = [&](std::size_t first, std::size_t count) {
+            std::vector<Eigen::VectorXd> d(std::size_t(std::max(0, o.toleranceSamples)));
+            for (std::size_t s = 0; s < d.size(); ++s) {
+                std::vector<Eigen::VectorXd> parts;
+                for (std::size_t f = first; f < first + count; ++f)
+                    if (tolDev[f][s].size()) parts.push_back(tolDev[f][s].cwiseQuotient(sigmaRows(prep[f])));
+                if (parts.size() == count) d[s] = concat(parts);
+            }
+            return d;
+        };
+        const std::vector<Eigen::VectorXd> trainDraws = drawsOf(0, trainP.size());
+        const std::vector<Eigen::VectorXd> holdDraws = holdP.empty() ? std::vector<Eigen::VectorXd>{}
+                                                                       : drawsOf(trainP.size(), holdP.size());
+        const Eigen::VectorXd hz0 = concat(holdZ0);
+        for (Candidate& c : cands) {
+            if (!c.fitted || c.trainZ.size() != z0.size()) continue;
+            const Eigen::VectorXd hz = concat(c.holdZ);
+            if (hz.size() != hz0.size()) continue;
+            c.tolNull = toleranceNullGain(c.trainZ - z0, holdP.empty() ? Eigen::VectorXd() : Eigen::VectorXd(hz - hz0),
+                                          trainDraws, holdDraws);
+            const double rows = double(holdP.empty() ? z0.size() : hz0.size());
+            c.tolShrink = c.holdBefore > 0 && rows > 0
+                              ? 1 - std::sqrt(c.holdAfter * c.holdAfter + std::max(0.0, c.tolNull.mean) / rows) / c.holdBefore
+                              : 0.0;
+        }
+    }
+    // The shrink that orders the fitted candidates (DiagnosisOptions::rankBy).
+    const bool byTolerance = !cal && o.rankBy == DiagnosisOptions::RankBy::ToleranceCorrected;
+    auto rankShrink = [&](const Candidate& c) { return byTolerance ? c.tolShrink : c.shrink; };
+
     // Hypotheses evaluated as given (o.evaluate): every file replayed with the spec.
     Json evaluated = Json::array();
     if (!o.evaluate.empty()) {
@@ -1687,11 +1757,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         }
     }
 
-    // Ranking: fitted candidates by held-out shrink, then the screened rest.
+    // Ranking: fitted candidates by held-out shrink (rankShrink), then the screened rest.
     std::vector<std::size_t> ranked(order.begin(), order.end());
     std::stable_sort(ranked.begin(), ranked.end(), [&](std::size_t a, std::size_t b) {
         if (cands[a].fitted != cands[b].fitted) return cands[a].fitted;
-        return cands[a].fitted ? cands[a].shrink > cands[b].shrink : false;
+        return cands[a].fitted ? rankShrink(cands[a]) > rankShrink(cands[b]) : false;
     });
     // A fitted candidate's parameters: {name: {value, std_error, unit, key}}.
     auto fittedParams = [](const Candidate& c) {
@@ -1733,6 +1803,11 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             j["training_gap_after"] = c.trainGapAfter;
             j["training_excess_shrink"] = excessShrinkOf(c.trainGapBefore, c.trainGapAfter);
             j["left_out_cell"] = leftOutJson(c.leftOut);
+            if (c.tolNull.draws > 0)
+                j["tolerance_null"] = {{"gain_mean", c.tolNull.mean},
+                                       {"gain_sd", c.tolNull.sd},
+                                       {"draws", c.tolNull.draws},
+                                       {"shrink", c.tolShrink}};
             j["evaluations"] = c.fit.evaluations;
             j["warnings"] = c.fit.warnings;
         }
@@ -1809,10 +1884,10 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         for (std::size_t idx : ranked)
             if (cands[idx].fitted) {
                 fittedC.push_back(&cands[idx]);
-                standing.push_back({cands[idx].shrink, passesVerdictTests(evidenceOf(cands[idx]), o)});
+                standing.push_back({rankShrink(cands[idx]), passesVerdictTests(evidenceOf(cands[idx]), o)});
             }
         // Confidence: the margin over the runner-up's shrink.
-        const double second = fittedC.size() > 1 ? std::max(0.0, fittedC[1]->shrink) : 0.0;
+        const double second = fittedC.size() > 1 ? std::max(0.0, rankShrink(*fittedC[1])) : 0.0;
         // Candidates these files cannot tell from the named one (calibrated,
         // entrained air and valve dead time on one vehicle: held-out shrink
         // 0.363 vs 0.366): named so the engineer tests them apart.
@@ -1856,7 +1931,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                    {"training_gain", gain},
                    {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
                    {"confidence",
-                    best->shrink - second >= o.confidenceMargin && atEdge.empty() && standIns.empty() ? "high" : "low"},
+                    rankShrink(*best) - second >= o.confidenceMargin && atEdge.empty() && standIns.empty() ? "high" : "low"},
                    {"runner_up_shrink", second},
                    {"ambiguous_with", ambiguous},
                    {"excluded_stand_ins", standIns},
@@ -1982,7 +2057,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                 {"min_shrink", o.minShrink},
                                 {"none_gap", o.noneGap},
                                 {"max_evaluations", o.maxEvaluations},
-                                {"calibrate", o.calibrate}}}};
+                                {"calibrate", o.calibrate},
+                                {"rank_by", byTolerance ? "tolerance_corrected" : "holdout_shrink"}}}};
     if (cal) {
         out.report["calibration"] = calJson;
         out.report["how_far"]["calibrated"] = {

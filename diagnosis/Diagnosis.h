@@ -131,6 +131,12 @@ struct DiagnosisOptions {
     /// is this much lower [-]; passing candidates closer than this are reported
     /// as not told apart (verdict.ambiguous_with, notToldApart).
     double confidenceMargin = 0.2;
+    /// What orders the fitted candidates (the ranking, the verdict's choice,
+    /// its confidence margin): their held-out shrink, or the shrink left once
+    /// the gain their change wins on the tolerance draws is taken off
+    /// (toleranceNullGain; the report gives `tolerance_null` either way).
+    enum class RankBy { HoldoutShrink, ToleranceCorrected };
+    RankBy rankBy = RankBy::HoldoutShrink;
     /** Nuisance calibration (docs/diagnosis.md "Nuisance calibration"): the
     nuisance parameters are fitted jointly with each candidate (linearised,
     Gaussian prior of the ±5 % tolerance) and every candidate is judged
@@ -191,6 +197,31 @@ struct LinePrediction {
     double cost = 0;  ///< predicted ½|z|²
 };
 LinePrediction predictAlong(const Eigen::VectorXd& a, const Eigen::VectorXd& d, bool between);
+
+/** What a fitted candidate's change wins on units that have no effect but
+their parameter tolerance: the tolerance null of its held-out gain.
+
+A unit's tolerance is as persistent as an effect: a candidate whose change
+resembles what a draw of the nominal parameters does (a few-newton seal
+friction slowing a piston whose damping or area is off by 3 %) is fitted on
+training and keeps its gain on held-out records of the same unit, so
+held-out validation alone does not tell it from a cause. Each tolerance
+draw s (its deviation from nominal, σ_tot units, D_s) stands for such a
+unit: the fitted change, scaled to fit the draw's training rows best
+(β_s = −δ_tr·D_tr,s / |δ_tr|², linearised), wins
+g_s = |D_h,s|² − |D_h,s + β_s δ_h|² on its held-out rows. δ_tr, δ_h: the
+fit's change of the training and held-out residuals (corrected − nominal);
+`holdChange` and `holdDraws` empty: judged on the training rows, where g_s =
+(δ_tr·D_tr,s)²/|δ_tr|². Draws of the wrong size (a failed replay) are
+skipped. */
+struct ToleranceNullGain {
+    double mean = 0;  ///< mean g_s [Σz², σ_tot units]
+    double sd = 0;    ///< their sample standard deviation
+    int draws = 0;    ///< draws used
+};
+ToleranceNullGain toleranceNullGain(const Eigen::VectorXd& trainChange, const Eigen::VectorXd& holdChange,
+                                    const std::vector<Eigen::VectorXd>& trainDraws,
+                                    const std::vector<Eigen::VectorXd>& holdDraws);
 
 /** The smallest size of an effect these files can see: the magnitude m
 (times the typical effect, valueAtMagnitude) at which its signature — the

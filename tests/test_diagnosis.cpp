@@ -233,8 +233,11 @@ TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
                     r->report["where"]["top"]["phase"].get<std::string>().c_str());
         for (const auto& c : r->report["ranking"])
             if (c.contains("holdout_gap_after"))
-                std::printf("  %-14s held-out gap %.3g -> %.3g\n", c["effect"].get<std::string>().c_str(),
-                            c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>());
+                std::printf("  %-14s held-out gap %.3g -> %.3g, shrink %.3g, tolerance-corrected %.3g (null gain %.3g +- %.3g)\n",
+                            c["effect"].get<std::string>().c_str(), c["holdout_gap_before"].get<double>(),
+                            c["holdout_gap_after"].get<double>(), c["shrink"].get<double>(),
+                            c["tolerance_null"]["shrink"].get<double>(), c["tolerance_null"]["gain_mean"].get<double>(),
+                            c["tolerance_null"]["gain_sd"].get<double>());
     }
     EXPECT_EQ(seal.report["files"][0]["outputs"], nlohmann::json::array({"x_p"}));
     const auto& top = seal.report["ranking"][0];
@@ -246,6 +249,30 @@ TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
     EXPECT_LT(top["holdout_gap_after"].get<double>(), 0.5 * top["holdout_gap_before"].get<double>());
     EXPECT_EQ(seal.report["where"]["top"]["subsystem"], "gearbox");
     EXPECT_EQ(null.report["verdict"]["effect"], "none") << null.report["verdict"].dump();
+
+    // The tolerance null of the seal's held-out gain (toleranceNullGain): the
+    // four draws, each a unit with no seal, let the fitted seal win a few
+    // per cent of what it wins on the seal's unit (measured 1.8 %), but a
+    // large part of what a seal fitted to the null unit's own tolerance wins
+    // there (27 %).
+    auto sealShare = [](const DiagnosisResult& r) -> double {
+        double rows = 0;
+        for (const auto& f : r.report["files"])
+            if (f["role"] == "holdout") rows += f["samples"].get<double>() * double(f["outputs"].size());
+        for (const auto& c : r.report["ranking"])
+            if (c["effect"] == "seal_friction") {
+                EXPECT_EQ(c["tolerance_null"]["draws"], 4);
+                const double b = c["holdout_gap_before"], a = c["holdout_gap_after"];
+                const double share = c["tolerance_null"]["gain_mean"].get<double>() / (rows * (b * b - a * a));
+                std::printf("seal: null gain %.3g of its held-out gain\n", share);
+                return share;
+            }
+        ADD_FAILURE() << "seal friction not fitted";
+        return NAN;
+    };
+    EXPECT_LT(sealShare(seal), 0.05);
+    EXPECT_GT(sealShare(null), 0.1);
+    EXPECT_GT(seal.report["ranking"][0]["tolerance_null"]["shrink"].get<double>(), 0.9 * top["shrink"].get<double>());
 }
 
 TEST(Diagnosis, DetectableSizeIsWhereTheSignatureReachesTheThreshold) {
@@ -279,6 +306,38 @@ TEST(Diagnosis, CandidatesThatPassAndComeWithinTheMarginAreNotToldApart) {
     // The named one need not head the list; it is never its own alternative.
     EXPECT_EQ(notToldApart(c, 2, 0.05), (std::vector<std::size_t>{0, 1}));
     EXPECT_EQ(notToldApart({{0.5, true}}, 0, 0.2), std::vector<std::size_t>{});
+}
+
+TEST(Diagnosis, ToleranceNullGainIsWhatTheFittedChangeWinsOnTheDraws) {
+    // A fitted change δ_tr = (1, 0, 0) on training and δ_h = (0, 2) held out.
+    // Draw 0 lies along the change on both sets (training a·δ_tr plus an
+    // orthogonal part, held out b·δ_h): β = −a and g = (2ab − a²)|δ_h|².
+    // Draw 1 is orthogonal to the change on training: β = 0, g = 0, whatever
+    // it does held out. Draw 2 failed on the held-out file (wrong size).
+    const Eigen::VectorXd dTr = (Eigen::VectorXd(3) << 1, 0, 0).finished();
+    const Eigen::VectorXd dH = (Eigen::VectorXd(2) << 0, 2).finished();
+    const double a = 0.6, b = 0.5;
+    const std::vector<Eigen::VectorXd> train{(Eigen::VectorXd(3) << a, 0.3, -0.2).finished(),
+                                             (Eigen::VectorXd(3) << 0, 1, 1).finished(),
+                                             (Eigen::VectorXd(3) << 1, 1, 1).finished()};
+    const std::vector<Eigen::VectorXd> hold{(Eigen::VectorXd(2) << 0.7, b * 2).finished(),
+                                            (Eigen::VectorXd(2) << 3, -3).finished(), Eigen::VectorXd(1)};
+    const ToleranceNullGain g = toleranceNullGain(dTr, dH, train, hold);
+    EXPECT_EQ(g.draws, 2);
+    const double g0 = (2 * a * b - a * a) * 4.0;
+    EXPECT_NEAR(g.mean, g0 / 2, 1e-12);
+    EXPECT_NEAR(g.sd, std::abs(g0) / std::sqrt(2.0), 1e-12);
+    // Brute force for draw 0: the held-out gain of the scaled change.
+    const double beta = -a;
+    EXPECT_NEAR(hold[0].squaredNorm() - (hold[0] + beta * dH).squaredNorm(), g0, 1e-12);
+
+    // Judged on training: the projection's gain (δ·D)²/|δ|², never negative.
+    const ToleranceNullGain t = toleranceNullGain(dTr, Eigen::VectorXd(), train, {});
+    EXPECT_EQ(t.draws, 3);
+    EXPECT_NEAR(t.mean, (a * a + 0 + 1) / 3, 1e-12);
+    // No change, nothing won; unequal draw lists are an error.
+    EXPECT_EQ(toleranceNullGain(Eigen::VectorXd::Zero(3), dH, train, hold).draws, 0);
+    EXPECT_THROW(toleranceNullGain(dTr, dH, train, {hold[0]}), std::invalid_argument);
 }
 
 TEST(Diagnosis, LocalToleranceBandWidensWhereTheDrawsDeviateAndStaysInItsPhase) {
