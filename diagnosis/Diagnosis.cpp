@@ -38,6 +38,11 @@ std::string ownerOf(const std::string& c) {
     return "gearbox";  // x_p, x_1, x_2, p_*, x_v*, q_*
 }
 
+/** The subsystem a bench model tests. */
+std::string benchSubsystem(const std::string& model) {
+    return model == "clutch_actuator" || model == "clutch_dyno" ? "clutch" : "gearbox";
+}
+
 /** A replay of one file: the recorded outputs and the nominal phases. */
 struct Replayed {
     MeasuredData record;
@@ -835,6 +840,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     Json where;
     struct Cell {
         std::string channel, phase;
+        std::string bench;                            // the bench model of a bench record's cell, else empty
         double sum = 0, alignedSum = 0, tolSum = 0;  // Σz², Σz² aligned, Σσ_tol² [SI²]
         long n = 0;
     };
@@ -861,6 +867,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 Cell& c = cells[{f.outputs[k], ph}];
                 c.channel = f.outputs[k];
                 c.phase = ph;
+                if (isBench(f)) c.bench = f.replay.scenario.model;
                 c.sum += z[Eigen::Index(k * n + i)] * z[Eigen::Index(k * n + i)];
                 c.alignedSum += za[Eigen::Index(k * n + i)] * za[Eigen::Index(k * n + i)];
                 c.tolSum += f.sigmaTolRow[k * n + i] * f.sigmaTolRow[k * n + i];
@@ -881,7 +888,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
 
     // Subsystem: the owner of the worst cell, tested by the subsystem alone.
     const Cell& top = sorted.front();
-    std::string subsystem = ownerOf(top.channel);
+    // A bench cell's subsystem is its bench's (the dyno's speeds are the clutch's).
+    std::string subsystem = top.bench.empty() ? ownerOf(top.channel) : benchSubsystem(top.bench);
     Json alone = Json::array();
     for (const Prepared& f : trainP) {
         if (isBench(f)) continue;  // a bench is one subsystem already, driven by its measured boundary

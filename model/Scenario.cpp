@@ -79,6 +79,28 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
     if (!n.IsDefined() || n.IsNull())
         throw InputError(file, e.line, "initial", "expected a map {engine_speed_rpm | omega_e, gear, clutch}, got nothing");
     if (!n.IsMap()) throw InputError(file, valueLine(e), "initial", "expected a map, got " + describe(n));
+    // The engine's speed (the clutch dyno's: its input flywheel's) as rpm or rad/s, exactly one.
+    auto parseEngineSpeed = [&](const auto& m) {
+        const bool rpm = m.count("engine_speed_rpm") != 0;
+        const bool rad = m.count("omega_e") != 0;
+        if (rpm && rad)
+            throw InputError(file, std::max(m.at("engine_speed_rpm").line, m.at("omega_e").line), "initial.omega_e",
+                             "give exactly one of engine_speed_rpm (rpm) and omega_e (rad/s), not both");
+        if (!rpm && !rad)
+            throw InputError(file, e.line, "initial.engine_speed_rpm",
+                             "missing: give exactly one of engine_speed_rpm (rpm) and omega_e (rad/s)");
+        const std::string key = rpm ? "initial.engine_speed_rpm" : "initial.omega_e";
+        const Entry& se = m.at(rpm ? "engine_speed_rpm" : "omega_e");
+        const double v = detail::toNumber(se.value, file, valueLine(se), key);
+        if (v < 0) throw InputError(file, valueLine(se), key, "engine speed must be >= 0, got " + fmtNum(v));
+        constexpr double kPi = 3.14159265358979323846;
+        s.omegaE0 = rpm ? v * kPi / 30.0 : v;  // rpm -> rad/s
+    };
+    if (s.model == "clutch_dyno") {  // the input flywheel's speed; the output starts at rest
+        parseEngineSpeed(entries(n, {"engine_speed_rpm", "omega_e"}, file, "initial",
+                                 "initial-state key of the clutch dyno (the input flywheel's speed)"));
+        return;
+    }
     if (s.model != "driveline") {  // a bench: only the gear actuator's starting stop
         const auto m = entries(n, {"gear"}, file, "initial", "initial-state key of a bench (model: " + s.model + ")");
         if (m.count("gear"))
@@ -90,22 +112,7 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
                                                   "steady"};
     const auto m = entries(n, allowed, file, "initial", "initial-state key");
 
-    const bool rpm = m.count("engine_speed_rpm") != 0;
-    const bool rad = m.count("omega_e") != 0;
-    if (rpm && rad)
-        throw InputError(file, std::max(m.at("engine_speed_rpm").line, m.at("omega_e").line), "initial.omega_e",
-                         "give exactly one of engine_speed_rpm (rpm) and omega_e (rad/s), not both");
-    if (!rpm && !rad)
-        throw InputError(file, e.line, "initial.engine_speed_rpm",
-                         "missing: give exactly one of engine_speed_rpm (rpm) and omega_e (rad/s)");
-    {
-        const std::string key = rpm ? "initial.engine_speed_rpm" : "initial.omega_e";
-        const Entry& se = m.at(rpm ? "engine_speed_rpm" : "omega_e");
-        const double v = detail::toNumber(se.value, file, valueLine(se), key);
-        if (v < 0) throw InputError(file, valueLine(se), key, "engine speed must be >= 0, got " + fmtNum(v));
-        constexpr double kPi = 3.14159265358979323846;
-        s.omegaE0 = rpm ? v * kPi / 30.0 : v;  // rpm -> rad/s
-    }
+    parseEngineSpeed(m);
 
     if (!m.count("gear")) throw InputError(file, e.line, "initial.gear", "missing: the initial gear 0..6 (0 = neutral)");
     {
@@ -421,7 +428,7 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     s.duration = positive(m.at("duration"), file, "duration", "s");
     if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
 
-    // A bench (model: valve_bench | gear_actuator | gear_actuator_mechanics | clutch_actuator) has no
+    // A bench (model: valve_bench | gear_actuator | gear_actuator_mechanics | clutch_actuator | clutch_dyno) has no
     // shafts: initial is optional.
     if (!m.count("initial") && s.model == "driveline")
         throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
@@ -506,7 +513,7 @@ const char* ScenarioCheck::kindName(Kind k) {
 
 const std::vector<std::string>& Scenario::knownModels() {
     static const std::vector<std::string> n{"driveline", "valve_bench", "gear_actuator", "gear_actuator_mechanics",
-                                            "clutch_actuator"};
+                                            "clutch_actuator", "clutch_dyno"};
     return n;
 }
 

@@ -32,7 +32,8 @@ const SensorSpec* findSensor(const std::string& channel) {
 std::vector<std::string> parseChannelSet(const std::string& option) {
     static const std::vector<std::string> vehicle{"omega_e", "omega_g1", "omega_w", "x_c2", "x_p",
                                                   "i_1",     "i_2",      "p_cp",    "T_e"};
-    static const std::vector<std::string> bench{"p_u1", "p_u2", "p_1", "p_2", "x_p", "i_1", "i_2"};
+    static const std::vector<std::string> bench{"p_u1", "p_u2", "p_1", "p_2",      "x_p",  "i_1",
+                                                "i_2",  "omega_e", "omega_c2", "x_c2", "p_cp"};
     if (option == "vehicle") return vehicle;
     if (option == "bench") return bench;
     std::vector<std::string> out;

@@ -62,8 +62,9 @@ const SensorSpec* findSensor(const std::string& channel);
 
 /** Channel set of `--channels`: vehicle (MODEL.md §9: omega_e omega_g1 omega_w
 x_c2 x_p i_1 i_2 p_cp T_e), bench (p_u1 p_u2 p_1 p_2 x_p and the currents
-i_1 i_2), all (the union), or a comma-separated list of sensorSpecs()
-channels. @throws InputError (origin `--channels`) for an unknown name */
+i_1 i_2; on the clutch dyno omega_e omega_c2 x_c2 p_cp; a bench records those
+it has), all (every channel but omega_c2, whose sensor only the dyno has), or
+a comma-separated list of sensorSpecs() channels. @throws InputError (origin `--channels`) for an unknown name */
 std::vector<std::string> parseChannelSet(const std::string& option);
 
 /** Sampling settings. */

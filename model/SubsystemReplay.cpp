@@ -6,6 +6,7 @@
 #include "model/InputError.h"
 #include "model/InputEffects.h"
 #include "model/Replay.h"
+#include "model/ShaftNetwork.h"
 #include "model/SimTKUsing.h"
 
 #include <fmt/format.h>
@@ -43,7 +44,7 @@ namespace {
 std::vector<std::string> benchInputs(const std::string& model) {
     if (model == "valve_bench" || model == "gear_actuator") return {"i_1", "i_2"};
     if (model == "gear_actuator_mechanics") return {"p_1", "p_2"};
-    if (model == "clutch_actuator") return {"p_cp"};
+    if (model == "clutch_actuator" || model == "clutch_dyno") return {"p_cp"};
     return {};
 }
 
@@ -246,6 +247,51 @@ ScenarioRunResult runClutchActuator(const Parameters& p, const Scenario& sc, con
     return r;
 }
 
+/** clutch_dyno: the clutch actuator closing the friction clutch between the
+dyno's input flywheel (kDynoInputInertia, at initial.engine_speed_rpm) and
+its output flywheel (kDynoOutputInertia, at rest). The slip falls from the
+input speed to the lock as the torque TcM·(1 + slope·|Δω|) (the μ(slip)
+effect, as Driveline::capacity) spins the output up and the input down;
+locked, the two turn together. */
+ScenarioRunResult runClutchDyno(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
+    requireInput(sc, "p_cp", "the clutch dyno closes its clutch with the pressure p_cp");
+    const Table1D pcp = sc.inputs.at("p_cp");
+    Plant plant;
+    ClutchActuator act(plant, p, [pcp](double t) { return pcp(t); });
+    ShaftNetwork net(plant);
+    const int in = net.addInertia("dyno_in", kDynoInputInertia), out = net.addInertia("dyno_out", kDynoOutputInertia);
+    const double slope = p.effects.clutch_mu_slip_slope;
+    const ShaftNetwork* n = &net;
+    const ClutchActuator* a = &act;
+    const FrictionClutch& clutch = net.addClutch("clutch", in, out, [a, n, in, out, slope](const State& st) {
+        const double T = a->getCapacity(st);  // TcM(nc), MODEL.md §2–3
+        return slope == 0 ? T : T * std::max(0.0, 1 + slope * std::abs(n->getSpeed(st, in) - n->getSpeed(st, out)));
+    });
+    plant.addBreakpoints(inputBreakpoints(sc));
+    State s = plant.finalize();
+    s.setTime(0);
+    net.setSpeed(s, in, sc.omegaE0);
+    net.setSpeed(s, out, 0.0);
+    act.settle(s);
+    plant.updAux().applyZWeights(s);
+    net.initializeClutches(s);
+    plant.getSystem().realize(s, Stage::Acceleration);
+    const FrictionClutch* c = &clutch;
+    ScenarioRunResult r;
+    r.trace = Recorder({{"omega_e", "rad/s", [n, in](const State& st) { return n->getSpeed(st, in); }},
+                        {"omega_c2", "rad/s", [n, out](const State& st) { return n->getSpeed(st, out); }},
+                        {"p_cp", "Pa", [a](const State& st) { return a->getPressure(st); }},
+                        {"x_c1", "m", [a](const State& st) { return a->getPistonPosition(st); }},
+                        {"x_c2", "m", [a](const State& st) { return a->getPlateLift(st); }},
+                        {"n_c", "N", [a](const State& st) { return a->getNormalForce(st); }},
+                        {"T_cM", "N*m", [a](const State& st) { return a->getCapacity(st); }},
+                        {"T_c", "N*m", [c](const State& st) { return c->getTorque(st); }}});
+    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
+                        [c](const State& st) { return "clutch " + c->getStateName(st); });
+    r.events = plant.getEventLog();
+    return r;
+}
+
 /** The first sample at t = 0 and at least two samples (as Replay). */
 void checkTimes(const MeasuredData& data) {
     const std::vector<double>& t = data.time();
@@ -293,6 +339,7 @@ ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc, cons
     ScenarioRunResult r = sc.model == "valve_bench"               ? runValveBench(p, acting, times)
                           : sc.model == "gear_actuator"           ? runGearActuator(p, acting, times)
                           : sc.model == "gear_actuator_mechanics" ? runGearActuatorMechanics(p, acting, times)
+                          : sc.model == "clutch_dyno"             ? runClutchDyno(p, acting, times)
                                                                   : runClutchActuator(p, acting, times);
     r.summary = {{"scenario", sc.name},
                  {"model", sc.model},

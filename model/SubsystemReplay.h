@@ -12,6 +12,7 @@ A run is a Scenario whose `model:` names the plant (model/Scenario.h):
 | gearbox, otherwise | gear_actuator: both circuits, chambers, piston and tappets free (model/GearboxHydraulics.h), no automaton, no fork force | i_1, i_2 | the above, p_ki, x_p x_1 x_2 v_p |
 | gearbox mechanics, bench data | gear_actuator_mechanics: piston, tappets and four chambers, each outer chamber held at its set point by a pressure-controlled supply (first-order lag kMechanicsSupplyLag; no valves, no lines), no automaton, no fork force | p_1, p_2 | p_k p_ki, x_p x_1 x_2 v_p |
 | clutch | clutch_actuator: the clutch actuator alone (model/ClutchActuator.h) | p_cp | x_c1 x_c2 n_c T_cM |
+| clutch friction, bench data | clutch_dyno: the clutch actuator and the friction clutch between the dyno's input and output flywheels (kDynoInputInertia, kDynoOutputInertia; the μ(slip) effect acts as on the driveline) | p_cp | omega_e omega_c2 x_c1 x_c2 n_c T_cM T_c |
 | drivetrain | driveline without the gearbox hydraulics (model/Driveline.h); the clutch from the data's p_cp through the clutch actuator, else the scenario's T_cM / n_c; gears from the scenario's gear_schedule, else from the data's gear_state | T_e, T_w, p_cp, gear_state | omega_* T_* (and x_c1 x_c2 n_c with p_cp) |
 | whole | the scenario's own model | its input channels (model/Replay.h) | every signal |
 
@@ -49,6 +50,15 @@ a 1.25 MPa/s ramp (0.35 N on the 554 mm² side), and a replay driven by a
 measured pressure sampled every 5 ms integrates a smooth chamber pressure
 instead of following every sample's kink. */
 constexpr double kMechanicsSupplyLag = 5e-4;
+
+/** Flywheels of the clutch dynamometer (`model: clutch_dyno`) [kg·m²]: the
+vehicle's clutch (actuator, plates, friction) closes between an input
+flywheel spun to initial.engine_speed_rpm and an output flywheel at rest.
+Bench constants, not toleranced: a dyno's inertias are known. Near full
+clamp (≈ 450 N·m) a slip of 400 rad/s closes at ≈ 340 rad/s² and locks
+after about 1.2 s, long enough at 5 ms sampling to see μ change with the slip. */
+constexpr double kDynoInputInertia = 4.0;
+constexpr double kDynoOutputInertia = 2.0;
 
 enum class SubsystemKind { Whole, Gearbox, Clutch, Drivetrain };
 

@@ -51,7 +51,8 @@ struct Design {
     std::string channels = "vehicle";
     /// Bench records {manoeuvre, trains} of the vehicle's own hydraulic unit (examples/benches,
     /// --channels bench), in seed order; none in design D (AMT_HARNESS_BENCH=1: design E, the
-    /// valve bench; 2: design F, and the actuator mechanics on a pressure-supplied rig).
+    /// valve bench; 2: design F, and the actuator mechanics on a pressure-supplied rig; 3:
+    /// design G, and the clutch on an inertia dyno).
     std::vector<std::pair<std::string, bool>> benches{};
     /// Every record {manoeuvre, trains}: the vehicle's first (their noise seeds as in
     /// design D, which has no bench), then the benches'.
@@ -222,6 +223,16 @@ std::vector<std::size_t> caseOrder(std::size_t n) {
     return order;
 }
 
+/** The report's suffix of a design's benches: _bench (E), _bench_mech (F), _bench_dyno (G). */
+std::string benchSuffix(const Design& d) {
+    switch (d.benches.size()) {
+        case 0: return "";
+        case 2: return "_bench";
+        case 4: return "_bench_mech";
+        default: return "_bench_dyno";
+    }
+}
+
 /** AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD=name,name: library manoeuvres instead of the default design;
 AMT_HARNESS_CHANNELS=all: the records hold the bench channels (pressures) too. */
 Design designFromEnv() {
@@ -230,10 +241,15 @@ Design designFromEnv() {
     if (const char* h = std::getenv("AMT_HARNESS_HOLD")) d.hold = splitList(h);
     if (const char* c = std::getenv("AMT_HARNESS_CHANNELS")) d.channels = c;
     const std::string b = std::getenv("AMT_HARNESS_BENCH") ? std::getenv("AMT_HARNESS_BENCH") : "";
-    if (b == "1" || b == "2") d.benches = {{"benches/valve_reversals", true}, {"benches/valve_reversals_b", false}};
-    if (b == "2") {  // appended: the valve bench's records keep design E's noise seeds
+    if (b == "1" || b == "2" || b == "3")
+        d.benches = {{"benches/valve_reversals", true}, {"benches/valve_reversals_b", false}};
+    if (b == "2" || b == "3") {  // appended: the valve bench's records keep design E's noise seeds
         d.benches.emplace_back("benches/actuator_mechanics", true);
         d.benches.emplace_back("benches/actuator_mechanics_b", false);
+    }
+    if (b == "3") {  // and the earlier ones design F's
+        d.benches.emplace_back("benches/clutch_dyno", true);
+        d.benches.emplace_back("benches/clutch_dyno_b", false);
     }
     return d;
 }
@@ -342,8 +358,10 @@ AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file, AMT_HARNESS_TOLERANC
 local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on,
 AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv),
 AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv), AMT_HARNESS_BENCH=1 adds the
-valve bench's two records (design E, designFromEnv), 2 those and the actuator mechanics' two (design F).
-Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated, …_bench.md design E, …_bench_mech.md F)
+valve bench's two records (design E, designFromEnv), 2 those and the actuator mechanics' two (design F),
+3 those and the clutch dyno's two (design G).
+Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated, …_bench.md design E,
+…_bench_mech.md F, …_bench_dyno.md G)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
@@ -353,7 +371,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const double spread = spreadFromEnv(kPerturbSpread);
     const std::vector<double> screenSizes = screenSizesFromEnv();
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
-                               (design.channels == "vehicle" ? "" : "_" + design.channels) + (design.benches.empty() ? "" : design.benches.size() > 2 ? "_bench_mech" : "_bench") +
+                               (design.channels == "vehicle" ? "" : "_" + design.channels) + benchSuffix(design) +
                                spreadSuffix(spread) + screenSuffix(screenSizes);
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =

@@ -275,6 +275,42 @@ TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
     EXPECT_GT(seal.report["ranking"][0]["tolerance_null"]["shrink"].get<double>(), 0.9 * top["shrink"].get<double>());
 }
 
+// A clutch on an inertia dyno (examples/benches/clutch_dyno*.yaml) sweeps the
+// slip from 157 (209) rad/s to the lock: a friction coefficient that grows
+// with the slip bends the flywheels' speed traces, where a ±5 % unit's μc,
+// clamp load and areas mostly scale them. μ(slip) 2e-3 — on the shifts never
+// visible (design F, case 6: rank 9) — heads the ranking (fitted 2.41e-3: the
+// unit's tolerance takes its share, the null unit fits 0.22e-3) and is named,
+// held-out gap 3.34 -> 0.60; the same unit without it is `none`.
+TEST(Diagnosis, TheClutchDynoSeesAFrictionThatChangesWithTheSlip) {
+    DiagnosisOptions o = only({"clutch_mu_slip", "sensor_delay"});
+    o.refine = 2;
+    o.toleranceSamples = 4;
+    const Parameters p = paramsOf(library("upshift_1_2"));
+    auto run = [&](const std::vector<std::string>& truth) {
+        return diagnose(p, {benchFile("clutch_dyno", truth, 13, 1)}, {benchFile("clutch_dyno_b", truth, 13, 2)}, o);
+    };
+    const DiagnosisResult mu = run({"clutch_mu_slip:slope=0.002"});
+    const DiagnosisResult null = run({});
+    for (const DiagnosisResult* r : {&mu, &null}) {
+        std::printf("verdict %s; top gap %s in %s\n", r->report["verdict"]["effect"].get<std::string>().c_str(),
+                    r->report["where"]["top"]["signal"].get<std::string>().c_str(),
+                    r->report["where"]["top"]["phase"].get<std::string>().c_str());
+        for (const auto& c : r->report["ranking"])
+            if (c.contains("holdout_gap_after"))
+                std::printf("  %-14s %s held-out gap %.3g -> %.3g\n", c["effect"].get<std::string>().c_str(),
+                            c["params"].dump().c_str(), c["holdout_gap_before"].get<double>(),
+                            c["holdout_gap_after"].get<double>());
+    }
+    EXPECT_EQ(mu.report["files"][0]["outputs"], nlohmann::json::array({"omega_e", "omega_c2", "x_c2"}));
+    const auto& top = mu.report["ranking"][0];
+    ASSERT_EQ(top["effect"], "clutch_mu_slip");
+    EXPECT_NEAR(top["params"]["slope"]["value"].get<double>(), 0.002, 5e-4);  // the unit's ±5 % μc: measured +21 %
+    EXPECT_EQ(mu.report["verdict"]["effect"], "clutch_mu_slip") << mu.report["verdict"].dump();
+    EXPECT_EQ(mu.report["where"]["top"]["subsystem"], "clutch");
+    EXPECT_EQ(null.report["verdict"]["effect"], "none") << null.report["verdict"].dump();
+}
+
 TEST(Diagnosis, DetectableSizeIsWhereTheSignatureReachesTheThreshold) {
     const double thr = std::sqrt(3.0);
     // A signature linear in the size, s = 0.5 m: seen from m = thr / 0.5.
