@@ -39,7 +39,7 @@ IdentifyCommand::IdentifyCommand(CLI::App& app) {
                      "(default: the whole model)");
     cmd_->add_option("--scenario", scenarioFile_,
                      "Scenario for the initial state and parameters (a bench: model: valve_bench|gear_actuator|"
-                     "gear_actuator_mechanics|clutch_actuator); default: embedded upshift_1_2");
+                     "gear_actuator_mechanics|clutch_actuator|clutch_dyno); default: embedded upshift_1_2");
     cmd_->add_option("--params", paramsFile_, "Starting parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one starting parameter: section.symbol=value (repeatable)");
     cmd_->add_option("--threads", threads_, "Parallel Jacobian columns (default: the number of cores)")

@@ -153,6 +153,27 @@ DiagnosisFile benchFile(const std::string& name, const std::vector<std::string>&
     SynthResult r = synthesize(paramsOf(sc), sc, o);
     return DiagnosisFile{name + ".csv", std::move(r.data), sc};
 }
+
+/** A diagnosis of one unit (±5 %, seed 13) on a bench: `name` to train, `name`_b held out. */
+DiagnosisResult benchDiagnosis(const std::string& name, const std::vector<std::string>& truth,
+                               const DiagnosisOptions& o, double duration = 0) {
+    return diagnose(paramsOf(library("upshift_1_2")), {benchFile(name, truth, 13, 1, duration)},
+                    {benchFile(name + "_b", truth, 13, 2, duration)}, o);
+}
+
+/** The verdict, the top cell and every fitted candidate's held-out gaps, on stdout. */
+void printRanking(const DiagnosisResult& r) {
+    std::printf("verdict %s; top gap %s in %s\n", r.report["verdict"]["effect"].get<std::string>().c_str(),
+                r.report["where"]["top"]["signal"].get<std::string>().c_str(),
+                r.report["where"]["top"]["phase"].get<std::string>().c_str());
+    for (const auto& c : r.report["ranking"])
+        if (c.contains("holdout_gap_after"))
+            std::printf("  %-14s %s held-out gap %.3g -> %.3g, shrink %.3g, tolerance-corrected %.3g (null gain %.3g +- %.3g)\n",
+                        c["effect"].get<std::string>().c_str(), c["params"].dump().c_str(),
+                        c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>(),
+                        c["shrink"].get<double>(), c["tolerance_null"]["shrink"].get<double>(),
+                        c["tolerance_null"]["gain_mean"].get<double>(), c["tolerance_null"]["gain_sd"].get<double>());
+}
 }  // namespace
 
 // A bench record tells a valve's current play from a delay, which a ramp alone
@@ -165,10 +186,7 @@ TEST(Diagnosis, ABenchRecordTellsAValvePlayFromADelay) {
     DiagnosisOptions o = only({"valve_hysteresis", "valve_deadtime", "sensor_delay"});
     o.refine = 3;
     o.toleranceSamples = 4;
-    const Parameters p = paramsOf(library("upshift_1_2"));
-    auto run = [&](const std::string& truth) {
-        return diagnose(p, {benchFile("valve_reversals", {truth}, 13, 1)}, {benchFile("valve_reversals_b", {truth}, 13, 2)}, o);
-    };
+    auto run = [&](const std::string& truth) { return benchDiagnosis("valve_reversals", {truth}, o); };
     auto fitted = [](const nlohmann::json& c) {
         const auto& ps = c["params"];
         return ps.empty() ? NAN : ps.begin().value()["value"].get<double>();
@@ -220,25 +238,9 @@ TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
     DiagnosisOptions o = only({"seal_friction", "sensor_delay"});
     o.refine = 2;
     o.toleranceSamples = 4;
-    const Parameters p = paramsOf(library("upshift_1_2"));
-    auto run = [&](const std::vector<std::string>& truth) {
-        return diagnose(p, {benchFile("actuator_mechanics", truth, 13, 1, 1.4)},
-                        {benchFile("actuator_mechanics_b", truth, 13, 2, 1.4)}, o);
-    };
-    const DiagnosisResult seal = run({"seal_friction:force=20"});
-    const DiagnosisResult null = run({});
-    for (const DiagnosisResult* r : {&seal, &null}) {
-        std::printf("verdict %s; top gap %s in %s\n", r->report["verdict"]["effect"].get<std::string>().c_str(),
-                    r->report["where"]["top"]["signal"].get<std::string>().c_str(),
-                    r->report["where"]["top"]["phase"].get<std::string>().c_str());
-        for (const auto& c : r->report["ranking"])
-            if (c.contains("holdout_gap_after"))
-                std::printf("  %-14s held-out gap %.3g -> %.3g, shrink %.3g, tolerance-corrected %.3g (null gain %.3g +- %.3g)\n",
-                            c["effect"].get<std::string>().c_str(), c["holdout_gap_before"].get<double>(),
-                            c["holdout_gap_after"].get<double>(), c["shrink"].get<double>(),
-                            c["tolerance_null"]["shrink"].get<double>(), c["tolerance_null"]["gain_mean"].get<double>(),
-                            c["tolerance_null"]["gain_sd"].get<double>());
-    }
+    const DiagnosisResult seal = benchDiagnosis("actuator_mechanics", {"seal_friction:force=20"}, o, 1.4);
+    const DiagnosisResult null = benchDiagnosis("actuator_mechanics", {}, o, 1.4);
+    for (const DiagnosisResult* r : {&seal, &null}) printRanking(*r);
     EXPECT_EQ(seal.report["files"][0]["outputs"], nlohmann::json::array({"x_p"}));
     const auto& top = seal.report["ranking"][0];
     ASSERT_EQ(top["effect"], "seal_friction");
@@ -286,22 +288,9 @@ TEST(Diagnosis, TheClutchDynoSeesAFrictionThatChangesWithTheSlip) {
     DiagnosisOptions o = only({"clutch_mu_slip", "sensor_delay"});
     o.refine = 2;
     o.toleranceSamples = 4;
-    const Parameters p = paramsOf(library("upshift_1_2"));
-    auto run = [&](const std::vector<std::string>& truth) {
-        return diagnose(p, {benchFile("clutch_dyno", truth, 13, 1)}, {benchFile("clutch_dyno_b", truth, 13, 2)}, o);
-    };
-    const DiagnosisResult mu = run({"clutch_mu_slip:slope=0.002"});
-    const DiagnosisResult null = run({});
-    for (const DiagnosisResult* r : {&mu, &null}) {
-        std::printf("verdict %s; top gap %s in %s\n", r->report["verdict"]["effect"].get<std::string>().c_str(),
-                    r->report["where"]["top"]["signal"].get<std::string>().c_str(),
-                    r->report["where"]["top"]["phase"].get<std::string>().c_str());
-        for (const auto& c : r->report["ranking"])
-            if (c.contains("holdout_gap_after"))
-                std::printf("  %-14s %s held-out gap %.3g -> %.3g\n", c["effect"].get<std::string>().c_str(),
-                            c["params"].dump().c_str(), c["holdout_gap_before"].get<double>(),
-                            c["holdout_gap_after"].get<double>());
-    }
+    const DiagnosisResult mu = benchDiagnosis("clutch_dyno", {"clutch_mu_slip:slope=0.002"}, o);
+    const DiagnosisResult null = benchDiagnosis("clutch_dyno", {}, o);
+    for (const DiagnosisResult* r : {&mu, &null}) printRanking(*r);
     EXPECT_EQ(mu.report["files"][0]["outputs"], nlohmann::json::array({"omega_e", "omega_c2", "x_c2"}));
     const auto& top = mu.report["ranking"][0];
     ASSERT_EQ(top["effect"], "clutch_mu_slip");
