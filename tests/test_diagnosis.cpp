@@ -847,11 +847,13 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
     // Refused before any replay: a tolerance spread that is not a tolerance
     // (NaN, zero, beyond ±50 %); screening sizes that do not start at the
-    // typical one, are not strictly ascending or finite, or are more than six.
+    // typical one, are not strictly ascending or finite, or are more than six;
+    // a ranking rule that is not one of the two.
     const std::vector<std::pair<std::string, std::string>> badOptions{
         {"--tolerance-spread", "nan"}, {"--tolerance-spread", "0"},  {"--tolerance-spread", "0.7"},
         {"--screen-sizes", "2,4"},     {"--screen-sizes", "1,4,2"},  {"--screen-sizes", "1,1"},
-        {"--screen-sizes", "1,nan"},   {"--screen-sizes", "1,inf"},  {"--screen-sizes", "1,2,3,4,5,6,7"}};
+        {"--screen-sizes", "1,nan"},   {"--screen-sizes", "1,inf"},  {"--screen-sizes", "1,2,3,4,5,6,7"},
+        {"--rank-by", "shrinkage"}};
     for (const auto& [option, bad] : badOptions) {
         const Result t = run("diagnose --train " + (d / "a.csv").string() + " " + option + " " + bad + " --no-plot --out " +
                                  (d / "out").string(), d);
