@@ -1,5 +1,6 @@
 #include "model/Driveline.h"
 
+#include "model/Effects.h"
 #include "model/InputEffects.h"
 #include "model/SimTKUsing.h"
 
@@ -122,11 +123,8 @@ double Driveline::capacity(const State& s) const {
     else if (sc_.hasInput("n_c")) T = p_.clutchCapacity(sc_.input("n_c", t));  // MODEL.md §2
     else if (actuator_) T = actuator_->getCapacity(s);                          // TcM(nc), MODEL.md §2–3
     else T = p_.clutchCapacity(p_.clutch.fc0);
-    // `clutch_mu_slip` effect: μ = μc·(1 + slope·|Δω|), so TcM scales with it;
-    // at zero slip (locked, and the lock/unlock tests) it is the nominal TcM.
-    const double slope = p_.effects.clutch_mu_slip_slope;
-    if (slope != 0) T *= std::max(0.0, 1 + slope * std::abs(net_.getSpeed(s, C1) - net_.getSpeed(s, C2)));
-    return T;
+    // `clutch_mu_slip` effect: TcM scales with μ(Δω)/μc (muSlipFactor).
+    return T * muSlipFactor(p_.effects.clutch_mu_slip_slope, net_.getSpeed(s, C1) - net_.getSpeed(s, C2));
 }
 
 State Driveline::makeInitialState() {

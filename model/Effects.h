@@ -12,6 +12,8 @@ the effect to its typical magnitude. */
 
 #include "model/Parameters.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,11 @@ double valueAtMagnitude(const EffectParam& p, double m);
 /** valueAtMagnitude's inverse, unclamped: (v − off)/(typical − off), or
 typical/v for an `inverse` parameter (0 at v ≤ 0, rigid). */
 double magnitudeOf(const EffectParam& p, double v);
+
+/** The clutch_mu_slip effect's factor on the kinetic capacity TcM [-]:
+μ/μc = 1 + slope·|Δω| at a slip Δω [rad/s], never below 0 (1 at zero slip:
+locked, and the lock and breakaway tests, see the nominal TcM). */
+inline double muSlipFactor(double slope, double slip) { return slope == 0 ? 1.0 : std::max(0.0, 1 + slope * std::abs(slip)); }
 
 /** The catalogue, in a fixed order. */
 const std::vector<EffectInfo>& effectCatalogue();

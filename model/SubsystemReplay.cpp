@@ -2,6 +2,7 @@
 
 #include "hydraulics/ValveBench.h"
 #include "model/ClutchActuator.h"
+#include "model/Effects.h"
 #include "model/GearboxHydraulics.h"
 #include "model/InputError.h"
 #include "model/InputEffects.h"
@@ -264,8 +265,7 @@ ScenarioRunResult runClutchDyno(const Parameters& p, const Scenario& sc, const s
     const ShaftNetwork* n = &net;
     const ClutchActuator* a = &act;
     const FrictionClutch& clutch = net.addClutch("clutch", in, out, [a, n, in, out, slope](const State& st) {
-        const double T = a->getCapacity(st);  // TcM(nc), MODEL.md §2–3
-        return slope == 0 ? T : T * std::max(0.0, 1 + slope * std::abs(n->getSpeed(st, in) - n->getSpeed(st, out)));
+        return a->getCapacity(st) * muSlipFactor(slope, n->getSpeed(st, in) - n->getSpeed(st, out));  // TcM(nc), MODEL.md §2–3
     });
     plant.addBreakpoints(inputBreakpoints(sc));
     State s = plant.finalize();
