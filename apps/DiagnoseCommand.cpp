@@ -55,6 +55,10 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
                      "What orders the fitted candidates: holdout (their held-out shrink, default) or tolerance (that "
                      "shrink less what their change wins on the tolerance draws, report key ranking[].tolerance_null)")
         ->check(CLI::IsMember({"holdout", "tolerance"}));
+    cmd_->add_option("--tolerance-null-sds", tolNullSds_,
+                     "What a tolerance draw is taken to win under --rank-by tolerance: the draws' mean gain plus "
+                     "this many standard deviations (default 1)")
+        ->check(nonNegativeNumber());
     cmd_->add_flag("--calibrate,!--no-calibrate", calibrate_,
                    "Fit the nuisance parameters jointly with each candidate (prior: their ±5 % tolerance) and judge "
                    "candidates against the nuisance-only null (docs/diagnosis.md)");
@@ -105,6 +109,7 @@ int DiagnoseCommand::run() const {
     o.refine = refine_;
     o.maxEvaluations = maxEvals_;
     o.calibrate = calibrate_;
+    o.toleranceNullSds = tolNullSds_;
     o.rankBy = rankBy_ == "tolerance" ? DiagnosisOptions::RankBy::ToleranceCorrected : DiagnosisOptions::RankBy::HoldoutShrink;
     o.nuisance = nuisance_;
     if (nuisancePrior_ > 0) o.nuisancePrior = nuisancePrior_;

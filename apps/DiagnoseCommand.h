@@ -39,6 +39,7 @@ private:
     std::vector<double> screenSizes_ = DiagnosisOptions{}.screenSizes;
     bool quiet_ = false, noPlot_ = false, calibrate_ = false, calRefresh_ = true;
     std::string rankBy_ = "holdout";
+    double tolNullSds_ = 1.0;
 };
 
 }  // namespace amt

@@ -1698,7 +1698,9 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                           trainDraws, holdDraws);
             const double rows = double(holdP.empty() ? z0.size() : hz0.size());
             c.tolShrink = c.holdBefore > 0 && rows > 0
-                              ? 1 - std::sqrt(c.holdAfter * c.holdAfter + std::max(0.0, c.tolNull.mean) / rows) / c.holdBefore
+                              ? 1 - std::sqrt(c.holdAfter * c.holdAfter +
+                                              std::max(0.0, c.tolNull.mean + o.toleranceNullSds * c.tolNull.sd) / rows) /
+                                        c.holdBefore
                               : 0.0;
         }
     }
@@ -2066,7 +2068,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                 {"none_gap", o.noneGap},
                                 {"max_evaluations", o.maxEvaluations},
                                 {"calibrate", o.calibrate},
-                                {"rank_by", byTolerance ? "tolerance_corrected" : "holdout_shrink"}}}};
+                                {"rank_by", byTolerance ? "tolerance_corrected" : "holdout_shrink"},
+                                {"tolerance_null_sds", o.toleranceNullSds}}}};
     if (cal) {
         out.report["calibration"] = calJson;
         out.report["how_far"]["calibrated"] = {

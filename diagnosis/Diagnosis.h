@@ -137,6 +137,12 @@ struct DiagnosisOptions {
     /// (toleranceNullGain; the report gives `tolerance_null` either way).
     enum class RankBy { HoldoutShrink, ToleranceCorrected };
     RankBy rankBy = RankBy::HoldoutShrink;
+    /// What a tolerance draw is taken to win [-]: the draws' mean gain plus this
+    /// many of their standard deviations (1: about the 84th percentile). With
+    /// the mean alone (0) a 0.35e-3 μ(slip) fitted to a null unit's clutch
+    /// tolerance on the dyno records still outranks a 0.04 rad backlash
+    /// (harness case 0, design G); with 1 the backlash heads the ranking again.
+    double toleranceNullSds = 1.0;
     /** Nuisance calibration (docs/diagnosis.md "Nuisance calibration"): the
     nuisance parameters are fitted jointly with each candidate (linearised,
     Gaussian prior of the ±5 % tolerance) and every candidate is judged

@@ -359,7 +359,8 @@ local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=
 AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv),
 AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv), AMT_HARNESS_BENCH=1 adds the
 valve bench's two records (design E, designFromEnv), 2 those and the actuator mechanics' two (design F),
-3 those and the clutch dyno's two (design G).
+3 those and the clutch dyno's two (design G); AMT_HARNESS_RANK_BY=tolerance ranks by the
+tolerance-corrected shrink (DiagnosisOptions::rankBy; suffix _ranktol).
 Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated, …_bench.md design E,
 …_bench_mech.md F, …_bench_dyno.md G)
 after every case. */
@@ -370,9 +371,10 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const bool calibrate = calibrateFromEnv();
     const double spread = spreadFromEnv(kPerturbSpread);
     const std::vector<double> screenSizes = screenSizesFromEnv();
+    const bool rankByTolerance = std::getenv("AMT_HARNESS_RANK_BY") && std::string(std::getenv("AMT_HARNESS_RANK_BY")) == "tolerance";
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
                                (design.channels == "vehicle" ? "" : "_" + design.channels) + benchSuffix(design) +
-                               spreadSuffix(spread) + screenSuffix(screenSizes);
+                               spreadSuffix(spread) + screenSuffix(screenSizes) + (rankByTolerance ? "_ranktol" : "");
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
@@ -401,6 +403,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.toleranceWindow = toleranceWindowFromEnv(o.toleranceWindow);
         o.toleranceSpread = spread;
         o.screenSizes = screenSizes;
+        if (rankByTolerance) o.rankBy = DiagnosisOptions::RankBy::ToleranceCorrected;
         o.evaluate = c.effects;
         o.calibrate = calibrate;
         if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
