@@ -396,7 +396,7 @@ struct Candidate {
     Eigen::VectorXd trainZ;                   // training, stacked, corrected
     LeftOut leftOut;                          // of the fit (set once the fits are done)
     ToleranceNullGain tolNull;                // held-out gain of its change on the tolerance draws
-    double tolShrink = 0;                     // held-out shrink with tolNull's mean gain taken off
+    double tolShrink = 0;                     // held-out shrink with tolNull's mean + k·sd gain taken off
     struct Screen {                           // one screening size
         std::vector<double> values;           // the primary parameters' values run
         Eigen::VectorXd dz;                   // z(values) − z(nominal), training
@@ -1676,12 +1676,14 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     // failed on any file is left out). Calibrated fits are judged against the
     // nuisance-only null already.
     if (!cal) {
+        std::vector<Eigen::VectorXd> sigma;  // σ_tot per row of each file, once
+        for (const Prepared& f : prep) sigma.push_back(sigmaRows(f));
         auto drawsOf = [&](std::size_t first, std::size_t count) {
             std::vector<Eigen::VectorXd> d(std::size_t(std::max(0, o.toleranceSamples)));
             for (std::size_t s = 0; s < d.size(); ++s) {
                 std::vector<Eigen::VectorXd> parts;
                 for (std::size_t f = first; f < first + count; ++f)
-                    if (tolDev[f][s].size()) parts.push_back(tolDev[f][s].cwiseQuotient(sigmaRows(prep[f])));
+                    if (tolDev[f][s].size()) parts.push_back(tolDev[f][s].cwiseQuotient(sigma[f]));
                 if (parts.size() == count) d[s] = concat(parts);
             }
             return d;
