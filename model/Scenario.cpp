@@ -428,10 +428,12 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     s.duration = positive(m.at("duration"), file, "duration", "s");
     if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
 
-    // A bench (model: valve_bench | gear_actuator | gear_actuator_mechanics | clutch_actuator | clutch_dyno) has no
-    // shafts: initial is optional.
+    // A bench (model: valve_bench | gear_actuator | gear_actuator_mechanics | clutch_actuator) has no
+    // shafts: initial is optional; the clutch dyno needs its input flywheel's speed.
     if (!m.count("initial") && s.model == "driveline")
         throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
+    if (!m.count("initial") && s.model == "clutch_dyno")  // else the input flywheel would start at rest
+        throw InputError(file, 0, "initial", "missing: the clutch dyno's input speed {engine_speed_rpm | omega_e}");
     if (m.count("initial")) parseInitial(m.at("initial"), file, s);
 
     if (m.count("inputs")) {

@@ -80,7 +80,8 @@ TEST(ClutchDyno, EngagementAtAConstantClampFollowsItsClosedForm) {
     }
 }
 
-// The bench's rules: it needs p_cp and the input flywheel's speed, takes no
+// The bench's rules: it needs p_cp and the input flywheel's speed (an
+// `initial:` block, not left out), takes no
 // other initial key (the output starts at rest), and a gearbox input is an error.
 TEST(ClutchDyno, ScenarioNeedsItsPressureAndItsInputSpeed) {
     auto message = [](const std::string& yaml) {
@@ -98,6 +99,7 @@ TEST(ClutchDyno, ScenarioNeedsItsPressureAndItsInputSpeed) {
               std::string::npos);
     EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninitial: {}\ninputs: {p_cp: 0}\n").find("engine_speed_rpm"),
               std::string::npos);
+    EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninputs: {p_cp: 0}\n").find("initial: missing"), std::string::npos);
     EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninitial: {omega_e: 100}\ninputs: {p_cp: 0, p_1: 1.0e5}\n")
                   .find("inputs.p_1"),
               std::string::npos);
