@@ -52,11 +52,12 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
         ->check(positiveNumber());
     cmd_->add_option("--max-evals", maxEvals_, "Model evaluations per fit (default 10)")->check(positiveNumber());
     cmd_->add_option("--rank-by", rankBy_,
-                     "What orders the fitted candidates: holdout (their held-out shrink, default) or tolerance (that "
-                     "shrink less what their change wins on the tolerance draws, report key ranking[].tolerance_null)")
+                     "What orders the fitted candidates: tolerance (their held-out shrink less what their change wins "
+                     "on the tolerance draws, report key ranking[].tolerance_null; default) or holdout (the plain "
+                     "held-out shrink)")
         ->check(CLI::IsMember({"holdout", "tolerance"}));
     cmd_->add_option("--tolerance-null-sds", tolNullSds_,
-                     "What a tolerance draw is taken to win under --rank-by tolerance: the draws' mean gain plus "
+                     "What a tolerance draw is taken to win (--rank-by tolerance): the draws' mean gain plus "
                      "this many standard deviations (default 1)")
         ->check(nonNegativeNumber());
     cmd_->add_flag("--calibrate,!--no-calibrate", calibrate_,

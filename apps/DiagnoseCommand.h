@@ -38,7 +38,7 @@ private:
     double nuisancePrior_ = -1, tolSpread_ = kPerturbSpread;
     std::vector<double> screenSizes_ = DiagnosisOptions{}.screenSizes;
     bool quiet_ = false, noPlot_ = false, calibrate_ = false, calRefresh_ = true;
-    std::string rankBy_ = "holdout";
+    std::string rankBy_ = "tolerance";
     double tolNullSds_ = 1.0;
 };
 

@@ -1693,6 +1693,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                                                                        : drawsOf(trainP.size(), holdP.size());
         const Eigen::VectorXd hz0 = concat(holdZ0);
         for (Candidate& c : cands) {
+            c.tolShrink = c.shrink;  // no draws to judge it by (a failed replay): the plain shrink
             if (!c.fitted || c.trainZ.size() != z0.size()) continue;
             const Eigen::VectorXd hz = concat(c.holdZ);
             if (hz.size() != hz0.size()) continue;

@@ -134,9 +134,12 @@ struct DiagnosisOptions {
     /// What orders the fitted candidates (the ranking, the verdict's choice,
     /// its confidence margin): their held-out shrink, or the shrink left once
     /// the gain their change wins on the tolerance draws is taken off
-    /// (toleranceNullGain; the report gives `tolerance_null` either way).
+    /// (toleranceNullGain; the report gives `tolerance_null` either way). The
+    /// corrected shrink is the default: a change fitted to what the unit's own
+    /// tolerance does keeps its gain on held-out records of the same unit, and
+    /// on the blind harness (design G) it outranked two weak truths.
     enum class RankBy { HoldoutShrink, ToleranceCorrected };
-    RankBy rankBy = RankBy::HoldoutShrink;
+    RankBy rankBy = RankBy::ToleranceCorrected;
     /// What a tolerance draw is taken to win [-]: the draws' mean gain plus this
     /// many of their standard deviations (1: about the 84th percentile). With
     /// the mean alone (0) a 0.35e-3 μ(slip) fitted to a null unit's clutch

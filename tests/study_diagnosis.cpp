@@ -234,13 +234,16 @@ std::string benchSuffix(const Design& d) {
 }
 
 /** AMT_HARNESS_TRAIN / AMT_HARNESS_HOLD=name,name: library manoeuvres instead of the default design;
-AMT_HARNESS_CHANNELS=all: the records hold the bench channels (pressures) too. */
-Design designFromEnv() {
+AMT_HARNESS_CHANNELS=all: the records hold the bench channels (pressures) too; AMT_HARNESS_BENCH=0…3
+the bench records (designs D…G), `defaultBench` when unset. */
+Design designFromEnv(const char* defaultBench = "0") {
     Design d;
     if (const char* t = std::getenv("AMT_HARNESS_TRAIN")) d.train = splitList(t);
     if (const char* h = std::getenv("AMT_HARNESS_HOLD")) d.hold = splitList(h);
     if (const char* c = std::getenv("AMT_HARNESS_CHANNELS")) d.channels = c;
-    const std::string b = std::getenv("AMT_HARNESS_BENCH") ? std::getenv("AMT_HARNESS_BENCH") : "";
+    const std::string b = std::getenv("AMT_HARNESS_BENCH") ? std::getenv("AMT_HARNESS_BENCH") : defaultBench;
+    if (b != "0" && b != "1" && b != "2" && b != "3")
+        throw std::invalid_argument("AMT_HARNESS_BENCH=" + b + ": expected 0 (design D), 1 (E), 2 (F) or 3 (G)");
     if (b == "1" || b == "2" || b == "3")
         d.benches = {{"benches/valve_reversals", true}, {"benches/valve_reversals_b", false}};
     if (b == "2" || b == "3") {  // appended: the valve bench's records keep design E's noise seeds
@@ -357,24 +360,28 @@ replace the manoeuvres, AMT_HARNESS_SEED_BASE the vehicles (vehicleSeed),
 AMT_HARNESS_TOLERANCE_SAMPLES the tolerance draws per file, AMT_HARNESS_TOLERANCE_WINDOW the
 local tolerance band (DiagnosisOptions::toleranceWindow), AMT_HARNESS_CALIBRATE=1 turns the nuisance calibration on,
 AMT_HARNESS_SPREAD the vehicles' and the diagnoser's tolerance (spreadFromEnv),
-AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv), AMT_HARNESS_BENCH=1 adds the
-valve bench's two records (design E, designFromEnv), 2 those and the actuator mechanics' two (design F),
-3 those and the clutch dyno's two (design G); AMT_HARNESS_RANK_BY=tolerance ranks by the
-tolerance-corrected shrink (DiagnosisOptions::rankBy; suffix _ranktol).
+AMT_HARNESS_SCREEN_SIZES the screening sizes (screenSizesFromEnv), AMT_HARNESS_BENCH the bench
+records (designFromEnv; default 3, design G: the valve bench's two records, the actuator mechanics'
+two and the clutch dyno's two; 0 is design D, the shifts alone, 1 design E, 2 design F);
+AMT_HARNESS_RANK_BY=holdout ranks by the plain held-out shrink instead of the tolerance-corrected
+one (DiagnosisOptions::rankBy; suffix _rankhold).
 Writes AMT_BINARY_DIR/study_diagnosis.md (…_exact.md without perturbation, …_cal.md calibrated, …_bench.md design E,
 …_bench_mech.md F, …_bench_dyno.md G)
 after every case. */
 TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const std::vector<Case> cases = harnessCases();
-    const Design design = designFromEnv();
+    const Design design = designFromEnv("3");
     const bool perturb = perturbFromEnv();
     const bool calibrate = calibrateFromEnv();
     const double spread = spreadFromEnv(kPerturbSpread);
     const std::vector<double> screenSizes = screenSizesFromEnv();
-    const bool rankByTolerance = std::getenv("AMT_HARNESS_RANK_BY") && std::string(std::getenv("AMT_HARNESS_RANK_BY")) == "tolerance";
+    const std::string rankBy = std::getenv("AMT_HARNESS_RANK_BY") ? std::getenv("AMT_HARNESS_RANK_BY") : "tolerance";
+    if (rankBy != "tolerance" && rankBy != "holdout")
+        throw std::invalid_argument("AMT_HARNESS_RANK_BY=" + rankBy + ": expected tolerance or holdout");
+    const bool rankByHoldout = rankBy == "holdout";
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
                                (design.channels == "vehicle" ? "" : "_" + design.channels) + benchSuffix(design) +
-                               spreadSuffix(spread) + screenSuffix(screenSizes) + (rankByTolerance ? "_ranktol" : "");
+                               spreadSuffix(spread) + screenSuffix(screenSizes) + (rankByHoldout ? "_rankhold" : "");
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
@@ -382,7 +389,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         "| held-out gap nominal / fitted / truth | shrink | excess shrink | event flags | wall s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::string rows;
-    // Top-1: the truth heads the ranking (fitted candidates by held-out shrink).
+    // Top-1: the truth heads the ranking (fitted candidates by their tolerance-corrected held-out shrink).
     int effectCases = 0, top1 = 0, observable = 0, top1Obs = 0, named = 0, namedObs = 0, nulls = 0, falseAlarms = 0,
         excl = 0, exclOk = 0;
     double excessObs = 0, sizeErrTop = 0;  // sums over top-1 observable cases / top-1 cases
@@ -403,7 +410,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.toleranceWindow = toleranceWindowFromEnv(o.toleranceWindow);
         o.toleranceSpread = spread;
         o.screenSizes = screenSizes;
-        if (rankByTolerance) o.rankBy = DiagnosisOptions::RankBy::ToleranceCorrected;
+        if (rankByHoldout) o.rankBy = DiagnosisOptions::RankBy::HoldoutShrink;
         o.evaluate = c.effects;
         o.calibrate = calibrate;
         if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
@@ -550,7 +557,7 @@ bounds what any diagnoser can name from that design. Env as the harness
 Run with --gtest_also_run_disabled_tests --gtest_filter='*Observability*'. */
 TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
     const std::vector<Case> cases = harnessCases();
-    const Design design = designFromEnv();
+    const Design design = designFromEnv("3");
     const bool perturb = perturbFromEnv();
     const auto cache = std::make_shared<ReplayCache>();
     std::string md = describe(design) + "\n\n| # | truth | value | held-out gap nominal / truth | training gap nominal / truth "

@@ -174,6 +174,22 @@ void printRanking(const DiagnosisResult& r) {
                         c["shrink"].get<double>(), c["tolerance_null"]["shrink"].get<double>(),
                         c["tolerance_null"]["gain_mean"].get<double>(), c["tolerance_null"]["gain_sd"].get<double>());
 }
+
+/** By default the fitted candidates are ranked by their tolerance-corrected
+shrink (DiagnosisOptions::rankBy): it never exceeds the plain one, and the
+ranking's fitted head is in its order, not necessarily in the plain one's. */
+void expectRankedByTheToleranceNull(const DiagnosisResult& r) {
+    EXPECT_EQ(r.report["settings"]["rank_by"], "tolerance_corrected");
+    double previous = INFINITY;
+    for (const auto& c : r.report["ranking"]) {
+        if (!c["fitted"].get<bool>()) continue;
+        ASSERT_TRUE(c.contains("tolerance_null")) << c["effect"];  // the tests draw tolerance
+        const double corrected = c["tolerance_null"]["shrink"];
+        EXPECT_LE(corrected, c["shrink"].get<double>() + 1e-12) << c["effect"];
+        EXPECT_LE(corrected, previous) << c["effect"] << " ranked after a lower corrected shrink";
+        previous = corrected;
+    }
+}
 }  // namespace
 
 // A bench record tells a valve's current play from a delay, which a ramp alone
@@ -240,7 +256,10 @@ TEST(Diagnosis, TheMechanicsBenchSeesASealFriction) {
     o.toleranceSamples = 4;
     const DiagnosisResult seal = benchDiagnosis("actuator_mechanics", {"seal_friction:force=20"}, o, 1.4);
     const DiagnosisResult null = benchDiagnosis("actuator_mechanics", {}, o, 1.4);
-    for (const DiagnosisResult* r : {&seal, &null}) printRanking(*r);
+    for (const DiagnosisResult* r : {&seal, &null}) {
+        printRanking(*r);
+        expectRankedByTheToleranceNull(*r);
+    }
     EXPECT_EQ(seal.report["files"][0]["outputs"], nlohmann::json::array({"x_p"}));
     const auto& top = seal.report["ranking"][0];
     ASSERT_EQ(top["effect"], "seal_friction");
@@ -290,7 +309,10 @@ TEST(Diagnosis, TheClutchDynoSeesAFrictionThatChangesWithTheSlip) {
     o.toleranceSamples = 4;
     const DiagnosisResult mu = benchDiagnosis("clutch_dyno", {"clutch_mu_slip:slope=0.002"}, o);
     const DiagnosisResult null = benchDiagnosis("clutch_dyno", {}, o);
-    for (const DiagnosisResult* r : {&mu, &null}) printRanking(*r);
+    for (const DiagnosisResult* r : {&mu, &null}) {
+        printRanking(*r);
+        expectRankedByTheToleranceNull(*r);
+    }
     EXPECT_EQ(mu.report["files"][0]["outputs"], nlohmann::json::array({"omega_e", "omega_c2", "x_c2"}));
     const auto& top = mu.report["ranking"][0];
     ASSERT_EQ(top["effect"], "clutch_mu_slip");
