@@ -23,7 +23,7 @@ foreach(src ${AMT_STUDIES})
   target_link_libraries(${name} PRIVATE amtcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE AMT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       AMT_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" AMT_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS study TIMEOUT 18000)  # the blind harness, design G: ~3.5 h on 2 cores
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS study TIMEOUT 18000)  # the blind harness, design G: ~3 h on 2 cores
 endforeach()
 
 # NDEBUG guard: a unit that includes Simbody through model/SimbodyGuard.h must

@@ -328,6 +328,16 @@ bool calibrateFromEnv() {
     return e && std::string(e) == "1";
 }
 
+/** AMT_HARNESS_RANK_BY=tolerance (unset: the diagnoser's default) or holdout: what orders the
+fitted candidates (DiagnosisOptions::rankBy). */
+DiagnosisOptions::RankBy rankByFromEnv() {
+    const char* e = std::getenv("AMT_HARNESS_RANK_BY");
+    const std::string r = e ? e : "tolerance";
+    if (r != "tolerance" && r != "holdout")
+        throw std::invalid_argument("AMT_HARNESS_RANK_BY=" + r + ": expected tolerance or holdout");
+    return r == "holdout" ? DiagnosisOptions::RankBy::HoldoutShrink : DiagnosisOptions::RankBy::ToleranceCorrected;
+}
+
 std::string describe(const Design& d) {
     auto join = [&](bool trains) {
         std::string s;
@@ -375,13 +385,10 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const bool calibrate = calibrateFromEnv();
     const double spread = spreadFromEnv(kPerturbSpread);
     const std::vector<double> screenSizes = screenSizesFromEnv();
-    const std::string rankBy = std::getenv("AMT_HARNESS_RANK_BY") ? std::getenv("AMT_HARNESS_RANK_BY") : "tolerance";
-    if (rankBy != "tolerance" && rankBy != "holdout")
-        throw std::invalid_argument("AMT_HARNESS_RANK_BY=" + rankBy + ": expected tolerance or holdout");
-    const bool rankByHoldout = rankBy == "holdout";
+    const DiagnosisOptions::RankBy rankBy = rankByFromEnv();
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
                                (design.channels == "vehicle" ? "" : "_" + design.channels) + benchSuffix(design) +
-                               spreadSuffix(spread) + screenSuffix(screenSizes) + (rankByHoldout ? "_rankhold" : "");
+                               spreadSuffix(spread) + screenSuffix(screenSizes) + (rankBy == DiagnosisOptions::RankBy::HoldoutShrink ? "_rankhold" : "");
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
         "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
@@ -410,7 +417,7 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.toleranceWindow = toleranceWindowFromEnv(o.toleranceWindow);
         o.toleranceSpread = spread;
         o.screenSizes = screenSizes;
-        if (rankByHoldout) o.rankBy = DiagnosisOptions::RankBy::HoldoutShrink;
+        o.rankBy = rankBy;
         o.evaluate = c.effects;
         o.calibrate = calibrate;
         if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
@@ -557,7 +564,7 @@ bounds what any diagnoser can name from that design. Env as the harness
 Run with --gtest_also_run_disabled_tests --gtest_filter='*Observability*'. */
 TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
     const std::vector<Case> cases = harnessCases();
-    const Design design = designFromEnv("3");
+    const Design design = designFromEnv();
     const bool perturb = perturbFromEnv();
     const auto cache = std::make_shared<ReplayCache>();
     std::string md = describe(design) + "\n\n| # | truth | value | held-out gap nominal / truth | training gap nominal / truth "
