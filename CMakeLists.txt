@@ -34,47 +34,24 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
-# ---- core library: model assembly, force elements, hydraulics -------------
-file(GLOB AMT_CORE_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_SOURCE_DIR}/model/*.cpp
-     ${CMAKE_SOURCE_DIR}/forces/*.cpp
-     ${CMAKE_SOURCE_DIR}/hydraulics/*.cpp
-     ${CMAKE_SOURCE_DIR}/diagnosis/*.cpp)
-add_library(amtcore STATIC ${AMT_CORE_SOURCES})
-target_include_directories(amtcore PUBLIC ${CMAKE_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
-target_link_libraries(amtcore PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen yaml-cpp
-                      nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
-target_compile_options(amtcore PRIVATE -Wall -Wextra -Wno-unused-parameter)
+include(cmake/AmtLayer.cmake)
 
-# ---- optional MPI: `mpirun -np N amtsim sweep ...` (model/SweepMpi) -----------
+# ---- the layers, bottom up (docs/architecture.md): each folder one library,
+# linking only the layers below it --------------------------------------------
 option(AMT_WITH_MPI "Distribute amtsim sweep cases over MPI ranks (Open MPI)" OFF)
 if(AMT_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  target_link_libraries(amtcore PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(amtcore PUBLIC AMT_WITH_MPI=1)
 endif()
-
-# ---- command-line program --------------------------------------------------
-# The default scenario (the paper's upshift) is embedded from its YAML file.
-set(AMT_DEFAULT_SCENARIO_FILE ${CMAKE_SOURCE_DIR}/examples/scenarios/upshift_1_2.yaml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AMT_DEFAULT_SCENARIO_FILE})
-file(READ ${AMT_DEFAULT_SCENARIO_FILE} AMT_DEFAULT_SCENARIO)
-configure_file(cmake/DefaultScenario.h.in ${CMAKE_BINARY_DIR}/generated/DefaultScenario.h @ONLY)
-# The program is a library (amtsimMain, apps/Amtsim.h) plus main(), so the
-# command-line fuzz target (tests/fuzz) can drive it in-process.
-add_library(amtapps STATIC apps/amtsim.cpp apps/SweepCommand.cpp apps/DataCommands.cpp
-            apps/IdentifyCommand.cpp apps/DiagnoseCommand.cpp)
-target_include_directories(amtapps PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(amtapps PUBLIC amtcore CLI11::CLI11)
-add_executable(amtsim apps/main.cpp)
-target_link_libraries(amtsim PRIVATE amtapps)
+foreach(layer core forces hydraulics model rigs io studies diagnosis apps)
+  add_subdirectory(${layer})
+endforeach()
 
 # ---- examples ----------------------------------------------------------------
 file(GLOB AMT_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.cpp)
 foreach(src ${AMT_EXAMPLES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE amtcore CLI11::CLI11)
+  target_link_libraries(${name} PRIVATE amt_studies CLI11::CLI11)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
 endforeach()
 
@@ -84,7 +61,7 @@ foreach(src ${AMT_BENCH})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_BINARY_DIR}/generated)
-  target_link_libraries(${name} PRIVATE amtcore CLI11::CLI11)
+  target_link_libraries(${name} PRIVATE amt_studies CLI11::CLI11)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
 

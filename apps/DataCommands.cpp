@@ -2,13 +2,13 @@
 
 #include "DefaultScenario.h"
 #include "CliChecks.h"
-#include "model/EffectSignatures.h"
+#include "studies/EffectSignatures.h"
 #include "model/Effects.h"
-#include "model/InputError.h"
-#include "model/OutputFiles.h"
+#include "core/InputError.h"
+#include "io/OutputFiles.h"
 #include "model/Parameters.h"
-#include "model/Scenario.h"
-#include "model/Synth.h"
+#include "io/Scenario.h"
+#include "studies/Synth.h"
 
 #include <fmt/format.h>
 

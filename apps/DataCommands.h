@@ -1,7 +1,7 @@
 /** @file
-`amtsim synth` and `amtsim effects`: synthetic test-rig data (model/Synth.h)
+`amtsim synth` and `amtsim effects`: synthetic test-rig data (studies/Synth.h)
 and the effects catalogue with its computed signatures
-(model/Effects.h, model/EffectSignatures.h).
+(model/Effects.h, studies/EffectSignatures.h).
 
     amtsim synth [--scenario S] [--params F] [--set k=v ...] --effect NAME:param=value[,...] [--effect ...]
                  [--perturb SEED] [--perturb-spread S] [--noise SEED] [--channels vehicle|bench|all|a,b,c] [--sample-time S]
@@ -11,7 +11,7 @@ and the effects catalogue with its computed signatures
 Errors are thrown to amtsim's main (InputError: exit 2, nothing written). */
 #pragma once
 
-#include "model/Synth.h"
+#include "studies/Synth.h"
 
 #include <CLI/CLI.hpp>
 

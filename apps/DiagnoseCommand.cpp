@@ -3,10 +3,10 @@
 #include "DataCommands.h"
 #include "diagnosis/Diagnosis.h"
 #include "diagnosis/DiagnosisPlots.h"
-#include "hydraulics/GnuplotPng.h"
+#include "io/GnuplotPng.h"
 #include "CliChecks.h"
-#include "model/InputError.h"
-#include "model/OutputFiles.h"
+#include "core/InputError.h"
+#include "io/OutputFiles.h"
 
 #include <fmt/format.h>
 

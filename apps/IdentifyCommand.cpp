@@ -1,15 +1,15 @@
 #include "IdentifyCommand.h"
 
 #include "DataCommands.h"
-#include "hydraulics/GnuplotPng.h"
+#include "io/GnuplotPng.h"
 #include "CliChecks.h"
-#include "model/Identification.h"
-#include "model/InputError.h"
-#include "model/OutputFiles.h"
+#include "studies/Identification.h"
+#include "core/InputError.h"
+#include "io/OutputFiles.h"
 #include "model/Parameters.h"
-#include "model/Scenario.h"
-#include "model/TraceCsv.h"
-#include "model/TracePlot.h"
+#include "io/Scenario.h"
+#include "io/TraceCsv.h"
+#include "io/TracePlot.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
 /** @file
-`amtsim identify`: parameters fitted to measured data (model/Identification.h,
+`amtsim identify`: parameters fitted to measured data (studies/Identification.h,
 docs/identify.md).
 
     amtsim identify --data A.csv [B.csv ...] --fit key1,key2,... [--subsystem gearbox|clutch|drivetrain]

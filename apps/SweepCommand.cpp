@@ -1,10 +1,10 @@
 #include "SweepCommand.h"
 
 #include "DefaultScenario.h"
-#include "model/InputError.h"
+#include "core/InputError.h"
 #include "model/Parameters.h"
-#include "model/Sweep.h"
-#include "model/SweepMpi.h"
+#include "studies/Sweep.h"
+#include "studies/SweepMpi.h"
 
 #include <iostream>
 

@@ -1,12 +1,12 @@
 /** @file
-`amtsim sweep`: the batch-study subcommand (model/Sweep.h, docs/sweep.md).
+`amtsim sweep`: the batch-study subcommand (studies/Sweep.h, docs/sweep.md).
 
     amtsim sweep [--scenario FILE] --grid GRID.yaml --out DIR [--params FILE]
                  [--set key=value ...] [--threads N] [--restart] [--max-new N]
                  [--no-plots] [--quiet]
 
 Under `mpirun -np N` (a build with -DAMT_WITH_MPI=ON) the cases are spread
-over the ranks (model/SweepMpi.h). Exit status: 0 when the sweep finished or
+over the ranks (studies/SweepMpi.h). Exit status: 0 when the sweep finished or
 stopped at --max-new (failed cases are rows, not errors), 2 bad input (grid,
 scenario, parameters, a journal of another sweep), 1 anything else. */
 #pragma once

@@ -3,24 +3,24 @@
 // 4 a failed scenario check with --strict).
 #include "Amtsim.h"
 #include "DefaultScenario.h"
-#include "model/InputError.h"
+#include "core/InputError.h"
 #include "model/Parameters.h"
-#include "model/Scenario.h"
-#include "model/ScenarioRun.h"
-#include "model/ScenarioChecks.h"
-#include "model/SimulationError.h"
-#include "hydraulics/GnuplotPng.h"
-#include "model/OutputFiles.h"
-#include "model/TraceCsv.h"
-#include "model/TracePlot.h"
-#include "model/Fig8Plot.h"
+#include "io/Scenario.h"
+#include "studies/ScenarioRun.h"
+#include "studies/ScenarioChecks.h"
+#include "core/SimulationError.h"
+#include "io/GnuplotPng.h"
+#include "io/OutputFiles.h"
+#include "io/TraceCsv.h"
+#include "io/TracePlot.h"
+#include "io/Fig8Plot.h"
 #include "SweepCommand.h"
 #include "DataCommands.h"
 #include "DiagnoseCommand.h"
 #include "IdentifyCommand.h"
-#include "model/MeasuredData.h"
-#include "model/Replay.h"
-#include "model/SubsystemReplay.h"
+#include "io/MeasuredData.h"
+#include "studies/Replay.h"
+#include "studies/SubsystemReplay.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -78,8 +78,8 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
                                    ? amt::Scenario::loadString(amt::defaultScenarioText(),
                                                                "<default upshift_1_2>")
                                    : amt::Scenario::loadFile(scenarioFile);
-    // --inputs: the data file's input channels replace the scenario's (model/Replay.h; a
-    // bench's through model/SubsystemReplay.h).
+    // --inputs: the data file's input channels replace the scenario's (studies/Replay.h; a
+    // bench's through studies/SubsystemReplay.h).
     const bool bench = base.model != "driveline";
     const amt::ReplaySetup replay = inputsFile.empty() ? amt::ReplaySetup{base, {}, {}}
                                                        : amt::makeModelReplay(base, amt::MeasuredData::readFile(inputsFile));
@@ -114,7 +114,7 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     amt::ScenarioRunResult r = bench ? amt::runModelScenario(p, sc, replay.sampleTimes)
                                      : amt::runScenario(p, sc, progress, replay.sampleTimes);
     if (!inputsFile.empty()) r.summary["replay"] = {{"inputs_file", inputsFile}, {"imposed", replay.imposed}};
-    // The scenario's acceptance checks (model/ScenarioChecks), before anything is written.
+    // The scenario's acceptance checks (studies/ScenarioChecks), before anything is written.
     const std::vector<amt::CheckResult> checks = amt::evaluateChecks(sc, p, r);
     r.summary["checks"] = amt::checksToJson(checks);
     amt::writeScenarioOutputs(r, outDir);

@@ -8,8 +8,8 @@
 // never asserts a time.
 #include "DefaultScenario.h"
 #include "model/Parameters.h"
-#include "model/Scenario.h"
-#include "model/ScenarioRun.h"
+#include "io/Scenario.h"
+#include "studies/ScenarioRun.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

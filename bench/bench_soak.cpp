@@ -17,11 +17,11 @@ amt::runScenario reports the simulated time, not the integrator's counters.
     bench_soak [--scenario FILE] [--every S] [--json FILE]
 */
 #include "model/Parameters.h"
-#include "model/ProcessMemory.h"
-#include "model/Scenario.h"
-#include "model/ScenarioChecks.h"
-#include "model/ScenarioRun.h"
-#include "model/SimulationError.h"
+#include "core/ProcessMemory.h"
+#include "io/Scenario.h"
+#include "studies/ScenarioChecks.h"
+#include "studies/ScenarioRun.h"
+#include "core/SimulationError.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

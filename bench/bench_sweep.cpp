@@ -1,4 +1,4 @@
-// Throughput of `amtsim sweep` (model/Sweep.h): cases per second of one small
+// Throughput of `amtsim sweep` (studies/Sweep.h): cases per second of one small
 // grid on 1 and 2 threads (in process) and, in an -DAMT_WITH_MPI=ON build, on
 // 1 and 2 MPI ranks of one thread each (mpirun, started as a child process:
 // its wall time includes MPI start-up). Checks that every run wrote the same
@@ -7,8 +7,8 @@
 //   bench_sweep [--scenario FILE] [--cases N] [--amtsim PATH] [--mpirun PATH] [--out DIR]
 #include "DefaultScenario.h"
 #include "model/Parameters.h"
-#include "model/Sweep.h"
-#include "model/SweepMpi.h"
+#include "studies/Sweep.h"
+#include "studies/SweepMpi.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

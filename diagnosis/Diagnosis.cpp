@@ -1,16 +1,16 @@
 #include "diagnosis/Diagnosis.h"
 
 #include "model/Effects.h"
-#include "model/InputError.h"
-#include "model/Interpolate.h"
-#include "model/LeastSquares.h"
-#include "model/ParallelFor.h"
-#include "model/Replay.h"
-#include "model/ScenarioRun.h"
-#include "model/SensorModel.h"
-#include "model/ShiftPhases.h"
-#include "model/SubsystemReplay.h"
-#include "model/Synth.h"
+#include "core/InputError.h"
+#include "core/Interpolate.h"
+#include "studies/LeastSquares.h"
+#include "core/ParallelFor.h"
+#include "studies/Replay.h"
+#include "studies/ScenarioRun.h"
+#include "studies/SensorModel.h"
+#include "studies/ShiftPhases.h"
+#include "studies/SubsystemReplay.h"
+#include "studies/Synth.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>

@@ -6,28 +6,28 @@ held-out gap shrinks once that effect is fitted.
 
 Method (docs/diagnosis.md has the full account):
 1. Every file is replayed through the nominal model from its measured inputs
-   (model/Replay.h, the file's manoeuvre as base scenario) and recorded like
-   the rig records (model/SensorModel.h, noise-free) at its sample times.
+   (studies/Replay.h, the file's manoeuvre as base scenario) and recorded like
+   the rig records (studies/SensorModel.h, noise-free) at its sample times.
 2. Normalised residual of output channel c at sample i:
    z = (y_meas − y_sim) / σ_tot, σ_tot² = σ_sensor² + σ_tol(c, i)², with
    σ_sensor from the file's sidecar and σ_tol the spread the nominal
-   parameters' tolerance (`toleranceSpread`, the documented ±5 % by default) gives (model/Synth.h
+   parameters' tolerance (`toleranceSpread`, the documented ±5 % by default) gives (studies/Synth.h
    perturbParameters; `toleranceSamples` perturbed replays of the file, RMS
    deviation from nominal per channel × phase, widened to the RMS over the
    samples within `toleranceWindow` where that is larger). A gap is then measured in
    units of what noise and parameter tolerance explain: ≈ 1 for a right model.
 3. Where: gap(c, phase) = RMS of z over the phase's samples (phases of the
-   nominal replay, model/ShiftPhases.h); event times (gear out, synchro
+   nominal replay, studies/ShiftPhases.h); event times (gear out, synchro
    start/end, clutch lock) detected by the same rules on measured and
    simulated channels, their offsets reported apart; the amplitude gap after
    aligning those events (piecewise-linear time map); the subsystem: the
    channel's owner, tested by replaying the clutch actuator (from p_cp) and
-   the gear actuator (from the currents) alone (model/SubsystemReplay.h).
+   the gear actuator (from the currents) alone (studies/SubsystemReplay.h).
 4. Which: every catalogue effect not excluded is screened on the training
    files (runs at its typical size and at four times its typical effect, the
    least cost predicted from nominal through the first and between the two
    runs: predictAlong), the best
-   `refine` are fitted by model/LeastSquares
+   `refine` are fitted by studies/LeastSquares
    (Huber, bounded by the catalogue ranges; primary parameters only) and
    evaluated on the held-out files. An effect is named only if it passes
    passesVerdictTests: the held-out nominal gap exceeds `noneGap` (noise and
@@ -40,10 +40,10 @@ Method (docs/diagnosis.md has the full account):
 #pragma once
 
 #include "model/Effects.h"
-#include "model/MeasuredData.h"
+#include "io/MeasuredData.h"
 #include "model/Parameters.h"
-#include "model/Scenario.h"
-#include "model/Synth.h"
+#include "io/Scenario.h"
+#include "studies/Synth.h"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -62,7 +62,7 @@ namespace amt {
 struct DiagnosisFile {
     std::string path;  ///< for messages and the report
     MeasuredData data;
-    Scenario base;     ///< initial state and any inputs the file lacks (model/Replay.h)
+    Scenario base;     ///< initial state and any inputs the file lacks (studies/Replay.h)
 };
 
 /** Replays shared between diagnoses in one process. A replay at a point that
@@ -107,7 +107,7 @@ struct DiagnosisOptions {
     /// (±10 ms at 5 ms) all 80 are `none` (study_diagnosis NullGapDistribution).
     int toleranceWindow = 2;
     /// Relative half-width [-] of the nominal parameters' tolerance the draws
-    /// assume (model/Synth.h perturbParameters): the documented ±5 % by
+    /// assume (studies/Synth.h perturbParameters): the documented ±5 % by
     /// default; smaller for a vehicle whose parameters were identified on a
     /// bench. It scales σ_tol and (when nuisancePrior is 0) the calibration's prior.
     double toleranceSpread = kPerturbSpread;
@@ -119,7 +119,7 @@ struct DiagnosisOptions {
     /// candidate and training file. checkScreenSizes states the rules.
     std::vector<double> screenSizes = {1.0, 4.0};
     int refine = 3;                    ///< screened candidates fitted by least squares
-    int maxEvaluations = 10;           ///< per fit (model/LeastSquares)
+    int maxEvaluations = 10;           ///< per fit (studies/LeastSquares)
     /// Relative cost and step tolerance of a fit: 1e-3 of the step is far below
     /// a fitted size's standard error, and each evaluation is a replay of every training file.
     double fitTolerance = 1e-3;
@@ -296,7 +296,7 @@ std::vector<std::size_t> notToldApart(const std::vector<VerdictStanding>& c, std
 
 /** Names of the primary parameters `ps` whose fitted `values` lie at an edge
 of the catalogue's range (within 1e-3 of its width, the bound test of
-model/LeastSquares), an edge that is not the off value: the data ask for more
+studies/LeastSquares), an edge that is not the off value: the data ask for more
 than the effect plausibly gives — another effect may stand in for the cause
 (4 % entrained air fitted as a 30 ms valve dead time) — and a standard error
 from the local curvature means little at an active bound. A verdict on such

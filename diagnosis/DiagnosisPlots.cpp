@@ -1,9 +1,9 @@
 #include "diagnosis/DiagnosisPlots.h"
 
-#include "hydraulics/GnuplotPng.h"
-#include "model/ShiftPhases.h"
-#include "model/TraceCsv.h"
-#include "model/TracePlot.h"
+#include "io/GnuplotPng.h"
+#include "studies/ShiftPhases.h"
+#include "io/TraceCsv.h"
+#include "io/TracePlot.h"
 
 #include <fmt/format.h>
 

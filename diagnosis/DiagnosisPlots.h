@@ -1,5 +1,5 @@
 /** @file
-DiagnosisPlots: the PNGs of a diagnosis (gnuplot, hydraulics/GnuplotPng.h):
+DiagnosisPlots: the PNGs of a diagnosis (gnuplot, io/GnuplotPng.h):
 the signal × phase gap map and, for the worst cells, measured vs nominal vs
 corrected traces. */
 #pragma once

@@ -2,9 +2,9 @@
 // the clutch pressure pcp 0 -> pMax -> 0 on the actuator alone. Writes the CSV
 // p_cp,x_c1,x_c2,n_c,T_cM and prints the located lift-off and landing against
 // the analytic lift-off point cr(xc1)·fcb(xc1) = fc0.
-#include "model/ClutchCharacteristic.h"
-#include "model/InputError.h"
-#include "model/OutputFiles.h"
+#include "rigs/ClutchCharacteristic.h"
+#include "core/InputError.h"
+#include "io/OutputFiles.h"
 
 #include <CLI/CLI.hpp>
 

@@ -1,8 +1,8 @@
 // External benchmark: Modelica.Mechanics.Rotational.Examples.CoupledClutches
-// on ShaftNetwork (model/CoupledClutches.h). Writes the 1 ms trace as CSV and
+// on ShaftNetwork (rigs/CoupledClutches.h). Writes the 1 ms trace as CSV and
 // prints the max deviation from every tool's reference spot values.
-#include "model/CoupledClutches.h"
-#include "model/SimulationError.h"
+#include "rigs/CoupledClutches.h"
+#include "core/SimulationError.h"
 
 #include <CLI/CLI.hpp>
 
@@ -13,15 +13,15 @@
 #include <string>
 
 namespace {
-// The shared directory sits beside the source tree (<root>/../shared), as the
-// tests' AMT_SHARED_DIR; CMake passes absolute source paths, so __FILE__ finds it.
+// The reference data lives in the tests' data folder (tests/data, the tests'
+// AMT_TEST_DATA_DIR); CMake passes absolute source paths, so __FILE__ finds it.
 std::string defaultSpotValues() {
     std::string f = __FILE__;
     for (int up = 0; up < 2; ++up) {
         const auto slash = f.find_last_of('/');
         f = slash == std::string::npos ? std::string(".") : f.substr(0, slash);
     }
-    return f + "/../shared/reference/coupled_clutches/spot_values.csv";
+    return f + "/tests/data/coupled_clutches/spot_values.csv";
 }
 }  // namespace
 

@@ -1,16 +1,16 @@
 // Paper Fig. 7: dynamic response of the gearbox circuit's pressure with the
 // actuator held at a mechanical stop, for a current profile shaped like the
 // paper's: rise to 1.5 A, hold, step down. Default: the real circuit
-// (model/ActuatorPressureResponse.h: valve 1 → pipeline 1 → the four actuator
+// (studies/ActuatorPressureResponse.h: valve 1 → pipeline 1 → the four actuator
 // chambers → piston and tappets held at the stop the pressure itself closes);
-// --bench: the blocked-chamber bench (hydraulics/ValveBench.h). Writes
+// --bench: the blocked-chamber bench (rigs/ValveBench.h). Writes
 // DIR/pressure_response.csv (time,i_1,x_v1,p_c1,p_u1,q_1,p_1[,p_1i,x_p]),
 // DIR/pressure_response.png and DIR/events.csv, and reports rise time,
 // overshoot, settled value vs Fig. 6.
-#include "hydraulics/BenchRuns.h"
-#include "hydraulics/GnuplotPng.h"
-#include "model/ActuatorPressureResponse.h"
-#include "model/OutputFiles.h"
+#include "studies/BenchRuns.h"
+#include "io/GnuplotPng.h"
+#include "studies/ActuatorPressureResponse.h"
+#include "io/OutputFiles.h"
 
 #include <CLI/CLI.hpp>
 

@@ -8,10 +8,10 @@
 //
 //   stop_study --out FILE [--params FILE] [--accuracy A]
 #include "model/GearActuator.h"
-#include "model/OutputFiles.h"
-#include "model/Simulation.h"
+#include "io/OutputFiles.h"
+#include "core/Simulation.h"
 
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <CLI/CLI.hpp>
 

@@ -1,11 +1,11 @@
 // Paper Fig. 6: steady-state current–pressure characteristic of the gearbox
 // pressure-control servovalve (MODEL.md §4.1), measured on the valve bench
-// (valve → pipeline → blocked chamber, hydraulics/ValveBench.h) by a slow
+// (valve → pipeline → blocked chamber, rigs/ValveBench.h) by a slow
 // current sweep 0 → 2 A → 0. Writes the CSV `i,p_u` (rising branch, then
 // falling branch) and a PNG beside it, and prints the checks.
-#include "hydraulics/BenchRuns.h"
-#include "hydraulics/GnuplotPng.h"
-#include "model/OutputFiles.h"
+#include "studies/BenchRuns.h"
+#include "io/GnuplotPng.h"
+#include "io/OutputFiles.h"
 
 #include <CLI/CLI.hpp>
 

@@ -1,5 +1,5 @@
 #include "forces/ActuatorFriction.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <cmath>
 

@@ -3,7 +3,7 @@ ActuatorFriction: viscous damping plus smoothed seal (Coulomb) friction on one
 slider, the bc1(ẋc1) and bc2(ẋc2) terms of paper eq. 3. */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 namespace amt {
 

@@ -1,28 +1,27 @@
 #include "forces/ChamberPressureForces.h"
 
-#include "hydraulics/ActuatorChambers.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 namespace amt {
 
-ChamberPressureForces::ChamberPressureForces(const ActuatorChambers& chambers, const MobilizedBody& piston,
+ChamberPressureForces::ChamberPressureForces(ChamberPressureInputs pressures, const MobilizedBody& piston,
                                              const MobilizedBody& tappet1, const MobilizedBody& tappet2,
                                              const ChamberPressureForcesParams& p)
-    : chambers_(chambers), piston_(piston), tappet1_(tappet1), tappet2_(tappet2), p_(p) {}
+    : in_(std::move(pressures)), piston_(piston), tappet1_(tappet1), tappet2_(tappet2), p_(p) {}
 
 double ChamberPressureForces::getPistonForce(const State& s) const {
     // mp ẍp = Ap (p1i − p2i) − …   (paper eq. 9)
-    return p_.Ap * (chambers_.getPressure(s, ActuatorChambers::P1i) - chambers_.getPressure(s, ActuatorChambers::P2i));
+    return p_.Ap * (in_.p1i(s) - in_.p2i(s));
 }
 
 double ChamberPressureForces::getTappet1Force(const State& s) const {
     // m1 ẍ1 = At p1 − Ati p1i − …   (paper eq. 9)
-    return p_.At * chambers_.getPressure(s, ActuatorChambers::P1) - p_.Ati * chambers_.getPressure(s, ActuatorChambers::P1i);
+    return p_.At * in_.p1(s) - p_.Ati * in_.p1i(s);
 }
 
 double ChamberPressureForces::getTappet2Force(const State& s) const {
     // m2 ẍ2 = Ati p2i − At p2 − …   (paper eq. 9)
-    return p_.Ati * chambers_.getPressure(s, ActuatorChambers::P2i) - p_.At * chambers_.getPressure(s, ActuatorChambers::P2);
+    return p_.Ati * in_.p2i(s) - p_.At * in_.p2(s);
 }
 
 double ChamberPressureForces::getPower(const State& s) const {

@@ -3,13 +3,11 @@ ChamberPressureForces: the oil pressures of the gearbox actuator's four
 chambers acting on the piston and the two tappets (paper eq. 9). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 #include <functional>
 
 namespace amt {
-
-class ActuatorChambers;
 
 /** Pressure areas of the piston and tappets (MODEL.md §4.3, paper Table V). */
 struct ChamberPressureForcesParams {
@@ -18,16 +16,23 @@ struct ChamberPressureForcesParams {
     double Ati = 1.32e-4;  ///< tappet inner area (inner chamber) [m²]
 };
 
+/** The four chamber pressures the forces read [Pa] (declared inputs, wired by
+the owner of the chambers; evaluated from Model stage on). */
+struct ChamberPressureInputs {
+    std::function<double(const SimTK::State&)> p1, p2, p1i, p2i;
+};
+
 /** Generalized forces (paper eq. 9):
     piston   Fp = Ap·(p1i − p2i)
     tappet 1 F1 = At·p1 − Ati·p1i
     tappet 2 F2 = Ati·p2i − At·p2
-on the Slider coordinates x_p, x_1, x_2 (pressures read from the chambers'
-Z states, so they are available from Model stage on). No potential energy:
-the oil's compression energy is booked by ActuatorChambers. */
+on the Slider coordinates x_p, x_1, x_2 (pressures read through the
+ChamberPressureInputs, the chambers' Z states, so they are available from
+Model stage on). No potential energy: the oil's compression energy is booked
+by the chambers (hydraulics/ActuatorChambers). */
 class ChamberPressureForces : public SimTK::Force::Custom::Implementation {
 public:
-    ChamberPressureForces(const ActuatorChambers& chambers, const SimTK::MobilizedBody& piston,
+    ChamberPressureForces(ChamberPressureInputs pressures, const SimTK::MobilizedBody& piston,
                           const SimTK::MobilizedBody& tappet1, const SimTK::MobilizedBody& tappet2,
                           const ChamberPressureForcesParams& p);
 
@@ -44,7 +49,7 @@ public:
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:
-    const ActuatorChambers& chambers_;
+    ChamberPressureInputs in_;
     SimTK::MobilizedBody piston_, tappet1_, tappet2_;
     ChamberPressureForcesParams p_;
 };

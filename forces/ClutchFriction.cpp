@@ -1,7 +1,7 @@
 #include "forces/ClutchFriction.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
-#include "model/AuxStateSubsystem.h"
+#include "core/AuxStateSubsystem.h"
 
 #include <algorithm>
 

@@ -2,7 +2,7 @@
 ClutchFriction: the slipping branch of the dry clutch (paper eq. 4). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 #include <functional>
 

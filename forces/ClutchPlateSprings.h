@@ -3,7 +3,7 @@ ClutchPlateSprings: the pressure plate's preload and lift springs (paper
 eq. 3, the terms −kc·xc2 − fc0). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 namespace amt {
 

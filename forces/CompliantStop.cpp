@@ -1,6 +1,6 @@
 #include "forces/CompliantStop.h"
 
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <algorithm>
 #include <stdexcept>

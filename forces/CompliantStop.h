@@ -3,8 +3,8 @@ CompliantStop: a penalty (Kelvin–Voigt, clipped) stop on a linear gap, the
 compliant alternative to the rigid event-driven UnilateralContact. */
 #pragma once
 
-#include "forces/LinearGap.h"
-#include "model/SimbodyGuard.h"
+#include "core/LinearGap.h"
+#include "core/SimbodyGuard.h"
 
 #include <vector>
 

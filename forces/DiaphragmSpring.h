@@ -3,8 +3,8 @@ DiaphragmSpring: the clutch's Belleville (diaphragm) spring between the release
 bearing / piston and the pressure plate, with its lever ratio (paper eq. 3). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
-#include "model/Table.h"
+#include "core/SimbodyGuard.h"
+#include "core/Table.h"
 
 #include <vector>
 

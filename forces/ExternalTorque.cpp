@@ -1,5 +1,5 @@
 #include "forces/ExternalTorque.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 
 namespace amt {

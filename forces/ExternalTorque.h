@@ -3,7 +3,7 @@ ExternalTorque: a prescribed torque input on one shaft (engine torque Te,
 load torque Tw, or any source of a shaft network). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 #include <functional>
 

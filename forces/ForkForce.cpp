@@ -1,6 +1,6 @@
 #include "forces/ForkForce.h"
 
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 namespace amt {
 

@@ -3,7 +3,7 @@ ForkForce: the external force fg of the gearbox fork on the actuator piston
 (paper eq. 9, MODEL.md §5), a state-dependent input port. */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 #include <functional>
 #include <memory>

@@ -3,7 +3,7 @@ PistonPressure: a prescribed pressure acting on a piston area, A·p(t), on one
 slider (the clutch actuator's Acp·pcp, paper eq. 3). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 #include <functional>
 

@@ -3,7 +3,7 @@ ShaftSpringDamper: a torsionally flexible shaft between two rotating bodies
 (paper eq. 2), optionally with free play (the `backlash` effect, MODEL.md §8). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 namespace amt {
 

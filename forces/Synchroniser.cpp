@@ -1,6 +1,6 @@
 #include "forces/Synchroniser.h"
 
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <cmath>
 

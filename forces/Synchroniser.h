@@ -3,7 +3,7 @@ Synchroniser: the cone-clutch torque that matches the main shaft to the
 target gear during the Synchro state (paper Fig. 5). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 #include <functional>
 

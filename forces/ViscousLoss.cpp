@@ -1,5 +1,5 @@
 #include "forces/ViscousLoss.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 
 namespace amt {

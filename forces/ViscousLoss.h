@@ -2,7 +2,7 @@
 ViscousLoss: bearing/churning loss of one shaft to ground (paper eq. 1, bg). */
 #pragma once
 
-#include "model/SimbodyGuard.h"
+#include "core/SimbodyGuard.h"
 
 namespace amt {
 

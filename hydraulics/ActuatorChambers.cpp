@@ -1,7 +1,7 @@
 #include "hydraulics/ActuatorChambers.h"
 
-#include "model/SimTKUsing.h"
-#include "model/StateLimit.h"
+#include "core/SimTKUsing.h"
+#include "core/StateLimit.h"
 
 #include <fmt/format.h>
 

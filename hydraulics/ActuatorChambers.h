@@ -36,7 +36,7 @@ circuit (valves + lines) 0.45 s in ≈ 3.6e3 steps, 3 s. */
 
 #include "hydraulics/Oil.h"
 #include "model/Parameters.h"
-#include "model/Plant.h"
+#include "core/Plant.h"
 
 #include <array>
 #include <functional>

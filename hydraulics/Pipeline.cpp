@@ -1,6 +1,6 @@
 #include "hydraulics/Pipeline.h"
 
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -6,7 +6,7 @@ Simbody Z states [pu, q]. */
 
 #include "hydraulics/Oil.h"
 #include "model/Parameters.h"
-#include "model/Plant.h"
+#include "core/Plant.h"
 
 #include <functional>
 #include <string>

@@ -1,8 +1,8 @@
 #include "hydraulics/PressureControlValve.h"
 
 #include "hydraulics/Orifice.h"
-#include "model/SimTKUsing.h"
-#include "model/SimulationError.h"
+#include "core/SimTKUsing.h"
+#include "core/SimulationError.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@ states [xv, vv, pc] with located spool stroke-limit events. */
 
 #include "hydraulics/Oil.h"
 #include "model/Parameters.h"
-#include "model/Plant.h"
-#include "model/ZenoGuard.h"
+#include "core/Plant.h"
+#include "core/ZenoGuard.h"
 
 #include <functional>
 #include <string>
@@ -26,7 +26,7 @@ struct PressureControlValveOptions {
     Δp follows from Aoc, cdoc, ρ, ν (≈ 300 Pa for Re = 10, a 1 mm hole). */
     double reCriticalSensing = 10;
     /** Simbody's relative localisation window of the stop events (see
-    eventWindowFor in model/FrictionClutch.h); 0.1 is Simbody's default. */
+    eventWindowFor in core/WitnessEvent.h); 0.1 is Simbody's default. */
     double localizationWindow = 0.1;
     /** More stop mode changes than this within zenoWindow seconds is
     reported as chattering (SimulationError). */

@@ -1,7 +1,7 @@
 #include "model/ClutchActuator.h"
 
-#include "model/FrictionClutch.h"  // eventWindowFor
-#include "model/SimTKUsing.h"
+#include "core/WitnessEvent.h"
+#include "core/SimTKUsing.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -12,8 +12,8 @@ capacity TcM(nc) (MODEL.md §2). */
 #include "forces/DiaphragmSpring.h"
 #include "forces/PistonPressure.h"
 #include "model/Parameters.h"
-#include "model/Plant.h"
-#include "model/UnilateralContact.h"
+#include "core/Plant.h"
+#include "forces/UnilateralContact.h"
 
 #include <functional>
 #include <memory>

@@ -2,7 +2,7 @@
 
 #include "model/Effects.h"
 #include "model/InputEffects.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <fmt/format.h>
 

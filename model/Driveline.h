@@ -7,8 +7,9 @@ ShaftNetwork from Parameters and a Scenario, with its named output signals. */
 #include "model/GearAutomaton.h"
 #include "model/GearboxHydraulics.h"
 #include "model/Parameters.h"
-#include "model/Scenario.h"
+#include "io/Scenario.h"
 #include "model/ShaftNetwork.h"
+#include "core/Signal.h"
 
 #include <functional>
 #include <memory>
@@ -16,16 +17,6 @@ ShaftNetwork from Parameters and a Scenario, with its named output signals. */
 #include <vector>
 
 namespace amt {
-
-/** A named output channel (MODEL.md §9); evaluated on a state realized to
-Acceleration stage. Discrete channels (gear_state, clutch_state) also have a
-`text` form, the state's name, which is what the trace CSV writes. */
-struct Signal {
-    std::string name;
-    std::string unit;
-    std::function<double(const SimTK::State&)> value;
-    std::function<std::string(const SimTK::State&)> text = nullptr;
-};
 
 /** Bodies (MobilizedBody::Pin each): e, c1, c2, g1, g2, w. Shafts ec, cg, gw
 (paper eq. 2), the bearing loss bg on g1, engine torque Te on e and load −Tw on

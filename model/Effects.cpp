@@ -1,6 +1,6 @@
 #include "model/Effects.h"
 
-#include "model/InputError.h"
+#include "core/InputError.h"
 
 #include <fmt/format.h>
 

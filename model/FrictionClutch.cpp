@@ -1,9 +1,9 @@
 #include "model/FrictionClutch.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
-#include "model/AuxStateSubsystem.h"
-#include "model/ImpulsiveProjection.h"
-#include "model/SimulationError.h"
+#include "core/AuxStateSubsystem.h"
+#include "core/ImpulsiveProjection.h"
+#include "core/SimulationError.h"
 
 #include <cmath>
 
@@ -25,10 +25,6 @@ Constraint::SpeedCoupler makeLock(SimbodyMatterSubsystem& matter, const Mobilize
     return lock;
 }
 } // namespace
-
-double eventWindowFor(const SimTK::System& system, double seconds, double accuracy) {
-    return seconds / (accuracy * system.getDefaultTimeScale());
-}
 
 /** Witness dir·ω_slip while slipping (falls through zero at a slip reversal). */
 class FrictionClutch::SlipReversal : public TriggeredEventHandler {

@@ -4,9 +4,10 @@ a lock speed constraint switched at located events plus the slipping torque. */
 #pragma once
 
 #include "forces/ClutchFriction.h"
-#include "model/EventLog.h"
-#include "model/SimbodyGuard.h"
-#include "model/ZenoGuard.h"
+#include "core/EventLog.h"
+#include "core/SimbodyGuard.h"
+#include "core/WitnessEvent.h"
+#include "core/ZenoGuard.h"
 
 #include <memory>
 #include <string>
@@ -32,10 +33,6 @@ struct FrictionClutchSpec {
     (Simbody's default window is 0.1). See eventWindowFor(). */
     double localizationWindow = 0.1;
 };
-
-/** The relative window that makes Simbody localise events to `seconds`
-with integrator accuracy `accuracy` on `system` (its default time scale). */
-double eventWindowFor(const SimTK::System& system, double seconds, double accuracy);
 
 /** Mode logic (each switch a located event):
 - slipping, ω_slip crosses zero: T̂c (the multiplier the lock would need, paper

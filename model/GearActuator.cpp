@@ -1,7 +1,7 @@
 #include "model/GearActuator.h"
 
 #include "forces/ForkForce.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -51,8 +51,13 @@ GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const Actuator
     plant.requireOpen("GearActuator");
     // Oil chambers (paper eq. 10) and their pressure forces (paper eq. 9).
     chambers_ = std::make_unique<ActuatorChambers>(plant, cp, oil, piston_, tappet1_, tappet2_, spec.initialPressures);
-    auto* pf = new ChamberPressureForces(*chambers_, piston_, tappet1_, tappet2_,
-                                         ChamberPressureForcesParams{a.Ap, a.At, a.Ati});
+    const ActuatorChambers* ch = chambers_.get();
+    auto pressure = [ch](ActuatorChambers::Chamber c) {
+        return [ch, c](const State& s) { return ch->getPressure(s, c); };
+    };
+    auto* pf = new ChamberPressureForces({pressure(ActuatorChambers::P1), pressure(ActuatorChambers::P2),
+                                          pressure(ActuatorChambers::P1i), pressure(ActuatorChambers::P2i)},
+                                         piston_, tappet1_, tappet2_, ChamberPressureForcesParams{a.Ap, a.At, a.Ati});
     Force::Custom(plant.updForces(), pf);
     pressureForces_ = pf;
     chambers_->setForcePower([pf](const State& s) { return pf->getPower(s); });

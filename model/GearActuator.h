@@ -9,8 +9,8 @@ friction, the four oil chambers, and the six unilateral contacts. */
 #include "forces/ViscousLoss.h"
 #include "hydraulics/ActuatorChambers.h"
 #include "model/Parameters.h"
-#include "model/Plant.h"
-#include "model/UnilateralContact.h"
+#include "core/Plant.h"
+#include "forces/UnilateralContact.h"
 
 #include <array>
 #include <functional>

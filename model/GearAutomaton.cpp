@@ -1,7 +1,7 @@
 #include "model/GearAutomaton.h"
 
-#include "model/ImpulsiveProjection.h"
-#include "model/SimTKUsing.h"
+#include "core/ImpulsiveProjection.h"
+#include "core/SimTKUsing.h"
 
 #include <cmath>
 #include <stdexcept>

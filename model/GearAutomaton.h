@@ -7,8 +7,8 @@ hold and the synchroniser. */
 #include "forces/Synchroniser.h"
 #include "model/GearPair.h"
 #include "model/Parameters.h"
-#include "model/Plant.h"
-#include "model/ZenoGuard.h"
+#include "core/Plant.h"
+#include "core/ZenoGuard.h"
 
 #include <vector>
 #include <functional>

@@ -1,8 +1,8 @@
 #include "model/GearPair.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
-#include "model/AuxStateSubsystem.h"
-#include "model/ImpulsiveProjection.h"
+#include "core/AuxStateSubsystem.h"
+#include "core/ImpulsiveProjection.h"
 
 #include <stdexcept>
 

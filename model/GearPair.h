@@ -2,8 +2,8 @@
 GearPair: the gearbox ratio constraint ωa = r·ωb, switchable per gear. */
 #pragma once
 
-#include "model/EventLog.h"
-#include "model/SimbodyGuard.h"
+#include "core/EventLog.h"
+#include "core/SimbodyGuard.h"
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #include "model/GearboxHydraulics.h"
 
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <algorithm>
 #include <cmath>

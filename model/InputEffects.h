@@ -3,15 +3,15 @@ InputEffects: the catalogue effects that act on the imposed inputs before the
 plant sees them (MODEL.md §8): the engine's torque delay (`engine_delay`),
 the valves' current dead time (`valve_deadtime`) and their magnetic
 hysteresis (`valve_hysteresis`). A test rig records the commanded signals
-(the scenario's tables, model/SensorModel); the plant is driven by the acting
+(the scenario's tables, studies/SensorModel); the plant is driven by the acting
 ones returned here. Each transformation is exact on a piecewise-linear
 table, so the integrator still stops at every kink, and each returns the
 table unchanged (bit for bit) at its off value. */
 #pragma once
 
 #include "model/Parameters.h"
-#include "model/Scenario.h"
-#include "model/Table.h"
+#include "io/Scenario.h"
+#include "core/Table.h"
 
 namespace amt {
 

@@ -8,8 +8,8 @@ Keys are `section.symbol` (MODEL.md §10), e.g. `drivetrain.kcg`, `valve.kf`.
 All values are SI; pressures are gauge. */
 #pragma once
 
-#include "model/InputError.h"
-#include "model/Table.h"
+#include "core/InputError.h"
+#include "core/Table.h"
 
 #include <map>
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
 #include "model/ShaftNetwork.h"
-#include "model/SimTKUsing.h"
+#include "core/SimTKUsing.h"
 
 #include <Eigen/Dense>
 

@@ -11,8 +11,8 @@ CoupledClutches benchmark (examples/coupled_clutches) are two instances. */
 #include "forces/ViscousLoss.h"
 #include "model/FrictionClutch.h"
 #include "model/GearPair.h"
-#include "model/Plant.h"
-#include "model/SimbodyGuard.h"
+#include "core/Plant.h"
+#include "core/SimbodyGuard.h"
 
 #include <memory>
 #include <string>

@@ -1,50 +1,89 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per test file; each test is registered with ctest.
-# Files named study_*.cpp are long studies, labelled `study` and excluded from
-# the default run (ctest -LE study); run them with `ctest -L study`.
-file(GLOB AMT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${AMT_TESTS})
+# One executable per test file; each test is registered with ctest. The
+# layout mirrors the source layers: unit/<layer>/ (one element or unit each),
+# system/ (whole runs of the plant), cli/ (the amtsim program end to end),
+# fuzz/ (libFuzzer targets and their corpora), build/ (checks of the build
+# itself), studies/ (long studies, label `study`, excluded from the default
+# run: ctest -LE study; run them with ctest -L study). support/ holds the
+# helpers they share, data/ the reference data they read.
+function(amt_add_test_file src label timeout)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE amtcore GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE amt_diagnosis GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
       AMT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      AMT_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+      AMT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       AMT_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 600)
-endforeach()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+endfunction()
 
-file(GLOB AMT_STUDIES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study_*.cpp)
+file(GLOB AMT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*/test_*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.cpp)
+foreach(src ${AMT_TESTS})
+  amt_add_test_file(${src} unit 600)
+endforeach()
+file(GLOB AMT_STUDIES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/study_*.cpp)
 foreach(src ${AMT_STUDIES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE amtcore GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE AMT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      AMT_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" AMT_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS study TIMEOUT 18000)  # the blind harness, design G: ~3 h on 2 cores
+  amt_add_test_file(${src} study 18000)  # the blind harness, design G: ~3 h on 2 cores
 endforeach()
 
-# NDEBUG guard: a unit that includes Simbody through model/SimbodyGuard.h must
+# NDEBUG guard: a unit that includes Simbody through core/SimbodyGuard.h must
 # refuse to compile with -DNDEBUG (MODEL.md §6) ...
 add_test(NAME ndebug_guard_rejects_NDEBUG
          COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -DNDEBUG -fsyntax-only
-                 -I${CMAKE_SOURCE_DIR} -I${Simbody_INCLUDE_DIR}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/ndebug_probe.cpp)
+                 -I${CMAKE_BINARY_DIR}/layers/core -I${Simbody_INCLUDE_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/build/ndebug_probe.cpp)
 set_tests_properties(ndebug_guard_rejects_NDEBUG PROPERTIES WILL_FAIL TRUE LABELS unit)
 # ... and no unit of this build may have NDEBUG on its command line.
 add_test(NAME ndebug_absent_from_build
          COMMAND ${CMAKE_COMMAND} -DDB=${CMAKE_BINARY_DIR}/compile_commands.json
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_ndebug.cmake)
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/build/check_no_ndebug.cmake)
 set_tests_properties(ndebug_absent_from_build PROPERTIES LABELS unit)
+
+# The layering (cmake/AmtLayer.cmake): the sources' include graph climbs
+# nowhere, and the build refuses an include that would.
+function(amt_layer_closure layer out)
+  get_property(direct GLOBAL PROPERTY AMT_LAYER_DEPENDS_${layer})
+  set(all ${direct})
+  foreach(d ${direct})
+    amt_layer_closure(${d} sub)
+    list(APPEND all ${sub})
+  endforeach()
+  list(REMOVE_DUPLICATES all)
+  set(${out} ${all} PARENT_SCOPE)
+endfunction()
+get_property(AMT_ALL_LAYERS GLOBAL PROPERTY AMT_LAYERS)
+set(layer_args)
+foreach(layer ${AMT_ALL_LAYERS})
+  amt_layer_closure(${layer} below)
+  string(REPLACE ";" "," below "${below}")
+  list(APPEND layer_args "-DBELOW_${layer}=${below}")
+endforeach()
+string(REPLACE ";" "," layers_arg "${AMT_ALL_LAYERS}")
+add_test(NAME layers_include_graph
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} "-DLAYERS=${layers_arg}" ${layer_args}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/build/check_layers.cmake)
+set_tests_properties(layers_include_graph PROPERTIES LABELS unit)
+get_property(forces_root GLOBAL PROPERTY AMT_LAYER_ROOT_forces)
+get_property(core_root GLOBAL PROPERTY AMT_LAYER_ROOT_core)
+set(probe_args -std=c++17 -fsyntax-only -I${forces_root} -I${core_root} -I${Simbody_INCLUDE_DIR}
+    ${CMAKE_CURRENT_SOURCE_DIR}/build/climbing_include_probe.cpp)
+add_test(NAME layers_own_and_lower_headers_compile COMMAND ${CMAKE_CXX_COMPILER} ${probe_args})
+string(REPLACE ";" "," climb_args "${probe_args};-DAMT_PROBE_CLIMB")
+add_test(NAME layers_climbing_include_is_refused
+         COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DARGS=${climb_args}"
+                 "-DEXPECT=model/Driveline.h: No such file" -P ${CMAKE_CURRENT_SOURCE_DIR}/build/expect_compile_error.cmake)
+set_tests_properties(layers_own_and_lower_headers_compile layers_climbing_include_is_refused PROPERTIES LABELS unit)
 
 # `mpirun -np 2 amtsim sweep` gathers the threaded run's cases.csv (AMT_WITH_MPI only).
 if(AMT_WITH_MPI)
   add_test(NAME sweep_mpi_matches_threads
            COMMAND ${CMAKE_COMMAND} -DAMTSIM=$<TARGET_FILE:amtsim> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                    -DSOURCE=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_BINARY_DIR}/sweep_mpi_compare
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi_compare.cmake)
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/system/sweep_mpi_compare.cmake)
   set_tests_properties(sweep_mpi_matches_threads PROPERTIES LABELS unit TIMEOUT 600)
 endif()
 add_subdirectory(fuzz)

@@ -1,4 +1,4 @@
-# Gear actuator mechanics on a pressure-supplied rig (model/SubsystemReplay.h,
+# Gear actuator mechanics on a pressure-supplied rig (studies/SubsystemReplay.h,
 # gear_actuator_mechanics): the piston, both tappets and the four chambers,
 # each outer chamber fed by a pressure-controlled supply; no valves, no lines.
 # The record holds the chamber pressures p_1, p_2 and the piston position x_p;

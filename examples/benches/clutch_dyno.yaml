@@ -1,4 +1,4 @@
-# The vehicle's clutch on an inertia dynamometer (model/SubsystemReplay.h,
+# The vehicle's clutch on an inertia dynamometer (studies/SubsystemReplay.h,
 # clutch_dyno): the clutch actuator, driven by the measured p_cp, closes the
 # friction clutch between the dyno's input flywheel (4 kg·m², spun to 3800 rpm
 # and left to run down) and its output flywheel (2 kg·m², at rest). The slip

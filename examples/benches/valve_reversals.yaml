@@ -1,5 +1,5 @@
 # Valve + pipeline bench with the actuator blocked (paper Fig. 7 rig,
-# hydraulics/ValveBench.h), the record a hydraulic unit's end-of-line test
+# rigs/ValveBench.h), the record a hydraulic unit's end-of-line test
 # would give the diagnoser (`amtsim diagnose --train R.csv@valve_reversals.yaml`):
 # a current step to 1.5 A, a slow ramp down to 0.9 A, then reversals of
 # 0.1–0.15 A and a ramp to 0. A ramp alone cannot tell a current play from a

@@ -1,5 +1,5 @@
 # Valve + pipeline bench with the actuator blocked (paper Fig. 7 rig,
-# hydraulics/ValveBench.h): servovalve 1 -> pipeline 1 -> outer chamber 1 of
+# rigs/ValveBench.h): servovalve 1 -> pipeline 1 -> outer chamber 1 of
 # fixed volume V10. A current staircase 0 -> 1.5 A -> 1.0 A -> 0: the steps
 # show the valve's steady gain (kf, Ac, the edges) and the transients the
 # sensing orifice, the line (beta_p, the 556 rad/s line mode) and the chamber.

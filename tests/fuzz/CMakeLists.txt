@@ -18,7 +18,7 @@ foreach(name ${AMT_FUZZ_TARGETS})
     list(APPEND targets fuzz_${name})
   endif()
   foreach(t ${targets})
-    target_link_libraries(${t} PRIVATE amtapps)  # amtcore and the amtsim program (fuzz_cli)
+    target_link_libraries(${t} PRIVATE amt_apps)  # the libraries and the amtsim program (fuzz_cli)
     set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   endforeach()
   add_test(NAME fuzz_regression_${name}

@@ -10,7 +10,7 @@ the target aborts, libFuzzer saves the input, and the input joins
 tests/fuzz/corpus/<target>/ as a regression case replayed by ctest. */
 #pragma once
 
-#include "model/InputError.h"
+#include "core/InputError.h"
 
 #include <cstdio>
 #include <cstdlib>

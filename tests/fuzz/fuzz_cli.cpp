@@ -10,7 +10,7 @@
 //     (model/Effects applyEffectSpec, as for `amtsim synth`) applied in turn,
 //     then a `--set section.key=value` (Parameters::set) with validate().
 // Other subcommands that run the model are left out: a valid input would simulate.
-#include "tests/fuzz/FuzzSupport.h"
+#include "FuzzSupport.h"
 #include "apps/Amtsim.h"
 #include "model/Effects.h"
 #include "model/Parameters.h"

@@ -1,12 +1,12 @@
 // Fuzz target: measured-data CSV with its .meta.yaml sidecar
-// (model/MeasuredData) and the trace CSV reader behind `amtsim plot`
-// (model/TraceCsv). The input is the CSV, optionally followed by a line
+// (io/MeasuredData) and the trace CSV reader behind `amtsim plot`
+// (io/TraceCsv). The input is the CSV, optionally followed by a line
 // "--- sidecar ---" and the sidecar text. Accepted → strictly increasing
 // finite time, one finite value per sample in every channel, non-negative
 // noise levels, and the record's own CSV reads back to the same samples.
-#include "tests/fuzz/FuzzSupport.h"
-#include "model/MeasuredData.h"
-#include "model/TraceCsv.h"
+#include "FuzzSupport.h"
+#include "io/MeasuredData.h"
+#include "io/TraceCsv.h"
 
 #include <cmath>
 #include <cstddef>

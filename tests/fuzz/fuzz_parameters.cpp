@@ -1,7 +1,7 @@
 // Fuzz target: parameter files (YAML or JSON, any subset, model/Parameters).
 // Accepted → the set validates, every registered scalar is finite, and the
 // printed set reads back to the same text (loadString(toYaml()) is exact).
-#include "tests/fuzz/FuzzSupport.h"
+#include "FuzzSupport.h"
 #include "model/Parameters.h"
 
 #include <cmath>

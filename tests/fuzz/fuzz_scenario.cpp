@@ -1,11 +1,11 @@
-// Fuzz target: scenario files (model/Scenario), including their
+// Fuzz target: scenario files (io/Scenario), including their
 // `parameters:` overrides and `checks:` block. Accepted → a positive finite
 // duration, input tables finite with strictly increasing times inside
 // validation, a gear schedule strictly increasing within the duration, and
 // overrides that leave a valid parameter set (or are rejected naming the file).
-#include "tests/fuzz/FuzzSupport.h"
+#include "FuzzSupport.h"
 #include "model/Parameters.h"
-#include "model/Scenario.h"
+#include "io/Scenario.h"
 
 #include <cmath>
 #include <cstddef>

@@ -1,9 +1,9 @@
-// Fuzz target: sweep grid files (model/SweepSpec, `amtsim sweep --grid`).
+// Fuzz target: sweep grid files (studies/SweepSpec, `amtsim sweep --grid`).
 // Accepted → at least one case, every case's values can be formed, and the
 // canonical text is stable. Case values are only formed for the first and
 // last few cases, so a huge accepted grid is not itself a hang.
-#include "tests/fuzz/FuzzSupport.h"
-#include "model/SweepSpec.h"
+#include "FuzzSupport.h"
+#include "studies/SweepSpec.h"
 
 #include <algorithm>
 #include <cstddef>

@@ -1,0 +1,268 @@
+#include "studies/Identification.h"
+
+#include "core/InputError.h"
+#include "studies/SensorModel.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace amt {
+
+namespace {
+
+/** The start with x at the fitted keys, validated (InputError: infeasible point). */
+Parameters withValues(const Parameters& start, const std::vector<std::string>& keys, const std::vector<double>& x) {
+    Parameters q = start;
+    for (std::size_t j = 0; j < keys.size(); ++j) Parameters::info(keys[j])->scalar(q) = x[j];
+    q.validate();
+    return q;
+}
+
+/** Residual scale of a channel and where it comes from (see the header):
+channelNoise, else 1 % of the channel's range. */
+std::pair<double, std::string> channelSigma(const MeasuredChannel& c) {
+    if (const ChannelNoise n = channelNoise(c); n.sigma > 0) return {n.sigma, n.source};
+    const auto [lo, hi] = std::minmax_element(c.values.begin(), c.values.end());
+    const double range = c.values.empty() ? 0.0 : *hi - *lo;
+    return {range > 0 ? 0.01 * range : 1.0, "1 % of range"};
+}
+
+}  // namespace
+
+IdentifyResult identifyParameters(const Parameters& start, const Scenario& base, const std::vector<MeasuredData>& data,
+                                  const IdentifyOptions& o) {
+    const auto wall0 = std::chrono::steady_clock::now();
+    auto log = [&](const std::string& s) {
+        if (o.log) o.log(s);
+    };
+    if (o.keys.empty()) throw InputError("--fit", 0, "", "missing: the parameter keys to fit, e.g. --fit actuator.bvp");
+    if (data.empty()) throw InputError("--data", 0, "", "missing: at least one measured data file");
+    IdentifyResult r;
+    r.subsystem = o.subsystem;
+    r.start = start;
+    std::vector<FitParameter> fp;
+    for (const std::string& k : o.keys) {
+        if (std::count(o.keys.begin(), o.keys.end(), k) > 1) throw InputError("--fit", 0, k, "given twice");
+        const ParamInfo* pi = Parameters::info(k);
+        const auto [lo, hi] = Parameters::fitRange(k, pi && pi->type == ParamInfo::Type::Scalar ? start.get(k) : 1.0);
+        const double x0 = start.get(k);
+        r.bounds.emplace_back(lo, hi);
+        r.units.push_back(Parameters::info(k)->unit);
+        fp.push_back({k, x0, lo, hi, std::abs(x0)});
+    }
+
+    // Each file's replay, its run at the start, and the channels to fit.
+    struct Target {
+        std::size_t file;
+        std::string channel;
+        const std::vector<double>* measured;
+        double sigma;
+    };
+    std::vector<Target> targets;
+    for (std::size_t f = 0; f < data.size(); ++f) {
+        r.files.push_back(data[f].origin());
+        r.setups.push_back(makeSubsystemReplay(o.subsystem, base, data[f]));
+        const SubsystemSetup& su = r.setups.back();
+        log(fmt::format("{}: {} replay of {} samples on {} (boundary: {})", data[f].origin(), subsystemName(o.subsystem),
+                        su.sampleTimes.size(), su.scenario.model,
+                        su.imposed.empty() ? std::string("none") : fmt::format("{}", fmt::join(su.imposed, ", "))));
+        r.before.push_back(runSubsystem(start, su));
+        const Recorder& tr = r.before.back().trace;
+        std::size_t n = 0;
+        for (const MeasuredChannel& c : data[f].channels()) {
+            if (c.discrete || MeasuredData::isInputChannel(c.name) || tr.findSignal(c.name) < 0) continue;
+            if (std::find(su.imposed.begin(), su.imposed.end(), c.name) != su.imposed.end()) continue;
+            const auto [sigma, source] = channelSigma(c);
+            targets.push_back({f, c.name, &c.values, sigma});
+            r.channels.push_back({f, c.name, sigma, source, c.values.size(), 0, 0});
+            ++n;
+        }
+        if (n == 0)
+            throw InputError(data[f].origin(), 1, "",
+                             fmt::format("no measured channel that the {} run predicts (it gives the boundary {} and "
+                                         "predicts other channels, e.g. {})",
+                                         subsystemName(o.subsystem),
+                                         su.imposed.empty() ? std::string("nothing") : fmt::format("{}", fmt::join(su.imposed, ", ")),
+                                         tr.getSignals().empty() ? "" : tr.getSignals().front().name));
+    }
+    std::size_t m = 0;
+    for (const Target& t : targets) m += t.measured->size();
+    if (m <= fp.size())
+        throw InputError("--data", 0, "", fmt::format("{} residuals for {} parameters: too few samples", m, fp.size()));
+    log(fmt::format("fitting {} parameter(s) to {} channel(s), {} residuals", fp.size(), targets.size(), m));
+
+    // Stacked normalised residuals of a set of runs (one per file).
+    auto stack = [&](const std::vector<ScenarioRunResult>& runs) {
+        Eigen::VectorXd res(static_cast<Eigen::Index>(m));
+        Eigen::Index i = 0;
+        for (const Target& t : targets) {
+            const std::vector<double>& sim = runs[t.file].trace.getColumn(t.channel);
+            const std::vector<double>& y = *t.measured;
+            if (sim.size() != y.size())
+                throw std::runtime_error(fmt::format("{} run gave {} samples of {}, the data {}", r.files[t.file],
+                                                     sim.size(), t.channel, y.size()));
+            for (std::size_t k = 0; k < y.size(); ++k) res[i++] = (sim[k] - y[k]) / t.sigma;
+        }
+        return res;
+    };
+    const ResidualFunction residual = [&](const std::vector<double>& x) {
+        const Parameters q = withValues(start, o.keys, x);
+        std::vector<ScenarioRunResult> runs;
+        for (const SubsystemSetup& su : r.setups) runs.push_back(runSubsystem(q, su));
+        return stack(runs);
+    };
+    FitOptions fo = o.fit;
+    if (!fo.progress)
+        fo.progress = [&](int evals, double cost) { log(fmt::format("  {} evaluations, cost {:.6g}", evals, cost)); };
+    r.fit = fitLeastSquares(fp, residual, fo);
+
+    // The fitted set: identifiable keys at their values, the rest at the start.
+    std::vector<double> x = r.fit.initial;
+    for (std::size_t j = 0; j < x.size(); ++j)
+        if (r.fit.identifiable[j]) x[j] = r.fit.value[j];
+    r.fitted = withValues(start, o.keys, x);
+    for (const SubsystemSetup& su : r.setups) r.after.push_back(runSubsystem(r.fitted, su));
+    for (ChannelFit& c : r.channels) {
+        const std::vector<double>& y = data[c.file].channel(c.channel).values;
+        auto rms = [&](const ScenarioRunResult& run) {
+            const std::vector<double>& s = run.trace.getColumn(c.channel);
+            double sum = 0;
+            for (std::size_t k = 0; k < y.size(); ++k) sum += (s[k] - y[k]) * (s[k] - y[k]);
+            return std::sqrt(sum / double(y.size()));
+        };
+        c.rmsBefore = rms(r.before[c.file]);
+        c.rmsAfter = rms(r.after[c.file]);
+    }
+    for (const std::string& w : r.fit.warnings) log("warning: " + w);
+    r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return r;
+}
+
+nlohmann::json IdentifyResult::toJson() const {
+    nlohmann::json ps = nlohmann::json::array();
+    for (std::size_t j = 0; j < fit.names.size(); ++j)
+        ps.push_back({{"key", fit.names[j]},
+                      {"unit", units[j]},
+                      {"initial", fit.initial[j]},
+                      {"value", fit.value[j]},
+                      {"std_error", fit.stdError[j]},
+                      {"relative_std_error", fit.value[j] != 0 ? fit.stdError[j] / std::abs(fit.value[j]) : 0.0},
+                      {"lower", bounds[j].first},
+                      {"upper", bounds[j].second},
+                      {"identifiable", bool(fit.identifiable[j])},
+                      {"written_to_params", bool(fit.identifiable[j])}});
+    nlohmann::json corr = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < fit.correlation.rows(); ++i) {
+        nlohmann::json row = nlohmann::json::array();
+        for (Eigen::Index j = 0; j < fit.correlation.cols(); ++j) row.push_back(fit.correlation(i, j));
+        corr.push_back(row);
+    }
+    nlohmann::json ch = nlohmann::json::array();
+    for (const ChannelFit& c : channels)
+        ch.push_back({{"file", files[c.file]},
+                      {"channel", c.channel},
+                      {"unit", signalUnit(c.channel)},
+                      {"sigma", c.sigma},
+                      {"sigma_source", c.sigmaSource},
+                      {"samples", c.samples},
+                      {"rms_before", c.rmsBefore},
+                      {"rms_after", c.rmsAfter},
+                      {"rms_before_sigma", c.rmsBefore / c.sigma},
+                      {"rms_after_sigma", c.rmsAfter / c.sigma}});
+    nlohmann::json fl = nlohmann::json::array();
+    for (std::size_t f = 0; f < files.size(); ++f)
+        fl.push_back({{"file", files[f]}, {"model", setups[f].scenario.model}, {"boundary", setups[f].imposed}});
+    return {{"subsystem", subsystemName(subsystem)},
+            {"files", fl},
+            {"parameters", ps},
+            {"correlation", corr},
+            {"channels", ch},
+            {"cost_initial", fit.costInitial},
+            {"cost", fit.cost},
+            {"rms_initial_sigma", fit.rmsInitial},
+            {"rms_sigma", fit.rms},
+            {"residuals", fit.residuals.size()},
+            {"evaluations", fit.evaluations},
+            {"iterations", fit.iterations},
+            {"converged", fit.converged},
+            {"status", fit.status},
+            {"condition_number", std::isfinite(fit.conditionNumber) ? nlohmann::json(fit.conditionNumber) : nlohmann::json("inf")},
+            {"warnings", fit.warnings}};
+}
+
+std::string IdentifyResult::toMarkdown() const {
+    std::ostringstream md;
+    md << "# Parameter identification\n\n";
+    md << fmt::format("Subsystem: **{}**. Data: ", subsystemName(subsystem));
+    for (std::size_t f = 0; f < files.size(); ++f)
+        md << (f ? ", " : "") << "`" << files[f] << "` (" << setups[f].scenario.model << ")";
+    md << fmt::format(".\n\n{} residual evaluations in {} iterations; {}{}.\n", fit.evaluations,
+                      fit.iterations, fit.status, fit.converged ? "" : " (not converged)");
+    md << fmt::format("Normalised RMS residual {:.4g} σ → {:.4g} σ at the optimiser's point (cost {:.6g} → {:.6g}).\n\n", fit.rmsInitial, fit.rms,
+                      fit.costInitial, fit.cost);
+    md << "| parameter | unit | start | fitted | std. error | range | identifiable |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t j = 0; j < fit.names.size(); ++j) {
+        const bool ok = fit.identifiable[j];
+        md << fmt::format("| `{}` | {} | {:.6g} | {} | {} | [{:.4g}, {:.4g}] | {} |\n", fit.names[j], units[j],
+                          fit.initial[j], ok ? fmt::format("{:.6g}", fit.value[j]) : "— (kept at start)",
+                          ok ? fmt::format("{:.3g}", fit.stdError[j]) : "—", bounds[j].first, bounds[j].second,
+                          ok ? "yes" : "**no**");
+    }
+    if (!fit.warnings.empty()) {
+        md << "\n**Warnings** (values of parameters that are not identifiable are not reported and not written to "
+              "params.yaml):\n\n";
+        for (const std::string& w : fit.warnings) md << "- " << w << "\n";
+    }
+    if (fit.names.size() > 1) {
+        md << "\nCorrelation:\n\n|   |";
+        for (const std::string& n : fit.names) md << " `" << n << "` |";
+        md << "\n|---|";
+        for (std::size_t j = 0; j < fit.names.size(); ++j) md << "---|";
+        md << "\n";
+        for (std::size_t i = 0; i < fit.names.size(); ++i) {
+            md << "| `" << fit.names[i] << "` |";
+            for (std::size_t j = 0; j < fit.names.size(); ++j)
+                md << fmt::format(" {:+.3f} |", fit.correlation(Eigen::Index(i), Eigen::Index(j)));
+            md << "\n";
+        }
+    }
+    md << "\nResidual RMS per channel (SI, and in units of the channel's σ):\n\n"
+          "| file | channel | σ | before | after |\n|---|---|---|---|---|\n";
+    for (const ChannelFit& c : channels)
+        md << fmt::format("| `{}` | {} | {:.3g} {} ({}) | {:.4g} ({:.3g} σ) | {:.4g} ({:.3g} σ) |\n", files[c.file],
+                          c.channel, c.sigma, signalUnit(c.channel), c.sigmaSource, c.rmsBefore, c.rmsBefore / c.sigma,
+                          c.rmsAfter, c.rmsAfter / c.sigma);
+    return md.str();
+}
+
+std::string IdentifyResult::paramsYaml() const {
+    std::map<std::string, std::vector<std::string>> sections;
+    std::vector<std::string> order;
+    for (std::size_t j = 0; j < fit.names.size(); ++j) {
+        const ParamInfo* pi = Parameters::info(fit.names[j]);
+        if (!sections.count(pi->section())) order.push_back(pi->section());
+        std::string& dummy = sections[pi->section()].emplace_back();
+        dummy = fit.identifiable[j]
+                    ? fmt::format("  {}: {}  # [{}] identified, std. error {:.3g} (start {})", pi->symbol(),
+                                  detail::fmtNum(fit.value[j]), pi->unit, fit.stdError[j], detail::fmtNum(fit.initial[j]))
+                    : fmt::format("  # {}: not identifiable from these data (start {} kept)", pi->symbol(),
+                                  detail::fmtNum(fit.initial[j]));
+    }
+    std::ostringstream y;
+    y << "# amtsim identify: parameters fitted on the " << subsystemName(subsystem) << " (load with --params)\n";
+    for (const std::string& s : order) {
+        const auto& lines = sections[s];
+        const bool any = std::any_of(lines.begin(), lines.end(), [](const std::string& l) { return l[2] != '#'; });
+        y << (any ? "" : "# ") << s << ":\n";
+        for (const std::string& l : lines) y << l << "\n";
+    }
+    return y.str();
+}
+
+}  // namespace amt

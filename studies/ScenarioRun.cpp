@@ -1,0 +1,190 @@
+#include "studies/ScenarioRun.h"
+
+#include "io/OutputFiles.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace amt {
+
+SolverOptions solverOptionsFrom(const Parameters& p, const Scenario& sc) {
+    SolverOptions o;
+    o.integrator = p.solver.integrator;
+    o.accuracy = p.solver.accuracy;
+    o.maxStep = p.solver.max_step;
+    o.minStep = p.solver.min_step;
+    o.outputDt = sc.effectiveOutputDt(p);
+    return o;
+}
+
+namespace {
+const char* channelName(EnergyChannel c) {
+    switch (c) {
+        case EnergyChannel::Input: return "input";
+        case EnergyChannel::Damping: return "damping";
+        case EnergyChannel::ClutchSlip: return "clutch_slip";
+        case EnergyChannel::Friction: return "friction";
+        case EnergyChannel::Hydraulic: return "hydraulic";
+        case EnergyChannel::Exchange: return "exchange";
+    }
+    return "other";
+}
+
+/** The "energy" block of summary.json (see ScenarioRun.h): the totals, every
+labelled term, the boundary and the residual relative to the throughput. */
+nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
+    const double stored = e1.stored() - e0.stored();
+    const double residual = e1.residual(e0);
+    nlohmann::json j = {{"input_work_J", e1.inputWork},
+                        {"boundary_work_J", e1.boundaryWork},
+                        {"exchange_work_J", e1.exchangeWork},
+                        {"stored_change_J", stored},
+                        {"kinetic_initial_J", e0.kinetic},
+                        {"kinetic_final_J", e1.kinetic},
+                        {"elastic_initial_J", e0.elastic},
+                        {"elastic_final_J", e1.elastic},
+                        {"fluid_initial_J", e0.fluid},
+                        {"fluid_final_J", e1.fluid},
+                        {"damping_loss_J", e1.dampingLoss},
+                        {"clutch_slip_loss_J", e1.clutchLoss},
+                        {"friction_loss_J", e1.frictionLoss},
+                        {"hydraulic_loss_J", e1.hydraulicLoss},
+                        {"impulse_loss_J", e1.impulseLoss},
+                        {"throughput_J", e1.throughput(e0)},
+                        {"residual_J", residual},
+                        {"relative_residual", e1.relativeResidual(e0)}};
+    // The breakdown: a labelled term as "<label>_J" (stores: _initial_J and
+    // _final_J); a channel's unlabelled rest as "<channel>_other_J" when the
+    // channel also has labelled terms (else its total above is that rest).
+    std::string inputs, exchange;
+    for (std::size_t i = 0; i < e1.terms.size(); ++i) {
+        const EnergyTerm& t = e1.terms[i];
+        const double v0 = i < e0.terms.size() ? e0.terms[i].value : 0.0;
+        if (t.kind == EnergyTerm::Kind::Store) {
+            if (t.label.empty()) continue;
+            j[t.label + "_initial_J"] = v0;
+            j[t.label + "_final_J"] = t.value;
+            continue;
+        }
+        std::string key = t.label;
+        if (key.empty()) {
+            const bool labelledSibling = std::any_of(e1.terms.begin(), e1.terms.end(), [&](const EnergyTerm& u) {
+                return !u.label.empty() && u.kind == t.kind && (t.kind == EnergyTerm::Kind::Impulse || u.channel == t.channel);
+            });
+            if (!labelledSibling) continue;
+            key = t.kind == EnergyTerm::Kind::Impulse ? "impulse_other" : std::string(channelName(t.channel)) + "_other";
+        }
+        j[key + "_J"] = t.value - v0;
+        if (t.kind == EnergyTerm::Kind::Power && t.channel == EnergyChannel::Input)
+            inputs += (inputs.empty() ? "" : ", ") + key;
+        if (t.kind == EnergyTerm::Kind::Power && t.channel == EnergyChannel::Exchange)
+            exchange += (exchange.empty() ? "" : ", ") + key;
+    }
+    j["boundary"] =
+        "inputs = work across the plant boundary only (" + (inputs.empty() ? std::string("input") : inputs) +
+        "): engine and load torques, imposed pressures on pistons, valve supply/tank ports ps*q_s - p0*q_t and "
+        "solenoid forces kf*|i|*v_v; ports between elements (valve -> line -> chamber, oil -> piston) are "
+        "internal; exchange = work the model's equations create without a store or loss (" +
+        (exchange.empty() ? std::string("none") : exchange) +
+        "), counted in input_work_J; residual = input_work - stored_change - losses; relative_residual = "
+        "|residual| / throughput, throughput = sum of |work| of every input, exchange, loss and impulse term";
+    return j;
+}
+} // namespace
+
+ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
+                              const Simulation::Progress& progress, const std::vector<double>& sampleTimes) {
+    Driveline dl(p, sc);
+    SimTK::State s = dl.makeInitialState();
+    ScenarioRunResult r;
+    r.trace = Recorder(dl.getSignals());
+    r.initialEnergy = dl.getNetwork().getEnergy(s);
+    const SolverOptions opt = solverOptionsFrom(p, sc);
+    Simulation sim(dl.getNetwork().getSystem(), opt);
+    sim.setModeDescriber([&dl](const SimTK::State& st) { return dl.describeMode(st); });
+    sim.setStateDescriber([&dl](const SimTK::State& st) { return describeSignals(dl, st); });
+    if (progress) sim.setProgress(progress);
+    const auto sampler = [&r](const SimTK::State& st) { r.trace.sample(st); };
+    r.stats = sampleTimes.empty() ? sim.run(s, sc.duration, sampler) : sim.runAt(s, sampleTimes, sampler);
+    r.finalEnergy = dl.getNetwork().getEnergy(s);
+    r.events = dl.getNetwork().getEventLog();
+
+    nlohmann::json fin;
+    for (const Signal& sg : dl.getSignals())
+        if (sg.text) fin[sg.name] = sg.text(s);
+        else if (sg.name.rfind("omega_", 0) == 0) fin[sg.name] = sg.value(s);
+    r.summary = {
+        {"scenario", sc.name},
+        {"duration_s", sc.duration},
+        {"solver",
+         {{"integrator", opt.integrator}, {"accuracy", opt.accuracy}, {"max_step_s", opt.maxStep},
+          {"output_dt_s", opt.outputDt}}},
+        {"stats",
+         {{"steps", r.stats.steps},
+          {"attempts", r.stats.attempts},
+          {"realizations", r.stats.realizations},
+          {"projections", r.stats.projections},
+          {"error_test_failures", r.stats.errorTestFailures},
+          {"convergence_failures", r.stats.convergenceFailures},
+          {"newton_iterations", r.stats.newtonIterations},
+          {"integrator_restarts", r.stats.restarts}}},
+        {"events",
+         {{"total", r.events.getEvents().size()},
+          {"clutch", r.events.count("clutch")},
+          {"gearbox", r.events.count("gearbox")},
+          {"clutch_slip_reversals", dl.getClutch().getNumReversals()}}},
+        {"energy", energyJson(r.initialEnergy, r.finalEnergy)},
+        {"final", fin},
+        {"samples", r.trace.getNumRows()},
+    };
+    r.timing = timingJson(r.stats);
+    if (!sampleTimes.empty()) {
+        r.summary["duration_s"] = sampleTimes.back();
+        r.summary["sampling"] = "given";
+    }
+    return r;
+}
+
+std::string describeSignals(const Driveline& dl, const SimTK::State& failed) {
+    SimTK::State s = failed;
+    std::string bad, rest;
+    try {
+        dl.getNetwork().getSystem().realize(s, SimTK::Stage::Acceleration);
+    } catch (const std::exception&) {  // the failure itself says why
+        rest = "(the state does not realize to accelerations; forces may be missing) ";
+    }
+    for (const Signal& sg : dl.getSignals()) {
+        if (sg.text) continue;
+        std::string item;
+        try {
+            const double v = sg.value(s);
+            item = fmt::format("{} = {:.6g} {}", sg.name, v, sg.unit);
+            (std::isfinite(v) ? rest : bad) += item + ", ";
+        } catch (const std::exception&) {
+            rest += sg.name + " = ?, ";
+        }
+    }
+    std::string text = (bad.empty() ? "" : "non-finite: " + bad) + rest;
+    if (text.size() > 2) text.resize(text.size() - 2);
+    if (text.size() > 900) text = text.substr(0, 900) + "...";
+    return text;
+}
+
+nlohmann::json timingJson(const RunStats& stats) {
+    return {{"wall_time_s", stats.wallSeconds}, {"real_time_factor", stats.realTimeFactor()}};
+}
+
+void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir) {
+    ensureDirectory(dir);
+    // Render everything first so a failure leaves no partial set behind.
+    const std::string trace = r.trace.toCsv(), events = r.events.toCsv(),
+                      summary = r.summary.dump(2) + "\n", timing = r.timing.dump(2) + "\n";
+    writeFileAtomically(dir + "/trace.csv", trace);
+    writeFileAtomically(dir + "/events.csv", events);
+    writeFileAtomically(dir + "/summary.json", summary);
+    writeFileAtomically(dir + "/timing.json", timing);
+}
+
+} // namespace amt

@@ -1,0 +1,151 @@
+#include "studies/ShiftMetrics.h"
+#include "core/Interpolate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace amt {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Inputs whose first change is the shift request (the road load T_w is not).
+const std::vector<std::string>& requestInputs() {
+    static const std::vector<std::string> n{"T_e", "T_cM", "n_c", "p_cp", "i_1", "i_2", "rank"};
+    return n;
+}
+
+bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+/** Time within [a, b] during which the piecewise-linear y(t) is below thr. */
+double timeBelow(const std::vector<double>& t, const std::vector<double>& y, double thr, double a, double b) {
+    double total = 0;
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+        const double t0 = std::max(t[k], a), t1 = std::min(t[k + 1], b);
+        if (!(t1 > t0)) continue;
+        const double y0 = interpolateTrace(t, y, t0) - thr, y1 = interpolateTrace(t, y, t1) - thr;
+        if (y0 < 0 && y1 < 0) total += t1 - t0;
+        else if (y0 < 0) total += (t1 - t0) * y0 / (y0 - y1);  // up-crossing inside
+        else if (y1 < 0) total += (t1 - t0) * y1 / (y1 - y0);  // down-crossing inside
+    }
+    return total;
+}
+
+double requestFromTrace(const Recorder& tr) {
+    const std::vector<double>& t = tr.getTime();
+    std::size_t first = t.size();
+    for (const std::string& n : requestInputs()) {
+        if (tr.findSignal(n) < 0) continue;
+        const std::vector<double>& y = tr.getColumn(n);
+        for (std::size_t k = 1; k < y.size() && k < first; ++k)
+            if (y[k] != y[0]) {
+                first = k;
+                break;
+            }
+    }
+    return first < t.size() ? t[first - 1] : kNaN;
+}
+
+} // namespace
+
+const std::vector<ShiftMetricInfo>& shiftMetricColumns() {
+    static const std::vector<ShiftMetricInfo> c{
+        {"shift_time", "s", "shift request to the new gear driving through a locked clutch",
+         [](const ShiftMetrics& m) { return m.shiftTime; }},
+        {"torque_interruption", "s", "time the output-shaft torque T_gw is below 10 % of its value at the request",
+         [](const ShiftMetrics& m) { return m.torqueInterruptionTime; }},
+        {"peak_jerk", "rad/s^3", "largest |d/dt (T_gw - T_w)/Jw|, vehicle jerk at the secondary shaft",
+         [](const ShiftMetrics& m) { return m.peakJerk; }},
+        {"synchro_time", "s", "Synchro<k> entered to Engaged<k>",
+         [](const ShiftMetrics& m) { return m.synchroTime; }},
+        {"clutch_energy", "J", "energy dissipated by the slipping clutch",
+         [](const ShiftMetrics& m) { return m.clutchEnergy; }},
+        {"impacts", "-", "contact impacts (bounces and closures)",
+         [](const ShiftMetrics& m) { return double(m.impacts); }},
+        {"peak_impact_speed", "m/s", "largest contact approach speed at an impact",
+         [](const ShiftMetrics& m) { return m.peakImpactSpeed; }},
+        {"peak_impact_impulse", "N*s", "largest rigid-contact impact impulse",
+         [](const ShiftMetrics& m) { return m.peakImpactImpulse; }},
+    };
+    return c;
+}
+
+double shiftRequestTime(const Scenario& sc) {
+    double t = sc.gearSchedule.empty() ? kNaN : sc.gearSchedule.front().first;
+    for (const std::string& n : requestInputs()) {
+        auto it = sc.inputs.find(n);
+        if (it == sc.inputs.end()) continue;
+        const Table1D& tab = it->second;
+        for (std::size_t i = 0; i + 1 < tab.size(); ++i)
+            if (tab.y()[i + 1] != tab.y()[i]) {
+                if (!(tab.x()[i] >= t)) t = tab.x()[i];  // also replaces NaN
+                break;
+            }
+    }
+    return t;
+}
+
+ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p, const ShiftMetricsOptions& o) {
+    const Recorder& tr = r.trace;
+    for (const char* n : {"T_gw", "T_w"})
+        if (tr.findSignal(n) < 0) throw std::invalid_argument(std::string("shift metrics: the trace has no ") + n);
+    const std::vector<double>& t = tr.getTime();
+    const std::vector<double>& Tgw = tr.getColumn("T_gw");
+    const std::vector<double>& Tw = tr.getColumn("T_w");
+    ShiftMetrics m;
+
+    // Instants of the shift (see the header).
+    m.requestTime = std::isnan(o.requestTime) ? requestFromTrace(tr) : o.requestTime;
+    std::string clutchBeforeIn;  // last clutch state before t_in ("" if it never changed)
+    for (const LoggedEvent& e : r.events.getEvents()) {
+        if (e.subsystem == "gearbox") {
+            if (std::isnan(m.gearOutTime)) {
+                if (e.to == "Neutral") m.gearOutTime = e.time;
+            } else if (std::isnan(m.gearInTime)) {
+                if (startsWith(e.to, "Synchro")) m.synchroStartTime = e.time;
+                if (startsWith(e.to, "Engaged")) m.gearInTime = e.time;
+            }
+        } else if (e.subsystem == "clutch") {
+            if (std::isnan(m.gearInTime)) clutchBeforeIn = e.to;
+            else if (std::isnan(m.endTime) && e.to == "locked") m.endTime = e.time;
+        }
+    }
+    if (std::isnan(m.gearInTime)) m.synchroStartTime = kNaN;
+    else if (clutchBeforeIn.empty() || clutchBeforeIn == "locked") m.endTime = m.gearInTime;
+    m.shiftTime = m.endTime - m.requestTime;
+    m.synchroTime = m.gearInTime - m.synchroStartTime;
+
+    // Torque interruption: T_gw below a fraction of its value at the request.
+    if (!t.empty() && !std::isnan(m.requestTime)) {
+        const double ref = interpolateTrace(t, Tgw, m.requestTime);
+        if (ref > 0) {
+            const double until = std::isnan(m.endTime) ? t.back() : m.endTime;
+            m.torqueInterruptionTime = timeBelow(t, Tgw, o.interruptionFraction * ref, m.requestTime, until);
+        }
+    }
+
+    // Jerk of the vehicle at the secondary shaft: Jw ω̇w = Tgw − Tw (paper eq. 1).
+    if (t.size() >= 2) {
+        double peak = 0;
+        for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+            const double da = ((Tgw[k + 1] - Tw[k + 1]) - (Tgw[k] - Tw[k])) / p.drivetrain.Jw;
+            peak = std::max(peak, std::abs(da / (t[k + 1] - t[k])));
+        }
+        m.peakJerk = peak;
+    }
+
+    const nlohmann::json& en = r.summary.contains("energy") ? r.summary["energy"] : nlohmann::json();
+    if (en.contains("clutch_slip_loss_J")) m.clutchEnergy = en["clutch_slip_loss_J"].get<double>();
+
+    for (const LoggedEvent& e : r.events.getEvents()) {
+        if (!startsWith(e.subsystem, "contact:") || std::isnan(e.speed)) continue;
+        ++m.impacts;
+        if (!(e.speed <= m.peakImpactSpeed)) m.peakImpactSpeed = e.speed;
+        if (!std::isnan(e.impulse) && !(e.impulse <= m.peakImpactImpulse)) m.peakImpactImpulse = e.impulse;
+    }
+    return m;
+}
+
+} // namespace amt

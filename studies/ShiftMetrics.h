@@ -1,0 +1,95 @@
+/** @file
+ShiftMetrics: the figures of merit of one gear shift, computed from what a run
+produces (studies/ScenarioRun.h: trace, events, summary) — the columns of
+`amtsim sweep`'s cases.csv.
+
+Instants used by the definitions (all from events.csv unless stated):
+- t_req, the shift request: the first instant at which an imposed input other
+  than the road load (T_e, T_cM, n_c, p_cp, i_1, i_2, rank) leaves its value
+  at t = 0, or the first gear-schedule entry, whichever is earlier
+  (shiftRequestTime() reads it exactly from the scenario's tables);
+- t_out, gear out: the first `gearbox` event to `Neutral`;
+- t_in, gear in: the first `gearbox` event after t_out to `Engaged<k>`;
+- t_syn, synchronisation start: the last `gearbox` event to `Synchro<k>`
+  between t_out and t_in (only with the Fig. 5 automaton);
+- t_end, end of the shift: t_in if the clutch is locked then (its last event
+  before t_in went to `locked`, or it never changed), else the first `clutch`
+  event to `locked` after t_in.
+
+A metric whose instants do not all occur within the run is NaN (an empty
+field in cases.csv). */
+#pragma once
+
+#include "model/Parameters.h"
+#include "io/Scenario.h"
+#include "studies/ScenarioRun.h"
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace amt {
+
+/** Options of computeShiftMetrics. */
+struct ShiftMetricsOptions {
+    /// Shift request instant t_req [s]; NaN: detect it from the trace's input
+    /// columns (the last sample before the first one that differs from row 0).
+    double requestTime = std::numeric_limits<double>::quiet_NaN();
+    /// Torque counts as interrupted below this fraction of T_gw(t_req) [-].
+    double interruptionFraction = 0.1;
+};
+
+/** The metrics of one run; units in the member comments. */
+struct ShiftMetrics {
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    /// t_end − t_req [s]: request to the new gear driving through a locked clutch.
+    double shiftTime = nan;
+    /** Time [s] within [t_req, t_end] (to the end of the run if t_end is NaN)
+    during which the output-shaft torque T_gw is below interruptionFraction ×
+    T_gw(t_req); T_gw linear between samples, crossings interpolated. NaN if
+    T_gw(t_req) <= 0 (no driving torque to interrupt). */
+    double torqueInterruptionTime = nan;
+    /** max_k |a_{k+1} − a_k| / (t_{k+1} − t_k) over the whole trace, with the
+    vehicle's angular acceleration referred to the secondary shaft
+    a = ω̇w = (T_gw − T_w)/Jw (paper eq. 1) [rad/s³]. An impulsive dog-clutch
+    engagement (drivetrain-level scenarios) is a Dirac in a, not counted. */
+    double peakJerk = nan;
+    /// t_in − t_syn [s]: synchroniser slipping until the new gear's speeds match.
+    double synchroTime = nan;
+    /// Energy dissipated by the slipping clutch, ∫|Tc·(ωc1 − ωc2)| dt [J] (summary energy.clutch_slip_loss_J).
+    double clutchEnergy = nan;
+    /** Number of contact impacts: the `contact:*` events that carry an approach
+    speed (bounces and closures at speed; a contact closing at rest is none). */
+    int impacts = 0;
+    /// Largest approach speed −ġ⁻ over those impacts [m/s]; NaN if none.
+    double peakImpactSpeed = nan;
+    /** Largest impact impulse [N·s] (rigid contacts; a compliant stop's force
+    is finite and has none): J = 2ΔE/(v(1 − e)) from the kinetic energy ΔE
+    the impact removes (forces/UnilateralContact). NaN if none. */
+    double peakImpactImpulse = nan;
+    /// Instants used above [s] (NaN if absent).
+    double requestTime = nan, gearOutTime = nan, gearInTime = nan, synchroStartTime = nan, endTime = nan;
+};
+
+/** Name, unit and meaning of one metric column. */
+struct ShiftMetricInfo {
+    std::string name;  ///< cases.csv column
+    std::string unit;  ///< SI unit
+    std::string doc;   ///< one line
+    double (*get)(const ShiftMetrics&);
+};
+
+/** The metric columns of cases.csv, in order. */
+const std::vector<ShiftMetricInfo>& shiftMetricColumns();
+
+/** t_req from the scenario's tables: the earliest breakpoint x[i] with
+y[i+1] != y[i] among T_e, T_cM, n_c, p_cp, i_1, i_2, rank, and the first
+gear-schedule time; NaN if nothing changes. */
+double shiftRequestTime(const Scenario& sc);
+
+/** Metrics of a finished run. `p` supplies Jw (the parameters the run used).
+@throws std::invalid_argument if the trace lacks time, T_gw or T_w */
+ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p,
+                                 const ShiftMetricsOptions& o = {});
+
+} // namespace amt

@@ -1,3 +1,0 @@
-// Compiled by ctest with -DNDEBUG: must fail (see tests/CMakeLists.txt).
-#include "model/SimbodyGuard.h"
-int main() { SimTK::State s; return s.getNY(); }

@@ -1,0 +1,171 @@
+// TraceCsv (io/TraceCsv.h): the trace/measured-data reader — columns,
+// discrete state names as indices in order of first appearance, and every
+// rule violation as one InputError naming file, line and column; plus the
+// plot layout built on it (io/TracePlot.h).
+#include "core/InputError.h"
+#include "io/TraceCsv.h"
+#include "io/TracePlot.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+using namespace amt;
+
+namespace {
+
+const char* kTrace =
+    "time,p_1,x_p,gear_state,clutch_state\n"
+    "0,0,-0.0122,Engaged1,locked\n"
+    "0.001,1.5e6,-0.012,Disengagement1,slipping\n"
+    "\n"
+    "# a comment line\n"
+    "0.002, 2.9e6 ,0.0,Neutral,slipping\r\n"
+    "0.003,3e6,0.0122,Engaged1,locked\n";
+
+/** The InputError of reading `text`, or a failure if it reads fine. */
+InputError errorOf(const std::string& text, const TraceCsvOptions& o = {}) {
+    try {
+        TraceTable::readString(text, "t.csv", o);
+    } catch (const InputError& e) {
+        return e;
+    }
+    ADD_FAILURE() << "no error for:\n" << text;
+    return InputError("", 0, "", "");
+}
+
+}  // namespace
+
+TEST(TraceCsv, ReadsNumericAndDiscreteColumns) {
+    const TraceTable t = TraceTable::readString(kTrace, "t.csv");
+    EXPECT_EQ(t.origin(), "t.csv");
+    ASSERT_EQ(t.numRows(), 4u);
+    EXPECT_EQ(t.time(), (std::vector<double>{0, 0.001, 0.002, 0.003}));
+    EXPECT_EQ(t.names(), (std::vector<std::string>{"p_1", "x_p", "gear_state", "clutch_state"}));
+    EXPECT_EQ(t.column("p_1").values, (std::vector<double>{0, 1.5e6, 2.9e6, 3e6}));
+    EXPECT_FALSE(t.column("p_1").discrete);
+    const TraceColumn& g = t.column("gear_state");
+    EXPECT_TRUE(g.discrete);
+    EXPECT_EQ(g.levels, (std::vector<std::string>{"Engaged1", "Disengagement1", "Neutral"}));
+    EXPECT_EQ(g.values, (std::vector<double>{0, 1, 2, 0}));
+    EXPECT_EQ(t.column("clutch_state").levels, (std::vector<std::string>{"locked", "slipping"}));
+    EXPECT_EQ(t.find("x_p"), 1);
+    EXPECT_EQ(t.find("nope"), -1);
+    EXPECT_EQ(t.availableList(), "p_1, x_p, gear_state, clutch_state");
+}
+
+TEST(TraceCsv, ReadsTheSimulatorsOwnTraceHeaderAndFiles) {
+    const std::filesystem::path d = std::filesystem::path(AMT_BINARY_DIR) / "test_trace_csv";
+    std::filesystem::create_directories(d);
+    std::ofstream(d / "a.csv") << kTrace;
+    const TraceTable t = TraceTable::readFile((d / "a.csv").string());
+    EXPECT_EQ(t.numRows(), 4u);
+    try {
+        TraceTable::readFile((d / "missing.csv").string());
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), (d / "missing.csv").string());
+        EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+    }
+}
+
+TEST(TraceCsv, EveryRuleViolationNamesFileLineAndColumn) {
+    struct Case {
+        std::string text;
+        int line;
+        std::string key, mustMention;
+    };
+    const std::vector<Case> cases = {
+        {"", 1, "", "header"},
+        {"t,p_1\n0,1\n", 1, "t", "first column"},
+        {"time\n0\n", 1, "header", "no signal"},
+        {"time,p_1,p_1\n0,1,2\n", 1, "p_1", "duplicate"},
+        {"time,p_1,\n0,1,2\n", 1, "header", "empty name"},
+        {"time,p_1\n", 1, "", "no data rows"},
+        {"time,p_1\n0,1\n0.1,2,3\n", 3, "", "expected 2"},
+        {"time,p_1\n0,1\n0.1\n", 3, "", "found 1"},
+        {"time,p_1\n0,1\n0.1,abc\n", 3, "p_1", "'abc' is not a finite number"},
+        {"time,p_1\n0,1\n0.1,1.5x\n", 3, "p_1", "not a finite number"},
+        {"time,p_1\n0,1\n0.1,nan\n", 3, "p_1", "not a finite number"},
+        {"time,p_1\n0,1\n0.1,inf\n", 3, "p_1", "not a finite number"},
+        {"time,p_1\n0,1\n0.1,\n", 3, "p_1", "not a finite number"},
+        {"time,p_1\n0,1\n0.1,1e999\n", 3, "p_1", "not a finite number"},
+        {"time,p_1\nx,1\n", 2, "time", "not a finite number"},
+        {"time,p_1\n0,1\n0.2,1\n0.1,1\n", 4, "time", "strictly increasing"},
+        {"time,p_1\n0,1\n0,1\n", 3, "time", "strictly increasing"},
+        {"time,gear_state\n0,Engaged1\n0.1,\n", 3, "gear_state", "state name"},
+        {"time,gear_state\n0,Engaged 1\n", 2, "gear_state", "state name"},
+        {"time,p_1,gear_state\n0,Engaged1,1\n", 2, "p_1", "gear_state"},  // columns swapped
+    };
+    for (const Case& c : cases) {
+        const InputError e = errorOf(c.text);
+        const std::string what = e.what();
+        EXPECT_EQ(e.file(), "t.csv") << c.text;
+        EXPECT_EQ(e.line(), c.line) << c.text << " -> " << what;
+        EXPECT_EQ(e.key(), c.key) << c.text << " -> " << what;
+        EXPECT_NE(what.find(c.mustMention), std::string::npos) << c.text << " -> " << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+        EXPECT_EQ(what.rfind("t.csv:" + std::to_string(c.line) + ": ", 0), 0u) << what;
+    }
+}
+
+TEST(TraceCsv, DiscreteColumnsAreConfigurable) {
+    TraceCsvOptions o;
+    o.discreteColumns = {"mode"};
+    const TraceTable t = TraceTable::readString("time,mode,gear_state\n0,a,1\n1,b,2\n2,a,3\n", "m.csv", o);
+    EXPECT_EQ(t.column("mode").values, (std::vector<double>{0, 1, 0}));
+    EXPECT_FALSE(t.column("gear_state").discrete);
+    EXPECT_EQ(t.column("gear_state").values, (std::vector<double>{1, 2, 3}));
+}
+
+TEST(TraceCsv, UnknownSignalListsTheAvailableOnes) {
+    const TraceTable t = TraceTable::readString(kTrace, "t.csv");
+    try {
+        t.column("p_9");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "t.csv: p_9: unknown signal; available: p_1, x_p, gear_state, clutch_state");
+    }
+    EXPECT_THROW(t.column("time"), InputError);
+}
+
+TEST(TraceCsv, SignalUnitsFollowModelSection9) {
+    EXPECT_EQ(signalUnit("omega_e"), "rad/s");
+    EXPECT_EQ(signalUnit("T_cM"), "N·m");
+    EXPECT_EQ(signalUnit("p_1i"), "Pa");
+    EXPECT_EQ(signalUnit("x_v1"), "m");
+    EXPECT_EQ(signalUnit("v_p"), "m/s");
+    EXPECT_EQ(signalUnit("q_1"), "m³/s");
+    EXPECT_EQ(signalUnit("i_2"), "A");
+    EXPECT_EQ(signalUnit("n_c"), "N");
+    EXPECT_EQ(signalUnit("f_g"), "N");
+    EXPECT_EQ(signalUnit("gear_state"), "");
+    EXPECT_EQ(signalUnit("foo"), "");
+    EXPECT_EQ(signalQuantity("p_u1"), "pressure");
+    EXPECT_EQ(signalQuantity("clutch_state"), "state");
+}
+
+TEST(TracePlot, StackedHasOnePanelPerSignalOverlayOnePerUnit) {
+    const TraceTable t = TraceTable::readString(
+        "time,p_1,p_2,x_p,gear_state,clutch_state,foo,bar\n0,0,0,0,Neutral,open,1,2\n1,2e6,1e6,0.01,Engaged2,locked,3,4\n",
+        "t.csv");
+    const std::vector<std::string> all{"p_1", "p_2", "x_p", "gear_state", "clutch_state", "foo", "bar"};
+    TracePlotOptions o;
+    EXPECT_EQ(tracePlotPanels(t, all, o), 7);
+    o.layout = TracePlotOptions::Layout::Overlay;
+    // p_1+p_2 | x_p | gear_state | clutch_state | foo | bar (unknown units are never merged)
+    EXPECT_EQ(tracePlotPanels(t, all, o), 6);
+    EXPECT_EQ(tracePlotPanels(t, {"p_1", "p_1"}, o), 1) << "duplicates are dropped";
+    const std::string g = tracePlotCommands(t, {"p_1", "x_p", "gear_state"});
+    EXPECT_NE(g.find("'pressure [MPa]'"), std::string::npos) << g;
+    EXPECT_NE(g.find("'position [mm]'"), std::string::npos) << g;
+    EXPECT_NE(g.find("set ytics ('Neutral' 0, 'Engaged2' 1)"), std::string::npos) << g;
+    EXPECT_NE(g.find("with steps"), std::string::npos);
+    EXPECT_NE(g.find("set xlabel 'time [s]'"), std::string::npos);
+    EXPECT_THROW(tracePlotCommands(t, {}), InputError);
+    EXPECT_THROW(tracePlotCommands(t, {"p_1", "nope"}), InputError);
+    EXPECT_THROW(tracePlotCommands(t, {"time"}), InputError);
+}
