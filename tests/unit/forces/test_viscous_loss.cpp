@@ -26,7 +26,8 @@ struct SpinDown {
     State s;
     explicit SpinDown(double booked = 1.0) : shaft(addPin(plant, J)), loss(adopt(plant, new ViscousLoss(shaft, b))) {
         const ViscousLoss* l = loss;
-        plant.addPower(EnergyChannel::Damping, [l, booked](const State& st) { return booked * l->getDissipatedPower(st); });
+        plant.addPower(EnergyChannel::Damping,
+                       [l, booked](const State& st) { return booked * l->getDissipatedPower(st); });
         s = plant.finalize();
         setState(plant, s, {shaft}, {0.0}, {w0});
     }
