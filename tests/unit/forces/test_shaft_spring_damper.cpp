@@ -64,7 +64,8 @@ TEST(ShaftSpringDamper, PotentialGivesTheSpringForcesAndTheDamperDissipates) {
             for (double dw : {0.0, -2.0, 3.0}) {
                 r.set(0.2 + th, 0.2, 1.0 + dw, 1.0);
                 const double h = 1e-4 * d;
-                const double Qa = appliedForce(r.plant, *r.shaft, r.s, r.a), Qb = appliedForce(r.plant, *r.shaft, r.s, r.b);
+                const double Qa = appliedForce(r.plant, *r.shaft, r.s, r.a);
+                const double Qb = appliedForce(r.plant, *r.shaft, r.s, r.b);
                 const double dampA = -Qa - potentialSlope(r.plant, *r.shaft, r.s, r.a, h);
                 const double dampB = Qb + potentialSlope(r.plant, *r.shaft, r.s, r.b, h);
                 EXPECT_NEAR(dampA, dampB, 1e-7 * k * d) << "play " << play << " θ " << th;
