@@ -34,12 +34,12 @@ F* adopt(Plant& p, F* impl) {
     return impl;
 }
 
-/** rkmerson at `accuracy`, sampling (and stepping at most) every dt [s]. */
-inline SolverOptions solverAt(double accuracy, double dt = 1e-3) {
+/** rkmerson at `accuracy`, sampling every dt [s], stepping at most maxStep (default dt). */
+inline SolverOptions solverAt(double accuracy, double dt = 1e-3, double maxStep = 0) {
     SolverOptions o;
     o.integrator = "rkmerson";
     o.accuracy = accuracy;
-    o.maxStep = dt;
+    o.maxStep = maxStep > 0 ? maxStep : dt;
     o.outputDt = dt;
     return o;
 }
