@@ -31,15 +31,16 @@ struct Synchro {
     State s;
     explicit Synchro(bool frozen = false, bool book = true)
         : g1(addPin(plant, J1)), g2(addPin(plant, J2)),
-          sync(adopt(plant, new Synchroniser(
-                                g1, g2, SynchroniserParams{kgS}, [this](const State&) { return ratio; },
-                                [this](const State&) { return fg; },
-                                frozen ? Synchroniser::StateFunction([this](const State&) { return dir; }) : nullptr))) {
+          sync(adopt(plant, new Synchroniser(g1, g2, SynchroniserParams{kgS}, [this](const State&) { return ratio; },
+                                             [this](const State&) { return fg; }, frozen ? direction() : nullptr))) {
         const Synchroniser* f = sync;
         if (book)
             plant.addPower(EnergyChannel::Friction, [f](const State& st) { return f->getDissipatedPower(st); });
         s = plant.finalize();
         set(w10, w20);
+    }
+    Synchroniser::StateFunction direction() {
+        return [this](const State&) { return dir; };
     }
     void set(double w1, double w2) { setState(plant, s, {g1, g2}, {0.0, 0.0}, {w1, w2}); }
     double Jeff() const { return 1 / (1 / J1 + ratio * ratio / J2); }
