@@ -82,14 +82,26 @@ TEST(PistonPressure, OscillatingPressureDrivesTheFreePistonByItsClosedForm) {
 }
 
 TEST(PistonPressure, EnergyAccountClosesWithThePressureWorkAsInput) {
-    // ∫A·p·v dt = ½·m·v²; booking half of it leaves half as the residual.
-    for (double booked : {1.0, 0.5}) {
-        Piston r(booked);
-        const AccountRun a = runAccount(r.plant, r.s, 0.23, solverAt(1e-9, 0.005));
-        const double ke = a.e1.kinetic - a.e0.kinetic;
-        EXPECT_GT(ke, 0.0);
-        EXPECT_NEAR(a.e1.boundaryWork, booked * ke, 1e-7 * ke);
-        if (booked == 1.0) EXPECT_LT(a.relativeResidual(), 1e-8);
-        else EXPECT_NEAR(a.e1.residual(a.e0), -0.5 * ke, 1e-7 * ke);
-    }
+    // At each odd half period the piston is at its top speed 2V = 2·A·p0/(m·Ω): the
+    // pressure's work ∫A·p·v dt is then ½·m·(2V)², booked as boundary work, and the
+    // account closes at every sample; booking half of it leaves the other half as residual.
+    Piston r;
+    const double V = r.A * r.p0 / (r.m * r.W), top = 2 * r.m * V * V, halfPeriod = M_PI / r.W;
+    const EnergyAccount e0 = r.plant.getEnergy(r.s);
+    Simulation sim(r.plant.getSystem(), solverAt(1e-9, halfPeriod));
+    int tops = 0;
+    double worst = 0;
+    sim.run(r.s, 9 * halfPeriod, [&](const State& st) {
+        const EnergyAccount e = r.plant.getEnergy(st);
+        worst = std::max(worst, std::abs(e.residual(e0)) / top);
+        if (std::lround(st.getTime() / halfPeriod) % 2 == 1) {
+            EXPECT_NEAR(e.boundaryWork, top, 1e-7 * top) << "t " << st.getTime();
+            ++tops;
+        }
+    });
+    EXPECT_EQ(tops, 5);
+    EXPECT_LT(worst, 1e-8);
+    Piston half(0.5);
+    const AccountRun a = runAccount(half.plant, half.s, halfPeriod, solverAt(1e-9, halfPeriod));
+    EXPECT_NEAR(a.e1.residual(a.e0), -0.5 * top, 1e-7 * top);
 }
