@@ -119,7 +119,7 @@ TEST(ShaftSpringDamper, DeadZoneRoundingIsC1AtBothEdges) {
     EXPECT_NEAR((T(a + 2 * d) - T(a + 1.5 * d)) / (0.5 * d), k, 1e-6 * k);  // full contact: slope k
 }
 
-TEST(ShaftSpringDamper, UndampedRattleThroughThePlayRebouncesElastically) {
+TEST(ShaftSpringDamper, UndampedRattleThroughThePlayReboundsElastically) {
     // From the centre of the play at Δω0 = 1 rad/s the shafts fly free (no torque:
     // θ = Δω0·t exactly) until θ = a − δ at t = (a − δ)/Δω0, then the spring turns
     // the relative motion back: it leaves the flank with Δω = −Δω0 and crosses the play.
