@@ -27,7 +27,9 @@ public:
     double getGap(const SimTK::State& s) const;      ///< g [m]
     double getGapRate(const SimTK::State& s) const;  ///< ġ [m/s]
     double getForce(const SimTK::State& s) const;    ///< F ≥ 0 [N]
-    /** Power dissipated by the damper part c·δ̇·δ̇ while it pushes [W]. */
+    /** Power dissipated in contact [W]: F·δ̇ − k·δ·δ̇, the damper part c·δ̇·δ̇
+    while it pushes and, where the force is clipped to 0, the spring's
+    stored-energy rate as well. */
     double getDissipatedPower(const SimTK::State& s) const;
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,

@@ -39,7 +39,8 @@ public:
     double getRelativeSpeed(const SimTK::State& s) const;
     /** Transmitted torque T [N·m] (paper eq. 2). Needs Velocity stage. */
     double getTorque(const SimTK::State& s) const;
-    /** Power dissipated in the damper c·(ωa − ωb)² [W]. */
+    /** Power dissipated in the damper c·d′(θ)·(ωa − ωb)² [W] (d′ = 1 without
+    free play). */
     double getDissipatedPower(const SimTK::State& s) const;
     const ShaftSpringDamperParams& getParams() const { return p_; }
     /** Settling aid (ShaftNetwork::settleShafts): while set, the free play is

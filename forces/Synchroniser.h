@@ -36,7 +36,8 @@ public:
     double getPrimaryTorque(const SimTK::State& s) const;
     /** Tg2 = r·Tg1 [N·m] given to the secondary shaft (0 when inactive). */
     double getSecondaryTorque(const SimTK::State& s) const;
-    /** Friction power |Tg1·slip| [W]. */
+    /** Friction power Tg1·slip [W]: ≥ 0 while the frozen direction matches the
+    slip; signed, so that the account stays exact if it does not. */
     double getDissipatedPower(const SimTK::State& s) const;
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
