@@ -141,16 +141,19 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     return strict && passed < int(checks.size()) ? 4 : 0;
 }
 
-/** `amtsim plot`: everything is checked (trace, signals, output path)
-before gnuplot writes the PNG atomically, so an error leaves nothing behind. */
-int runPlot(const std::string& traceFile, const std::vector<std::string>& signals, const std::string& layout,
-            const std::string& title, const std::string& outPng, bool quiet) {
+/** `amtsim plot`: everything is checked (every trace, signals, labels, output
+path) before gnuplot writes the PNG atomically, so an error leaves nothing behind. */
+int runPlot(const std::vector<std::string>& traceFiles, const std::vector<std::string>& signals,
+            const std::vector<std::string>& labels, const std::string& layout, const std::string& title,
+            const std::string& outPng, bool quiet) {
     namespace fs = std::filesystem;
-    const amt::TraceTable t = amt::TraceTable::readFile(traceFile);
+    std::vector<amt::TraceTable> ts;
+    for (const std::string& f : traceFiles) ts.push_back(amt::TraceTable::readFile(f));
     amt::TracePlotOptions o;
     o.layout = layout == "overlay" ? amt::TracePlotOptions::Layout::Overlay : amt::TracePlotOptions::Layout::Stacked;
     o.title = title;
-    (void)amt::tracePlotCommands(t, signals, o);  // validates the signals before anything is written
+    o.labels = labels;
+    (void)amt::tracePlotCommands(ts, signals, o);  // validates the signals before anything is written
     std::error_code ec;
     if (fs::is_directory(outPng, ec))
         throw amt::InputError("--out", 0, outPng, "is a directory; give the PNG file to write");
@@ -159,10 +162,13 @@ int runPlot(const std::string& traceFile, const std::vector<std::string>& signal
                                  ": gnuplot is not installed (install it, e.g. apt-get install gnuplot-nox)");
     const fs::path parent = fs::path(outPng).parent_path();
     if (!parent.empty()) amt::ensureDirectory(parent.string());
-    amt::plotTrace(t, signals, outPng, o);
-    if (!quiet)
-        std::cout << fmt::format("wrote {} ({} panel(s), {} samples)\n", outPng, amt::tracePlotPanels(t, signals, o),
-                                 t.numRows());
+    amt::plotTraces(ts, signals, outPng, o);
+    if (quiet) return 0;
+    const int panels = amt::tracePlotPanels(ts, signals, o);
+    if (ts.size() == 1)
+        std::cout << fmt::format("wrote {} ({} panel(s), {} samples)\n", outPng, panels, ts.front().numRows());
+    else
+        std::cout << fmt::format("wrote {} ({} panel(s), {} traces)\n", outPng, panels, ts.size());
     return 0;
 }
 
@@ -203,13 +209,17 @@ int amtsimMain(int argc, char** argv) {
     par->add_option("--format", format, "yaml (default, with units and provenance) or json")
         ->check(CLI::IsMember({"yaml", "json"}));
 
-    std::string traceFile, plotOut, layout = "stacked", plotTitle;
-    std::vector<std::string> plotSignals;
+    std::string plotOut, layout = "stacked", plotTitle;
+    std::vector<std::string> traceFiles, plotSignals, plotLabels;
     bool plotQuiet = false;
     CLI::App* plt = app.add_subcommand(
-        "plot", "Plot signals of a trace CSV against time as a PNG (gnuplot); discrete columns "
-                "(gear_state, clutch_state) as steps of their states in order of first appearance");
-    plt->add_option("trace", traceFile, "Trace CSV, header time,<signals> (e.g. DIR/trace.csv)")->required();
+        "plot", "Plot signals of one or more trace CSVs against time as a PNG (gnuplot), several files in the same "
+                "panels; discrete columns (gear_state, clutch_state) as steps of their states in order of first "
+                "appearance");
+    plt->add_option("trace", traceFiles,
+                    "Trace CSV(s), header time,<signals> (e.g. DIR/trace.csv, a measured record)")->required();
+    plt->add_option("--labels", plotLabels, "Curve labels, one per trace file, comma-separated (default: the paths)")
+        ->delimiter(',');
     plt->add_option("--signals", plotSignals, "Signals to plot, comma-separated (MODEL.md section 9 names)")
         ->delimiter(',');
     plt->add_option("--layout", layout, "stacked (one panel per signal, default) or overlay (one panel per unit)")
@@ -237,7 +247,7 @@ int amtsimMain(int argc, char** argv) {
         if (identify.chosen()) return identify.run();
         if (diagnose.chosen()) return diagnose.run();
         if (sweep.chosen()) return sweep.run();
-        if (*plt) return runPlot(traceFile, plotSignals, layout, plotTitle, plotOut, plotQuiet);
+        if (*plt) return runPlot(traceFiles, plotSignals, plotLabels, layout, plotTitle, plotOut, plotQuiet);
         if (*par) {
             const amt::Parameters p = effectiveParameters(parCommon, nullptr);
             std::cout << (format == "json" ? p.toJson().dump(2) + "\n" : p.toYaml());

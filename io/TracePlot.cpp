@@ -14,57 +14,61 @@ namespace amt {
 
 namespace {
 
-
 struct Panel {
-    std::vector<int> cols;  ///< indices into the table's columns
+    std::vector<int> sigs;  ///< indices into the plotted signals
     std::string unit;
     bool discrete = false;
 };
 
-/** The columns of `signals`, checked (unknown / time / none → InputError). */
-std::vector<int> resolve(const TraceTable& t, const std::vector<std::string>& signals) {
+/** The distinct signals to plot, each checked in every table: none, an empty
+name, `time` or a signal one table lacks is an InputError naming that table. */
+std::vector<std::string> resolve(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals) {
+    const TraceTable& first = ts.front();
     if (signals.empty())
-        throw InputError(t.origin(), 0, "--signals",
-                         "no signals to plot (give --signals a,b,c); available: " + t.availableList());
-    std::vector<int> cols;
+        throw InputError(first.origin(), 0, "--signals",
+                         "no signals to plot (give --signals a,b,c); available: " + first.availableList());
+    std::vector<std::string> out;
     for (const std::string& s : signals) {
-        if (s.empty())
-            throw InputError(t.origin(), 0, "--signals", "empty signal name; available: " + t.availableList());
-        t.column(s);  // throws for unknown names and `time`
-        const int c = t.find(s);
-        if (std::find(cols.begin(), cols.end(), c) == cols.end()) cols.push_back(c);
+        for (const TraceTable& t : ts) {
+            if (s.empty())
+                throw InputError(t.origin(), 0, "--signals", "empty signal name; available: " + t.availableList());
+            t.column(s);  // throws for unknown names and `time`
+        }
+        if (std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
     }
-    return cols;
+    return out;
 }
 
-std::vector<Panel> panels(const TraceTable& t, const std::vector<int>& cols, TracePlotOptions::Layout layout) {
+std::vector<Panel> panels(const TraceTable& t, const std::vector<std::string>& sigs, TracePlotOptions::Layout layout) {
     std::vector<Panel> out;
-    for (int c : cols) {
-        const TraceColumn& col = t.columns()[std::size_t(c)];
+    for (std::size_t i = 0; i < sigs.size(); ++i) {
+        const TraceColumn& col = t.column(sigs[i]);
         const std::string unit = signalUnit(col.name);
         if (layout == TracePlotOptions::Layout::Overlay && !col.discrete && !unit.empty()) {
             auto it = std::find_if(out.begin(), out.end(),
                                    [&](const Panel& p) { return !p.discrete && p.unit == unit; });
             if (it != out.end()) {
-                it->cols.push_back(c);
+                it->sigs.push_back(int(i));
                 continue;
             }
         }
-        out.push_back(Panel{{c}, unit, col.discrete});
+        out.push_back(Panel{{int(i)}, unit, col.discrete});
     }
     return out;
 }
 
-/** Scale and y label of a numeric panel: an SI prefix from max |value|. */
-void scaleFor(const TraceTable& t, const Panel& p, double& factor, std::string& label) {
+/** Scale and y label of a numeric panel: an SI prefix from max |value| over every table. */
+void scaleFor(const std::vector<TraceTable>& ts, const std::vector<std::string>& sigs, const Panel& p, double& factor,
+              std::string& label) {
     double m = 0;
-    for (int c : p.cols)
-        for (double v : t.columns()[std::size_t(c)].values) m = std::max(m, std::abs(v));
+    for (const TraceTable& t : ts)
+        for (int i : p.sigs)
+            for (double v : t.column(sigs[std::size_t(i)]).values) m = std::max(m, std::abs(v));
     int e3 = m > 0 ? int(std::floor(std::log10(m) / 3.0 + 1e-9)) * 3 : 0;
     e3 = std::clamp(e3, -9, 9);
-    std::string quantity = signalQuantity(t.columns()[std::size_t(p.cols[0])].name);
-    for (int c : p.cols)
-        if (signalQuantity(t.columns()[std::size_t(c)].name) != quantity) quantity = "";
+    std::string quantity = signalQuantity(sigs[std::size_t(p.sigs[0])]);
+    for (int i : p.sigs)
+        if (signalQuantity(sigs[std::size_t(i)]) != quantity) quantity = "";
     factor = std::pow(10.0, -e3);
     std::string unit;
     if (p.unit.empty()) {
@@ -78,56 +82,111 @@ void scaleFor(const TraceTable& t, const Panel& p, double& factor, std::string& 
                                                        {3, "k"},  {6, "M"},  {9, "G"}};
         unit = prefix.at(e3) + p.unit;
     }
-    if (p.unit.empty() && p.cols.size() == 1) quantity = t.columns()[std::size_t(p.cols[0])].name;
+    if (p.unit.empty() && p.sigs.size() == 1) quantity = sigs[std::size_t(p.sigs[0])];
     label = (quantity.empty() ? std::string("value") : quantity) + " [" + unit + "]";
+}
+
+/** The curve labels: o.labels, or each table's origin; one per table, none empty. */
+std::vector<std::string> labelsFor(const std::vector<TraceTable>& ts, const TracePlotOptions& o) {
+    if (o.labels.empty()) {
+        std::vector<std::string> out;
+        for (const TraceTable& t : ts) out.push_back(t.origin());
+        return out;
+    }
+    if (o.labels.size() != ts.size())
+        throw InputError("--labels", 0, "",
+                         fmt::format("{} label(s) for {} trace file(s); give one per file", o.labels.size(), ts.size()));
+    for (const std::string& l : o.labels)
+        if (l.empty()) throw InputError("--labels", 0, "", "empty label; give one name per trace file");
+    return o.labels;
 }
 
 }  // namespace
 
-int tracePlotPanels(const TraceTable& t, const std::vector<std::string>& signals, const TracePlotOptions& o) {
-    return int(panels(t, resolve(t, signals), o.layout).size());
+int tracePlotPanels(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals,
+                    const TracePlotOptions& o) {
+    if (ts.empty()) throw InputError("", 0, "", "no trace file to plot");
+    return int(panels(ts.front(), resolve(ts, signals), o.layout).size());
 }
 
-std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string>& signals,
+int tracePlotPanels(const TraceTable& t, const std::vector<std::string>& signals, const TracePlotOptions& o) {
+    return tracePlotPanels(std::vector<TraceTable>{t}, signals, o);
+}
+
+std::string tracePlotCommands(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals,
                               const TracePlotOptions& o) {
-    const std::vector<int> cols = resolve(t, signals);
-    const std::vector<Panel> ps = panels(t, cols, o.layout);
+    if (ts.empty()) throw InputError("", 0, "", "no trace file to plot");
+    const std::vector<std::string> sigs = resolve(ts, signals);
+    const std::vector<std::string> labels = labelsFor(ts, o);
+    const std::vector<Panel> ps = panels(ts.front(), sigs, o.layout);
+    const bool several = ts.size() > 1;
+    // A discrete signal's states over every table, in order of first appearance (one table: its own levels).
+    std::vector<std::vector<std::string>> levels(sigs.size());
+    for (std::size_t i = 0; i < sigs.size(); ++i)
+        for (const TraceTable& t : ts)
+            for (const std::string& l : t.column(sigs[i]).levels)
+                if (std::find(levels[i].begin(), levels[i].end(), l) == levels[i].end()) levels[i].push_back(l);
     std::string g = "set encoding utf8\nset termoption noenhanced\n";
-    // Inline data block: time then the chosen columns (discrete ones as level indices).
-    g += "$trace << EOD\n";
-    for (std::size_t r = 0; r < t.numRows(); ++r) {
-        g += fmt::format("{:.10g}", t.time()[r]);
-        for (int c : cols) g += fmt::format(" {:.10g}", t.columns()[std::size_t(c)].values[r]);
-        g += "\n";
+    // Inline data blocks, one per table: time then the chosen signals (discrete ones as level indices).
+    std::vector<std::string> blocks;
+    for (std::size_t k = 0; k < ts.size(); ++k) {
+        const TraceTable& t = ts[k];
+        blocks.push_back(several ? fmt::format("$trace{}", k + 1) : std::string("$trace"));
+        std::vector<const TraceColumn*> cols;
+        std::vector<std::vector<double>> levelIndex(sigs.size());
+        for (std::size_t i = 0; i < sigs.size(); ++i) {
+            cols.push_back(&t.column(sigs[i]));
+            for (const std::string& l : cols.back()->levels)
+                levelIndex[i].push_back(double(std::find(levels[i].begin(), levels[i].end(), l) - levels[i].begin()));
+        }
+        g += blocks.back() + " << EOD\n";
+        for (std::size_t r = 0; r < t.numRows(); ++r) {
+            g += fmt::format("{:.10g}", t.time()[r]);
+            for (std::size_t i = 0; i < sigs.size(); ++i) {
+                const double v = cols[i]->values[r];
+                g += fmt::format(" {:.10g}", cols[i]->discrete ? levelIndex[i][std::size_t(v)] : v);
+            }
+            g += "\n";
+        }
+        g += "EOD\n";
     }
-    g += "EOD\n";
-    auto dataColumn = [&](int c) { return int(std::find(cols.begin(), cols.end(), c) - cols.begin()) + 2; };
-    double t0 = t.time().front(), t1 = t.time().back();
+    double t0 = ts.front().time().front(), t1 = ts.front().time().back();
+    for (const TraceTable& t : ts) t0 = std::min(t0, t.time().front()), t1 = std::max(t1, t.time().back());
     if (!(t1 > t0)) t0 -= 0.5, t1 += 0.5;
-    const std::string title = o.title.empty() ? t.origin() : o.title;
+    std::string title = o.title;
+    for (std::size_t k = 0; o.title.empty() && k < labels.size(); ++k) title += (k ? " vs " : "") + labels[k];
     g += fmt::format("set multiplot layout {},1 title {}\n", ps.size(), gnuplotQuote(title));
     g += fmt::format("set xrange [{:.10g}:{:.10g}]\nset grid\nset key top right opaque box width 2\n", t0, t1);
     g += "set lmargin 14\nset rmargin 3\nset tmargin 1\nset bmargin 1.5\n";
-    for (std::size_t k = 0; k < ps.size(); ++k) {
-        const Panel& p = ps[k];
-        const bool last = k + 1 == ps.size();
+    // Several tables: table k is dash type k + 1; the colour tells the tables apart in a panel of one
+    // signal, the signals in a panel of several.
+    auto curve = [&](const Panel& p, std::size_t j, std::size_t k) {
+        const std::string& s = sigs[std::size_t(p.sigs[j])];
+        if (!several) return fmt::format("title {}", gnuplotQuote(s));
+        return fmt::format("lc {} dt {} title {}", (p.sigs.size() > 1 ? j : k) + 1, k + 1,
+                           gnuplotQuote(s + " (" + labels[k] + ")"));
+    };
+    for (std::size_t n = 0; n < ps.size(); ++n) {
+        const Panel& p = ps[n];
+        const bool last = n + 1 == ps.size();
         g += last ? "set xlabel 'time [s]'\nset format x '%g'\nset bmargin 3.5\n" : "set xlabel ''\nset format x ''\n";
         std::string plot = "plot ";
         if (p.discrete) {
-            const TraceColumn& col = t.columns()[std::size_t(p.cols[0])];
-            g += "set ytics " + gnuplotLevelTics(col.levels) + "\n";
-            g += fmt::format("set yrange [-0.5:{}]\nset ylabel 'state'\n", double(col.levels.size()) - 0.5);
-            plot += fmt::format("$trace using 1:{} with steps lw 2 title {}", dataColumn(p.cols[0]), gnuplotQuote(col.name));
+            const std::vector<std::string>& lv = levels[std::size_t(p.sigs[0])];
+            g += "set ytics " + gnuplotLevelTics(lv) + "\n";
+            g += fmt::format("set yrange [-0.5:{}]\nset ylabel 'state'\n", double(lv.size()) - 0.5);
+            for (std::size_t k = 0; k < ts.size(); ++k)
+                plot += fmt::format("{}{} using 1:{} with steps lw 2 {}", k ? ", " : "", blocks[k], p.sigs[0] + 2,
+                                    curve(p, 0, k));
         } else {
             double factor = 1;
             std::string label;
-            scaleFor(t, p, factor, label);
+            scaleFor(ts, sigs, p, factor, label);
             g += "set ytics autofreq\nset autoscale y\nset format y '%g'\nset ylabel " + gnuplotQuote(label) + "\n";
-            for (std::size_t j = 0; j < p.cols.size(); ++j) {
-                const TraceColumn& col = t.columns()[std::size_t(p.cols[j])];
-                plot += fmt::format("{}$trace using 1:(${}*{:.17g}) with lines lw 1.5 title {}", j ? ", " : "",
-                                    dataColumn(p.cols[j]), factor, gnuplotQuote(col.name));
-            }
+            for (std::size_t j = 0; j < p.sigs.size(); ++j)
+                for (std::size_t k = 0; k < ts.size(); ++k)
+                    plot += fmt::format("{}{} using 1:(${}*{:.17g}) with lines lw 1.5 {}", j || k ? ", " : "",
+                                        blocks[k], p.sigs[j] + 2, factor, curve(p, j, k));
         }
         g += plot + "\n";
     }
@@ -135,11 +194,21 @@ std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string
     return g;
 }
 
+std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string>& signals,
+                              const TracePlotOptions& o) {
+    return tracePlotCommands(std::vector<TraceTable>{t}, signals, o);
+}
+
+void plotTraces(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals,
+                const std::string& pngPath, const TracePlotOptions& o) {
+    const std::string commands = tracePlotCommands(ts, signals, o);  // validates first
+    const int n = tracePlotPanels(ts, signals, o);
+    renderPngWithGnuplot(pngPath, commands, o.width, std::max(400, 80 + n * o.panelHeight));
+}
+
 void plotTrace(const TraceTable& t, const std::vector<std::string>& signals, const std::string& pngPath,
                const TracePlotOptions& o) {
-    const std::string commands = tracePlotCommands(t, signals, o);  // validates first
-    const int n = tracePlotPanels(t, signals, o);
-    renderPngWithGnuplot(pngPath, commands, o.width, std::max(400, 80 + n * o.panelHeight));
+    plotTraces(std::vector<TraceTable>{t}, signals, pngPath, o);
 }
 
 std::string overlayPlotCommands(const std::vector<double>& t, const std::vector<double>& measured,

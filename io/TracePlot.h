@@ -1,7 +1,9 @@
 /** @file
-TracePlot: plots chosen signals of a TraceTable (io/TraceCsv.h) against
-time as a PNG with gnuplot (io/GnuplotPng.h) — the `amtsim plot`
-subcommand.
+TracePlot: plots chosen signals of one or several TraceTables
+(io/TraceCsv.h) against time as a PNG with gnuplot (io/GnuplotPng.h) — the
+`amtsim plot` subcommand. Several tables (a record and its simulation) share
+the panels: one curve per table and signal, named "signal (label)", table k
+drawn with dash type k + 1.
 
 Layouts: `stacked` (one panel per signal) or `overlay` (one panel per unit:
 signals of the same SI unit share a panel). Panels share the time axis; the
@@ -23,7 +25,8 @@ namespace amt {
 struct TracePlotOptions {
     enum class Layout { Stacked, Overlay };
     Layout layout = Layout::Stacked;
-    std::string title;       ///< default: the table's origin (file name)
+    std::string title;       ///< default: the table's origin (file name); several: the labels joined by " vs "
+    std::vector<std::string> labels;  ///< one per table, naming its curves; default: each table's origin
     int width = 1100;        ///< [px]
     int panelHeight = 220;   ///< [px] per panel
 };
@@ -42,6 +45,17 @@ int tracePlotPanels(const TraceTable& t, const std::vector<std::string>& signals
 or fails. */
 void plotTrace(const TraceTable& t, const std::vector<std::string>& signals, const std::string& pngPath,
                const TracePlotOptions& o = {});
+
+/** Several tables in the same panels (panels and units from the first).
+Every signal must be in every table; one table gives exactly the commands of
+the single-table overload. @throws InputError naming the table that lacks a
+signal, for no table, or for o.labels not one non-empty label per table. */
+std::string tracePlotCommands(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals,
+                              const TracePlotOptions& o = {});
+int tracePlotPanels(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals,
+                    const TracePlotOptions& o = {});
+void plotTraces(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals, const std::string& pngPath,
+                const TracePlotOptions& o = {});
 
 /** gnuplot commands (for renderPngWithGnuplot) of a time overlay of one
 channel: `measured` as points, then each of `curves` as a line named by

@@ -1,6 +1,6 @@
 // End-to-end checks of `amtsim plot`: a simulated trace plotted stacked and
-// overlaid (a real PNG), and every bad input -> one line naming the file,
-// line and rule, exit status 2, no PNG written.
+// overlaid (a real PNG), several traces in the same panels, and every bad
+// input -> one line naming the file, line and rule, exit status 2, no PNG written.
 #include "io/GnuplotPng.h"
 
 #define AMT_CLI_SUITE "test_cli_plot"
@@ -60,6 +60,45 @@ TEST(CliPlot, PlotsASimulatedTraceStackedAndOverlaid) {
     ASSERT_EQ(b.status, 0) << b.err;
     EXPECT_TRUE(b.out.empty()) << b.out;
     EXPECT_TRUE(isPng(d / "overlay.png"));
+    expectNoLeftovers(d);
+    expectNoLeftovers(d / "png");
+}
+
+TEST(CliPlot, OverlaysSeveralTracesInTheSamePanels) {
+    if (!amt::gnuplotAvailable()) GTEST_SKIP() << "gnuplot not installed";
+    const fs::path d = scratch("several");
+    write(d / "s.yaml", kScenario);
+    const Result sim = run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " + (d / "run").string(), d);
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const std::string trace = (d / "run/trace.csv").string();
+    // A record of the same run: other sample times, the states in another order.
+    write(d / "rec.csv", "time,omega_e,T_e,gear_state\n0,314,100,Neutral\n0.02,320,150,Engaged1\n0.05,330,150,Engaged1\n");
+    const std::string rec = (d / "rec.csv").string();
+    const Result a = run("plot " + rec + " " + trace + " --signals omega_e,T_e,gear_state --labels measured,simulated --out " +
+                             (d / "png/both.png").string(),
+                         d);
+    ASSERT_EQ(a.status, 0) << a.err;
+    EXPECT_NE(a.out.find("3 panel(s), 2 traces"), std::string::npos) << a.out;
+    EXPECT_TRUE(isPng(d / "png/both.png"));
+    const Result b = run("plot " + trace + " " + rec + " " + trace + " --signals omega_e,T_e --layout overlay --quiet --out " +
+                             (d / "three.png").string(),
+                         d);
+    ASSERT_EQ(b.status, 0) << b.err;
+    EXPECT_TRUE(isPng(d / "three.png"));
+    // A signal one file lacks names that file; a label count that does not match is refused: exit 2, nothing written.
+    const std::vector<std::pair<std::string, std::vector<std::string>>> bad = {
+        {trace + " " + rec + " --signals omega_e,omega_w", {"rec.csv", "omega_w", "unknown signal", "available: omega_e, T_e"}},
+        {trace + " " + rec + " --signals omega_e --labels one", {"--labels", "1 label(s) for 2 trace file(s)"}},
+        {trace + " " + (d / "nope.csv").string() + " --signals omega_e", {"nope.csv", "cannot open"}},
+    };
+    for (const auto& [args, mustMention] : bad) {
+        const Result r = run("plot " + args + " --out " + (d / "out/x.png").string(), d);
+        EXPECT_EQ(r.status, 2) << args << " -> " << r.err;
+        for (const std::string& m : mustMention)
+            EXPECT_NE(r.err.find(m), std::string::npos) << args << " -> " << r.err << " (wanted: " << m << ")";
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(d / "out")) << args;
+    }
     expectNoLeftovers(d);
     expectNoLeftovers(d / "png");
 }

@@ -169,3 +169,34 @@ TEST(TracePlot, StackedHasOnePanelPerSignalOverlayOnePerUnit) {
     EXPECT_THROW(tracePlotCommands(t, {"p_1", "nope"}), InputError);
     EXPECT_THROW(tracePlotCommands(t, {"time"}), InputError);
 }
+
+TEST(TracePlot, SeveralTracesShareThePanelsOneCurveEach) {
+    const TraceTable a = TraceTable::readString("time,p_1,gear_state\n0,0,Neutral\n1,2e6,Engaged2\n", "sim.csv");
+    const TraceTable b = TraceTable::readString("time,x_p,p_1,gear_state\n0.5,0,1e6,Engaged1\n2,0,3e6,Neutral\n",
+                                                "rec.csv");
+    const std::vector<std::string> sigs{"p_1", "gear_state"};
+    EXPECT_EQ(tracePlotCommands(std::vector<TraceTable>{a}, sigs), tracePlotCommands(a, sigs)) << "one table: as before";
+    TracePlotOptions o;
+    o.labels = {"simulated", "measured"};
+    const std::string g = tracePlotCommands({a, b}, sigs, o);
+    EXPECT_EQ(tracePlotPanels({a, b}, sigs, o), 2);
+    EXPECT_NE(g.find("$trace1 << EOD"), std::string::npos) << g;
+    EXPECT_NE(g.find("$trace2 << EOD\n0.5 1000000 2\n2 3000000 0\nEOD"), std::string::npos)
+        << "rec's states mapped onto the union Neutral, Engaged2, Engaged1: " << g;
+    EXPECT_NE(g.find("set ytics ('Neutral' 0, 'Engaged2' 1, 'Engaged1' 2)"), std::string::npos) << g;
+    EXPECT_NE(g.find("set xrange [0:2]"), std::string::npos) << g;
+    EXPECT_NE(g.find("title 'simulated vs measured'"), std::string::npos) << g;
+    EXPECT_NE(g.find("lc 2 dt 2 title 'p_1 (measured)'"), std::string::npos) << g;
+    EXPECT_NE(g.find("'pressure [MPa]'"), std::string::npos) << "the prefix fits both tables: " << g;
+    // b lacks nothing of a's signals, but a lacks x_p: the error names the table
+    try {
+        tracePlotCommands({b, a}, {"x_p"});
+        ADD_FAILURE() << "no throw";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("sim.csv: x_p: unknown signal"), std::string::npos) << e.what();
+    }
+    o.labels = {"one"};
+    EXPECT_THROW(tracePlotCommands({a, b}, sigs, o), InputError) << "one label per table";
+    o.labels = {"one", ""};
+    EXPECT_THROW(tracePlotCommands({a, b}, sigs, o), InputError) << "no empty label";
+}
