@@ -11,7 +11,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# Sanitizer and fuzzing builds (README "Robustness"), each in its own build
+# Sanitizer and fuzzing builds (docs/verification.md "Robustness"), each in its own build
 # directory, e.g. -DCMAKE_CXX_COMPILER=clang++ -DAMT_SANITIZE=ON -DAMT_FUZZ=ON.
 option(AMT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(AMT_FUZZ "Also build the libFuzzer targets of tests/fuzz (clang)" OFF)

@@ -23,7 +23,7 @@ public:
 
 private:
     // Simbody's exception texts span several lines; a failure is one line
-    // (README "Robustness"), so runs of line breaks and indentation fold to one space.
+    // (docs/verification.md "Robustness"), so runs of line breaks and indentation fold to one space.
     static std::string oneLine(const std::string& s) {
         std::string r;
         bool gap = false;

@@ -151,7 +151,7 @@ ActuatorChambers::ActuatorChambers(Plant& plant, const ActuatorChambersParams& p
                    "compressibility_work");
     // Parameters validate only the stroke between rigid stops; compliant stops
     // let a tappet or the piston go past them, and a chamber could then empty
-    // (README "Robustness"): the run stops there with the chamber named.
+    // (docs/verification.md "Robustness"): the run stops there with the chamber named.
     static const char* rules[] = {"V_1' = V10 + A1*x1 + beta*C/2 > 0", "V_2' = V20 - A2*x2 + beta*C/2 > 0",
                                   "V_1i = V1i0 + A1i*(xp - x1) > 0", "V_2i = V2i0 + A2i*(x2 - xp) > 0"};
     for (int j = 0; j < 4; ++j) {

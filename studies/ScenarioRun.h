@@ -29,7 +29,7 @@ struct ScenarioRunResult {
     being Σ |work| over every input, exchange, loss and impulse term. */
     nlohmann::json summary;
     /** What timing.json holds: wall_time_s and real_time_factor, the only
-    figures that differ between two runs of the same input (README
+    figures that differ between two runs of the same input (docs/verification.md
     "Robustness": every other output is byte-identical). */
     nlohmann::json timing;
 };

@@ -7,8 +7,8 @@
 # give slow strokes, where a Coulomb seal friction is a large share of the
 # force (20 N of the 56 N that drive the piston alone at 0.4 MPa; the viscous
 # bvp·v is small there) and the valves' tolerance does not enter: the rig
-# measures the pressure the bodies see (docs/diagnosis.md "A mechanics bench
-# record (design F)"). The idle chamber is held at 30 kPa, not 0, so that every
+# measures the pressure the bodies see (docs/notebook/diagnosis_designs.md
+# "A mechanics bench record (design F)"). The idle chamber is held at 30 kPa, not 0, so that every
 # resting tappet is pressed onto its stop by a definite force (10 N) that the
 # pressure sensor's noise (5 kPa, 2 N) cannot reverse: a replay driven by a
 # noisy zero would lift the tappets off and on at every sample. From first

@@ -10,8 +10,8 @@
 # from open (3.2 MPa) through the bite point in 0.1 s to a staircase of holds
 # near full clamp (1.0, 0.7, 0.4, 0.1 MPa: capacity ≈ 360-490 N·m), where the
 # tolerance of the spring and areas is a small part of the clamp load, and
-# each hold is a phase of its own (docs/diagnosis.md "A clutch dyno record
-# (design G)"). The record holds omega_e (input), omega_c2 (output), x_c2 and
+# each hold is a phase of its own (docs/notebook/diagnosis_designs.md
+# "A clutch dyno record (design G)"). The record holds omega_e (input), omega_c2 (output), x_c2 and
 # p_cp; a replay is driven by the measured p_cp and judged on the rest.
 # Record it with `amtsim synth --scenario examples/benches/clutch_dyno.yaml
 # --channels bench`.

@@ -5,9 +5,10 @@
 # 0.1–0.15 A and a ramp to 0. A ramp alone cannot tell a current play from a
 # delay (on a ramp of slope s a play of width w acts as a delay w/(2s)); a
 # step, ramps of two slopes and reversals smaller than a typical play can:
-# a play swallows a reversal, a dead time only shifts it (docs/diagnosis.md
-# "A bench record"). Record it with `amtsim synth --scenario
-# examples/benches/valve_reversals.yaml --channels bench` (channels p_u1, p_1, i_1).
+# a play swallows a reversal, a dead time only shifts it
+# (docs/notebook/diagnosis_designs.md "A bench record (design E)"). Record it
+# with `amtsim synth --scenario examples/benches/valve_reversals.yaml
+# --channels bench` (channels p_u1, p_1, i_1).
 model: valve_bench
 name: valve_reversals
 description: "valve 1 + line 1 + blocked chamber: a step, a slow ramp, current reversals of 0.1-0.15 A"

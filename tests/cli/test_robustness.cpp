@@ -1,4 +1,4 @@
-// Faults injected into whole runs (README "Robustness"): an impossible state
+// Faults injected into whole runs (docs/verification.md "Robustness"): an impossible state
 // reached during the run, a runaway input that breaks the solver, an
 // interrupted run. Each stops with one line naming the time, the automaton
 // state and the offending variable, exit 3 (or the signal), and leaves no

@@ -1,4 +1,4 @@
-# Fuzz targets of every input path (README "Robustness"). Each target
+# Fuzz targets of every input path (docs/verification.md "Robustness"). Each target
 # tests/fuzz/fuzz_<name>.cpp defines LLVMFuzzerTestOneInput and is built
 #  - always as fuzz_<name>_replay (replay_main.cpp), whose ctest
 #    fuzz_regression_<name> runs every file of corpus/<name>/ — the seeds and

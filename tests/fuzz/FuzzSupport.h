@@ -2,7 +2,7 @@
 Shared rules of the fuzz targets (tests/fuzz/fuzz_*.cpp).
 
 Every target feeds bytes to one input path of the project and enforces the
-robustness contract of the README: an input is either accepted, and then it
+robustness contract (docs/verification.md "Robustness"): an input is either accepted, and then it
 satisfies the reader's documented invariants, or rejected with an
 amt::InputError whose message is one line naming the origin. Any other
 exception, a crash, a sanitizer report or a broken invariant is a finding:

@@ -1,4 +1,4 @@
-// Determinism (README "Robustness"): the same run twice gives byte-identical
+// Determinism (docs/verification.md "Robustness"): the same run twice gives byte-identical
 // outputs, and the thread count changes nothing but timing.json — for
 // simulate, synth and diagnose (sweep: test_sweep_run compares 1 and 2
 // threads byte for byte, journal included).

@@ -62,7 +62,7 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
     EXPECT_TRUE(r.complete);
     EXPECT_EQ(r.threads, 2);
     EXPECT_EQ(slurp(d / "cases.csv"), ref);
-    // Every output but timing.json is byte-identical (README "Robustness"): the
+    // Every output but timing.json is byte-identical (docs/verification.md "Robustness"): the
     // journal is sorted by case id once the sweep is complete.
     const fs::path one = fs::path(AMT_BINARY_DIR) / "test_sweep_run/threads1";
     EXPECT_EQ(slurp(d / "summary.json"), slurp(one / "summary.json"));
