@@ -40,15 +40,21 @@ inputs:
   T_w: 10
 )";
 
+/** Simulates kScenario into d/run; returns its trace.csv ("" if the run failed). */
+std::string simulatedTrace(const fs::path& d) {
+    write(d / "s.yaml", kScenario);
+    const Result sim = run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " + (d / "run").string(), d);
+    EXPECT_EQ(sim.status, 0) << sim.err;
+    return sim.status == 0 ? (d / "run/trace.csv").string() : std::string();
+}
+
 }  // namespace
 
 TEST(CliPlot, PlotsASimulatedTraceStackedAndOverlaid) {
     if (!amt::gnuplotAvailable()) GTEST_SKIP() << "gnuplot not installed";
     const fs::path d = scratch("ok");
-    write(d / "s.yaml", kScenario);
-    const Result sim = run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " + (d / "run").string(), d);
-    ASSERT_EQ(sim.status, 0) << sim.err;
-    const std::string trace = (d / "run/trace.csv").string();
+    const std::string trace = simulatedTrace(d);
+    ASSERT_FALSE(trace.empty());
     const Result a = run("plot " + trace + " --signals omega_e,omega_w,T_e,gear_state,clutch_state --out " +
                              (d / "png/stacked.png").string(),
                          d);
@@ -67,10 +73,8 @@ TEST(CliPlot, PlotsASimulatedTraceStackedAndOverlaid) {
 TEST(CliPlot, OverlaysSeveralTracesInTheSamePanels) {
     if (!amt::gnuplotAvailable()) GTEST_SKIP() << "gnuplot not installed";
     const fs::path d = scratch("several");
-    write(d / "s.yaml", kScenario);
-    const Result sim = run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " + (d / "run").string(), d);
-    ASSERT_EQ(sim.status, 0) << sim.err;
-    const std::string trace = (d / "run/trace.csv").string();
+    const std::string trace = simulatedTrace(d);
+    ASSERT_FALSE(trace.empty());
     // A record of the same run: other sample times, the states in another order.
     write(d / "rec.csv", "time,omega_e,T_e,gear_state\n0,314,100,Neutral\n0.02,320,150,Engaged1\n0.05,330,150,Engaged1\n");
     const std::string rec = (d / "rec.csv").string();
