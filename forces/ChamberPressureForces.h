@@ -3,17 +3,22 @@ ChamberPressureForces: the oil pressures of the gearbox actuator's four
 chambers acting on the piston and the two tappets (paper eq. 9). */
 #pragma once
 
+#include "core/ParamSpec.h"
 #include "core/SimbodyGuard.h"
 
 #include <functional>
 
 namespace amt {
 
+/// Pressure areas of the piston and tappets (MODEL.md §4.3, paper Table V); lines as in core/ParamSpec.h.
+#define AMT_CHAMBER_FORCE_AREA_PARAMS(X)                                                              \
+    X(double, Ap, 2.1e-4, "m^2", Paper, Positive, "piston area")       /* faces the inner chambers */ \
+    X(double, At, 4.76e-4, "m^2", Paper, Positive, "tappet outer area") /* faces the outer chamber */ \
+    X(double, Ati, 1.32e-4, "m^2", Paper, Positive, "tappet inner area") /* faces the inner chamber */
+
 /** Pressure areas of the piston and tappets (MODEL.md §4.3, paper Table V). */
 struct ChamberPressureForcesParams {
-    double Ap = 2.1e-4;    ///< piston area (inner chambers) [m²]
-    double At = 4.76e-4;   ///< tappet outer area (outer chamber) [m²]
-    double Ati = 1.32e-4;  ///< tappet inner area (inner chamber) [m²]
+    AMT_CHAMBER_FORCE_AREA_PARAMS(AMT_PARAM_FIELD)
 };
 
 /** The four chamber pressures the forces read [Pa] (declared inputs, wired by

@@ -109,24 +109,6 @@ ChamberOil makeTabulatedOil(const std::function<double(double)>& betaEff, double
     return o;
 }
 
-ActuatorChambersParams ActuatorChambersParams::from(const Parameters& p) {
-    const ActuatorParams& a = p.actuator;
-    ActuatorChambersParams c;
-    c.V10 = a.V10;
-    c.V20 = a.V20;
-    c.V1i0 = a.V1i0;
-    c.V2i0 = a.V2i0;
-    c.A1 = a.A1;
-    c.A2 = a.A2;
-    c.A1i = a.A1i;
-    c.A2i = a.A2i;
-    c.goa = a.goa;
-    c.beta = p.oil.beta;
-    const double half = p.pipelineCapacitance() / 2.0;  // C/2, MODEL.md §4.2
-    c.halfLineCapacitance = {{half, half}};
-    return c;
-}
-
 const char* ActuatorChambers::name(Chamber c) {
     static const char* n[] = {"p_1", "p_2", "p_1i", "p_2i"};
     return n[int(c)];

@@ -35,7 +35,7 @@ circuit (valves + lines) 0.45 s in ≈ 3.6e3 steps, 3 s. */
 #pragma once
 
 #include "hydraulics/Oil.h"
-#include "model/Parameters.h"
+#include "core/ParamSpec.h"
 #include "core/Plant.h"
 
 #include <array>
@@ -97,24 +97,29 @@ mass invariant holds exactly. Outside the range the end slopes continue. */
 ChamberOil makeTabulatedOil(const std::function<double(double)>& betaEff, double rho0, double pMin,
                             double pMax, int n = 4000);
 
+/// Chamber geometry (MODEL.md §4.3, paper Table V); lines as in core/ParamSpec.h.
+#define AMT_CHAMBER_GEOMETRY_PARAMS(X)                                                    \
+    X(double, V10, 6.45e-6, "m^3", Paper, Positive, "outer chamber 1 volume at x1 = 0")   \
+    X(double, V20, 6.45e-6, "m^3", Paper, Positive, "outer chamber 2 volume at x2 = 0")   \
+    X(double, V1i0, 1.86e-6, "m^3", Paper, Positive, "inner chamber 1 volume at xp = x1") \
+    X(double, V2i0, 1.86e-6, "m^3", Paper, Positive, "inner chamber 2 volume at xp = x2") \
+    X(double, A1, 5.54e-4, "m^2", Paper, Positive, "outer chamber 1 area")                \
+    X(double, A2, 5.54e-4, "m^2", Paper, Positive, "outer chamber 2 area")                \
+    X(double, A1i, 2.1e-4, "m^2", Paper, Positive, "inner chamber 1 area")                \
+    X(double, A2i, 2.1e-4, "m^2", Paper, Positive, "inner chamber 2 area")
+
+/// The outer/inner orifice (MODEL.md §4.3, §6, paper Table V); lines as in core/ParamSpec.h.
+#define AMT_CHAMBER_ORIFICE_PARAMS(X) \
+    X(double, goa, 3.6e-7, "m^3/(s Pa)", Paper, NonNegative, "outer/inner chamber orifice conductance") /* laminar; as printed */
+
 /** Geometry and orifice of the chambers (MODEL.md §4.3, paper Table V). */
 struct ActuatorChambersParams {
-    double V10 = 6.45e-6;   ///< outer chamber 1 volume at x1 = 0 [m³]
-    double V20 = 6.45e-6;   ///< outer chamber 2 volume at x2 = 0 [m³]
-    double V1i0 = 1.86e-6;  ///< inner chamber 1 volume at xp = x1 [m³]
-    double V2i0 = 1.86e-6;  ///< inner chamber 2 volume at xp = x2 [m³]
-    double A1 = 5.54e-4;    ///< outer chamber 1 area [m²]
-    double A2 = 5.54e-4;    ///< outer chamber 2 area [m²]
-    double A1i = 2.1e-4;    ///< inner chamber 1 area [m²]
-    double A2i = 2.1e-4;    ///< inner chamber 2 area [m²]
-    double goa = 3.6e-7;    ///< outer/inner orifice conductance [m³/(s·Pa)]
-    double beta = 600e6;    ///< nominal oil bulk modulus for V′ = V + β·C/2 [Pa]
+    AMT_CHAMBER_GEOMETRY_PARAMS(AMT_PARAM_FIELD)
+    AMT_CHAMBER_ORIFICE_PARAMS(AMT_PARAM_FIELD)
+    double beta = OilParams{}.beta;  ///< nominal oil bulk modulus for V′ = V + β·C/2 [Pa]
     /** Half line capacitance C/2 lumped into each outer chamber [m³/Pa]
     (0: a chamber with no line, e.g. a blocked bench). */
     std::array<double, 2> halfLineCapacitance{{0, 0}};
-
-    /** From the parameter set, with C/2 = lp·Ap/(2 β_p) on both lines. */
-    static ActuatorChambersParams from(const Parameters& p);
 };
 
 class ActuatorChambers {

@@ -42,9 +42,21 @@ E(p) = ∫₀^p p′ κ dp′ (closed form): a node of volume V with ṗ = Q/(V 
 conserves V·Φ(p) exactly, which is what the volume-balance tests use. */
 #pragma once
 
-#include "model/Parameters.h"
+#include "core/ParamSpec.h"
 
 namespace amt {
+
+/// Hydraulic oil (MODEL.md §4.2, §4.3, paper Table IV); lines as in core/ParamSpec.h.
+#define AMT_OIL_PARAMS(X)                                                                   \
+    X(double, rho, 846, "kg/m^3", Paper, Positive, "oil density")                           \
+    X(double, nu, 51e-6, "m^2/s", Paper, Positive, "oil kinematic viscosity")               \
+    X(double, beta, 600e6, "Pa", Paper, Positive, "oil bulk modulus")                       \
+    X(double, p_vapour, -0.99e5, "Pa", Chosen, AboveVacuum, "vapour (cavitation) pressure, gauge")
+
+/// Hydraulic oil (MODEL.md §4.2, §4.3, paper Table IV).
+struct OilParams {
+    AMT_OIL_PARAMS(AMT_PARAM_FIELD)
+};
 
 /** Cavitation (vapour-release) law constants (chosen, see the file comment). */
 struct CavitationLaw {

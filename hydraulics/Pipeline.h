@@ -5,13 +5,27 @@ Simbody Z states [pu, q]. */
 #pragma once
 
 #include "hydraulics/Oil.h"
-#include "model/Parameters.h"
+#include "core/ParamSpec.h"
 #include "core/Plant.h"
 
 #include <functional>
 #include <string>
 
 namespace amt {
+
+/// Pipeline, one modal approximation per line (MODEL.md §4.2, paper Table IV); lines as in core/ParamSpec.h.
+#define AMT_PIPELINE_PARAMS(X)                                                                                    \
+    X(double, lp, 0.7, "m", Paper, Positive, "line length")                                                       \
+    X(double, Ap, 3.16e-5, "m^2", Paper, Positive, "line inner area")                                             \
+    X(double, rp, 3.175e-3, "m", Derived, Positive, "line inner radius (the table's 6.35e-3 m is the diameter)")  \
+    X(double, beta_p, 52e6, "Pa", Paper, Positive, "effective bulk modulus of the hose")                          \
+    X(double, alpha_pf, 1.07, "-", Paper, Positive, "modal friction correction factor")                           \
+    X(double, beta_pf, 2, "-", Paper, NonNegative, "second modal correction term (as printed)")
+
+/// Pipeline, one modal approximation per line (MODEL.md §4.2, paper Table IV).
+struct PipelineParams {
+    AMT_PIPELINE_PARAMS(AMT_PARAM_FIELD)
+};
 
 /** Options of one line. */
 struct PipelineOptions {

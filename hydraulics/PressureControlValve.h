@@ -5,7 +5,7 @@ states [xv, vv, pc] with located spool stroke-limit events. */
 #pragma once
 
 #include "hydraulics/Oil.h"
-#include "model/Parameters.h"
+#include "core/ParamSpec.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
 
@@ -13,6 +13,35 @@ states [xv, vv, pc] with located spool stroke-limit events. */
 #include <string>
 
 namespace amt {
+
+/// Pressure-control servovalve (MODEL.md §4.1, paper Table III); lines as in core/ParamSpec.h.
+#define AMT_VALVE_PARAMS(X)                                                                                        \
+    X(double, mv, 0.021, "kg", Paper, Positive, "spool mass")                                                      \
+    X(double, kv, 2700, "N/m", Paper, Positive, "spool spring stiffness")                                          \
+    X(double, fv0, -3.33, "N", Paper, Finite, "spool spring preload")                                              \
+    X(double, ps, 50e5, "Pa", Paper, Positive, "supply pressure")                                                  \
+    X(double, p0, 0, "Pa", Paper, Finite, "tank pressure")                                                         \
+    X(double, kf, 9, "N/A", Paper, Positive, "solenoid force gain")                                                \
+    X(double, xvd, 8.5e-4, "m", Paper, Finite, "dumping edge spool position")                                      \
+    X(double, xvf, 9.0e-4, "m", Paper, Finite, "filling edge spool position")                                      \
+    X(double, cd, 0.6, "-", Paper, Positive, "port discharge coefficient")                                         \
+    X(double, cdb, 0.32, "-", Paper, NonNegative, "steady flow-force coefficient")                                 \
+    X(double, no, 2, "-", Paper, Positive, "number of ports")                                                      \
+    X(double, Ac, 2.63e-6, "m^2", Paper, Positive, "spool feedback area")                                          \
+    X(double, Ac0, 2.99e-6, "m^2", Paper, Positive, "sensing chamber area")                                        \
+    X(double, Vc0, 1.66e-4, "m^3", Paper, Positive, "sensing chamber volume (as printed)")                         \
+    X(double, Aoc, 7.85e-7, "m^2", Paper, Positive, "sensing orifice area")                                        \
+    X(double, noc, 4, "-", Paper, Positive, "number of sensing orifices")                                          \
+    X(double, cdoc, 0.6, "-", Paper, Positive, "sensing orifice discharge coefficient")                            \
+    X(double, w, 3e-3, "m", Chosen, Positive, "port area gradient: Ad = w*(xvd - x), Af = w*(x - xvf)")            \
+    X(double, bv, 30, "N s/m", Chosen, NonNegative, "spool viscous damping")                                       \
+    X(double, xv_min, -1.5e-3, "m", Chosen, Finite, "spool stroke lower limit")                                    \
+    X(double, xv_max, 1.5e-3, "m", Chosen, Finite, "spool stroke upper limit")
+
+/// Pressure-control servovalve (MODEL.md §4.1, paper Table III).
+struct ValveParams {
+    AMT_VALVE_PARAMS(AMT_PARAM_FIELD)
+};
 
 /** Numerical and modelling options of one valve (ValveParams holds the
 physical values, MODEL.md §4.1). */

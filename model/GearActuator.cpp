@@ -1,6 +1,7 @@
 #include "model/GearActuator.h"
 
 #include "forces/ForkForce.h"
+#include "model/ElementParams.h"
 #include "core/SimTKUsing.h"
 
 #include <cmath>
@@ -41,7 +42,7 @@ GearActuatorSpec GearActuatorSpec::from(const ActuatorParams& a, UnilateralConta
 }
 
 GearActuator::GearActuator(Plant& plant, const Parameters& p, const GearActuatorSpec& spec)
-    : GearActuator(plant, p.actuator, ActuatorChambersParams::from(p),
+    : GearActuator(plant, p.actuator, actuatorChambersParams(p),
                    makeChamberOil(OilModel(p.oil)), spec) {}
 
 GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const ActuatorChambersParams& cp,
@@ -57,7 +58,7 @@ GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const Actuator
     };
     auto* pf = new ChamberPressureForces({pressure(ActuatorChambers::P1), pressure(ActuatorChambers::P2),
                                           pressure(ActuatorChambers::P1i), pressure(ActuatorChambers::P2i)},
-                                         piston_, tappet1_, tappet2_, ChamberPressureForcesParams{a.Ap, a.At, a.Ati});
+                                         piston_, tappet1_, tappet2_, chamberPressureForcesParams(a));
     Force::Custom(plant.updForces(), pf);
     pressureForces_ = pf;
     chambers_->setForcePower([pf](const State& s) { return pf->getPower(s); });

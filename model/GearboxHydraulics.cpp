@@ -1,6 +1,7 @@
 #include "model/GearboxHydraulics.h"
 
 #include "core/SimTKUsing.h"
+#include "model/ElementParams.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +19,7 @@ GearboxHydraulics::GearboxHydraulics(Plant& plant, const Parameters& p, Current 
         lines_[k] = std::make_unique<Pipeline>("line" + n, plant, p.pipeline, oil_, spec.pipeline);
     }
     // Chambers: the line's own half capacitance C/2 lumped in (V′k = Vk + β·C/2).
-    ActuatorChambersParams cp = ActuatorChambersParams::from(p);
+    ActuatorChambersParams cp = actuatorChambersParams(p);
     for (int k = 0; k < 2; ++k) cp.halfLineCapacitance[k] = lines_[k]->getHalfCapacitance();
     actuator_ = std::make_unique<GearActuator>(plant, p.actuator, cp, makeChamberOil(oil_), spec.actuator);
     const GearActuator* act = actuator_.get();

@@ -26,185 +26,72 @@ using Src = ParamInfo::Source;
 using Rl = ParamInfo::Rule;
 using Ty = ParamInfo::Type;
 
-ParamInfo scalarInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
-                     double& (*acc)(Parameters&)) {
+// The entry's type follows from its accessor's.
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+                    double& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::Scalar};
     i.scalar = acc;
     return i;
 }
-ParamInfo tableInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
                     Table1D& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::Table};
     i.table = acc;
     return i;
 }
-ParamInfo vectorInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
-                     std::vector<double>& (*acc)(Parameters&)) {
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+                    std::vector<double>& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::Vector};
     i.vector = acc;
     return i;
 }
-ParamInfo stringInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
-                     std::string& (*acc)(Parameters&)) {
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+                    std::string& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::String};
     i.string = acc;
     return i;
 }
 
-// The accessor binds the key to its member; the key text is built from the
-// same tokens, so a key and its member cannot drift apart.
-#define AMT_S(sec, sym, unit, src, rule, doc) \
-    scalarInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc, [](Parameters& p) -> double& { return p.sec.sym; })
-#define AMT_T(sec, sym, unit, src, rule, doc) \
-    tableInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc, [](Parameters& p) -> Table1D& { return p.sec.sym; })
-#define AMT_V(sec, sym, unit, src, rule, doc)                             \
-    vectorInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc,              \
-               [](Parameters& p) -> std::vector<double>& { return p.sec.sym; })
-#define AMT_STR(sec, sym, unit, src, rule, doc) \
-    stringInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc, [](Parameters& p) -> std::string& { return p.sec.sym; })
+// One entry per line of a section's list: the key and the accessor are built
+// from the tokens that declare the member, so a key and its member cannot
+// drift apart.
+#define AMT_ENTRY(sec, type, sym, def, unit, src, rule, doc)                   \
+    r.push_back(paramInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc,         \
+                          [](Parameters& p) -> type& { return p.sec.sym; }));
+#define AMT_IN_DRIVETRAIN(...) AMT_ENTRY(drivetrain, __VA_ARGS__)
+#define AMT_IN_CLUTCH(...) AMT_ENTRY(clutch, __VA_ARGS__)
+#define AMT_IN_VALVE(...) AMT_ENTRY(valve, __VA_ARGS__)
+#define AMT_IN_PIPELINE(...) AMT_ENTRY(pipeline, __VA_ARGS__)
+#define AMT_IN_OIL(...) AMT_ENTRY(oil, __VA_ARGS__)
+#define AMT_IN_ACTUATOR(...) AMT_ENTRY(actuator, __VA_ARGS__)
+#define AMT_IN_GEARBOX(...) AMT_ENTRY(gearbox, __VA_ARGS__)
+#define AMT_IN_EFFECTS(...) AMT_ENTRY(effects, __VA_ARGS__)
+#define AMT_IN_SOLVER(...) AMT_ENTRY(solver, __VA_ARGS__)
 
 std::vector<ParamInfo> buildRegistry() {
-    return {
-        // drivetrain (MODEL.md §1, Table I)
-        AMT_S(drivetrain, Je, "kg m^2", Paper, Positive, "engine inertia"),
-        AMT_S(drivetrain, Jc1, "kg m^2", Paper, Positive, "flywheel / primary clutch disk inertia"),
-        AMT_S(drivetrain, Jc2, "kg m^2", Paper, Positive, "secondary clutch disk inertia"),
-        AMT_S(drivetrain, Jg1, "kg m^2", Paper, Positive, "gearbox primary (main) shaft inertia"),
-        AMT_S(drivetrain, Jg2, "kg m^2", Paper, Positive, "gearbox secondary cogwheel inertia"),
-        AMT_S(drivetrain, Jw, "kg m^2", Paper, Positive, "wheels + vehicle inertia at the secondary shaft"),
-        AMT_S(drivetrain, kec, "N m/rad", Paper, Positive, "crankshaft torsional stiffness (paper prints N/m)"),
-        AMT_S(drivetrain, kcg, "N m/rad", Paper, Positive, "main shaft torsional stiffness"),
-        AMT_S(drivetrain, kgw, "N m/rad", Paper, Positive, "secondary + axle shafts torsional stiffness"),
-        AMT_S(drivetrain, bec, "N m s/rad", Paper, NonNegative, "crankshaft damping"),
-        AMT_S(drivetrain, bcg, "N m s/rad", Chosen, NonNegative, "main shaft damping (paper leaves it empty)"),
-        AMT_S(drivetrain, bgw, "N m s/rad", Paper, NonNegative, "secondary + axle shafts damping"),
-        AMT_S(drivetrain, bg, "N m s/rad", Paper, NonNegative, "main shaft bearing viscous friction"),
-        // clutch (MODEL.md §2, §3, Table II)
-        AMT_S(clutch, mu_c, "-", Chosen, Positive, "clutch friction coefficient"),
-        AMT_S(clutch, ns, "-", Chosen, Positive, "number of friction surfaces"),
-        AMT_S(clutch, Rm, "m", Chosen, Positive, "mean friction radius"),
-        AMT_T(clutch, TcM_table, "N -> N m", Chosen, TableNonNegative,
-              "transmissibility table nc -> TcM; empty: mu_c*ns*Rm*nc"),
-        AMT_S(clutch, peak, "-", Chosen, AtLeastOne, "static/kinetic breakaway factor"),
-        AMT_S(clutch, lock_margin, "-", Chosen, FractionHalfOpen01,
-              "lock only if |Tc_hat| <= (1 - lock_margin)*peak*TcM"),
-        AMT_S(clutch, mc1, "kg", Paper, Positive, "release bearing / piston mass"),
-        AMT_S(clutch, mc2, "kg", Paper, Positive, "pressure plate mass"),
-        AMT_S(clutch, Acp, "m^2", Paper, Positive, "clutch actuator piston area"),
-        AMT_S(clutch, fc0, "N", Chosen, Positive, "clamp load with the piston home"),
-        AMT_S(clutch, kc, "N/m", Chosen, Positive, "pressure plate lift stiffness"),
-        AMT_V(clutch, fcb_coeffs, "N/m^k", Chosen, Polynomial,
-              "diaphragm spring fcb(x) = c1*x + c2*x^2 + c3*x^3 ..."),
-        AMT_T(clutch, fcb_table, "m -> N", Chosen, TableIncreasing,
-              "diaphragm spring table xc1 -> fcb; overrides fcb_coeffs when given"),
-        AMT_S(clutch, cr0, "-", Chosen, Positive, "lever ratio cr(x) = cr0*(1 + cr1*x)"),
-        AMT_S(clutch, cr1, "1/m", Chosen, Finite, "lever ratio slope"),
-        AMT_S(clutch, bc1_visc, "N s/m", Chosen, NonNegative, "piston viscous damping"),
-        AMT_S(clutch, bc1_coulomb, "N", Chosen, NonNegative, "piston seal friction"),
-        AMT_S(clutch, bc1_vsmooth, "m/s", Chosen, Positive, "seal friction tanh smoothing speed"),
-        AMT_S(clutch, bc2_visc, "N s/m", Chosen, NonNegative, "pressure plate viscous damping"),
-        AMT_S(clutch, xc1_max, "m", Chosen, Positive, "piston stroke (range of fcb)"),
-        AMT_S(clutch, restitution, "-", Chosen, Fraction01, "restitution of the plate contact"),
-        AMT_S(clutch, capture_speed, "m/s", Chosen, Positive, "impact speed below which the plate sticks"),
-        // valve (MODEL.md §4.1, Table III)
-        AMT_S(valve, mv, "kg", Paper, Positive, "spool mass"),
-        AMT_S(valve, kv, "N/m", Paper, Positive, "spool spring stiffness"),
-        AMT_S(valve, fv0, "N", Paper, Finite, "spool spring preload"),
-        AMT_S(valve, ps, "Pa", Paper, Positive, "supply pressure"),
-        AMT_S(valve, p0, "Pa", Paper, Finite, "tank pressure"),
-        AMT_S(valve, kf, "N/A", Paper, Positive, "solenoid force gain"),
-        AMT_S(valve, xvd, "m", Paper, Finite, "dumping edge spool position"),
-        AMT_S(valve, xvf, "m", Paper, Finite, "filling edge spool position"),
-        AMT_S(valve, cd, "-", Paper, Positive, "port discharge coefficient"),
-        AMT_S(valve, cdb, "-", Paper, NonNegative, "steady flow-force coefficient"),
-        AMT_S(valve, no, "-", Paper, Positive, "number of ports"),
-        AMT_S(valve, Ac, "m^2", Paper, Positive, "spool feedback area"),
-        AMT_S(valve, Ac0, "m^2", Paper, Positive, "sensing chamber area"),
-        AMT_S(valve, Vc0, "m^3", Paper, Positive, "sensing chamber volume (as printed)"),
-        AMT_S(valve, Aoc, "m^2", Paper, Positive, "sensing orifice area"),
-        AMT_S(valve, noc, "-", Paper, Positive, "number of sensing orifices"),
-        AMT_S(valve, cdoc, "-", Paper, Positive, "sensing orifice discharge coefficient"),
-        AMT_S(valve, w, "m", Chosen, Positive, "port area gradient: Ad = w*(xvd - x), Af = w*(x - xvf)"),
-        AMT_S(valve, bv, "N s/m", Chosen, NonNegative, "spool viscous damping"),
-        AMT_S(valve, xv_min, "m", Chosen, Finite, "spool stroke lower limit"),
-        AMT_S(valve, xv_max, "m", Chosen, Finite, "spool stroke upper limit"),
-        // pipeline (MODEL.md §4.2, Table IV)
-        AMT_S(pipeline, lp, "m", Paper, Positive, "line length"),
-        AMT_S(pipeline, Ap, "m^2", Paper, Positive, "line inner area"),
-        AMT_S(pipeline, rp, "m", Derived, Positive, "line inner radius (the table's 6.35e-3 m is the diameter)"),
-        AMT_S(pipeline, beta_p, "Pa", Paper, Positive, "effective bulk modulus of the hose"),
-        AMT_S(pipeline, alpha_pf, "-", Paper, Positive, "modal friction correction factor"),
-        AMT_S(pipeline, beta_pf, "-", Paper, NonNegative, "second modal correction term (as printed)"),
-        // oil (MODEL.md §4.2, §4.3, Table IV)
-        AMT_S(oil, rho, "kg/m^3", Paper, Positive, "oil density"),
-        AMT_S(oil, nu, "m^2/s", Paper, Positive, "oil kinematic viscosity"),
-        AMT_S(oil, beta, "Pa", Paper, Positive, "oil bulk modulus"),
-        AMT_S(oil, p_vapour, "Pa", Chosen, AboveVacuum, "vapour (cavitation) pressure, gauge"),
-        // actuator (MODEL.md §4.3, §5, Table V)
-        AMT_S(actuator, V10, "m^3", Paper, Positive, "outer chamber 1 volume at x1 = 0"),
-        AMT_S(actuator, V20, "m^3", Paper, Positive, "outer chamber 2 volume at x2 = 0"),
-        AMT_S(actuator, V1i0, "m^3", Paper, Positive, "inner chamber 1 volume at xp = x1"),
-        AMT_S(actuator, V2i0, "m^3", Paper, Positive, "inner chamber 2 volume at xp = x2"),
-        AMT_S(actuator, A1, "m^2", Paper, Positive, "outer chamber 1 area"),
-        AMT_S(actuator, A2, "m^2", Paper, Positive, "outer chamber 2 area"),
-        AMT_S(actuator, A1i, "m^2", Paper, Positive, "inner chamber 1 area"),
-        AMT_S(actuator, A2i, "m^2", Paper, Positive, "inner chamber 2 area"),
-        AMT_S(actuator, Ap, "m^2", Paper, Positive, "piston area"),
-        AMT_S(actuator, At, "m^2", Paper, Positive, "tappet outer area"),
-        AMT_S(actuator, Ati, "m^2", Paper, Positive, "tappet inner area"),
-        AMT_S(actuator, mp, "kg", Paper, Positive, "piston + fork mass"),
-        AMT_S(actuator, m1, "kg", Paper, Positive, "left tappet mass"),
-        AMT_S(actuator, m2, "kg", Paper, Positive, "right tappet mass"),
-        AMT_S(actuator, bvp, "N s/m", Paper, NonNegative, "piston viscous friction"),
-        AMT_S(actuator, bvk, "N s/m", Paper, NonNegative, "tappet viscous friction"),
-        AMT_S(actuator, goa, "m^3/(s Pa)", Paper, NonNegative, "outer/inner chamber orifice conductance"),
-        AMT_S(actuator, x1_min, "m", Paper, Negative, "left tappet external stop"),
-        AMT_S(actuator, x2_max, "m", Paper, Positive, "right tappet external stop"),
-        AMT_S(actuator, xD1, "m", Paper, Negative, "disengagement threshold, gear 1 side"),
-        AMT_S(actuator, xS1, "m", Paper, Negative, "synchronisation threshold, gear 1 side"),
-        AMT_S(actuator, xS2, "m", Paper, Positive, "synchronisation threshold, gear 2 side"),
-        AMT_S(actuator, xD2, "m", Paper, Positive, "disengagement threshold, gear 2 side"),
-        AMT_S(actuator, restitution, "-", Chosen, Fraction01, "restitution of the piston/tappet contacts"),
-        AMT_S(actuator, capture_speed, "m/s", Chosen, Positive, "impact speed below which a contact sticks"),
-        AMT_S(actuator, stop_stiffness, "N/m", Chosen, Positive, "optional compliant stop stiffness"),
-        AMT_S(actuator, stop_damping, "N s/m", Chosen, NonNegative, "optional compliant stop damping"),
-        AMT_STR(actuator, stop_law, "-", Chosen, StopLaw, "piston/tappet contacts: rigid | compliant"),
-        // gearbox (MODEL.md §5)
-        AMT_S(gearbox, r1, "-", Paper, Positive, "first gear ratio"),
-        AMT_S(gearbox, r2, "-", Paper, Positive, "second gear ratio"),
-        AMT_S(gearbox, r3, "-", Chosen, Positive, "third gear ratio"),
-        AMT_S(gearbox, r4, "-", Chosen, Positive, "fourth gear ratio"),
-        AMT_S(gearbox, r5, "-", Chosen, Positive, "fifth gear ratio"),
-        AMT_S(gearbox, r6, "-", Chosen, Positive, "sixth gear ratio"),
-        AMT_S(gearbox, kgD, "N/(N m)", Chosen, NonNegative, "fork force to pull a gear out per N m of Tg"),
-        AMT_S(gearbox, kgS, "N m/N", Chosen, NonNegative, "synchroniser torque per N of fork force"),
-        // candidate unmodelled effects (MODEL.md §8), all off by default
-        AMT_S(effects, backlash_lash, "rad", Chosen, NonNegative, "backlash: total free play in the secondary/axle shaft"),
-        AMT_S(effects, tyre_stiffness, "N m/rad", Chosen, NonNegative, "tyre: road compliance stiffness (0 = rigid)"),
-        AMT_S(effects, tyre_damping, "N m s/rad", Chosen, NonNegative, "tyre: road compliance damping"),
-        AMT_S(effects, tyre_wheel_fraction, "-", Chosen, Fraction01, "tyre: share of Jw on the wheel side"),
-        AMT_S(effects, engine_delay, "s", Chosen, NonNegative, "engine_delay: engine torque delay"),
-        AMT_S(effects, clutch_mu_slip_slope, "s/rad", Chosen, Finite, "clutch_mu_slip: mu = muc (1 + slope |dw|)"),
-        AMT_S(effects, oil_air_fraction, "-", Chosen, FractionHalfOpen01, "oil_air: entrained free air fraction"),
-        AMT_S(effects, valve_deadtime, "s", Chosen, NonNegative, "valve_deadtime: valve current dead time"),
-        AMT_S(effects, valve_hysteresis_width, "A", Chosen, NonNegative, "valve_hysteresis: current play width"),
-        AMT_S(effects, seal_friction_force, "N", Chosen, NonNegative, "seal_friction: Coulomb force on the gear piston"),
-        AMT_S(effects, sync_mu_factor, "-", Chosen, Positive, "sync_mu: synchroniser torque scale"),
-        AMT_S(effects, sensor_delay, "s", Chosen, NonNegative, "sensor_delay: delay of the measured channels"),
-        // solver (MODEL.md §6, §10)
-        AMT_STR(solver, integrator, "-", Chosen, Integrator, "integrator: cpodes | rkmerson"),
-        AMT_S(solver, accuracy, "-", Chosen, Accuracy, "integrator relative accuracy"),
-        AMT_S(solver, output_dt, "s", Chosen, Positive, "output sampling interval"),
-        AMT_S(solver, max_step, "s", Chosen, Positive, "maximum step size"),
-        AMT_S(solver, event_tol, "s", Chosen, Positive, "minimum event time localisation"),
-        AMT_S(solver, min_step, "s", Chosen, Positive, "minimum step size"),
-    };
+    std::vector<ParamInfo> r;
+    AMT_DRIVETRAIN_PARAMS(AMT_IN_DRIVETRAIN)
+    AMT_CLUTCH_PARAMS(AMT_IN_CLUTCH)
+    AMT_VALVE_PARAMS(AMT_IN_VALVE)
+    AMT_PIPELINE_PARAMS(AMT_IN_PIPELINE)
+    AMT_OIL_PARAMS(AMT_IN_OIL)
+    AMT_ACTUATOR_PARAMS(AMT_IN_ACTUATOR)
+    AMT_GEARBOX_PARAMS(AMT_IN_GEARBOX)
+    AMT_EFFECTS_PARAMS(AMT_IN_EFFECTS)
+    AMT_SOLVER_PARAMS(AMT_IN_SOLVER)
+    return r;
 }
 
-#undef AMT_S
-#undef AMT_T
-#undef AMT_V
-#undef AMT_STR
+#undef AMT_ENTRY
+#undef AMT_IN_DRIVETRAIN
+#undef AMT_IN_CLUTCH
+#undef AMT_IN_VALVE
+#undef AMT_IN_PIPELINE
+#undef AMT_IN_OIL
+#undef AMT_IN_ACTUATOR
+#undef AMT_IN_GEARBOX
+#undef AMT_IN_EFFECTS
+#undef AMT_IN_SOLVER
 
 const std::vector<std::string>& sectionNames() {
     static const std::vector<std::string> s{"drivetrain", "clutch",  "valve",   "pipeline", "oil",
@@ -609,39 +496,6 @@ std::string yamlValue(const ParamInfo& info, const Parameters& p) {
 }
 
 }  // namespace
-
-// ---------------------------------------------------------------------------
-// ParamInfo
-// ---------------------------------------------------------------------------
-
-const char* ParamInfo::sourceName(Source s) {
-    switch (s) {
-        case Source::Paper: return "paper";
-        case Source::Chosen: return "chosen";
-        case Source::Derived: return "derived";
-    }
-    return "?";
-}
-
-const char* ParamInfo::ruleText(Rule r) {
-    switch (r) {
-        case Rule::Positive: return "must be > 0";
-        case Rule::NonNegative: return "must be >= 0";
-        case Rule::Negative: return "must be < 0";
-        case Rule::Finite: return "must be finite";
-        case Rule::AtLeastOne: return "must be >= 1";
-        case Rule::Fraction01: return "must be in [0, 1]";
-        case Rule::FractionHalfOpen01: return "must be in [0, 1)";
-        case Rule::Accuracy: return "must be in (0, 0.1)";
-        case Rule::AboveVacuum: return "must be > -101325 Pa (gauge pressure above absolute vacuum)";
-        case Rule::Integrator: return "must be one of cpodes|rkmerson";
-        case Rule::StopLaw: return "must be one of rigid|compliant";
-        case Rule::Polynomial: return "must be a non-empty list of finite coefficients";
-        case Rule::TableNonNegative: return "table values must be >= 0";
-        case Rule::TableIncreasing: return "table values must be strictly increasing";
-    }
-    return "?";
-}
 
 // ---------------------------------------------------------------------------
 // Parameters

@@ -2,14 +2,24 @@
 The typed parameter set of the driveline / AMT model (MODEL.md §1–5, §10): every
 value of the paper's Tables I–V and every value MODEL.md chooses where the paper
 is silent, with its unit, its provenance (paper | chosen | derived) and its
-validation rule, plus YAML/JSON file I/O and `--set key=value` overrides.
+validation rule. Each parameter is declared once, as a line of a list macro
+(core/ParamSpec.h): the elements' own lists (oil, valve, pipeline, actuator
+chambers and pressure areas) in their layers, the model's below; the structs
+and the registry are both expanded from them. Plus YAML/JSON file I/O and
+`--set key=value` overrides.
 
 Keys are `section.symbol` (MODEL.md §10), e.g. `drivetrain.kcg`, `valve.kf`.
 All values are SI; pressures are gauge. */
 #pragma once
 
 #include "core/InputError.h"
+#include "core/ParamSpec.h"
 #include "core/Table.h"
+#include "forces/ChamberPressureForces.h"
+#include "hydraulics/ActuatorChambers.h"
+#include "hydraulics/Oil.h"
+#include "hydraulics/Pipeline.h"
+#include "hydraulics/PressureControlValve.h"
 
 #include <map>
 #include <nlohmann/json.hpp>
@@ -20,166 +30,163 @@ All values are SI; pressures are gauge. */
 namespace amt {
 
 /// Transmission shafts (MODEL.md §1, paper Table I). Torsional values per radian.
+#define AMT_DRIVETRAIN_PARAMS(X)                                                                                  \
+    X(double, Je, 0.159, "kg m^2", Paper, Positive, "engine inertia")                                             \
+    X(double, Jc1, 0.0159, "kg m^2", Paper, Positive, "flywheel / primary clutch disk inertia")                   \
+    X(double, Jc2, 0.0159, "kg m^2", Paper, Positive, "secondary clutch disk inertia")                            \
+    X(double, Jg1, 0.039, "kg m^2", Paper, Positive, "gearbox primary (main) shaft inertia")                      \
+    X(double, Jg2, 0.039, "kg m^2", Paper, Positive, "gearbox secondary cogwheel inertia")                        \
+    X(double, Jw, 193, "kg m^2", Paper, Positive, "wheels + vehicle inertia at the secondary shaft")              \
+    X(double, kec, 32000, "N m/rad", Paper, Positive, "crankshaft torsional stiffness (paper prints N/m)")        \
+    X(double, kcg, 3200, "N m/rad", Paper, Positive, "main shaft torsional stiffness")                            \
+    X(double, kgw, 16000, "N m/rad", Paper, Positive, "secondary + axle shafts torsional stiffness")              \
+    X(double, bec, 100, "N m s/rad", Paper, NonNegative, "crankshaft damping")                                    \
+    X(double, bcg, 4.0, "N m s/rad", Chosen, NonNegative, "main shaft damping (paper leaves it empty)")           \
+    X(double, bgw, 90, "N m s/rad", Paper, NonNegative, "secondary + axle shafts damping")                        \
+    X(double, bg, 0.012, "N m s/rad", Paper, NonNegative, "main shaft bearing viscous friction")
+
+/// Transmission shafts (MODEL.md §1, paper Table I). Torsional values per radian.
 struct DrivetrainParams {
-    double Je = 0.159;    ///< engine inertia [kg·m²]
-    double Jc1 = 0.0159;  ///< flywheel / primary clutch disk inertia [kg·m²]
-    double Jc2 = 0.0159;  ///< secondary clutch disk inertia [kg·m²]
-    double Jg1 = 0.039;   ///< gearbox primary (main) shaft inertia [kg·m²]
-    double Jg2 = 0.039;   ///< gearbox secondary cogwheel inertia [kg·m²]
-    double Jw = 193;      ///< wheels + vehicle inertia referred to the secondary shaft [kg·m²]
-    double kec = 32000;   ///< crankshaft stiffness [N·m/rad] (paper prints N/m; torsional)
-    double kcg = 3200;    ///< main shaft stiffness [N·m/rad]
-    double kgw = 16000;   ///< secondary + axle shafts stiffness [N·m/rad]
-    double bec = 100;     ///< crankshaft damping [N·m·s/rad]
-    double bcg = 4.0;     ///< main shaft damping [N·m·s/rad] (paper empty; chosen)
-    double bgw = 90;      ///< secondary + axle shafts damping [N·m·s/rad]
-    double bg = 0.012;    ///< main shaft bearing viscous friction [N·m·s/rad]
+    AMT_DRIVETRAIN_PARAMS(AMT_PARAM_FIELD)
 };
+
+/// Default diaphragm spring fcb(x) = c1·x + c2·x² + c3·x³ [N], x in m (chosen).
+inline std::vector<double> defaultFcbCoeffs() { return {6.0e5, -6.0e7, 2.5e9}; }
+
+/// Dry clutch friction and clutch actuator (MODEL.md §2, §3, paper Table II).
+#define AMT_CLUTCH_PARAMS(X)                                                                                      \
+    X(double, mu_c, 0.30, "-", Chosen, Positive, "clutch friction coefficient")                                   \
+    X(double, ns, 2, "-", Chosen, Positive, "number of friction surfaces")                                        \
+    X(double, Rm, 0.12, "m", Chosen, Positive, "mean friction radius")                                            \
+    X(Table1D, TcM_table, {}, "N -> N m", Chosen, TableNonNegative,                                               \
+      "transmissibility table nc -> TcM; empty: mu_c*ns*Rm*nc") /* optional */                                    \
+    X(double, peak, 1.0, "-", Chosen, AtLeastOne, "static/kinetic breakaway factor")                              \
+    X(double, lock_margin, 1e-3, "-", Chosen, FractionHalfOpen01,                                                 \
+      "lock only if |Tc_hat| <= (1 - lock_margin)*peak*TcM") /* a relative lock hysteresis */                     \
+    X(double, mc1, 0.75, "kg", Paper, Positive, "release bearing / piston mass")                                  \
+    X(double, mc2, 6, "kg", Paper, Positive, "pressure plate mass")                                               \
+    X(double, Acp, 665e-6, "m^2", Paper, Positive, "clutch actuator piston area")                                 \
+    X(double, fc0, 8000, "N", Chosen, Positive, "clamp load with the piston home")                                \
+    X(double, kc, 4.0e5, "N/m", Chosen, Positive, "pressure plate lift stiffness")                                \
+    X(std::vector<double>, fcb_coeffs, defaultFcbCoeffs(), "N/m^k", Chosen, Polynomial,                           \
+      "diaphragm spring fcb(x) = c1*x + c2*x^2 + c3*x^3 ...") /* fcb in N, x in m */                              \
+    X(Table1D, fcb_table, {}, "m -> N", Chosen, TableIncreasing,                                                  \
+      "diaphragm spring table xc1 -> fcb; overrides fcb_coeffs when given") /* optional */                        \
+    X(double, cr0, 4.0, "-", Chosen, Positive, "lever ratio cr(x) = cr0*(1 + cr1*x)") /* cr0: at xc1 = 0 */       \
+    X(double, cr1, 20, "1/m", Chosen, Finite, "lever ratio slope")                                                \
+    X(double, bc1_visc, 900, "N s/m", Chosen, NonNegative, "piston viscous damping")                              \
+    X(double, bc1_coulomb, 30, "N", Chosen, NonNegative, "piston seal friction")                                  \
+    X(double, bc1_vsmooth, 1e-3, "m/s", Chosen, Positive, "seal friction tanh smoothing speed")                   \
+    X(double, bc2_visc, 2000, "N s/m", Chosen, NonNegative, "pressure plate viscous damping")                     \
+    X(double, xc1_max, 12e-3, "m", Chosen, Positive, "piston stroke (range of fcb)")                              \
+    X(double, restitution, 0.2, "-", Chosen, Fraction01, "restitution of the plate contact") /* Newton's */       \
+    X(double, capture_speed, 1e-3, "m/s", Chosen, Positive, "impact speed below which the plate sticks")
 
 /// Dry clutch friction and clutch actuator (MODEL.md §2, §3, paper Table II).
 struct ClutchParams {
-    double mu_c = 0.30;  ///< friction coefficient [-] (chosen)
-    double ns = 2;       ///< number of friction surfaces [-] (chosen)
-    double Rm = 0.12;    ///< mean friction radius [m] (chosen)
-    /// Optional transmissibility curve nc [N] -> TcM [N·m]; empty = mu_c·ns·Rm·nc.
-    Table1D TcM_table;
-    double peak = 1.0;         ///< static/kinetic breakaway factor [-], >= 1
-    double lock_margin = 1e-3; ///< relative lock hysteresis [-]: lock iff |T̂c| <= (1-m)·peak·TcM
-    double mc1 = 0.75;         ///< release bearing / piston mass [kg]
-    double mc2 = 6;            ///< pressure plate mass [kg]
-    double Acp = 665e-6;       ///< clutch piston area [m²]
-    double fc0 = 8000;         ///< clamp load with the piston home [N] (chosen)
-    double kc = 4.0e5;         ///< plate lift stiffness [N/m] (chosen)
-    /// Diaphragm spring fcb(x) = c1·x + c2·x² + c3·x³ … [N], x in m (chosen).
-    std::vector<double> fcb_coeffs{6.0e5, -6.0e7, 2.5e9};
-    /// Optional diaphragm curve xc1 [m] -> fcb [N], overrides fcb_coeffs when non-empty.
-    Table1D fcb_table;
-    double cr0 = 4.0;           ///< lever ratio at xc1 = 0 [-]: cr(x) = cr0·(1 + cr1·x)
-    double cr1 = 20;            ///< lever ratio slope [1/m]
-    double bc1_visc = 900;      ///< piston viscous damping [N·s/m]
-    double bc1_coulomb = 30;    ///< piston seal friction [N]
-    double bc1_vsmooth = 1e-3;  ///< seal friction tanh smoothing speed [m/s]
-    double bc2_visc = 2000;     ///< plate viscous damping [N·s/m]
-    double xc1_max = 12e-3;     ///< piston stroke, range of fcb [m]
-    double restitution = 0.2;   ///< Newton restitution of the plate contact [-]
-    double capture_speed = 1e-3;  ///< impact speed below which the contact sticks [m/s]
+    AMT_CLUTCH_PARAMS(AMT_PARAM_FIELD)
 };
 
-/// Pressure-control servovalve (MODEL.md §4.1, paper Table III).
-struct ValveParams {
-    double mv = 0.021;      ///< spool mass [kg]
-    double kv = 2700;       ///< spool spring stiffness [N/m]
-    double fv0 = -3.33;     ///< spring preload [N]
-    double ps = 50e5;       ///< supply pressure [Pa]
-    double p0 = 0;          ///< tank pressure [Pa]
-    double kf = 9;          ///< solenoid force gain [N/A]
-    double xvd = 8.5e-4;    ///< dumping edge [m]
-    double xvf = 9.0e-4;    ///< filling edge [m]
-    double cd = 0.6;        ///< port discharge coefficient [-]
-    double cdb = 0.32;      ///< flow-force coefficient [-]
-    double no = 2;          ///< number of ports [-]
-    double Ac = 2.63e-6;    ///< spool feedback area [m²]
-    double Ac0 = 2.99e-6;   ///< sensing chamber area [m²]
-    double Vc0 = 1.66e-4;   ///< sensing chamber volume [m³] (as printed)
-    double Aoc = 7.85e-7;   ///< sensing orifice area [m²]
-    double noc = 4;         ///< number of sensing orifices [-]
-    double cdoc = 0.6;      ///< sensing orifice discharge coefficient [-]
-    double w = 3e-3;        ///< port area gradient [m] (chosen)
-    double bv = 30;         ///< spool viscous damping [N·s/m] (chosen)
-    double xv_min = -1.5e-3;  ///< spool stroke lower limit [m] (chosen)
-    double xv_max = 1.5e-3;   ///< spool stroke upper limit [m] (chosen)
-};
+/// The actuator's masses and friction (MODEL.md §5, paper Table V).
+#define AMT_ACTUATOR_MASS_PARAMS(X)                                                                               \
+    X(double, mp, 0.326, "kg", Paper, Positive, "piston + fork mass")                                             \
+    X(double, m1, 0.062, "kg", Paper, Positive, "left tappet mass")                                               \
+    X(double, m2, 0.062, "kg", Paper, Positive, "right tappet mass")                                              \
+    X(double, bvp, 4500, "N s/m", Paper, NonNegative, "piston viscous friction")                                  \
+    X(double, bvk, 900, "N s/m", Paper, NonNegative, "tappet viscous friction")
 
-/// Pipeline, one modal approximation per line (MODEL.md §4.2, paper Table IV).
-struct PipelineParams {
-    double lp = 0.7;          ///< line length [m]
-    double Ap = 3.16e-5;      ///< inner area [m²]
-    double rp = 3.175e-3;     ///< inner radius [m] (derived: the table's 6.35e-3 m is the diameter)
-    double beta_p = 52e6;     ///< effective bulk modulus of the hose [Pa]
-    double alpha_pf = 1.07;   ///< friction correction factor [-]
-    double beta_pf = 2;       ///< second correction term [-] (as printed)
-};
+/// The actuator's stops, thresholds and contact law (MODEL.md §5, paper Table V).
+#define AMT_ACTUATOR_STOP_PARAMS(X)                                                                               \
+    X(double, x1_min, -12.2e-3, "m", Paper, Negative, "left tappet external stop")                                \
+    X(double, x2_max, 12.2e-3, "m", Paper, Positive, "right tappet external stop")                                \
+    X(double, xD1, -6.4e-3, "m", Paper, Negative, "disengagement threshold, gear 1 side")                         \
+    X(double, xS1, -4.8e-3, "m", Paper, Negative, "synchronisation threshold, gear 1 side")                       \
+    X(double, xS2, 4.8e-3, "m", Paper, Positive, "synchronisation threshold, gear 2 side")                        \
+    X(double, xD2, 6.4e-3, "m", Paper, Positive, "disengagement threshold, gear 2 side")                          \
+    X(double, restitution, 0.2, "-", Chosen, Fraction01, "restitution of the piston/tappet contacts") /* Newton's */ \
+    X(double, capture_speed, 1e-3, "m/s", Chosen, Positive, "impact speed below which a contact sticks")          \
+    X(double, stop_stiffness, 1e8, "N/m", Chosen, Positive, "optional compliant stop stiffness")                  \
+    X(double, stop_damping, 2e3, "N s/m", Chosen, NonNegative, "optional compliant stop damping")                 \
+    X(std::string, stop_law, "rigid", "-", Chosen, StopLaw, "piston/tappet contacts: rigid | compliant")         \
+    /* the six contacts: rigid (event-driven) | compliant (stop_stiffness, stop_damping) */
 
-/// Hydraulic oil (MODEL.md §4.2, §4.3, paper Table IV).
-struct OilParams {
-    double rho = 846;          ///< density [kg/m³]
-    double nu = 51e-6;         ///< kinematic viscosity [m²/s]
-    double beta = 600e6;       ///< bulk modulus [Pa]
-    double p_vapour = -0.99e5; ///< vapour (cavitation) pressure, gauge [Pa]
-};
+/** Gearbox hydraulic actuator: piston, tappets, chambers (MODEL.md §4.3, §5,
+Table V), in file order: the chambers' geometry (hydraulics/ActuatorChambers.h),
+the pressure areas (forces/ChamberPressureForces.h), masses and friction, the
+chambers' orifice, stops and contacts. */
+#define AMT_ACTUATOR_PARAMS(X)        \
+    AMT_CHAMBER_GEOMETRY_PARAMS(X)    \
+    AMT_CHAMBER_FORCE_AREA_PARAMS(X)  \
+    AMT_ACTUATOR_MASS_PARAMS(X)       \
+    AMT_CHAMBER_ORIFICE_PARAMS(X)     \
+    AMT_ACTUATOR_STOP_PARAMS(X)
 
 /// Gearbox hydraulic actuator: piston, tappets, chambers (MODEL.md §4.3, §5, Table V).
 struct ActuatorParams {
-    double V10 = 6.45e-6;   ///< outer chamber 1 volume at x1 = 0 [m³]
-    double V20 = 6.45e-6;   ///< outer chamber 2 volume at x2 = 0 [m³]
-    double V1i0 = 1.86e-6;  ///< inner chamber 1 volume at xp = x1 [m³]
-    double V2i0 = 1.86e-6;  ///< inner chamber 2 volume at xp = x2 [m³]
-    double A1 = 5.54e-4;    ///< outer chamber 1 area [m²]
-    double A2 = 5.54e-4;    ///< outer chamber 2 area [m²]
-    double A1i = 2.1e-4;    ///< inner chamber 1 area [m²]
-    double A2i = 2.1e-4;    ///< inner chamber 2 area [m²]
-    double Ap = 2.1e-4;     ///< piston area [m²]
-    double At = 4.76e-4;    ///< tappet outer area [m²]
-    double Ati = 1.32e-4;   ///< tappet inner area [m²]
-    double mp = 0.326;      ///< piston + fork mass [kg]
-    double m1 = 0.062;      ///< left tappet mass [kg]
-    double m2 = 0.062;      ///< right tappet mass [kg]
-    double bvp = 4500;      ///< piston viscous friction [N·s/m]
-    double bvk = 900;       ///< tappet viscous friction [N·s/m]
-    double goa = 3.6e-7;    ///< outer/inner laminar orifice conductance [m³/(s·Pa)] (as printed)
-    double x1_min = -12.2e-3;  ///< left tappet external stop [m]
-    double x2_max = 12.2e-3;   ///< right tappet external stop [m]
-    double xD1 = -6.4e-3;   ///< disengagement threshold, gear 1 side [m]
-    double xS1 = -4.8e-3;   ///< synchro threshold, gear 1 side [m]
-    double xS2 = 4.8e-3;    ///< synchro threshold, gear 2 side [m]
-    double xD2 = 6.4e-3;    ///< disengagement threshold, gear 2 side [m]
-    double restitution = 0.2;     ///< Newton restitution of the contacts [-] (chosen)
-    double capture_speed = 1e-3;  ///< impact speed below which a contact sticks [m/s] (chosen)
-    double stop_stiffness = 1e8;  ///< optional compliant stop stiffness [N/m] (chosen)
-    double stop_damping = 2e3;    ///< optional compliant stop damping [N·s/m] (chosen)
-    /// law of the six piston/tappet contacts: rigid (event-driven) | compliant (stop_stiffness, stop_damping)
-    std::string stop_law = "rigid";
+    AMT_ACTUATOR_PARAMS(AMT_PARAM_FIELD)
 };
 
 /// Gear ratios and engagement gains (MODEL.md §5).
+#define AMT_GEARBOX_PARAMS(X)                                                                                     \
+    X(double, r1, 3.286, "-", Paper, Positive, "first gear ratio")                                                \
+    X(double, r2, 2.158, "-", Paper, Positive, "second gear ratio")                                               \
+    X(double, r3, 1.609, "-", Chosen, Positive, "third gear ratio")                                               \
+    X(double, r4, 1.269, "-", Chosen, Positive, "fourth gear ratio")                                              \
+    X(double, r5, 1.034, "-", Chosen, Positive, "fifth gear ratio")                                               \
+    X(double, r6, 0.848, "-", Chosen, Positive, "sixth gear ratio")                                               \
+    X(double, kgD, 10, "N/(N m)", Chosen, NonNegative,                                                            \
+      "fork force to pull a gear out per N m of Tg") /* disengagement force per transmitted torque */             \
+    X(double, kgS, 0.15, "N m/N", Chosen, NonNegative, "synchroniser torque per N of fork force")
+
+/// Gear ratios and engagement gains (MODEL.md §5).
 struct GearboxParams {
-    double r1 = 3.286;  ///< first gear ratio [-]
-    double r2 = 2.158;  ///< second gear ratio [-]
-    double r3 = 1.609;  ///< third gear ratio [-] (chosen)
-    double r4 = 1.269;  ///< fourth gear ratio [-] (chosen)
-    double r5 = 1.034;  ///< fifth gear ratio [-] (chosen)
-    double r6 = 0.848;  ///< sixth gear ratio [-] (chosen)
-    double kgD = 10;    ///< disengagement force per transmitted torque [N/(N·m)] (chosen)
-    double kgS = 0.15;  ///< synchroniser torque per fork force [N·m/N] (chosen)
+    AMT_GEARBOX_PARAMS(AMT_PARAM_FIELD)
 };
 
 /** Candidate unmodelled effects (MODEL.md §8), the model extensions the
 sim-to-real diagnosis fits (model/Effects.h lists them with ranges). Each
 default is "off" and recovers the nominal model exactly: the extension is
 then not built at all. */
+#define AMT_EFFECTS_PARAMS(X)                                                                                     \
+    X(double, backlash_lash, 0, "rad", Chosen, NonNegative,                                                       \
+      "backlash: total free play in the secondary/axle shaft") /* 0 = off */                                      \
+    X(double, tyre_stiffness, 0, "N m/rad", Chosen, NonNegative,                                                  \
+      "tyre: road compliance stiffness (0 = rigid)") /* wheel side */                                             \
+    X(double, tyre_damping, 0, "N m s/rad", Chosen, NonNegative, "tyre: road compliance damping")                 \
+    X(double, tyre_wheel_fraction, 0.05, "-", Chosen, Fraction01, "tyre: share of Jw on the wheel side")          \
+    X(double, engine_delay, 0, "s", Chosen, NonNegative,                                                          \
+      "engine_delay: engine torque delay") /* Te(t) = Te,table(t - delay) */                                      \
+    X(double, clutch_mu_slip_slope, 0, "s/rad", Chosen, Finite,                                                   \
+      "clutch_mu_slip: mu = muc (1 + slope |dw|)") /* per rad/s of slip */                                        \
+    X(double, oil_air_fraction, 0, "-", Chosen, FractionHalfOpen01,                                               \
+      "oil_air: entrained free air fraction") /* at atmospheric pressure */                                       \
+    X(double, valve_deadtime, 0, "s", Chosen, NonNegative,                                                        \
+      "valve_deadtime: valve current dead time") /* i(t - delay) */                                               \
+    X(double, valve_hysteresis_width, 0, "A", Chosen, NonNegative,                                                \
+      "valve_hysteresis: current play width") /* of both valves */                                                \
+    X(double, seal_friction_force, 0, "N", Chosen, NonNegative,                                                   \
+      "seal_friction: Coulomb force on the gear piston")                                                          \
+    X(double, sync_mu_factor, 1, "-", Chosen, Positive, "sync_mu: synchroniser torque scale") /* 1 = nominal */   \
+    X(double, sensor_delay, 0, "s", Chosen, NonNegative,                                                          \
+      "sensor_delay: delay of the measured channels") /* applied at sampling */
+
+/// Candidate unmodelled effects (MODEL.md §8), all off by default.
 struct EffectsParams {
-    double backlash_lash = 0;         ///< total free play in the secondary/axle shaft gw [rad] (0 = off)
-    double tyre_stiffness = 0;        ///< tyre/road torsional stiffness, wheel side [N·m/rad] (0 = off: rigid)
-    double tyre_damping = 0;          ///< tyre/road damping [N·m·s/rad]
-    double tyre_wheel_fraction = 0.05;  ///< share of Jw on the wheel side of the tyre compliance [-] (chosen)
-    double engine_delay = 0;          ///< engine torque delay: Te(t) = Te,table(t − delay) [s]
-    double clutch_mu_slip_slope = 0;  ///< μ = μc·(1 + slope·|Δω|) [s/rad] (per rad/s of slip)
-    double oil_air_fraction = 0;      ///< entrained free air at atmospheric pressure [-], in [0, 1)
-    double valve_deadtime = 0;        ///< valve current dead time: i(t − delay) [s]
-    double valve_hysteresis_width = 0;  ///< current hysteresis (play) width of both valves [A]
-    double seal_friction_force = 0;   ///< Coulomb seal friction on the gear piston [N]
-    double sync_mu_factor = 1;        ///< synchroniser cone torque scale [-] (1 = nominal)
-    double sensor_delay = 0;          ///< delay of every measured channel [s] (applied at sampling)
+    AMT_EFFECTS_PARAMS(AMT_PARAM_FIELD)
 };
 
 /// Numerical settings (MODEL.md §6, §10).
+#define AMT_SOLVER_PARAMS(X)                                                                                      \
+    X(std::string, integrator, "cpodes", "-", Chosen, Integrator, "integrator: cpodes | rkmerson")                \
+    X(double, accuracy, 1e-6, "-", Chosen, Accuracy, "integrator relative accuracy")                              \
+    X(double, output_dt, 1e-3, "s", Chosen, Positive, "output sampling interval")                                 \
+    X(double, max_step, 1e-3, "s", Chosen, Positive, "maximum step size")                                         \
+    X(double, event_tol, 1e-9, "s", Chosen, Positive, "minimum event time localisation")                          \
+    X(double, min_step, 1e-12, "s", Chosen, Positive, "minimum step size")
+
+/// Numerical settings (MODEL.md §6, §10).
 struct SolverParams {
-    std::string integrator = "cpodes";  ///< cpodes | rkmerson
-    double accuracy = 1e-6;   ///< integrator relative accuracy [-], in (0, 0.1)
-    double output_dt = 1e-3;  ///< output sampling interval [s]
-    double max_step = 1e-3;   ///< maximum step size [s]
-    double event_tol = 1e-9;  ///< event time localisation [s]
-    double min_step = 1e-12;  ///< minimum step size [s]
+    AMT_SOLVER_PARAMS(AMT_PARAM_FIELD)
 };
 
 struct Parameters;
@@ -188,23 +195,8 @@ struct Parameters;
     comes from and the rule it must obey, bound to its struct member through an
     accessor (exactly one accessor is non-null, matching `type`). */
 struct ParamInfo {
-    enum class Source { Paper, Chosen, Derived };
-    enum class Rule {
-        Positive,          ///< > 0
-        NonNegative,       ///< >= 0
-        Negative,          ///< < 0
-        Finite,            ///< any finite number
-        AtLeastOne,        ///< >= 1
-        Fraction01,        ///< in [0, 1]
-        FractionHalfOpen01,///< in [0, 1)
-        Accuracy,          ///< in (0, 0.1)
-        AboveVacuum,       ///< > -101325 Pa (gauge pressure above absolute vacuum)
-        Integrator,        ///< one of cpodes | rkmerson
-        StopLaw,           ///< one of rigid | compliant
-        Polynomial,        ///< non-empty list of finite coefficients
-        TableNonNegative,  ///< table (may be empty) with y >= 0
-        TableIncreasing,   ///< table (may be empty) with y strictly increasing
-    };
+    using Source = ParamSource;
+    using Rule = ParamRule;
     enum class Type { Scalar, Table, Vector, String };
 
     std::string key;   ///< `section.symbol`
@@ -221,9 +213,9 @@ struct ParamInfo {
     std::string section() const { return key.substr(0, key.find('.')); }
     std::string symbol() const { return key.substr(key.find('.') + 1); }
     /// "paper" | "chosen" | "derived"
-    static const char* sourceName(Source s);
+    static const char* sourceName(Source s) { return paramSourceName(s); }
     /// The rule in words, e.g. "must be > 0".
-    static const char* ruleText(Rule r);
+    static const char* ruleText(Rule r) { return paramRuleText(r); }
 };
 
 /** The complete parameter set. Default-constructed (or defaults()) it holds the

@@ -3,6 +3,7 @@
 #include "rigs/ValveBench.h"
 #include "model/ClutchActuator.h"
 #include "model/Effects.h"
+#include "model/ElementParams.h"
 #include "model/GearboxHydraulics.h"
 #include "core/InputError.h"
 #include "model/InputEffects.h"
@@ -194,7 +195,7 @@ ScenarioRunResult runGearActuatorMechanics(const Parameters& p, const Scenario& 
     const std::array<Table1D, 2> supply{{sc.inputs.at("p_1"), sc.inputs.at("p_2")}};
     const GearboxHydraulicsSpec spec = GearboxHydraulicsSpec::from(p);
     Plant plant(1.0);
-    GearActuator act(plant, p.actuator, ActuatorChambersParams::from(p), makeChamberOil(OilModel(p.oil, spec.oil)),
+    GearActuator act(plant, p.actuator, actuatorChambersParams(p), makeChamberOil(OilModel(p.oil, spec.oil)),
                      spec.actuator);
     const ActuatorChambers* ch = &act.getChambers();
     for (int k : {1, 2}) {

@@ -7,6 +7,7 @@
 #include "core/Plant.h"
 #include "core/SimTKUsing.h"
 #include "core/Simulation.h"
+#include "model/Parameters.h"
 
 #include <gtest/gtest.h>
 
