@@ -6,6 +6,7 @@
 #include "model/Effects.h"
 #include "core/InputError.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 #include "model/Parameters.h"
 #include "io/Scenario.h"
 #include "studies/Synth.h"
@@ -23,9 +24,9 @@ Scenario loadScenario(const std::string& file) {
 
 Parameters parameters(const std::string& file, const Scenario& sc, const std::vector<std::string>& sets) {
     Parameters p = Parameters::defaults();
-    if (!file.empty()) p.loadFile(file);
+    if (!file.empty()) loadParameterFile(p, file);
     sc.applyParameterOverrides(p);
-    for (const std::string& a : sets) p.set(a);
+    for (const std::string& a : sets) setParameter(p, a);
     p.validate();
     return p;
 }

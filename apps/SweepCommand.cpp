@@ -2,6 +2,7 @@
 
 #include "DefaultScenario.h"
 #include "core/InputError.h"
+#include "core/Text.h"
 #include "model/Parameters.h"
 #include "studies/Sweep.h"
 #include "studies/SweepMpi.h"

@@ -6,6 +6,7 @@
 #include "core/InputError.h"
 #include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "io/ParameterFile.h"
 #include "studies/ScenarioRun.h"
 #include "studies/ScenarioChecks.h"
 #include "core/SimulationError.h"
@@ -48,9 +49,9 @@ void addParameterOptions(CLI::App* cmd, CommonOptions& o) {
 /** defaults -> --params -> scenario overrides -> --set -> validate. */
 amt::Parameters effectiveParameters(const CommonOptions& o, const amt::Scenario* sc) {
     amt::Parameters p = amt::Parameters::defaults();
-    if (!o.paramsFile.empty()) p.loadFile(o.paramsFile);
+    if (!o.paramsFile.empty()) amt::loadParameterFile(p, o.paramsFile);
     if (sc) sc->applyParameterOverrides(p);
-    for (const std::string& a : o.sets) p.set(a);
+    for (const std::string& a : o.sets) amt::setParameter(p, a);
     p.validate();
     return p;
 }
@@ -240,7 +241,7 @@ int amtsimMain(int argc, char** argv) {
         if (*plt) return runPlot(traceFile, plotSignals, layout, plotTitle, plotOut, plotQuiet);
         if (*par) {
             const amt::Parameters p = effectiveParameters(parCommon, nullptr);
-            std::cout << (format == "json" ? p.toJson().dump(2) + "\n" : p.toYaml());
+            std::cout << (format == "json" ? amt::parametersToJson(p).dump(2) + "\n" : amt::parametersToYaml(p));
             return 0;
         }
     } catch (const amt::InputError& e) {

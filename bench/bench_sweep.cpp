@@ -6,6 +6,7 @@
 //
 //   bench_sweep [--scenario FILE] [--cases N] [--amtsim PATH] [--mpirun PATH] [--out DIR]
 #include "DefaultScenario.h"
+#include "core/Text.h"
 #include "model/Parameters.h"
 #include "studies/Sweep.h"
 #include "studies/SweepMpi.h"

@@ -3,6 +3,7 @@
 #include "model/Effects.h"
 #include "core/InputError.h"
 #include "core/Interpolate.h"
+#include "io/ParameterFile.h"
 #include "studies/LeastSquares.h"
 #include "core/ParallelFor.h"
 #include "studies/Replay.h"
@@ -104,7 +105,7 @@ Replayed replayRecord(const Parameters& q, const Prepared& f) {
 /** Everything a replay depends on, as bytes: the parameters, the manoeuvre
 (initial state, inputs, gear schedule), the sample times and the outputs. */
 std::string replayKey(const Parameters& q, const Prepared& f) {
-    std::string k = q.toJson().dump();
+    std::string k = parametersToJson(q).dump();
     auto put = [&](const auto& v) { k.append(reinterpret_cast<const char*>(&v), sizeof v); };
     auto putV = [&](const std::vector<double>& v) {
         put(v.size());
@@ -417,7 +418,7 @@ struct Candidate {
 
 Parameters withValues(const Parameters& base, const Candidate& c, const std::vector<double>& x) {
     Parameters q = base;
-    for (std::size_t k = 0; k < c.params.size(); ++k) q.set(fmt::format("{}={:.17g}", c.params[k]->key, x[k]));
+    for (std::size_t k = 0; k < c.params.size(); ++k) setParameter(q, fmt::format("{}={:.17g}", c.params[k]->key, x[k]));
     q.validate();
     return q;
 }
@@ -1109,9 +1110,9 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
         Parameters q = f.params;
         const int off = c ? 1 : 0;
         for (std::size_t k = 0; k < nKeys.size(); ++k)
-            q.set(fmt::format("{}={:.17g}", nKeys[k], f.params.get(nKeys[k]) * (1 + th[Eigen::Index(off + int(k))])));
+            setParameter(q, fmt::format("{}={:.17g}", nKeys[k], f.params.get(nKeys[k]) * (1 + th[Eigen::Index(off + int(k))])));
         if (c)
-            for (const EffectParam* ep : c->params) q.set(fmt::format("{}={:.17g}", ep->key, effectValue(ep, th[0])));
+            for (const EffectParam* ep : c->params) setParameter(q, fmt::format("{}={:.17g}", ep->key, effectValue(ep, th[0])));
         q.validate();
         return q;
     };
@@ -1151,7 +1152,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
             const Prepared& F = trainP[f];
             try {
                 Parameters q = F.params;
-                q.set(fmt::format("{}={:.17g}", nKeys[k], F.params.get(nKeys[k]) * (1 + h)));
+                setParameter(q, fmt::format("{}={:.17g}", nKeys[k], F.params.get(nKeys[k]) * (1 + h)));
                 q.validate();
                 const MeasuredData rec = replayCached(q, F, o.cache.get()).record;
                 G[f][k] = (physResiduals(F, F.nominal) - physResiduals(F, rec)) / h;

@@ -5,6 +5,7 @@
 #include "rigs/ClutchCharacteristic.h"
 #include "core/InputError.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 
 #include <CLI/CLI.hpp>
 
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
-        const amt::Parameters p = amt::Parameters::fromOptions(paramsFile, sets);
+        const amt::Parameters p = amt::parametersFromOptions(paramsFile, sets);
         const amt::ClutchCharacteristicResult r = amt::runClutchCharacteristic(p, o);
         amt::writeFileAtomically(out, amt::clutchCharacteristicCsv(r));
 

@@ -11,6 +11,7 @@
 #include "io/GnuplotPng.h"
 #include "studies/ActuatorPressureResponse.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 
 #include <CLI/CLI.hpp>
 
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
-        const amt::Parameters p = amt::Parameters::fromOptions(paramsFile, sets);
+        const amt::Parameters p = amt::parametersFromOptions(paramsFile, sets);
         amt::ensureDirectory(out);
         const amt::PressureResponseResult r =
             bench ? amt::runPressureResponse(p, opt) : amt::runActuatorPressureResponse(p, opt);

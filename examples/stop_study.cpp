@@ -9,6 +9,7 @@
 //   stop_study --out FILE [--params FILE] [--accuracy A]
 #include "model/GearActuator.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 #include "core/Simulation.h"
 
 #include "core/SimTKUsing.h"
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         Parameters P = Parameters::defaults();
-        if (!params.empty()) P.loadFile(params);
+        if (!params.empty()) loadParameterFile(P, params);
         using L = UnilateralContactSpec::Law;
         const std::vector<Case> cases{{"rigid_e0", L::Rigid, 0.0, 0},       {"rigid_e0.2", L::Rigid, 0.2, 0},
                                       {"rigid_e0.5", L::Rigid, 0.5, 0},     {"compliant_k1e6", L::Compliant, 0.2, 1e6},

@@ -6,6 +6,7 @@
 #include "studies/BenchRuns.h"
 #include "io/GnuplotPng.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 
 #include <CLI/CLI.hpp>
 
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
-        const amt::Parameters p = amt::Parameters::fromOptions(paramsFile, sets);
+        const amt::Parameters p = amt::parametersFromOptions(paramsFile, sets);
         const amt::CharacteristicResult r = amt::runValveCharacteristic(p, opt);
 
         std::ostringstream csv;

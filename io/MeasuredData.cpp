@@ -1,7 +1,7 @@
 #include "io/MeasuredData.h"
 
 #include "core/InputError.h"
-#include "model/Parameters.h"
+#include "io/YamlSupport.h"
 #include "io/OutputFiles.h"
 
 #include <fmt/format.h>

@@ -1,5 +1,8 @@
 #include "io/Scenario.h"
 
+#include "io/ParameterFile.h"
+#include "io/YamlSupport.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -489,7 +492,7 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
             // Check names, types and each value's own rule now, so errors point
             // here; the cross-field rules need the final set (applyParameterOverrides).
             Parameters probe;
-            probe.loadNode(pe.value, file, false);
+            loadParameterNode(probe, pe.value, file, false);
             s.parameterOverrides = pe.value;
         }
     }
@@ -555,7 +558,7 @@ double Scenario::nextBreakpointAfter(double t) const {
 
 void Scenario::applyParameterOverrides(Parameters& p) const {
     if (!parameterOverrides.IsDefined() || parameterOverrides.IsNull()) return;
-    p.loadNode(parameterOverrides, origin, true);
+    loadParameterNode(p, parameterOverrides, origin, true);
 }
 
 }  // namespace amt

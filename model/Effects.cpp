@@ -2,8 +2,6 @@
 
 #include "core/InputError.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 
 namespace amt {
@@ -56,46 +54,8 @@ const EffectInfo& findEffect(const std::string& name, const std::string& origin)
     throw InputError(origin, 0, name, "unknown effect (known: " + list + "; `amtsim effects` lists them)");
 }
 
-const EffectInfo& applyEffectSpec(Parameters& p, const std::string& spec, const std::string& origin) {
-    const std::size_t colon = spec.find(':');
-    const std::string name = spec.substr(0, colon);
-    const EffectInfo& e = findEffect(name, origin);
-    Parameters q = p;  // transactional
-    if (colon == std::string::npos) {
-        for (const EffectParam& ep : e.params) q.set(fmt::format("{}={:.17g}", ep.key, ep.typical));
-    } else {
-        const std::string body = spec.substr(colon + 1);
-        if (body.empty()) throw InputError(origin, 0, name, "expected NAME:param=value[,param=value] after ':'");
-        std::size_t start = 0;
-        for (;;) {
-            const std::size_t comma = body.find(',', start);
-            const std::string item = body.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-            const std::size_t eq = item.find('=');
-            const std::string pname = item.substr(0, eq);
-            auto it = std::find_if(e.params.begin(), e.params.end(), [&](const EffectParam& ep) { return ep.name == pname; });
-            if (it == e.params.end()) {
-                std::string list;
-                for (const EffectParam& ep : e.params) list += (list.empty() ? "" : ", ") + ep.name;
-                throw InputError(origin, 0, name + ":" + pname, "unknown parameter of " + name + " (has: " + list + ")");
-            }
-            if (eq == std::string::npos || eq + 1 == item.size())
-                throw InputError(origin, 0, name + ":" + pname, "expected param=value");
-            try {
-                q.set(it->key + "=" + item.substr(eq + 1));
-            } catch (const InputError& err) {
-                throw InputError(origin, 0, name + ":" + pname, err.rule());
-            }
-            if (comma == std::string::npos) break;
-            start = comma + 1;
-        }
-    }
-    q.validate();
-    p = q;
-    return e;
-}
-
 void setEffectOff(Parameters& p, const EffectInfo& e) {
-    for (const EffectParam& ep : e.params) p.set(fmt::format("{}={:.17g}", ep.key, ep.off));
+    for (const EffectParam& ep : e.params) p.setScalar(ep.key, ep.off);
 }
 
 bool isEffectOn(const Parameters& p, const EffectInfo& e) {

@@ -7,7 +7,7 @@ nominal model exactly (the extension is then not built).
 A user or the diagnosis names an effect and its parameters as
 `NAME:param=value[,param=value]` (e.g. `backlash:lash=0.05`,
 `tyre:stiffness=2e4,damping=200`); a bare `NAME` sets every parameter of
-the effect to its typical magnitude. */
+the effect to its typical magnitude (applyEffectSpec, io/ParameterFile.h). */
 #pragma once
 
 #include "model/Parameters.h"
@@ -65,11 +65,6 @@ const std::vector<EffectInfo>& effectCatalogue();
 
 /** The effect called `name`. @throws InputError naming `origin` and listing the effects */
 const EffectInfo& findEffect(const std::string& name, const std::string& origin = "--effect");
-
-/** Sets the parameters of `spec` ("NAME[:param=value[,param=value]]") in p and
-validates them. @throws InputError for an unknown effect or parameter, a
-malformed value or a value outside its rule (p unchanged). Returns the effect. */
-const EffectInfo& applyEffectSpec(Parameters& p, const std::string& spec, const std::string& origin = "--effect");
 
 /** Switches effect `e` off in p (every parameter to its off value). */
 void setEffectOff(Parameters& p, const EffectInfo& e);

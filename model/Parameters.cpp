@@ -1,18 +1,12 @@
 #include "model/Parameters.h"
 
+#include "core/Text.h"
+
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <initializer_list>
 #include <iterator>
-#include <limits>
-#include <optional>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 
 namespace amt {
@@ -93,21 +87,6 @@ std::vector<ParamInfo> buildRegistry() {
 #undef AMT_IN_EFFECTS
 #undef AMT_IN_SOLVER
 
-const std::vector<std::string>& sectionNames() {
-    static const std::vector<std::string> s{"drivetrain", "clutch",  "valve",   "pipeline", "oil",
-                                            "actuator",   "gearbox", "effects", "solver"};
-    return s;
-}
-
-const std::vector<std::string>& allKeys() {
-    static const std::vector<std::string> keys = [] {
-        std::vector<std::string> k;
-        for (const ParamInfo& i : Parameters::registry()) k.push_back(i.key);
-        return k;
-    }();
-    return keys;
-}
-
 const std::vector<std::string>& integratorNames() {
     static const std::vector<std::string> n{"cpodes", "rkmerson"};
     return n;
@@ -124,12 +103,6 @@ const std::string& stringOf(const ParamInfo& i, const Parameters& p) { return i.
 // ---------------------------------------------------------------------------
 // Per-key rules
 // ---------------------------------------------------------------------------
-
-/// A broken rule; `row` (0-based) locates it inside a table, -1 otherwise.
-struct Violation {
-    std::string text;
-    int row = -1;
-};
 
 std::optional<std::string> checkScalar(Rl rule, double v) {
     if (!std::isfinite(v)) return "must be finite, got " + detail::fmtNum(v);
@@ -150,20 +123,20 @@ std::optional<std::string> checkScalar(Rl rule, double v) {
     return std::string(ParamInfo::ruleText(rule)) + ", got " + detail::fmtNum(v);
 }
 
-std::optional<Violation> checkValue(const ParamInfo& info, const Parameters& p) {
+std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters& p) {
     switch (info.type) {
         case Ty::Scalar:
-            if (auto t = checkScalar(info.rule, scalarOf(info, p))) return Violation{*t};
+            if (auto t = checkScalar(info.rule, scalarOf(info, p))) return ParamViolation{*t};
             return std::nullopt;
         case Ty::Table: {
             const Table1D& t = tableOf(info, p);
             for (std::size_t i = 0; i < t.size(); ++i) {
                 if (info.rule == Rl::TableNonNegative && t.y()[i] < 0)
-                    return Violation{fmt::format("row {}: value {} is negative; {}", i + 1, detail::fmtNum(t.y()[i]),
+                    return ParamViolation{fmt::format("row {}: value {} is negative; {}", i + 1, detail::fmtNum(t.y()[i]),
                                                  ParamInfo::ruleText(info.rule)),
                                      static_cast<int>(i)};
                 if (info.rule == Rl::TableIncreasing && i > 0 && !(t.y()[i] > t.y()[i - 1]))
-                    return Violation{fmt::format("row {}: value {} is not greater than the previous row's {}; {}",
+                    return ParamViolation{fmt::format("row {}: value {} is not greater than the previous row's {}; {}",
                                                  i + 1, detail::fmtNum(t.y()[i]), detail::fmtNum(t.y()[i - 1]),
                                                  ParamInfo::ruleText(info.rule)),
                                      static_cast<int>(i)};
@@ -172,10 +145,10 @@ std::optional<Violation> checkValue(const ParamInfo& info, const Parameters& p) 
         }
         case Ty::Vector: {
             const std::vector<double>& v = vectorOf(info, p);
-            if (v.empty()) return Violation{ParamInfo::ruleText(info.rule)};
+            if (v.empty()) return ParamViolation{ParamInfo::ruleText(info.rule)};
             for (std::size_t i = 0; i < v.size(); ++i)
                 if (!std::isfinite(v[i]))
-                    return Violation{fmt::format("element {} must be finite, got {}", i + 1, detail::fmtNum(v[i])),
+                    return ParamViolation{fmt::format("element {} must be finite, got {}", i + 1, detail::fmtNum(v[i])),
                                      static_cast<int>(i)};
             return std::nullopt;
         }
@@ -184,87 +157,18 @@ std::optional<Violation> checkValue(const ParamInfo& info, const Parameters& p) 
             if (info.rule == Rl::Integrator) {
                 const auto& names = integratorNames();
                 if (std::find(names.begin(), names.end(), s) == names.end())
-                    return Violation{"must be one of cpodes|rkmerson, got '" + s + "'" +
+                    return ParamViolation{"must be one of cpodes|rkmerson, got '" + s + "'" +
                                      detail::didYouMean(s, names)};
             }
             if (info.rule == Rl::StopLaw) {
                 const std::vector<std::string> names{"rigid", "compliant"};
                 if (std::find(names.begin(), names.end(), s) == names.end())
-                    return Violation{"must be one of rigid|compliant, got '" + s + "'" + detail::didYouMean(s, names)};
+                    return ParamViolation{"must be one of rigid|compliant, got '" + s + "'" + detail::didYouMean(s, names)};
             }
             return std::nullopt;
         }
     }
     return std::nullopt;
-}
-
-// ---------------------------------------------------------------------------
-// Reading one value from YAML into the member its registry entry names
-// ---------------------------------------------------------------------------
-
-/// Line to report for a value: its own mark, or the key's line for null values
-/// (yaml-cpp marks an empty value at the following line).
-int valueLine(const YAML::Node& v, int keyLine) {
-    if (!v.IsDefined() || v.IsNull()) return keyLine;
-    const int l = detail::lineOf(v);
-    return l > 0 ? l : keyLine;
-}
-
-void readValue(const ParamInfo& info, const YAML::Node& v, Parameters& target, const std::string& file,
-               int keyLine) {
-    const int line = valueLine(v, keyLine);
-    const std::string& key = info.key;
-    switch (info.type) {
-        case Ty::Scalar: {
-            const double x = detail::toNumber(v, file, line, key);
-            if (auto t = checkScalar(info.rule, x)) throw InputError(file, line, key, *t);
-            info.scalar(target) = x;
-            return;
-        }
-        case Ty::Table: {
-            if (!v.IsSequence())
-                throw InputError(file, line, key,
-                                 "expected a table [[x, y], ...] (or [] for none), got " + detail::describe(v));
-            detail::Rows rows = detail::toRows(v, file, line, key, "x");
-            Table1D t;
-            if (!rows.x.empty()) {
-                try {
-                    t = Table1D(rows.x, rows.y);
-                } catch (const std::invalid_argument& e) {  // toRows has checked already; defensive
-                    throw InputError(file, line, key, e.what());
-                }
-            }
-            Parameters probe;  // check the table's own rule with row lines
-            info.table(probe) = t;
-            if (auto viol = checkValue(info, probe)) {
-                const int rl = viol->row >= 0 ? rows.lines[static_cast<std::size_t>(viol->row)] : line;
-                throw InputError(file, rl, key, viol->text);
-            }
-            info.table(target) = std::move(t);
-            return;
-        }
-        case Ty::Vector: {
-            if (!v.IsSequence())
-                throw InputError(file, line, key, "expected a list of numbers [a, b, ...], got " + detail::describe(v));
-            std::vector<double> out;
-            for (std::size_t i = 0; i < v.size(); ++i)
-                out.push_back(detail::toNumber(v[i], file, line, key, fmt::format("element {}", i + 1)));
-            Parameters probe;
-            info.vector(probe) = out;
-            if (auto viol = checkValue(info, probe)) throw InputError(file, line, key, viol->text);
-            info.vector(target) = std::move(out);
-            return;
-        }
-        case Ty::String: {
-            if (!v.IsDefined() || !v.IsScalar())
-                throw InputError(file, line, key, "expected a name, got " + detail::describe(v));
-            Parameters probe;
-            info.string(probe) = v.Scalar();
-            if (auto viol = checkValue(info, probe)) throw InputError(file, line, key, viol->text);
-            info.string(target) = v.Scalar();
-            return;
-        }
-    }
 }
 
 // ---------------------------------------------------------------------------
@@ -446,70 +350,36 @@ void validateImpl(const Parameters& p, const std::string& file, const std::map<s
     crossChecks(p, CrossCheck(file, lines));
 }
 
-std::string unknownKeyHint(const std::string& section, const std::string& symbol) {
-    // The exact symbol in another section is the strongest hint (right name,
-    // wrong section); otherwise the closest symbol of this section.
-    for (const ParamInfo& i : Parameters::registry())
-        if (i.symbol() == symbol) return " (did you mean '" + i.key + "'?)";
-    std::vector<std::string> same;
-    for (const ParamInfo& i : Parameters::registry())
-        if (i.section() == section) same.push_back(i.symbol());
-    const std::string near = detail::closest(symbol, same);
-    if (!near.empty()) return " (did you mean '" + section + "." + near + "'?)";
-    return "";
-}
-
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r\n");
-    return s.substr(b, e - b + 1);
-}
-
-std::string yamlString(const std::string& s) {
-    const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char ch) {
-        return std::isalnum(ch) || ch == '_' || ch == '-';
-    });
-    return plain ? s : nlohmann::json(s).dump();  // a JSON string is a valid YAML double-quoted scalar
-}
-
-std::string yamlValue(const ParamInfo& info, const Parameters& p) {
-    using detail::fmtNum;
-    switch (info.type) {
-        case Ty::Scalar: return fmtNum(scalarOf(info, p));
-        case Ty::Table: {
-            const Table1D& t = tableOf(info, p);
-            std::string s = "[";
-            for (std::size_t i = 0; i < t.size(); ++i)
-                s += (i ? ", [" : "[") + fmtNum(t.x()[i]) + ", " + fmtNum(t.y()[i]) + "]";
-            return s + "]";
-        }
-        case Ty::Vector: {
-            const std::vector<double>& v = vectorOf(info, p);
-            std::string s = "[";
-            for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmtNum(v[i]);
-            return s + "]";
-        }
-        case Ty::String: return yamlString(stringOf(info, p));
-    }
-    return "";
+/// The registry entry of a scalar key, for get() and setScalar().
+const ParamInfo& scalarInfo(const std::string& key) {
+    const ParamInfo* pi = Parameters::info(key);
+    if (!pi) throw InputError("", 0, key, "unknown parameter" + detail::didYouMean(key, Parameters::keys()));
+    if (pi->type != Ty::Scalar)
+        throw InputError("", 0, key, pi->type == Ty::Table    ? "is a table, not a number"
+                                     : pi->type == Ty::Vector ? "is a list, not a number"
+                                                              : "is a name, not a number");
+    return *pi;
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------
+// ParamInfo
+// ---------------------------------------------------------------------------
+
+double ParamInfo::scalarOf(const Parameters& p) const { return amt::scalarOf(*this, p); }
+const Table1D& ParamInfo::tableOf(const Parameters& p) const { return amt::tableOf(*this, p); }
+const std::vector<double>& ParamInfo::vectorOf(const Parameters& p) const { return amt::vectorOf(*this, p); }
+const std::string& ParamInfo::stringOf(const Parameters& p) const { return amt::stringOf(*this, p); }
+
+std::optional<std::string> ParamInfo::checkScalar(double v) const { return amt::checkScalar(rule, v); }
+std::optional<ParamViolation> ParamInfo::check(const Parameters& p) const { return checkValue(*this, p); }
 
 // ---------------------------------------------------------------------------
 // Parameters
 // ---------------------------------------------------------------------------
 
 Parameters Parameters::defaults() { return Parameters{}; }
-
-Parameters Parameters::fromOptions(const std::string& file, const std::vector<std::string>& sets) {
-    Parameters p = defaults();
-    if (!file.empty()) p.loadFile(file);
-    for (const std::string& a : sets) p.set(a);
-    p.validate();
-    return p;
-}
 
 const std::vector<ParamInfo>& Parameters::registry() {
     static const std::vector<ParamInfo> r = buildRegistry();
@@ -526,116 +396,42 @@ const ParamInfo* Parameters::info(const std::string& key) {
     return it == index.end() ? nullptr : it->second;
 }
 
-void Parameters::loadFile(const std::string& path) {
-    const std::string text = detail::readTextFile(path);
-    loadString(text, path);
+const std::vector<std::string>& Parameters::keys() {
+    static const std::vector<std::string> keys = [] {
+        std::vector<std::string> k;
+        for (const ParamInfo& i : registry()) k.push_back(i.key);
+        return k;
+    }();
+    return keys;
 }
 
-void Parameters::loadString(const std::string& text, const std::string& origin) {
-    loadNode(detail::parseYaml(text, origin), origin);
-}
-
-void Parameters::loadNode(const YAML::Node& root, const std::string& origin, bool crossCheck) {
-    Parameters copy = *this;  // transactional: *this changes only on success
-    std::map<std::string, int> lines;
-    if (root.IsDefined() && !root.IsNull()) {
-        if (!root.IsMap())
-            throw InputError(origin, detail::lineOf(root), "",
-                             "expected a map of sections (drivetrain, clutch, valve, pipeline, oil, actuator, "
-                             "gearbox, effects, solver), got " +
-                                 detail::describe(root));
-        std::set<std::string> seenSections;
-        // Range-for copies each (key, value) pair: yaml-cpp's iterator->first
-        // refers into a temporary proxy and must not be held by reference.
-        for (const auto& kv : root) {
-            const YAML::Node secNode = kv.first;
-            const YAML::Node body = kv.second;
-            const int secLine = detail::lineOf(secNode);
-            if (!secNode.IsScalar())
-                throw InputError(origin, secLine, "", "a section name must be a plain word, got " +
-                                                          detail::describe(secNode));
-            const std::string sec = secNode.Scalar();
-            const auto& secs = sectionNames();
-            if (std::find(secs.begin(), secs.end(), sec) == secs.end()) {
-                std::string hint = detail::didYouMean(sec, secs);
-                if (hint.empty() && info(sec))
-                    hint = " (keys are nested by section: write '" + sec.substr(0, sec.find('.')) + ": {" +
-                           sec.substr(sec.find('.') + 1) + ": ...}')";
-                throw InputError(origin, secLine, sec, "unknown section" + hint);
-            }
-            if (!seenSections.insert(sec).second)
-                throw InputError(origin, secLine, sec, "section given twice");
-            if (!body.IsDefined() || body.IsNull()) continue;
-            if (!body.IsMap())
-                throw InputError(origin, valueLine(body, secLine), sec,
-                                 "expected a map of " + sec + " parameters, got " + detail::describe(body));
-            for (const auto& pv : body) {
-                const YAML::Node keyNode = pv.first;
-                const YAML::Node valNode = pv.second;
-                const int keyLine = detail::lineOf(keyNode);
-                if (!keyNode.IsScalar())
-                    throw InputError(origin, keyLine, sec, "a parameter name must be a plain word, got " +
-                                                               detail::describe(keyNode));
-                const std::string sym = keyNode.Scalar();
-                const std::string key = sec + "." + sym;
-                const ParamInfo* pi = info(key);
-                if (!pi) throw InputError(origin, keyLine, key, "unknown parameter" + unknownKeyHint(sec, sym));
-                if (lines.count(key)) throw InputError(origin, keyLine, key, "parameter given twice");
-                readValue(*pi, valNode, copy, origin, keyLine);
-                lines[key] = keyLine;
-            }
-        }
-    }
-    if (crossCheck) validateImpl(copy, origin, &lines);
-    *this = std::move(copy);
-}
-
-void Parameters::set(const std::string& assignment) {
-    static const std::string origin = "--set";
-    const auto eq = assignment.find('=');
-    if (eq == std::string::npos)
-        throw InputError(origin, 0, trim(assignment), "expected section.symbol=value, found no '='");
-    const std::string key = trim(assignment.substr(0, eq));
-    const std::string value = trim(assignment.substr(eq + 1));
-    if (key.empty()) throw InputError(origin, 0, "", "missing key before '=' in '" + assignment + "'");
-    const ParamInfo* pi = info(key);
-    if (!pi) {
-        std::string hint = detail::didYouMean(key, allKeys());
-        if (hint.empty() && key.find('.') != std::string::npos)
-            hint = unknownKeyHint(key.substr(0, key.find('.')), key.substr(key.find('.') + 1));
-        if (hint.empty() && key.find('.') == std::string::npos) hint = " (keys are section.symbol, e.g. drivetrain.kcg)";
-        throw InputError(origin, 0, key, "unknown parameter" + hint);
-    }
-    YAML::Node node;
-    try {
-        node = YAML::Load(value);
-    } catch (const YAML::Exception& e) {
-        throw InputError(origin, 0, key, "YAML syntax error in value '" + value + "': " + e.msg);
-    }
-    Parameters copy = *this;
-    try {
-        readValue(*pi, node, copy, origin, 0);
-    } catch (const InputError& e) {
-        throw InputError(origin, 0, e.key(), e.rule());  // a line inside one value means nothing
-    }
-    *this = std::move(copy);
+const std::vector<std::string>& Parameters::sections() {
+    static const std::vector<std::string> s = [] {
+        std::vector<std::string> v;
+        for (const ParamInfo& i : registry())
+            if (v.empty() || v.back() != i.section()) v.push_back(i.section());
+        return v;
+    }();
+    return s;
 }
 
 void Parameters::validate() const { validateImpl(*this, "", nullptr); }
 
-double Parameters::get(const std::string& key) const {
-    const ParamInfo* pi = info(key);
-    if (!pi) throw InputError("", 0, key, "unknown parameter" + detail::didYouMean(key, allKeys()));
-    if (pi->type != Ty::Scalar)
-        throw InputError("", 0, key, pi->type == Ty::Table    ? "is a table, not a number"
-                                     : pi->type == Ty::Vector ? "is a list, not a number"
-                                                              : "is a name, not a number");
-    return scalarOf(*pi, *this);
+void Parameters::validate(const std::string& origin, const std::map<std::string, int>& lines) const {
+    validateImpl(*this, origin, &lines);
+}
+
+double Parameters::get(const std::string& key) const { return scalarOf(scalarInfo(key), *this); }
+
+void Parameters::setScalar(const std::string& key, double value) {
+    const ParamInfo& pi = scalarInfo(key);
+    if (auto t = pi.checkScalar(value)) throw InputError("", 0, key, *t);
+    pi.scalar(*this) = value;
 }
 
 std::pair<double, double> Parameters::fitRange(const std::string& key, double x0) {
     const ParamInfo* pi = info(key);
-    if (!pi) throw InputError("--fit", 0, key, "unknown parameter" + detail::didYouMean(key, allKeys()));
+    if (!pi) throw InputError("--fit", 0, key, "unknown parameter" + detail::didYouMean(key, keys()));
     if (pi->type != Ty::Scalar)
         throw InputError("--fit", 0, key, std::string(pi->type == Ty::Table    ? "is a table"
                                                       : pi->type == Ty::Vector ? "is a list"
@@ -669,42 +465,6 @@ std::pair<double, double> Parameters::fitRange(const std::string& key, double x0
     }
 }
 
-std::string Parameters::toYaml() const {
-    std::ostringstream out;
-    out << "# amtsim parameter set (MODEL.md). SI units, gauge pressures.\n"
-           "# Each line: value  # [unit] paper|chosen|derived: meaning\n";
-    std::string section;
-    for (const ParamInfo& i : registry()) {
-        if (i.section() != section) {
-            section = i.section();
-            out << section << ":\n";
-        }
-        std::string line = "  " + i.symbol() + ": " + yamlValue(i, *this);
-        if (line.size() < 30) line.resize(30, ' ');
-        out << line << "  # [" << i.unit << "] " << ParamInfo::sourceName(i.source) << ": " << i.doc << "\n";
-    }
-    return out.str();
-}
-
-nlohmann::json Parameters::toJson() const {
-    nlohmann::json j = nlohmann::json::object();
-    for (const ParamInfo& i : registry()) {
-        nlohmann::json& slot = j[i.section()][i.symbol()];
-        switch (i.type) {
-            case Ty::Scalar: slot = scalarOf(i, *this); break;
-            case Ty::Table: {
-                slot = nlohmann::json::array();
-                const Table1D& t = tableOf(i, *this);
-                for (std::size_t k = 0; k < t.size(); ++k) slot.push_back({t.x()[k], t.y()[k]});
-                break;
-            }
-            case Ty::Vector: slot = vectorOf(i, *this); break;
-            case Ty::String: slot = stringOf(i, *this); break;
-        }
-    }
-    return j;
-}
-
 double Parameters::gearRatio(int gear) const {
     switch (gear) {
         case 1: return gearbox.r1;
@@ -730,137 +490,5 @@ double Parameters::clutchSpringForce(double xc1) const {
     for (auto it = clutch.fcb_coeffs.rbegin(); it != clutch.fcb_coeffs.rend(); ++it) acc = acc * xc1 + *it;
     return acc * xc1;
 }
-
-// ---------------------------------------------------------------------------
-// detail
-// ---------------------------------------------------------------------------
-namespace detail {
-
-int lineOf(const YAML::Node& n) {
-    if (!n.IsDefined()) return 0;
-    const int l = n.Mark().line;
-    return l >= 0 ? l + 1 : 0;  // yaml-cpp marks are 0-based, -1 when not parsed
-}
-
-YAML::Node parseYaml(const std::string& text, const std::string& origin) {
-    try {
-        return YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-        const int line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
-        throw InputError(origin, line, "", "YAML syntax error: " + e.msg);
-    }
-}
-
-std::string readTextFile(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, "", "cannot open file: no such file");
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", "cannot read file: it is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", "cannot open file: permission denied or unreadable");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw InputError(path, 0, "", "cannot read file: I/O error");
-    return ss.str();
-}
-
-std::string describe(const YAML::Node& n) {
-    if (!n.IsDefined() || n.IsNull()) return "nothing (null)";
-    if (n.IsMap()) return "a map";
-    if (n.IsSequence()) return "a list";
-    if (n.Tag() == "!") return "the string \"" + n.Scalar() + "\"";
-    return "'" + n.Scalar() + "'";
-}
-
-double toNumber(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-                const std::string& what) {
-    const int ln = (n.IsDefined() && !n.IsNull() && lineOf(n) > 0) ? lineOf(n) : line;
-    const std::string pre = what.empty() ? "" : what + ": ";
-    if (!n.IsDefined() || n.IsNull() || !n.IsScalar())
-        throw InputError(file, ln, key, pre + "expected a number, got " + describe(n));
-    const std::string& s = n.Scalar();
-    if (n.Tag() == "!")  // quoted: the user wrote a string, even if it looks like a number
-        throw InputError(file, ln, key, pre + "expected a number, got the quoted string \"" + s + "\"");
-    std::string lower = s;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (lower == ".nan" || lower == ".inf" || lower == "+.inf" || lower == "-.inf")
-        throw InputError(file, ln, key, pre + "must be a finite number, got " + s);
-    // from_chars: locale-independent and whole-string; YAML allows a leading '+'.
-    const char* b = s.data();
-    const char* e = s.data() + s.size();
-    if (b != e && *b == '+') ++b;
-    double v = 0.0;
-    const auto res = std::from_chars(b, e, v, std::chars_format::general);
-    if (b == e || res.ec == std::errc::invalid_argument || res.ptr != e)
-        throw InputError(file, ln, key, pre + "expected a number, got " + describe(n));
-    if (res.ec == std::errc::result_out_of_range || !std::isfinite(v))
-        throw InputError(file, ln, key, pre + "must be a finite number, got " + s);
-    return v;
-}
-
-Rows toRows(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-            const std::string& xName) {
-    const int ln = (n.IsDefined() && !n.IsNull() && lineOf(n) > 0) ? lineOf(n) : line;
-    if (!n.IsSequence())
-        throw InputError(file, ln, key, "expected a table [[" + xName + ", value], ...], got " + describe(n));
-    Rows r;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-        const YAML::Node row = n[i];
-        const int rl = lineOf(row) > 0 ? lineOf(row) : ln;
-        const std::string rowName = fmt::format("row {}", i + 1);
-        if (!row.IsSequence() || row.size() != 2)
-            throw InputError(file, rl, key,
-                             rowName + ": expected a pair [" + xName + ", value], got " +
-                                 (row.IsSequence() ? fmt::format("a list of {} items", row.size()) : describe(row)));
-        const double x = toNumber(row[0], file, rl, key, rowName);
-        const double y = toNumber(row[1], file, rl, key, rowName);
-        if (!r.x.empty() && !(x > r.x.back()))
-            throw InputError(file, rl, key,
-                             rowName + ": " + xName + " = " + fmtNum(x) + " is not greater than the previous row's " +
-                                 fmtNum(r.x.back()) + " (" + xName + " must be strictly increasing)");
-        r.x.push_back(x);
-        r.y.push_back(y);
-        r.lines.push_back(rl);
-    }
-    return r;
-}
-
-int editDistance(const std::string& a, const std::string& b) {
-    // Optimal string alignment: Levenshtein plus adjacent transposition, the
-    // commonest typo (kgc for kcg).
-    const std::size_t n = a.size(), m = b.size();
-    std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
-    for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
-    for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
-    for (std::size_t i = 1; i <= n; ++i)
-        for (std::size_t j = 1; j <= m; ++j) {
-            const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-        }
-    return d[n][m];
-}
-
-std::string closest(const std::string& s, const std::vector<std::string>& candidates, int maxDist) {
-    std::string best;
-    int bestD = maxDist + 1;
-    for (const std::string& c : candidates) {
-        const int d = editDistance(s, c);
-        if (d < bestD) {
-            bestD = d;
-            best = c;
-        }
-    }
-    return best;
-}
-
-std::string didYouMean(const std::string& s, const std::vector<std::string>& candidates) {
-    const std::string c = closest(s, candidates);
-    return c.empty() ? "" : " (did you mean '" + c + "'?)";
-}
-
-std::string fmtNum(double v) { return fmt::format("{}", v); }
-
-}  // namespace detail
 
 }  // namespace amt

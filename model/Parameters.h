@@ -5,8 +5,8 @@ is silent, with its unit, its provenance (paper | chosen | derived) and its
 validation rule. Each parameter is declared once, as a line of a list macro
 (core/ParamSpec.h): the elements' own lists (oil, valve, pipeline, actuator
 chambers and pressure areas) in their layers, the model's below; the structs
-and the registry are both expanded from them. Plus YAML/JSON file I/O and
-`--set key=value` overrides.
+and the registry are both expanded from them. Files and `--set` overrides are
+read and written by io/ParameterFile.h.
 
 Keys are `section.symbol` (MODEL.md §10), e.g. `drivetrain.kcg`, `valve.kf`.
 All values are SI; pressures are gauge. */
@@ -22,10 +22,10 @@ All values are SI; pressures are gauge. */
 #include "hydraulics/PressureControlValve.h"
 
 #include <map>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
-#include <yaml-cpp/yaml.h>
 
 namespace amt {
 
@@ -191,6 +191,12 @@ struct SolverParams {
 
 struct Parameters;
 
+/// A broken per-key rule: the text, and the 0-based row (table) or element (list) it is in, -1 otherwise.
+struct ParamViolation {
+    std::string text;
+    int row = -1;
+};
+
 /** One registry entry: a parameter key, its unit, its meaning, where its value
     comes from and the rule it must obey, bound to its struct member through an
     accessor (exactly one accessor is non-null, matching `type`). */
@@ -216,11 +222,23 @@ struct ParamInfo {
     static const char* sourceName(Source s) { return paramSourceName(s); }
     /// The rule in words, e.g. "must be > 0".
     static const char* ruleText(Rule r) { return paramRuleText(r); }
+
+    /// The member's value in `p`, read-only (the accessor matching `type`).
+    double scalarOf(const Parameters& p) const;
+    const Table1D& tableOf(const Parameters& p) const;
+    const std::vector<double>& vectorOf(const Parameters& p) const;
+    const std::string& stringOf(const Parameters& p) const;
+
+    /// The key's own rule on a scalar v (finite, then `rule`): the broken rule in words, or nothing.
+    std::optional<std::string> checkScalar(double v) const;
+    /// The key's own rule on its value in `p`, or nothing if it holds.
+    std::optional<ParamViolation> check(const Parameters& p) const;
 };
 
 /** The complete parameter set. Default-constructed (or defaults()) it holds the
-    paper's values and MODEL.md's choices. Loading is transactional: a file or
-    assignment that fails leaves the object unchanged. */
+    paper's values and MODEL.md's choices. Files and `--set` assignments are
+    read by io/ParameterFile.h (transactionally: an input that fails leaves the
+    set unchanged). */
 struct Parameters {
     DrivetrainParams drivetrain;
     ClutchParams clutch;
@@ -235,33 +253,6 @@ struct Parameters {
     /// The embedded paper / MODEL.md set.
     static Parameters defaults();
 
-    /** The defaults, then `file` (if not empty), then each `--set` assignment,
-        then validate(): what every program's --params/--set options mean.
-        @throws InputError */
-    static Parameters fromOptions(const std::string& file, const std::vector<std::string>& sets);
-
-    /** Merge a YAML or JSON file (any subset, nested by section). Each value is
-        checked against its rule as it is read, then the cross-field rules are
-        checked on the merged set, so errors name the file and line.
-        @throws InputError (object unchanged) */
-    void loadFile(const std::string& path);
-
-    /// As loadFile, from memory; `origin` names the text in error messages.
-    void loadString(const std::string& text, const std::string& origin);
-
-    /** As loadString, from an already parsed node (e.g. a scenario's
-        `parameters:` block, whose marks still point into its file).
-        @param crossCheck false: check each value's own rule only */
-    void loadNode(const YAML::Node& root, const std::string& origin, bool crossCheck = true);
-
-    /** Apply one `--set` assignment `section.symbol=value`; the value is YAML
-        (a number, a string, or a flow sequence for tables and vectors, e.g.
-        `clutch.fcb_coeffs=[1,2,3]`, `clutch.TcM_table=[[0,0],[8000,576]]`).
-        Only the value's own rule is checked here, so that several --set may
-        move related values together; call validate() after the last one.
-        @throws InputError with file `--set` (object unchanged) */
-    void set(const std::string& assignment);
-
     /** Re-check every per-key rule and the cross-field rules (actuator
         threshold order, valve edges and stroke, positive effective chamber
         volumes over the stroke, monotonic diaphragm spring, a diaphragm
@@ -269,8 +260,19 @@ struct Parameters {
         step sizes). @throws InputError naming the first offending key */
     void validate() const;
 
+    /** As validate(), for a set just read from `origin`: an error names
+        `origin` and the line `lines` gives for its key (key -> 1-based line;
+        a relation names the first of its keys the input set). */
+    void validate(const std::string& origin, const std::map<std::string, int>& lines) const;
+
     /// Scalar value by key. @throws InputError for an unknown or non-scalar key
     double get(const std::string& key) const;
+
+    /** Set a scalar by key, checking only its own rule (as a `--set` of a
+        number does; call validate() after the last one).
+        @throws InputError for an unknown or non-scalar key or a broken rule
+        (object unchanged) */
+    void setScalar(const std::string& key, double value);
 
     /** Fit bounds [lower, upper] of `key` for `amtsim identify`, from the
         key's rule and its starting value x0 (SI): Positive, NonNegative (x0 >
@@ -284,16 +286,14 @@ struct Parameters {
         @throws InputError */
     static std::pair<double, double> fitRange(const std::string& key, double x0);
 
-    /// The effective set as YAML, nested by section, each line commented with
-    /// its unit and source; loadString(toYaml()) reproduces the set exactly.
-    std::string toYaml() const;
-    /// The effective set as JSON, nested by section (tables as [[x, y], ...]).
-    nlohmann::json toJson() const;
-
     /// One entry per key, in file order.
     static const std::vector<ParamInfo>& registry();
     /// Registry entry for a key; nullptr if unknown.
     static const ParamInfo* info(const std::string& key);
+    /// Every key, in file order.
+    static const std::vector<std::string>& keys();
+    /// The sections, in file order (drivetrain, clutch, ..., solver).
+    static const std::vector<std::string>& sections();
 
     /// Gear ratio r1..r6 [-]. @throws std::out_of_range for gear outside 1..6
     double gearRatio(int gear) const;
@@ -312,43 +312,5 @@ struct Parameters {
     /// Pipeline capacitance C = lp·Ap/beta_p [m³/Pa] (MODEL.md §4.2).
     double pipelineCapacitance() const { return pipeline.lp * pipeline.Ap / pipeline.beta_p; }
 };
-
-/// Helpers shared by the parameter and scenario readers (not a stable API).
-namespace detail {
-
-/// 1-based line of a parsed node; 0 if unknown.
-int lineOf(const YAML::Node& n);
-/// Parse YAML/JSON text. @throws InputError(origin, line, "", "YAML syntax error: ...")
-YAML::Node parseYaml(const std::string& text, const std::string& origin);
-/// Whole file as text. @throws InputError(path, 0, "", ...) if missing/unreadable
-std::string readTextFile(const std::string& path);
-/// "a map" / "a sequence" / "a scalar" / "nothing (null)"
-std::string describe(const YAML::Node& n);
-/** A finite number from a plain scalar. @throws InputError(file, line, key,
-    "expected a number, got ...") or (..., "must be finite, got ...") */
-double toNumber(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-                const std::string& what = "");
-
-/// Rows of a table given as [[x, y], ...], with each row's line.
-struct Rows {
-    std::vector<double> x, y;
-    std::vector<int> lines;
-};
-/** Parse [[x, y], ...] with finite numbers and strictly increasing x;
-    `xName` names the first column in messages ("t", "nc", ...). */
-Rows toRows(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-            const std::string& xName);
-
-/// Edit distance (Levenshtein with adjacent transpositions).
-int editDistance(const std::string& a, const std::string& b);
-/// Closest candidate within maxDist, or "" (ties: first candidate).
-std::string closest(const std::string& s, const std::vector<std::string>& candidates, int maxDist = 2);
-/// " (did you mean 'X'?)" or "".
-std::string didYouMean(const std::string& s, const std::vector<std::string>& candidates);
-
-/// A double formatted for messages and files: shortest text that reads back exactly.
-std::string fmtNum(double v);
-
-}  // namespace detail
 
 }  // namespace amt

@@ -1,5 +1,6 @@
 #include "studies/EffectSignatures.h"
 
+#include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "core/ParallelFor.h"
 #include "studies/ScenarioRun.h"

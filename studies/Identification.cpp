@@ -1,6 +1,7 @@
 #include "studies/Identification.h"
 
 #include "core/InputError.h"
+#include "core/Text.h"
 #include "studies/SensorModel.h"
 
 #include <fmt/format.h>

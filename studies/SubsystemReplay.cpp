@@ -6,6 +6,7 @@
 #include "model/ElementParams.h"
 #include "model/GearboxHydraulics.h"
 #include "core/InputError.h"
+#include "core/Text.h"
 #include "model/InputEffects.h"
 #include "studies/Replay.h"
 #include "model/ShaftNetwork.h"

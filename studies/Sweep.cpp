@@ -2,9 +2,11 @@
 
 #include "io/GnuplotPng.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 #include "studies/ScenarioRun.h"
 #include "studies/ShiftMetrics.h"
 #include "core/SimulationError.h"
+#include "core/Text.h"
 
 #include <fmt/format.h>
 
@@ -59,9 +61,9 @@ SweepStudy::SweepStudy(SweepSpec spec, const std::string& scenarioText, const st
                        const std::string& paramsFile, const std::vector<std::string>& sets)
     : spec_(std::move(spec)), scenario_(Scenario::loadString(scenarioText, scenarioOrigin)) {
     base_ = Parameters::defaults();
-    if (!paramsFile.empty()) base_.loadFile(paramsFile);
+    if (!paramsFile.empty()) loadParameterFile(base_, paramsFile);
     scenario_.applyParameterOverrides(base_);
-    for (const std::string& a : sets) base_.set(a);
+    for (const std::string& a : sets) setParameter(base_, a);
     base_.validate();
     requestTime_ = shiftRequestTime(scenario_);
     columns_.push_back("case");
@@ -70,7 +72,7 @@ SweepStudy::SweepStudy(SweepSpec spec, const std::string& scenarioText, const st
     for (const ShiftMetricInfo& m : shiftMetricColumns()) columns_.push_back(m.name);
     columns_.push_back("steps");
     columns_.push_back("error");
-    fingerprint_ = fnv1a(header() + "\n" + spec_.canonical() + "\n" + scenarioText + "\n" + base_.toJson().dump());
+    fingerprint_ = fnv1a(header() + "\n" + spec_.canonical() + "\n" + scenarioText + "\n" + parametersToJson(base_).dump());
 }
 
 bool SweepStudy::rowFailed(const std::string& row) const {
@@ -83,7 +85,7 @@ Parameters SweepStudy::caseParameters(std::size_t id) const {
     Parameters p = base_;
     const std::vector<std::string> v = spec_.caseValues(id);
     for (std::size_t i = 0; i < v.size(); ++i) try {
-            p.set(spec_.axes[i].key + "=" + v[i]);
+            setParameter(p, spec_.axes[i].key + "=" + v[i]);
         } catch (const InputError& e) {  // a sampled value: point at its key in the grid file
             throw InputError(spec_.origin, spec_.axes[i].line, e.key(), e.rule());
         }

@@ -1,5 +1,7 @@
 #include "studies/SweepSpec.h"
 
+#include "io/ParameterFile.h"
+#include "io/YamlSupport.h"
 #include "model/Parameters.h"
 
 #include <algorithm>
@@ -158,7 +160,7 @@ struct Reader {
     void checkValue(const ParamInfo& pi, const std::string& text, const YAML::Node& at) const {
         Parameters p;
         try {
-            p.set(pi.key + "=" + text);
+            setParameter(p, pi.key + "=" + text);
         } catch (const InputError& e) {
             fail(at, pi.key, e.rule());
         }

@@ -1,5 +1,6 @@
 #include "studies/Synth.h"
 
+#include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "core/InputError.h"
 #include "studies/ScenarioRun.h"

@@ -7,10 +7,11 @@
 //     status must be 0 or 2 (bad input), never 1 (an exception without a
 //     clear message) or a crash;
 //   anything else: every line is an `--effect NAME:param=value,...` value
-//     (model/Effects applyEffectSpec, as for `amtsim synth`) applied in turn,
-//     then a `--set section.key=value` (Parameters::set) with validate().
+//     (io/ParameterFile applyEffectSpec, as for `amtsim synth`) applied in turn,
+//     then a `--set section.key=value` (setParameter) with validate().
 // Other subcommands that run the model are left out: a valid input would simulate.
 #include "FuzzSupport.h"
+#include "io/ParameterFile.h"
 #include "apps/Amtsim.h"
 #include "model/Effects.h"
 #include "model/Parameters.h"
@@ -47,16 +48,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     Parameters p = Parameters::defaults();
     for (std::size_t k = 1; k < lines.size(); ++k) {
-        const std::string before = p.toYaml();
+        const std::string before = parametersToYaml(p);
         try {
             applyEffectSpec(p, lines[k]);
         } catch (const InputError& e) {
             fuzz::checkRejection(e, {"--effect"});
-            fuzz::require(p.toYaml() == before, "a rejected --effect changed the parameters");
+            fuzz::require(parametersToYaml(p) == before, "a rejected --effect changed the parameters");
         }
     }
     try {
-        p.set(mode);
+        setParameter(p, mode);
         p.validate();
     } catch (const InputError& e) {
         fuzz::checkRejection(e, {"--set", ""});

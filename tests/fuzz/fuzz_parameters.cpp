@@ -1,7 +1,9 @@
-// Fuzz target: parameter files (YAML or JSON, any subset, model/Parameters).
+// Fuzz target: parameter files (YAML or JSON, any subset, io/ParameterFile).
 // Accepted → the set validates, every registered scalar is finite, and the
-// printed set reads back to the same text (loadString(toYaml()) is exact).
+// printed set reads back to the same text (loadParameterString of
+// parametersToYaml is exact).
 #include "FuzzSupport.h"
+#include "io/ParameterFile.h"
 #include "model/Parameters.h"
 
 #include <cmath>
@@ -15,10 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string origin = "fuzz.yaml";
     Parameters p = Parameters::defaults();
     try {
-        p.loadString(text, origin);
+        loadParameterString(p, text, origin);
     } catch (const InputError& e) {
         fuzz::checkRejection(e, {origin});
-        fuzz::require(p.toYaml() == Parameters::defaults().toYaml(), "a rejected file changed the set");
+        fuzz::require(parametersToYaml(p) == parametersToYaml(Parameters::defaults()), "a rejected file changed the set");
         return 0;
     }
     try {
@@ -35,13 +37,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         fuzz::require(std::isfinite(v), "accepted non-finite " + info.key);
     }
-    const std::string yaml = p.toYaml();
+    const std::string yaml = parametersToYaml(p);
     Parameters q = Parameters::defaults();
     try {
-        q.loadString(yaml, "roundtrip.yaml");
+        loadParameterString(q, yaml, "roundtrip.yaml");
     } catch (const InputError& e) {
         fuzz::fail(std::string("printed set does not read back: ") + e.what());
     }
-    fuzz::require(q.toYaml() == yaml, "printed set reads back differently");
+    fuzz::require(parametersToYaml(q) == yaml, "printed set reads back differently");
     return 0;
 }

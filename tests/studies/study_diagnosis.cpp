@@ -7,6 +7,7 @@
 #include "diagnosis/Diagnosis.h"
 #include "model/Effects.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 #include "core/ParallelFor.h"
 #include "studies/SensorModel.h"
 #include "studies/Synth.h"
@@ -699,7 +700,7 @@ TEST(DiagnosisStudy, DISABLED_NuisanceSensitivityScan) {
         const Scenario& sc = files[f].second;
         Parameters q = paramsOf(sc);
         try {
-            q.set(fmt::format("{}={:.17g}", names[k], 1.05 * q.get(names[k])));
+            setParameter(q, fmt::format("{}={:.17g}", names[k], 1.05 * q.get(names[k])));
             q.validate();
             SynthOptions o;
             const MeasuredData d = synthesize(q, sc, o).data;

@@ -6,6 +6,7 @@
 // test (files longer than 10 s simulated are soak cycles: tests/study_soak). tipin_2's shuffle is compared with the second-gear torsional mode
 // computed here from the inertias, stiffnesses and dampings.
 #include "io/Scenario.h"
+#include "io/ParameterFile.h"
 #include "studies/ScenarioChecks.h"
 #include "studies/ScenarioRun.h"
 #include "studies/Synth.h"
@@ -185,7 +186,7 @@ TEST(ScenarioLibraryContents, RevMatchedDownshiftOnADrawnVehicleRunsThroughTheSo
     Outcome x{Scenario::loadFile((kDir / "downshift_2_1_low.yaml").string()), Parameters::defaults(), {}};
     x.sc.applyParameterOverrides(x.p);
     perturbParameters(x.p, 17);
-    x.p.set("effects.sync_mu_factor=0.7");
+    setParameter(x.p, "effects.sync_mu_factor=0.7");
     x.p.validate();
     std::vector<double> times;
     for (int k = 0; k <= 120; ++k) times.push_back(0.005 * k);

@@ -3,6 +3,7 @@
 // combination breaking a rule) are recorded and the sweep goes on; a sweep
 // stopped part-way (with a torn journal line) resumes to the same file as an
 // uninterrupted run; a changed grid or scenario is refused unless restarted.
+#include "core/Text.h"
 #include "model/Parameters.h"
 #include "studies/Sweep.h"
 

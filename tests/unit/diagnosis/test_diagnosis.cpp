@@ -4,6 +4,7 @@
 // a case costs a few dozen replays.
 #include "diagnosis/Diagnosis.h"
 #include "core/Interpolate.h"
+#include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "studies/Synth.h"
 
@@ -39,7 +40,7 @@ DiagnosisFile synthFile(const std::string& scenario, const std::vector<std::stri
     o.noiseSeed = noise;
     o.origin = scenario + ".csv";
     Parameters p = paramsOf(sc);
-    for (const std::string& a : sets) p.set(a);
+    for (const std::string& a : sets) setParameter(p, a);
     p.validate();
     SynthResult r = synthesize(p, sc, o);
     return DiagnosisFile{scenario + ".csv", std::move(r.data), sc};

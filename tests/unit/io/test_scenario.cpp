@@ -1,5 +1,6 @@
 // Scenario files: parsing, inputs, parameter overrides, and every error rule.
 #include "io/Scenario.h"
+#include "io/ParameterFile.h"
 
 #include <gtest/gtest.h>
 
@@ -178,9 +179,9 @@ TEST(Scenario, MinimalFileAndDefaults) {
     EXPECT_TRUE(s.gearSchedule.empty());
     Parameters p;
     EXPECT_DOUBLE_EQ(s.effectiveOutputDt(p), p.solver.output_dt);
-    const nlohmann::json before = p.toJson();
+    const nlohmann::json before = parametersToJson(p);
     s.applyParameterOverrides(p);  // none
-    EXPECT_EQ(p.toJson(), before);
+    EXPECT_EQ(parametersToJson(p), before);
     EXPECT_EQ(Scenario::loadString(kBase, "x.yaml").name, "base");
     const Scenario n = Scenario::loadString(withLine(5, "  gear: 6"), "x.yaml");
     EXPECT_EQ(n.gear0, 6);
@@ -313,9 +314,9 @@ TEST(ScenarioErrors, ParameterOverrides) {
     const Scenario s = Scenario::loadFile(path);
     Parameters p;
     p.drivetrain.kcg = 2500;
-    const nlohmann::json before = p.toJson();
+    const nlohmann::json before = parametersToJson(p);
     expectError([&] { s.applyParameterOverrides(p); }, path, 13, "actuator.xD1", "x1_min < xD1");
-    EXPECT_EQ(p.toJson(), before);
+    EXPECT_EQ(parametersToJson(p), before);
     // ... and is fine if the final set makes room for it.
     p.actuator.x1_min = -14e-3;
     EXPECT_NO_THROW(s.applyParameterOverrides(p));

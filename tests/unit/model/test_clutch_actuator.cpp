@@ -6,6 +6,7 @@
 #include "rigs/ClutchCharacteristic.h"
 #include "core/InputError.h"
 #include "io/Scenario.h"
+#include "io/ParameterFile.h"
 #include "core/Simulation.h"
 
 #include <gtest/gtest.h>
@@ -542,7 +543,7 @@ void expectRejected(const std::string& yaml, const std::string& key, const std::
     Parameters p = Parameters::defaults();
     const Parameters before = p;
     try {
-        p.loadString(yaml, "clutch.yaml");
+        loadParameterString(p, yaml, "clutch.yaml");
         ADD_FAILURE() << "accepted: " << yaml;
     } catch (const InputError& e) {
         const std::string w = e.what();
@@ -553,7 +554,7 @@ void expectRejected(const std::string& yaml, const std::string& key, const std::
         EXPECT_GT(e.line(), 0) << w;
         std::cout << "  rejected: " << w << "\n";
     }
-    EXPECT_EQ(p.toYaml(), before.toYaml());  // transactional
+    EXPECT_EQ(parametersToYaml(p), parametersToYaml(before));  // transactional
 }
 }  // namespace
 
@@ -578,7 +579,7 @@ TEST(ClutchActuatorParameters, BadKeysAreRejectedWithOneLineMessages) {
     expectRejected("clutch:\n  xc1_max: 0\n", "clutch.xc1_max", "must be > 0");
     // A valid table spanning the stroke is accepted and used.
     Parameters p = Parameters::defaults();
-    p.loadString("clutch:\n  fcb_table: [[0, 0], [0.004, 2000], [0.012, 3000]]\n", "ok.yaml");
+    loadParameterString(p, "clutch:\n  fcb_table: [[0, 0], [0.004, 2000], [0.012, 3000]]\n", "ok.yaml");
     EXPECT_DOUBLE_EQ(p.clutchSpringForce(0.008), 2500);
 }
 

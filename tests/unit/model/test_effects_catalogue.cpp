@@ -3,6 +3,7 @@
 // NAME:param=value spec parsed with one clear error per mistake.
 #include "model/Effects.h"
 #include "core/InputError.h"
+#include "io/ParameterFile.h"
 
 #include <gtest/gtest.h>
 

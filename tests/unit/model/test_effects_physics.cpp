@@ -2,6 +2,7 @@
 // against its analytic form, its off value recovering the nominal model to
 // 1e-12, and every extension booked in the energy account.
 #include "forces/ShaftSpringDamper.h"
+#include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "model/InputEffects.h"
 #include "studies/ScenarioRun.h"

@@ -1,4 +1,5 @@
-// Parameters: defaults (MODEL.md), registry, YAML/JSON I/O, --set, validation.
+// Parameters: defaults (MODEL.md), registry, YAML/JSON I/O (io/ParameterFile), --set, validation.
+#include "io/ParameterFile.h"
 #include "model/Parameters.h"
 
 #include <gtest/gtest.h>
@@ -72,9 +73,9 @@ std::string expectFileError(const std::string& fileName, const std::string& text
                             const std::string& ruleSub = "") {
     const std::string path = writeFile(fileName, text);
     Parameters p;
-    const nlohmann::json before = p.toJson();
-    const std::string w = expectError([&] { p.loadFile(path); }, path, line, key, ruleSub);
-    EXPECT_EQ(p.toJson(), before) << "failed load changed the parameters: " << w;
+    const nlohmann::json before = parametersToJson(p);
+    const std::string w = expectError([&] { loadParameterFile(p, path); }, path, line, key, ruleSub);
+    EXPECT_EQ(parametersToJson(p), before) << "failed load changed the parameters: " << w;
     return w;
 }
 
@@ -275,8 +276,8 @@ TEST(ParametersIO, EveryKeyRoundTripsThroughYaml) {
     ASSERT_NO_THROW(src.validate());
     const Parameters def;
     // The perturbed set must really differ in every key, or the test proves nothing.
-    const nlohmann::json srcJson = src.toJson();
-    const nlohmann::json defJson = def.toJson();
+    const nlohmann::json srcJson = parametersToJson(src);
+    const nlohmann::json defJson = parametersToJson(def);
     int keys = 0;
     for (const auto& [sec, obj] : srcJson.items())
         for (const auto& [sym, val] : obj.items()) {
@@ -285,10 +286,10 @@ TEST(ParametersIO, EveryKeyRoundTripsThroughYaml) {
         }
     EXPECT_EQ(keys, static_cast<int>(Parameters::registry().size()));
 
-    const std::string yaml = src.toYaml();
+    const std::string yaml = parametersToYaml(src);
     Parameters back;
-    ASSERT_NO_THROW(back.loadString(yaml, "roundtrip.yaml")) << yaml;
-    EXPECT_EQ(back.toJson(), src.toJson());
+    ASSERT_NO_THROW(loadParameterString(back, yaml, "roundtrip.yaml")) << yaml;
+    EXPECT_EQ(parametersToJson(back), parametersToJson(src));
     for (const ParamInfo& i : Parameters::registry())
         if (i.type == ParamInfo::Type::Scalar) {
             EXPECT_EQ(back.get(i.key), src.get(i.key)) << i.key;
@@ -300,12 +301,12 @@ TEST(ParametersIO, EveryKeyRoundTripsThroughYaml) {
 
     // Defaults round-trip too (empty tables as []).
     Parameters d2 = src;
-    ASSERT_NO_THROW(d2.loadString(def.toYaml(), "defaults.yaml"));
-    EXPECT_EQ(d2.toJson(), def.toJson());
+    ASSERT_NO_THROW(loadParameterString(d2, parametersToYaml(def), "defaults.yaml"));
+    EXPECT_EQ(parametersToJson(d2), parametersToJson(def));
 }
 
 TEST(ParametersIO, YamlLinesCarryUnitAndSource) {
-    const std::string yaml = Parameters().toYaml();
+    const std::string yaml = parametersToYaml(Parameters());
     std::istringstream in(yaml);
     std::string line, section;
     std::map<std::string, std::string> lineOf;
@@ -329,15 +330,15 @@ TEST(ParametersIO, YamlLinesCarryUnitAndSource) {
 
 TEST(ParametersIO, JsonFileLoads) {
     const Parameters src = perturbedSet();
-    const std::string path = writeFile("full.json", src.toJson().dump(2));
+    const std::string path = writeFile("full.json", parametersToJson(src).dump(2));
     Parameters p;
-    ASSERT_NO_THROW(p.loadFile(path));
-    EXPECT_EQ(p.toJson(), src.toJson());
+    ASSERT_NO_THROW(loadParameterFile(p, path));
+    EXPECT_EQ(parametersToJson(p), parametersToJson(src));
 
     // A compact JSON subset.
     const std::string sub = writeFile("subset.json", R"({"drivetrain":{"kcg":3000,"Je":0.2},"solver":{"integrator":"rkmerson"}})");
     Parameters q;
-    q.loadFile(sub);
+    loadParameterFile(q, sub);
     EXPECT_DOUBLE_EQ(q.drivetrain.kcg, 3000);
     EXPECT_DOUBLE_EQ(q.drivetrain.Je, 0.2);
     EXPECT_EQ(q.solver.integrator, "rkmerson");
@@ -357,15 +358,15 @@ TEST(ParametersIO, SubsetFileMergesOverCurrentValues) {
                                        "oil:\n");
     Parameters p;
     p.drivetrain.Je = 0.2;
-    p.loadFile(path);
+    loadParameterFile(p, path);
     EXPECT_DOUBLE_EQ(p.drivetrain.kcg, 3000);
     EXPECT_DOUBLE_EQ(p.drivetrain.Je, 0.2);  // untouched
     EXPECT_DOUBLE_EQ(p.clutchCapacity(8000), 500);
     Parameters q;
-    q.loadString("", "empty.yaml");  // an empty file is an empty subset
-    EXPECT_EQ(q.toJson(), Parameters().toJson());
-    q.loadString("# just a comment\n", "comment.yaml");
-    EXPECT_EQ(q.toJson(), Parameters().toJson());
+    loadParameterString(q, "", "empty.yaml");  // an empty file is an empty subset
+    EXPECT_EQ(parametersToJson(q), parametersToJson(Parameters()));
+    loadParameterString(q, "# just a comment\n", "comment.yaml");
+    EXPECT_EQ(parametersToJson(q), parametersToJson(Parameters()));
 }
 
 // ---------------------------------------------------------------------------
@@ -375,9 +376,9 @@ TEST(ParametersIO, SubsetFileMergesOverCurrentValues) {
 TEST(ParametersErrors, MissingFileAndDirectory) {
     const std::string missing = (tmpDir() / "does_not_exist.yaml").string();
     Parameters p;
-    expectError([&] { p.loadFile(missing); }, missing, 0, "", "no such file");
+    expectError([&] { loadParameterFile(p, missing); }, missing, 0, "", "no such file");
     const std::string dir = tmpDir().string();
-    expectError([&] { p.loadFile(dir); }, dir, 0, "", "directory");
+    expectError([&] { loadParameterFile(p, dir); }, dir, 0, "", "directory");
 }
 
 TEST(ParametersErrors, SyntaxErrorGivesLine) {
@@ -478,7 +479,7 @@ TEST(ParametersErrors, TableAndVectorRules) {
     // An empty table is valid: it selects the closed-form law again.
     Parameters p;
     p.clutch.TcM_table = amt::Table1D({0, 1}, {0, 1});
-    p.loadString("clutch:\n  TcM_table: []\n", "reset.yaml");
+    loadParameterString(p, "clutch:\n  TcM_table: []\n", "reset.yaml");
     EXPECT_TRUE(p.clutch.TcM_table.empty());
     EXPECT_NEAR(p.clutchCapacity(8000), 576, 1e-9);
 }
@@ -509,8 +510,8 @@ TEST(ParametersErrors, CrossFieldRules) {
     {
         // A quadratic spring peaking at 5 mm is fine on a 4 mm stroke, not on a 6 mm one.
         Parameters q;
-        ASSERT_NO_THROW(q.loadString("clutch:\n  fcb_coeffs: [6.0e5, -6.0e7]\n  xc1_max: 4e-3\n", "q.yaml"));
-        expectError([&] { q.loadString("\nclutch:\n  xc1_max: 6e-3\n", "q2.yaml"); }, "q2.yaml", 3, "clutch.xc1_max",
+        ASSERT_NO_THROW(loadParameterString(q, "clutch:\n  fcb_coeffs: [6.0e5, -6.0e7]\n  xc1_max: 4e-3\n", "q.yaml"));
+        expectError([&] { loadParameterString(q, "\nclutch:\n  xc1_max: 6e-3\n", "q2.yaml"); }, "q2.yaml", 3, "clutch.xc1_max",
                     "strictly increasing");
         EXPECT_DOUBLE_EQ(q.clutch.xc1_max, 4e-3);
     }
@@ -520,7 +521,7 @@ TEST(ParametersErrors, CrossFieldRules) {
 
     // With a diaphragm table the coefficients are not used, so not checked.
     Parameters p;
-    EXPECT_NO_THROW(p.loadString("clutch:\n  fcb_coeffs: [-1]\n  fcb_table: [[0, 0], [0.012, 3000]]\n", "ok.yaml"));
+    EXPECT_NO_THROW(loadParameterString(p, "clutch:\n  fcb_coeffs: [-1]\n  fcb_table: [[0, 0], [0.012, 3000]]\n", "ok.yaml"));
     EXPECT_DOUBLE_EQ(p.clutchSpringForce(0.006), 1500);
 }
 
@@ -566,16 +567,16 @@ TEST(ParametersErrors, ValidateChecksDirectEdits) {
 TEST(ParametersErrors, FailedLoadLeavesObjectUnchanged) {
     Parameters p;
     p.drivetrain.kcg = 2500;  // a prior, valid edit
-    const nlohmann::json before = p.toJson();
+    const nlohmann::json before = parametersToJson(p);
     // The first values are fine and would be applied by a non-transactional loader.
-    EXPECT_THROW(p.loadString("drivetrain:\n  Je: 0.2\n  kec: 1000\nclutch:\n  fc0: -1\n", "a.yaml"), InputError);
-    EXPECT_EQ(p.toJson(), before);
-    EXPECT_THROW(p.loadString("drivetrain:\n  Je: 0.2\nactuator:\n  xD1: -13e-3\n", "b.yaml"), InputError);  // cross
-    EXPECT_EQ(p.toJson(), before);
-    EXPECT_THROW(p.loadString("drivetrain: {Je: 0.2}\nbogus: 1\n", "c.yaml"), InputError);
-    EXPECT_EQ(p.toJson(), before);
-    EXPECT_THROW(p.set("clutch.fcb_coeffs=[1, .nan]"), InputError);
-    EXPECT_EQ(p.toJson(), before);
+    EXPECT_THROW(loadParameterString(p, "drivetrain:\n  Je: 0.2\n  kec: 1000\nclutch:\n  fc0: -1\n", "a.yaml"), InputError);
+    EXPECT_EQ(parametersToJson(p), before);
+    EXPECT_THROW(loadParameterString(p, "drivetrain:\n  Je: 0.2\nactuator:\n  xD1: -13e-3\n", "b.yaml"), InputError);  // cross
+    EXPECT_EQ(parametersToJson(p), before);
+    EXPECT_THROW(loadParameterString(p, "drivetrain: {Je: 0.2}\nbogus: 1\n", "c.yaml"), InputError);
+    EXPECT_EQ(parametersToJson(p), before);
+    EXPECT_THROW(setParameter(p, "clutch.fcb_coeffs=[1, .nan]"), InputError);
+    EXPECT_EQ(parametersToJson(p), before);
     EXPECT_DOUBLE_EQ(p.drivetrain.Je, 0.159);
 }
 
@@ -585,46 +586,46 @@ TEST(ParametersErrors, FailedLoadLeavesObjectUnchanged) {
 
 TEST(ParametersSet, GoodAssignments) {
     Parameters p;
-    p.set("drivetrain.kcg=3000");
+    setParameter(p, "drivetrain.kcg=3000");
     EXPECT_DOUBLE_EQ(p.get("drivetrain.kcg"), 3000);
-    p.set("  drivetrain.Je = 1.5e-1 ");
+    setParameter(p, "  drivetrain.Je = 1.5e-1 ");
     EXPECT_DOUBLE_EQ(p.drivetrain.Je, 0.15);
-    p.set("valve.fv0=-4");
+    setParameter(p, "valve.fv0=-4");
     EXPECT_DOUBLE_EQ(p.valve.fv0, -4);
-    p.set("clutch.fcb_coeffs=[1,2,3]");
+    setParameter(p, "clutch.fcb_coeffs=[1,2,3]");
     EXPECT_EQ(p.clutch.fcb_coeffs, (std::vector<double>{1, 2, 3}));
-    p.set("clutch.TcM_table=[[0,0],[8000,600]]");
+    setParameter(p, "clutch.TcM_table=[[0,0],[8000,600]]");
     EXPECT_DOUBLE_EQ(p.clutchCapacity(4000), 300);
-    p.set("solver.integrator=rkmerson");
+    setParameter(p, "solver.integrator=rkmerson");
     EXPECT_EQ(p.solver.integrator, "rkmerson");
     // Related values can be moved one --set at a time; validate() checks the result.
-    p.set("actuator.xD1=-13e-3");
+    setParameter(p, "actuator.xD1=-13e-3");
     EXPECT_THROW(p.validate(), InputError);
-    p.set("actuator.x1_min=-14e-3");
+    setParameter(p, "actuator.x1_min=-14e-3");
     EXPECT_NO_THROW(p.validate());
 }
 
 TEST(ParametersSet, BadAssignments) {
     Parameters p;
-    const nlohmann::json before = p.toJson();
-    expectError([&] { p.set("drivetrain.kcg"); }, "--set", 0, "drivetrain.kcg", "no '='");
-    expectError([&] { p.set("=3000"); }, "--set", 0, "", "missing key");
-    expectError([&] { p.set("drivetrain.kcgg=3000"); }, "--set", 0, "drivetrain.kcgg", "did you mean 'drivetrain.kcg'");
-    expectError([&] { p.set("drivetrian.kcg=3000"); }, "--set", 0, "drivetrian.kcg", "did you mean 'drivetrain.kcg'");
-    expectError([&] { p.set("kcg=3000"); }, "--set", 0, "kcg", "unknown parameter");
-    expectError([&] { p.set("drivetrain.kcg=abc"); }, "--set", 0, "drivetrain.kcg", "expected a number");
-    expectError([&] { p.set("drivetrain.kcg="); }, "--set", 0, "drivetrain.kcg", "expected a number");
-    expectError([&] { p.set("drivetrain.kcg=.nan"); }, "--set", 0, "drivetrain.kcg", "finite");
-    expectError([&] { p.set("drivetrain.kcg=nan"); }, "--set", 0, "drivetrain.kcg", "finite");
-    expectError([&] { p.set("drivetrain.kcg=inf"); }, "--set", 0, "drivetrain.kcg", "finite");
-    expectError([&] { p.set("drivetrain.kcg=-1"); }, "--set", 0, "drivetrain.kcg", "must be > 0");
-    expectError([&] { p.set("drivetrain.kcg=[1]"); }, "--set", 0, "drivetrain.kcg", "expected a number");
-    expectError([&] { p.set("clutch.fcb_coeffs=[1,2"); }, "--set", 0, "clutch.fcb_coeffs", "syntax");
-    expectError([&] { p.set("clutch.TcM_table=[[1,0],[0,1]]"); }, "--set", 0, "clutch.TcM_table",
+    const nlohmann::json before = parametersToJson(p);
+    expectError([&] { setParameter(p, "drivetrain.kcg"); }, "--set", 0, "drivetrain.kcg", "no '='");
+    expectError([&] { setParameter(p, "=3000"); }, "--set", 0, "", "missing key");
+    expectError([&] { setParameter(p, "drivetrain.kcgg=3000"); }, "--set", 0, "drivetrain.kcgg", "did you mean 'drivetrain.kcg'");
+    expectError([&] { setParameter(p, "drivetrian.kcg=3000"); }, "--set", 0, "drivetrian.kcg", "did you mean 'drivetrain.kcg'");
+    expectError([&] { setParameter(p, "kcg=3000"); }, "--set", 0, "kcg", "unknown parameter");
+    expectError([&] { setParameter(p, "drivetrain.kcg=abc"); }, "--set", 0, "drivetrain.kcg", "expected a number");
+    expectError([&] { setParameter(p, "drivetrain.kcg="); }, "--set", 0, "drivetrain.kcg", "expected a number");
+    expectError([&] { setParameter(p, "drivetrain.kcg=.nan"); }, "--set", 0, "drivetrain.kcg", "finite");
+    expectError([&] { setParameter(p, "drivetrain.kcg=nan"); }, "--set", 0, "drivetrain.kcg", "finite");
+    expectError([&] { setParameter(p, "drivetrain.kcg=inf"); }, "--set", 0, "drivetrain.kcg", "finite");
+    expectError([&] { setParameter(p, "drivetrain.kcg=-1"); }, "--set", 0, "drivetrain.kcg", "must be > 0");
+    expectError([&] { setParameter(p, "drivetrain.kcg=[1]"); }, "--set", 0, "drivetrain.kcg", "expected a number");
+    expectError([&] { setParameter(p, "clutch.fcb_coeffs=[1,2"); }, "--set", 0, "clutch.fcb_coeffs", "syntax");
+    expectError([&] { setParameter(p, "clutch.TcM_table=[[1,0],[0,1]]"); }, "--set", 0, "clutch.TcM_table",
                 "strictly increasing");
-    expectError([&] { p.set("solver.integrator=euler"); }, "--set", 0, "solver.integrator", "cpodes|rkmerson");
-    expectError([&] { p.set("solver.accuracy=0.5"); }, "--set", 0, "solver.accuracy", "(0, 0.1)");
-    EXPECT_EQ(p.toJson(), before);
+    expectError([&] { setParameter(p, "solver.integrator=euler"); }, "--set", 0, "solver.integrator", "cpodes|rkmerson");
+    expectError([&] { setParameter(p, "solver.accuracy=0.5"); }, "--set", 0, "solver.accuracy", "(0, 0.1)");
+    EXPECT_EQ(parametersToJson(p), before);
 }
 
 TEST(InputErrorFormat, OmitsUnknownParts) {

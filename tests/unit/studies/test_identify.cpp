@@ -12,6 +12,7 @@
 #include "core/InputError.h"
 #include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "io/ParameterFile.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SubsystemReplay.h"
 #include "studies/Synth.h"
@@ -103,7 +104,7 @@ TEST(Identify, ValveAndLineParametersFromAPressureStepBench) {
     EXPECT_TRUE(r.fit.warnings.empty()) << r.fit.warnings.front();
     // params.yaml holds exactly the fitted keys and loads back to the fitted values.
     amt::Parameters back = amt::Parameters::defaults();
-    back.loadString(r.paramsYaml(), "params.yaml");
+    loadParameterString(back, r.paramsYaml(), "params.yaml");
     EXPECT_EQ(back.valve.kf, r.fit.value[0]);
     EXPECT_EQ(back.pipeline.beta_p, r.fit.value[1]);
     EXPECT_EQ(back.valve.kv, amt::Parameters::defaults().valve.kv);
@@ -182,7 +183,7 @@ TEST(Identify, FlagsAPairThatEntersOnlyAsASum) {
     const std::string y = r.paramsYaml();
     EXPECT_NE(y.find("# Jc1: not identifiable"), std::string::npos) << y;
     amt::Parameters back = amt::Parameters::defaults();
-    back.loadString(y, "params.yaml");
+    loadParameterString(back, y, "params.yaml");
     EXPECT_EQ(back.drivetrain.Jc1, amt::Parameters::defaults().drivetrain.Jc1);
     EXPECT_EQ(r.fitted.drivetrain.Jc1, r.fit.initial[0]);
     EXPECT_NE(r.toMarkdown().find("**no**"), std::string::npos);

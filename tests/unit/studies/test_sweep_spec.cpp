@@ -2,6 +2,7 @@
 // log ranges, name-valued keys), Monte Carlo samples against their
 // distributions (mean, variance, Kolmogorov–Smirnov distance), per-case
 // determinism, and bad grid files (one line naming file:line and key).
+#include "core/Text.h"
 #include "model/Parameters.h"
 #include "studies/SweepSpec.h"
 
