@@ -1,18 +1,12 @@
 #include "model/Parameters.h"
 
+#include "core/Text.h"
+
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <initializer_list>
 #include <iterator>
-#include <limits>
-#include <optional>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 
 namespace amt {
@@ -26,200 +20,72 @@ using Src = ParamInfo::Source;
 using Rl = ParamInfo::Rule;
 using Ty = ParamInfo::Type;
 
-ParamInfo scalarInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
-                     double& (*acc)(Parameters&)) {
+// The entry's type follows from its accessor's.
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+                    double& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::Scalar};
     i.scalar = acc;
     return i;
 }
-ParamInfo tableInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
                     Table1D& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::Table};
     i.table = acc;
     return i;
 }
-ParamInfo vectorInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
-                     std::vector<double>& (*acc)(Parameters&)) {
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+                    std::vector<double>& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::Vector};
     i.vector = acc;
     return i;
 }
-ParamInfo stringInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
-                     std::string& (*acc)(Parameters&)) {
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
+                    std::string& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::String};
     i.string = acc;
     return i;
 }
 
-// The accessor binds the key to its member; the key text is built from the
-// same tokens, so a key and its member cannot drift apart.
-#define AMT_S(sec, sym, unit, src, rule, doc) \
-    scalarInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc, [](Parameters& p) -> double& { return p.sec.sym; })
-#define AMT_T(sec, sym, unit, src, rule, doc) \
-    tableInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc, [](Parameters& p) -> Table1D& { return p.sec.sym; })
-#define AMT_V(sec, sym, unit, src, rule, doc)                             \
-    vectorInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc,              \
-               [](Parameters& p) -> std::vector<double>& { return p.sec.sym; })
-#define AMT_STR(sec, sym, unit, src, rule, doc) \
-    stringInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc, [](Parameters& p) -> std::string& { return p.sec.sym; })
+// One entry per line of a section's list: the key and the accessor are built
+// from the tokens that declare the member, so a key and its member cannot
+// drift apart.
+#define AMT_ENTRY(sec, type, sym, def, unit, src, rule, doc)                   \
+    r.push_back(paramInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc,         \
+                          [](Parameters& p) -> type& { return p.sec.sym; }));
+#define AMT_IN_DRIVETRAIN(...) AMT_ENTRY(drivetrain, __VA_ARGS__)
+#define AMT_IN_CLUTCH(...) AMT_ENTRY(clutch, __VA_ARGS__)
+#define AMT_IN_VALVE(...) AMT_ENTRY(valve, __VA_ARGS__)
+#define AMT_IN_PIPELINE(...) AMT_ENTRY(pipeline, __VA_ARGS__)
+#define AMT_IN_OIL(...) AMT_ENTRY(oil, __VA_ARGS__)
+#define AMT_IN_ACTUATOR(...) AMT_ENTRY(actuator, __VA_ARGS__)
+#define AMT_IN_GEARBOX(...) AMT_ENTRY(gearbox, __VA_ARGS__)
+#define AMT_IN_EFFECTS(...) AMT_ENTRY(effects, __VA_ARGS__)
+#define AMT_IN_SOLVER(...) AMT_ENTRY(solver, __VA_ARGS__)
 
 std::vector<ParamInfo> buildRegistry() {
-    return {
-        // drivetrain (MODEL.md §1, Table I)
-        AMT_S(drivetrain, Je, "kg m^2", Paper, Positive, "engine inertia"),
-        AMT_S(drivetrain, Jc1, "kg m^2", Paper, Positive, "flywheel / primary clutch disk inertia"),
-        AMT_S(drivetrain, Jc2, "kg m^2", Paper, Positive, "secondary clutch disk inertia"),
-        AMT_S(drivetrain, Jg1, "kg m^2", Paper, Positive, "gearbox primary (main) shaft inertia"),
-        AMT_S(drivetrain, Jg2, "kg m^2", Paper, Positive, "gearbox secondary cogwheel inertia"),
-        AMT_S(drivetrain, Jw, "kg m^2", Paper, Positive, "wheels + vehicle inertia at the secondary shaft"),
-        AMT_S(drivetrain, kec, "N m/rad", Paper, Positive, "crankshaft torsional stiffness (paper prints N/m)"),
-        AMT_S(drivetrain, kcg, "N m/rad", Paper, Positive, "main shaft torsional stiffness"),
-        AMT_S(drivetrain, kgw, "N m/rad", Paper, Positive, "secondary + axle shafts torsional stiffness"),
-        AMT_S(drivetrain, bec, "N m s/rad", Paper, NonNegative, "crankshaft damping"),
-        AMT_S(drivetrain, bcg, "N m s/rad", Chosen, NonNegative, "main shaft damping (paper leaves it empty)"),
-        AMT_S(drivetrain, bgw, "N m s/rad", Paper, NonNegative, "secondary + axle shafts damping"),
-        AMT_S(drivetrain, bg, "N m s/rad", Paper, NonNegative, "main shaft bearing viscous friction"),
-        // clutch (MODEL.md §2, §3, Table II)
-        AMT_S(clutch, mu_c, "-", Chosen, Positive, "clutch friction coefficient"),
-        AMT_S(clutch, ns, "-", Chosen, Positive, "number of friction surfaces"),
-        AMT_S(clutch, Rm, "m", Chosen, Positive, "mean friction radius"),
-        AMT_T(clutch, TcM_table, "N -> N m", Chosen, TableNonNegative,
-              "transmissibility table nc -> TcM; empty: mu_c*ns*Rm*nc"),
-        AMT_S(clutch, peak, "-", Chosen, AtLeastOne, "static/kinetic breakaway factor"),
-        AMT_S(clutch, lock_margin, "-", Chosen, FractionHalfOpen01,
-              "lock only if |Tc_hat| <= (1 - lock_margin)*peak*TcM"),
-        AMT_S(clutch, mc1, "kg", Paper, Positive, "release bearing / piston mass"),
-        AMT_S(clutch, mc2, "kg", Paper, Positive, "pressure plate mass"),
-        AMT_S(clutch, Acp, "m^2", Paper, Positive, "clutch actuator piston area"),
-        AMT_S(clutch, fc0, "N", Chosen, Positive, "clamp load with the piston home"),
-        AMT_S(clutch, kc, "N/m", Chosen, Positive, "pressure plate lift stiffness"),
-        AMT_V(clutch, fcb_coeffs, "N/m^k", Chosen, Polynomial,
-              "diaphragm spring fcb(x) = c1*x + c2*x^2 + c3*x^3 ..."),
-        AMT_T(clutch, fcb_table, "m -> N", Chosen, TableIncreasing,
-              "diaphragm spring table xc1 -> fcb; overrides fcb_coeffs when given"),
-        AMT_S(clutch, cr0, "-", Chosen, Positive, "lever ratio cr(x) = cr0*(1 + cr1*x)"),
-        AMT_S(clutch, cr1, "1/m", Chosen, Finite, "lever ratio slope"),
-        AMT_S(clutch, bc1_visc, "N s/m", Chosen, NonNegative, "piston viscous damping"),
-        AMT_S(clutch, bc1_coulomb, "N", Chosen, NonNegative, "piston seal friction"),
-        AMT_S(clutch, bc1_vsmooth, "m/s", Chosen, Positive, "seal friction tanh smoothing speed"),
-        AMT_S(clutch, bc2_visc, "N s/m", Chosen, NonNegative, "pressure plate viscous damping"),
-        AMT_S(clutch, xc1_max, "m", Chosen, Positive, "piston stroke (range of fcb)"),
-        AMT_S(clutch, restitution, "-", Chosen, Fraction01, "restitution of the plate contact"),
-        AMT_S(clutch, capture_speed, "m/s", Chosen, Positive, "impact speed below which the plate sticks"),
-        // valve (MODEL.md §4.1, Table III)
-        AMT_S(valve, mv, "kg", Paper, Positive, "spool mass"),
-        AMT_S(valve, kv, "N/m", Paper, Positive, "spool spring stiffness"),
-        AMT_S(valve, fv0, "N", Paper, Finite, "spool spring preload"),
-        AMT_S(valve, ps, "Pa", Paper, Positive, "supply pressure"),
-        AMT_S(valve, p0, "Pa", Paper, Finite, "tank pressure"),
-        AMT_S(valve, kf, "N/A", Paper, Positive, "solenoid force gain"),
-        AMT_S(valve, xvd, "m", Paper, Finite, "dumping edge spool position"),
-        AMT_S(valve, xvf, "m", Paper, Finite, "filling edge spool position"),
-        AMT_S(valve, cd, "-", Paper, Positive, "port discharge coefficient"),
-        AMT_S(valve, cdb, "-", Paper, NonNegative, "steady flow-force coefficient"),
-        AMT_S(valve, no, "-", Paper, Positive, "number of ports"),
-        AMT_S(valve, Ac, "m^2", Paper, Positive, "spool feedback area"),
-        AMT_S(valve, Ac0, "m^2", Paper, Positive, "sensing chamber area"),
-        AMT_S(valve, Vc0, "m^3", Paper, Positive, "sensing chamber volume (as printed)"),
-        AMT_S(valve, Aoc, "m^2", Paper, Positive, "sensing orifice area"),
-        AMT_S(valve, noc, "-", Paper, Positive, "number of sensing orifices"),
-        AMT_S(valve, cdoc, "-", Paper, Positive, "sensing orifice discharge coefficient"),
-        AMT_S(valve, w, "m", Chosen, Positive, "port area gradient: Ad = w*(xvd - x), Af = w*(x - xvf)"),
-        AMT_S(valve, bv, "N s/m", Chosen, NonNegative, "spool viscous damping"),
-        AMT_S(valve, xv_min, "m", Chosen, Finite, "spool stroke lower limit"),
-        AMT_S(valve, xv_max, "m", Chosen, Finite, "spool stroke upper limit"),
-        // pipeline (MODEL.md §4.2, Table IV)
-        AMT_S(pipeline, lp, "m", Paper, Positive, "line length"),
-        AMT_S(pipeline, Ap, "m^2", Paper, Positive, "line inner area"),
-        AMT_S(pipeline, rp, "m", Derived, Positive, "line inner radius (the table's 6.35e-3 m is the diameter)"),
-        AMT_S(pipeline, beta_p, "Pa", Paper, Positive, "effective bulk modulus of the hose"),
-        AMT_S(pipeline, alpha_pf, "-", Paper, Positive, "modal friction correction factor"),
-        AMT_S(pipeline, beta_pf, "-", Paper, NonNegative, "second modal correction term (as printed)"),
-        // oil (MODEL.md §4.2, §4.3, Table IV)
-        AMT_S(oil, rho, "kg/m^3", Paper, Positive, "oil density"),
-        AMT_S(oil, nu, "m^2/s", Paper, Positive, "oil kinematic viscosity"),
-        AMT_S(oil, beta, "Pa", Paper, Positive, "oil bulk modulus"),
-        AMT_S(oil, p_vapour, "Pa", Chosen, AboveVacuum, "vapour (cavitation) pressure, gauge"),
-        // actuator (MODEL.md §4.3, §5, Table V)
-        AMT_S(actuator, V10, "m^3", Paper, Positive, "outer chamber 1 volume at x1 = 0"),
-        AMT_S(actuator, V20, "m^3", Paper, Positive, "outer chamber 2 volume at x2 = 0"),
-        AMT_S(actuator, V1i0, "m^3", Paper, Positive, "inner chamber 1 volume at xp = x1"),
-        AMT_S(actuator, V2i0, "m^3", Paper, Positive, "inner chamber 2 volume at xp = x2"),
-        AMT_S(actuator, A1, "m^2", Paper, Positive, "outer chamber 1 area"),
-        AMT_S(actuator, A2, "m^2", Paper, Positive, "outer chamber 2 area"),
-        AMT_S(actuator, A1i, "m^2", Paper, Positive, "inner chamber 1 area"),
-        AMT_S(actuator, A2i, "m^2", Paper, Positive, "inner chamber 2 area"),
-        AMT_S(actuator, Ap, "m^2", Paper, Positive, "piston area"),
-        AMT_S(actuator, At, "m^2", Paper, Positive, "tappet outer area"),
-        AMT_S(actuator, Ati, "m^2", Paper, Positive, "tappet inner area"),
-        AMT_S(actuator, mp, "kg", Paper, Positive, "piston + fork mass"),
-        AMT_S(actuator, m1, "kg", Paper, Positive, "left tappet mass"),
-        AMT_S(actuator, m2, "kg", Paper, Positive, "right tappet mass"),
-        AMT_S(actuator, bvp, "N s/m", Paper, NonNegative, "piston viscous friction"),
-        AMT_S(actuator, bvk, "N s/m", Paper, NonNegative, "tappet viscous friction"),
-        AMT_S(actuator, goa, "m^3/(s Pa)", Paper, NonNegative, "outer/inner chamber orifice conductance"),
-        AMT_S(actuator, x1_min, "m", Paper, Negative, "left tappet external stop"),
-        AMT_S(actuator, x2_max, "m", Paper, Positive, "right tappet external stop"),
-        AMT_S(actuator, xD1, "m", Paper, Negative, "disengagement threshold, gear 1 side"),
-        AMT_S(actuator, xS1, "m", Paper, Negative, "synchronisation threshold, gear 1 side"),
-        AMT_S(actuator, xS2, "m", Paper, Positive, "synchronisation threshold, gear 2 side"),
-        AMT_S(actuator, xD2, "m", Paper, Positive, "disengagement threshold, gear 2 side"),
-        AMT_S(actuator, restitution, "-", Chosen, Fraction01, "restitution of the piston/tappet contacts"),
-        AMT_S(actuator, capture_speed, "m/s", Chosen, Positive, "impact speed below which a contact sticks"),
-        AMT_S(actuator, stop_stiffness, "N/m", Chosen, Positive, "optional compliant stop stiffness"),
-        AMT_S(actuator, stop_damping, "N s/m", Chosen, NonNegative, "optional compliant stop damping"),
-        AMT_STR(actuator, stop_law, "-", Chosen, StopLaw, "piston/tappet contacts: rigid | compliant"),
-        // gearbox (MODEL.md §5)
-        AMT_S(gearbox, r1, "-", Paper, Positive, "first gear ratio"),
-        AMT_S(gearbox, r2, "-", Paper, Positive, "second gear ratio"),
-        AMT_S(gearbox, r3, "-", Chosen, Positive, "third gear ratio"),
-        AMT_S(gearbox, r4, "-", Chosen, Positive, "fourth gear ratio"),
-        AMT_S(gearbox, r5, "-", Chosen, Positive, "fifth gear ratio"),
-        AMT_S(gearbox, r6, "-", Chosen, Positive, "sixth gear ratio"),
-        AMT_S(gearbox, kgD, "N/(N m)", Chosen, NonNegative, "fork force to pull a gear out per N m of Tg"),
-        AMT_S(gearbox, kgS, "N m/N", Chosen, NonNegative, "synchroniser torque per N of fork force"),
-        // candidate unmodelled effects (MODEL.md §8), all off by default
-        AMT_S(effects, backlash_lash, "rad", Chosen, NonNegative, "backlash: total free play in the secondary/axle shaft"),
-        AMT_S(effects, tyre_stiffness, "N m/rad", Chosen, NonNegative, "tyre: road compliance stiffness (0 = rigid)"),
-        AMT_S(effects, tyre_damping, "N m s/rad", Chosen, NonNegative, "tyre: road compliance damping"),
-        AMT_S(effects, tyre_wheel_fraction, "-", Chosen, Fraction01, "tyre: share of Jw on the wheel side"),
-        AMT_S(effects, engine_delay, "s", Chosen, NonNegative, "engine_delay: engine torque delay"),
-        AMT_S(effects, clutch_mu_slip_slope, "s/rad", Chosen, Finite, "clutch_mu_slip: mu = muc (1 + slope |dw|)"),
-        AMT_S(effects, oil_air_fraction, "-", Chosen, FractionHalfOpen01, "oil_air: entrained free air fraction"),
-        AMT_S(effects, valve_deadtime, "s", Chosen, NonNegative, "valve_deadtime: valve current dead time"),
-        AMT_S(effects, valve_hysteresis_width, "A", Chosen, NonNegative, "valve_hysteresis: current play width"),
-        AMT_S(effects, seal_friction_force, "N", Chosen, NonNegative, "seal_friction: Coulomb force on the gear piston"),
-        AMT_S(effects, sync_mu_factor, "-", Chosen, Positive, "sync_mu: synchroniser torque scale"),
-        AMT_S(effects, sensor_delay, "s", Chosen, NonNegative, "sensor_delay: delay of the measured channels"),
-        // solver (MODEL.md §6, §10)
-        AMT_STR(solver, integrator, "-", Chosen, Integrator, "integrator: cpodes | rkmerson"),
-        AMT_S(solver, accuracy, "-", Chosen, Accuracy, "integrator relative accuracy"),
-        AMT_S(solver, output_dt, "s", Chosen, Positive, "output sampling interval"),
-        AMT_S(solver, max_step, "s", Chosen, Positive, "maximum step size"),
-        AMT_S(solver, event_tol, "s", Chosen, Positive, "minimum event time localisation"),
-        AMT_S(solver, min_step, "s", Chosen, Positive, "minimum step size"),
-    };
+    std::vector<ParamInfo> r;
+    AMT_DRIVETRAIN_PARAMS(AMT_IN_DRIVETRAIN)
+    AMT_CLUTCH_PARAMS(AMT_IN_CLUTCH)
+    AMT_VALVE_PARAMS(AMT_IN_VALVE)
+    AMT_PIPELINE_PARAMS(AMT_IN_PIPELINE)
+    AMT_OIL_PARAMS(AMT_IN_OIL)
+    AMT_ACTUATOR_PARAMS(AMT_IN_ACTUATOR)
+    AMT_GEARBOX_PARAMS(AMT_IN_GEARBOX)
+    AMT_EFFECTS_PARAMS(AMT_IN_EFFECTS)
+    AMT_SOLVER_PARAMS(AMT_IN_SOLVER)
+    return r;
 }
 
-#undef AMT_S
-#undef AMT_T
-#undef AMT_V
-#undef AMT_STR
-
-const std::vector<std::string>& sectionNames() {
-    static const std::vector<std::string> s{"drivetrain", "clutch",  "valve",   "pipeline", "oil",
-                                            "actuator",   "gearbox", "effects", "solver"};
-    return s;
-}
-
-const std::vector<std::string>& allKeys() {
-    static const std::vector<std::string> keys = [] {
-        std::vector<std::string> k;
-        for (const ParamInfo& i : Parameters::registry()) k.push_back(i.key);
-        return k;
-    }();
-    return keys;
-}
+#undef AMT_ENTRY
+#undef AMT_IN_DRIVETRAIN
+#undef AMT_IN_CLUTCH
+#undef AMT_IN_VALVE
+#undef AMT_IN_PIPELINE
+#undef AMT_IN_OIL
+#undef AMT_IN_ACTUATOR
+#undef AMT_IN_GEARBOX
+#undef AMT_IN_EFFECTS
+#undef AMT_IN_SOLVER
 
 const std::vector<std::string>& integratorNames() {
     static const std::vector<std::string> n{"cpodes", "rkmerson"};
@@ -237,12 +103,6 @@ const std::string& stringOf(const ParamInfo& i, const Parameters& p) { return i.
 // ---------------------------------------------------------------------------
 // Per-key rules
 // ---------------------------------------------------------------------------
-
-/// A broken rule; `row` (0-based) locates it inside a table, -1 otherwise.
-struct Violation {
-    std::string text;
-    int row = -1;
-};
 
 std::optional<std::string> checkScalar(Rl rule, double v) {
     if (!std::isfinite(v)) return "must be finite, got " + detail::fmtNum(v);
@@ -263,20 +123,20 @@ std::optional<std::string> checkScalar(Rl rule, double v) {
     return std::string(ParamInfo::ruleText(rule)) + ", got " + detail::fmtNum(v);
 }
 
-std::optional<Violation> checkValue(const ParamInfo& info, const Parameters& p) {
+std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters& p) {
     switch (info.type) {
         case Ty::Scalar:
-            if (auto t = checkScalar(info.rule, scalarOf(info, p))) return Violation{*t};
+            if (auto t = checkScalar(info.rule, scalarOf(info, p))) return ParamViolation{*t};
             return std::nullopt;
         case Ty::Table: {
             const Table1D& t = tableOf(info, p);
             for (std::size_t i = 0; i < t.size(); ++i) {
                 if (info.rule == Rl::TableNonNegative && t.y()[i] < 0)
-                    return Violation{fmt::format("row {}: value {} is negative; {}", i + 1, detail::fmtNum(t.y()[i]),
+                    return ParamViolation{fmt::format("row {}: value {} is negative; {}", i + 1, detail::fmtNum(t.y()[i]),
                                                  ParamInfo::ruleText(info.rule)),
                                      static_cast<int>(i)};
                 if (info.rule == Rl::TableIncreasing && i > 0 && !(t.y()[i] > t.y()[i - 1]))
-                    return Violation{fmt::format("row {}: value {} is not greater than the previous row's {}; {}",
+                    return ParamViolation{fmt::format("row {}: value {} is not greater than the previous row's {}; {}",
                                                  i + 1, detail::fmtNum(t.y()[i]), detail::fmtNum(t.y()[i - 1]),
                                                  ParamInfo::ruleText(info.rule)),
                                      static_cast<int>(i)};
@@ -285,10 +145,10 @@ std::optional<Violation> checkValue(const ParamInfo& info, const Parameters& p) 
         }
         case Ty::Vector: {
             const std::vector<double>& v = vectorOf(info, p);
-            if (v.empty()) return Violation{ParamInfo::ruleText(info.rule)};
+            if (v.empty()) return ParamViolation{ParamInfo::ruleText(info.rule)};
             for (std::size_t i = 0; i < v.size(); ++i)
                 if (!std::isfinite(v[i]))
-                    return Violation{fmt::format("element {} must be finite, got {}", i + 1, detail::fmtNum(v[i])),
+                    return ParamViolation{fmt::format("element {} must be finite, got {}", i + 1, detail::fmtNum(v[i])),
                                      static_cast<int>(i)};
             return std::nullopt;
         }
@@ -297,87 +157,18 @@ std::optional<Violation> checkValue(const ParamInfo& info, const Parameters& p) 
             if (info.rule == Rl::Integrator) {
                 const auto& names = integratorNames();
                 if (std::find(names.begin(), names.end(), s) == names.end())
-                    return Violation{"must be one of cpodes|rkmerson, got '" + s + "'" +
+                    return ParamViolation{"must be one of cpodes|rkmerson, got '" + s + "'" +
                                      detail::didYouMean(s, names)};
             }
             if (info.rule == Rl::StopLaw) {
                 const std::vector<std::string> names{"rigid", "compliant"};
                 if (std::find(names.begin(), names.end(), s) == names.end())
-                    return Violation{"must be one of rigid|compliant, got '" + s + "'" + detail::didYouMean(s, names)};
+                    return ParamViolation{"must be one of rigid|compliant, got '" + s + "'" + detail::didYouMean(s, names)};
             }
             return std::nullopt;
         }
     }
     return std::nullopt;
-}
-
-// ---------------------------------------------------------------------------
-// Reading one value from YAML into the member its registry entry names
-// ---------------------------------------------------------------------------
-
-/// Line to report for a value: its own mark, or the key's line for null values
-/// (yaml-cpp marks an empty value at the following line).
-int valueLine(const YAML::Node& v, int keyLine) {
-    if (!v.IsDefined() || v.IsNull()) return keyLine;
-    const int l = detail::lineOf(v);
-    return l > 0 ? l : keyLine;
-}
-
-void readValue(const ParamInfo& info, const YAML::Node& v, Parameters& target, const std::string& file,
-               int keyLine) {
-    const int line = valueLine(v, keyLine);
-    const std::string& key = info.key;
-    switch (info.type) {
-        case Ty::Scalar: {
-            const double x = detail::toNumber(v, file, line, key);
-            if (auto t = checkScalar(info.rule, x)) throw InputError(file, line, key, *t);
-            info.scalar(target) = x;
-            return;
-        }
-        case Ty::Table: {
-            if (!v.IsSequence())
-                throw InputError(file, line, key,
-                                 "expected a table [[x, y], ...] (or [] for none), got " + detail::describe(v));
-            detail::Rows rows = detail::toRows(v, file, line, key, "x");
-            Table1D t;
-            if (!rows.x.empty()) {
-                try {
-                    t = Table1D(rows.x, rows.y);
-                } catch (const std::invalid_argument& e) {  // toRows has checked already; defensive
-                    throw InputError(file, line, key, e.what());
-                }
-            }
-            Parameters probe;  // check the table's own rule with row lines
-            info.table(probe) = t;
-            if (auto viol = checkValue(info, probe)) {
-                const int rl = viol->row >= 0 ? rows.lines[static_cast<std::size_t>(viol->row)] : line;
-                throw InputError(file, rl, key, viol->text);
-            }
-            info.table(target) = std::move(t);
-            return;
-        }
-        case Ty::Vector: {
-            if (!v.IsSequence())
-                throw InputError(file, line, key, "expected a list of numbers [a, b, ...], got " + detail::describe(v));
-            std::vector<double> out;
-            for (std::size_t i = 0; i < v.size(); ++i)
-                out.push_back(detail::toNumber(v[i], file, line, key, fmt::format("element {}", i + 1)));
-            Parameters probe;
-            info.vector(probe) = out;
-            if (auto viol = checkValue(info, probe)) throw InputError(file, line, key, viol->text);
-            info.vector(target) = std::move(out);
-            return;
-        }
-        case Ty::String: {
-            if (!v.IsDefined() || !v.IsScalar())
-                throw InputError(file, line, key, "expected a name, got " + detail::describe(v));
-            Parameters probe;
-            info.string(probe) = v.Scalar();
-            if (auto viol = checkValue(info, probe)) throw InputError(file, line, key, viol->text);
-            info.string(target) = v.Scalar();
-            return;
-        }
-    }
 }
 
 // ---------------------------------------------------------------------------
@@ -559,53 +350,15 @@ void validateImpl(const Parameters& p, const std::string& file, const std::map<s
     crossChecks(p, CrossCheck(file, lines));
 }
 
-std::string unknownKeyHint(const std::string& section, const std::string& symbol) {
-    // The exact symbol in another section is the strongest hint (right name,
-    // wrong section); otherwise the closest symbol of this section.
-    for (const ParamInfo& i : Parameters::registry())
-        if (i.symbol() == symbol) return " (did you mean '" + i.key + "'?)";
-    std::vector<std::string> same;
-    for (const ParamInfo& i : Parameters::registry())
-        if (i.section() == section) same.push_back(i.symbol());
-    const std::string near = detail::closest(symbol, same);
-    if (!near.empty()) return " (did you mean '" + section + "." + near + "'?)";
-    return "";
-}
-
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r\n");
-    return s.substr(b, e - b + 1);
-}
-
-std::string yamlString(const std::string& s) {
-    const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char ch) {
-        return std::isalnum(ch) || ch == '_' || ch == '-';
-    });
-    return plain ? s : nlohmann::json(s).dump();  // a JSON string is a valid YAML double-quoted scalar
-}
-
-std::string yamlValue(const ParamInfo& info, const Parameters& p) {
-    using detail::fmtNum;
-    switch (info.type) {
-        case Ty::Scalar: return fmtNum(scalarOf(info, p));
-        case Ty::Table: {
-            const Table1D& t = tableOf(info, p);
-            std::string s = "[";
-            for (std::size_t i = 0; i < t.size(); ++i)
-                s += (i ? ", [" : "[") + fmtNum(t.x()[i]) + ", " + fmtNum(t.y()[i]) + "]";
-            return s + "]";
-        }
-        case Ty::Vector: {
-            const std::vector<double>& v = vectorOf(info, p);
-            std::string s = "[";
-            for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmtNum(v[i]);
-            return s + "]";
-        }
-        case Ty::String: return yamlString(stringOf(info, p));
-    }
-    return "";
+/// The registry entry of a scalar key, for get() and setScalar().
+const ParamInfo& scalarInfo(const std::string& key) {
+    const ParamInfo* pi = Parameters::info(key);
+    if (!pi) throw InputError("", 0, key, "unknown parameter" + detail::didYouMean(key, Parameters::keys()));
+    if (pi->type != Ty::Scalar)
+        throw InputError("", 0, key, pi->type == Ty::Table    ? "is a table, not a number"
+                                     : pi->type == Ty::Vector ? "is a list, not a number"
+                                                              : "is a name, not a number");
+    return *pi;
 }
 
 }  // namespace
@@ -614,48 +367,19 @@ std::string yamlValue(const ParamInfo& info, const Parameters& p) {
 // ParamInfo
 // ---------------------------------------------------------------------------
 
-const char* ParamInfo::sourceName(Source s) {
-    switch (s) {
-        case Source::Paper: return "paper";
-        case Source::Chosen: return "chosen";
-        case Source::Derived: return "derived";
-    }
-    return "?";
-}
+double ParamInfo::scalarOf(const Parameters& p) const { return amt::scalarOf(*this, p); }
+const Table1D& ParamInfo::tableOf(const Parameters& p) const { return amt::tableOf(*this, p); }
+const std::vector<double>& ParamInfo::vectorOf(const Parameters& p) const { return amt::vectorOf(*this, p); }
+const std::string& ParamInfo::stringOf(const Parameters& p) const { return amt::stringOf(*this, p); }
 
-const char* ParamInfo::ruleText(Rule r) {
-    switch (r) {
-        case Rule::Positive: return "must be > 0";
-        case Rule::NonNegative: return "must be >= 0";
-        case Rule::Negative: return "must be < 0";
-        case Rule::Finite: return "must be finite";
-        case Rule::AtLeastOne: return "must be >= 1";
-        case Rule::Fraction01: return "must be in [0, 1]";
-        case Rule::FractionHalfOpen01: return "must be in [0, 1)";
-        case Rule::Accuracy: return "must be in (0, 0.1)";
-        case Rule::AboveVacuum: return "must be > -101325 Pa (gauge pressure above absolute vacuum)";
-        case Rule::Integrator: return "must be one of cpodes|rkmerson";
-        case Rule::StopLaw: return "must be one of rigid|compliant";
-        case Rule::Polynomial: return "must be a non-empty list of finite coefficients";
-        case Rule::TableNonNegative: return "table values must be >= 0";
-        case Rule::TableIncreasing: return "table values must be strictly increasing";
-    }
-    return "?";
-}
+std::optional<std::string> ParamInfo::checkScalar(double v) const { return amt::checkScalar(rule, v); }
+std::optional<ParamViolation> ParamInfo::check(const Parameters& p) const { return checkValue(*this, p); }
 
 // ---------------------------------------------------------------------------
 // Parameters
 // ---------------------------------------------------------------------------
 
 Parameters Parameters::defaults() { return Parameters{}; }
-
-Parameters Parameters::fromOptions(const std::string& file, const std::vector<std::string>& sets) {
-    Parameters p = defaults();
-    if (!file.empty()) p.loadFile(file);
-    for (const std::string& a : sets) p.set(a);
-    p.validate();
-    return p;
-}
 
 const std::vector<ParamInfo>& Parameters::registry() {
     static const std::vector<ParamInfo> r = buildRegistry();
@@ -672,116 +396,42 @@ const ParamInfo* Parameters::info(const std::string& key) {
     return it == index.end() ? nullptr : it->second;
 }
 
-void Parameters::loadFile(const std::string& path) {
-    const std::string text = detail::readTextFile(path);
-    loadString(text, path);
+const std::vector<std::string>& Parameters::keys() {
+    static const std::vector<std::string> keys = [] {
+        std::vector<std::string> k;
+        for (const ParamInfo& i : registry()) k.push_back(i.key);
+        return k;
+    }();
+    return keys;
 }
 
-void Parameters::loadString(const std::string& text, const std::string& origin) {
-    loadNode(detail::parseYaml(text, origin), origin);
-}
-
-void Parameters::loadNode(const YAML::Node& root, const std::string& origin, bool crossCheck) {
-    Parameters copy = *this;  // transactional: *this changes only on success
-    std::map<std::string, int> lines;
-    if (root.IsDefined() && !root.IsNull()) {
-        if (!root.IsMap())
-            throw InputError(origin, detail::lineOf(root), "",
-                             "expected a map of sections (drivetrain, clutch, valve, pipeline, oil, actuator, "
-                             "gearbox, effects, solver), got " +
-                                 detail::describe(root));
-        std::set<std::string> seenSections;
-        // Range-for copies each (key, value) pair: yaml-cpp's iterator->first
-        // refers into a temporary proxy and must not be held by reference.
-        for (const auto& kv : root) {
-            const YAML::Node secNode = kv.first;
-            const YAML::Node body = kv.second;
-            const int secLine = detail::lineOf(secNode);
-            if (!secNode.IsScalar())
-                throw InputError(origin, secLine, "", "a section name must be a plain word, got " +
-                                                          detail::describe(secNode));
-            const std::string sec = secNode.Scalar();
-            const auto& secs = sectionNames();
-            if (std::find(secs.begin(), secs.end(), sec) == secs.end()) {
-                std::string hint = detail::didYouMean(sec, secs);
-                if (hint.empty() && info(sec))
-                    hint = " (keys are nested by section: write '" + sec.substr(0, sec.find('.')) + ": {" +
-                           sec.substr(sec.find('.') + 1) + ": ...}')";
-                throw InputError(origin, secLine, sec, "unknown section" + hint);
-            }
-            if (!seenSections.insert(sec).second)
-                throw InputError(origin, secLine, sec, "section given twice");
-            if (!body.IsDefined() || body.IsNull()) continue;
-            if (!body.IsMap())
-                throw InputError(origin, valueLine(body, secLine), sec,
-                                 "expected a map of " + sec + " parameters, got " + detail::describe(body));
-            for (const auto& pv : body) {
-                const YAML::Node keyNode = pv.first;
-                const YAML::Node valNode = pv.second;
-                const int keyLine = detail::lineOf(keyNode);
-                if (!keyNode.IsScalar())
-                    throw InputError(origin, keyLine, sec, "a parameter name must be a plain word, got " +
-                                                               detail::describe(keyNode));
-                const std::string sym = keyNode.Scalar();
-                const std::string key = sec + "." + sym;
-                const ParamInfo* pi = info(key);
-                if (!pi) throw InputError(origin, keyLine, key, "unknown parameter" + unknownKeyHint(sec, sym));
-                if (lines.count(key)) throw InputError(origin, keyLine, key, "parameter given twice");
-                readValue(*pi, valNode, copy, origin, keyLine);
-                lines[key] = keyLine;
-            }
-        }
-    }
-    if (crossCheck) validateImpl(copy, origin, &lines);
-    *this = std::move(copy);
-}
-
-void Parameters::set(const std::string& assignment) {
-    static const std::string origin = "--set";
-    const auto eq = assignment.find('=');
-    if (eq == std::string::npos)
-        throw InputError(origin, 0, trim(assignment), "expected section.symbol=value, found no '='");
-    const std::string key = trim(assignment.substr(0, eq));
-    const std::string value = trim(assignment.substr(eq + 1));
-    if (key.empty()) throw InputError(origin, 0, "", "missing key before '=' in '" + assignment + "'");
-    const ParamInfo* pi = info(key);
-    if (!pi) {
-        std::string hint = detail::didYouMean(key, allKeys());
-        if (hint.empty() && key.find('.') != std::string::npos)
-            hint = unknownKeyHint(key.substr(0, key.find('.')), key.substr(key.find('.') + 1));
-        if (hint.empty() && key.find('.') == std::string::npos) hint = " (keys are section.symbol, e.g. drivetrain.kcg)";
-        throw InputError(origin, 0, key, "unknown parameter" + hint);
-    }
-    YAML::Node node;
-    try {
-        node = YAML::Load(value);
-    } catch (const YAML::Exception& e) {
-        throw InputError(origin, 0, key, "YAML syntax error in value '" + value + "': " + e.msg);
-    }
-    Parameters copy = *this;
-    try {
-        readValue(*pi, node, copy, origin, 0);
-    } catch (const InputError& e) {
-        throw InputError(origin, 0, e.key(), e.rule());  // a line inside one value means nothing
-    }
-    *this = std::move(copy);
+const std::vector<std::string>& Parameters::sections() {
+    static const std::vector<std::string> s = [] {
+        std::vector<std::string> v;
+        for (const ParamInfo& i : registry())
+            if (v.empty() || v.back() != i.section()) v.push_back(i.section());
+        return v;
+    }();
+    return s;
 }
 
 void Parameters::validate() const { validateImpl(*this, "", nullptr); }
 
-double Parameters::get(const std::string& key) const {
-    const ParamInfo* pi = info(key);
-    if (!pi) throw InputError("", 0, key, "unknown parameter" + detail::didYouMean(key, allKeys()));
-    if (pi->type != Ty::Scalar)
-        throw InputError("", 0, key, pi->type == Ty::Table    ? "is a table, not a number"
-                                     : pi->type == Ty::Vector ? "is a list, not a number"
-                                                              : "is a name, not a number");
-    return scalarOf(*pi, *this);
+void Parameters::validate(const std::string& origin, const std::map<std::string, int>& lines) const {
+    validateImpl(*this, origin, &lines);
+}
+
+double Parameters::get(const std::string& key) const { return scalarOf(scalarInfo(key), *this); }
+
+void Parameters::setScalar(const std::string& key, double value) {
+    const ParamInfo& pi = scalarInfo(key);
+    if (auto t = pi.checkScalar(value)) throw InputError("", 0, key, *t);
+    pi.scalar(*this) = value;
 }
 
 std::pair<double, double> Parameters::fitRange(const std::string& key, double x0) {
     const ParamInfo* pi = info(key);
-    if (!pi) throw InputError("--fit", 0, key, "unknown parameter" + detail::didYouMean(key, allKeys()));
+    if (!pi) throw InputError("--fit", 0, key, "unknown parameter" + detail::didYouMean(key, keys()));
     if (pi->type != Ty::Scalar)
         throw InputError("--fit", 0, key, std::string(pi->type == Ty::Table    ? "is a table"
                                                       : pi->type == Ty::Vector ? "is a list"
@@ -815,42 +465,6 @@ std::pair<double, double> Parameters::fitRange(const std::string& key, double x0
     }
 }
 
-std::string Parameters::toYaml() const {
-    std::ostringstream out;
-    out << "# amtsim parameter set (MODEL.md). SI units, gauge pressures.\n"
-           "# Each line: value  # [unit] paper|chosen|derived: meaning\n";
-    std::string section;
-    for (const ParamInfo& i : registry()) {
-        if (i.section() != section) {
-            section = i.section();
-            out << section << ":\n";
-        }
-        std::string line = "  " + i.symbol() + ": " + yamlValue(i, *this);
-        if (line.size() < 30) line.resize(30, ' ');
-        out << line << "  # [" << i.unit << "] " << ParamInfo::sourceName(i.source) << ": " << i.doc << "\n";
-    }
-    return out.str();
-}
-
-nlohmann::json Parameters::toJson() const {
-    nlohmann::json j = nlohmann::json::object();
-    for (const ParamInfo& i : registry()) {
-        nlohmann::json& slot = j[i.section()][i.symbol()];
-        switch (i.type) {
-            case Ty::Scalar: slot = scalarOf(i, *this); break;
-            case Ty::Table: {
-                slot = nlohmann::json::array();
-                const Table1D& t = tableOf(i, *this);
-                for (std::size_t k = 0; k < t.size(); ++k) slot.push_back({t.x()[k], t.y()[k]});
-                break;
-            }
-            case Ty::Vector: slot = vectorOf(i, *this); break;
-            case Ty::String: slot = stringOf(i, *this); break;
-        }
-    }
-    return j;
-}
-
 double Parameters::gearRatio(int gear) const {
     switch (gear) {
         case 1: return gearbox.r1;
@@ -876,137 +490,5 @@ double Parameters::clutchSpringForce(double xc1) const {
     for (auto it = clutch.fcb_coeffs.rbegin(); it != clutch.fcb_coeffs.rend(); ++it) acc = acc * xc1 + *it;
     return acc * xc1;
 }
-
-// ---------------------------------------------------------------------------
-// detail
-// ---------------------------------------------------------------------------
-namespace detail {
-
-int lineOf(const YAML::Node& n) {
-    if (!n.IsDefined()) return 0;
-    const int l = n.Mark().line;
-    return l >= 0 ? l + 1 : 0;  // yaml-cpp marks are 0-based, -1 when not parsed
-}
-
-YAML::Node parseYaml(const std::string& text, const std::string& origin) {
-    try {
-        return YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-        const int line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
-        throw InputError(origin, line, "", "YAML syntax error: " + e.msg);
-    }
-}
-
-std::string readTextFile(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, "", "cannot open file: no such file");
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", "cannot read file: it is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", "cannot open file: permission denied or unreadable");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw InputError(path, 0, "", "cannot read file: I/O error");
-    return ss.str();
-}
-
-std::string describe(const YAML::Node& n) {
-    if (!n.IsDefined() || n.IsNull()) return "nothing (null)";
-    if (n.IsMap()) return "a map";
-    if (n.IsSequence()) return "a list";
-    if (n.Tag() == "!") return "the string \"" + n.Scalar() + "\"";
-    return "'" + n.Scalar() + "'";
-}
-
-double toNumber(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-                const std::string& what) {
-    const int ln = (n.IsDefined() && !n.IsNull() && lineOf(n) > 0) ? lineOf(n) : line;
-    const std::string pre = what.empty() ? "" : what + ": ";
-    if (!n.IsDefined() || n.IsNull() || !n.IsScalar())
-        throw InputError(file, ln, key, pre + "expected a number, got " + describe(n));
-    const std::string& s = n.Scalar();
-    if (n.Tag() == "!")  // quoted: the user wrote a string, even if it looks like a number
-        throw InputError(file, ln, key, pre + "expected a number, got the quoted string \"" + s + "\"");
-    std::string lower = s;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (lower == ".nan" || lower == ".inf" || lower == "+.inf" || lower == "-.inf")
-        throw InputError(file, ln, key, pre + "must be a finite number, got " + s);
-    // from_chars: locale-independent and whole-string; YAML allows a leading '+'.
-    const char* b = s.data();
-    const char* e = s.data() + s.size();
-    if (b != e && *b == '+') ++b;
-    double v = 0.0;
-    const auto res = std::from_chars(b, e, v, std::chars_format::general);
-    if (b == e || res.ec == std::errc::invalid_argument || res.ptr != e)
-        throw InputError(file, ln, key, pre + "expected a number, got " + describe(n));
-    if (res.ec == std::errc::result_out_of_range || !std::isfinite(v))
-        throw InputError(file, ln, key, pre + "must be a finite number, got " + s);
-    return v;
-}
-
-Rows toRows(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-            const std::string& xName) {
-    const int ln = (n.IsDefined() && !n.IsNull() && lineOf(n) > 0) ? lineOf(n) : line;
-    if (!n.IsSequence())
-        throw InputError(file, ln, key, "expected a table [[" + xName + ", value], ...], got " + describe(n));
-    Rows r;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-        const YAML::Node row = n[i];
-        const int rl = lineOf(row) > 0 ? lineOf(row) : ln;
-        const std::string rowName = fmt::format("row {}", i + 1);
-        if (!row.IsSequence() || row.size() != 2)
-            throw InputError(file, rl, key,
-                             rowName + ": expected a pair [" + xName + ", value], got " +
-                                 (row.IsSequence() ? fmt::format("a list of {} items", row.size()) : describe(row)));
-        const double x = toNumber(row[0], file, rl, key, rowName);
-        const double y = toNumber(row[1], file, rl, key, rowName);
-        if (!r.x.empty() && !(x > r.x.back()))
-            throw InputError(file, rl, key,
-                             rowName + ": " + xName + " = " + fmtNum(x) + " is not greater than the previous row's " +
-                                 fmtNum(r.x.back()) + " (" + xName + " must be strictly increasing)");
-        r.x.push_back(x);
-        r.y.push_back(y);
-        r.lines.push_back(rl);
-    }
-    return r;
-}
-
-int editDistance(const std::string& a, const std::string& b) {
-    // Optimal string alignment: Levenshtein plus adjacent transposition, the
-    // commonest typo (kgc for kcg).
-    const std::size_t n = a.size(), m = b.size();
-    std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
-    for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
-    for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
-    for (std::size_t i = 1; i <= n; ++i)
-        for (std::size_t j = 1; j <= m; ++j) {
-            const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-        }
-    return d[n][m];
-}
-
-std::string closest(const std::string& s, const std::vector<std::string>& candidates, int maxDist) {
-    std::string best;
-    int bestD = maxDist + 1;
-    for (const std::string& c : candidates) {
-        const int d = editDistance(s, c);
-        if (d < bestD) {
-            bestD = d;
-            best = c;
-        }
-    }
-    return best;
-}
-
-std::string didYouMean(const std::string& s, const std::vector<std::string>& candidates) {
-    const std::string c = closest(s, candidates);
-    return c.empty() ? "" : " (did you mean '" + c + "'?)";
-}
-
-std::string fmtNum(double v) { return fmt::format("{}", v); }
-
-}  // namespace detail
 
 }  // namespace amt
