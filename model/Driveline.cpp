@@ -2,25 +2,27 @@
 
 #include "model/Effects.h"
 #include "model/InputEffects.h"
+#include "core/InputError.h"
 #include "core/SimTKUsing.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace amt {
 
-/** Applies the scenario's gear schedule at its times. */
+/** Applies the configuration's gear schedule at its times. */
 class Driveline::GearSchedule : public ScheduledEventHandler {
 public:
     GearSchedule(const Driveline& d, EventLog& log) : d_(d), log_(log) {}
     Real getNextEventTime(const State& s, bool includeCurrentTime) const override {
-        for (const auto& [t, g] : d_.sc_.gearSchedule)
+        for (const auto& [t, g] : d_.config_.gearSchedule)
             if (t > s.getTime() || (includeCurrentTime && t == s.getTime())) return t;
         return Infinity;
     }
     void handleEvent(State& s, Real, bool&) const override {
-        for (const auto& [t, g] : d_.sc_.gearSchedule) {
+        for (const auto& [t, g] : d_.config_.gearSchedule) {
             if (std::abs(t - s.getTime()) > 1e-12) continue;
             const std::string from = d_.gearStateName(s);
             d_.gears_->engage(s, g);
@@ -34,9 +36,31 @@ private:
     EventLog& log_;
 };
 
-Driveline::Driveline(const Parameters& params, const Scenario& scenario)
-    : p_(params), sc_(scenario), acting_(actingInputs(scenario, params.effects)),
+namespace {
+
+/** The configuration as the plant sees it (model/InputEffects): Te delayed, the currents delayed and played. */
+DrivelineConfig actingConfig(const DrivelineConfig& c, const EffectsParams& e) {
+    DrivelineConfig a = c;
+    if (!a.engineTorque.empty()) a.engineTorque = actingEngineTorque(a.engineTorque, e);
+    for (Table1D* i : {&a.current1, &a.current2})
+        if (!i->empty()) *i = actingValveCurrent(*i, e);
+    return a;
+}
+
+/** The configuration's tables a topology reads must be given. */
+void checkConfig(const DrivelineConfig& c) {
+    if (c.clutch != ClutchDrive::FullClamp && c.clutchInput.empty())
+        throw std::invalid_argument("Driveline: the clutch drive needs its clutchInput table");
+    if (c.gearbox == GearboxDrive::Automaton && (c.current1.empty() || c.current2.empty()))
+        throw std::invalid_argument("Driveline: the gear automaton needs both valve currents");
+}
+
+}  // namespace
+
+Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
+    : p_(params), config_(config), acting_(actingConfig(config, params.effects)),
       plant_(std::make_unique<Plant>()), net_(*plant_) {
+    checkConfig(config_);
     const DrivetrainParams& d = p_.drivetrain;
     const EffectsParams& fx = p_.effects;
     // `tyre` effect (MODEL.md §8): the wheels keep a share of Jw, the rest is
@@ -57,9 +81,9 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
         tyre_ = &net_.addShaft("tyre", w, vehicle_, {fx.tyre_stiffness, fx.tyre_damping});
         load = vehicle_;  // the road load acts on the vehicle
     }
-    const Scenario* sc = &acting_;  // the inputs as the plant sees them (model/InputEffects)
-    Te_ = &net_.addTorque("T_e", e, [sc](double t) { return sc->hasInput("T_e") ? sc->input("T_e", t) : 0.0; });
-    Tw_ = &net_.addTorque("T_w", load, [sc](double t) { return sc->hasInput("T_w") ? sc->input("T_w", t) : 0.0; },
+    const DrivelineConfig* in = &acting_;  // the inputs as the plant sees them (model/InputEffects)
+    Te_ = &net_.addTorque("T_e", e, [in](double t) { return in->engineTorque.empty() ? 0.0 : in->engineTorque(t); });
+    Tw_ = &net_.addTorque("T_w", load, [in](double t) { return in->loadTorque.empty() ? 0.0 : in->loadTorque(t); },
                           -1.0);
     FrictionClutchSpec spec;
     spec.peak = p_.clutch.peak;
@@ -70,48 +94,34 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
     gears_ = &net_.addGearPair("gearbox", g1, g2,
                                {p_.gearbox.r1, p_.gearbox.r2, p_.gearbox.r3, p_.gearbox.r4,
                                 p_.gearbox.r5, p_.gearbox.r6});
-    if (sc_.hasInput("p_cp")) {
-        for (const char* other : {"T_cM", "n_c"})
-            if (sc_.hasInput(other))
-                throw InputError(sc_.origin, 0, std::string("inputs.") + other,
-                                 "give the clutch as one of T_cM (capacity), n_c (normal force) or p_cp "
-                                 "(actuator pressure), not several");
+    if (config_.clutch == ClutchDrive::ActuatorPressure) {
         // MODEL.md §3: the actuator's clamp load nc sets TcM (one Plant for both).
-        actuator_ = std::make_unique<ClutchActuator>(*plant_, p_, [sc](double t) { return sc->input("p_cp", t); });
+        actuator_ = std::make_unique<ClutchActuator>(*plant_, p_, [in](double t) { return in->clutchInput(t); });
     }
-    const bool hasI1 = sc_.hasInput("i_1"), hasI2 = sc_.hasInput("i_2");
-    if (hasI1 != hasI2)
-        throw InputError(sc_.origin, 0, hasI1 ? "inputs.i_2" : "inputs.i_1",
-                         "the gearbox valves need both currents i_1 and i_2 (A)");
-    if (!hasI1 && sc_.hasInput("rank"))
-        throw InputError(sc_.origin, 0, "inputs.rank", "rank selects the automaton's gears: give i_1 and i_2 too");
-    if (hasI1) {
-        if (!sc_.gearSchedule.empty())
-            throw InputError(sc_.origin, 0, "gear_schedule",
-                             "with valve currents i_1, i_2 the gear automaton shifts; give either the "
-                             "currents or a gear_schedule, not both");
+    if (config_.gearbox == GearboxDrive::Automaton) {
         // MODEL.md §4: valves → lines → chambers → piston and tappets (one Plant).
         hydraulics_ = std::make_unique<GearboxHydraulics>(
-            *plant_, p_, [sc](double t) { return sc->input("i_1", t); },
-            [sc](double t) { return sc->input("i_2", t); }, GearboxHydraulicsSpec::from(p_));
+            *plant_, p_, [in](double t) { return in->current1(t); }, [in](double t) { return in->current2(t); },
+            GearboxHydraulicsSpec::from(p_));
         // MODEL.md §5 / paper Fig. 5: the automaton on the same piston and gear pair.
         const GearActuator* act = &hydraulics_->actuator();
         // `sync_mu` effect: the cone friction, hence kgS, scaled (1: nominal).
         GearboxParams gb = p_.gearbox;
         gb.kgS *= p_.effects.sync_mu_factor;
         automaton_ = std::make_unique<GearAutomaton>(
-            *plant_, *gears_, act->getPiston(), p_.actuator, gb, [sc](double t) {
-                return sc->hasInput("rank") ? int(std::lround(sc->input("rank", t))) : 1;
-            });
+            *plant_, *gears_, act->getPiston(), p_.actuator, gb,
+            [in](double t) { return in->rank.empty() ? 1 : int(std::lround(in->rank(t))); });
         // Quasi-static fork force: the held piston assembly does not accelerate,
         // so fg = −(applied forces on the piston and the tappet joined to it).
         automaton_->setHoldingForceEstimate([act](const State& s) { return -act->calcPistonAssemblyForce(s); });
     }
     std::vector<double> bps;
-    for (const auto& [name, table] : acting_.inputs)
-        for (double t : table.x()) bps.push_back(t);
+    for (const Table1D* table : {&acting_.engineTorque, &acting_.loadTorque, &acting_.clutchInput, &acting_.current1,
+                                 &acting_.current2, &acting_.rank})
+        for (double t : table->x()) bps.push_back(t);
     net_.addBreakpoints(bps);
-    if (!sc_.gearSchedule.empty()) net_.updSystem().addEventHandler(new GearSchedule(*this, net_.updEventLog()));
+    if (config_.gearbox == GearboxDrive::Schedule && !config_.gearSchedule.empty())
+        net_.updSystem().addEventHandler(new GearSchedule(*this, net_.updEventLog()));
     buildSignals();
     default_ = net_.finalize();
 }
@@ -119,10 +129,13 @@ Driveline::Driveline(const Parameters& params, const Scenario& scenario)
 double Driveline::capacity(const State& s) const {
     const double t = s.getTime();
     double T;
-    if (sc_.hasInput("T_cM")) T = sc_.input("T_cM", t);
-    else if (sc_.hasInput("n_c")) T = p_.clutchCapacity(sc_.input("n_c", t));  // MODEL.md §2
-    else if (actuator_) T = actuator_->getCapacity(s);                          // TcM(nc), MODEL.md §2–3
-    else T = p_.clutchCapacity(p_.clutch.fc0);
+    switch (config_.clutch) {
+        case ClutchDrive::CapacityTable: T = config_.clutchInput(t); break;
+        case ClutchDrive::NormalForceTable: T = p_.clutchCapacity(config_.clutchInput(t)); break;  // MODEL.md §2
+        case ClutchDrive::ActuatorPressure: T = actuator_->getCapacity(s); break;  // TcM(nc), MODEL.md §2–3
+        case ClutchDrive::FullClamp:
+        default: T = p_.clutchCapacity(p_.clutch.fc0); break;
+    }
     // `clutch_mu_slip` effect: TcM scales with μ(Δω)/μc (muSlipFactor).
     return T * muSlipFactor(p_.effects.clutch_mu_slip_slope, net_.getSpeed(s, C1) - net_.getSpeed(s, C2));
 }
@@ -130,14 +143,15 @@ double Driveline::capacity(const State& s) const {
 State Driveline::makeInitialState() {
     State s = default_;
     s.setTime(0);
-    const double we = sc_.omegaE0;
-    const int g = sc_.gear0;
-    const bool locked = sc_.clutch0 == "locked";
-    // Secondary side: the scenario's vehicle speed, else what gear g (first in
+    const DrivelineInitial& init = config_.initial;
+    const double we = init.omegaE;
+    const int g = init.gear;
+    const bool locked = init.clutch == InitialClutch::Locked;
+    // Secondary side: the configured vehicle speed, else what gear g (first in
     // neutral) gives at ωe. Main shaft: ωe through a locked clutch, else r·ωw
     // through the engaged gear (ωe in neutral).
     const double r = g > 0 ? gears_->getRatio(g) : gears_->getRatio(1);
-    const double ww = sc_.omegaW0 ? *sc_.omegaW0 : we / r;
+    const double ww = init.omegaW ? *init.omegaW : we / r;
     const double wg1 = (locked || g == 0) ? we : r * ww;
     net_.setSpeed(s, E, we);
     net_.setSpeed(s, C1, we);
@@ -160,22 +174,22 @@ State Driveline::makeInitialState() {
         else hydraulics_->initializeAtCurrents(s, a.x2_max, 0.0, a.x2_max);
         automaton_->initialize(s, g);  // after the piston is placed: arms its thresholds
     }
-    if (sc_.steady) net_.settleShafts(s);
-    if (sc_.clutch0 == "open") {
+    if (init.steady) net_.settleShafts(s);
+    if (init.clutch == InitialClutch::Open) {
         // "open" is a clutch that transmits nothing at t = 0 (FrictionClutch::getStateName).
         net_.getSystem().realize(s, Stage::Dynamics);
         if (capacity(s) > 0)
-            throw InputError(sc_.origin, 0, "initial.clutch",
+            throw InputError(config_.origin, 0, "initial.clutch",
                              fmt::format("an open start needs TcM = 0 at t = 0, but the inputs give TcM = {:.4g} N*m "
                                          "(lift the plate with p_cp(0), or T_cM(0) = 0 / n_c(0) = 0)",
                                          capacity(s)));
     }
-    if (sc_.clutch0 == "locked") {
+    if (locked) {
         // Keep the lock only if the capacity holds the torque it needs.
         net_.getSystem().realize(s, Stage::Acceleration);
         const double That = clutch_->calcLockTorque(s);
         if (std::abs(That) > clutch_->getSpec().peak * capacity(s))
-            throw InputError(sc_.origin, 0, "initial.clutch",
+            throw InputError(config_.origin, 0, "initial.clutch",
                              fmt::format("a locked start needs |T^c| <= TcM, but the inputs at "
                                          "t = 0 need T^c = {:.4g} N*m > TcM = {:.4g} N*m",
                                          That, capacity(s)));

@@ -1,13 +1,14 @@
 /** @file
 Driveline: the paper's six-inertia drivetrain (MODEL.md §1–2) assembled on a
-ShaftNetwork from Parameters and a Scenario, with its named output signals. */
+ShaftNetwork from Parameters and a DrivelineConfig, with its named output
+signals. */
 #pragma once
 
 #include "model/ClutchActuator.h"
+#include "model/DrivelineConfig.h"
 #include "model/GearAutomaton.h"
 #include "model/GearboxHydraulics.h"
 #include "model/Parameters.h"
-#include "io/Scenario.h"
 #include "model/ShaftNetwork.h"
 #include "core/Signal.h"
 
@@ -20,60 +21,62 @@ namespace amt {
 
 /** Bodies (MobilizedBody::Pin each): e, c1, c2, g1, g2, w. Shafts ec, cg, gw
 (paper eq. 2), the bearing loss bg on g1, engine torque Te on e and load −Tw on
-w from the scenario's tables, the stick-slip clutch c1–c2 (eqs. 4–5) and the
-gear pair g1–g2 with ratios r1..r6 (eq. 11).
+w from the configuration's tables, the stick-slip clutch c1–c2 (eqs. 4–5) and
+the gear pair g1–g2 with ratios r1..r6 (eq. 11).
 
-The clutch capacity TcM comes from the scenario's `T_cM` input if present,
-else from `n_c` through the transmissibility curve (Parameters::clutchCapacity),
-else, with a `p_cp` input, from the clutch actuator (MODEL.md §3, model/
+The clutch capacity TcM (config.clutch, ClutchDrive): the capacity table, or
+the normal-force table through the transmissibility curve
+(Parameters::clutchCapacity), or the clutch actuator (MODEL.md §3, model/
 ClutchActuator) built into the same Plant: TcM(nc) of its plate clamp load,
 driven by the pressure table (signals p_cp, x_c1, x_c2, n_c are added; its
 contacts log `contact:plate`, `contact:piston_home`, `contact:piston_end`),
-else it is the full clamp TcM(fc0). p_cp together with T_cM or n_c is an
-input error.
+or the full clamp TcM(fc0).
 
-The gearbox: with `i_1` and `i_2` inputs (valve currents, A) the gearbox
+The gearbox (config.gearbox, GearboxDrive): with the automaton the gearbox
 hydraulics (MODEL.md §4: two valves, two lines, the piston and tappets,
-model/GearboxHydraulics) and the gear-engagement automaton (MODEL.md §5,
-paper Fig. 5, model/GearAutomaton) are built into the same Plant: the
-automaton switches the gear constraints, holds the piston and drives the
-synchroniser; the optional `rank` input (1..3, default 1) selects the gear
+model/GearboxHydraulics) driven by the valve currents and the gear-engagement
+automaton (MODEL.md §5, paper Fig. 5, model/GearAutomaton) are built into the
+same Plant: the automaton switches the gear constraints, holds the piston and
+drives the synchroniser; the rank table (1..3, default 1) selects the gear
 pair of the next synchronisation. Signals i_1 … f_g of MODEL.md §9 are added
-and gear_state is the automaton's state. Without them the scenario's
-`gear_schedule` switches the gear constraint at the given times (an
-engagement with a speed mismatch is an inelastic dog-clutch impulse); giving
-both is an input error, as is only one of i_1, i_2. */
+and gear_state is the automaton's state. With a schedule the gear constraint
+switches at its times (an engagement with a speed mismatch is an inelastic
+dog-clutch impulse); a fixed gear stays.
+
+The input effects of the parameters (model/InputEffects.h: engine delay,
+valve dead time and hysteresis) act on the configuration's Te and currents. */
 class Driveline {
 public:
     enum Body { E = 0, C1, C2, G1, G2, W };
 
-    Driveline(const Parameters& params, const Scenario& scenario);
+    /** @throws std::invalid_argument if the configuration lacks a table its
+    topology reads (the clutch input, the valve currents) */
+    Driveline(const Parameters& params, const DrivelineConfig& config);
 
-    /** The initial state: speeds from the scenario (ωe = ωc1; ωg2 = ωw = the
-    scenario's omega_w, default ωe/r_k in gear k, ωe/r1 in neutral; ωc2 = ωg1
-    = ωe through a locked clutch or in neutral, else r_k·ωw), clutch mode
-    (locked, or slipping in the direction of ωc1 − ωc2) and gear mode, the
-    clutch actuator (if any) settled statically at pcp(0), and with `steady`
-    the quasi-steady shaft twists of the inputs at t = 0.
-    @throws InputError if a locked start needs more than the capacity, or an
-    `open` start has TcM > 0 at t = 0 */
+    /** The initial state: speeds from config.initial (ωe = ωc1; ωg2 = ωw =
+    its omegaW, default ωe/r_k in gear k, ωe/r1 in neutral; ωc2 = ωg1 = ωe
+    through a locked clutch or in neutral, else r_k·ωw), clutch mode (locked,
+    or slipping in the direction of ωc1 − ωc2) and gear mode, the clutch
+    actuator (if any) settled statically at pcp(0), and with `steady` the
+    quasi-steady shaft twists of the inputs at t = 0.
+    @throws InputError (config.origin, key initial.clutch) if a locked start
+    needs more than the capacity, or an open start has TcM > 0 at t = 0 */
     SimTK::State makeInitialState();
 
     ShaftNetwork& updNetwork() { return net_; }
     Plant& updPlant() { return *plant_; }
     const Plant& getPlant() const { return *plant_; }
-    /** The gearbox hydraulics and automaton when the scenario gives `i_1`,
-    `i_2`, else nullptr. */
+    /** The gearbox hydraulics and automaton with GearboxDrive::Automaton, else nullptr. */
     const GearboxHydraulics* getGearboxHydraulics() const { return hydraulics_.get(); }
     const GearAutomaton* getAutomaton() const { return automaton_.get(); }
     GearAutomaton* updAutomaton() { return automaton_.get(); }
-    /** The clutch actuator when the scenario gives `p_cp`, else nullptr. */
+    /** The clutch actuator with ClutchDrive::ActuatorPressure, else nullptr. */
     const ClutchActuator* getClutchActuator() const { return actuator_.get(); }
     const ShaftNetwork& getNetwork() const { return net_; }
     const FrictionClutch& getClutch() const { return *clutch_; }
     const GearPair& getGearbox() const { return *gears_; }
     const Parameters& getParameters() const { return p_; }
-    const Scenario& getScenario() const { return sc_; }
+    const DrivelineConfig& getConfig() const { return config_; }
 
     /** Output channels in MODEL.md §9 naming and SI units. */
     const std::vector<Signal>& getSignals() const { return signals_; }
@@ -89,13 +92,13 @@ private:
     void buildSignals();
 
     Parameters p_;
-    Scenario sc_;
-    Scenario acting_;  // sc_ with the input effects (model/InputEffects)
+    DrivelineConfig config_;
+    DrivelineConfig acting_;  // config_ with the input effects (model/InputEffects)
     std::unique_ptr<Plant> plant_;  // one system for shafts and actuators
     ShaftNetwork net_;
-    std::unique_ptr<ClutchActuator> actuator_;  // with a p_cp input
-    std::unique_ptr<GearboxHydraulics> hydraulics_;  // with i_1, i_2 inputs
-    std::unique_ptr<GearAutomaton> automaton_;       // with i_1, i_2 inputs
+    std::unique_ptr<ClutchActuator> actuator_;       // ClutchDrive::ActuatorPressure
+    std::unique_ptr<GearboxHydraulics> hydraulics_;  // GearboxDrive::Automaton
+    std::unique_ptr<GearAutomaton> automaton_;       // GearboxDrive::Automaton
     const ShaftSpringDamper* ec_ = nullptr;
     const ShaftSpringDamper* cg_ = nullptr;
     const ShaftSpringDamper* gw_ = nullptr;

@@ -39,13 +39,10 @@ Table1D playTable(const Table1D& u, double width) {
     return Table1D(std::move(x), std::move(y));
 }
 
-Scenario actingInputs(const Scenario& sc, const EffectsParams& e) {
-    Scenario a = sc;
-    if (auto it = a.inputs.find("T_e"); it != a.inputs.end()) it->second = delayTable(it->second, e.engine_delay);
-    for (const char* name : {"i_1", "i_2"})
-        if (auto it = a.inputs.find(name); it != a.inputs.end())
-            it->second = playTable(delayTable(it->second, e.valve_deadtime), e.valve_hysteresis_width);
-    return a;
+Table1D actingEngineTorque(const Table1D& Te, const EffectsParams& e) { return delayTable(Te, e.engine_delay); }
+
+Table1D actingValveCurrent(const Table1D& i, const EffectsParams& e) {
+    return playTable(delayTable(i, e.valve_deadtime), e.valve_hysteresis_width);
 }
 
 }  // namespace amt

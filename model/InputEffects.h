@@ -4,13 +4,13 @@ plant sees them (MODEL.md §8): the engine's torque delay (`engine_delay`),
 the valves' current dead time (`valve_deadtime`) and their magnetic
 hysteresis (`valve_hysteresis`). A test rig records the commanded signals
 (the scenario's tables, studies/SensorModel); the plant is driven by the acting
-ones returned here. Each transformation is exact on a piecewise-linear
-table, so the integrator still stops at every kink, and each returns the
-table unchanged (bit for bit) at its off value. */
+ones returned here (the Driveline applies them to its configuration's tables,
+studies/DrivelineSetup.h to a bench scenario's). Each transformation is exact
+on a piecewise-linear table, so the integrator still stops at every kink, and
+each returns the table unchanged (bit for bit) at its off value. */
 #pragma once
 
 #include "model/Parameters.h"
-#include "io/Scenario.h"
 #include "core/Table.h"
 
 namespace amt {
@@ -27,10 +27,12 @@ of `width`; the output is again piecewise linear (breakpoints where it
 starts to follow). */
 Table1D playTable(const Table1D& u, double width);
 
-/** The scenario's inputs as the plant sees them with the effects of p:
-T_e delayed by effects.engine_delay; i_1, i_2 delayed by
-effects.valve_deadtime and then passed through the play of
-effects.valve_hysteresis_width. Other inputs and fields are copied. */
-Scenario actingInputs(const Scenario& sc, const EffectsParams& e);
+/** The engine torque Te(t) [N·m] as the engine delivers it: delayed by
+e.engine_delay. */
+Table1D actingEngineTorque(const Table1D& Te, const EffectsParams& e);
+
+/** A valve current i(t) [A] as the valve's force sees it: delayed by
+e.valve_deadtime, then through the play of e.valve_hysteresis_width. */
+Table1D actingValveCurrent(const Table1D& i, const EffectsParams& e);
 
 }  // namespace amt

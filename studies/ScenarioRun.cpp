@@ -1,6 +1,7 @@
 #include "studies/ScenarioRun.h"
 
 #include "io/OutputFiles.h"
+#include "studies/DrivelineSetup.h"
 
 #include <fmt/format.h>
 
@@ -96,7 +97,7 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
 
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
                               const Simulation::Progress& progress, const std::vector<double>& sampleTimes) {
-    Driveline dl(p, sc);
+    Driveline dl(p, drivelineConfig(sc));
     SimTK::State s = dl.makeInitialState();
     ScenarioRunResult r;
     r.trace = Recorder(dl.getSignals());

@@ -2,6 +2,7 @@
 ScenarioRun: one scenario from parameters to trace, events and summary. */
 #pragma once
 
+#include "io/Scenario.h"
 #include "model/Driveline.h"
 #include "core/EventLog.h"
 #include "core/Recorder.h"

@@ -5,7 +5,7 @@
 #include "model/Effects.h"
 #include "model/GearboxHydraulics.h"
 #include "core/InputError.h"
-#include "model/InputEffects.h"
+#include "studies/DrivelineSetup.h"
 #include "studies/Replay.h"
 #include "model/ShaftNetwork.h"
 #include "core/SimTKUsing.h"

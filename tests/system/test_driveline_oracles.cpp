@@ -1,6 +1,7 @@
 // Paper eqs. 5 and 11 as oracles of the lock and gear constraint multipliers,
 // energy closure and accuracy convergence of the drivetrain.
 #include "model/Driveline.h"
+#include "studies/DrivelineSetup.h"
 #include "core/Simulation.h"
 
 #include <gtest/gtest.h>
@@ -35,7 +36,7 @@ TEST(DrivelineOracles, LockAndGearMultipliersMatchPaperEq5AndEq11) {
         Scenario sc = Scenario::loadString(kShiftScenario, "oracle");
         sc.gear0 = gear;
         sc.steady = false;
-        Driveline dl(p, sc);
+        Driveline dl(p, drivelineConfig(sc));
         for (int trial = 0; trial < 20; ++trial) {
             State s = dl.makeInitialState();
             const ShaftNetwork& net = dl.getNetwork();
@@ -69,7 +70,7 @@ TEST(DrivelineOracles, LockAndGearMultipliersMatchPaperEq5AndEq11) {
 TEST(DrivelineOracles, SteadyStartHasNoTorsionalTransient) {
     const Parameters p = Parameters::defaults();
     Scenario sc = Scenario::loadString(kShiftScenario, "steady");
-    Driveline dl(p, sc);
+    Driveline dl(p, drivelineConfig(sc));
     State s = dl.makeInitialState();
     const ShaftNetwork& net = dl.getNetwork();
     // All bodies accelerate together (gear ratio applied), so shaft torques are constant.
@@ -93,7 +94,7 @@ struct ShiftRun {
 ShiftRun runShift(const std::string& integrator, double accuracy) {
     Parameters p = Parameters::defaults();
     Scenario sc = Scenario::loadString(kShiftScenario, "shift");
-    Driveline dl(p, sc);
+    Driveline dl(p, drivelineConfig(sc));
     State s = dl.makeInitialState();
     ShiftRun r;
     r.e0 = dl.getNetwork().getEnergy(s);

@@ -9,6 +9,7 @@
 // Then the default run with compliant stops (actuator.stop_law) against the
 // rigid one.
 #include "model/Driveline.h"
+#include "studies/DrivelineSetup.h"
 #include "studies/ScenarioRun.h"
 
 #include "core/SimTKUsing.h"
@@ -118,7 +119,7 @@ ShiftRun runShift(const std::string& text, const std::string& origin, const std:
     sc.applyParameterOverrides(p);
     p.actuator.stop_law = stopLaw;
     p.validate();
-    Driveline dl(p, sc);
+    Driveline dl(p, drivelineConfig(sc));
     State s = dl.makeInitialState();
     const GearActuator& act = dl.getGearboxHydraulics()->actuator();
     std::vector<std::pair<std::string, const UnilateralContact*>> contacts;

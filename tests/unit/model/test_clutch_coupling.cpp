@@ -2,6 +2,7 @@
 // (MODEL.md §2–3): the clutch opens under engine torque and unlocks exactly
 // when TcM(nc) falls to the torque the lock transmits, T̂c (paper eq. 5).
 #include "model/Driveline.h"
+#include "studies/DrivelineSetup.h"
 #include "core/InputError.h"
 #include "studies/ScenarioRun.h"
 
@@ -101,7 +102,7 @@ TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
             "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
             "inputs: {T_e: 100, T_w: 10, T_cM: 500}\n",
             "plain");
-        Driveline dl(p, sc);
+        Driveline dl(p, drivelineConfig(sc));
         EXPECT_EQ(dl.getClutchActuator(), nullptr);
         for (const Signal& s : dl.getSignals()) EXPECT_NE(s.name, "x_c1");
     }
@@ -110,7 +111,7 @@ TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
             "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
             "inputs: {T_e: 100, T_w: 10, p_cp: 2.0e6}\n",
             "held");
-        Driveline dl(p, sc);
+        Driveline dl(p, drivelineConfig(sc));
         const ClutchActuator* a = dl.getClutchActuator();
         ASSERT_NE(a, nullptr);
         State s = dl.makeInitialState();
@@ -128,7 +129,7 @@ TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
             "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
             "inputs: {T_e: 300, T_w: 10, p_cp: 2.9e6}\n",
             "lifted");
-        Driveline dl(p, sc);
+        Driveline dl(p, drivelineConfig(sc));
         try {
             dl.makeInitialState();
             FAIL() << "expected an InputError";
@@ -142,7 +143,7 @@ TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
             "inputs: {T_e: 100, T_cM: 500, p_cp: 1.0e6}\n",
             "both.yaml");
         try {
-            Driveline dl(p, sc);
+            Driveline dl(p, drivelineConfig(sc));
             FAIL() << "expected an InputError";
         } catch (const InputError& e) {
             EXPECT_EQ(e.file(), "both.yaml");

@@ -4,6 +4,7 @@
 #include "forces/ShaftSpringDamper.h"
 #include "model/Effects.h"
 #include "model/InputEffects.h"
+#include "studies/DrivelineSetup.h"
 #include "studies/ScenarioRun.h"
 #include "model/ShaftNetwork.h"
 #include "core/SimTKUsing.h"

@@ -12,6 +12,7 @@
 // turn back between xSk and xDk are held where they turned (Disengagement k
 // from Engaged k, Synchro k from Neutral); bad input is a one-line InputError.
 #include "model/Driveline.h"
+#include "studies/DrivelineSetup.h"
 #include "core/InputError.h"
 #include "io/Scenario.h"
 #include "core/Simulation.h"
@@ -77,7 +78,7 @@ Outcome simulate(const std::string& yaml, double duration) {
     const Scenario sc = Scenario::loadString(yaml, "test");
     r.P = Parameters::defaults();
     sc.applyParameterOverrides(r.P);
-    Driveline dl(r.P, sc);
+    Driveline dl(r.P, drivelineConfig(sc));
     GearAutomaton& ga = *dl.updAutomaton();
     const GearPair& gp = dl.getGearbox();
     const GearActuator& act = dl.getGearboxHydraulics()->actuator();
@@ -411,7 +412,7 @@ TEST(GearAutomaton, InputErrors) {
     const Parameters P = Parameters::defaults();
     auto build = [&](const std::string& body) {
         const Scenario sc = Scenario::loadString(scenario(body), "bad");
-        Driveline dl(P, sc);
+        Driveline dl(P, drivelineConfig(sc));
     };
     // gear_schedule and currents together.
     try {

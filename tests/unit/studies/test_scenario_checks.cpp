@@ -7,6 +7,7 @@
 // writing the checks into summary.json, printing "checks: n/m passed" and
 // exiting 4 with --strict when one fails.
 #include "model/Driveline.h"
+#include "studies/DrivelineSetup.h"
 #include "core/InputError.h"
 #include "io/Scenario.h"
 #include "studies/ScenarioChecks.h"
@@ -213,7 +214,7 @@ TEST(ScenarioChecks, InitialVehicleSpeedSetsTheSecondarySide) {
     auto initialState = [&P](const std::string& initial, const std::string& inputs) {
         const Scenario s = Scenario::loadString("duration: 0.1\ninitial: " + initial + "\ninputs: " + inputs + "\n",
                                                 "f.yaml");
-        auto dl = std::make_unique<Driveline>(P, s);
+        auto dl = std::make_unique<Driveline>(P, drivelineConfig(s));
         const SimTK::State st = dl->makeInitialState();
         return std::make_pair(std::move(dl), st);
     };
