@@ -31,6 +31,8 @@ ValveBench::ValveBench(const Parameters& p, PressureControlValve::Current curren
                "bench_leak_loss");
     P.addPower(EnergyChannel::Input, [this](const State& s) { return -params_.valve.p0 * getLeakFlow(s); },
                "tank_work");
+    appendCircuitSignals(signals_, opt_.circuit, v, l);
+    signals_.push_back({"p_" + k, "Pa", [this](const State& s) { return getChamberPressure(s); }});
 }
 
 State ValveBench::makeInitialState() {
@@ -63,6 +65,15 @@ double ValveBench::getStoredVolume(const State& s) const {
 double ValveBench::getChamberEnergy(const State& s) const {
     const double pk = getChamberPressure(s);
     return V_ * oil_.calcStoredEnergy(pk) + line_->calcHalfStoredEnergy(pk);
+}
+
+void appendCircuitSignals(std::vector<Signal>& sig, int k, const PressureControlValve* v, const Pipeline* l) {
+    const std::string n = std::to_string(k);
+    sig.push_back({"i_" + n, "A", [v](const State& s) { return v->getCurrent(s); }});
+    sig.push_back({"x_v" + n, "m", [v](const State& s) { return v->getXv(s); }});
+    sig.push_back({"p_c" + n, "Pa", [v](const State& s) { return v->getPc(s); }});
+    sig.push_back({"p_u" + n, "Pa", [l](const State& s) { return l->getPu(s); }});
+    sig.push_back({"q_" + n, "m^3/s", [l](const State& s) { return l->getQ(s); }});
 }
 
 void ValveBench::derivative(const State& s, VectorView zdot) const {

@@ -2,7 +2,8 @@
 ValveBench: the paper's Fig. 7 test rig for one gearbox circuit k — pressure
 control servovalve → pipeline → outer chamber k with the actuator held at a
 stop, so the chamber is a fixed volume (MODEL.md §4.1–4.3). Used by the
-examples valve_characteristic and pressure_response and by the tests; part B
+examples valve_characteristic and pressure_response, by the tests and, one per
+circuit with a current, as the rig `model: valve_bench` (rigs/Rig.h); part B
 replaces the fixed volume by the real chambers. */
 #pragma once
 
@@ -10,9 +11,12 @@ replaces the fixed volume by the real chambers. */
 #include "hydraulics/Pipeline.h"
 #include "hydraulics/PressureControlValve.h"
 #include "model/Parameters.h"
+#include "rigs/Rig.h"
 #include "core/Plant.h"
+#include "core/Signal.h"
 
 #include <memory>
+#include <vector>
 
 namespace amt {
 
@@ -37,13 +41,16 @@ Energy: the bench's boundary is the valve's supply/tank ports and solenoid
 (PressureControlValve) and the leak's tank port (−p0·q_leak, "tank_work");
 the chamber stores Vk0·E(pk) + ∫₀^pk p′·C/2(p′) dp′ ("bench_chamber_fluid",
 exact for its law above) and the leak dissipates q_leak·(pk − p0)
-("bench_leak_loss"). */
-class ValveBench {
+("bench_leak_loss").
+
+Signals (MODEL.md §9 names, k the circuit): i_k x_vk p_ck p_uk q_k of the
+valve and line, p_k of the chamber. */
+class ValveBench : public Rig {
 public:
     ValveBench(const Parameters& p, PressureControlValve::Current current, const ValveBenchOptions& o = {});
 
-    Plant& getPlant() { return *plant_; }
-    const Plant& getPlant() const { return *plant_; }
+    Plant& getPlant() override { return *plant_; }
+    const Plant& getPlant() const override { return *plant_; }
     const OilModel& getOil() const { return oil_; }
     PressureControlValve& getValve() { return *valve_; }
     const PressureControlValve& getValve() const { return *valve_; }
@@ -53,7 +60,8 @@ public:
 
     /** Finalizes the plant, applies the Z error weights, sets the valve's
     stop mode; the default state is at rest at p0 with no current. */
-    SimTK::State makeInitialState();
+    SimTK::State makeInitialState() override;
+    const std::vector<Signal>& getSignals() const override { return signals_; }
 
     double getChamberPressure(const SimTK::State& s) const;  ///< pk [Pa]
     double getLeakFlow(const SimTK::State& s) const;         ///< g_leak·(pk − p0) [m³/s]
@@ -78,6 +86,10 @@ private:
     std::unique_ptr<Pipeline> line_;
     double V_ = 0;
     int z_ = -1;
+    std::vector<Signal> signals_;
 };
+
+/** Signals of circuit k's valve and line (MODEL.md §9 names: i_k x_vk p_ck p_uk q_k), appended to `sig`. */
+void appendCircuitSignals(std::vector<Signal>& sig, int k, const PressureControlValve* v, const Pipeline* l);
 
 } // namespace amt

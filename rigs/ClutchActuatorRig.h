@@ -1,0 +1,39 @@
+/** @file
+ClutchActuatorRig: the clutch actuator alone on a bench (`model:
+clutch_actuator`, rigs/Rig.h; MODEL.md §3, model/ClutchActuator) driven by
+the pressure pcp(t). */
+#pragma once
+
+#include "model/ClutchActuator.h"
+#include "model/Parameters.h"
+#include "rigs/Rig.h"
+#include "core/Table.h"
+
+#include <memory>
+#include <vector>
+
+namespace amt {
+
+/** Signals: p_cp x_c1 x_c2 n_c T_cM. Initial state: settled statically at
+pcp(0). A failure names no mode ("?"). */
+class ClutchActuatorRig : public Rig {
+public:
+    /** @param pcp the actuator pressure versus time [Pa] */
+    ClutchActuatorRig(const Parameters& p, Table1D pcp);
+
+    Plant& getPlant() override { return *plant_; }
+    const Plant& getPlant() const override { return *plant_; }
+    const ClutchActuator& getActuator() const { return *actuator_; }
+    SimTK::State makeInitialState() override;
+    const std::vector<Signal>& getSignals() const override { return signals_; }
+
+private:
+    std::unique_ptr<Plant> plant_;
+    std::unique_ptr<ClutchActuator> actuator_;
+    std::vector<Signal> signals_;
+};
+
+/** The clutch actuator's signals p_cp x_c1 x_c2 n_c T_cM (MODEL.md §9 names), appended to `sig`. */
+void appendClutchActuatorSignals(std::vector<Signal>& sig, const ClutchActuator* a);
+
+}  // namespace amt
