@@ -9,6 +9,7 @@
 #include "model/Parameters.h"
 #include "io/Scenario.h"
 #include "io/TraceCsv.h"
+#include "rigs/Rig.h"
 #include "io/TracePlot.h"
 
 #include <fmt/format.h>
@@ -37,9 +38,11 @@ IdentifyCommand::IdentifyCommand(CLI::App& app) {
     cmd_->add_option("--subsystem", subsystem_,
                      "Drive one subsystem alone from the measured boundary: gearbox, clutch or drivetrain "
                      "(default: the whole model)");
+    std::string rigs;  // the benches' `model:` names, rigs/Rig.h
+    for (const amt::RigInfo& r : amt::rigRegistry()) rigs += (rigs.empty() ? "" : "|") + std::string(r.name);
     cmd_->add_option("--scenario", scenarioFile_,
-                     "Scenario for the initial state and parameters (a bench: model: valve_bench|gear_actuator|"
-                     "gear_actuator_mechanics|clutch_actuator|clutch_dyno); default: embedded upshift_1_2");
+                     "Scenario for the initial state and parameters (a bench: model: " + rigs +
+                         "); default: embedded upshift_1_2");
     cmd_->add_option("--params", paramsFile_, "Starting parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one starting parameter: section.symbol=value (repeatable)");
     cmd_->add_option("--threads", threads_, "Parallel Jacobian columns (default: the number of cores)")

@@ -80,7 +80,7 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
                                    : amt::Scenario::loadFile(scenarioFile);
     // --inputs: the data file's input channels replace the scenario's (studies/Replay.h; a
     // bench's through studies/SubsystemReplay.h).
-    const bool bench = base.model != "driveline";
+    const bool bench = base.rig.has_value();
     const amt::ReplaySetup replay = inputsFile.empty() ? amt::ReplaySetup{base, {}, {}}
                                                        : amt::makeModelReplay(base, amt::MeasuredData::readFile(inputsFile));
     const amt::Scenario& sc = replay.scenario;
@@ -91,7 +91,7 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     if (checkOnly) {  // every input read and checked; nothing simulated or written
         if (!quiet)
             std::cout << fmt::format("{}: scenario, parameters{} checked: {} model, {} s, {} input table(s), {} check(s)\n",
-                                     sc.name, inputsFile.empty() ? "" : " and inputs", sc.model, sc.duration,
+                                     sc.name, inputsFile.empty() ? "" : " and inputs", sc.modelName(), sc.duration,
                                      sc.inputs.size(), sc.checks.size());
         return 0;
     }
@@ -125,7 +125,7 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
             "events.csv, summary.json{}\n",
             sc.name, r.trace.getNumRows(), r.events.getEvents().size(), r.stats.steps, r.stats.wallSeconds,
             r.stats.realTimeFactor(),
-            bench ? ", model " + sc.model
+            bench ? std::string(", model ") + sc.modelName()
                   : fmt::format(", energy residual {:.2e} (relative)",
                                 r.summary["energy"]["relative_residual"].get<double>()),
             outDir, figNote);

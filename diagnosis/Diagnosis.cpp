@@ -6,6 +6,7 @@
 #include "studies/LeastSquares.h"
 #include "core/ParallelFor.h"
 #include "studies/Replay.h"
+#include "rigs/Rig.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SensorModel.h"
 #include "studies/ShiftPhases.h"
@@ -40,7 +41,8 @@ std::string ownerOf(const std::string& c) {
 
 /** The subsystem a bench model tests. */
 std::string benchSubsystem(const std::string& model) {
-    return model == "clutch_actuator" || model == "clutch_dyno" ? "clutch" : "gearbox";
+    const RigInfo* rig = findRig(model);
+    return rig ? rigSubsystemName(rig->subsystem) : "gearbox";
 }
 
 /** A replay of one file: the recorded outputs and the nominal phases. */
@@ -69,7 +71,7 @@ struct Prepared {
     std::vector<double> meas(const std::string& c) const { return file->data.channel(c).values; }
 };
 
-bool isBench(const Prepared& f) { return f.replay.scenario.model != "driveline"; }
+bool isBench(const Prepared& f) { return f.replay.scenario.rig.has_value(); }
 
 /** A bench has no automaton: its phases follow the commanded inputs (ShiftPhases::fromCommands):
 the scenario's own table of each, the manoeuvre as commanded, else the record's channel that
@@ -111,7 +113,7 @@ std::string replayKey(const Parameters& q, const Prepared& f) {
         if (!v.empty()) k.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
     };
     const Scenario& s = f.replay.scenario;
-    k += '\x1f' + s.model + '\x1f' + s.clutch0 + '\x1f';
+    k += '\x1f' + std::string(s.modelName()) + '\x1f' + s.clutch0 + '\x1f';
     put(s.duration);
     put(s.outputDt.value_or(-1.0));
     put(s.omegaE0);
@@ -867,7 +869,7 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
                 Cell& c = cells[{f.outputs[k], ph}];
                 c.channel = f.outputs[k];
                 c.phase = ph;
-                if (isBench(f)) c.bench = f.replay.scenario.model;
+                if (isBench(f)) c.bench = f.replay.scenario.modelName();
                 c.sum += z[Eigen::Index(k * n + i)] * z[Eigen::Index(k * n + i)];
                 c.alignedSum += za[Eigen::Index(k * n + i)] * za[Eigen::Index(k * n + i)];
                 c.tolSum += f.sigmaTolRow[k * n + i] * f.sigmaTolRow[k * n + i];

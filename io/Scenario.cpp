@@ -96,13 +96,14 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
         constexpr double kPi = 3.14159265358979323846;
         s.omegaE0 = rpm ? v * kPi / 30.0 : v;  // rpm -> rad/s
     };
-    if (s.model == "clutch_dyno") {  // the input flywheel's speed; the output starts at rest
+    if (s.rig == RigKind::ClutchDyno) {  // the input flywheel's speed; the output starts at rest
         parseEngineSpeed(entries(n, {"engine_speed_rpm", "omega_e"}, file, "initial",
                                  "initial-state key of the clutch dyno (the input flywheel's speed)"));
         return;
     }
-    if (s.model != "driveline") {  // a bench: only the gear actuator's starting stop
-        const auto m = entries(n, {"gear"}, file, "initial", "initial-state key of a bench (model: " + s.model + ")");
+    if (s.rig) {  // a bench: only the gear actuator's starting stop
+        const auto m = entries(n, {"gear"}, file, "initial",
+                               std::string("initial-state key of a bench (model: ") + s.modelName() + ")");
         if (m.count("gear"))
             s.gear0 = gearOf(detail::toNumber(m.at("gear").value, file, valueLine(m.at("gear")), "initial.gear"), file,
                              valueLine(m.at("gear")), "initial.gear", "");
@@ -405,14 +406,15 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     const auto m = entries(root, allowed, file, "", "scenario key");
 
     if (m.count("model")) {
-        s.model = toText(m.at("model"), file, "model");
+        const std::string model = toText(m.at("model"), file, "model");
         const auto& models = Scenario::knownModels();
-        if (std::find(models.begin(), models.end(), s.model) == models.end()) {
+        if (std::find(models.begin(), models.end(), model) == models.end()) {
             std::string list;
             for (const std::string& k : models) list += (list.empty() ? "" : ", ") + k;
             throw InputError(file, valueLine(m.at("model")), "model",
-                             "unknown model '" + s.model + "'" + detail::didYouMean(s.model, models) + "; known: " + list);
+                             "unknown model '" + model + "'" + detail::didYouMean(model, models) + "; known: " + list);
         }
+        if (const RigInfo* r = findRig(model)) s.rig = r->kind;  // else the driveline
     }
 
     if (m.count("name")) {
@@ -428,11 +430,11 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     s.duration = positive(m.at("duration"), file, "duration", "s");
     if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
 
-    // A bench (model: valve_bench | gear_actuator | gear_actuator_mechanics | clutch_actuator) has no
-    // shafts: initial is optional; the clutch dyno needs its input flywheel's speed.
-    if (!m.count("initial") && s.model == "driveline")
+    // A bench (a rig of rigs/Rig.h) has no shafts: initial is optional; the clutch dyno needs its
+    // input flywheel's speed.
+    if (!m.count("initial") && !s.rig)
         throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
-    if (!m.count("initial") && s.model == "clutch_dyno")  // else the input flywheel would start at rest
+    if (!m.count("initial") && s.rig == RigKind::ClutchDyno)  // else the input flywheel would start at rest
         throw InputError(file, 0, "initial", "missing: the clutch dyno's input speed {engine_speed_rpm | omega_e}");
     if (m.count("initial")) parseInitial(m.at("initial"), file, s);
 
@@ -451,12 +453,13 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
                 // The supply pressures drive only the actuator-mechanics bench; elsewhere the
                 // chamber pressures are the model's own.
                 const bool supply = name == "p_1" || name == "p_2";
-                if (supply != (s.model == "gear_actuator_mechanics"))
+                const char* mechanics = rigInfo(RigKind::GearActuatorMechanics).name;
+                if (supply != (s.rig == RigKind::GearActuatorMechanics))
                     throw InputError(file, entry.line, "inputs." + name,
-                                     supply ? "a supply pressure drives model: gear_actuator_mechanics only, not " +
-                                                  s.model
-                                            : "model: gear_actuator_mechanics is driven by the supply pressures "
-                                              "p_1 and p_2 only");
+                                     supply ? fmt::format("a supply pressure drives model: {} only, not {}", mechanics,
+                                                          s.modelName())
+                                            : fmt::format("model: {} is driven by the supply pressures p_1 and p_2 only",
+                                                          mechanics));
                 s.inputs[name] = parseInput(name, entry, file);
             }
         }
@@ -513,11 +516,7 @@ const char* ScenarioCheck::kindName(Kind k) {
     return names[int(k)];
 }
 
-const std::vector<std::string>& Scenario::knownModels() {
-    static const std::vector<std::string> n{"driveline", "valve_bench", "gear_actuator", "gear_actuator_mechanics",
-                                            "clutch_actuator", "clutch_dyno"};
-    return n;
-}
+const std::vector<std::string>& Scenario::knownModels() { return modelNames(); }
 
 const std::vector<std::string>& Scenario::knownInputs() {
     static const std::vector<std::string> n{"T_e", "T_w", "T_cM", "n_c", "p_cp", "i_1", "i_2", "rank", "p_1", "p_2"};

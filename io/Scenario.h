@@ -57,6 +57,7 @@ Every error is an InputError naming file, line, key and rule. */
 
 #include "core/InputError.h"
 #include "model/Parameters.h"
+#include "rigs/Rig.h"
 #include "core/Table.h"
 
 #include <cmath>
@@ -95,18 +96,20 @@ struct ScenarioCheck {
 };
 
 struct Scenario {
-    /** What the scenario drives (key `model:`, default driveline): the whole
-        driveline, or a bench of one subsystem (studies/SubsystemReplay.h):
-        valve_bench (valve k → line k → blocked outer chamber k, inputs i_1
-        and/or i_2), gear_actuator (both circuits and the free piston and
-        tappets, no automaton; inputs i_1, i_2; start from initial.gear's
-        stop), gear_actuator_mechanics (the piston, tappets and four chambers
-        with each outer chamber fed by a pressure-controlled supply; inputs
-        p_1, p_2 in Pa, the only model that takes them; start from
-        initial.gear's stop) or clutch_actuator (the clutch actuator alone,
-        input p_cp).
-        A bench needs no `initial:` block. */
-    std::string model = "driveline";
+    /** What the scenario drives (key `model:`, a name of the registry
+        rigs/Rig.h, default driveline): unset, the whole driveline; else a
+        bench of one subsystem (studies/SubsystemReplay.h): valve_bench
+        (valve k → line k → blocked outer chamber k, inputs i_1 and/or i_2),
+        gear_actuator (both circuits and the free piston and tappets, no
+        automaton; inputs i_1, i_2; start from initial.gear's stop),
+        gear_actuator_mechanics (the piston, tappets and four chambers with
+        each outer chamber fed by a pressure-controlled supply; inputs p_1,
+        p_2 in Pa, the only model that takes them; start from initial.gear's
+        stop), clutch_actuator (the clutch actuator alone, input p_cp) or
+        clutch_dyno (the clutch between two flywheels, input p_cp; initial:
+        the input flywheel's speed, required).
+        The other benches need no `initial:` block. */
+    std::optional<RigKind> rig;
     std::string name;                  ///< scenario name (defaults to the file's stem)
     std::string description;           ///< free text, may be empty
     double duration = 0.0;             ///< simulated time span [s], > 0
@@ -136,8 +139,10 @@ struct Scenario {
     /// As loadFile, from memory; `origin` names the text in error messages.
     static Scenario loadString(const std::string& text, const std::string& origin);
 
-    /// Values of `model:`: driveline valve_bench gear_actuator gear_actuator_mechanics clutch_actuator.
+    /// Values of `model:`: driveline, then the rigs' names (rigs/Rig.h modelNames()).
     static const std::vector<std::string>& knownModels();
+    /// The value of `model:`: "driveline" or the rig's name.
+    const char* modelName() const { return amt::modelName(rig); }
     /// Input names a scenario may give: T_e T_w T_cM n_c p_cp i_1 i_2 rank p_1 p_2.
     static const std::vector<std::string>& knownInputs();
 

@@ -70,7 +70,7 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
         r.setups.push_back(makeSubsystemReplay(o.subsystem, base, data[f]));
         const SubsystemSetup& su = r.setups.back();
         log(fmt::format("{}: {} replay of {} samples on {} (boundary: {})", data[f].origin(), subsystemName(o.subsystem),
-                        su.sampleTimes.size(), su.scenario.model,
+                        su.sampleTimes.size(), su.scenario.modelName(),
                         su.imposed.empty() ? std::string("none") : fmt::format("{}", fmt::join(su.imposed, ", "))));
         r.before.push_back(runSubsystem(start, su));
         const Recorder& tr = r.before.back().trace;
@@ -177,7 +177,7 @@ nlohmann::json IdentifyResult::toJson() const {
                       {"rms_after_sigma", c.rmsAfter / c.sigma}});
     nlohmann::json fl = nlohmann::json::array();
     for (std::size_t f = 0; f < files.size(); ++f)
-        fl.push_back({{"file", files[f]}, {"model", setups[f].scenario.model}, {"boundary", setups[f].imposed}});
+        fl.push_back({{"file", files[f]}, {"model", setups[f].scenario.modelName()}, {"boundary", setups[f].imposed}});
     return {{"subsystem", subsystemName(subsystem)},
             {"files", fl},
             {"parameters", ps},
@@ -201,7 +201,7 @@ std::string IdentifyResult::toMarkdown() const {
     md << "# Parameter identification\n\n";
     md << fmt::format("Subsystem: **{}**. Data: ", subsystemName(subsystem));
     for (std::size_t f = 0; f < files.size(); ++f)
-        md << (f ? ", " : "") << "`" << files[f] << "` (" << setups[f].scenario.model << ")";
+        md << (f ? ", " : "") << "`" << files[f] << "` (" << setups[f].scenario.modelName() << ")";
     md << fmt::format(".\n\n{} residual evaluations in {} iterations; {}{}.\n", fit.evaluations,
                       fit.iterations, fit.status, fit.converged ? "" : " (not converged)");
     md << fmt::format("Normalised RMS residual {:.4g} σ → {:.4g} σ at the optimiser's point (cost {:.6g} → {:.6g}).\n\n", fit.rmsInitial, fit.rms,

@@ -1,21 +1,22 @@
 #include "studies/SubsystemReplay.h"
 
+#include "rigs/ActuatorMechanicsRig.h"
+#include "rigs/ClutchActuatorRig.h"
+#include "rigs/ClutchDyno.h"
+#include "rigs/GearActuatorRig.h"
+#include "rigs/Rig.h"
 #include "rigs/ValveBench.h"
-#include "model/ClutchActuator.h"
-#include "model/Effects.h"
-#include "model/GearboxHydraulics.h"
 #include "core/InputError.h"
 #include "studies/DrivelineSetup.h"
 #include "studies/Replay.h"
-#include "model/ShaftNetwork.h"
 #include "core/SimTKUsing.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 namespace amt {
 
@@ -41,14 +42,6 @@ SubsystemKind parseSubsystem(const std::string& name) {
 
 namespace {
 
-/** The input tables a bench model reads. */
-std::vector<std::string> benchInputs(const std::string& model) {
-    if (model == "valve_bench" || model == "gear_actuator") return {"i_1", "i_2"};
-    if (model == "gear_actuator_mechanics") return {"p_1", "p_2"};
-    if (model == "clutch_actuator" || model == "clutch_dyno") return {"p_cp"};
-    return {};
-}
-
 /** Every input-table breakpoint of a scenario (the solver stops there). */
 std::vector<double> inputBreakpoints(const Scenario& sc) {
     std::vector<double> bp;
@@ -68,27 +61,19 @@ RunStats integrate(const MultibodySystem& system, State& s, const Parameters& p,
     return times.empty() ? sim.run(s, sc.duration, sample) : sim.runAt(s, times, sample);
 }
 
-void requireInput(const Scenario& sc, const std::string& name, const std::string& why) {
-    if (!sc.hasInput(name))
-        throw InputError(sc.origin, 0, "inputs." + name, "missing: " + why + " (model: " + sc.model + ")");
-}
-
-/** Signals of circuit k's valve and line (MODEL.md §9 names), appended to `sig`. */
-void addCircuitSignals(std::vector<Signal>& sig, int k, const PressureControlValve* v, const Pipeline* l) {
-    const std::string n = std::to_string(k);
-    sig.push_back({"i_" + n, "A", [v](const State& s) { return v->getCurrent(s); }});
-    sig.push_back({"x_v" + n, "m", [v](const State& s) { return v->getXv(s); }});
-    sig.push_back({"p_c" + n, "Pa", [v](const State& s) { return v->getPc(s); }});
-    sig.push_back({"p_u" + n, "Pa", [l](const State& s) { return l->getPu(s); }});
-    sig.push_back({"q_" + n, "m^3/s", [l](const State& s) { return l->getQ(s); }});
-}
-
-/** Valve-bench signals of circuit k: valve, line and the blocked chamber p_k. */
-std::vector<Signal> valveBenchSignals(const ValveBench& b, int k) {
-    std::vector<Signal> sig;
-    addCircuitSignals(sig, k, &b.getValve(), &b.getPipeline());
-    sig.push_back({"p_" + std::to_string(k), "Pa", [&b](const State& s) { return b.getChamberPressure(s); }});
-    return sig;
+/** The registry's inputs of the rig (rigs/Rig.h) must be given: at least one of
+them (anyInput: "missing: <needs>", naming the first) or every one ("missing:
+<needs> (model: <name>)", naming the first one absent). */
+void requireRigInputs(const Scenario& sc, const RigInfo& rig) {
+    if (rig.anyInput) {
+        if (std::none_of(rig.inputs.begin(), rig.inputs.end(), [&sc](const std::string& n) { return sc.hasInput(n); }))
+            throw InputError(sc.origin, 0, "inputs." + rig.inputs.front(), std::string("missing: ") + rig.needs);
+        return;
+    }
+    for (const std::string& name : rig.inputs)
+        if (!sc.hasInput(name))
+            throw InputError(sc.origin, 0, "inputs." + name,
+                             std::string("missing: ") + rig.needs + " (model: " + rig.name + ")");
 }
 
 /** valve_bench: one blocked-chamber bench per circuit with a current table.
@@ -98,8 +83,6 @@ ScenarioRunResult runValveBench(const Parameters& p, const Scenario& sc, const s
     std::vector<int> circuits;
     for (int k : {1, 2})
         if (sc.hasInput("i_" + std::to_string(k))) circuits.push_back(k);
-    if (circuits.empty())
-        throw InputError(sc.origin, 0, "inputs.i_1", "missing: a valve bench needs the current i_1 and/or i_2");
     ScenarioRunResult r;
     std::vector<std::vector<double>> extra;  // columns of the later benches
     std::vector<Signal> extraSignals;
@@ -112,7 +95,7 @@ ScenarioRunResult runValveBench(const Parameters& p, const Scenario& sc, const s
         ValveBench bench(p, [cur](double t) { return cur(t); }, o);
         bench.getPlant().addBreakpoints(inputBreakpoints(sc));
         State s = bench.makeInitialState();
-        std::vector<Signal> sig = valveBenchSignals(bench, k);
+        std::vector<Signal> sig = bench.getSignals();
         if (c > 0) {  // a later circuit: keep its columns for the first bench's rows
             const std::size_t base = extra.size();
             extra.resize(base + sig.size());
@@ -138,157 +121,30 @@ ScenarioRunResult runValveBench(const Parameters& p, const Scenario& sc, const s
     return r;
 }
 
-/** The actuator's body and chamber signals (MODEL.md §9 names), appended to `sig`. */
-void addActuatorSignals(std::vector<Signal>& sig, const GearActuator* act) {
-    for (ActuatorChambers::Chamber c :
-         {ActuatorChambers::P1, ActuatorChambers::P2, ActuatorChambers::P1i, ActuatorChambers::P2i})
-        sig.push_back({ActuatorChambers::name(c), "Pa", [act, c](const State& st) { return act->getPressure(st, c); }});
-    sig.push_back({"x_p", "m", [act](const State& st) { return act->getPistonPosition(st); }});
-    sig.push_back({"x_1", "m", [act](const State& st) { return act->getTappet1Position(st); }});
-    sig.push_back({"x_2", "m", [act](const State& st) { return act->getTappet2Position(st); }});
-    sig.push_back({"v_p", "m/s", [act](const State& st) { return act->getPistonSpeed(st); }});
-}
-
-/** The stop of initial.gear as (xp, x1, x2) [m]: odd gears left, even right, 0 centred (as the driveline). */
-std::array<double, 3> gearStop(const ActuatorParams& a, int gear) {
-    if (gear == 0) return {{0.0, 0.0, 0.0}};
-    if (gear % 2) return {{a.x1_min, a.x1_min, 0.0}};
-    return {{a.x2_max, 0.0, a.x2_max}};
-}
-
-/** gear_actuator: both circuits and the free piston and tappets. */
-ScenarioRunResult runGearActuator(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
-    requireInput(sc, "i_1", "the gear actuator needs both valve currents i_1 and i_2");
-    requireInput(sc, "i_2", "the gear actuator needs both valve currents i_1 and i_2");
-    const Table1D i1 = sc.inputs.at("i_1"), i2 = sc.inputs.at("i_2");
-    Plant plant(1.0);
-    GearboxHydraulics h(plant, p, [i1](double t) { return i1(t); }, [i2](double t) { return i2(t); },
-                        GearboxHydraulicsSpec::from(p));
-    plant.addBreakpoints(inputBreakpoints(sc));
-    State s = plant.finalize();
-    s.setTime(0);
-    const std::array<double, 3> x = gearStop(p.actuator, sc.gear0);
-    h.initializeAtCurrents(s, x[0], x[1], x[2]);
-    std::vector<Signal> sig;
-    for (int k : {1, 2}) addCircuitSignals(sig, k, &h.valve(k), &h.pipeline(k));
-    const GearActuator* act = &h.actuator();
-    addActuatorSignals(sig, act);
-    ScenarioRunResult r;
-    r.trace = Recorder(sig);
-    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
-                        [act](const State& st) { return act->describeContacts(st); });
-    r.events = plant.getEventLog();
-    return r;
-}
-
-/** gear_actuator_mechanics: the piston, tappets and chambers, each outer chamber k held
-at its set point p_k(t) by a pressure-controlled supply (no valves, no lines; the hoses'
-C/2 stays lumped in V′_k). The supply delivers the flow the chamber's volume change and
-orifice take plus the compliance flow that brings p_k to the set point as a first-order
-lag, ṗ_k = (p_set − p_k)/kMechanicsSupplyLag (paper eq. 10 solved for the inflow), so the
-chamber pressure does not sag with the piston's speed. Seal friction and entrained air
-act as on the vehicle. */
-ScenarioRunResult runGearActuatorMechanics(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
-    requireInput(sc, "p_1", "the actuator mechanics are driven by both supply pressures p_1 and p_2");
-    requireInput(sc, "p_2", "the actuator mechanics are driven by both supply pressures p_1 and p_2");
-    const std::array<Table1D, 2> supply{{sc.inputs.at("p_1"), sc.inputs.at("p_2")}};
-    const GearboxHydraulicsSpec spec = GearboxHydraulicsSpec::from(p);
-    Plant plant(1.0);
-    GearActuator act(plant, p.actuator, ActuatorChambersParams::from(p), makeChamberOil(OilModel(p.oil, spec.oil)),
-                     spec.actuator);
-    const ActuatorChambers* ch = &act.getChambers();
-    for (int k : {1, 2}) {
-        const auto c = k == 1 ? ActuatorChambers::P1 : ActuatorChambers::P2;
-        const Table1D set = supply[std::size_t(k - 1)];
-        act.setInflow(k, [ch, c, k, set](const State& st) {
-            const double pk = ch->getPressure(st, c);
-            const double compliance = ch->getEffectiveVolume(st, c) * ch->getOil().invBulkModulus(pk);  // V′/β [m³/Pa]
-            return ch->getOrificeFlow(st, k) + ch->getVolumeRate(st, c) +
-                   compliance * (set(st.getTime()) - pk) / kMechanicsSupplyLag;
-        });
+/** The bench `kind` on the scenario's tables and initial condition; the valve
+bench is one rig per circuit (runValveBench). */
+std::unique_ptr<Rig> makeRig(RigKind kind, const Parameters& p, const Scenario& sc) {
+    switch (kind) {
+        case RigKind::GearActuator:
+            return std::make_unique<GearActuatorRig>(p, sc.inputs.at("i_1"), sc.inputs.at("i_2"), sc.gear0);
+        case RigKind::GearActuatorMechanics:
+            return std::make_unique<ActuatorMechanicsRig>(p, sc.inputs.at("p_1"), sc.inputs.at("p_2"), sc.gear0);
+        case RigKind::ClutchActuator: return std::make_unique<ClutchActuatorRig>(p, sc.inputs.at("p_cp"));
+        case RigKind::ClutchDyno: return std::make_unique<ClutchDyno>(p, sc.inputs.at("p_cp"), sc.omegaE0);
+        case RigKind::ValveBench: break;
     }
-    plant.addBreakpoints(inputBreakpoints(sc));
-    State s = plant.finalize();
-    s.setTime(0);
-    plant.updAux().applyZWeights(s);
-    const std::array<double, 3> x = gearStop(p.actuator, sc.gear0);
-    const double p1 = supply[0](0.0), p2 = supply[1](0.0);
-    act.initialize(s, x[0], x[1], x[2], {{p1, p2, p1, p2}});
-    std::vector<Signal> sig;
-    addActuatorSignals(sig, &act);
-    ScenarioRunResult r;
-    r.trace = Recorder(sig);
-    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
-                        [&act](const State& st) { return act.describeContacts(st); });
-    r.events = plant.getEventLog();
-    return r;
+    throw std::logic_error("makeRig: the valve bench runs one rig per circuit");
 }
 
-/** clutch_actuator: the clutch actuator alone. */
-ScenarioRunResult runClutchActuator(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
-    requireInput(sc, "p_cp", "the clutch actuator needs the pressure p_cp");
-    const Table1D pcp = sc.inputs.at("p_cp");
-    Plant plant;
-    ClutchActuator act(plant, p, [pcp](double t) { return pcp(t); });
-    plant.addBreakpoints(inputBreakpoints(sc));
-    State s = plant.finalize();
-    s.setTime(0);
-    act.settle(s);
-    plant.updAux().applyZWeights(s);
-    plant.getSystem().realize(s, Stage::Acceleration);
-    const ClutchActuator* a = &act;
+/** Integrates a rig from its initial state, stopping at every input breakpoint. */
+ScenarioRunResult runRig(Rig& rig, const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
+    rig.getPlant().addBreakpoints(inputBreakpoints(sc));
+    State s = rig.makeInitialState();
     ScenarioRunResult r;
-    r.trace = Recorder({{"p_cp", "Pa", [a](const State& st) { return a->getPressure(st); }},
-                        {"x_c1", "m", [a](const State& st) { return a->getPistonPosition(st); }},
-                        {"x_c2", "m", [a](const State& st) { return a->getPlateLift(st); }},
-                        {"n_c", "N", [a](const State& st) { return a->getNormalForce(st); }},
-                        {"T_cM", "N*m", [a](const State& st) { return a->getCapacity(st); }}});
-    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); });
-    r.events = plant.getEventLog();
-    return r;
-}
-
-/** clutch_dyno: the clutch actuator closing the friction clutch between the
-dyno's input flywheel (kDynoInputInertia, at initial.engine_speed_rpm) and
-its output flywheel (kDynoOutputInertia, at rest). The slip falls from the
-input speed to the lock as the torque TcM·(1 + slope·|Δω|) (the μ(slip)
-effect, as Driveline::capacity) spins the output up and the input down;
-locked, the two turn together. */
-ScenarioRunResult runClutchDyno(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
-    requireInput(sc, "p_cp", "the clutch dyno closes its clutch with the pressure p_cp");
-    const Table1D pcp = sc.inputs.at("p_cp");
-    Plant plant;
-    ClutchActuator act(plant, p, [pcp](double t) { return pcp(t); });
-    ShaftNetwork net(plant);
-    const int in = net.addInertia("dyno_in", kDynoInputInertia), out = net.addInertia("dyno_out", kDynoOutputInertia);
-    const double slope = p.effects.clutch_mu_slip_slope;
-    const ShaftNetwork* n = &net;
-    const ClutchActuator* a = &act;
-    const FrictionClutch& clutch = net.addClutch("clutch", in, out, [a, n, in, out, slope](const State& st) {
-        return a->getCapacity(st) * muSlipFactor(slope, n->getSpeed(st, in) - n->getSpeed(st, out));  // TcM(nc), MODEL.md §2–3
-    });
-    plant.addBreakpoints(inputBreakpoints(sc));
-    State s = plant.finalize();
-    s.setTime(0);
-    net.setSpeed(s, in, sc.omegaE0);
-    net.setSpeed(s, out, 0.0);
-    act.settle(s);
-    plant.updAux().applyZWeights(s);
-    net.initializeClutches(s);
-    plant.getSystem().realize(s, Stage::Acceleration);
-    const FrictionClutch* c = &clutch;
-    ScenarioRunResult r;
-    r.trace = Recorder({{"omega_e", "rad/s", [n, in](const State& st) { return n->getSpeed(st, in); }},
-                        {"omega_c2", "rad/s", [n, out](const State& st) { return n->getSpeed(st, out); }},
-                        {"p_cp", "Pa", [a](const State& st) { return a->getPressure(st); }},
-                        {"x_c1", "m", [a](const State& st) { return a->getPistonPosition(st); }},
-                        {"x_c2", "m", [a](const State& st) { return a->getPlateLift(st); }},
-                        {"n_c", "N", [a](const State& st) { return a->getNormalForce(st); }},
-                        {"T_cM", "N*m", [a](const State& st) { return a->getCapacity(st); }},
-                        {"T_c", "N*m", [c](const State& st) { return c->getTorque(st); }}});
-    r.stats = integrate(plant.getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
-                        [c](const State& st) { return "clutch " + c->getStateName(st); });
-    r.events = plant.getEventLog();
+    r.trace = Recorder(rig.getSignals());
+    r.stats = integrate(rig.getPlant().getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
+                        [&rig](const State& st) { return rig.describeMode(st); });
+    r.events = rig.getPlant().getEventLog();
     return r;
 }
 
@@ -332,17 +188,20 @@ std::vector<std::pair<double, int>> gearScheduleFrom(const MeasuredData& data, i
 }  // namespace
 
 ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc, const std::vector<double>& times) {
-    if (sc.model == "driveline") return runScenario(p, sc, {}, times);
+    if (!sc.rig) return runScenario(p, sc, {}, times);
     // The valves' dead time and hysteresis act on the currents of a bench as on the
     // driveline's (model/InputEffects); the driveline applies them itself.
     const Scenario acting = actingInputs(sc, p.effects);
-    ScenarioRunResult r = sc.model == "valve_bench"               ? runValveBench(p, acting, times)
-                          : sc.model == "gear_actuator"           ? runGearActuator(p, acting, times)
-                          : sc.model == "gear_actuator_mechanics" ? runGearActuatorMechanics(p, acting, times)
-                          : sc.model == "clutch_dyno"             ? runClutchDyno(p, acting, times)
-                                                                  : runClutchActuator(p, acting, times);
+    requireRigInputs(acting, rigInfo(*sc.rig));
+    ScenarioRunResult r;
+    if (*sc.rig == RigKind::ValveBench) {
+        r = runValveBench(p, acting, times);
+    } else {
+        const std::unique_ptr<Rig> rig = makeRig(*sc.rig, p, acting);
+        r = runRig(*rig, p, acting, times);
+    }
     r.summary = {{"scenario", sc.name},
-                 {"model", sc.model},
+                 {"model", sc.modelName()},
                  {"duration_s", times.empty() ? sc.duration : times.back()},
                  {"stats", {{"steps", r.stats.steps}}},
                  {"events", {{"total", r.events.getEvents().size()}}},
@@ -352,7 +211,7 @@ ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc, cons
 }
 
 ReplaySetup makeModelReplay(const Scenario& base, const MeasuredData& data) {
-    if (base.model == "driveline") return makeReplay(base, data);
+    if (!base.rig) return makeReplay(base, data);
     SubsystemSetup ss = makeSubsystemReplay(SubsystemKind::Whole, base, data);
     return ReplaySetup{std::move(ss.scenario), std::move(ss.sampleTimes), std::move(ss.imposed)};
 }
@@ -363,8 +222,8 @@ SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, cons
     SubsystemSetup r;
     r.subsystem = sub;
     // A drivetrain-level scenario (no valve currents) is its own whole model.
-    const bool drivetrainLevel = base.model == "driveline" && !base.hasInput("i_1") && !base.hasInput("i_2");
-    if (sub == SubsystemKind::Whole && base.model == "driveline" && !drivetrainLevel) {
+    const bool drivetrainLevel = !base.rig && !base.hasInput("i_1") && !base.hasInput("i_2");
+    if (sub == SubsystemKind::Whole && !base.rig && !drivetrainLevel) {
         ReplaySetup rs = makeReplay(base, data);
         r.scenario = std::move(rs.scenario);
         r.sampleTimes = std::move(rs.sampleTimes);
@@ -385,14 +244,15 @@ SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, cons
     switch (sub) {
         case SubsystemKind::Whole:  // a bench scenario replayed as a whole, or a drivetrain-level one
             if (!drivetrainLevel) {
-                imposeChannels(r, data, benchInputs(base.model));
+                imposeChannels(r, data, rigInfo(*base.rig).inputs);
                 break;
             }
             [[fallthrough]];
         case SubsystemKind::Drivetrain: {
-            if (base.model != "driveline")
+            if (base.rig)
                 throw InputError(base.origin, 0, "model",
-                                 "--subsystem drivetrain needs a driveline scenario, not model: " + base.model);
+                                 std::string("--subsystem drivetrain needs a driveline scenario, not model: ") +
+                                     base.modelName());
             need("T_e", "the engine torque drives the drivetrain");
             const bool automaton = base.hasInput("i_1") || base.hasInput("i_2");
             for (const char* k : {"i_1", "i_2", "rank"}) r.scenario.inputs.erase(k);
@@ -415,8 +275,8 @@ SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, cons
             break;
         }
         case SubsystemKind::Gearbox:
-            r.scenario.model = base.model == "valve_bench" ? "valve_bench" : "gear_actuator";
-            if (r.scenario.model == "gear_actuator") {
+            r.scenario.rig = base.rig == RigKind::ValveBench ? RigKind::ValveBench : RigKind::GearActuator;
+            if (r.scenario.rig == RigKind::GearActuator) {
                 need("i_1", "the gearbox alone is driven by both valve currents");
                 need("i_2", "the gearbox alone is driven by both valve currents");
             } else if (!data.has("i_1") && !data.has("i_2") && !base.hasInput("i_1") && !base.hasInput("i_2")) {
@@ -425,7 +285,7 @@ SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, cons
             imposeChannels(r, data, {"i_1", "i_2"});
             break;
         case SubsystemKind::Clutch:
-            r.scenario.model = "clutch_actuator";
+            r.scenario.rig = RigKind::ClutchActuator;
             need("p_cp", "the clutch actuator alone is driven by the clutch pressure");
             imposeChannels(r, data, {"p_cp"});
             break;

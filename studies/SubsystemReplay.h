@@ -4,15 +4,16 @@ boundary signals of a data file (io/MeasuredData.h) and sampled at the
 file's own sample times — what `amtsim identify --subsystem` fits and what a
 diagnosis uses to find the subsystem that owns a gap between model and data.
 
-A run is a Scenario whose `model:` names the plant (io/Scenario.h):
+A run is a Scenario whose `model:` names the plant (io/Scenario.h): the
+driveline, or a rig of the registry rigs/Rig.h, each its own unit in rigs/:
 
 | subsystem | plant (`model:`) | boundary (from the data) | predicted channels |
 |---|---|---|---|
 | gearbox, bench data | valve_bench: valve k → line k → blocked outer chamber k (rigs/ValveBench.h), one bench per circuit with a current | i_1, i_2 | x_vk p_ck p_uk q_k p_k |
-| gearbox, otherwise | gear_actuator: both circuits, chambers, piston and tappets free (model/GearboxHydraulics.h), no automaton, no fork force | i_1, i_2 | the above, p_ki, x_p x_1 x_2 v_p |
-| gearbox mechanics, bench data | gear_actuator_mechanics: piston, tappets and four chambers, each outer chamber held at its set point by a pressure-controlled supply (first-order lag kMechanicsSupplyLag; no valves, no lines), no automaton, no fork force | p_1, p_2 | p_k p_ki, x_p x_1 x_2 v_p |
-| clutch | clutch_actuator: the clutch actuator alone (model/ClutchActuator.h) | p_cp | x_c1 x_c2 n_c T_cM |
-| clutch friction, bench data | clutch_dyno: the clutch actuator and the friction clutch between the dyno's input and output flywheels (kDynoInputInertia, kDynoOutputInertia; the μ(slip) effect acts as on the driveline) | p_cp | omega_e omega_c2 x_c1 x_c2 n_c T_cM T_c |
+| gearbox, otherwise | gear_actuator: both circuits, chambers, piston and tappets free (rigs/GearActuatorRig.h), no automaton, no fork force | i_1, i_2 | the above, p_ki, x_p x_1 x_2 v_p |
+| gearbox mechanics, bench data | gear_actuator_mechanics: piston, tappets and four chambers, each outer chamber held at its set point by a pressure-controlled supply (first-order lag kMechanicsSupplyLag, rigs/ActuatorMechanicsRig.h; no valves, no lines), no automaton, no fork force | p_1, p_2 | p_k p_ki, x_p x_1 x_2 v_p |
+| clutch | clutch_actuator: the clutch actuator alone (rigs/ClutchActuatorRig.h) | p_cp | x_c1 x_c2 n_c T_cM |
+| clutch friction, bench data | clutch_dyno: the clutch actuator and the friction clutch between the dyno's input and output flywheels (kDynoInputInertia, kDynoOutputInertia, rigs/ClutchDyno.h; the μ(slip) effect acts as on the driveline) | p_cp | omega_e omega_c2 x_c1 x_c2 n_c T_cM T_c |
 | drivetrain | driveline without the gearbox hydraulics (model/Driveline.h); the clutch from the data's p_cp through the clutch actuator, else the scenario's T_cM / n_c; gears from the scenario's gear_schedule, else from the data's gear_state | T_e, T_w, p_cp, gear_state | omega_* T_* (and x_c1 x_c2 n_c with p_cp) |
 | whole | the scenario's own model | its input channels (studies/Replay.h) | every signal |
 
@@ -43,23 +44,6 @@ them instead, as in Replay); first sample at t = 0; at least two samples. */
 
 namespace amt {
 
-/** Time constant of the mechanics bench's pressure-controlled supplies [s]:
-each outer chamber follows its set point as a first-order lag, whatever its
-volume change (the supply feeds that flow forward). 0.5 ms: 0.6 kPa behind
-a 1.25 MPa/s ramp (0.35 N on the 554 mm² side), and a replay driven by a
-measured pressure sampled every 5 ms integrates a smooth chamber pressure
-instead of following every sample's kink. */
-constexpr double kMechanicsSupplyLag = 5e-4;
-
-/** Flywheels of the clutch dynamometer (`model: clutch_dyno`) [kg·m²]: the
-vehicle's clutch (actuator, plates, friction) closes between an input
-flywheel spun to initial.engine_speed_rpm and an output flywheel at rest.
-Bench constants, not toleranced: a dyno's inertias are known. Near full
-clamp (≈ 450 N·m) a slip of 400 rad/s closes at ≈ 340 rad/s² and locks
-after about 1.2 s, long enough at 5 ms sampling to see μ change with the slip. */
-constexpr double kDynoInputInertia = 4.0;
-constexpr double kDynoOutputInertia = 2.0;
-
 enum class SubsystemKind { Whole, Gearbox, Clutch, Drivetrain };
 
 /** "whole" | "gearbox" | "clutch" | "drivetrain". */
@@ -70,7 +54,7 @@ SubsystemKind parseSubsystem(const std::string& name);
 /** A scenario set up to run one subsystem from a data file's boundary. */
 struct SubsystemSetup {
     SubsystemKind subsystem = SubsystemKind::Whole;
-    Scenario scenario;                 ///< the plant (scenario.model) with the data's boundary tables
+    Scenario scenario;                 ///< the plant (scenario.rig) with the data's boundary tables
     std::vector<double> sampleTimes;   ///< the file's sample times [s]
     std::vector<std::string> imposed;  ///< channels taken from the data as boundary
 };
@@ -84,8 +68,10 @@ subsystem replay. @throws InputError */
 ReplaySetup makeModelReplay(const Scenario& base, const MeasuredData& data);
 
 /** Runs any scenario form: `model: driveline` through runScenario, a bench on
-its own plant (trace, events and stats filled; summary holds scenario,
-model, stats and samples). Sampled at `sampleTimes` if given, else every
+its own plant, the rig of scenario.rig (trace, events and stats filled;
+summary holds scenario, model, stats and samples); a bench runs on the
+acting inputs (studies/DrivelineSetup.h actingInputs) and needs the inputs
+its registry entry lists. Sampled at `sampleTimes` if given, else every
 output interval to the duration. `p` must be validated. @throws
 InputError (missing bench inputs), SimulationError */
 ScenarioRunResult runModelScenario(const Parameters& p, const Scenario& sc,

@@ -91,7 +91,7 @@ DiagnosisResult runDiagnosis(const Case& c, std::uint64_t seed, DiagnosisOptions
         so.effects = c.effects;
         if (perturb) so.perturbSeed = seed;
         so.perturbSpread = o.toleranceSpread;  // the vehicle is what the diagnoser is told it is
-        so.channels = sc.model == "driveline" ? d.channels : "bench";
+        so.channels = sc.rig ? "bench" : d.channels;
         so.noiseSeed = 100 * seed + std::uint64_t(k) + 1;
         SynthResult r = synthesize(paramsOf(sc), sc, so);
         files[std::size_t(k)] = DiagnosisFile{name + ".csv", std::move(r.data), sc};

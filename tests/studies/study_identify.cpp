@@ -29,7 +29,7 @@ TEST(IdentifyStudy, ShaftStiffnessOnTheWholeModelFromVehicleData) {
     std::printf("kcg: truth %.7g, start %.7g, fitted %.7g (%+.4f %%), %d evaluations, %.1f s\n", truth.drivetrain.kcg,
                 start.drivetrain.kcg, r.fit.value[0], 100 * (r.fit.value[0] / truth.drivetrain.kcg - 1),
                 r.fit.evaluations, r.wallSeconds);
-    EXPECT_EQ(r.setups[0].scenario.model, "driveline");
+    EXPECT_FALSE(r.setups[0].scenario.rig.has_value());  // the driveline
     EXPECT_TRUE(r.fit.identifiable[0]);
     EXPECT_LT(std::abs(r.fit.value[0] / truth.drivetrain.kcg - 1), 0.02);
     EXPECT_LT(r.fit.rms, 0.1 * r.fit.rmsInitial);

@@ -314,6 +314,7 @@ TEST(GearboxHydraulics, ValvesLinesAndActuatorShiftLeftToNeutralToRight) {
 
 #include "core/InputError.h"
 #include "io/Scenario.h"
+#include "rigs/ActuatorMechanicsRig.h"
 #include "studies/SubsystemReplay.h"
 
 namespace {

@@ -6,6 +6,7 @@
 #include "model/Effects.h"
 #include "core/InputError.h"
 #include "io/Scenario.h"
+#include "rigs/ClutchDyno.h"
 #include "studies/SubsystemReplay.h"
 
 #include "support/PaperScenario.h"

@@ -97,7 +97,7 @@ TEST(Identify, ValveAndLineParametersFromAPressureStepBench) {
     const std::vector<std::string> keys{"valve.kf", "pipeline.beta_p"};
     const amt::IdentifyResult r =
         amt::identifyParameters(startFrom(truth, keys), sc, {d}, options(keys, amt::SubsystemKind::Gearbox));
-    EXPECT_EQ(r.setups[0].scenario.model, "valve_bench");
+    EXPECT_EQ(r.setups[0].scenario.rig, amt::RigKind::ValveBench);
     EXPECT_EQ(r.channels.size(), 2u);  // p_u1, p_1: the current is the boundary
     expectRecovered(r, truth);
     EXPECT_TRUE(r.fit.warnings.empty()) << r.fit.warnings.front();
@@ -122,7 +122,7 @@ TEST(Identify, PistonFrictionFromThePistonPosition) {
     const std::vector<std::string> keys{"actuator.bvp"};
     const amt::IdentifyResult r =
         amt::identifyParameters(startFrom(truth, keys), sc, {d}, options(keys, amt::SubsystemKind::Gearbox));
-    EXPECT_EQ(r.setups[0].scenario.model, "gear_actuator");
+    EXPECT_EQ(r.setups[0].scenario.rig, amt::RigKind::GearActuator);
     ASSERT_EQ(r.channels.size(), 1u);
     EXPECT_EQ(r.channels[0].channel, "x_p");
     EXPECT_EQ(r.channels[0].sigmaSource, "sensor model");  // noise-free data: σ from SensorModel
@@ -156,7 +156,7 @@ TEST(Identify, ClampLoadFromThePlateLift) {
     const std::vector<std::string> keys{"clutch.fc0"};
     const amt::IdentifyResult r =
         amt::identifyParameters(startFrom(truth, keys), sc, {d}, options(keys, amt::SubsystemKind::Clutch));
-    EXPECT_EQ(r.setups[0].scenario.model, "clutch_actuator");
+    EXPECT_EQ(r.setups[0].scenario.rig, amt::RigKind::ClutchActuator);
     EXPECT_EQ(r.setups[0].imposed, std::vector<std::string>{"p_cp"});
     expectRecovered(r, truth);
 }
@@ -220,7 +220,7 @@ TEST(Identify, BenchScenarioModelKeyIsChecked) {
         EXPECT_NE(std::string(e.what()).find("did you mean 'valve_bench'"), std::string::npos) << e.what();
     }
     const amt::Scenario b = amt::Scenario::loadString("model: clutch_actuator\nduration: 0.1\n", "b.yaml");
-    EXPECT_EQ(b.model, "clutch_actuator");
+    EXPECT_EQ(b.rig, amt::RigKind::ClutchActuator);
     // The clutch actuator alone needs its pressure.
     EXPECT_THROW((void)amt::runModelScenario(amt::Parameters::defaults(), b), amt::InputError);
     // Two valve benches with the same current and the nominal (symmetric) circuits read the same.
