@@ -9,8 +9,7 @@
 namespace amt {
 
 ActuatorMechanicsRig::ActuatorMechanicsRig(const Parameters& p, Table1D p1, Table1D p2, int gear)
-    : plant_(std::make_unique<Plant>(1.0)), actuatorParams_(p.actuator), supply1_(std::move(p1)),
-      supply2_(std::move(p2)), gear_(gear) {
+    : actuatorParams_(p.actuator), supply1_(std::move(p1)), supply2_(std::move(p2)), gear_(gear) {
     const GearboxHydraulicsSpec spec = GearboxHydraulicsSpec::from(p);
     actuator_ = std::make_unique<GearActuator>(*plant_, p.actuator, ActuatorChambersParams::from(p),
                                                makeChamberOil(OilModel(p.oil, spec.oil)), spec.actuator);

@@ -39,20 +39,15 @@ public:
     /** @param p1, p2 the supplies' set pressures versus time [Pa] */
     ActuatorMechanicsRig(const Parameters& p, Table1D p1, Table1D p2, int gear);
 
-    Plant& getPlant() override { return *plant_; }
-    const Plant& getPlant() const override { return *plant_; }
     const GearActuator& getActuator() const { return *actuator_; }
     SimTK::State makeInitialState() override;
-    const std::vector<Signal>& getSignals() const override { return signals_; }
     std::string describeMode(const SimTK::State& s) const override;
 
 private:
-    std::unique_ptr<Plant> plant_;
     ActuatorParams actuatorParams_;  // its stops (gearStopPosition)
     Table1D supply1_, supply2_;
     int gear_;
     std::unique_ptr<GearActuator> actuator_;
-    std::vector<Signal> signals_;
 };
 
 }  // namespace amt

@@ -12,7 +12,7 @@ void appendClutchActuatorSignals(std::vector<Signal>& sig, const ClutchActuator*
     sig.push_back({"T_cM", "N*m", [a](const State& st) { return a->getCapacity(st); }});
 }
 
-ClutchActuatorRig::ClutchActuatorRig(const Parameters& p, Table1D pcp) : plant_(std::make_unique<Plant>()) {
+ClutchActuatorRig::ClutchActuatorRig(const Parameters& p, Table1D pcp) {
     actuator_ = std::make_unique<ClutchActuator>(*plant_, p, [pcp](double t) { return pcp(t); });
     appendClutchActuatorSignals(signals_, actuator_.get());
 }

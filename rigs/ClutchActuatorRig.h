@@ -21,16 +21,11 @@ public:
     /** @param pcp the actuator pressure versus time [Pa] */
     ClutchActuatorRig(const Parameters& p, Table1D pcp);
 
-    Plant& getPlant() override { return *plant_; }
-    const Plant& getPlant() const override { return *plant_; }
     const ClutchActuator& getActuator() const { return *actuator_; }
     SimTK::State makeInitialState() override;
-    const std::vector<Signal>& getSignals() const override { return signals_; }
 
 private:
-    std::unique_ptr<Plant> plant_;
     std::unique_ptr<ClutchActuator> actuator_;
-    std::vector<Signal> signals_;
 };
 
 /** The clutch actuator's signals p_cp x_c1 x_c2 n_c T_cM (MODEL.md §9 names), appended to `sig`. */

@@ -7,7 +7,7 @@
 namespace amt {
 
 ClutchDyno::ClutchDyno(const Parameters& p, Table1D pcp, double omegaIn)
-    : plant_(std::make_unique<Plant>()), omegaIn_(omegaIn) {
+    : omegaIn_(omegaIn) {
     actuator_ = std::make_unique<ClutchActuator>(*plant_, p, [pcp](double t) { return pcp(t); });
     net_ = std::make_unique<ShaftNetwork>(*plant_);
     const int in = net_->addInertia("dyno_in", kDynoInputInertia), out = net_->addInertia("dyno_out", kDynoOutputInertia);

@@ -39,23 +39,18 @@ public:
     /** @param pcp the actuator pressure versus time [Pa]; @param omegaIn the input flywheel's speed at t = 0 [rad/s] */
     ClutchDyno(const Parameters& p, Table1D pcp, double omegaIn);
 
-    Plant& getPlant() override { return *plant_; }
-    const Plant& getPlant() const override { return *plant_; }
     const ShaftNetwork& getNetwork() const { return *net_; }
     const ClutchActuator& getActuator() const { return *actuator_; }
     const FrictionClutch& getClutch() const { return *clutch_; }
     SimTK::State makeInitialState() override;
-    const std::vector<Signal>& getSignals() const override { return signals_; }
     std::string describeMode(const SimTK::State& s) const override;
 
 private:
-    std::unique_ptr<Plant> plant_;
     std::unique_ptr<ClutchActuator> actuator_;  // built before the network, as it has always been
     std::unique_ptr<ShaftNetwork> net_;
     int in_ = -1, out_ = -1;  // the flywheels' bodies
     const FrictionClutch* clutch_ = nullptr;
     double omegaIn_;
-    std::vector<Signal> signals_;
 };
 
 }  // namespace amt

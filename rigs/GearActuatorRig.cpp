@@ -22,7 +22,7 @@ void appendActuatorSignals(std::vector<Signal>& sig, const GearActuator* act) {
 }
 
 GearActuatorRig::GearActuatorRig(const Parameters& p, Table1D i1, Table1D i2, int gear)
-    : plant_(std::make_unique<Plant>(1.0)), actuatorParams_(p.actuator), gear_(gear) {
+    : actuatorParams_(p.actuator), gear_(gear) {
     hydraulics_ = std::make_unique<GearboxHydraulics>(
         *plant_, p, [i1](double t) { return i1(t); }, [i2](double t) { return i2(t); }, GearboxHydraulicsSpec::from(p));
     for (int k : {1, 2}) appendCircuitSignals(signals_, k, &hydraulics_->valve(k), &hydraulics_->pipeline(k));

@@ -34,19 +34,14 @@ public:
     /** @param i1, i2 valve currents versus time [A] (the acting ones) */
     GearActuatorRig(const Parameters& p, Table1D i1, Table1D i2, int gear);
 
-    Plant& getPlant() override { return *plant_; }
-    const Plant& getPlant() const override { return *plant_; }
     const GearboxHydraulics& getHydraulics() const { return *hydraulics_; }
     SimTK::State makeInitialState() override;
-    const std::vector<Signal>& getSignals() const override { return signals_; }
     std::string describeMode(const SimTK::State& s) const override;
 
 private:
-    std::unique_ptr<Plant> plant_;
     ActuatorParams actuatorParams_;  // its stops (gearStopPosition)
     int gear_;
     std::unique_ptr<GearboxHydraulics> hydraulics_;
-    std::vector<Signal> signals_;
 };
 
 }  // namespace amt

@@ -10,6 +10,7 @@ the description of its discrete mode for failure messages. */
 #include "core/Plant.h"
 #include "core/Signal.h"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,18 +60,22 @@ Plant sampling getSignals(). The signals refer to the bench: it is neither
 copied nor moved. */
 class Rig {
 public:
-    Rig() = default;
     Rig(const Rig&) = delete;
     Rig& operator=(const Rig&) = delete;
     virtual ~Rig() = default;
-    virtual Plant& getPlant() = 0;
-    virtual const Plant& getPlant() const = 0;
+    Plant& getPlant() { return *plant_; }
+    const Plant& getPlant() const { return *plant_; }
     /** Finalizes the Plant and returns the bench's state at t = 0. */
     virtual SimTK::State makeInitialState() = 0;
     /** Output channels in MODEL.md §9 naming and SI units. */
-    virtual const std::vector<Signal>& getSignals() const = 0;
+    const std::vector<Signal>& getSignals() const { return signals_; }
     /** The discrete mode at s for a failure message; "?" if the bench names none. */
     virtual std::string describeMode(const SimTK::State& s) const { return "?"; }
+
+protected:
+    Rig() : plant_(std::make_unique<Plant>()) {}
+    std::unique_ptr<Plant> plant_;  ///< the bench's one system, built first
+    std::vector<Signal> signals_;   ///< filled by the bench's constructor
 };
 
 }  // namespace amt

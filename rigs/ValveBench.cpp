@@ -8,7 +8,7 @@
 namespace amt {
 
 ValveBench::ValveBench(const Parameters& p, PressureControlValve::Current current, const ValveBenchOptions& o)
-    : plant_(std::make_unique<Plant>(1.0)), params_(p), opt_(o), oil_(p.oil, o.oil) {
+    : params_(p), opt_(o), oil_(p.oil, o.oil) {
     if (opt_.circuit != 1 && opt_.circuit != 2)
         throw std::invalid_argument("ValveBench: circuit must be 1 or 2");
     if (!(opt_.leakConductance >= 0)) throw std::invalid_argument("ValveBench: leak conductance must be >= 0");

@@ -49,8 +49,6 @@ class ValveBench : public Rig {
 public:
     ValveBench(const Parameters& p, PressureControlValve::Current current, const ValveBenchOptions& o = {});
 
-    Plant& getPlant() override { return *plant_; }
-    const Plant& getPlant() const override { return *plant_; }
     const OilModel& getOil() const { return oil_; }
     PressureControlValve& getValve() { return *valve_; }
     const PressureControlValve& getValve() const { return *valve_; }
@@ -61,7 +59,6 @@ public:
     /** Finalizes the plant, applies the Z error weights, sets the valve's
     stop mode; the default state is at rest at p0 with no current. */
     SimTK::State makeInitialState() override;
-    const std::vector<Signal>& getSignals() const override { return signals_; }
 
     double getChamberPressure(const SimTK::State& s) const;  ///< pk [Pa]
     double getLeakFlow(const SimTK::State& s) const;         ///< g_leak·(pk − p0) [m³/s]
@@ -78,7 +75,6 @@ public:
 private:
     void derivative(const SimTK::State& s, SimTK::VectorView zdot) const;
 
-    std::unique_ptr<Plant> plant_;
     Parameters params_;
     ValveBenchOptions opt_;
     OilModel oil_;
@@ -86,7 +82,6 @@ private:
     std::unique_ptr<Pipeline> line_;
     double V_ = 0;
     int z_ = -1;
-    std::vector<Signal> signals_;
 };
 
 /** Signals of circuit k's valve and line (MODEL.md §9 names: i_k x_vk p_ck p_uk q_k), appended to `sig`. */
