@@ -9,7 +9,7 @@
 #include "model/Parameters.h"
 #include "io/Scenario.h"
 #include "io/TraceCsv.h"
-#include "rigs/Rig.h"
+#include "rigs/RigRegistry.h"
 #include "io/TracePlot.h"
 
 #include <fmt/format.h>
@@ -38,7 +38,7 @@ IdentifyCommand::IdentifyCommand(CLI::App& app) {
     cmd_->add_option("--subsystem", subsystem_,
                      "Drive one subsystem alone from the measured boundary: gearbox, clutch or drivetrain "
                      "(default: the whole model)");
-    std::string rigs;  // the benches' `model:` names, rigs/Rig.h
+    std::string rigs;  // the benches' `model:` names, rigs/RigRegistry.h
     for (const amt::RigInfo& r : amt::rigRegistry()) rigs += (rigs.empty() ? "" : "|") + std::string(r.name);
     cmd_->add_option("--scenario", scenarioFile_,
                      "Scenario for the initial state and parameters (a bench: model: " + rigs +

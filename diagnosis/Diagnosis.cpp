@@ -6,7 +6,7 @@
 #include "studies/LeastSquares.h"
 #include "core/ParallelFor.h"
 #include "studies/Replay.h"
-#include "rigs/Rig.h"
+#include "rigs/RigRegistry.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SensorModel.h"
 #include "studies/ShiftPhases.h"

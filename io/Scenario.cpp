@@ -430,8 +430,8 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     s.duration = positive(m.at("duration"), file, "duration", "s");
     if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
 
-    // A bench (a rig of rigs/Rig.h) has no shafts: initial is optional; the clutch dyno needs its
-    // input flywheel's speed.
+    // A bench (a rig of rigs/RigRegistry.h) has no shafts: initial is optional; the clutch dyno
+    // needs its input flywheel's speed.
     if (!m.count("initial") && !s.rig)
         throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
     if (!m.count("initial") && s.rig == RigKind::ClutchDyno)  // else the input flywheel would start at rest

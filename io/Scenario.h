@@ -57,7 +57,7 @@ Every error is an InputError naming file, line, key and rule. */
 
 #include "core/InputError.h"
 #include "model/Parameters.h"
-#include "rigs/Rig.h"
+#include "rigs/RigRegistry.h"
 #include "core/Table.h"
 
 #include <cmath>
@@ -97,7 +97,7 @@ struct ScenarioCheck {
 
 struct Scenario {
     /** What the scenario drives (key `model:`, a name of the registry
-        rigs/Rig.h, default driveline): unset, the whole driveline; else a
+        rigs/RigRegistry.h, default driveline): unset, the whole driveline; else a
         bench of one subsystem (studies/SubsystemReplay.h): valve_bench
         (valve k → line k → blocked outer chamber k, inputs i_1 and/or i_2),
         gear_actuator (both circuits and the free piston and tappets, no
@@ -139,7 +139,7 @@ struct Scenario {
     /// As loadFile, from memory; `origin` names the text in error messages.
     static Scenario loadString(const std::string& text, const std::string& origin);
 
-    /// Values of `model:`: driveline, then the rigs' names (rigs/Rig.h modelNames()).
+    /// Values of `model:`: driveline, then the rigs' names (rigs/RigRegistry.h modelNames()).
     static const std::vector<std::string>& knownModels();
     /// The value of `model:`: "driveline" or the rig's name.
     const char* modelName() const { return amt::modelName(rig); }

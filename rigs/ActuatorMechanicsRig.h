@@ -1,6 +1,6 @@
 /** @file
 ActuatorMechanicsRig: the gearbox actuator's mechanics on a bench (`model:
-gear_actuator_mechanics`, rigs/Rig.h) — the piston, tappets and four
+gear_actuator_mechanics`, rigs/RigRegistry.h) — the piston, tappets and four
 chambers (model/GearActuator), each outer chamber k held at its set point
 p_k(t) by a pressure-controlled supply: no valves, no lines (the hoses' C/2
 stays lumped in V′_k), no automaton, no fork force. */

@@ -1,7 +1,7 @@
 /** @file
 ClutchActuatorRig: the clutch actuator alone on a bench (`model:
-clutch_actuator`, rigs/Rig.h; MODEL.md §3, model/ClutchActuator) driven by
-the pressure pcp(t). */
+clutch_actuator`, rigs/RigRegistry.h; MODEL.md §3, model/ClutchActuator)
+driven by the pressure pcp(t). */
 #pragma once
 
 #include "model/ClutchActuator.h"

@@ -1,6 +1,6 @@
 /** @file
 ClutchDyno: the vehicle's clutch on an inertia dynamometer (`model:
-clutch_dyno`, rigs/Rig.h) — the clutch actuator (model/ClutchActuator)
+clutch_dyno`, rigs/RigRegistry.h) — the clutch actuator (model/ClutchActuator)
 driven by pcp(t) closing the friction clutch between the dyno's input
 flywheel, spun to an initial speed, and its output flywheel at rest. */
 #pragma once

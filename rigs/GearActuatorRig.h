@@ -1,8 +1,8 @@
 /** @file
 GearActuatorRig: the gearbox actuator on a bench (`model: gear_actuator`,
-rigs/Rig.h) — both circuits (valve k → line k → outer chamber k, MODEL.md
-§4) and the free piston and tappets (model/GearboxHydraulics), no automaton
-and no fork force, driven by the valve currents i1(t), i2(t). */
+rigs/RigRegistry.h) — both circuits (valve k → line k → outer chamber k,
+MODEL.md §4) and the free piston and tappets (model/GearboxHydraulics), no
+automaton and no fork force, driven by the valve currents i1(t), i2(t). */
 #pragma once
 
 #include "model/GearboxHydraulics.h"

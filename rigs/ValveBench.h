@@ -3,8 +3,8 @@ ValveBench: the paper's Fig. 7 test rig for one gearbox circuit k — pressure
 control servovalve → pipeline → outer chamber k with the actuator held at a
 stop, so the chamber is a fixed volume (MODEL.md §4.1–4.3). Used by the
 examples valve_characteristic and pressure_response, by the tests and, one per
-circuit with a current, as the rig `model: valve_bench` (rigs/Rig.h); part B
-replaces the fixed volume by the real chambers. */
+circuit with a current, as the rig `model: valve_bench` (rigs/RigRegistry.h);
+part B replaces the fixed volume by the real chambers. */
 #pragma once
 
 #include "hydraulics/Oil.h"

@@ -61,9 +61,9 @@ RunStats integrate(const MultibodySystem& system, State& s, const Parameters& p,
     return times.empty() ? sim.run(s, sc.duration, sample) : sim.runAt(s, times, sample);
 }
 
-/** The registry's inputs of the rig (rigs/Rig.h) must be given: at least one of
-them (anyInput: "missing: <needs>", naming the first) or every one ("missing:
-<needs> (model: <name>)", naming the first one absent). */
+/** The registry's inputs of the rig (rigs/RigRegistry.h) must be given: at
+least one of them (anyInput: "missing: <needs>", naming the first) or every
+one ("missing: <needs> (model: <name>)", naming the first one absent). */
 void requireRigInputs(const Scenario& sc, const RigInfo& rig) {
     if (rig.anyInput) {
         if (std::none_of(rig.inputs.begin(), rig.inputs.end(), [&sc](const std::string& n) { return sc.hasInput(n); }))

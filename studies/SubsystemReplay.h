@@ -5,7 +5,7 @@ file's own sample times — what `amtsim identify --subsystem` fits and what a
 diagnosis uses to find the subsystem that owns a gap between model and data.
 
 A run is a Scenario whose `model:` names the plant (io/Scenario.h): the
-driveline, or a rig of the registry rigs/Rig.h, each its own unit in rigs/:
+driveline, or a rig of the registry rigs/RigRegistry.h, each its own unit in rigs/:
 
 | subsystem | plant (`model:`) | boundary (from the data) | predicted channels |
 |---|---|---|---|

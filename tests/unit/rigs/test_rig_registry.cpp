@@ -1,10 +1,10 @@
-// The rig registry (rigs/Rig.h) against the rigs: every RigKind has one entry
+// The rig registry (rigs/RigRegistry.h) against the rigs: every RigKind has one entry
 // with a unique name that `model:` parses back; a scenario with exactly the
 // inputs the entry lists runs on its rig, and one missing a required input
 // is refused naming it.
 #include "core/InputError.h"
 #include "io/Scenario.h"
-#include "rigs/Rig.h"
+#include "rigs/RigRegistry.h"
 #include "studies/SubsystemReplay.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "rigs/Rig.h"
+#include "rigs/RigRegistry.h"
 
 #include <stdexcept>
 
