@@ -5,6 +5,7 @@
 #include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "model/InputEffects.h"
+#include "studies/DrivelineSetup.h"
 #include "studies/ScenarioRun.h"
 #include "model/ShaftNetwork.h"
 #include "core/SimTKUsing.h"

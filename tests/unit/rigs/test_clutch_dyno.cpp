@@ -7,6 +7,7 @@
 #include "core/InputError.h"
 #include "io/Scenario.h"
 #include "io/ParameterFile.h"
+#include "rigs/ClutchDyno.h"
 #include "studies/SubsystemReplay.h"
 
 #include "support/PaperScenario.h"
