@@ -2,36 +2,28 @@
 
 #include "core/Plant.h"
 #include "core/SimTKUsing.h"
+#include "core/WitnessEvent.h"
 
 #include <fmt/format.h>
 
+#include <memory>
+
 namespace amt {
-namespace {
-
-/** Witness value − floor, falling through zero. */
-class LimitWatch : public TriggeredEventHandler {
-public:
-    explicit LimitWatch(StateLimitSpec spec) : TriggeredEventHandler(Stage::Position), spec_(std::move(spec)) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-    }
-    Real getValue(const State& s) const override { return spec_.value(s) - spec_.floor; }
-    void handleEvent(State& s, Real, bool&) const override {
-        const double v = spec_.value(s);
-        throw ImpossibleState(s.getTime(), spec_.variable,
-                              fmt::format("impossible state: {} = {:.6g} {} reached its limit {:.6g} {} ({}){}",
-                                          spec_.variable, v, spec_.unit, spec_.floor, spec_.unit, spec_.rule,
-                                          spec_.context ? "; " + spec_.context(s) : std::string()));
-    }
-
-private:
-    StateLimitSpec spec_;
-};
-
-}  // namespace
 
 void addStateLimit(Plant& plant, StateLimitSpec spec) {
     if (!spec.value) throw std::invalid_argument("addStateLimit: no value function for " + spec.variable);
-    plant.updSystem().addEventHandler(new LimitWatch(std::move(spec)));
+    const auto limit = std::make_shared<const StateLimitSpec>(std::move(spec));
+    // Witness value − floor, falling through zero.
+    addWitnessEvent(
+        plant.updSystem(), {Stage::Position, Crossing::Falling, std::nullopt},
+        [limit](const State& s) -> Real { return limit->value(s) - limit->floor; },
+        [limit](State& s) {
+            const double v = limit->value(s);
+            throw ImpossibleState(s.getTime(), limit->variable,
+                                  fmt::format("impossible state: {} = {:.6g} {} reached its limit {:.6g} {} ({}){}",
+                                              limit->variable, v, limit->unit, limit->floor, limit->unit,
+                                              limit->rule, limit->context ? "; " + limit->context(s) : std::string()));
+        });
 }
 
 }  // namespace amt

@@ -1,9 +1,14 @@
 /** @file
-WitnessEvent: helpers for the located mode changes of the model's elements
-(Simbody TriggeredEventHandler witnesses). */
+WitnessEvent: the located mode changes of the model's elements (Simbody
+TriggeredEventHandler witnesses) written once — a witness value and a handler
+given as callables, with the stage, the trigger direction and the
+localisation window as arguments — and eventWindowFor. */
 #pragma once
 
 #include "core/SimbodyGuard.h"
+
+#include <functional>
+#include <optional>
 
 namespace amt {
 
@@ -12,5 +17,40 @@ with integrator accuracy `accuracy` on `system` (its default time scale). */
 inline double eventWindowFor(const SimTK::System& system, double seconds, double accuracy) {
     return seconds / (accuracy * system.getDefaultTimeScale());
 }
+
+/** The sign transitions of a witness that trigger its event. */
+enum class Crossing { Falling, Rising, Both };
+
+/** How a witness is watched. */
+struct WitnessSpec {
+    SimTK::Stage stage;                     ///< the stage its value needs (Position, Velocity, Acceleration)
+    Crossing crossing = Crossing::Falling;  ///< the transitions that trigger
+    /** Simbody's relative localisation window (see eventWindowFor); unset:
+    Simbody's default (0.1). */
+    std::optional<double> window;
+};
+
+/** A TriggeredEventHandler whose witness value and handler are callables.
+The callables usually capture the element that registers them, which must
+therefore stay where it is (core/NonCopyable.h). */
+class WitnessEvent : public SimTK::TriggeredEventHandler {
+public:
+    using Witness = std::function<SimTK::Real(const SimTK::State&)>;
+    using Handler = std::function<void(SimTK::State&)>;
+
+    WitnessEvent(const WitnessSpec& spec, Witness witness, Handler handler);
+
+    SimTK::Real getValue(const SimTK::State& s) const override { return witness_(s); }
+    void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override { handler_(s); }
+
+private:
+    Witness witness_;
+    Handler handler_;
+};
+
+/** Adds a WitnessEvent to `system`, which owns it (the order of additions is
+the order Simbody evaluates and handles the events in). */
+void addWitnessEvent(SimTK::System& system, const WitnessSpec& spec, WitnessEvent::Witness witness,
+                     WitnessEvent::Handler handler);
 
 }  // namespace amt
