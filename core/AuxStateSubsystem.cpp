@@ -66,8 +66,27 @@ AuxStateSubsystem::Guts& AuxStateSubsystem::updGuts() {
     return static_cast<Guts&>(updSubsystemGuts());
 }
 
-int AuxStateSubsystem::addZBlock(const std::string& name, const Vector& initial,
-                                 const Vector& scale, Derivative derivative) {
+void throwInvalidHandle(const char* kind) {
+    throw std::logic_error(std::string("AuxStateSubsystem: the ") + kind +
+                           " handle names nothing (default-constructed)");
+}
+
+const AuxStateSubsystem& ZBlock::aux() const {
+    if (!aux_) throwInvalidHandle("Z block");
+    return *aux_;
+}
+
+const VectorView ZBlock::get(const State& s) const { return aux().getZ(s)(first_, size_); }
+VectorView ZBlock::upd(State& s) const { return aux().updZ(s)(first_, size_); }
+
+void AuxStateSubsystem::requireOpen(const std::string& what) const {
+    if (subsystemTopologyHasBeenRealized())
+        throw std::logic_error("AuxStateSubsystem: " + what + " registered after realizeTopology");
+}
+
+ZBlock AuxStateSubsystem::addZBlock(const std::string& name, const Vector& initial,
+                                    const Vector& scale, Derivative derivative) {
+    requireOpen("Z block '" + name + "'");
     if (initial.size() != scale.size())
         throw std::invalid_argument("AuxStateSubsystem: block '" + name + "': scale size mismatch");
     for (int i = 0; i < scale.size(); ++i)
@@ -80,10 +99,11 @@ int AuxStateSubsystem::addZBlock(const std::string& name, const Vector& initial,
         g.znames_.push_back(initial.size() == 1 ? name : name + "[" + std::to_string(i) + "]");
     g.blocks_.push_back(std::move(b));
     g.invalidateSubsystemTopologyCache();
-    return g.blocks_.back().first;
+    return ZBlock(*this, g.blocks_.back().first, initial.size());
 }
 
-int AuxStateSubsystem::addMode(const std::string& name, int initial) {
+int AuxStateSubsystem::addModeValue(const std::string& name, int initial) {
+    requireOpen("mode '" + name + "'");
     Guts& g = updGuts();
     g.modes_.push_back({name, initial});
     g.invalidateSubsystemTopologyCache();
@@ -96,20 +116,16 @@ int AuxStateSubsystem::checkMode(int mode) const {
     return mode;
 }
 
-int AuxStateSubsystem::getMode(const State& s, int mode) const {
+int AuxStateSubsystem::getModeValue(const State& s, int mode) const {
     return Value<int>::downcast(getDiscreteVariable(s, DiscreteVariableIndex(checkMode(mode))));
 }
 
-void AuxStateSubsystem::setMode(State& s, int mode, int value) const {
+void AuxStateSubsystem::setModeValue(State& s, int mode, int value) const {
     Value<int>::updDowncast(updDiscreteVariable(s, DiscreteVariableIndex(checkMode(mode)))) = value;
 }
 
-VectorView AuxStateSubsystem::getZBlock(const State& s, int first, int n) const {
-    return getZ(s)(first, n);
-}
-VectorView AuxStateSubsystem::updZBlock(State& s, int first, int n) const {
-    return updZ(s)(first, n);
-}
+int AuxStateSubsystem::getNumModes() const { return int(getGuts().modes_.size()); }
+const std::string& AuxStateSubsystem::getModeName(int mode) const { return getGuts().modes_[checkMode(mode)].name; }
 
 void AuxStateSubsystem::applyZWeights(State& s) const {
     const Guts& g = getGuts();

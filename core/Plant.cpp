@@ -49,7 +49,7 @@ private:
 Plant::Plant(double energyScale)
     : matter_(system_), forces_(system_), aux_(system_), energyScale_(energyScale) {
     system_.setUseUniformBackground(true);
-    // The unlabelled impulse integral: its Z index is handed out before
+    // The unlabelled impulse integral: its Z block is handed out before
     // finalize (FrictionClutch, GearPair), so it is allocated now.
     impulseSlot_ = aux_.addZBlock("energy.impulse", Vector(1, 0.0), Vector(1, energyScale),
                                   [](const State&, VectorView zdot) { zdot[0] = 0; });
@@ -81,16 +81,17 @@ void Plant::addStoredEnergy(EnergyStore store, StateFunction energy, const std::
     stores_.push_back({store, std::move(energy), label});
 }
 
-int Plant::addImpulseTerm(const std::string& label) {
+ImpulseTerm Plant::addImpulseTerm(const std::string& label) {
     requireOpen("addImpulseTerm");
-    return termFor(EnergyTerm::Kind::Impulse, EnergyChannel::Input, label);
+    return ImpulseTerm(*this, termFor(EnergyTerm::Kind::Impulse, EnergyChannel::Input, label));
 }
 
-void Plant::bookImpulseLoss(State& s, int handle, double energy) const {
-    if (!finalized_ || handle < 0 || handle >= int(integrals_.size()) ||
-        integrals_[handle].kind != EnergyTerm::Kind::Impulse)
+void Plant::bookImpulseLoss(State& s, const ImpulseTerm& term, double energy) const {
+    const int i = term.term_;
+    if (!finalized_ || term.plant_ != this || i < 0 || i >= int(integrals_.size()) ||
+        integrals_[i].kind != EnergyTerm::Kind::Impulse)
         throw std::logic_error("Plant::bookImpulseLoss: no such impulse term");
-    aux_.updZ(s)[energyFirst_ + handle] += energy;
+    energy_.upd(s)[i] += energy;
 }
 
 void Plant::addBreakpoints(const std::vector<double>& times) {
@@ -140,8 +141,8 @@ State Plant::finalize() {
     if (!breakpoints_.empty()) system_.addEventHandler(new Breakpoints(breakpoints_));
     const int n = int(integrals_.size());
     if (n > 0)
-        energyFirst_ = aux_.addZBlock("energy", Vector(n, 0.0), Vector(n, energyScale_),
-                                      [this](const State& s, VectorView zdot) { energyDerivative(s, zdot); });
+        energy_ = aux_.addZBlock("energy", Vector(n, 0.0), Vector(n, energyScale_),
+                                 [this](const State& s, VectorView zdot) { energyDerivative(s, zdot); });
     finalized_ = true;
     State s = system_.realizeTopology();
     system_.realizeModel(s);
@@ -158,15 +159,14 @@ EnergyAccount Plant::getEnergy(const State& s) const {
     EnergyAccount e;
     e.kinetic = system_.calcKineticEnergy(s);
     e.elastic = system_.calcPotentialEnergy(s);
-    e.impulseLoss = aux_.getZ(s)[impulseSlot_];
+    e.impulseLoss = impulseSlot_.get(s)[0];
     {
         EnergyTerm t;
         t.kind = EnergyTerm::Kind::Impulse;
         t.value = e.impulseLoss;
         e.terms.push_back(t);
     }
-    const VectorView z = energyFirst_ >= 0 ? aux_.getZBlock(s, energyFirst_, int(integrals_.size()))
-                                           : aux_.getZBlock(s, 0, 0);
+    const VectorView z = energy_.isValid() ? energy_.get(s) : aux_.getZ(s)(0, 0);
     std::array<double, kChannels> channel{};
     for (std::size_t i = 0; i < integrals_.size(); ++i) {
         EnergyTerm t = integrals_[i];

@@ -91,6 +91,22 @@ struct EnergyAccount {
     double relativeResidual(const EnergyAccount& initial) const;
 };
 
+class Plant;
+
+/** Handle of a labelled impulsive-loss term of a Plant (Plant::addImpulseTerm),
+for Plant::bookImpulseLoss. A default-constructed handle names no term. */
+class ImpulseTerm {
+public:
+    ImpulseTerm() = default;
+    bool isValid() const { return plant_ != nullptr; }
+
+private:
+    friend class Plant;
+    ImpulseTerm(const Plant& plant, int term) : plant_(&plant), term_(term) {}
+    const Plant* plant_ = nullptr;
+    int term_ = -1;  // index into the plant's integrals
+};
+
 class Plant {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
@@ -125,10 +141,10 @@ public:
     }
     /** Declares a labelled impulsive-loss integral (before finalize); returns
     the handle for bookImpulseLoss. */
-    int addImpulseTerm(const std::string& label);
-    /** Adds `energy` [J] lost in a non-smooth event to the term `handle`
-    (from addImpulseTerm), after finalize. */
-    void bookImpulseLoss(SimTK::State& s, int handle, double energy) const;
+    ImpulseTerm addImpulseTerm(const std::string& label);
+    /** Adds `energy` [J] lost in a non-smooth event to the term `term` (from
+    this plant's addImpulseTerm), after finalize; std::logic_error otherwise. */
+    void bookImpulseLoss(SimTK::State& s, const ImpulseTerm& term, double energy) const;
     /** A unilateral (rigid) constraint whose mode another element's event can
     make inconsistent: `force` [N] is its contact force while closed (+inf
     when open), `release` opens it (and logs the change), `touch` (optional)
@@ -154,9 +170,9 @@ public:
     int restoreConsistency(SimTK::State& s, double tol = 1e-9) const;
     /** Times of input kinks or jumps: the integrator stops there. */
     void addBreakpoints(const std::vector<double>& times);
-    /** Z index (in the aux subsystem) that impulse handlers add losses to
-    (the unlabelled impulse term). */
-    int getImpulseLossSlot() const { return impulseSlot_; }
+    /** The one-state Z block that impulse handlers add losses to (the
+    unlabelled impulse term): `getImpulseLossSlot().upd(s)[0] += loss`. */
+    const ZBlock& getImpulseLossSlot() const { return impulseSlot_; }
 
     /** Ends construction (realizes topology and model); returns the default
     state. Throws std::logic_error if called twice. */
@@ -188,8 +204,8 @@ private:
     std::vector<double> breakpoints_;
     std::vector<Releasable> releasables_;
     double energyScale_ = 1;
-    int impulseSlot_ = -1;  // the unlabelled impulse term (Z, allocated at construction)
-    int energyFirst_ = -1;  // Z of integrals_[0] (allocated by finalize)
+    ZBlock impulseSlot_;  // the unlabelled impulse term (Z, allocated at construction)
+    ZBlock energy_;       // one Z per integrals_ entry (allocated by finalize)
     bool finalized_ = false;
 };
 

@@ -1,20 +1,16 @@
 #include "forces/ClutchFriction.h"
 #include "core/SimTKUsing.h"
 
-#include "core/AuxStateSubsystem.h"
-
 #include <algorithm>
 
 
 namespace amt {
 
-ClutchFriction::ClutchFriction(const MobilizedBody& a, const MobilizedBody& b,
-                               const AuxStateSubsystem& aux, int modeIndex, Capacity capacity)
-    : a_(a), b_(b), aux_(aux), mode_(modeIndex), capacity_(std::move(capacity)) {}
+ClutchFriction::ClutchFriction(const MobilizedBody& a, const MobilizedBody& b, Mode<ClutchMode> mode,
+                               Capacity capacity)
+    : a_(a), b_(b), mode_(mode), capacity_(std::move(capacity)) {}
 
-ClutchMode ClutchFriction::getMode(const State& s) const {
-    return static_cast<ClutchMode>(aux_.getMode(s, mode_));
-}
+ClutchMode ClutchFriction::getMode(const State& s) const { return mode_.get(s); }
 
 double ClutchFriction::getCapacity(const State& s) const {
     return std::max(0.0, capacity_(s));

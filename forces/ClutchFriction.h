@@ -2,13 +2,12 @@
 ClutchFriction: the slipping branch of the dry clutch (paper eq. 4). */
 #pragma once
 
+#include "core/AuxStateSubsystem.h"
 #include "core/SimbodyGuard.h"
 
 #include <functional>
 
 namespace amt {
-
-class AuxStateSubsystem;
 
 /** Clutch mode values stored in the AuxStateSubsystem. */
 enum class ClutchMode : int {
@@ -28,8 +27,8 @@ public:
     positions or velocities only: it is evaluated at Dynamics stage). */
     using Capacity = std::function<double(const SimTK::State&)>;
 
-    ClutchFriction(const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b,
-                   const AuxStateSubsystem& aux, int modeIndex, Capacity capacity);
+    ClutchFriction(const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b, Mode<ClutchMode> mode,
+                   Capacity capacity);
 
     ClutchMode getMode(const SimTK::State& s) const;
     /** TcM(state) [N·m], clipped at 0. */
@@ -46,8 +45,7 @@ public:
 
 private:
     SimTK::MobilizedBody a_, b_;
-    const AuxStateSubsystem& aux_;
-    int mode_;
+    Mode<ClutchMode> mode_;
     Capacity capacity_;
 };
 

@@ -96,7 +96,7 @@ public:
         return c_.getForce(s) - c_.spec_.releaseTolerance;
     }
     void handleEvent(State& s, Real, bool&) const override {
-        if (c_.isClosed(s) && !c_.isArmed(s)) c_.plant_.updAux().setMode(s, c_.armed_, 1);
+        if (c_.isClosed(s) && !c_.isArmed(s)) c_.armed_.set(s, true);
     }
 
 private:
@@ -131,8 +131,8 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
                                      std::vector<double> coef, double offset,
                                      const UnilateralContactSpec& spec)
     : name_(std::move(name)), plant_(plant), gap_(std::move(bodies), std::move(coef), offset),
-      spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, 0)),
-      armed_(plant.updAux().addMode("contact:" + name_ + ":armed", 1)),
+      spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, false)),
+      armed_(plant.updAux().addMode("contact:" + name_ + ":armed", true)),
       constraint_(makeCoupler(plant.updMatter(), gap_)),
       zeno_("contact " + name_, spec.zenoLimit, spec.zenoWindow) {
     if (!(spec_.restitution >= 0 && spec_.restitution <= 1))
@@ -169,15 +169,13 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
     if (spec_.law == UnilateralContactSpec::Law::Rigid) plant.updSystem().addEventHandler(new ReleaseArm(*this));
 }
 
-AuxStateSubsystem& UnilateralContact::aux() const { return plant_.updAux(); }
+bool UnilateralContact::isClosed(const State& s) const { return mode_.get(s); }
 
-bool UnilateralContact::isClosed(const State& s) const { return plant_.getAux().getMode(s, mode_) != 0; }
-
-bool UnilateralContact::isArmed(const State& s) const { return plant_.getAux().getMode(s, armed_) != 0; }
+bool UnilateralContact::isArmed(const State& s) const { return armed_.get(s); }
 
 void UnilateralContact::setArmed(State& s) const {
-    const int armed = getGap(s) > spec_.touchHysteresis ? 1 : 0;
-    if (plant_.getAux().getMode(s, armed_) != armed) plant_.updAux().setMode(s, armed_, armed);
+    const bool armed = getGap(s) > spec_.touchHysteresis;
+    if (armed_.get(s) != armed) armed_.set(s, armed);
 }
 
 double UnilateralContact::getGap(const State& s) const { return gap_.value(s); }
@@ -194,14 +192,14 @@ double UnilateralContact::getForce(const State& s) const {
 double UnilateralContact::calcClosedForce(const State& s) const {
     if (stop_) return stop_->getForce(s);
     State tmp = s;
-    plant_.updAux().setMode(tmp, mode_, 1);
+    mode_.set(tmp, true);
     constraint_.enable(tmp);
     plant_.getSystem().realize(tmp, Stage::Acceleration);
     return -constraint_.getMultipliersAsVector(tmp)[0];
 }
 
 void UnilateralContact::setClosed(State& s, bool closed) const {
-    plant_.updAux().setMode(s, mode_, closed ? 1 : 0);
+    mode_.set(s, closed);
     if (stop_) return;  // the compliant law has no constraint
     if (closed) {
         constraint_.enable(s);
@@ -228,10 +226,10 @@ void UnilateralContact::closeWithImpulse(State& s) const {
     const MultibodySystem& sys = plant_.getSystem();
     projectQBooked(s);  // the event leaves g ≈ −ε: put it on g = 0
     const double loss = applyInelasticImpulse(sys, s, 1e-12);
-    plant_.updAux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+    plant_.getImpulseLossSlot().upd(s)[0] += loss;
     // Release armed only if the contact force clearly pushes (else F + tol).
     sys.realize(s, Stage::Acceleration);
-    plant_.updAux().setMode(s, armed_, getForce(s) > spec_.releaseTolerance ? 1 : 0);
+    armed_.set(s, getForce(s) > spec_.releaseTolerance);
 }
 
 void UnilateralContact::projectOntoContact(State& s) const {
@@ -252,7 +250,7 @@ void UnilateralContact::projectQBooked(State& s) const {
     // A projection is not physics: it moves springs by up to h (1e-10 m).
     // Booking the change with the impact losses keeps the balance exact
     // (a term of its own would add a state to the integrator's error norm).
-    aux().updZ(s)[plant_.getImpulseLossSlot()] += before - plant_.getEnergy(s).stored();
+    plant_.getImpulseLossSlot().upd(s)[0] += before - plant_.getEnergy(s).stored();
 }
 
 void UnilateralContact::initialize(State& s, double tol) const {
@@ -272,7 +270,7 @@ bool UnilateralContact::touch(State& s, bool located) const {
     if (spec_.law == UnilateralContactSpec::Law::Compliant) {
         ++impacts_;
         peakSpeed_ = std::max(peakSpeed_, v);
-        aux().setMode(s, mode_, 1);
+        mode_.set(s, true);
         plant_.updEventLog().add(s.getTime(), "contact:" + name_, "open", "closed", v, std::nan(""));
         return true;
     }
@@ -300,10 +298,10 @@ bool UnilateralContact::touch(State& s, bool located) const {
     // The impulse from the kinetic energy ΔE the impact removes: with every
     // other constraint kept the gap is one effective mass m, ΔE = m·v²(1 − e²)/2
     // and J = m·v(1 + e), so J = 2ΔE/(v(1 − e)) (events, studies/ShiftMetrics).
-    const int lossSlot = plant_.getImpulseLossSlot();
-    const double loss0 = aux().getZ(s)[lossSlot];
+    const ZBlock& lossSlot = plant_.getImpulseLossSlot();
+    const double loss0 = lossSlot.get(s)[0];
     auto logImpact = [&](const char* to, double e) {
-        const double J = e < 1 ? 2 * (aux().getZ(s)[lossSlot] - loss0) / (v * (1 - e)) : std::nan("");
+        const double J = e < 1 ? 2 * (lossSlot.get(s)[0] - loss0) / (v * (1 - e)) : std::nan("");
         plant_.updEventLog().add(s.getTime(), "contact:" + name_, "open", to, v, J);
     };
     if (v > spec_.captureSpeed && spec_.restitution > 0) {
@@ -313,7 +311,7 @@ bool UnilateralContact::touch(State& s, bool located) const {
         projectOntoContact(s);
         const double loss = applyImpulse(plant_.getSystem(), s, 1e-12,
                                          {{gapRow(s), spec_.restitution * v}});
-        aux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+        lossSlot.upd(s)[0] += loss;
         setArmed(s);  // leaves from g = 0: disarmed until clear of h
         logImpact("open", spec_.restitution);
         return true;

@@ -107,7 +107,6 @@ private:
     class ReleaseArm;
     class Apex;
     SimTK::Vector gapRow(const SimTK::State& s) const;
-    AuxStateSubsystem& aux() const;
     void closeWithImpulse(SimTK::State& s) const;
     /** An open contact whose gap has shut (`located` touch event, or found
     shut after another element's event): impact if approaching (bounce, or
@@ -133,8 +132,8 @@ private:
     Plant& plant_;
     LinearGap gap_;
     UnilateralContactSpec spec_;
-    int mode_;
-    int armed_;
+    Mode<bool> mode_;   // closed
+    Mode<bool> armed_;  // see isArmed
     SimTK::Constraint::CoordinateCoupler constraint_;
     const CompliantStop* stop_ = nullptr;
     mutable int impacts_ = 0;

@@ -140,8 +140,8 @@ ActuatorChambers::ActuatorChambers(Plant& plant, const ActuatorChambersParams& p
     if (!oil_.logDensity || !oil_.invBulkModulus) throw std::invalid_argument("ActuatorChambers: no oil law");
     Vector init(4), scale(4, 1e6);  // pressures ~ MPa: error weight 1/1e6 Pa
     for (int j = 0; j < 4; ++j) init[j] = p0[j];
-    z0_ = plant.updAux().addZBlock("actuator_pressures", init, scale,
-                                   [this](const State& s, VectorView zdot) { derivative(s, zdot); });
+    z_ = plant.updAux().addZBlock("actuator_pressures", init, scale,
+                                  [this](const State& s, VectorView zdot) { derivative(s, zdot); });
     plant.addFluidEnergy([this](const State& s) { return getFluidEnergy(s); }, "chamber_fluid");
     plant.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getOrificeLoss(s); },
                    "chamber_orifice_loss");
@@ -180,12 +180,12 @@ double ActuatorChambers::x(const State& s, int b) const { return bodies_[b].getO
 double ActuatorChambers::v(const State& s, int b) const { return bodies_[b].getOneU(s, 0); }
 
 double ActuatorChambers::getPressure(const State& s, Chamber c) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z0_, 4);
+    const VectorView z = z_.get(s);
     return z[int(c)];
 }
 
 void ActuatorChambers::setPressure(State& s, Chamber c, double p) const {
-    plant_.getAux().updZBlock(s, z0_, 4)[int(c)] = p;
+    z_.upd(s)[int(c)] = p;
 }
 
 double ActuatorChambers::getVolume(const State& s, Chamber c) const {

@@ -170,7 +170,7 @@ public:
 
     const ActuatorChambersParams& getParams() const { return p_; }
     const ChamberOil& getOil() const { return oil_; }
-    int getZFirst() const { return z0_; }
+    const ZBlock& getZBlock() const { return z_; }  ///< [p1, p2, p1i, p2i]
 
 private:
     void derivative(const SimTK::State& s, SimTK::VectorView zdot) const;
@@ -185,7 +185,7 @@ private:
     std::array<bool, 2> externalInflow_{{true, true}};
     bool inflowBooked_ = false;
     std::function<double(const SimTK::State&)> forcePower_;
-    int z0_ = -1;
+    ZBlock z_;  ///< [p1, p2, p1i, p2i]
 };
 
 } // namespace amt

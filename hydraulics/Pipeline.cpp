@@ -55,15 +55,15 @@ void Pipeline::setDownstreamPressure(Pressure pk) {
 }
 
 double Pipeline::getModalPressure(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 2);
+    const VectorView z = z_.get(s);
     return z[PU];
 }
 double Pipeline::getQ(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 2);
+    const VectorView z = z_.get(s);
     return z[Q];
 }
 double Pipeline::getPu(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 2);
+    const VectorView z = z_.get(s);
     return z[PU] + dR_ * z[Q];
 }
 
@@ -78,7 +78,7 @@ double Pipeline::getDownstreamPressure(const State& s) const {
 }
 
 void Pipeline::setState(State& s, double pu, double q) const {
-    VectorView z = plant_.getAux().updZBlock(s, z_, 2);
+    VectorView z = z_.upd(s);
     z[PU] = pu;
     z[Q] = q;
 }
@@ -115,7 +115,7 @@ double Pipeline::getInductiveEnergy(const State& s) const {
 }
 
 void Pipeline::derivative(const State& s, VectorView zdot) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 2);
+    const VectorView z = z_.get(s);
     const double pu = z[PU], q = z[Q];
     zdot[PU] = (getUpstreamFlow(s) - q) / getHalfCapacitance(pu);         // (9): (C/2) ṗu = qu − q
     zdot[Q] = (pu - getDownstreamPressure(s) - Rm_ * q) / Lm_;           // (9): Lm q̇ = pu − pk − Rm q

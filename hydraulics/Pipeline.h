@@ -76,7 +76,7 @@ public:
     void setDownstreamPressure(Pressure pk);   ///< pk: chamber pressure (required before finalize)
 
     const std::string& getName() const { return name_; }
-    int getZIndex() const { return z_; }
+    const ZBlock& getZBlock() const { return z_; }  ///< [pu, q]
 
     // ---- states and ports ----
     /** Inlet pressure p_in = pu + ΔR·q [Pa]: the valve's user-port pressure
@@ -135,7 +135,7 @@ private:
     Pressure pk_;
     double c_ = 0, C_ = 0, L_ = 0, R_ = 0, Z0_ = 0, Dn_ = 0, Lm_ = 0, Rm_ = 0, dR_ = 0;
     double halfVolume_ = 0;  ///< lp·A/2 [m³]
-    int z_ = -1;
+    ZBlock z_;  ///< [pu, q]
 };
 
 } // namespace amt

@@ -30,8 +30,7 @@ public:
     void handleEvent(State& s, Real, bool&) const override {
         if (v_.getStop(s) != 0) return;
         v_.zeno_.check(s.getTime());
-        AuxStateSubsystem& aux = v_.plant_.updAux();
-        VectorView z = aux.updZBlock(s, v_.z_, 3);
+        VectorView z = v_.z_.upd(s);
         // Inelastic impact on the stop: the spool's kinetic energy is lost,
         // and so is the (tiny) spring and sensing-oil energy of putting xv
         // exactly on the limit the event was located near.
@@ -44,7 +43,7 @@ public:
         v_.plant_.getSystem().realize(s, Stage::Acceleration);
         const double f = v_.getNetForce(s);
         if (side_ * f > 0) {
-            aux.setMode(s, v_.mode_, side_);
+            v_.mode_.set(s, side_);
             v_.log(s.getTime(), side_, "open", "closed");
         } else {
             v_.log(s.getTime(), side_, "open", "open");  // touched and left at once
@@ -73,7 +72,7 @@ public:
         const int side = v_.getStop(s);
         if (side == 0) return;
         v_.zeno_.check(s.getTime());
-        v_.plant_.updAux().setMode(s, v_.mode_, 0);
+        v_.mode_.set(s, 0);
         ++v_.stopEvents_;
         v_.log(s.getTime(), side, "closed", "open");
     }
@@ -147,18 +146,18 @@ void PressureControlValve::setUserPressure(PortPressure pu) {
 }
 
 double PressureControlValve::getXv(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     return z[XV];
 }
 double PressureControlValve::getVv(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     return z[VV];
 }
 double PressureControlValve::getPc(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     return z[PC];
 }
-int PressureControlValve::getStop(const State& s) const { return plant_.getAux().getMode(s, mode_); }
+int PressureControlValve::getStop(const State& s) const { return mode_.get(s); }
 
 double PressureControlValve::getUserPressure(const State& s) const {
     if (!pu_) throw std::logic_error("valve " + name_ + ": user pressure port not connected");
@@ -191,7 +190,7 @@ double PressureControlValve::netForce(const State& s, double xv, double vv, doub
 }
 
 void PressureControlValve::derivative(const State& s, VectorView zdot) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     const double xv = z[XV], vv = z[VV], pc = z[PC];
     const double pu = getUserPressure(s);
     if (getStop(s) == 0) {
@@ -309,7 +308,7 @@ double PressureControlValve::calcSteadyPressure(double i, bool rising) const {
 }
 
 void PressureControlValve::setState(State& s, double xv, double vv, double pc) const {
-    VectorView z = plant_.getAux().updZBlock(s, z_, 3);
+    VectorView z = z_.upd(s);
     z[XV] = xv;
     z[VV] = vv;
     z[PC] = pc;
@@ -317,18 +316,17 @@ void PressureControlValve::setState(State& s, double xv, double vv, double pc) c
 }
 
 void PressureControlValve::initializeMode(State& s) const {
-    const AuxStateSubsystem& aux = plant_.getAux();
-    aux.setMode(s, mode_, 0);
+    mode_.set(s, 0);
     const double xv = getXv(s);
     int side = 0;
     if (xv >= p_.xv_max) side = +1;
     else if (xv <= p_.xv_min) side = -1;
     if (side == 0) return;
-    VectorView z = aux.updZBlock(s, z_, 3);
+    VectorView z = z_.upd(s);
     z[XV] = side > 0 ? p_.xv_max : p_.xv_min;
     z[VV] = 0;
     plant_.getSystem().realize(s, Stage::Acceleration);
-    if (side * getNetForce(s) > 0) aux.setMode(s, mode_, side);
+    if (side * getNetForce(s) > 0) mode_.set(s, side);
 }
 
 void PressureControlValve::log(double t, int stop, const char* from, const char* to) const {

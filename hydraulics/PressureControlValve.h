@@ -101,7 +101,7 @@ public:
 
     const std::string& getName() const { return name_; }
     const ValveParams& getParams() const { return p_; }
-    int getZIndex() const { return z_; }
+    const ZBlock& getZBlock() const { return z_; }  ///< [xv, vv, pc]
 
     // ---- states and port quantities (Acceleration stage of the port's source is not needed) ----
     double getCurrent(const SimTK::State& s) const { return current_(s.getTime()); }  ///< i [A]
@@ -180,9 +180,9 @@ private:
     double kPort_ = 0;   ///< no·cd·√(2/ρ) [m³/(s·m²·√Pa)]
     double kSense_ = 0;  ///< noc·cdoc·Aoc·√(2/ρ) [m³/(s·√Pa)]
     double dptSense_ = 0;
-    int z_ = -1;
-    int mode_ = -1;
-    int impactTerm_ = -1;  ///< Plant impulse term of the stop impacts
+    ZBlock z_;              ///< [xv, vv, pc]
+    Mode<int> mode_;        ///< the closed stop: −1 lower, +1 upper, 0 free
+    ImpulseTerm impactTerm_;  ///< Plant impulse term of the stop impacts
     mutable int stopEvents_ = 0;
     mutable int impacts_ = 0;
     ZenoGuard zeno_;

@@ -1,7 +1,6 @@
 #include "model/FrictionClutch.h"
 #include "core/SimTKUsing.h"
 
-#include "core/AuxStateSubsystem.h"
 #include "core/ImpulsiveProjection.h"
 #include "core/SimulationError.h"
 
@@ -89,9 +88,8 @@ FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system,
                                const MobilizedBody& a, const MobilizedBody& b,
                                ClutchFriction::Capacity capacity, const FrictionClutchSpec& spec,
                                EventLog* log)
-    : name_(std::move(name)), system_(system), aux_(aux),
-      mode_(aux.addMode("clutch:" + name_, static_cast<int>(ClutchMode::SlipForward))),
-      friction_(new ClutchFriction(a, b, aux, mode_, std::move(capacity))),
+    : name_(std::move(name)), system_(system), mode_(aux.addMode("clutch:" + name_, ClutchMode::SlipForward)),
+      friction_(new ClutchFriction(a, b, mode_, std::move(capacity))),
       lock_(makeLock(system.updMatterSubsystem(), a, b)), spec_(spec), log_(log),
       zeno_("clutch " + name_, spec.zenoLimit, spec.zenoWindow) {
     Force::Custom(forces, friction_);
@@ -109,7 +107,7 @@ std::string FrictionClutch::getStateName(const State& s) const {
 }
 
 void FrictionClutch::setMode(State& s, ClutchMode m) const {
-    aux_.setMode(s, mode_, static_cast<int>(m));
+    mode_.set(s, m);
     if (m == ClutchMode::Locked) lock_.enable(s);
     else lock_.disable(s);
 }
@@ -117,7 +115,7 @@ void FrictionClutch::setMode(State& s, ClutchMode m) const {
 void FrictionClutch::lock(State& s) const {
     setMode(s, ClutchMode::Locked);
     const double loss = applyInelasticImpulse(system_, s, 1e-12);
-    if (impulseSlot_ >= 0) aux_.updZ(s)[impulseSlot_] += loss;
+    if (impulseSlot_.isValid()) impulseSlot_.upd(s)[0] += loss;
 }
 
 void FrictionClutch::initializeMode(State& s) const {
@@ -150,7 +148,7 @@ double FrictionClutch::calcLockTorque(const State& s) const {
         return getTorque(s);
     }
     State tmp = s;
-    aux_.setMode(tmp, mode_, static_cast<int>(ClutchMode::Locked));
+    mode_.set(tmp, ClutchMode::Locked);
     lock_.enable(tmp);
     system_.realize(tmp, Stage::Acceleration);
     return lock_.getMultipliersAsVector(tmp)[0];

@@ -4,6 +4,7 @@ a lock speed constraint switched at located events plus the slipping torque. */
 #pragma once
 
 #include "forces/ClutchFriction.h"
+#include "core/AuxStateSubsystem.h"
 #include "core/EventLog.h"
 #include "core/SimbodyGuard.h"
 #include "core/WitnessEvent.h"
@@ -13,8 +14,6 @@ a lock speed constraint switched at located events plus the slipping torque. */
 #include <string>
 
 namespace amt {
-
-class AuxStateSubsystem;
 
 /** Options of a FrictionClutch. */
 struct FrictionClutchSpec {
@@ -84,8 +83,8 @@ public:
     int getNumReversals() const { return reversals_; }
 
     /** Shared with the simulation: energy lost in lock impulses [J] is added
-    to this Z slot, if set (>= 0). */
-    void setImpulseLossSlot(int zIndex) { impulseSlot_ = zIndex; }
+    to this one-state Z block, if set (valid). */
+    void setImpulseLossSlot(ZBlock slot) { impulseSlot_ = slot; }
 
 private:
     class SlipReversal;
@@ -94,13 +93,12 @@ private:
 
     std::string name_;
     SimTK::MultibodySystem& system_;
-    AuxStateSubsystem& aux_;
-    int mode_;
+    Mode<ClutchMode> mode_;
     ClutchFriction* friction_;  // owned by the force subsystem
     SimTK::Constraint::SpeedCoupler lock_;
     FrictionClutchSpec spec_;
     EventLog* log_;
-    int impulseSlot_ = -1;
+    ZBlock impulseSlot_;
     mutable int reversals_ = 0;
     ZenoGuard zeno_;
 };

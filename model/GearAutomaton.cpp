@@ -20,15 +20,15 @@ int GearAutomaton::encode(GearPhase ph, int gear, int slipSign) const {
 }
 
 GearPhase GearAutomaton::getPhase(const State& s) const {
-    return GearPhase((plant_.getAux().getMode(s, mode_) % kSynchroNegative) / 10);
+    return GearPhase((mode_.get(s) % kSynchroNegative) / 10);
 }
 
 int GearAutomaton::getGear(const State& s) const {
-    return plant_.getAux().getMode(s, mode_) % 10;
+    return mode_.get(s) % 10;
 }
 
 int GearAutomaton::slipSign(const State& s) const {
-    return (plant_.getAux().getMode(s, mode_) / kSynchroNegative) % 10 == 1 ? -1 : 1;
+    return (mode_.get(s) / kSynchroNegative) % 10 == 1 ? -1 : 1;
 }
 
 std::string GearAutomaton::getStateName(const State& s) const {
@@ -70,17 +70,17 @@ void GearAutomaton::setPhase(State& s, GearPhase ph, int gear, int sign) const {
         if (gear % 2 && xp > a_.xD1) flags += kLeftDisarmed;
         if (gear % 2 == 0 && xp < a_.xD2) flags += kRightDisarmed;
     }
-    plant_.updAux().setMode(s, mode_, encode(ph, gear, sign) + flags);
+    mode_.set(s, encode(ph, gear, sign) + flags);
 }
 
 bool GearAutomaton::isDisarmed(const State& s, bool left) const {
-    const int m = plant_.getAux().getMode(s, mode_) / 1000;
+    const int m = mode_.get(s) / 1000;
     return left ? (m & 1) != 0 : (m & 2) != 0;
 }
 
 void GearAutomaton::arm(State& s, bool left) const {
-    const int m = plant_.getAux().getMode(s, mode_);
-    plant_.updAux().setMode(s, mode_, m - (left ? kLeftDisarmed : kRightDisarmed));
+    const int m = mode_.get(s);
+    mode_.set(s, m - (left ? kLeftDisarmed : kRightDisarmed));
 }
 
 void GearAutomaton::hold(State& s, Hold h) const {
@@ -91,7 +91,7 @@ void GearAutomaton::hold(State& s, Hold h) const {
     const MultibodySystem& sys = plant_.getSystem();
     sys.realize(s, Stage::Position);
     sys.projectQ(s, 1e-12);
-    plant_.updAux().updZ(s)[plant_.getImpulseLossSlot()] += applyInelasticImpulse(sys, s, 1e-12);
+    plant_.getImpulseLossSlot().upd(s)[0] += applyInelasticImpulse(sys, s, 1e-12);
 }
 
 void GearAutomaton::releaseHold(State& s) const {

@@ -127,7 +127,7 @@ private:
     ActuatorParams a_;
     GearboxParams g_;
     std::function<int(double)> rank_;
-    int mode_;
+    Mode<int> mode_;  // phase, gear, slip sign and disarmed flags, encoded (see the .cpp)
     std::vector<SimTK::Constraint> holds_;  // one per Hold
     StateFunction holdEstimate_;
     TransitionObserver observer_;

@@ -1,7 +1,6 @@
 #include "model/GearPair.h"
 #include "core/SimTKUsing.h"
 
-#include "core/AuxStateSubsystem.h"
 #include "core/ImpulsiveProjection.h"
 
 #include <stdexcept>
@@ -11,7 +10,7 @@ namespace amt {
 
 GearPair::GearPair(std::string name, MultibodySystem& system, AuxStateSubsystem& aux,
                    const MobilizedBody& a, const MobilizedBody& b, std::vector<double> ratios)
-    : name_(std::move(name)), system_(system), aux_(aux), a_(a), b_(b),
+    : name_(std::move(name)), system_(system), a_(a), b_(b),
       ratios_(std::move(ratios)), mode_(aux.addMode("gear:" + name_, 0)) {
     for (double r : ratios_) {
         if (!(r > 0)) throw std::invalid_argument("GearPair " + name_ + ": ratios must be > 0");
@@ -34,7 +33,7 @@ double GearPair::getRatio(int gear) const {
     return ratios_[gear - 1];
 }
 
-int GearPair::getGear(const State& s) const { return aux_.getMode(s, mode_); }
+int GearPair::getGear(const State& s) const { return mode_.get(s); }
 
 double GearPair::getEngagedRatio(const State& s) const {
     const int g = getGear(s);
@@ -48,14 +47,14 @@ void GearPair::setGear(State& s, int gear) const {
         if (k + 1 == gear) couplers_[k].enable(s);
         else couplers_[k].disable(s);
     }
-    aux_.setMode(s, mode_, gear);
+    mode_.set(s, gear);
 }
 
 double GearPair::engage(State& s, int gear) const {
     setGear(s, gear);
     if (gear == 0) return 0;
     const double loss = applyInelasticImpulse(system_, s, 1e-12);
-    if (impulseSlot_ >= 0) aux_.updZ(s)[impulseSlot_] += loss;
+    if (impulseSlot_.isValid()) impulseSlot_.upd(s)[0] += loss;
     return loss;
 }
 

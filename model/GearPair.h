@@ -2,6 +2,7 @@
 GearPair: the gearbox ratio constraint ωa = r·ωb, switchable per gear. */
 #pragma once
 
+#include "core/AuxStateSubsystem.h"
 #include "core/EventLog.h"
 #include "core/SimbodyGuard.h"
 
@@ -9,8 +10,6 @@ GearPair: the gearbox ratio constraint ωa = r·ωb, switchable per gear. */
 #include <vector>
 
 namespace amt {
-
-class AuxStateSubsystem;
 
 /** One `Constraint::SpeedCoupler` ωa − r_k·ωb = 0 per gear k = 1..n, all
 disabled by default; at most one is enabled. The enabled one's multiplier is
@@ -51,19 +50,19 @@ public:
     /** Speed mismatch ωa − r_k·ωb for gear k [rad/s]. */
     double getMismatch(const SimTK::State& s, int gear) const;
 
-    void setImpulseLossSlot(int zIndex) { impulseSlot_ = zIndex; }
+    /** The one-state Z block the engagement impulses' losses [J] are added to. */
+    void setImpulseLossSlot(ZBlock slot) { impulseSlot_ = slot; }
     const SimTK::MobilizedBody& getPrimaryBody() const { return a_; }
     const SimTK::MobilizedBody& getSecondaryBody() const { return b_; }
 
 private:
     std::string name_;
     SimTK::MultibodySystem& system_;
-    AuxStateSubsystem& aux_;
     SimTK::MobilizedBody a_, b_;
     std::vector<double> ratios_;
     std::vector<SimTK::Constraint::SpeedCoupler> couplers_;
-    int mode_;
-    int impulseSlot_ = -1;
+    Mode<int> mode_;  // the engaged gear
+    ZBlock impulseSlot_;
 };
 
 } // namespace amt

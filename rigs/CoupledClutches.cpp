@@ -21,18 +21,16 @@ every integrator step and the step that ends at `time` still sees 0 (the
 left limit), like Modelica's event iteration. */
 class StepInput : public ScheduledEventHandler {
 public:
-    StepInput(const AuxStateSubsystem& aux, int mode, double time)
-        : aux_(aux), mode_(mode), time_(time) {}
+    StepInput(Mode<int> mode, double time) : mode_(mode), time_(time) {}
     Real getNextEventTime(const State& s, bool includeCurrentTime) const override {
-        if (aux_.getMode(s, mode_) != 0) return Infinity;
+        if (mode_.get(s) != 0) return Infinity;
         const double t = s.getTime();
         return (time_ > t || (includeCurrentTime && time_ == t)) ? time_ : Infinity;
     }
-    void handleEvent(State& s, Real, bool&) const override { aux_.setMode(s, mode_, 1); }
+    void handleEvent(State& s, Real, bool&) const override { mode_.set(s, 1); }
 
 private:
-    const AuxStateSubsystem& aux_;
-    int mode_;
+    Mode<int> mode_;
     double time_;
 };
 
@@ -100,21 +98,18 @@ CoupledClutchesResult runCoupledClutches(const SolverOptions& options, const Cou
                   [gain, w1, ph1](const State& s) { return gain * std::sin(w1 * s.getTime() + ph1); },
                   spec);
     AuxStateSubsystem& aux = net.updAux();
-    const int step2 = aux.addMode("input:clutch2.f_normalized", 0);
-    const int step3 = aux.addMode("input:clutch3.f_normalized", 0);
-    const AuxStateSubsystem* auxp = &aux;
-    net.addClutch("clutch2", J[1], J[2],
-                  [gain, auxp, step2](const State& s) { return gain * auxp->getMode(s, step2); }, spec);
-    net.addClutch("clutch3", J[2], J[3],
-                  [gain, auxp, step3](const State& s) { return gain * auxp->getMode(s, step3); }, spec);
-    net.updSystem().addEventHandler(new StepInput(aux, step2, p.T2));
-    net.updSystem().addEventHandler(new StepInput(aux, step3, p.T3));
+    const Mode<int> step2 = aux.addMode("input:clutch2.f_normalized", 0);
+    const Mode<int> step3 = aux.addMode("input:clutch3.f_normalized", 0);
+    net.addClutch("clutch2", J[1], J[2], [gain, step2](const State& s) { return gain * step2.get(s); }, spec);
+    net.addClutch("clutch3", J[2], J[3], [gain, step3](const State& s) { return gain * step3.get(s); }, spec);
+    net.updSystem().addEventHandler(new StepInput(step2, p.T2));
+    net.updSystem().addEventHandler(new StepInput(step3, p.T3));
     net.addBreakpoints(sineZeros(p.f1, p.phase1, p.tEnd));
 
     State s = net.finalize();
     s.setTime(0);
-    aux.setMode(s, step2, 0.0 >= p.T2 ? 1 : 0);
-    aux.setMode(s, step3, 0.0 >= p.T3 ? 1 : 0);
+    step2.set(s, 0.0 >= p.T2 ? 1 : 0);
+    step3.set(s, 0.0 >= p.T3 ? 1 : 0);
     for (int k = 0; k < 4; ++k) {
         net.getBody(J[k]).setOneQ(s, 0, 0.0);
         net.setSpeed(s, J[k], p.w0[k]);

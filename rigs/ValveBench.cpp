@@ -41,11 +41,11 @@ State ValveBench::makeInitialState() {
 }
 
 double ValveBench::getChamberPressure(const State& s) const {
-    const VectorView z = plant_->getAux().getZBlock(s, z_, 1);
+    const VectorView z = z_.get(s);
     return z[0];
 }
 
-void ValveBench::setChamberPressure(State& s, double pk) const { plant_->getAux().updZBlock(s, z_, 1)[0] = pk; }
+void ValveBench::setChamberPressure(State& s, double pk) const { z_.upd(s)[0] = pk; }
 
 double ValveBench::getLeakFlow(const State& s) const {
     return opt_.leakConductance * (getChamberPressure(s) - params_.valve.p0);

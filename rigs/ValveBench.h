@@ -77,7 +77,7 @@ private:
     std::unique_ptr<PressureControlValve> valve_;
     std::unique_ptr<Pipeline> line_;
     double V_ = 0;
-    int z_ = -1;
+    ZBlock z_;  ///< [pk]
 };
 
 } // namespace amt

@@ -128,7 +128,7 @@ namespace {
 /** Bench with a chamber leak and the flow integrals ∫(qu − qoc) dt, ∫leak dt as extra Z states. */
 struct BalanceRig {
     ValveBench bench;
-    int zi = -1;
+    ZBlock zi;
     BalanceRig(PressureControlValve::Current i, double gLeak)
         : bench(P, std::move(i), [&] {
               ValveBenchOptions o;
@@ -187,7 +187,7 @@ TEST(OilVolumeBalance, TransientStoredVolumeMatchesNetFlow) {
     Simulation sim(rig.bench.getPlant().getSystem(), so);
     double worst = 0, scale = 0;
     sim.run(s, 0.2, [&](const State& st) {
-        const VectorView z = rig.bench.getPlant().getAux().getZBlock(st, rig.zi, 2);
+        const VectorView z = rig.zi.get(st);
         const double net = z[0] - z[1], stored = rig.bench.getStoredVolume(st) - v0;
         scale = std::max(scale, std::abs(z[0]));
         worst = std::max(worst, std::abs(net - stored));
