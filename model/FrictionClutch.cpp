@@ -25,63 +25,43 @@ Constraint::SpeedCoupler makeLock(SimbodyMatterSubsystem& matter, const Mobilize
 }
 } // namespace
 
-/** Witness dir·ω_slip while slipping (falls through zero at a slip reversal). */
-class FrictionClutch::SlipReversal : public TriggeredEventHandler {
-public:
-    explicit SlipReversal(const FrictionClutch& c) : TriggeredEventHandler(Stage::Velocity), c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        const ClutchMode m = c_.getMode(s);
-        if (m == ClutchMode::Locked) return 1;
-        return static_cast<int>(m) * c_.getSlip(s);
-    }
-    void handleEvent(State& s, Real accuracy, bool&) const override {
-        if (c_.getMode(s) == ClutchMode::Locked) return;
-        c_.zeno_.check(s.getTime());
-        const double TcM = c_.getCapacity(s);
-        const double That = c_.calcLockTorque(s);
-        const std::string from = c_.getStateName(s);
-        if (TcM > 0 && std::abs(That) <= (1 - c_.spec_.lockMargin) * c_.spec_.peak * TcM) {
-            c_.lock(s);  // paper eq. 4, first branch
-        } else {
-            const int dir = static_cast<int>(c_.getMode(s));
-            c_.setMode(s, static_cast<ClutchMode>(-dir));
-            ++c_.reversals_;
-        }
-        const std::string to = c_.getStateName(s);
-        if (c_.log_ && to != from) c_.log_->add(s.getTime(), c_.logSubsystem(), from, to);
-    }
+double FrictionClutch::slipReversalWitness(const State& s) const {
+    const ClutchMode m = getMode(s);
+    if (m == ClutchMode::Locked) return 1;
+    return static_cast<int>(m) * getSlip(s);
+}
 
-private:
-    const FrictionClutch& c_;
-};
+void FrictionClutch::onSlipReversal(State& s) const {
+    if (getMode(s) == ClutchMode::Locked) return;
+    zeno_.check(s.getTime());
+    const double TcM = getCapacity(s);
+    const double That = calcLockTorque(s);
+    const std::string from = getStateName(s);
+    if (TcM > 0 && std::abs(That) <= (1 - spec_.lockMargin) * spec_.peak * TcM) {
+        lock(s);  // paper eq. 4, first branch
+    } else {
+        const int dir = static_cast<int>(getMode(s));
+        setMode(s, static_cast<ClutchMode>(-dir));
+        ++reversals_;
+    }
+    const std::string to = getStateName(s);
+    if (log_ && to != from) log_->add(s.getTime(), logSubsystem(), from, to);
+}
 
-/** Witness peak·TcM − |λ| while locked (falls through zero at breakaway). */
-class FrictionClutch::Breakaway : public TriggeredEventHandler {
-public:
-    explicit Breakaway(const FrictionClutch& c) : TriggeredEventHandler(Stage::Acceleration), c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (c_.getMode(s) != ClutchMode::Locked) return 1;
-        return c_.spec_.peak * c_.getCapacity(s) - std::abs(c_.getTorque(s));
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (c_.getMode(s) != ClutchMode::Locked) return;
-        c_.zeno_.check(s.getTime());
-        const double lambda = c_.getTorque(s);
-        // Slip starts in the direction the constraint was resisting, so the
-        // friction torque TcM·dir continues the multiplier's sign.
-        c_.setMode(s, lambda >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
-        if (c_.log_) c_.log_->add(s.getTime(), c_.logSubsystem(), "locked", c_.getStateName(s));
-    }
+double FrictionClutch::breakawayWitness(const State& s) const {
+    if (getMode(s) != ClutchMode::Locked) return 1;
+    return spec_.peak * getCapacity(s) - std::abs(getTorque(s));
+}
 
-private:
-    const FrictionClutch& c_;
-};
+void FrictionClutch::onBreakaway(State& s) const {
+    if (getMode(s) != ClutchMode::Locked) return;
+    zeno_.check(s.getTime());
+    const double lambda = getTorque(s);
+    // Slip starts in the direction the constraint was resisting, so the
+    // friction torque TcM·dir continues the multiplier's sign.
+    setMode(s, lambda >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
+    if (log_) log_->add(s.getTime(), logSubsystem(), "locked", getStateName(s));
+}
 
 FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system,
                                GeneralForceSubsystem& forces, AuxStateSubsystem& aux,
@@ -93,8 +73,10 @@ FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system,
       lock_(makeLock(system.updMatterSubsystem(), a, b)), spec_(spec), log_(log),
       zeno_("clutch " + name_, spec.zenoLimit, spec.zenoWindow) {
     Force::Custom(forces, friction_);
-    system.addEventHandler(new SlipReversal(*this));
-    system.addEventHandler(new Breakaway(*this));
+    addWitnessEvent(system, {Stage::Velocity, Crossing::Falling, spec_.localizationWindow},
+                    [this](const State& s) { return slipReversalWitness(s); }, [this](State& s) { onSlipReversal(s); });
+    addWitnessEvent(system, {Stage::Acceleration, Crossing::Falling, spec_.localizationWindow},
+                    [this](const State& s) { return breakawayWitness(s); }, [this](State& s) { onBreakaway(s); });
 }
 
 std::string FrictionClutch::logSubsystem() const {

@@ -87,8 +87,12 @@ public:
     void setImpulseLossSlot(ZBlock slot) { impulseSlot_ = slot; }
 
 private:
-    class SlipReversal;
-    class Breakaway;
+    /** Witness dir·ω_slip while slipping (falls through zero at a slip reversal). */
+    double slipReversalWitness(const SimTK::State& s) const;
+    void onSlipReversal(SimTK::State& s) const;
+    /** Witness peak·TcM − |λ| while locked (falls through zero at breakaway). */
+    double breakawayWitness(const SimTK::State& s) const;
+    void onBreakaway(SimTK::State& s) const;
     void lock(SimTK::State& s) const;
 
     std::string name_;

@@ -2,6 +2,7 @@
 
 #include "core/ImpulsiveProjection.h"
 #include "core/SimTKUsing.h"
+#include "core/WitnessEvent.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -10,7 +11,7 @@ namespace amt {
 
 namespace {
 // Mode = 10·phase + gear, + 100 for Synchro's negative slip sign, + 1000 /
-// + 2000 for a disarmed left / right piston threshold (see PistonThreshold).
+// + 2000 for a disarmed left / right piston threshold (see thresholdWitness).
 constexpr int kSynchroNegative = 100;
 constexpr int kLeftDisarmed = 1000, kRightDisarmed = 2000;
 } // namespace
@@ -231,122 +232,76 @@ void GearAutomaton::settle(State& s) const {
     sys.realize(s, Stage::Acceleration);
 }
 
-/** Engaged → Disengagement at xDk, Neutral → Synchro at xSk (Position stage). */
-class GearAutomaton::PistonThreshold : public TriggeredEventHandler {
-public:
-    explicit PistonThreshold(const GearAutomaton& a) : TriggeredEventHandler(Stage::Position), a_(a) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+// The located events (each guarded by the ZenoGuard):
+// - PistonThreshold (Position): Engaged → Disengagement at xDk, Neutral →
+//   Synchro at xSk; also arms a disarmed threshold the piston came back to;
+// - HoldRelease (Acceleration): Disengagement k → Engaged k, Synchro k →
+//   Neutral when the hold force reverses;
+// - Disengage (Acceleration): Disengagement k → Neutral when |fg| reaches kgD·|Tg|;
+// - SynchroSlip (Velocity): Synchro k → Engaged k when ωg1 − rk·ωg2 reaches zero;
+// - PistonTurn (Velocity): a stroke turning back between the thresholds of a
+//   side: Engaged k → Disengagement k, Neutral → Synchro k, held where it turned.
+double GearAutomaton::thresholdWitness(const State& s) const {
+    const double xp = piston_.getOneQ(s, 0);
+    // Armed: falls through 0 at the transition; disarmed: falls through 0
+    // when the piston reaches the threshold from the far side (arming).
+    const auto side = [&](bool left, double armed) { return isDisarmed(s, left) ? -armed : armed; };
+    switch (getPhase(s)) {
+    case GearPhase::Engaged:  // toward neutral past xDk
+        return getGear(s) % 2 ? side(true, a_.xD1 - xp) : side(false, xp - a_.xD2);
+    case GearPhase::Neutral:  // out of [xS1, xS2]
+        return std::min(side(true, xp - a_.xS1), side(false, a_.xS2 - xp));
+    default:
+        return 1;
     }
-    Real getValue(const State& s) const override {
-        const double xp = a_.piston_.getOneQ(s, 0);
-        // Armed: falls through 0 at the transition; disarmed: falls through 0
-        // when the piston reaches the threshold from the far side (arming).
-        const auto side = [&](bool left, double armed) { return a_.isDisarmed(s, left) ? -armed : armed; };
-        switch (a_.getPhase(s)) {
-        case GearPhase::Engaged:  // toward neutral past xDk
-            return a_.getGear(s) % 2 ? side(true, a_.a_.xD1 - xp) : side(false, xp - a_.a_.xD2);
-        case GearPhase::Neutral:  // out of [xS1, xS2]
-            return std::min(side(true, xp - a_.a_.xS1), side(false, a_.a_.xS2 - xp));
-        default:
-            return 1;
-        }
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        a_.zeno_.check(s.getTime());
-        const double xp = a_.piston_.getOneQ(s, 0);
-        // Arming events: the piston came back to the near side of a threshold.
-        bool armed = false;
-        const GearPhase ph = a_.getPhase(s);
-        const bool engagedOdd = ph == GearPhase::Engaged && a_.getGear(s) % 2 == 1;
-        const bool engagedEven = ph == GearPhase::Engaged && a_.getGear(s) % 2 == 0;
-        const double left = engagedOdd ? a_.a_.xD1 : a_.a_.xS1, right = engagedEven ? a_.a_.xD2 : a_.a_.xS2;
-        constexpr double kAt = 1e-7;  // [m] a located crossing is within ~v·event_tol of the threshold
-        if ((ph == GearPhase::Neutral || engagedOdd) && a_.isDisarmed(s, true) && std::abs(xp - left) < kAt)
-            a_.arm(s, true), armed = true;
-        if ((ph == GearPhase::Neutral || engagedEven) && a_.isDisarmed(s, false) && std::abs(xp - right) < kAt)
-            a_.arm(s, false), armed = true;
-        if (armed) return;
-        if (a_.getPhase(s) == GearPhase::Engaged) {
-            const int k = a_.getGear(s);
-            a_.toDisengagement(s, k, k % 2 ? HoldD1 : HoldD2);
-        } else if (a_.getPhase(s) == GearPhase::Neutral) {
-            const int k = a_.sideGear(s, xp < 0);
-            a_.toSynchro(s, k, k % 2 ? HoldS1 : HoldS2);
-        }
-    }
+}
 
-private:
-    const GearAutomaton& a_;
-};
-
-/** Disengagement k → Engaged k, Synchro k → Neutral when the hold force
-reverses (Acceleration stage). */
-class GearAutomaton::HoldRelease : public TriggeredEventHandler {
-public:
-    explicit HoldRelease(const GearAutomaton& a) : TriggeredEventHandler(Stage::Acceleration), a_(a) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
+void GearAutomaton::onPistonThreshold(State& s) const {
+    zeno_.check(s.getTime());
+    const double xp = piston_.getOneQ(s, 0);
+    // Arming events: the piston came back to the near side of a threshold.
+    bool armed = false;
+    const GearPhase ph = getPhase(s);
+    const bool engagedOdd = ph == GearPhase::Engaged && getGear(s) % 2 == 1;
+    const bool engagedEven = ph == GearPhase::Engaged && getGear(s) % 2 == 0;
+    const double left = engagedOdd ? a_.xD1 : a_.xS1, right = engagedEven ? a_.xD2 : a_.xS2;
+    constexpr double kAt = 1e-7;  // [m] a located crossing is within ~v·event_tol of the threshold
+    if ((ph == GearPhase::Neutral || engagedOdd) && isDisarmed(s, true) && std::abs(xp - left) < kAt)
+        arm(s, true), armed = true;
+    if ((ph == GearPhase::Neutral || engagedEven) && isDisarmed(s, false) && std::abs(xp - right) < kAt)
+        arm(s, false), armed = true;
+    if (armed) return;
+    if (getPhase(s) == GearPhase::Engaged) {
+        const int k = getGear(s);
+        toDisengagement(s, k, k % 2 ? HoldD1 : HoldD2);
+    } else if (getPhase(s) == GearPhase::Neutral) {
+        const int k = sideGear(s, xp < 0);
+        toSynchro(s, k, k % 2 ? HoldS1 : HoldS2);
     }
-    Real getValue(const State& s) const override { return a_.reversalWitness(s); }
-    void handleEvent(State& s, Real, bool&) const override {
-        a_.zeno_.check(s.getTime());
-        if (a_.getPhase(s) == GearPhase::Disengagement) a_.toEngagedFromDisengagement(s);
-        else if (a_.getPhase(s) == GearPhase::Synchro) a_.toNeutral(s);
-    }
+}
 
-private:
-    const GearAutomaton& a_;
-};
+void GearAutomaton::onHoldRelease(State& s) const {
+    zeno_.check(s.getTime());
+    if (getPhase(s) == GearPhase::Disengagement) toEngagedFromDisengagement(s);
+    else if (getPhase(s) == GearPhase::Synchro) toNeutral(s);
+}
 
-/** Disengagement k → Neutral when |fg| reaches kgD·|Tg| (Acceleration stage). */
-class GearAutomaton::Disengage : public TriggeredEventHandler {
-public:
-    explicit Disengage(const GearAutomaton& a) : TriggeredEventHandler(Stage::Acceleration), a_(a) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-    }
-    Real getValue(const State& s) const override { return a_.disengageWitness(s); }
-    void handleEvent(State& s, Real, bool&) const override {
-        a_.zeno_.check(s.getTime());
-        if (a_.getPhase(s) == GearPhase::Disengagement) a_.toNeutral(s);
-    }
+void GearAutomaton::onDisengage(State& s) const {
+    zeno_.check(s.getTime());
+    if (getPhase(s) == GearPhase::Disengagement) toNeutral(s);
+}
 
-private:
-    const GearAutomaton& a_;
-};
+void GearAutomaton::onSynchroSlip(State& s) const {
+    zeno_.check(s.getTime());
+    if (getPhase(s) == GearPhase::Synchro) toEngagedFromSynchro(s);
+}
 
-/** Synchro k → Engaged k when the slip ωg1 − rk·ωg2 reaches zero (Velocity stage). */
-class GearAutomaton::SynchroSlip : public TriggeredEventHandler {
-public:
-    explicit SynchroSlip(const GearAutomaton& a) : TriggeredEventHandler(Stage::Velocity), a_(a) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-    }
-    Real getValue(const State& s) const override { return a_.slipWitness(s); }
-    void handleEvent(State& s, Real, bool&) const override {
-        a_.zeno_.check(s.getTime());
-        if (a_.getPhase(s) == GearPhase::Synchro) a_.toEngagedFromSynchro(s);
-    }
-
-private:
-    const GearAutomaton& a_;
-};
-
-/** A stroke turning back between the thresholds of a side: Engaged k →
-Disengagement k, Neutral → Synchro k, held where it turned (Velocity stage). */
-class GearAutomaton::PistonTurn : public TriggeredEventHandler {
-public:
-    explicit PistonTurn(const GearAutomaton& a) : TriggeredEventHandler(Stage::Velocity), a_(a) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-    }
-    Real getValue(const State& s) const override { return a_.turnWitness(s); }
-    void handleEvent(State& s, Real, bool&) const override {
-        a_.zeno_.check(s.getTime());
-        if (a_.getPhase(s) == GearPhase::Engaged) a_.toDisengagement(s, a_.getGear(s), HoldHere);
-        else if (a_.getPhase(s) == GearPhase::Neutral)
-            a_.toSynchro(s, a_.sideGear(s, a_.isDisarmed(s, true)), HoldHere);
-    }
-
-private:
-    const GearAutomaton& a_;
-};
+void GearAutomaton::onPistonTurn(State& s) const {
+    zeno_.check(s.getTime());
+    if (getPhase(s) == GearPhase::Engaged) toDisengagement(s, getGear(s), HoldHere);
+    else if (getPhase(s) == GearPhase::Neutral)
+        toSynchro(s, sideGear(s, isDisarmed(s, true)), HoldHere);
+}
 
 GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const MobilizedBody& piston,
                              const ActuatorParams& a, const GearboxParams& g,
@@ -379,11 +334,21 @@ GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const Mobilize
     Force::Custom(plant.updForces(), sync);
     synchro_ = sync;
     plant.addPower(EnergyChannel::Friction, [sync](const State& s) { return sync->getDissipatedPower(s); });
-    plant.updSystem().addEventHandler(new PistonThreshold(*this));
-    plant.updSystem().addEventHandler(new HoldRelease(*this));
-    plant.updSystem().addEventHandler(new Disengage(*this));
-    plant.updSystem().addEventHandler(new SynchroSlip(*this));
-    plant.updSystem().addEventHandler(new PistonTurn(*this));
+    // Falling witnesses at Simbody's default localisation window.
+    const WitnessSpec position{Stage::Position, Crossing::Falling, std::nullopt};
+    const WitnessSpec velocity{Stage::Velocity, Crossing::Falling, std::nullopt};
+    const WitnessSpec acceleration{Stage::Acceleration, Crossing::Falling, std::nullopt};
+    MultibodySystem& sys = plant.updSystem();
+    addWitnessEvent(sys, position, [this](const State& s) { return thresholdWitness(s); },
+                    [this](State& s) { onPistonThreshold(s); });
+    addWitnessEvent(sys, acceleration, [this](const State& s) { return reversalWitness(s); },
+                    [this](State& s) { onHoldRelease(s); });
+    addWitnessEvent(sys, acceleration, [this](const State& s) { return disengageWitness(s); },
+                    [this](State& s) { onDisengage(s); });
+    addWitnessEvent(sys, velocity, [this](const State& s) { return slipWitness(s); },
+                    [this](State& s) { onSynchroSlip(s); });
+    addWitnessEvent(sys, velocity, [this](const State& s) { return turnWitness(s); },
+                    [this](State& s) { onPistonTurn(s); });
 }
 
 void GearAutomaton::initialize(State& s, int gear) const {

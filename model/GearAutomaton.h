@@ -86,11 +86,6 @@ public:
     void initialize(SimTK::State& s, int gear) const;
 
 private:
-    class PistonThreshold;
-    class HoldRelease;
-    class Disengage;
-    class SynchroSlip;
-    class PistonTurn;
     /** Holds at the four thresholds, and `HoldHere` (piston speed zero) where a
     stroke turned back between them. */
     enum Hold { HoldD1 = 0, HoldS1, HoldS2, HoldD2, HoldHere, NumHolds };
@@ -114,10 +109,17 @@ private:
     void toEngagedFromDisengagement(SimTK::State& s) const;
     void toEngagedFromSynchro(SimTK::State& s) const;
     void settle(SimTK::State& s) const;
+    double thresholdWitness(const SimTK::State& s) const;
     double reversalWitness(const SimTK::State& s) const;
     double disengageWitness(const SimTK::State& s) const;
     double slipWitness(const SimTK::State& s) const;
     double turnWitness(const SimTK::State& s) const;
+    // Event handlers, one per witness (the events' doc is in the .cpp).
+    void onPistonThreshold(SimTK::State& s) const;
+    void onHoldRelease(SimTK::State& s) const;
+    void onDisengage(SimTK::State& s) const;
+    void onSynchroSlip(SimTK::State& s) const;
+    void onPistonTurn(SimTK::State& s) const;
     /** The selected rank's gear on the left (odd) or right (even) side. */
     int sideGear(const SimTK::State& s, bool left) const;
 
