@@ -3,6 +3,7 @@
 #include "core/ImpulsiveProjection.h"
 #include "core/SimTKUsing.h"
 #include "core/SimulationError.h"
+#include "core/WitnessEvent.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -31,101 +32,62 @@ Constraint::CoordinateCoupler makeCoupler(SimbodyMatterSubsystem& matter, const 
 
 /** Open: witness g falling through zero (an impact); g + h while disarmed
 (see the class comment: a witness that starts at 0 shows no transition). */
-class UnilateralContact::Touch : public TriggeredEventHandler {
-public:
-    explicit Touch(const UnilateralContact& c) : TriggeredEventHandler(Stage::Position), c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (c_.isClosed(s)) return 1.0;
-        return c_.isArmed(s) ? c_.getGap(s) : c_.getGap(s) + c_.spec_.touchHysteresis;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (c_.isClosed(s)) return;
-        c_.zeno_.check(s.getTime());
-        c_.touch(s, true);
-        // The impulse may leave another contact inconsistent (MODEL.md §4.3: a
-        // tappet stopped while it carried the piston): see Plant::restoreConsistency.
-        c_.plant_.restoreConsistency(s);
-    }
+double UnilateralContact::touchWitness(const State& s) const {
+    if (isClosed(s)) return 1.0;
+    return isArmed(s) ? getGap(s) : getGap(s) + spec_.touchHysteresis;
+}
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onTouch(State& s) const {
+    if (isClosed(s)) return;
+    zeno_.check(s.getTime());
+    touch(s, true);
+    // The impulse may leave another contact inconsistent (MODEL.md §4.3: a
+    // tappet stopped while it carried the piston): see Plant::restoreConsistency.
+    plant_.restoreConsistency(s);
+}
 
 /** Closed: witness F falling through zero (rigid), F + tol while disarmed —
 closed at |F| ≤ tol, see UnilateralContactSpec::releaseTolerance — or g
 rising through zero (compliant): the contact separates. */
-class UnilateralContact::Release : public TriggeredEventHandler {
-public:
-    explicit Release(const UnilateralContact& c)
-        : TriggeredEventHandler(c.spec_.law == UnilateralContactSpec::Law::Rigid ? Stage::Acceleration
-                                                                                 : Stage::Position),
-          c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (!c_.isClosed(s)) return 1.0;
-        if (c_.spec_.law != UnilateralContactSpec::Law::Rigid) return -c_.getGap(s);
-        return c_.isArmed(s) ? c_.getForce(s) : c_.getForce(s) + c_.spec_.releaseTolerance;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (!c_.isClosed(s)) return;
-        c_.zeno_.check(s.getTime());
-        c_.open(s);
-        c_.log(s.getTime(), "closed", "open");
-        c_.plant_.restoreConsistency(s);
-    }
+double UnilateralContact::releaseWitness(const State& s) const {
+    if (!isClosed(s)) return 1.0;
+    if (spec_.law != UnilateralContactSpec::Law::Rigid) return -getGap(s);
+    return isArmed(s) ? getForce(s) : getForce(s) + spec_.releaseTolerance;
+}
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onRelease(State& s) const {
+    if (!isClosed(s)) return;
+    zeno_.check(s.getTime());
+    open(s);
+    log(s.getTime(), "closed", "open");
+    plant_.restoreConsistency(s);
+}
 
 /** Closed and disarmed (rigid): witness F − tol rising through zero arms the
 release witness F (the mirror of the open side's hysteresis). */
-class UnilateralContact::ReleaseArm : public TriggeredEventHandler {
-public:
-    explicit ReleaseArm(const UnilateralContact& c) : TriggeredEventHandler(Stage::Acceleration), c_(c) {
-        getTriggerInfo().setTriggerOnFallingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (!c_.isClosed(s) || c_.isArmed(s)) return -1.0;
-        return c_.getForce(s) - c_.spec_.releaseTolerance;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (c_.isClosed(s) && !c_.isArmed(s)) c_.armed_.set(s, true);
-    }
+double UnilateralContact::releaseArmWitness(const State& s) const {
+    if (!isClosed(s) || isArmed(s)) return -1.0;
+    return getForce(s) - spec_.releaseTolerance;
+}
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onReleaseArm(State& s) const {
+    if (isClosed(s) && !isArmed(s)) armed_.set(s, true);
+}
 
 /** Open: witness ġ falling through zero, i.e. the apex of a hop. Without it
 a hop shorter than one integrator step — the late bounces of a restitution
 sequence — is stepped over and the bodies pass through each other: the apex
-event cuts the step there, so the witness g of Touch is positive at the start
-of the descent and its zero crossing is seen. Every return to contact passes
-an apex, so this is also where a disarmed contact that has cleared the
-hysteresis (g > h) is armed. (A separate witness h − g would come and go
-unseen inside the one step that spans a short hop.) */
-class UnilateralContact::Apex : public TriggeredEventHandler {
-public:
-    explicit Apex(const UnilateralContact& c) : TriggeredEventHandler(Stage::Velocity), c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override { return c_.isClosed(s) ? 1.0 : c_.getGapRate(s); }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (c_.stop_ || c_.isClosed(s) || c_.isArmed(s)) return;
-        c_.setArmed(s);
-    }
+event cuts the step there, so the witness g of the touch event is positive at
+the start of the descent and its zero crossing is seen. Every return to
+contact passes an apex, so this is also where a disarmed contact that has
+cleared the hysteresis (g > h) is armed. (A separate witness h − g would come
+and go unseen inside the one step that spans a short hop.) */
+double UnilateralContact::apexWitness(const State& s) const { return isClosed(s) ? 1.0 : getGapRate(s); }
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onApex(State& s) const {
+    if (stop_ || isClosed(s) || isArmed(s)) return;
+    setArmed(s);
+}
 
 UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector<MobilizedBody> bodies,
                                      std::vector<double> coef, double offset,
@@ -163,10 +125,18 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
                                  return touch(s, false);
                              }});
     }
-    plant.updSystem().addEventHandler(new Touch(*this));
-    plant.updSystem().addEventHandler(new Release(*this));
-    plant.updSystem().addEventHandler(new Apex(*this));
-    if (spec_.law == UnilateralContactSpec::Law::Rigid) plant.updSystem().addEventHandler(new ReleaseArm(*this));
+    const bool rigid = spec_.law == UnilateralContactSpec::Law::Rigid;
+    const double window = spec_.localizationWindow;
+    MultibodySystem& sys = plant.updSystem();
+    addWitnessEvent(sys, {Stage::Position, Crossing::Falling, window},
+                    [this](const State& s) { return touchWitness(s); }, [this](State& s) { onTouch(s); });
+    addWitnessEvent(sys, {rigid ? Stage::Acceleration : Stage::Position, Crossing::Falling, window},
+                    [this](const State& s) { return releaseWitness(s); }, [this](State& s) { onRelease(s); });
+    addWitnessEvent(sys, {Stage::Velocity, Crossing::Falling, window},
+                    [this](const State& s) { return apexWitness(s); }, [this](State& s) { onApex(s); });
+    if (rigid)
+        addWitnessEvent(sys, {Stage::Acceleration, Crossing::Rising, window},
+                        [this](const State& s) { return releaseArmWitness(s); }, [this](State& s) { onReleaseArm(s); });
 }
 
 bool UnilateralContact::isClosed(const State& s) const { return mode_.get(s); }

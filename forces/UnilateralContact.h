@@ -102,10 +102,16 @@ public:
     bool isArmed(const SimTK::State& s) const;
 
 private:
-    class Touch;
-    class Release;
-    class ReleaseArm;
-    class Apex;
+    // Witnesses (positive while nothing happens) and their event handlers;
+    // the events' doc is in the .cpp.
+    double touchWitness(const SimTK::State& s) const;
+    void onTouch(SimTK::State& s) const;
+    double releaseWitness(const SimTK::State& s) const;
+    void onRelease(SimTK::State& s) const;
+    double releaseArmWitness(const SimTK::State& s) const;
+    void onReleaseArm(SimTK::State& s) const;
+    double apexWitness(const SimTK::State& s) const;
+    void onApex(SimTK::State& s) const;
     SimTK::Vector gapRow(const SimTK::State& s) const;
     void closeWithImpulse(SimTK::State& s) const;
     /** An open contact whose gap has shut (`located` touch event, or found

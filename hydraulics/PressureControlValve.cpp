@@ -3,6 +3,7 @@
 #include "hydraulics/Orifice.h"
 #include "core/SimTKUsing.h"
 #include "core/SimulationError.h"
+#include "core/WitnessEvent.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,72 +15,49 @@ namespace {
 enum { XV = 0, VV = 1, PC = 2 };
 }
 
-/** Free spool: witness xv_max − xv (upper) or xv − xv_min (lower) falling
-through zero: the spool hits a stop. */
-class PressureControlValve::Arrival : public TriggeredEventHandler {
-public:
-    Arrival(const PressureControlValve& v, int side) : TriggeredEventHandler(Stage::Acceleration), v_(v), side_(side) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(v.opt_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (v_.getStop(s) != 0) return 1.0;
-        const double xv = v_.getXv(s);
-        return side_ > 0 ? v_.p_.xv_max - xv : xv - v_.p_.xv_min;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (v_.getStop(s) != 0) return;
-        v_.zeno_.check(s.getTime());
-        VectorView z = v_.z_.upd(s);
-        // Inelastic impact on the stop: the spool's kinetic energy is lost,
-        // and so is the (tiny) spring and sensing-oil energy of putting xv
-        // exactly on the limit the event was located near.
-        const double before = 0.5 * v_.p_.mv * z[VV] * z[VV] + v_.potentialEnergy(z[XV], z[PC]);
-        z[XV] = side_ > 0 ? v_.p_.xv_max : v_.p_.xv_min;
-        z[VV] = 0;
-        v_.plant_.bookImpulseLoss(s, v_.impactTerm_, before - v_.potentialEnergy(z[XV], z[PC]));
-        ++v_.impacts_;
-        ++v_.stopEvents_;
-        v_.plant_.getSystem().realize(s, Stage::Acceleration);
-        const double f = v_.getNetForce(s);
-        if (side_ * f > 0) {
-            v_.mode_.set(s, side_);
-            v_.log(s.getTime(), side_, "open", "closed");
-        } else {
-            v_.log(s.getTime(), side_, "open", "open");  // touched and left at once
-        }
-    }
+double PressureControlValve::arrivalWitness(const State& s, int side) const {
+    if (getStop(s) != 0) return 1.0;
+    const double xv = getXv(s);
+    return side > 0 ? p_.xv_max - xv : xv - p_.xv_min;
+}
 
-private:
-    const PressureControlValve& v_;
-    int side_;
-};
+void PressureControlValve::onArrival(State& s, int side) const {
+    if (getStop(s) != 0) return;
+    zeno_.check(s.getTime());
+    VectorView z = z_.upd(s);
+    // Inelastic impact on the stop: the spool's kinetic energy is lost,
+    // and so is the (tiny) spring and sensing-oil energy of putting xv
+    // exactly on the limit the event was located near.
+    const double before = 0.5 * p_.mv * z[VV] * z[VV] + potentialEnergy(z[XV], z[PC]);
+    z[XV] = side > 0 ? p_.xv_max : p_.xv_min;
+    z[VV] = 0;
+    plant_.bookImpulseLoss(s, impactTerm_, before - potentialEnergy(z[XV], z[PC]));
+    ++impacts_;
+    ++stopEvents_;
+    plant_.getSystem().realize(s, Stage::Acceleration);
+    const double f = getNetForce(s);
+    if (side * f > 0) {
+        mode_.set(s, side);
+        log(s.getTime(), side, "open", "closed");
+    } else {
+        log(s.getTime(), side, "open", "open");  // touched and left at once
+    }
+}
 
-/** Stop closed: witness side·(net force) falling through zero: the force
-reverses and the spool leaves the stop. */
-class PressureControlValve::Release : public TriggeredEventHandler {
-public:
-    explicit Release(const PressureControlValve& v) : TriggeredEventHandler(Stage::Acceleration), v_(v) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(v.opt_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        const int side = v_.getStop(s);
-        if (side == 0) return 1.0;
-        return side * v_.getNetForce(s);
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        const int side = v_.getStop(s);
-        if (side == 0) return;
-        v_.zeno_.check(s.getTime());
-        v_.mode_.set(s, 0);
-        ++v_.stopEvents_;
-        v_.log(s.getTime(), side, "closed", "open");
-    }
+double PressureControlValve::releaseWitness(const State& s) const {
+    const int side = getStop(s);
+    if (side == 0) return 1.0;
+    return side * getNetForce(s);
+}
 
-private:
-    const PressureControlValve& v_;
-};
+void PressureControlValve::onRelease(State& s) const {
+    const int side = getStop(s);
+    if (side == 0) return;
+    zeno_.check(s.getTime());
+    mode_.set(s, 0);
+    ++stopEvents_;
+    log(s.getTime(), side, "closed", "open");
+}
 
 PressureControlValve::PressureControlValve(std::string name, Plant& plant, const ValveParams& p,
                                            const OilModel& oil, Current current,
@@ -114,9 +92,12 @@ PressureControlValve::PressureControlValve(std::string name, Plant& plant, const
     z_ = plant_.updAux().addZBlock(name_, init, scale,
                                    [this](const State& s, VectorView zdot) { derivative(s, zdot); });
     mode_ = plant_.updAux().addMode(name_ + ".stop", 0);
-    plant_.updSystem().addEventHandler(new Arrival(*this, +1));
-    plant_.updSystem().addEventHandler(new Arrival(*this, -1));
-    plant_.updSystem().addEventHandler(new Release(*this));
+    const WitnessSpec stop{Stage::Acceleration, Crossing::Falling, opt_.localizationWindow};
+    for (int side : {+1, -1})
+        addWitnessEvent(plant_.updSystem(), stop, [this, side](const State& s) { return arrivalWitness(s, side); },
+                        [this, side](State& s) { onArrival(s, side); });
+    addWitnessEvent(plant_.updSystem(), stop, [this](const State& s) { return releaseWitness(s); },
+                    [this](State& s) { onRelease(s); });
 
     // Energy account (class comment): boundary, stores, losses, exchange.
     Plant& P = plant_;

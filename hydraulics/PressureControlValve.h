@@ -160,8 +160,14 @@ public:
     int getNumImpacts() const { return impacts_; }
 
 private:
-    class Arrival;
-    class Release;
+    /** Free spool: witness xv_max − xv (side +1) or xv − xv_min (side −1)
+    falling through zero: the spool hits a stop. */
+    double arrivalWitness(const SimTK::State& s, int side) const;
+    void onArrival(SimTK::State& s, int side) const;
+    /** Stop closed: witness side·(net force) falling through zero: the force
+    reverses and the spool leaves the stop. */
+    double releaseWitness(const SimTK::State& s) const;
+    void onRelease(SimTK::State& s) const;
     void derivative(const SimTK::State& s, SimTK::VectorView zdot) const;
     double netForce(const SimTK::State& s, double xv, double vv, double pc, double pu) const;
     double flow(double xv, double pu) const;
