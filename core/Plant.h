@@ -22,6 +22,7 @@ sum of the magnitudes of every work and loss term). */
 
 #include "core/AuxStateSubsystem.h"
 #include "core/EventLog.h"
+#include "core/NonCopyable.h"
 #include "core/SimbodyGuard.h"
 
 #include <functional>
@@ -107,15 +108,13 @@ private:
     int term_ = -1;  // index into the plant's integrals
 };
 
-class Plant {
+class Plant : private NonCopyable {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
 
     /** @param energyScale typical size of the energy integrals [J], for the
     integrator's error weights (1 kJ suits the car driveline). */
     explicit Plant(double energyScale = 1.0);
-    Plant(const Plant&) = delete;
-    Plant& operator=(const Plant&) = delete;
 
     SimTK::MultibodySystem& updSystem() { return system_; }
     const SimTK::MultibodySystem& getSystem() const { return system_; }

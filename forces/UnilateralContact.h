@@ -6,6 +6,7 @@ constraint with Newton restitution, or as a compliant stop. */
 
 #include "forces/CompliantStop.h"
 #include "core/LinearGap.h"
+#include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
 
@@ -70,7 +71,7 @@ position projections.)
 Compliant law: a CompliantStop force; the contact and release instants are
 still located (they are kinks of the force) and counted. Logged in events.csv
 as subsystem `contact:<name>`, states `open` / `closed`. */
-class UnilateralContact {
+class UnilateralContact : private NonCopyable {
 public:
     UnilateralContact(std::string name, Plant& plant, std::vector<SimTK::MobilizedBody> bodies,
                       std::vector<double> coef, double offset, const UnilateralContactSpec& spec);

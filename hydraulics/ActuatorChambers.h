@@ -117,7 +117,7 @@ struct ActuatorChambersParams {
     static ActuatorChambersParams from(const Parameters& p);
 };
 
-class ActuatorChambers {
+class ActuatorChambers : private NonCopyable {
 public:
     enum Chamber { P1 = 0, P2 = 1, P1i = 2, P2i = 3 };
     static const char* name(Chamber c);  ///< "p_1", "p_2", "p_1i", "p_2i" (MODEL.md §9)

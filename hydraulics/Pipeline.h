@@ -62,7 +62,7 @@ Rm·q² + ΔR·q·qu ("line_loss"). Its port powers p_in·qu (from the valve) an
 pk·q (into the chamber) join it to elements of the same plant and are not
 booked; a rig that drives the line from outside books them itself
 (getInletPower, getOutletPower). */
-class Pipeline {
+class Pipeline : private NonCopyable {
 public:
     using Flow = std::function<double(const SimTK::State&)>;      ///< [m³/s]
     using Pressure = std::function<double(const SimTK::State&)>;  ///< [Pa]

@@ -6,6 +6,7 @@ states [xv, vv, pc] with located spool stroke-limit events. */
 
 #include "hydraulics/Oil.h"
 #include "model/Parameters.h"
+#include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
 
@@ -84,7 +85,7 @@ therefore taken out of that jet power, so the edge's heat is q·Δp − Fb·ẋv
 −Fb·ẋv is booked as a (sign-indefinite) hydraulic loss. Fb acts to close the
 open port, so the term is positive while the spool opens a port (it pushes
 against the jet) and negative while the jet pushes it closed. */
-class PressureControlValve {
+class PressureControlValve : private NonCopyable {
 public:
     using Current = std::function<double(double t)>;                  ///< i(t) [A]
     using PortPressure = std::function<double(const SimTK::State&)>;  ///< [Pa]

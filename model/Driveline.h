@@ -43,7 +43,7 @@ and gear_state is the automaton's state. Without them the scenario's
 `gear_schedule` switches the gear constraint at the given times (an
 engagement with a speed mismatch is an inelastic dog-clutch impulse); giving
 both is an input error, as is only one of i_1, i_2. */
-class Driveline {
+class Driveline : private NonCopyable {
 public:
     enum Body { E = 0, C1, C2, G1, G2, W };
 

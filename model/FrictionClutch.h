@@ -6,6 +6,7 @@ a lock speed constraint switched at located events plus the slipping torque. */
 #include "forces/ClutchFriction.h"
 #include "core/AuxStateSubsystem.h"
 #include "core/EventLog.h"
+#include "core/NonCopyable.h"
 #include "core/SimbodyGuard.h"
 #include "core/WitnessEvent.h"
 #include "core/ZenoGuard.h"
@@ -41,7 +42,7 @@ struct FrictionClutchSpec {
 - locked, |λ| reaches peak·TcM: the constraint is disabled and the clutch slips
   in the direction of λ, with the torque continuous (peak = 1).
 The clutch reports `locked`, `slipping`, or `open` (slipping with TcM = 0). */
-class FrictionClutch {
+class FrictionClutch : private NonCopyable {
 public:
     FrictionClutch(std::string name, SimTK::MultibodySystem& system,
                    SimTK::GeneralForceSubsystem& forces, AuxStateSubsystem& aux,

@@ -65,7 +65,7 @@ with the six contacts as UnilateralContacts (events `contact:<name>`). The
 chambers (ActuatorChambers, paper eq. 10) take the line flows q1, q2 through
 setInflow; the fork force fg (the gear automaton, MODEL.md §5) through
 setForkForce. */
-class GearActuator {
+class GearActuator : private NonCopyable {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
 

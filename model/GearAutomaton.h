@@ -7,6 +7,7 @@ hold and the synchroniser. */
 #include "forces/Synchroniser.h"
 #include "model/GearPair.h"
 #include "model/Parameters.h"
+#include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
 
@@ -42,7 +43,7 @@ silent; a measured current may do it): the sleeve is then part-way in, so
   reaches xSk → Synchro k, held where it turned (the cone meets the ring).
 "Turned" is the piston speed past kTurnSpeed the other way, a hysteresis
 that keeps a piston at rest from chattering between the two states. */
-class GearAutomaton {
+class GearAutomaton : private NonCopyable {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
 

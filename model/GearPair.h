@@ -4,6 +4,7 @@ GearPair: the gearbox ratio constraint ωa = r·ωb, switchable per gear. */
 
 #include "core/AuxStateSubsystem.h"
 #include "core/EventLog.h"
+#include "core/NonCopyable.h"
 #include "core/SimbodyGuard.h"
 
 #include <string>
@@ -17,7 +18,7 @@ the gear torque Tg (paper eq. 11): Tg1 = Tg on the primary shaft a and Tg2 =
 r·Tg on the secondary shaft b (Tg > 0 when a drives b). Gear 0 is neutral.
 Engaging at a speed mismatch applies the inelastic impulse of a dog clutch
 snapping in; the kinetic energy it removes is added to the impulse-loss slot. */
-class GearPair {
+class GearPair : private NonCopyable {
 public:
     GearPair(std::string name, SimTK::MultibodySystem& system, AuxStateSubsystem& aux,
              const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b,

@@ -45,7 +45,7 @@ solenoids; the valve → line and line → chamber port powers are internal
 (booked by neither side), so the plant's account sees supply work in, and
 the stores and losses of spools, lines, chambers and the bodies the oil
 drives (PressureControlValve, Pipeline, ActuatorChambers). */
-class GearboxHydraulics {
+class GearboxHydraulics : private NonCopyable {
 public:
     using Current = PressureControlValve::Current;
 

@@ -38,7 +38,7 @@ Energy: the bench's boundary is the valve's supply/tank ports and solenoid
 the chamber stores Vk0·E(pk) + ∫₀^pk p′·C/2(p′) dp′ ("bench_chamber_fluid",
 exact for its law above) and the leak dissipates q_leak·(pk − p0)
 ("bench_leak_loss"). */
-class ValveBench {
+class ValveBench : private NonCopyable {
 public:
     ValveBench(const Parameters& p, PressureControlValve::Current current, const ValveBenchOptions& o = {});
 
