@@ -3,6 +3,7 @@
 #include "core/ImpulsiveProjection.h"
 #include "core/SimTKUsing.h"
 #include "core/SimulationError.h"
+#include "core/WitnessEvent.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -31,108 +32,69 @@ Constraint::CoordinateCoupler makeCoupler(SimbodyMatterSubsystem& matter, const 
 
 /** Open: witness g falling through zero (an impact); g + h while disarmed
 (see the class comment: a witness that starts at 0 shows no transition). */
-class UnilateralContact::Touch : public TriggeredEventHandler {
-public:
-    explicit Touch(const UnilateralContact& c) : TriggeredEventHandler(Stage::Position), c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (c_.isClosed(s)) return 1.0;
-        return c_.isArmed(s) ? c_.getGap(s) : c_.getGap(s) + c_.spec_.touchHysteresis;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (c_.isClosed(s)) return;
-        c_.zeno_.check(s.getTime());
-        c_.touch(s, true);
-        // The impulse may leave another contact inconsistent (MODEL.md §4.3: a
-        // tappet stopped while it carried the piston): see Plant::restoreConsistency.
-        c_.plant_.restoreConsistency(s);
-    }
+double UnilateralContact::touchWitness(const State& s) const {
+    if (isClosed(s)) return 1.0;
+    return isArmed(s) ? getGap(s) : getGap(s) + spec_.touchHysteresis;
+}
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onTouch(State& s) const {
+    if (isClosed(s)) return;
+    zeno_.check(s.getTime());
+    touch(s, true);
+    // The impulse may leave another contact inconsistent (MODEL.md §4.3: a
+    // tappet stopped while it carried the piston): see Plant::restoreConsistency.
+    plant_.restoreConsistency(s);
+}
 
 /** Closed: witness F falling through zero (rigid), F + tol while disarmed —
 closed at |F| ≤ tol, see UnilateralContactSpec::releaseTolerance — or g
 rising through zero (compliant): the contact separates. */
-class UnilateralContact::Release : public TriggeredEventHandler {
-public:
-    explicit Release(const UnilateralContact& c)
-        : TriggeredEventHandler(c.spec_.law == UnilateralContactSpec::Law::Rigid ? Stage::Acceleration
-                                                                                 : Stage::Position),
-          c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (!c_.isClosed(s)) return 1.0;
-        if (c_.spec_.law != UnilateralContactSpec::Law::Rigid) return -c_.getGap(s);
-        return c_.isArmed(s) ? c_.getForce(s) : c_.getForce(s) + c_.spec_.releaseTolerance;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (!c_.isClosed(s)) return;
-        c_.zeno_.check(s.getTime());
-        c_.open(s);
-        c_.log(s.getTime(), "closed", "open");
-        c_.plant_.restoreConsistency(s);
-    }
+double UnilateralContact::releaseWitness(const State& s) const {
+    if (!isClosed(s)) return 1.0;
+    if (spec_.law != UnilateralContactSpec::Law::Rigid) return -getGap(s);
+    return isArmed(s) ? getForce(s) : getForce(s) + spec_.releaseTolerance;
+}
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onRelease(State& s) const {
+    if (!isClosed(s)) return;
+    zeno_.check(s.getTime());
+    open(s);
+    log(s.getTime(), "closed", "open");
+    plant_.restoreConsistency(s);
+}
 
 /** Closed and disarmed (rigid): witness F − tol rising through zero arms the
 release witness F (the mirror of the open side's hysteresis). */
-class UnilateralContact::ReleaseArm : public TriggeredEventHandler {
-public:
-    explicit ReleaseArm(const UnilateralContact& c) : TriggeredEventHandler(Stage::Acceleration), c_(c) {
-        getTriggerInfo().setTriggerOnFallingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (!c_.isClosed(s) || c_.isArmed(s)) return -1.0;
-        return c_.getForce(s) - c_.spec_.releaseTolerance;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (c_.isClosed(s) && !c_.isArmed(s)) c_.plant_.updAux().setMode(s, c_.armed_, 1);
-    }
+double UnilateralContact::releaseArmWitness(const State& s) const {
+    if (!isClosed(s) || isArmed(s)) return -1.0;
+    return getForce(s) - spec_.releaseTolerance;
+}
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onReleaseArm(State& s) const {
+    if (isClosed(s) && !isArmed(s)) armed_.set(s, true);
+}
 
 /** Open: witness ġ falling through zero, i.e. the apex of a hop. Without it
 a hop shorter than one integrator step — the late bounces of a restitution
 sequence — is stepped over and the bodies pass through each other: the apex
-event cuts the step there, so the witness g of Touch is positive at the start
-of the descent and its zero crossing is seen. Every return to contact passes
-an apex, so this is also where a disarmed contact that has cleared the
-hysteresis (g > h) is armed. (A separate witness h − g would come and go
-unseen inside the one step that spans a short hop.) */
-class UnilateralContact::Apex : public TriggeredEventHandler {
-public:
-    explicit Apex(const UnilateralContact& c) : TriggeredEventHandler(Stage::Velocity), c_(c) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(c.spec_.localizationWindow);
-    }
-    Real getValue(const State& s) const override { return c_.isClosed(s) ? 1.0 : c_.getGapRate(s); }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (c_.stop_ || c_.isClosed(s) || c_.isArmed(s)) return;
-        c_.setArmed(s);
-    }
+event cuts the step there, so the witness g of the touch event is positive at
+the start of the descent and its zero crossing is seen. Every return to
+contact passes an apex, so this is also where a disarmed contact that has
+cleared the hysteresis (g > h) is armed. (A separate witness h − g would come
+and go unseen inside the one step that spans a short hop.) */
+double UnilateralContact::apexWitness(const State& s) const { return isClosed(s) ? 1.0 : getGapRate(s); }
 
-private:
-    const UnilateralContact& c_;
-};
+void UnilateralContact::onApex(State& s) const {
+    if (stop_ || isClosed(s) || isArmed(s)) return;
+    setArmed(s);
+}
 
 UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector<MobilizedBody> bodies,
                                      std::vector<double> coef, double offset,
                                      const UnilateralContactSpec& spec)
     : name_(std::move(name)), plant_(plant), gap_(std::move(bodies), std::move(coef), offset),
-      spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, 0)),
-      armed_(plant.updAux().addMode("contact:" + name_ + ":armed", 1)),
+      spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, false)),
+      armed_(plant.updAux().addMode("contact:" + name_ + ":armed", true)),
       constraint_(makeCoupler(plant.updMatter(), gap_)),
       zeno_("contact " + name_, spec.zenoLimit, spec.zenoWindow) {
     if (!(spec_.restitution >= 0 && spec_.restitution <= 1))
@@ -163,21 +125,27 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
                                  return touch(s, false);
                              }});
     }
-    plant.updSystem().addEventHandler(new Touch(*this));
-    plant.updSystem().addEventHandler(new Release(*this));
-    plant.updSystem().addEventHandler(new Apex(*this));
-    if (spec_.law == UnilateralContactSpec::Law::Rigid) plant.updSystem().addEventHandler(new ReleaseArm(*this));
+    const bool rigid = spec_.law == UnilateralContactSpec::Law::Rigid;
+    const double window = spec_.localizationWindow;
+    MultibodySystem& sys = plant.updSystem();
+    addWitnessEvent(sys, {Stage::Position, Crossing::Falling, window},
+                    [this](const State& s) { return touchWitness(s); }, [this](State& s) { onTouch(s); });
+    addWitnessEvent(sys, {rigid ? Stage::Acceleration : Stage::Position, Crossing::Falling, window},
+                    [this](const State& s) { return releaseWitness(s); }, [this](State& s) { onRelease(s); });
+    addWitnessEvent(sys, {Stage::Velocity, Crossing::Falling, window},
+                    [this](const State& s) { return apexWitness(s); }, [this](State& s) { onApex(s); });
+    if (rigid)
+        addWitnessEvent(sys, {Stage::Acceleration, Crossing::Rising, window},
+                        [this](const State& s) { return releaseArmWitness(s); }, [this](State& s) { onReleaseArm(s); });
 }
 
-AuxStateSubsystem& UnilateralContact::aux() const { return plant_.updAux(); }
+bool UnilateralContact::isClosed(const State& s) const { return mode_.get(s); }
 
-bool UnilateralContact::isClosed(const State& s) const { return plant_.getAux().getMode(s, mode_) != 0; }
-
-bool UnilateralContact::isArmed(const State& s) const { return plant_.getAux().getMode(s, armed_) != 0; }
+bool UnilateralContact::isArmed(const State& s) const { return armed_.get(s); }
 
 void UnilateralContact::setArmed(State& s) const {
-    const int armed = getGap(s) > spec_.touchHysteresis ? 1 : 0;
-    if (plant_.getAux().getMode(s, armed_) != armed) plant_.updAux().setMode(s, armed_, armed);
+    const bool armed = getGap(s) > spec_.touchHysteresis;
+    if (armed_.get(s) != armed) armed_.set(s, armed);
 }
 
 double UnilateralContact::getGap(const State& s) const { return gap_.value(s); }
@@ -194,14 +162,14 @@ double UnilateralContact::getForce(const State& s) const {
 double UnilateralContact::calcClosedForce(const State& s) const {
     if (stop_) return stop_->getForce(s);
     State tmp = s;
-    plant_.updAux().setMode(tmp, mode_, 1);
+    mode_.set(tmp, true);
     constraint_.enable(tmp);
     plant_.getSystem().realize(tmp, Stage::Acceleration);
     return -constraint_.getMultipliersAsVector(tmp)[0];
 }
 
 void UnilateralContact::setClosed(State& s, bool closed) const {
-    plant_.updAux().setMode(s, mode_, closed ? 1 : 0);
+    mode_.set(s, closed);
     if (stop_) return;  // the compliant law has no constraint
     if (closed) {
         constraint_.enable(s);
@@ -228,10 +196,10 @@ void UnilateralContact::closeWithImpulse(State& s) const {
     const MultibodySystem& sys = plant_.getSystem();
     projectQBooked(s);  // the event leaves g ≈ −ε: put it on g = 0
     const double loss = applyInelasticImpulse(sys, s, 1e-12);
-    plant_.updAux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+    plant_.getImpulseLossSlot().upd(s)[0] += loss;
     // Release armed only if the contact force clearly pushes (else F + tol).
     sys.realize(s, Stage::Acceleration);
-    plant_.updAux().setMode(s, armed_, getForce(s) > spec_.releaseTolerance ? 1 : 0);
+    armed_.set(s, getForce(s) > spec_.releaseTolerance);
 }
 
 void UnilateralContact::projectOntoContact(State& s) const {
@@ -252,7 +220,7 @@ void UnilateralContact::projectQBooked(State& s) const {
     // A projection is not physics: it moves springs by up to h (1e-10 m).
     // Booking the change with the impact losses keeps the balance exact
     // (a term of its own would add a state to the integrator's error norm).
-    aux().updZ(s)[plant_.getImpulseLossSlot()] += before - plant_.getEnergy(s).stored();
+    plant_.getImpulseLossSlot().upd(s)[0] += before - plant_.getEnergy(s).stored();
 }
 
 void UnilateralContact::initialize(State& s, double tol) const {
@@ -272,7 +240,7 @@ bool UnilateralContact::touch(State& s, bool located) const {
     if (spec_.law == UnilateralContactSpec::Law::Compliant) {
         ++impacts_;
         peakSpeed_ = std::max(peakSpeed_, v);
-        aux().setMode(s, mode_, 1);
+        mode_.set(s, true);
         plant_.updEventLog().add(s.getTime(), "contact:" + name_, "open", "closed", v, std::nan(""));
         return true;
     }
@@ -300,10 +268,10 @@ bool UnilateralContact::touch(State& s, bool located) const {
     // The impulse from the kinetic energy ΔE the impact removes: with every
     // other constraint kept the gap is one effective mass m, ΔE = m·v²(1 − e²)/2
     // and J = m·v(1 + e), so J = 2ΔE/(v(1 − e)) (events, studies/ShiftMetrics).
-    const int lossSlot = plant_.getImpulseLossSlot();
-    const double loss0 = aux().getZ(s)[lossSlot];
+    const ZBlock& lossSlot = plant_.getImpulseLossSlot();
+    const double loss0 = lossSlot.get(s)[0];
     auto logImpact = [&](const char* to, double e) {
-        const double J = e < 1 ? 2 * (aux().getZ(s)[lossSlot] - loss0) / (v * (1 - e)) : std::nan("");
+        const double J = e < 1 ? 2 * (lossSlot.get(s)[0] - loss0) / (v * (1 - e)) : std::nan("");
         plant_.updEventLog().add(s.getTime(), "contact:" + name_, "open", to, v, J);
     };
     if (v > spec_.captureSpeed && spec_.restitution > 0) {
@@ -313,7 +281,7 @@ bool UnilateralContact::touch(State& s, bool located) const {
         projectOntoContact(s);
         const double loss = applyImpulse(plant_.getSystem(), s, 1e-12,
                                          {{gapRow(s), spec_.restitution * v}});
-        aux().updZ(s)[plant_.getImpulseLossSlot()] += loss;
+        lossSlot.upd(s)[0] += loss;
         setArmed(s);  // leaves from g = 0: disarmed until clear of h
         logImpact("open", spec_.restitution);
         return true;

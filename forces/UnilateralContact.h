@@ -6,6 +6,7 @@ constraint with Newton restitution, or as a compliant stop. */
 
 #include "forces/CompliantStop.h"
 #include "core/LinearGap.h"
+#include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
 
@@ -70,7 +71,7 @@ position projections.)
 Compliant law: a CompliantStop force; the contact and release instants are
 still located (they are kinks of the force) and counted. Logged in events.csv
 as subsystem `contact:<name>`, states `open` / `closed`. */
-class UnilateralContact {
+class UnilateralContact : private NonCopyable {
 public:
     UnilateralContact(std::string name, Plant& plant, std::vector<SimTK::MobilizedBody> bodies,
                       std::vector<double> coef, double offset, const UnilateralContactSpec& spec);
@@ -102,12 +103,17 @@ public:
     bool isArmed(const SimTK::State& s) const;
 
 private:
-    class Touch;
-    class Release;
-    class ReleaseArm;
-    class Apex;
+    // Witnesses (positive while nothing happens) and their event handlers;
+    // the events' doc is in the .cpp.
+    double touchWitness(const SimTK::State& s) const;
+    void onTouch(SimTK::State& s) const;
+    double releaseWitness(const SimTK::State& s) const;
+    void onRelease(SimTK::State& s) const;
+    double releaseArmWitness(const SimTK::State& s) const;
+    void onReleaseArm(SimTK::State& s) const;
+    double apexWitness(const SimTK::State& s) const;
+    void onApex(SimTK::State& s) const;
     SimTK::Vector gapRow(const SimTK::State& s) const;
-    AuxStateSubsystem& aux() const;
     void closeWithImpulse(SimTK::State& s) const;
     /** An open contact whose gap has shut (`located` touch event, or found
     shut after another element's event): impact if approaching (bounce, or
@@ -133,8 +139,8 @@ private:
     Plant& plant_;
     LinearGap gap_;
     UnilateralContactSpec spec_;
-    int mode_;
-    int armed_;
+    Mode<bool> mode_;   // closed
+    Mode<bool> armed_;  // see isArmed
     SimTK::Constraint::CoordinateCoupler constraint_;
     const CompliantStop* stop_ = nullptr;
     mutable int impacts_ = 0;

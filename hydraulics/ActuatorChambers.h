@@ -122,7 +122,7 @@ struct ActuatorChambersParams {
     std::array<double, 2> halfLineCapacitance{{0, 0}};
 };
 
-class ActuatorChambers {
+class ActuatorChambers : private NonCopyable {
 public:
     enum Chamber { P1 = 0, P2 = 1, P1i = 2, P2i = 3 };
     static const char* name(Chamber c);  ///< "p_1", "p_2", "p_1i", "p_2i" (MODEL.md §9)
@@ -175,7 +175,7 @@ public:
 
     const ActuatorChambersParams& getParams() const { return p_; }
     const ChamberOil& getOil() const { return oil_; }
-    int getZFirst() const { return z0_; }
+    const ZBlock& getZBlock() const { return z_; }  ///< [p1, p2, p1i, p2i]
 
 private:
     void derivative(const SimTK::State& s, SimTK::VectorView zdot) const;
@@ -190,7 +190,7 @@ private:
     std::array<bool, 2> externalInflow_{{true, true}};
     bool inflowBooked_ = false;
     std::function<double(const SimTK::State&)> forcePower_;
-    int z0_ = -1;
+    ZBlock z_;  ///< [p1, p2, p1i, p2i]
 };
 
 } // namespace amt

@@ -3,6 +3,7 @@
 #include "hydraulics/Orifice.h"
 #include "core/SimTKUsing.h"
 #include "core/SimulationError.h"
+#include "core/WitnessEvent.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,73 +15,49 @@ namespace {
 enum { XV = 0, VV = 1, PC = 2 };
 }
 
-/** Free spool: witness xv_max − xv (upper) or xv − xv_min (lower) falling
-through zero: the spool hits a stop. */
-class PressureControlValve::Arrival : public TriggeredEventHandler {
-public:
-    Arrival(const PressureControlValve& v, int side) : TriggeredEventHandler(Stage::Acceleration), v_(v), side_(side) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(v.opt_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        if (v_.getStop(s) != 0) return 1.0;
-        const double xv = v_.getXv(s);
-        return side_ > 0 ? v_.p_.xv_max - xv : xv - v_.p_.xv_min;
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        if (v_.getStop(s) != 0) return;
-        v_.zeno_.check(s.getTime());
-        AuxStateSubsystem& aux = v_.plant_.updAux();
-        VectorView z = aux.updZBlock(s, v_.z_, 3);
-        // Inelastic impact on the stop: the spool's kinetic energy is lost,
-        // and so is the (tiny) spring and sensing-oil energy of putting xv
-        // exactly on the limit the event was located near.
-        const double before = 0.5 * v_.p_.mv * z[VV] * z[VV] + v_.potentialEnergy(z[XV], z[PC]);
-        z[XV] = side_ > 0 ? v_.p_.xv_max : v_.p_.xv_min;
-        z[VV] = 0;
-        v_.plant_.bookImpulseLoss(s, v_.impactTerm_, before - v_.potentialEnergy(z[XV], z[PC]));
-        ++v_.impacts_;
-        ++v_.stopEvents_;
-        v_.plant_.getSystem().realize(s, Stage::Acceleration);
-        const double f = v_.getNetForce(s);
-        if (side_ * f > 0) {
-            aux.setMode(s, v_.mode_, side_);
-            v_.log(s.getTime(), side_, "open", "closed");
-        } else {
-            v_.log(s.getTime(), side_, "open", "open");  // touched and left at once
-        }
-    }
+double PressureControlValve::arrivalWitness(const State& s, int side) const {
+    if (getStop(s) != 0) return 1.0;
+    const double xv = getXv(s);
+    return side > 0 ? p_.xv_max - xv : xv - p_.xv_min;
+}
 
-private:
-    const PressureControlValve& v_;
-    int side_;
-};
+void PressureControlValve::onArrival(State& s, int side) const {
+    if (getStop(s) != 0) return;
+    zeno_.check(s.getTime());
+    VectorView z = z_.upd(s);
+    // Inelastic impact on the stop: the spool's kinetic energy is lost,
+    // and so is the (tiny) spring and sensing-oil energy of putting xv
+    // exactly on the limit the event was located near.
+    const double before = 0.5 * p_.mv * z[VV] * z[VV] + potentialEnergy(z[XV], z[PC]);
+    z[XV] = side > 0 ? p_.xv_max : p_.xv_min;
+    z[VV] = 0;
+    plant_.bookImpulseLoss(s, impactTerm_, before - potentialEnergy(z[XV], z[PC]));
+    ++impacts_;
+    ++stopEvents_;
+    plant_.getSystem().realize(s, Stage::Acceleration);
+    const double f = getNetForce(s);
+    if (side * f > 0) {
+        mode_.set(s, side);
+        log(s.getTime(), side, "open", "closed");
+    } else {
+        log(s.getTime(), side, "open", "open");  // touched and left at once
+    }
+}
 
-/** Stop closed: witness side·(net force) falling through zero: the force
-reverses and the spool leaves the stop. */
-class PressureControlValve::Release : public TriggeredEventHandler {
-public:
-    explicit Release(const PressureControlValve& v) : TriggeredEventHandler(Stage::Acceleration), v_(v) {
-        getTriggerInfo().setTriggerOnRisingSignTransition(false);
-        getTriggerInfo().setRequiredLocalizationTimeWindow(v.opt_.localizationWindow);
-    }
-    Real getValue(const State& s) const override {
-        const int side = v_.getStop(s);
-        if (side == 0) return 1.0;
-        return side * v_.getNetForce(s);
-    }
-    void handleEvent(State& s, Real, bool&) const override {
-        const int side = v_.getStop(s);
-        if (side == 0) return;
-        v_.zeno_.check(s.getTime());
-        v_.plant_.updAux().setMode(s, v_.mode_, 0);
-        ++v_.stopEvents_;
-        v_.log(s.getTime(), side, "closed", "open");
-    }
+double PressureControlValve::releaseWitness(const State& s) const {
+    const int side = getStop(s);
+    if (side == 0) return 1.0;
+    return side * getNetForce(s);
+}
 
-private:
-    const PressureControlValve& v_;
-};
+void PressureControlValve::onRelease(State& s) const {
+    const int side = getStop(s);
+    if (side == 0) return;
+    zeno_.check(s.getTime());
+    mode_.set(s, 0);
+    ++stopEvents_;
+    log(s.getTime(), side, "closed", "open");
+}
 
 PressureControlValve::PressureControlValve(std::string name, Plant& plant, const ValveParams& p,
                                            const OilModel& oil, Current current,
@@ -115,9 +92,12 @@ PressureControlValve::PressureControlValve(std::string name, Plant& plant, const
     z_ = plant_.updAux().addZBlock(name_, init, scale,
                                    [this](const State& s, VectorView zdot) { derivative(s, zdot); });
     mode_ = plant_.updAux().addMode(name_ + ".stop", 0);
-    plant_.updSystem().addEventHandler(new Arrival(*this, +1));
-    plant_.updSystem().addEventHandler(new Arrival(*this, -1));
-    plant_.updSystem().addEventHandler(new Release(*this));
+    const WitnessSpec stop{Stage::Acceleration, Crossing::Falling, opt_.localizationWindow};
+    for (int side : {+1, -1})
+        addWitnessEvent(plant_.updSystem(), stop, [this, side](const State& s) { return arrivalWitness(s, side); },
+                        [this, side](State& s) { onArrival(s, side); });
+    addWitnessEvent(plant_.updSystem(), stop, [this](const State& s) { return releaseWitness(s); },
+                    [this](State& s) { onRelease(s); });
 
     // Energy account (class comment): boundary, stores, losses, exchange.
     Plant& P = plant_;
@@ -147,18 +127,18 @@ void PressureControlValve::setUserPressure(PortPressure pu) {
 }
 
 double PressureControlValve::getXv(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     return z[XV];
 }
 double PressureControlValve::getVv(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     return z[VV];
 }
 double PressureControlValve::getPc(const State& s) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     return z[PC];
 }
-int PressureControlValve::getStop(const State& s) const { return plant_.getAux().getMode(s, mode_); }
+int PressureControlValve::getStop(const State& s) const { return mode_.get(s); }
 
 double PressureControlValve::getUserPressure(const State& s) const {
     if (!pu_) throw std::logic_error("valve " + name_ + ": user pressure port not connected");
@@ -191,7 +171,7 @@ double PressureControlValve::netForce(const State& s, double xv, double vv, doub
 }
 
 void PressureControlValve::derivative(const State& s, VectorView zdot) const {
-    const VectorView z = plant_.getAux().getZBlock(s, z_, 3);
+    const VectorView z = z_.get(s);
     const double xv = z[XV], vv = z[VV], pc = z[PC];
     const double pu = getUserPressure(s);
     if (getStop(s) == 0) {
@@ -309,7 +289,7 @@ double PressureControlValve::calcSteadyPressure(double i, bool rising) const {
 }
 
 void PressureControlValve::setState(State& s, double xv, double vv, double pc) const {
-    VectorView z = plant_.getAux().updZBlock(s, z_, 3);
+    VectorView z = z_.upd(s);
     z[XV] = xv;
     z[VV] = vv;
     z[PC] = pc;
@@ -317,18 +297,17 @@ void PressureControlValve::setState(State& s, double xv, double vv, double pc) c
 }
 
 void PressureControlValve::initializeMode(State& s) const {
-    const AuxStateSubsystem& aux = plant_.getAux();
-    aux.setMode(s, mode_, 0);
+    mode_.set(s, 0);
     const double xv = getXv(s);
     int side = 0;
     if (xv >= p_.xv_max) side = +1;
     else if (xv <= p_.xv_min) side = -1;
     if (side == 0) return;
-    VectorView z = aux.updZBlock(s, z_, 3);
+    VectorView z = z_.upd(s);
     z[XV] = side > 0 ? p_.xv_max : p_.xv_min;
     z[VV] = 0;
     plant_.getSystem().realize(s, Stage::Acceleration);
-    if (side * getNetForce(s) > 0) aux.setMode(s, mode_, side);
+    if (side * getNetForce(s) > 0) mode_.set(s, side);
 }
 
 void PressureControlValve::log(double t, int stop, const char* from, const char* to) const {

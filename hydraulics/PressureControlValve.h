@@ -6,6 +6,7 @@ states [xv, vv, pc] with located spool stroke-limit events. */
 
 #include "hydraulics/Oil.h"
 #include "core/ParamSpec.h"
+#include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
 
@@ -113,7 +114,7 @@ therefore taken out of that jet power, so the edge's heat is q·Δp − Fb·ẋv
 −Fb·ẋv is booked as a (sign-indefinite) hydraulic loss. Fb acts to close the
 open port, so the term is positive while the spool opens a port (it pushes
 against the jet) and negative while the jet pushes it closed. */
-class PressureControlValve {
+class PressureControlValve : private NonCopyable {
 public:
     using Current = std::function<double(double t)>;                  ///< i(t) [A]
     using PortPressure = std::function<double(const SimTK::State&)>;  ///< [Pa]
@@ -130,7 +131,7 @@ public:
 
     const std::string& getName() const { return name_; }
     const ValveParams& getParams() const { return p_; }
-    int getZIndex() const { return z_; }
+    const ZBlock& getZBlock() const { return z_; }  ///< [xv, vv, pc]
 
     // ---- states and port quantities (Acceleration stage of the port's source is not needed) ----
     double getCurrent(const SimTK::State& s) const { return current_(s.getTime()); }  ///< i [A]
@@ -189,8 +190,14 @@ public:
     int getNumImpacts() const { return impacts_; }
 
 private:
-    class Arrival;
-    class Release;
+    /** Free spool: witness xv_max − xv (side +1) or xv − xv_min (side −1)
+    falling through zero: the spool hits a stop. */
+    double arrivalWitness(const SimTK::State& s, int side) const;
+    void onArrival(SimTK::State& s, int side) const;
+    /** Stop closed: witness side·(net force) falling through zero: the force
+    reverses and the spool leaves the stop. */
+    double releaseWitness(const SimTK::State& s) const;
+    void onRelease(SimTK::State& s) const;
     void derivative(const SimTK::State& s, SimTK::VectorView zdot) const;
     double netForce(const SimTK::State& s, double xv, double vv, double pc, double pu) const;
     double flow(double xv, double pu) const;
@@ -209,9 +216,9 @@ private:
     double kPort_ = 0;   ///< no·cd·√(2/ρ) [m³/(s·m²·√Pa)]
     double kSense_ = 0;  ///< noc·cdoc·Aoc·√(2/ρ) [m³/(s·√Pa)]
     double dptSense_ = 0;
-    int z_ = -1;
-    int mode_ = -1;
-    int impactTerm_ = -1;  ///< Plant impulse term of the stop impacts
+    ZBlock z_;              ///< [xv, vv, pc]
+    Mode<int> mode_;        ///< the closed stop: −1 lower, +1 upper, 0 free
+    ImpulseTerm impactTerm_;  ///< Plant impulse term of the stop impacts
     mutable int stopEvents_ = 0;
     mutable int impacts_ = 0;
     ZenoGuard zeno_;

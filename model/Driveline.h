@@ -10,6 +10,7 @@ signals. */
 #include "model/GearboxHydraulics.h"
 #include "model/Parameters.h"
 #include "model/ShaftNetwork.h"
+#include "core/NonCopyable.h"
 #include "core/Signal.h"
 
 #include <functional>
@@ -45,7 +46,7 @@ dog-clutch impulse); a fixed gear stays.
 
 The input effects of the parameters (model/InputEffects.h: engine delay,
 valve dead time and hysteresis) act on the configuration's Te and currents. */
-class Driveline {
+class Driveline : private NonCopyable {
 public:
     enum Body { E = 0, C1, C2, G1, G2, W };
 

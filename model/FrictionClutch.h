@@ -4,7 +4,9 @@ a lock speed constraint switched at located events plus the slipping torque. */
 #pragma once
 
 #include "forces/ClutchFriction.h"
+#include "core/AuxStateSubsystem.h"
 #include "core/EventLog.h"
+#include "core/NonCopyable.h"
 #include "core/SimbodyGuard.h"
 #include "core/WitnessEvent.h"
 #include "core/ZenoGuard.h"
@@ -13,8 +15,6 @@ a lock speed constraint switched at located events plus the slipping torque. */
 #include <string>
 
 namespace amt {
-
-class AuxStateSubsystem;
 
 /** Options of a FrictionClutch. */
 struct FrictionClutchSpec {
@@ -42,7 +42,7 @@ struct FrictionClutchSpec {
 - locked, |λ| reaches peak·TcM: the constraint is disabled and the clutch slips
   in the direction of λ, with the torque continuous (peak = 1).
 The clutch reports `locked`, `slipping`, or `open` (slipping with TcM = 0). */
-class FrictionClutch {
+class FrictionClutch : private NonCopyable {
 public:
     FrictionClutch(std::string name, SimTK::MultibodySystem& system,
                    SimTK::GeneralForceSubsystem& forces, AuxStateSubsystem& aux,
@@ -84,23 +84,26 @@ public:
     int getNumReversals() const { return reversals_; }
 
     /** Shared with the simulation: energy lost in lock impulses [J] is added
-    to this Z slot, if set (>= 0). */
-    void setImpulseLossSlot(int zIndex) { impulseSlot_ = zIndex; }
+    to this one-state Z block, if set (valid). */
+    void setImpulseLossSlot(ZBlock slot) { impulseSlot_ = slot; }
 
 private:
-    class SlipReversal;
-    class Breakaway;
+    /** Witness dir·ω_slip while slipping (falls through zero at a slip reversal). */
+    double slipReversalWitness(const SimTK::State& s) const;
+    void onSlipReversal(SimTK::State& s) const;
+    /** Witness peak·TcM − |λ| while locked (falls through zero at breakaway). */
+    double breakawayWitness(const SimTK::State& s) const;
+    void onBreakaway(SimTK::State& s) const;
     void lock(SimTK::State& s) const;
 
     std::string name_;
     SimTK::MultibodySystem& system_;
-    AuxStateSubsystem& aux_;
-    int mode_;
+    Mode<ClutchMode> mode_;
     ClutchFriction* friction_;  // owned by the force subsystem
     SimTK::Constraint::SpeedCoupler lock_;
     FrictionClutchSpec spec_;
     EventLog* log_;
-    int impulseSlot_ = -1;
+    ZBlock impulseSlot_;
     mutable int reversals_ = 0;
     ZenoGuard zeno_;
 };

@@ -7,6 +7,7 @@ hold and the synchroniser. */
 #include "forces/Synchroniser.h"
 #include "model/GearPair.h"
 #include "model/Parameters.h"
+#include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
 
@@ -42,7 +43,7 @@ silent; a measured current may do it): the sleeve is then part-way in, so
   reaches xSk → Synchro k, held where it turned (the cone meets the ring).
 "Turned" is the piston speed past kTurnSpeed the other way, a hysteresis
 that keeps a piston at rest from chattering between the two states. */
-class GearAutomaton {
+class GearAutomaton : private NonCopyable {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
 
@@ -86,11 +87,6 @@ public:
     void initialize(SimTK::State& s, int gear) const;
 
 private:
-    class PistonThreshold;
-    class HoldRelease;
-    class Disengage;
-    class SynchroSlip;
-    class PistonTurn;
     /** Holds at the four thresholds, and `HoldHere` (piston speed zero) where a
     stroke turned back between them. */
     enum Hold { HoldD1 = 0, HoldS1, HoldS2, HoldD2, HoldHere, NumHolds };
@@ -114,10 +110,17 @@ private:
     void toEngagedFromDisengagement(SimTK::State& s) const;
     void toEngagedFromSynchro(SimTK::State& s) const;
     void settle(SimTK::State& s) const;
+    double thresholdWitness(const SimTK::State& s) const;
     double reversalWitness(const SimTK::State& s) const;
     double disengageWitness(const SimTK::State& s) const;
     double slipWitness(const SimTK::State& s) const;
     double turnWitness(const SimTK::State& s) const;
+    // Event handlers, one per witness (the events' doc is in the .cpp).
+    void onPistonThreshold(SimTK::State& s) const;
+    void onHoldRelease(SimTK::State& s) const;
+    void onDisengage(SimTK::State& s) const;
+    void onSynchroSlip(SimTK::State& s) const;
+    void onPistonTurn(SimTK::State& s) const;
     /** The selected rank's gear on the left (odd) or right (even) side. */
     int sideGear(const SimTK::State& s, bool left) const;
 
@@ -127,7 +130,7 @@ private:
     ActuatorParams a_;
     GearboxParams g_;
     std::function<int(double)> rank_;
-    int mode_;
+    Mode<int> mode_;  // phase, gear, slip sign and disarmed flags, encoded (see the .cpp)
     std::vector<SimTK::Constraint> holds_;  // one per Hold
     StateFunction holdEstimate_;
     TransitionObserver observer_;

@@ -5,6 +5,7 @@ signals and the description of its discrete mode for failure messages. */
 #pragma once
 
 #include "rigs/RigRegistry.h"
+#include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/Signal.h"
 
@@ -18,10 +19,8 @@ namespace amt {
 open for breakpoints), then makeInitialState() once, then integrate its
 Plant sampling getSignals(). The signals refer to the bench: it is neither
 copied nor moved. */
-class Rig {
+class Rig : private NonCopyable {
 public:
-    Rig(const Rig&) = delete;
-    Rig& operator=(const Rig&) = delete;
     virtual ~Rig() = default;
     Plant& getPlant() { return *plant_; }
     const Plant& getPlant() const { return *plant_; }

@@ -81,7 +81,7 @@ private:
     std::unique_ptr<PressureControlValve> valve_;
     std::unique_ptr<Pipeline> line_;
     double V_ = 0;
-    int z_ = -1;
+    ZBlock z_;  ///< [pk]
 };
 
 /** Signals of circuit k's valve and line (MODEL.md §9 names: i_k x_vk p_ck p_uk q_k), appended to `sig`. */

@@ -23,23 +23,19 @@ using namespace amt::testing;
 
 namespace {
 
-// The clutch mode is the only use of the auxiliary-state subsystem in these
-// tests: its handle type follows whatever addMode returns.
-using ModeHandle = decltype(std::declval<AuxStateSubsystem&>().addMode("", 0));
-
 /** Shafts a (Ja) and b (Jb) coupled by the friction of capacity TcM(t) = α·t
 (or `capacity`); `book` registers Tc·slip as clutch-slip loss. */
 struct Clutch {
     const double Ja = 0.2, Jb = 0.6, alpha = 400, wa0 = 150, wb0 = 100;
     Plant plant;
     MobilizedBody::Pin a, b;
-    ModeHandle mode;
+    Mode<ClutchMode> mode;
     const ClutchFriction* friction;
     State s;
     explicit Clutch(ClutchFriction::Capacity capacity = nullptr, bool book = true)
         : a(addPin(plant, Ja)), b(addPin(plant, Jb)),
-          mode(plant.updAux().addMode("clutch", int(ClutchMode::SlipForward))),
-          friction(adopt(plant, new ClutchFriction(a, b, plant.getAux(), mode,
+          mode(plant.updAux().addMode("clutch", ClutchMode::SlipForward)),
+          friction(adopt(plant, new ClutchFriction(a, b, mode,
                                                    capacity ? capacity : [this](const State& st) {
                                                        return alpha * st.getTime();
                                                    }))) {
@@ -52,7 +48,7 @@ struct Clutch {
     }
     void set(double wa, double wb) { setState(plant, s, {a, b}, {0.0, 0.0}, {wa, wb}); }
     void setMode(ClutchMode m) {
-        plant.getAux().setMode(s, mode, int(m));
+        mode.set(s, m);
         plant.getSystem().realize(s, Stage::Velocity);
     }
     double slipStop() const { return std::sqrt(2 * (wa0 - wb0) / (alpha * (1 / Ja + 1 / Jb))); }
