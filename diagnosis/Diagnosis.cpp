@@ -1,4 +1,5 @@
 #include "diagnosis/Diagnosis.h"
+#include "diagnosis/Diagnosis_internal.h"
 
 #include "model/Effects.h"
 #include "core/InputError.h"

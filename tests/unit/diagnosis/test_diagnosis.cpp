@@ -3,6 +3,7 @@
 // catalogue is study_diagnosis). Each case restricts the candidates so that
 // a case costs a few dozen replays.
 #include "diagnosis/Diagnosis.h"
+#include "diagnosis/Diagnosis_internal.h"
 #include "core/Interpolate.h"
 #include "model/Effects.h"
 #include "studies/Synth.h"
