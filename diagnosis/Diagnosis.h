@@ -91,79 +91,73 @@ private:
 };
 
 struct DiagnosisOptions {
-    std::vector<std::string> exclude;  ///< effects not to consider
-    int threads = 0;                   ///< 0: all cores
-    /// Perturbed replays per file for σ_tol (0: sensor noise only). Four left
-    /// 5 of 20 fresh null vehicles `unexplained` (gaps to 4.4: a draw in the
-    /// tail of a cell the four missed); twelve give all 20 `none` (gaps ≤ 1.25,
-    /// study_diagnosis NullGapDistribution).
+    std::vector<std::string> exclude;  ///< effects not to consider (default: none)
+    int threads = 0;                   ///< parallel replays; 0 (default): all cores
+    /// Perturbed replays per file for σ_tol (0: sensor noise only); default 12.
+    /// Too few miss a draw in the tail of a cell, and a right model comes out `unexplained`.
     int toleranceSamples = 12;
     /// Samples each side [-] of a local tolerance band: σ_tol at a sample is
     /// the larger of its cell's RMS and the draws' RMS over the samples within
-    /// this many of it in the same phase (0: the cell's RMS alone). A cell's
-    /// RMS dilutes a deviation the draws make at a few samples only (a plate
-    /// lift-off near a phase boundary) over the whole phase. With 0, 3 of 80
-    /// fresh null vehicles came out `unexplained` from one such cell; with 2
-    /// (±10 ms at 5 ms) all 80 are `none` (study_diagnosis NullGapDistribution).
+    /// this many of it in the same phase (0: the cell's RMS alone); default 2
+    /// (±10 ms at 5 ms). A cell's RMS dilutes a deviation the draws make at a
+    /// few samples only (a plate lift-off near a phase boundary) over the whole phase.
     int toleranceWindow = 2;
     /// Relative half-width [-] of the nominal parameters' tolerance the draws
     /// assume (studies/Synth.h perturbParameters): the documented ±5 % by
     /// default; smaller for a vehicle whose parameters were identified on a
     /// bench. It scales σ_tol and (when nuisancePrior is 0) the calibration's prior.
     double toleranceSpread = kPerturbSpread;
-    std::uint64_t toleranceSeed = 1000;
+    std::uint64_t toleranceSeed = 1000;  ///< seed of draw 0 (draw s: toleranceSeed + s); default 1000
     /// Sizes [× the typical effect] each candidate is screened at
     /// (valueAtMagnitude; a size the range clamps to the previous one's value
     /// is not run again): ascending, the first 1 (the typical run is the
-    /// calibration's effect column). Each added size costs one replay per
-    /// candidate and training file. checkScreenSizes states the rules.
+    /// calibration's effect column); default {1, 4}. Each added size costs one
+    /// replay per candidate and training file. checkScreenSizes states the rules.
     std::vector<double> screenSizes = {1.0, 4.0};
-    int refine = 3;                    ///< screened candidates fitted by least squares
-    int maxEvaluations = 10;           ///< per fit (studies/LeastSquares)
+    int refine = 3;                    ///< screened candidates fitted by least squares (default 3)
+    int maxEvaluations = 10;           ///< per fit (studies/LeastSquares); default 10
     /// Relative cost and step tolerance of a fit: 1e-3 of the step is far below
     /// a fitted size's standard error, and each evaluation is a replay of every training file.
     double fitTolerance = 1e-3;
     /// Held-out reduction an effect must reach [-], of the gap beyond the
-    /// noise-and-tolerance floor: 1 − √(g_after² − 1)/√(g_before² − 1).
+    /// noise-and-tolerance floor: 1 − √(g_after² − 1)/√(g_before² − 1); default 0.5.
     double minShrink = 0.5;
-    double noneGap = 2.0;              ///< held-out overall gap [σ_tot] below which the verdict is "none"
+    double noneGap = 2.0;              ///< held-out overall gap [σ_tot] below which the verdict is "none" (default 2)
     /// A named effect has high confidence when the runner-up's held-out shrink
     /// is this much lower [-]; passing candidates closer than this are reported
-    /// as not told apart (verdict.ambiguous_with, notToldApart).
+    /// as not told apart (verdict.ambiguous_with, notToldApart); default 0.2.
     double confidenceMargin = 0.2;
     /// What orders the fitted candidates (the ranking, the verdict's choice,
     /// its confidence margin): their held-out shrink, or the shrink left once
     /// the gain their change wins on the tolerance draws is taken off
     /// (toleranceNullGain; the report gives `tolerance_null` either way). The
     /// corrected shrink is the default: a change fitted to what the unit's own
-    /// tolerance does keeps its gain on held-out records of the same unit, and
-    /// on the blind harness (design G) it outranked two weak truths.
+    /// tolerance does keeps its gain on held-out records of the same unit.
     enum class RankBy { HoldoutShrink, ToleranceCorrected };
     RankBy rankBy = RankBy::ToleranceCorrected;
     /// What a tolerance draw is taken to win [-]: the draws' mean gain plus this
-    /// many of their standard deviations (1: about the 84th percentile). With
-    /// the mean alone (0) a 0.35e-3 μ(slip) fitted to a null unit's clutch
-    /// tolerance on the dyno records still outranks a 0.04 rad backlash
-    /// (harness case 0, design G); with 1 the backlash heads the ranking again.
+    /// many of their standard deviations (1, the default: about the 84th percentile).
     double toleranceNullSds = 1.0;
     /** Nuisance calibration (docs/diagnosis.md "Nuisance calibration"): the
     nuisance parameters are fitted jointly with each candidate (linearised,
     Gaussian prior of the ±5 % tolerance) and every candidate is judged
-    against the nuisance-only null instead of the nominal model. */
+    against the nuisance-only null instead of the nominal model. Default off. */
     bool calibrate = false;
-    std::vector<std::string> nuisance;  ///< nuisance keys; empty: defaultNuisanceKeys()
-    /// Prior sd of each nuisance key's relative change [-]; 0: toleranceSpread/√3 (the sd of the uniform draw).
+    std::vector<std::string> nuisance;  ///< nuisance keys; empty (default): defaultNuisanceKeys()
+    /// Prior sd of each nuisance key's relative change [-]; 0 (default):
+    /// toleranceSpread/√3 (the sd of the uniform draw).
     double nuisancePrior = 0;
-    int calibrationIterations = 6;      ///< replayed Levenberg–Marquardt trials per fit (Broyden-updated Jacobian)
-    /// Re-measure the nuisance sensitivities at the null's point and fit the null on from there.
+    /// Replayed Levenberg–Marquardt trials per calibrated fit (Broyden-updated Jacobian); default 6.
+    int calibrationIterations = 6;
+    /// Re-measure the nuisance sensitivities at the null's point and fit the null on from there (default on).
     bool calibrationRefresh = true;
     /** Hypotheses evaluated as given, not fitted: effect specs
     (`NAME:param=value`, model/Effects.h) added to the nominal model and
-    replayed on every file; report key `evaluated[]`. */
+    replayed on every file; report key `evaluated[]`. Default: none. */
     std::vector<std::string> evaluate;
-    /// Optional replay cache shared with other diagnoses (null: none).
+    /// Optional replay cache shared with other diagnoses (null, the default: none).
     std::shared_ptr<ReplayCache> cache;
-    /// One line per step (stderr in the CLI).
+    /// One line per step (stderr in the CLI); empty (default): silent.
     std::function<void(const std::string&)> progress;
 };
 
