@@ -1,6 +1,6 @@
 #include "diagnosis/Diagnosis.h"
 #include "diagnosis/Diagnosis_internal.h"
-
+#include "diagnosis/Stages_internal.h"
 #include "model/Effects.h"
 #include "core/InputError.h"
 #include "core/Interpolate.h"
@@ -28,9 +28,9 @@
 
 namespace amt {
 
-namespace {
+using namespace diagnosis_internal;
 
-using Json = nlohmann::json;
+namespace {
 
 /** The subsystem a measured channel belongs to. */
 std::string ownerOf(const std::string& c) {
@@ -43,34 +43,6 @@ std::string ownerOf(const std::string& c) {
 std::string benchSubsystem(const std::string& model) {
     return model == "clutch_actuator" || model == "clutch_dyno" ? "clutch" : "gearbox";
 }
-
-/** A replay of one file: the recorded outputs and the nominal phases. */
-struct Replayed {
-    MeasuredData record;
-    TraceTable trace;
-};
-
-/** One file prepared for the fits: its outputs, σ_sensor, phases. */
-struct Prepared {
-    const DiagnosisFile* file = nullptr;
-    Parameters params;                  // nominal + the base scenario's overrides
-    ReplaySetup replay;
-    std::vector<std::string> outputs;   // measured output channels
-    std::vector<double> sigmaSensor;    // per output [SI]
-    ShiftPhases phases;                 // of the nominal replay
-    std::vector<int> phaseOf;           // per sample
-    MeasuredData nominal{"", {}, {}};   // nominal record
-    TraceTable nominalTrace;
-    std::vector<std::vector<double>> sigmaTol;  // [output][phase]
-    std::vector<double> sigmaTolRow;             // per stacked row (output × sample) [SI]
-    const char* role = "train";         // "train" | "holdout"
-    std::map<std::string, double> measuredEvents, nominalEvents;  // [s], of the file and of the nominal record
-    std::map<std::string, std::vector<double>> drawEventOffsets;  // per event: each draw's offset [s], NaN: lost
-    std::vector<EventCheck> eventChecks;                          // measured against nominal (checkEvents)
-    std::vector<double> meas(const std::string& c) const { return file->data.channel(c).values; }
-};
-
-bool isBench(const Prepared& f) { return f.replay.scenario.model != "driveline"; }
 
 /** A bench has no automaton: its phases follow the commanded inputs (ShiftPhases::fromCommands):
 the scenario's own table of each, the manoeuvre as commanded, else the record's channel that
@@ -91,144 +63,51 @@ ShiftPhases benchPhases(const Prepared& f) {
     return ShiftPhases::fromCommands(t, commands);
 }
 
-Replayed replayRecord(const Parameters& q, const Prepared& f) {
-    const double delay = q.effects.sensor_delay;
-    // runModelScenario: a vehicle record on the driveline, a bench record on its bench.
-    const ScenarioRunResult run = runModelScenario(q, f.replay.scenario, truthSampleTimes(f.replay.sampleTimes, delay));
-    SensorOptions so;
-    so.delay = delay;
-    MeasuredData rec = recordChannels(f.outputs, f.replay.sampleTimes, f.replay.scenario, traceLookup(run.trace), so,
-                                      f.file->path, "diagnose replay");
-    return Replayed{std::move(rec), TraceTable::readString(run.trace.toCsv(), f.file->path + " (replay)")};
-}
-
-/** Everything a replay depends on, as bytes: the parameters, the manoeuvre
-(initial state, inputs, gear schedule), the sample times and the outputs. */
-std::string replayKey(const Parameters& q, const Prepared& f) {
-    std::string k = q.toJson().dump();
-    auto put = [&](const auto& v) { k.append(reinterpret_cast<const char*>(&v), sizeof v); };
-    auto putV = [&](const std::vector<double>& v) {
-        put(v.size());
-        if (!v.empty()) k.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
-    };
-    const Scenario& s = f.replay.scenario;
-    k += '\x1f' + s.model + '\x1f' + s.clutch0 + '\x1f';
-    put(s.duration);
-    put(s.outputDt.value_or(-1.0));
-    put(s.omegaE0);
-    put(s.gear0);
-    put(s.steady);
-    put(s.omegaW0.value_or(std::numeric_limits<double>::quiet_NaN()));
-    for (const auto& [name, t] : s.inputs) {
-        k += name + '\x1f';
-        putV(t.x());
-        putV(t.y());
-    }
-    for (const auto& [t, g] : s.gearSchedule) {
-        put(t);
-        put(g);
-    }
-    putV(f.replay.sampleTimes);
-    for (const std::string& c : f.outputs) k += c + '\x1f';
-    return k;
+std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
+    std::string s;
+    for (std::size_t k = 0; k < c.params.size(); ++k)
+        s += fmt::format("{}{}={:.4g}", k ? "," : "", c.params[k]->name, x[k]);
+    return s;
 }
 
 }  // namespace
 
-struct ReplayCache::Impl {
-    std::mutex m;
-    // A replay in flight is already in the map: a second request for the
-    // same key waits for it instead of running it twice.
-    std::map<std::string, std::shared_future<std::shared_ptr<const Replayed>>> replays;
-    long hits = 0, misses = 0;
-};
+namespace diagnosis_internal {
 
-ReplayCache::ReplayCache() : impl_(std::make_unique<Impl>()) {}
-ReplayCache::~ReplayCache() = default;
-std::size_t ReplayCache::size() const {
-    std::lock_guard<std::mutex> lock(impl_->m);
-    return impl_->replays.size();
-}
-long ReplayCache::getHits() const {
-    std::lock_guard<std::mutex> lock(impl_->m);
-    return impl_->hits;
-}
-long ReplayCache::getMisses() const {
-    std::lock_guard<std::mutex> lock(impl_->m);
-    return impl_->misses;
+bool isBench(const Prepared& f) { return f.replay.scenario.model != "driveline"; }
+
+double fitStartValue(const EffectParam& ep, double alpha, double largest) {
+    const double span = ep.typical - ep.off;
+    const double x0 = std::clamp(ep.off + std::clamp(alpha, -2.0, largest + 1) * span, ep.min, ep.max);
+    const double pad = 0.02 * (ep.max - ep.min);
+    return std::clamp(x0, ep.min + pad, ep.max - pad);
 }
 
-namespace {
-
-/** replayRecord through the cache (null: no cache). One replay per key: a
-request for a key in flight waits for it (a hit). A failed replay is not
-stored; its waiters get its error. */
-Replayed replayCached(const Parameters& q, const Prepared& f, ReplayCache* cache) {
-    if (!cache) return replayRecord(q, f);
-    const std::string key = replayKey(q, f);
-    ReplayCache::Impl& c = cache->upd();
-    std::promise<std::shared_ptr<const Replayed>> mine;
-    std::shared_future<std::shared_ptr<const Replayed>> theirs;
-    {
-        std::lock_guard<std::mutex> lock(c.m);
-        const auto it = c.replays.find(key);
-        if (it != c.replays.end()) {
-            ++c.hits;
-            theirs = it->second;  // a copy: wait outside the lock
-        } else {
-            c.replays.emplace(key, mine.get_future().share());
-            ++c.misses;
-        }
-    }
-    if (theirs.valid()) return *theirs.get();
-    try {
-        auto r = std::make_shared<const Replayed>(replayRecord(q, f));
-        mine.set_value(r);
-        return *r;
-    } catch (...) {
-        {
-            std::lock_guard<std::mutex> lock(c.m);
-            c.replays.erase(key);
-            --c.misses;
-        }
-        mine.set_exception(std::current_exception());
-        throw;
-    }
+std::pair<double, double> magnitudeRange(const EffectParam& ep) {
+    if (ep.inverse) return {0.0, ep.typical / ep.min};
+    const double a1 = magnitudeOf(ep, ep.min), a2 = magnitudeOf(ep, ep.max);
+    return {std::min(a1, a2), std::max(a1, a2)};
 }
 
-/** RMS of z per output × phase (−1 for an empty cell). */
-std::vector<std::vector<double>> cellGaps(const Prepared& f, const Eigen::VectorXd& z) {
-    const std::size_t n = f.file->data.numSamples(), np = f.phases.phases().size();
-    std::vector<std::vector<double>> g(f.outputs.size(), std::vector<double>(np, -1));
-    for (std::size_t k = 0; k < f.outputs.size(); ++k)
-        for (std::size_t ph = 0; ph < np; ++ph) {
-            double s = 0;
-            long c = 0;
-            for (std::size_t i = 0; i < n; ++i)
-                if (f.phaseOf[i] == int(ph)) {
-                    s += z[Eigen::Index(k * n + i)] * z[Eigen::Index(k * n + i)];
-                    ++c;
-                }
-            if (c) g[k][ph] = std::sqrt(s / double(c));
-        }
-    return g;
+std::vector<const EffectParam*> primaryParams(const EffectInfo& e) {
+    std::vector<const EffectParam*> ps;
+    for (const EffectParam& ep : e.params)
+        if (std::count(e.primary.begin(), e.primary.end(), ep.name)) ps.push_back(&ep);
+    return ps;
 }
 
-double rms(const Eigen::VectorXd& z) { return z.size() ? std::sqrt(z.squaredNorm() / double(z.size())) : 0.0; }
-
-/** measured − sim for every output × sample, stacked like residuals() [SI]. */
-Eigen::VectorXd physResiduals(const Prepared& f, const MeasuredData& sim) {
-    const std::size_t n = f.file->data.numSamples();
-    Eigen::VectorXd r(Eigen::Index(f.outputs.size() * n));
-    for (std::size_t k = 0; k < f.outputs.size(); ++k) {
-        const std::vector<double>& m = f.file->data.channel(f.outputs[k]).values;
-        const std::vector<double>& s = sim.channel(f.outputs[k]).values;
-        for (std::size_t i = 0; i < n; ++i) r[Eigen::Index(k * n + i)] = m[i] - s[i];
-    }
-    return r;
+bool beyondToleranceBand(const std::vector<const EffectParam*>& ps, const std::vector<double>& values) {
+    for (std::size_t k = 0; k < ps.size(); ++k)
+        if (std::abs(values[k] - ps[k]->off) > ps[k]->toleranceBand) return true;
+    return false;
 }
 
-} // namespace
+bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n) {
+    const double s2 = std::max(1.0, chi2Nominal / n);
+    return (chi2Nominal - chi2) / s2 > double(k) * std::log(n);
+}
+
+}  // namespace diagnosis_internal
 
 std::vector<double> localToleranceBand(const std::vector<std::vector<double>>& cellSigma,
                                        const std::vector<int>& phaseOf, const std::vector<Eigen::VectorXd>& drawDev,
@@ -259,240 +138,6 @@ std::vector<double> localToleranceBand(const std::vector<std::vector<double>>& c
     return row;
 }
 
-namespace {
-
-/** σ per stacked row: sqrt(σ_sensor² + (ρ_c·σ_tol)²), ρ per output (empty: 1). */
-Eigen::VectorXd sigmaRows(const Prepared& f, const std::vector<double>& rho = {}) {
-    const std::size_t n = f.file->data.numSamples();
-    Eigen::VectorXd s(Eigen::Index(f.outputs.size() * n));
-    for (std::size_t k = 0; k < f.outputs.size(); ++k)
-        for (std::size_t i = 0; i < n; ++i) {
-            const double tol = f.sigmaTolRow[k * n + i] * (rho.empty() ? 1.0 : rho[k]);
-            s[Eigen::Index(k * n + i)] = std::sqrt(f.sigmaSensor[k] * f.sigmaSensor[k] + tol * tol);
-        }
-    return s;
-}
-
-/** z for every output × sample of one file (σ_tot normalised), stacked. */
-Eigen::VectorXd residuals(const Prepared& f, const MeasuredData& sim) {
-    return physResiduals(f, sim).cwiseQuotient(sigmaRows(f));
-}
-
-Eigen::VectorXd concat(const std::vector<Eigen::VectorXd>& v) {
-    Eigen::Index n = 0;
-    for (const Eigen::VectorXd& x : v) n += x.size();
-    Eigen::VectorXd z(n);
-    Eigen::Index o = 0;
-    for (const Eigen::VectorXd& x : v) {
-        z.segment(o, x.size()) = x;
-        o += x.size();
-    }
-    return z;
-}
-
-// ---- event detection (same rules on measured and simulated channels) -----
-
-/** Event times [s] from x_p, omega_e, omega_g1 (absent channels: no event). */
-std::map<std::string, double> detectEvents(const std::vector<double>& t,
-                                           const std::function<const std::vector<double>*(const std::string&)>& ch,
-                                           const ActuatorParams& a) {
-    std::map<std::string, double> ev;
-    if (const std::vector<double>* xp = ch("x_p"); xp && !xp->empty()) {
-        const std::vector<double>& x = *xp;
-        const bool left = x[0] < 0;
-        const double xd = left ? a.xD1 : a.xD2;
-        std::size_t i = 0;
-        while (i < x.size() && (left ? x[i] <= xd : x[i] >= xd)) ++i;
-        if (i < x.size() && i > 0) {
-            ev["gear_out"] = t[i];
-            // Synchro: the piston held within 0.3 mm of the target gear's
-            // synchro position, on the far side from the start (the near
-            // side's is only passed on the way out, between two samples or not).
-            std::size_t j = i;
-            const double xs = left ? a.xS2 : a.xS1;
-            auto atSync = [&](double v) { return std::abs(v - xs) < 3e-4; };
-            while (j < x.size() && !atSync(x[j])) ++j;
-            if (j < x.size()) {
-                ev["synchro_start"] = t[j];
-                std::size_t k = j;
-                while (k < x.size() && atSync(x[k])) ++k;
-                if (k < x.size()) ev["synchro_end"] = t[k];
-            }
-        }
-    }
-    const std::vector<double>* we = ch("omega_e");
-    const std::vector<double>* wg = ch("omega_g1");
-    if (we && wg && !we->empty()) {
-        // Clutch lock: the last return of |ωe − ωg1| below 1.5 rad/s after a slip above 5 rad/s.
-        bool slipped = false;
-        double lock = std::numeric_limits<double>::quiet_NaN();
-        for (std::size_t i = 0; i < we->size(); ++i) {
-            const double d = std::abs((*we)[i] - (*wg)[i]);
-            if (d > 5) {
-                slipped = true;
-                lock = std::numeric_limits<double>::quiet_NaN();
-            } else if (slipped && d < 1.5 && std::isnan(lock)) {
-                lock = t[i];
-            }
-        }
-        if (!std::isnan(lock)) ev["clutch_lock"] = lock;
-    }
-    return ev;
-}
-
-std::map<std::string, double> eventsOfRecord(const MeasuredData& d, const ActuatorParams& a) {
-    return detectEvents(d.time(), [&](const std::string& c) { return d.has(c) ? &d.channel(c).values : nullptr; }, a);
-}
-
-/** Residuals after mapping measured time onto simulated time through the matched events. */
-Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
-                                 const std::map<std::string, double>& meas, const std::map<std::string, double>& simEv) {
-    std::vector<std::pair<double, double>> knots{{f.file->data.time().front(), sim.time().front()}};
-    for (const auto& [name, tm] : meas)
-        if (auto it = simEv.find(name); it != simEv.end()) knots.emplace_back(tm, it->second);
-    knots.emplace_back(f.file->data.time().back(), sim.time().back());
-    std::sort(knots.begin(), knots.end());
-    // Keep a monotone map.
-    std::vector<double> km, ks;
-    for (const auto& [a, b] : knots)
-        if (km.empty() || (a > km.back() && b > ks.back())) {
-            km.push_back(a);
-            ks.push_back(b);
-        }
-    std::vector<MeasuredChannel> chans;
-    for (const std::string& c : f.outputs) {
-        MeasuredChannel mc = sim.channel(c);
-        for (std::size_t i = 0; i < mc.values.size(); ++i)
-            mc.values[i] = interpolateTrace(sim.time(), sim.channel(c).values, interpolateTrace(km, ks, f.file->data.time()[i]));
-        chans.push_back(mc);
-    }
-    return residuals(f, MeasuredData(sim.origin(), sim.time(), chans));
-}
-
-// ---- candidates -----------------------------------------------------------
-
-/** A hypothesis's left-out-cell test (leaveOneCellOut) on its training and
-its held-out rows; unchecked (the verdict skips it) when a replay failed. */
-struct LeftOut {
-    LeftOutCell train, hold;
-    bool checked = false;
-};
-
-struct Candidate {
-    const EffectInfo* effect = nullptr;
-    std::vector<const EffectParam*> params;  // primary only
-    double screenCost = 0;                    // predicted ½Σz² at the linearised optimum
-    double alpha = 1;                         // screened optimum as a scale of (typical − off): the fit's start
-    std::string error;
-    // fit
-    bool fitted = false;
-    FitResult fit;
-    double trainCostNominal = 0, trainCost = 0;
-    long trainN = 0;
-    bool bicPass = false;
-    double holdBefore = 0, holdAfter = 0, shrink = 0;
-    double excessShrink = 0;                  // of the gap beyond the noise-and-tolerance floor
-    double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
-    std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
-    Eigen::VectorXd trainZ;                   // training, stacked, corrected
-    LeftOut leftOut;                          // of the fit (set once the fits are done)
-    ToleranceNullGain tolNull;                // held-out gain of its change on the tolerance draws
-    double tolShrink = 0;                     // held-out shrink with tolNull's mean + k·sd gain taken off
-    struct Screen {                           // one screening size
-        std::vector<double> values;           // the primary parameters' values run
-        Eigen::VectorXd dz;                   // z(values) − z(nominal), training
-        std::string error;
-    };
-    std::vector<Screen> screens;              // one per DiagnosisOptions::screenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
-    std::vector<double> screenValues;         // the size whose prediction was kept
-    std::vector<std::pair<double, double>> signature;  // (magnitude, training RMS of dz [σ_tot]) per screen run
-    double detectable = NAN;                  // detectableMagnitude (NaN: not within the range)
-    // nuisance calibration (o.calibrate)
-    double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
-    bool calFitted = false, holdPass = false;
-    double alphaCal = 0, alphaStd = 0;        // scale of (typical − off)
-    Eigen::VectorXd uCal;                     // nuisance relative changes
-    double chi2Cal = 0, priorCal = 0;         // Σz² and Σ(u/s)² at the fit (training)
-    double holdNominalCal = 0, shrinkVsNominal = 0;
-};
-
-Parameters withValues(const Parameters& base, const Candidate& c, const std::vector<double>& x) {
-    Parameters q = base;
-    for (std::size_t k = 0; k < c.params.size(); ++k) q.set(fmt::format("{}={:.17g}", c.params[k]->key, x[k]));
-    q.validate();
-    return q;
-}
-
-/** Stacked residuals of the files for candidate values x (nominal: c == nullptr). */
-Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, const std::vector<double>& x,
-                        int threads, std::vector<Eigen::VectorXd>* each = nullptr,
-                        std::vector<MeasuredData>* records = nullptr, ReplayCache* cache = nullptr) {
-    // The files are independent replays: in parallel (a one-parameter fit
-    // has a single Jacobian column, so this is where its parallelism is).
-    std::vector<Eigen::VectorXd> zs(files.size());
-    std::vector<MeasuredData> recs(files.size(), MeasuredData("", {}, {}));
-    std::vector<std::string> errors(files.size());
-    parallelFor(int(files.size()), threads, [&](int k) {
-        const Prepared& f = files[std::size_t(k)];
-        try {
-            const Parameters q = c ? withValues(f.params, *c, x) : f.params;
-            Replayed r = replayCached(q, f, cache);
-            zs[std::size_t(k)] = residuals(f, r.record);
-            recs[std::size_t(k)] = std::move(r.record);
-        } catch (const std::exception& e) {
-            errors[std::size_t(k)] = f.file->path + ": " + e.what();
-        }
-    });
-    for (const std::string& e : errors)
-        if (!e.empty()) throw std::runtime_error(e);
-    if (records) *records = std::move(recs);
-    Eigen::VectorXd z = concat(zs);
-    if (each) *each = zs;
-    return z;
-}
-
-std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
-    std::string s;
-    for (std::size_t k = 0; k < c.params.size(); ++k)
-        s += fmt::format("{}{}={:.4g}", k ? "," : "", c.params[k]->name, x[k]);
-    return s;
-}
-
-/** Where a fit of `ep` starts from the screened optimum `alpha` (a scale of
-typical − off): clamped to a size past the largest screened one (`largest`)
-and strictly inside the bounds (the sine transform is flat at them). */
-double fitStartValue(const EffectParam& ep, double alpha, double largest) {
-    const double span = ep.typical - ep.off;
-    const double x0 = std::clamp(ep.off + std::clamp(alpha, -2.0, largest + 1) * span, ep.min, ep.max);
-    const double pad = 0.02 * (ep.max - ep.min);
-    return std::clamp(x0, ep.min + pad, ep.max - pad);
-}
-
-/** [m_min, m_max]: the parameter's bounds as magnitudes (valueAtMagnitude's
-scale; for an inverse parameter the compliance, 0 = rigid). */
-std::pair<double, double> magnitudeRange(const EffectParam& ep) {
-    if (ep.inverse) return {0.0, ep.typical / ep.min};
-    const double a1 = magnitudeOf(ep, ep.min), a2 = magnitudeOf(ep, ep.max);
-    return {std::min(a1, a2), std::max(a1, a2)};
-}
-
-/** The effect's primary parameters (the ones a fit moves). */
-std::vector<const EffectParam*> primaryParams(const EffectInfo& e) {
-    std::vector<const EffectParam*> ps;
-    for (const EffectParam& ep : e.params)
-        if (std::count(e.primary.begin(), e.primary.end(), ep.name)) ps.push_back(&ep);
-    return ps;
-}
-
-/** Beyond the band the nominal tolerance already covers (e.g. sync_mu vs kgS ±5 %). */
-bool beyondToleranceBand(const std::vector<const EffectParam*>& ps, const std::vector<double>& values) {
-    for (std::size_t k = 0; k < ps.size(); ++k)
-        if (std::abs(values[k] - ps[k]->off) > ps[k]->toleranceBand) return true;
-    return false;
-}
-
-}  // namespace
-
 double detectableMagnitude(const std::vector<std::pair<double, double>>& screened, double threshold, double mMax) {
     if (!(threshold > 0)) return 0;
     double m0 = 0, s0 = 0, slope = 0;
@@ -517,17 +162,6 @@ std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>
     }
     return out;
 }
-
-namespace {
-
-/** BIC of k added parameters with the residuals' own scale (they hold model
-tolerance, not white noise only): Δχ²/s² > k·ln n, s² = max(1, χ²_nominal/n). */
-bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n) {
-    const double s2 = std::max(1.0, chi2Nominal / n);
-    return (chi2Nominal - chi2) / s2 > double(k) * std::log(n);
-}
-
-}  // namespace
 
 LinePrediction predictAlong(const Eigen::VectorXd& a, const Eigen::VectorXd& d, bool between) {
     const double dd = d.squaredNorm();
@@ -627,47 +261,6 @@ std::vector<std::size_t> notToldApart(const std::vector<VerdictStanding>& c, std
     std::vector<std::size_t> out;
     for (std::size_t k = 0; k < c.size(); ++k)
         if (k != best && c[k].passes && c[best].holdoutShrink - c[k].holdoutShrink < margin) out.push_back(k);
-    return out;
-}
-
-std::vector<EventCheck> checkEvents(const std::map<std::string, double>& measured,
-                                    const std::map<std::string, double>& nominal,
-                                    const std::map<std::string, std::vector<double>>& drawOffsets, double dt) {
-    std::vector<EventCheck> out;
-    for (const auto& [name, tn] : nominal) {
-        EventCheck e;
-        e.event = name;
-        e.nominal = tn;
-        double s2 = 0;
-        int n = 0;
-        if (const auto it = drawOffsets.find(name); it != drawOffsets.end())
-            for (double d : it->second) {
-                if (std::isnan(d)) {
-                    ++e.drawsMissing;
-                } else {
-                    s2 += d * d;
-                    ++n;
-                }
-            }
-        e.tolerance = n ? std::sqrt(s2 / n) : 0.0;
-        if (const auto m = measured.find(name); m != measured.end()) {
-            e.measured = m->second;
-            // 3 σ of the draws (four draws underestimate the tails) plus the
-            // detection's quantisation of one sample on either record.
-            if (std::abs(e.measured - tn) > 3 * e.tolerance + 2 * dt) e.kind = "beyond_tolerance";
-        } else if (e.drawsMissing == 0) {
-            e.kind = "missing";
-        }
-        out.push_back(e);
-    }
-    for (const auto& [name, tm] : measured)
-        if (!nominal.count(name)) {
-            EventCheck e;
-            e.event = name;
-            e.measured = tm;
-            e.kind = "extra";
-            out.push_back(e);
-        }
     return out;
 }
 

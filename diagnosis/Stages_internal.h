@@ -1,0 +1,174 @@
+/** @file
+The data diagnose() (Diagnosis.cpp) passes between its steps and the helpers
+they share: replays (ReplayCache.cpp), residuals (Residuals.cpp) and event
+detection (Events.cpp). Internal to the diagnosis layer. */
+#pragma once
+
+#include "diagnosis/Diagnosis.h"
+#include "diagnosis/Diagnosis_internal.h"
+#include "io/TraceCsv.h"
+#include "studies/LeastSquares.h"
+#include "studies/Replay.h"
+#include "studies/ShiftPhases.h"
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace amt::diagnosis_internal {
+
+using Json = nlohmann::json;
+
+/** One progress line (DiagnosisOptions::progress; none: nothing). */
+void say(const DiagnosisOptions& o, const std::string& s);
+
+// ---- files and replays -----------------------------------------------------
+
+/** A replay of one file: the recorded outputs and the nominal phases. */
+struct Replayed {
+    MeasuredData record;
+    TraceTable trace;
+};
+
+/** One file prepared for the fits: its outputs, σ_sensor, phases. */
+struct Prepared {
+    const DiagnosisFile* file = nullptr;
+    Parameters params;                  // nominal + the base scenario's overrides
+    ReplaySetup replay;
+    std::vector<std::string> outputs;   // measured output channels
+    std::vector<double> sigmaSensor;    // per output [SI]
+    ShiftPhases phases;                 // of the nominal replay
+    std::vector<int> phaseOf;           // per sample
+    MeasuredData nominal{"", {}, {}};   // nominal record
+    TraceTable nominalTrace;
+    std::vector<std::vector<double>> sigmaTol;  // [output][phase]
+    std::vector<double> sigmaTolRow;             // per stacked row (output × sample) [SI]
+    const char* role = "train";         // "train" | "holdout"
+    std::map<std::string, double> measuredEvents, nominalEvents;  // [s], of the file and of the nominal record
+    std::map<std::string, std::vector<double>> drawEventOffsets;  // per event: each draw's offset [s], NaN: lost
+    std::vector<EventCheck> eventChecks;                          // measured against nominal (checkEvents)
+    std::vector<double> meas(const std::string& c) const { return file->data.channel(c).values; }
+};
+
+bool isBench(const Prepared& f);
+
+/** The files of a diagnosis once prepared and given their tolerance band. */
+struct FileSet {
+    std::vector<Prepared> all;          ///< training files, then held-out ones
+    std::vector<Prepared> train, hold;  ///< copies of the two parts of `all`
+    /// [file of `all`][draw]: sim_draw − sim_nominal [SI], stacked like the rows; empty if the draw failed.
+    std::vector<std::vector<Eigen::VectorXd>> tolDev;
+};
+
+/** The nominal model's residuals [σ_tot]. */
+struct Nominal {
+    std::vector<Eigen::VectorXd> trainZ, holdZ;  ///< per training and held-out file
+    Eigen::VectorXd z0;                          ///< training, stacked
+    double holdGap0 = 0;                         ///< held-out gap (none held out: the training's)
+};
+
+/** Replays file `f` at parameters `q`, recorded like the rig records. */
+Replayed replayRecord(const Parameters& q, const Prepared& f);
+/** replayRecord through the cache (null: no cache). */
+Replayed replayCached(const Parameters& q, const Prepared& f, ReplayCache* cache);
+
+// ---- residuals (Residuals.cpp) ---------------------------------------------------
+
+/** RMS of z per output × phase (−1 for an empty cell). */
+std::vector<std::vector<double>> cellGaps(const Prepared& f, const Eigen::VectorXd& z);
+double rms(const Eigen::VectorXd& z);
+/** RMS over all the rows of `zs`. */
+double pooledRms(const std::vector<Eigen::VectorXd>& zs);
+/** measured − sim for every output × sample, stacked like residuals() [SI]. */
+Eigen::VectorXd physResiduals(const Prepared& f, const MeasuredData& sim);
+/** σ per stacked row: sqrt(σ_sensor² + (ρ_c·σ_tol)²), ρ per output (empty: 1). */
+Eigen::VectorXd sigmaRows(const Prepared& f, const std::vector<double>& rho = {});
+/** z for every output × sample of one file (σ_tot normalised), stacked. */
+Eigen::VectorXd residuals(const Prepared& f, const MeasuredData& sim);
+Eigen::VectorXd concat(const std::vector<Eigen::VectorXd>& v);
+
+// ---- events (Events.cpp) ---------------------------------------------------------
+
+/** Event times [s] of a record (gear out, synchro start/end, clutch lock). */
+std::map<std::string, double> eventsOfRecord(const MeasuredData& d, const ActuatorParams& a);
+/** Residuals after mapping measured time onto simulated time through the matched events. */
+Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
+                                 const std::map<std::string, double>& meas, const std::map<std::string, double>& simEv);
+
+// ---- candidates ------------------------------------------------------------------
+
+/** A hypothesis's left-out-cell test (leaveOneCellOut) on its training and
+its held-out rows; unchecked (the verdict skips it) when a replay failed. */
+struct LeftOut {
+    LeftOutCell train, hold;
+    bool checked = false;
+};
+
+struct Candidate {
+    const EffectInfo* effect = nullptr;
+    std::vector<const EffectParam*> params;  // primary only
+    double screenCost = 0;                    // predicted ½Σz² at the linearised optimum
+    double alpha = 1;                         // screened optimum as a scale of (typical − off): the fit's start
+    std::string error;
+    // fit
+    bool fitted = false;
+    FitResult fit;
+    double trainCostNominal = 0, trainCost = 0;
+    long trainN = 0;
+    bool bicPass = false;
+    double holdBefore = 0, holdAfter = 0, shrink = 0;
+    double excessShrink = 0;                  // of the gap beyond the noise-and-tolerance floor
+    double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
+    std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
+    Eigen::VectorXd trainZ;                   // training, stacked, corrected
+    LeftOut leftOut;                          // of the fit (set once the fits are done)
+    ToleranceNullGain tolNull;                // held-out gain of its change on the tolerance draws
+    double tolShrink = 0;                     // held-out shrink with tolNull's mean + k·sd gain taken off
+    struct Screen {                           // one screening size
+        std::vector<double> values;           // the primary parameters' values run
+        Eigen::VectorXd dz;                   // z(values) − z(nominal), training
+        std::string error;
+    };
+    std::vector<Screen> screens;              // one per DiagnosisOptions::screenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
+    std::vector<double> screenValues;         // the size whose prediction was kept
+    std::vector<std::pair<double, double>> signature;  // (magnitude, training RMS of dz [σ_tot]) per screen run
+    double detectable = NAN;                  // detectableMagnitude (NaN: not within the range)
+    // nuisance calibration (o.calibrate)
+    double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
+    bool calFitted = false, holdPass = false;
+    double alphaCal = 0, alphaStd = 0;        // scale of (typical − off)
+    Eigen::VectorXd uCal;                     // nuisance relative changes
+    double chi2Cal = 0, priorCal = 0;         // Σz² and Σ(u/s)² at the fit (training)
+    double holdNominalCal = 0, shrinkVsNominal = 0;
+};
+
+/** The candidate of effect `e`, its primary parameters to fit. */
+Candidate candidateOf(const EffectInfo& e);
+/** The effect's primary parameters (the ones a fit moves). */
+std::vector<const EffectParam*> primaryParams(const EffectInfo& e);
+/** [m_min, m_max]: the parameter's bounds as magnitudes (valueAtMagnitude's
+scale; for an inverse parameter the compliance, 0 = rigid). */
+std::pair<double, double> magnitudeRange(const EffectParam& ep);
+/** Where a fit of `ep` starts from the screened optimum `alpha` (a scale of
+typical − off): clamped to a size past the largest screened one (`largest`)
+and strictly inside the bounds (the sine transform is flat at them). */
+double fitStartValue(const EffectParam& ep, double alpha, double largest);
+/** Beyond the band the nominal tolerance already covers (e.g. sync_mu vs kgS ±5 %). */
+bool beyondToleranceBand(const std::vector<const EffectParam*>& ps, const std::vector<double>& values);
+/** BIC of k added parameters with the residuals' own scale (they hold model
+tolerance, not white noise only): Δχ²/s² > k·ln n, s² = max(1, χ²_nominal/n). */
+bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n);
+/** `base` with the candidate's primary parameters at `x`, validated. */
+Parameters withValues(const Parameters& base, const Candidate& c, const std::vector<double>& x);
+/** Stacked residuals of the files for candidate values x (nominal: c == nullptr). */
+Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, const std::vector<double>& x,
+                        int threads, std::vector<Eigen::VectorXd>* each = nullptr,
+                        std::vector<MeasuredData>* records = nullptr, ReplayCache* cache = nullptr);
+
+}  // namespace amt::diagnosis_internal
