@@ -1,7 +1,12 @@
 /** @file
-The data diagnose() (Diagnosis.cpp) passes between its steps and the helpers
-they share: replays (ReplayCache.cpp), residuals (Residuals.cpp) and event
-detection (Events.cpp). Internal to the diagnosis layer. */
+The stages of diagnose() (Diagnosis.cpp) and the plain data they pass on, in
+the order it runs them: prepare (Prepare.cpp: set-up, nominal replays,
+phases, events), tolerance band (ToleranceBand.cpp), where (Where.cpp: gap
+map, events, subsystem), screen (Screen.cpp), calibrate (Calibrate.cpp, with
+DiagnosisOptions::calibrate) or fit (Fit.cpp), given hypotheses
+(Evaluate.cpp), verdict (Verdict.cpp) and report (Report.cpp). Replays
+(ReplayCache.cpp), residuals (Residuals.cpp) and event detection
+(Events.cpp) serve them all. Internal to the diagnosis layer. */
 #pragma once
 
 #include "diagnosis/Diagnosis.h"
@@ -170,5 +175,144 @@ Parameters withValues(const Parameters& base, const Candidate& c, const std::vec
 Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, const std::vector<double>& x,
                         int threads, std::vector<Eigen::VectorXd>* each = nullptr,
                         std::vector<MeasuredData>* records = nullptr, ReplayCache* cache = nullptr);
+
+// ---- the stages --------------------------------------------------------------
+
+/** Prepare: checks the options (before any replay). @throws InputError. */
+void checkInputs(const Parameters& p, const std::vector<DiagnosisFile>& train, const DiagnosisOptions& o);
+/** Prepare: every file's replay set-up, outputs, σ_sensor, nominal replay,
+phases and events, training files first. @throws InputError. */
+std::vector<Prepared> prepareFiles(const Parameters& p, const std::vector<DiagnosisFile>& train,
+                                   const std::vector<DiagnosisFile>& holdout, const DiagnosisOptions& o);
+/** Splits the prepared files into their training and held-out parts. */
+FileSet splitRoles(std::vector<Prepared> all, std::vector<std::vector<Eigen::VectorXd>> tolDev, std::size_t numTrain);
+/** The nominal residuals of the training and the held-out files. */
+Nominal nominalOf(const FileSet& files);
+
+/** Tolerance band σ_tol per file × output × phase, the draws' event
+offsets and each file's event checks; returns the draws' deviations
+(FileSet::tolDev, kept for the calibration and the tolerance null). */
+std::vector<std::vector<Eigen::VectorXd>> toleranceBand(std::vector<Prepared>& prep, const DiagnosisOptions& o);
+
+/** One signal × phase of the gap map, pooled over the training files. */
+struct GapCell {
+    std::string channel, phase;
+    std::string bench;                            // the bench model of a bench record's cell, else empty
+    double sum = 0, alignedSum = 0, tolSum = 0;  // Σz², Σz² aligned, Σσ_tol² [SI²]
+    long n = 0;
+};
+/** Where the gap lies. */
+struct Where {
+    std::vector<GapCell> sorted;  ///< the gap map, largest gap first
+    std::string subsystem;        ///< of the largest gap
+    Json json;                    ///< the report's `where`
+};
+Where locateGap(const FileSet& files, const Nominal& nom);
+
+/** Screen: the candidates and the order of their screened costs. */
+struct Screening {
+    std::vector<Candidate> cands;
+    std::vector<std::size_t> order;  ///< indices into cands, best screened first (calibrated: by screenCal)
+    /// The signature RMS at which an effect alone lifts a within-tolerance gap to noneGap.
+    double detectThr = 0;
+};
+Screening screenCandidates(const FileSet& files, const Nominal& nom, const DiagnosisOptions& o);
+/** Screens `list` at every DiagnosisOptions::screenSizes on the training files. */
+void screen(std::vector<Candidate>& list, const std::vector<Prepared>& train, const Eigen::VectorXd& z0,
+            double detectThr, const DiagnosisOptions& o);
+
+/** A calibrated fit: its point θ ([α,] u) and what the verdict needs of it. */
+struct CalFit {
+    Eigen::VectorXd theta, z;  // [α,] u; training residual [σ_cal]
+    Eigen::MatrixXd A;         // the Broyden-updated Jacobian
+    double chi2 = 0, prior = 0;
+    double cost = 0;  // the MAP cost Σρ_Huber(z) + θᵀPθ at theta
+    Eigen::MatrixXd cov;
+    int evals = 0;
+    std::vector<Eigen::VectorXd> holdZ;
+    std::string error;
+};
+/** The nuisance calibration (DiagnosisOptions::calibrate): its linearised model and its null. */
+struct Calibration {
+    bool on = false;                      // DiagnosisOptions::calibrate
+    std::vector<std::string> nKeys;       // nuisance keys
+    double sPrior = 0;                    // prior sd of a key's relative change
+    std::vector<Eigen::VectorXd> sigCal;  // per file of FileSet::all: σ_cal rows
+    Eigen::MatrixXd Gtr;                  // training d(sim)/du / σ_cal, stacked
+    Eigen::VectorXd ratio;                // σ_tot/σ_cal per training row
+    Eigen::VectorXd z0c;                  // training nominal residual [σ_cal]
+    std::vector<Eigen::VectorXd> holdZ0c;
+    double holdGap0c = 0;
+    CalFit nullFit;                       // the nuisance-only null
+    Json json;                            // the report's `calibration`
+};
+/** Calibrate: the calibrated screen (it may reorder scr.order) and the calibrated fits of the best. */
+Calibration calibrate(const Parameters& p, const FileSet& files, Screening& scr, const DiagnosisOptions& o);
+/** Replays files [first, first + count) of FileSet::all at θ (files on `thr` threads); σ_cal residuals. */
+std::vector<Eigen::VectorXd> replayCal(const Calibration& cal, const FileSet& files, std::size_t first,
+                                       std::size_t count, const Candidate* c, const Eigen::VectorXd& th,
+                                       std::vector<MeasuredData>* recs = nullptr, int thr = 1);
+
+/** Fit: the best `refine` screened candidates by least squares, judged on the held-out files. */
+void fitCandidates(Screening& scr, const FileSet& files, const Nominal& nom, const DiagnosisOptions& o);
+/** The tolerance null of each fit's held-out gain (toleranceNullGain) and its corrected shrink. */
+void setToleranceNulls(std::vector<Candidate>& cands, const FileSet& files, const Nominal& nom,
+                       const DiagnosisOptions& o);
+
+/** Each stacked row's cell (file × signal × phase) for the left-out-cell test. */
+struct CellName {
+    std::string file, signal, phase;
+};
+struct CellIndex {
+    std::vector<CellName> names;
+    std::vector<int> trainOf, holdOf;  ///< per training and held-out row (−1: no phase)
+    bool noHoldout = false;            ///< no file held out: the training rows stand in
+};
+CellIndex cellIndexOf(const FileSet& files);
+/** The left-out-cell test of a hypothesis against `before` (nominal; calibrated: the null). */
+LeftOut leftOutOf(const CellIndex& cells, const Eigen::VectorXd& trainBefore, const Eigen::VectorXd& trainAfter,
+                  const std::vector<Eigen::VectorXd>& holdBefore, const std::vector<Eigen::VectorXd>& holdAfter);
+void addLeftOut(NamingEvidence& e, const LeftOut& l);
+Json leftOutJson(const CellIndex& cells, const LeftOut& l);
+std::string cellText(const CellIndex& cells, const LeftOutCell& c);
+/** Every fitted candidate's left-out-cell test. */
+void setLeftOuts(std::vector<Candidate>& cands, const CellIndex& cells, const Nominal& nom, const Calibration& cal);
+
+/** Given hypotheses (DiagnosisOptions::evaluate): the report's `evaluated`. */
+Json evaluateGiven(const Parameters& p, const FileSet& files, const Nominal& nom, const CellIndex& cells,
+                   const DiagnosisOptions& o);
+
+/** The shrink that orders the fitted candidates (DiagnosisOptions::rankBy). */
+bool rankByTolerance(const DiagnosisOptions& o);
+double rankShrink(const Candidate& c, const DiagnosisOptions& o);
+/** Fitted candidates by rankShrink, then the screened rest in screening order. */
+std::vector<std::size_t> rankCandidates(const Screening& scr, const DiagnosisOptions& o);
+/** A fitted candidate's parameters: {name: {value, std_error, unit, key}}. */
+Json fittedParams(const Candidate& c);
+
+/** The verdict: the effect named (or none / unexplained) and why. */
+struct Verdict {
+    std::string name;
+    const Candidate* best = nullptr;  ///< the best fitted candidate, named or not
+    LeftOut bestLeftOut;
+    Json json;
+};
+Verdict decideVerdict(const Screening& scr, const std::vector<std::size_t>& ranked, const FileSet& files,
+                      const Nominal& nom, const CellIndex& cells, const Calibration& cal, const DiagnosisOptions& o);
+
+/** Report: report.json, report.md and the worst cells' traces, from every stage's result. */
+struct ReportInputs {
+    std::size_t numTrain, numHoldout;
+    const FileSet& files;
+    const Nominal& nom;
+    const Where& where;
+    const Screening& scr;
+    const std::vector<std::size_t>& ranked;
+    const CellIndex& cells;
+    const Calibration& cal;
+    const Json& evaluated;
+    const Verdict& verdict;
+};
+DiagnosisResult writeReport(const ReportInputs& in, const DiagnosisOptions& o);
 
 }  // namespace amt::diagnosis_internal
