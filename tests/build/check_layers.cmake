@@ -1,7 +1,8 @@
 # The include graph of the sources against the layering (docs/architecture.md).
 # Every `#include "<dir>/..."` in a layer folder must name the folder itself or
-# a layer below it (the DEPENDS closure given by the build); every .h/.cpp of
-# a layer folder is read. Prints each violation as FILE:LINE: include "X":
+# a layer below it (the DEPENDS closure given by the build), and a
+# `<dir>/..._internal.h` only its own folder (the tests, not read here, may too);
+# every .h/.cpp of a layer folder is read. Prints each violation as FILE:LINE: include "X":
 # RULE and fails if there is any.
 #   cmake -DSOURCE=<root> -DLAYERS=core,forces,... -DBELOW_<layer>=a,b -P check_layers.cmake
 string(REPLACE "," ";" LAYERS "${LAYERS}")
@@ -29,6 +30,11 @@ foreach(layer ${LAYERS})
           file(RELATIVE_PATH rel ${SOURCE} ${f})
           string(REPLACE ";" ", " shown "${allowed}")
           message("${rel}:${n}: include \"${path}\": layer ${layer} may include only ${shown}")
+          math(EXPR violations "${violations} + 1")
+        elseif(path MATCHES "_internal\\.h$" AND NOT dir STREQUAL layer)
+          # A layer's *_internal.h is for its own sources and the tests only.
+          file(RELATIVE_PATH rel ${SOURCE} ${f})
+          message("${rel}:${n}: include \"${path}\": an _internal.h header is internal to layer ${dir}")
           math(EXPR violations "${violations} + 1")
         endif()
       endif()
