@@ -579,19 +579,22 @@ Json calibrationJson(const Calibration& cal, const ResidualTolerance& rt, const 
                      const std::vector<std::string>& calWarnings, const DiagnosisOptions& o) {
     const std::vector<std::string>& nKeys = cal.nKeys;
     const CalFit& nullFit = cal.nullFit;
+    const double sPrior = cal.sPrior, holdGap0c = cal.holdGap0c, holdGapNull = g.holdGapNull;
+    const Json& rhoJson = rt.json;
+    const int drawsUsed = rt.drawsUsed;
     Json nullU = Json::object();
     for (std::size_t k = 0; k < nKeys.size(); ++k)
         nullU[nKeys[k]] = {{"relative_change", nullFit.theta[Eigen::Index(k)]},
                            {"std_error", std::sqrt(std::max(0.0, nullFit.cov(Eigen::Index(k), Eigen::Index(k))))}};
     Json calJson = {{"nuisance_keys", nKeys},
-                    {"prior_sd", cal.sPrior},
-                    {"residual_tolerance_fraction", rt.json},
-                    {"tolerance_draws_used", rt.drawsUsed},
+                    {"prior_sd", sPrior},
+                    {"residual_tolerance_fraction", rhoJson},
+                    {"tolerance_draws_used", drawsUsed},
                     {"iterations", o.calibrationIterations},
                     {"training_gap_nominal", rms(cal.z0c)},
                     {"training_gap_nuisance_only", rms(nullFit.z)},
-                    {"holdout_gap_nominal", cal.holdGap0c},
-                    {"holdout_gap_nuisance_only", g.holdGapNull},
+                    {"holdout_gap_nominal", holdGap0c},
+                    {"holdout_gap_nuisance_only", holdGapNull},
                     {"null_fit", nullU},
                     {"null_evaluations", nullFit.evals},
                     {"warnings", calWarnings},
