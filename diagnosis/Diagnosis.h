@@ -30,7 +30,7 @@ Method (docs/diagnosis.md has the full account):
    `refine` are fitted by studies/LeastSquares
    (Huber, bounded by the catalogue ranges; primary parameters only) and
    evaluated on the held-out files. An effect is named only if it passes
-   passesVerdictTests: the held-out nominal gap exceeds `noneGap` (noise and
+   passesVerdictTests (Diagnosis_internal.h): the held-out nominal gap exceeds `noneGap` (noise and
    tolerance do not explain it), the training fit passes BIC (Δχ² > k·ln n),
    the training gap and the held-out gap beyond the noise-and-tolerance
    floor each shrink by at least `minShrink`, also without the one cell
