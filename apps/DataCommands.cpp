@@ -1,14 +1,14 @@
 #include "DataCommands.h"
 
-#include "DefaultScenario.h"
 #include "CliChecks.h"
-#include "studies/EffectSignatures.h"
-#include "model/Effects.h"
+#include "DefaultScenario.h"
 #include "core/InputError.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Effects.h"
+#include "model/Parameters.h"
+#include "studies/EffectSignatures.h"
 #include "studies/Synth.h"
 
 #include <fmt/format.h>
@@ -19,7 +19,8 @@
 namespace amt {
 
 Scenario loadScenario(const std::string& file) {
-    return file.empty() ? Scenario::loadString(defaultScenarioText(), "<default upshift_1_2>") : Scenario::loadFile(file);
+    return file.empty() ? Scenario::loadString(defaultScenarioText(), "<default upshift_1_2>")
+                        : Scenario::loadFile(file);
 }
 
 Parameters parameters(const std::string& file, const Scenario& sc, const std::vector<std::string>& sets) {
@@ -43,7 +44,9 @@ DataCommands::DataCommands(CLI::App& app) {
                        "Relative half-width of the --perturb draw (default 0.05: the documented +-5 % tolerance)");
     synth_->add_option("--noise", noiseSeed_, "Seed: add sensor noise and quantisation")->check(nonNegativeNumber());
     synth_->add_option("--channels", channels_, "vehicle (default), bench, all, or a comma-separated list");
-    synth_->add_option("--sample-time", sampleTime_, "Sampling interval of the record [s] (default 0.005, the paper's rig)")
+    synth_
+        ->add_option("--sample-time", sampleTime_,
+                     "Sampling interval of the record [s] (default 0.005, the paper's rig)")
         ->check(CLI::Range(1e-6, 1.0));
     synth_->add_option("--out", outFile_, "Data CSV to write (and its .meta.yaml sidecar)")->required();
     synth_->add_option("--truth-out", truthOut_, "JSON with the truth: scenario, effects, parameters, seeds");
@@ -55,7 +58,8 @@ DataCommands::DataCommands(CLI::App& app) {
     effects_->add_option("--scenario", effScenario_, "Scenario for --signatures; default: embedded upshift_1_2");
     effects_->add_option("--threshold", threshold_, "Listing threshold of the normalised RMS difference [sigma]")
         ->check(positiveNumber());
-    effects_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(nonNegativeNumber());
+    effects_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")
+        ->check(nonNegativeNumber());
     effects_->add_flag("--json", json_, "JSON instead of text");
 }
 
@@ -74,7 +78,8 @@ int DataCommands::runSynth() const {
     o.sampleTime = sampleTime_;
     o.origin = outFile_;
     std::error_code ec;
-    if (fs::is_directory(outFile_, ec)) throw InputError("--out", 0, outFile_, "is a directory; give the CSV file to write");
+    if (fs::is_directory(outFile_, ec))
+        throw InputError("--out", 0, outFile_, "is a directory; give the CSV file to write");
     const SynthResult r = synthesize(p, sc, o);
     // Everything rendered before anything is written; the truth last so the data stand without it.
     const fs::path parent = fs::path(outFile_).parent_path();
@@ -95,9 +100,18 @@ int DataCommands::runEffects() const {
             for (const EffectInfo& e : effectCatalogue()) {
                 nlohmann::json ps = nlohmann::json::array();
                 for (const EffectParam& q : e.params)
-                    ps.push_back({{"name", q.name}, {"key", q.key}, {"unit", q.unit}, {"off", q.off},
-                                  {"min", q.min}, {"max", q.max}, {"typical", q.typical}, {"inverse", q.inverse}});
-                j.push_back({{"effect", e.name}, {"subsystem", e.subsystem}, {"doc", e.doc}, {"params", ps},
+                    ps.push_back({{"name", q.name},
+                                  {"key", q.key},
+                                  {"unit", q.unit},
+                                  {"off", q.off},
+                                  {"min", q.min},
+                                  {"max", q.max},
+                                  {"typical", q.typical},
+                                  {"inverse", q.inverse}});
+                j.push_back({{"effect", e.name},
+                             {"subsystem", e.subsystem},
+                             {"doc", e.doc},
+                             {"params", ps},
                              {"primary", e.primary}});
             }
             std::cout << j.dump(2) << "\n";
@@ -106,8 +120,8 @@ int DataCommands::runEffects() const {
         for (const EffectInfo& e : effectCatalogue()) {
             std::cout << fmt::format("{} [{}]: {}\n", e.name, e.subsystem, e.doc);
             for (const EffectParam& q : e.params)
-                std::cout << fmt::format("  {:<10} {:<32} {:<10} off {:<6g} range [{:g}, {:g}]  typical {:g}{}\n", q.name,
-                                         q.key, q.unit, q.off, q.min, q.max, q.typical,
+                std::cout << fmt::format("  {:<10} {:<32} {:<10} off {:<6g} range [{:g}, {:g}]  typical {:g}{}\n",
+                                         q.name, q.key, q.unit, q.off, q.min, q.max, q.typical,
                                          q.inverse ? " (the effect grows as it falls)" : "");
         }
         std::cout << "spec: NAME:param=value[,param=value] (a bare NAME: every parameter at its typical value)\n";

@@ -1,11 +1,11 @@
 #include "DiagnoseCommand.h"
 
+#include "CliChecks.h"
 #include "DataCommands.h"
+#include "core/InputError.h"
 #include "diagnosis/Diagnosis.h"
 #include "diagnosis/DiagnosisPlots.h"
 #include "io/GnuplotPng.h"
-#include "CliChecks.h"
-#include "core/InputError.h"
 #include "io/OutputFiles.h"
 
 #include <fmt/format.h>
@@ -24,12 +24,14 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
         ->required()
         ->expected(1, -1);
     cmd_->add_option("--holdout", holdout_, "Held-out data CSV(s) (same form), never used to fit")->expected(1, -1);
-    cmd_->add_option("--exclude", exclude_, "Catalogue effect not to consider (repeatable; `amtsim effects` lists them)")
+    cmd_->add_option("--exclude", exclude_,
+                     "Catalogue effect not to consider (repeatable; `amtsim effects` lists them)")
         ->expected(1, -1);
     cmd_->add_option("--evaluate", evaluate_,
                      "Effect spec NAME:param=value evaluated as given, not fitted (repeatable; report key evaluated)")
         ->expected(1, -1);
-    cmd_->add_option("--scenario", scenarioFile_, "Manoeuvre of files without @SCENARIO (default: embedded upshift_1_2)");
+    cmd_->add_option("--scenario", scenarioFile_,
+                     "Manoeuvre of files without @SCENARIO (default: embedded upshift_1_2)");
     cmd_->add_option("--params", paramsFile_, "Nominal parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one nominal parameter: section.symbol=value (repeatable)");
     cmd_->add_option("--threads", threads_, "Parallel runs (default: the number of cores)")->check(nonNegativeNumber());
@@ -63,13 +65,16 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_flag("--calibrate,!--no-calibrate", calibrate_,
                    "Fit the nuisance parameters jointly with each candidate (prior: their ±5 % tolerance) and judge "
                    "candidates against the nuisance-only null (docs/diagnosis.md)");
-    cmd_->add_option("--nuisance", nuisance_, "Nuisance parameter key for --calibrate (repeatable; default: the documented list)")
+    cmd_->add_option("--nuisance", nuisance_,
+                     "Nuisance parameter key for --calibrate (repeatable; default: the documented list)")
         ->expected(1, -1);
     cmd_->add_option("--nuisance-prior", nuisancePrior_,
-                     "Prior sd of each nuisance key's relative change (default: the tolerance spread/sqrt(3), the sd of its uniform draw)")
+                     "Prior sd of each nuisance key's relative change (default: the tolerance spread/sqrt(3), the sd "
+                     "of its uniform draw)")
         ->check(positiveNumber());
     cmd_->add_option("--calibration-iterations", calIters_,
-                     "Replayed Levenberg–Marquardt trials of the --calibrate null fit (default 6; a candidate's fit one fewer, per phase)")
+                     "Replayed Levenberg–Marquardt trials of the --calibrate null fit (default 6; a candidate's fit "
+                     "one fewer, per phase)")
         ->check(positiveNumber());
     cmd_->add_flag("!--no-calibration-refresh", calRefresh_,
                    "Keep the screening's nuisance sensitivities instead of re-measuring them at the null's point");
@@ -93,7 +98,8 @@ int DiagnoseCommand::run() const {
     if (fs::exists(outDir_, ec) && !fs::is_directory(outDir_, ec))
         throw InputError("--out", 0, outDir_, "is a file; give the directory to write");
     if (!noPlot_ && !gnuplotAvailable())
-        throw InputError("--out", 0, "gnuplot", "gnuplot is not installed (apt-get install gnuplot-nox) or use --no-plot");
+        throw InputError("--out", 0, "gnuplot",
+                         "gnuplot is not installed (apt-get install gnuplot-nox) or use --no-plot");
     const Scenario sc = loadScenario(scenarioFile_);
     const Parameters p = parameters(paramsFile_, Scenario{}, sets_);
     std::vector<DiagnosisFile> train, hold;
@@ -111,7 +117,8 @@ int DiagnoseCommand::run() const {
     o.maxEvaluations = maxEvals_;
     o.calibrate = calibrate_;
     o.toleranceNullSds = tolNullSds_;
-    o.rankBy = rankBy_ == "tolerance" ? DiagnosisOptions::RankBy::ToleranceCorrected : DiagnosisOptions::RankBy::HoldoutShrink;
+    o.rankBy =
+        rankBy_ == "tolerance" ? DiagnosisOptions::RankBy::ToleranceCorrected : DiagnosisOptions::RankBy::HoldoutShrink;
     o.nuisance = nuisance_;
     if (nuisancePrior_ > 0) o.nuisancePrior = nuisancePrior_;
     o.calibrationIterations = calIters_;
@@ -130,10 +137,10 @@ int DiagnoseCommand::run() const {
     if (!quiet_) {
         const auto& v = r.report["verdict"];
         const auto& top = r.report["where"]["top"];
-        std::cout << fmt::format("verdict: {} (held-out shrink {:.0f} %); largest gap {} in {} ({}); wrote {}/report.json\n",
-                                 v["effect"].get<std::string>(), 100 * v["holdout_shrink"].get<double>(),
-                                 top["signal"].get<std::string>(), top["phase"].get<std::string>(),
-                                 top["subsystem"].get<std::string>(), outDir_);
+        std::cout << fmt::format(
+            "verdict: {} (held-out shrink {:.0f} %); largest gap {} in {} ({}); wrote {}/report.json\n",
+            v["effect"].get<std::string>(), 100 * v["holdout_shrink"].get<double>(), top["signal"].get<std::string>(),
+            top["phase"].get<std::string>(), top["subsystem"].get<std::string>(), outDir_);
     }
     return 0;
 }

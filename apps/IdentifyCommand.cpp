@@ -1,16 +1,16 @@
 #include "IdentifyCommand.h"
 
-#include "DataCommands.h"
-#include "io/GnuplotPng.h"
 #include "CliChecks.h"
-#include "studies/Identification.h"
+#include "DataCommands.h"
 #include "core/InputError.h"
+#include "io/GnuplotPng.h"
 #include "io/OutputFiles.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
 #include "io/TraceCsv.h"
-#include "rigs/RigRegistry.h"
 #include "io/TracePlot.h"
+#include "model/Parameters.h"
+#include "rigs/RigRegistry.h"
+#include "studies/Identification.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -24,7 +24,9 @@ namespace amt {
 namespace {
 
 FitOptions::Loss lossOf(const std::string& s) {
-    return s == "linear" ? FitOptions::Loss::Linear : s == "cauchy" ? FitOptions::Loss::Cauchy : FitOptions::Loss::Huber;
+    return s == "linear"   ? FitOptions::Loss::Linear
+           : s == "cauchy" ? FitOptions::Loss::Cauchy
+                           : FitOptions::Loss::Huber;
 }
 
 }  // namespace
@@ -40,9 +42,9 @@ IdentifyCommand::IdentifyCommand(CLI::App& app) {
                      "(default: the whole model)");
     std::string rigs;  // the benches' `model:` names, rigs/RigRegistry.h
     for (const amt::RigInfo& r : amt::rigRegistry()) rigs += (rigs.empty() ? "" : "|") + std::string(r.name);
-    cmd_->add_option("--scenario", scenarioFile_,
-                     "Scenario for the initial state and parameters (a bench: model: " + rigs +
-                         "); default: embedded upshift_1_2");
+    cmd_->add_option(
+        "--scenario", scenarioFile_,
+        "Scenario for the initial state and parameters (a bench: model: " + rigs + "); default: embedded upshift_1_2");
     cmd_->add_option("--params", paramsFile_, "Starting parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one starting parameter: section.symbol=value (repeatable)");
     cmd_->add_option("--threads", threads_, "Parallel Jacobian columns (default: the number of cores)")
@@ -88,7 +90,8 @@ int IdentifyCommand::run() const {
                         nlohmann::json{{"wall_time_s", r.wallSeconds}, {"threads", threads_}}.dump(2) + "\n");
     int pngs = 0;
     if (!noPlot_ && !gnuplotAvailable())
-        std::cerr << "amtsim: warning: overlay PNGs not written: gnuplot is not installed (apt-get install gnuplot-nox)\n";
+        std::cerr
+            << "amtsim: warning: overlay PNGs not written: gnuplot is not installed (apt-get install gnuplot-nox)\n";
     else if (!noPlot_)
         for (const ChannelFit& c : r.channels) {
             const MeasuredData& d = data[c.file];
@@ -104,12 +107,12 @@ int IdentifyCommand::run() const {
             ++pngs;
         }
     if (!quiet_) {
-        std::cout << fmt::format("identify ({}): {} evaluations, RMS {:.4g} -> {:.4g} sigma\n", subsystemName(r.subsystem),
-                                 r.fit.evaluations, r.fit.rmsInitial, r.fit.rms);
+        std::cout << fmt::format("identify ({}): {} evaluations, RMS {:.4g} -> {:.4g} sigma\n",
+                                 subsystemName(r.subsystem), r.fit.evaluations, r.fit.rmsInitial, r.fit.rms);
         for (std::size_t j = 0; j < r.fit.names.size(); ++j)
             std::cout << (r.fit.identifiable[j]
-                              ? fmt::format("  {} = {:.6g} +- {:.3g} {} (start {:.6g})\n", r.fit.names[j], r.fit.value[j],
-                                            r.fit.stdError[j], r.units[j], r.fit.initial[j])
+                              ? fmt::format("  {} = {:.6g} +- {:.3g} {} (start {:.6g})\n", r.fit.names[j],
+                                            r.fit.value[j], r.fit.stdError[j], r.units[j], r.fit.initial[j])
                               : fmt::format("  {}: NOT identifiable from these data (kept at {:.6g})\n", r.fit.names[j],
                                             r.fit.initial[j]));
         for (const std::string& w : r.fit.warnings) std::cout << "  warning: " << w << "\n";

@@ -12,12 +12,12 @@
 namespace amt {
 
 SweepCommand::SweepCommand(CLI::App& app) {
-    cmd_ = app.add_subcommand("sweep", "Run a scenario over a parameter grid or a Monte Carlo sample, on all "
-                                       "cores (or MPI ranks under mpirun); resumable");
+    cmd_ = app.add_subcommand("sweep",
+                              "Run a scenario over a parameter grid or a Monte Carlo sample, on all "
+                              "cores (or MPI ranks under mpirun); resumable");
     cmd_->add_option("--scenario", scenarioFile_, "Scenario file (YAML); default: embedded upshift_1_2");
     cmd_->add_option("--grid", gridFile_, "Grid or Monte Carlo file (YAML, see docs/sweep.md)")->required();
-    cmd_->add_option("--out", outDir_, "Output directory (cases.csv, summary.json, plots/, journal.csv)")
-        ->required();
+    cmd_->add_option("--out", outDir_, "Output directory (cases.csv, summary.json, plots/, journal.csv)")->required();
     cmd_->add_option("--params", paramsFile_, "Base parameter file (YAML or JSON, any subset)");
     cmd_->add_option("--set", sets_, "Override one base parameter: section.symbol=value (repeatable)");
     cmd_->add_option("--threads", threads_, "Compute threads per process (default: all cores; 1 per MPI rank)")
@@ -61,4 +61,4 @@ int SweepCommand::run() const {
     }
 }
 
-} // namespace amt
+}  // namespace amt

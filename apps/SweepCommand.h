@@ -37,4 +37,4 @@ private:
     bool restart_ = false, quiet_ = false, noPlots_ = false;
 };
 
-} // namespace amt
+}  // namespace amt

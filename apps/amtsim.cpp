@@ -2,34 +2,34 @@
 // errors to exit codes (0 ok, 1 internal, 2 bad input, 3 solver failure,
 // 4 a failed scenario check with --strict).
 #include "Amtsim.h"
-#include "DefaultScenario.h"
-#include "core/InputError.h"
-#include "model/Parameters.h"
-#include "io/Scenario.h"
-#include "io/ParameterFile.h"
-#include "studies/ScenarioRun.h"
-#include "studies/ScenarioChecks.h"
-#include "core/SimulationError.h"
-#include "io/GnuplotPng.h"
-#include "io/OutputFiles.h"
-#include "io/TraceCsv.h"
-#include "io/TracePlot.h"
-#include "io/Fig8Plot.h"
-#include "SweepCommand.h"
 #include "DataCommands.h"
+#include "DefaultScenario.h"
 #include "DiagnoseCommand.h"
 #include "IdentifyCommand.h"
+#include "SweepCommand.h"
+#include "core/InputError.h"
+#include "core/SimulationError.h"
+#include "io/Fig8Plot.h"
+#include "io/GnuplotPng.h"
 #include "io/MeasuredData.h"
+#include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
+#include "io/Scenario.h"
+#include "io/TraceCsv.h"
+#include "io/TracePlot.h"
+#include "model/Parameters.h"
 #include "studies/Replay.h"
+#include "studies/ScenarioChecks.h"
+#include "studies/ScenarioRun.h"
 #include "studies/SubsystemReplay.h"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -72,18 +72,18 @@ std::string writeFig8(const std::string& outDir, const amt::Parameters& p, const
     return ", fig8.png";
 }
 
-int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
-                const std::string& integrator, double accuracy, const std::string& outDir,
-                bool quiet, bool plot, bool strict, const std::string& inputsFile, bool checkOnly) {
+int runSimulate(const CommonOptions& common, const std::string& scenarioFile, const std::string& integrator,
+                double accuracy, const std::string& outDir, bool quiet, bool plot, bool strict,
+                const std::string& inputsFile, bool checkOnly) {
     const amt::Scenario base = scenarioFile.empty()
-                                   ? amt::Scenario::loadString(amt::defaultScenarioText(),
-                                                               "<default upshift_1_2>")
+                                   ? amt::Scenario::loadString(amt::defaultScenarioText(), "<default upshift_1_2>")
                                    : amt::Scenario::loadFile(scenarioFile);
     // --inputs: the data file's input channels replace the scenario's (studies/Replay.h; a
     // bench's through studies/SubsystemReplay.h).
     const bool bench = base.rig.has_value();
-    const amt::ReplaySetup replay = inputsFile.empty() ? amt::ReplaySetup{base, {}, {}}
-                                                       : amt::makeModelReplay(base, amt::MeasuredData::readFile(inputsFile));
+    const amt::ReplaySetup replay = inputsFile.empty()
+                                        ? amt::ReplaySetup{base, {}, {}}
+                                        : amt::makeModelReplay(base, amt::MeasuredData::readFile(inputsFile));
     const amt::Scenario& sc = replay.scenario;
     CommonOptions o = common;
     if (!integrator.empty()) o.sets.push_back("solver.integrator=" + integrator);
@@ -91,9 +91,10 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile,
     const amt::Parameters p = effectiveParameters(o, &sc);
     if (checkOnly) {  // every input read and checked; nothing simulated or written
         if (!quiet)
-            std::cout << fmt::format("{}: scenario, parameters{} checked: {} model, {} s, {} input table(s), {} check(s)\n",
-                                     sc.name, inputsFile.empty() ? "" : " and inputs", sc.modelName(), sc.duration,
-                                     sc.inputs.size(), sc.checks.size());
+            std::cout << fmt::format(
+                "{}: scenario, parameters{} checked: {} model, {} s, {} input table(s), {} check(s)\n", sc.name,
+                inputsFile.empty() ? "" : " and inputs", sc.modelName(), sc.duration, sc.inputs.size(),
+                sc.checks.size());
         return 0;
     }
     // Progress on stderr: a live line on a terminal; in a log, one line per
@@ -193,8 +194,7 @@ int amtsimMain(int argc, char** argv) {
         ->check(CLI::IsMember({"cpodes", "rkmerson"}));
     sim->add_option("--accuracy", accuracy, "Integrator relative accuracy (default solver.accuracy)")
         ->check(CLI::Range(1e-14, 0.1));
-    sim->add_option("--out", outDir, "Output directory (trace.csv, events.csv, summary.json, fig8.png)")
-        ->required();
+    sim->add_option("--out", outDir, "Output directory (trace.csv, events.csv, summary.json, fig8.png)")->required();
     std::string inputsFile;
     sim->add_option("--inputs", inputsFile,
                     "Measured data CSV (+ .meta.yaml): replay its T_e, p_cp, i_1, i_2, T_w and sample at its times");
@@ -214,11 +214,12 @@ int amtsimMain(int argc, char** argv) {
     std::vector<std::string> traceFiles, plotSignals, plotLabels;
     bool plotQuiet = false;
     CLI::App* plt = app.add_subcommand(
-        "plot", "Plot signals of one or more trace CSVs against time as a PNG (gnuplot), several files in the same "
-                "panels; discrete columns (gear_state, clutch_state) as steps of their states in order of first "
-                "appearance");
-    plt->add_option("trace", traceFiles,
-                    "Trace CSV(s), header time,<signals> (e.g. DIR/trace.csv, a measured record)")->required();
+        "plot",
+        "Plot signals of one or more trace CSVs against time as a PNG (gnuplot), several files in the same "
+        "panels; discrete columns (gear_state, clutch_state) as steps of their states in order of first "
+        "appearance");
+    plt->add_option("trace", traceFiles, "Trace CSV(s), header time,<signals> (e.g. DIR/trace.csv, a measured record)")
+        ->required();
     plt->add_option("--labels", plotLabels, "Curve labels, one per trace file, comma-separated (default: the paths)")
         ->delimiter(',');
     plt->add_option("--signals", plotSignals, "Signals to plot, comma-separated (MODEL.md section 9 names)")
@@ -229,8 +230,8 @@ int amtsimMain(int argc, char** argv) {
     plt->add_option("--out", plotOut, "PNG file to write")->required();
     plt->add_flag("--quiet", plotQuiet, "No summary line");
 
-    const amt::SweepCommand sweep(app);  // apps/SweepCommand: batch studies
-    const amt::DataCommands data(app);   // apps/DataCommands: synth, effects
+    const amt::SweepCommand sweep(app);        // apps/SweepCommand: batch studies
+    const amt::DataCommands data(app);         // apps/DataCommands: synth, effects
     const amt::IdentifyCommand identify(app);  // apps/IdentifyCommand: parameter identification
     const amt::DiagnoseCommand diagnose(app);  // apps/DiagnoseCommand: sim-to-real gap diagnosis
 
@@ -242,8 +243,8 @@ int amtsimMain(int argc, char** argv) {
 
     try {
         if (*sim)
-            return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet, !noPlot, strict, inputsFile,
-                               checkOnly);
+            return runSimulate(simCommon, scenarioFile, integrator, accuracy, outDir, quiet, !noPlot, strict,
+                               inputsFile, checkOnly);
         if (data.chosen()) return data.run();
         if (identify.chosen()) return identify.run();
         if (diagnose.chosen()) return diagnose.run();

@@ -7,12 +7,12 @@
 // budget and is reported with the simulated time it reached. Prints a table;
 // never asserts a time.
 #include "DefaultScenario.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/ScenarioRun.h"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -24,8 +24,7 @@
 
 namespace {
 
-const std::vector<std::string> kSpeeds = {"omega_e", "omega_c1", "omega_c2",
-                                          "omega_g1", "omega_g2", "omega_w"};
+const std::vector<std::string> kSpeeds = {"omega_e", "omega_c1", "omega_c2", "omega_g1", "omega_g2", "omega_w"};
 
 /** Largest |Δω| over all shaft speeds and output samples [rad/s]. */
 double maxSpeedError(const amt::ScenarioRunResult& run, const amt::ScenarioRunResult& ref) {
@@ -33,8 +32,7 @@ double maxSpeedError(const amt::ScenarioRunResult& run, const amt::ScenarioRunRe
     for (const std::string& name : kSpeeds) {
         const auto& a = run.trace.getColumn(name);
         const auto& b = ref.trace.getColumn(name);
-        for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
-            worst = std::max(worst, std::abs(a[i] - b[i]));
+        for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
     }
     return worst;
 }
@@ -55,13 +53,13 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_option("--accuracy", accuracy, "Accuracy of the benchmarked runs");
     app.add_option("--reference-accuracy", refAccuracy, "Accuracy of the CPodes reference");
-    app.add_option("--budget", budget, "Wall-time budget per run [s] (an explicit integrator on stiff "
-                                       "hydraulics may need far more)");
+    app.add_option("--budget", budget,
+                   "Wall-time budget per run [s] (an explicit integrator on stiff "
+                   "hydraulics may need far more)");
     CLI11_PARSE(app, argc, argv);
 
-    const amt::Scenario sc = scenarioFile.empty()
-                                 ? amt::Scenario::loadString(amt::defaultScenarioText(), "<default>")
-                                 : amt::Scenario::loadFile(scenarioFile);
+    const amt::Scenario sc = scenarioFile.empty() ? amt::Scenario::loadString(amt::defaultScenarioText(), "<default>")
+                                                  : amt::Scenario::loadFile(scenarioFile);
     amt::Parameters base = amt::Parameters::defaults();
     sc.applyParameterOverrides(base);
 
@@ -91,8 +89,8 @@ int main(int argc, char** argv) {
     std::cout << fmt::format("scenario {} ({} s simulated), accuracy {:g}, reference cpodes at {:g}\n", sc.name,
                              sc.duration, accuracy, refAccuracy);
     const std::string head = "{:<10} {:>9} {:>10} {:>7} {:>8} {:>9} {:>8} {:>7} {:>7} {:>7} {:>14}\n";
-    std::cout << fmt::format(head, "integrator", "wall [s]", "x realtime", "steps", "attempts", "rhs evals",
-                             "newton", "errfail", "convfail", "events", "max |dw| rad/s");
+    std::cout << fmt::format(head, "integrator", "wall [s]", "x realtime", "steps", "attempts", "rhs evals", "newton",
+                             "errfail", "convfail", "events", "max |dw| rad/s");
     auto row = [&](const std::string& label, const amt::ScenarioRunResult& r, const std::string& err) {
         std::cout << fmt::format("{:<10} {:>9.3f} {:>10.3f} {:>7} {:>8} {:>9} {:>8} {:>7} {:>7} {:>7} {:>14}\n", label,
                                  r.stats.wallSeconds, r.stats.realTimeFactor(), r.stats.steps, r.stats.attempts,
@@ -109,9 +107,10 @@ int main(int argc, char** argv) {
         if (best)
             row(integ, *best, fmt::format("{:.3e}", maxSpeedError(*best, *ref)));
         else
-            std::cout << fmt::format("{:<10} did not finish within {} s of wall time: reached t = {:.4f} s of {} s "
-                                     "(x realtime {:.2e})\n",
-                                     integ, budget, reached, sc.duration, reached / budget);
+            std::cout << fmt::format(
+                "{:<10} did not finish within {} s of wall time: reached t = {:.4f} s of {} s "
+                "(x realtime {:.2e})\n",
+                integ, budget, reached, sc.duration, reached / budget);
     }
     row("reference", *ref, "-");
     return 0;

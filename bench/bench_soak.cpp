@@ -16,15 +16,15 @@ amt::runScenario reports the simulated time, not the integrator's counters.
 
     bench_soak [--scenario FILE] [--every S] [--json FILE]
 */
-#include "model/Parameters.h"
 #include "core/ProcessMemory.h"
+#include "core/SimulationError.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/ScenarioChecks.h"
 #include "studies/ScenarioRun.h"
-#include "core/SimulationError.h"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -99,8 +99,8 @@ int main(int argc, char** argv) {
     std::cout << fmt::format("scenario {} ({} s simulated, output_dt {} s, {} samples), {} {:g}\n", sc.name,
                              sc.duration, amt::solverOptionsFrom(p, sc).outputDt, r.trace.getNumRows(),
                              p.solver.integrator, p.solver.accuracy);
-    std::cout << fmt::format("{:>9} {:>9} {:>14} {:>14} {:>7} {:>10} {:>10}\n", "horizon", "wall [s]",
-                             "seg [s/s]", "cumul [s/s]", "events", "VmRSS MB", "peak MB");
+    std::cout << fmt::format("{:>9} {:>9} {:>14} {:>14} {:>7} {:>10} {:>10}\n", "horizon", "wall [s]", "seg [s/s]",
+                             "cumul [s/s]", "events", "VmRSS MB", "peak MB");
     nlohmann::json jcp = nlohmann::json::array();
     for (std::size_t k = 0; k < cps.size(); ++k) {
         const Checkpoint& c = cps[k];
@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
         }
         std::cout << fmt::format("{:>9.2f} {:>9.2f} {:>14} {:>14} {:>7} {:>10.1f} {:>10.1f}\n", c.t, c.wall, seg, cum,
                                  k ? std::to_string(n) : "-", c.vmRss, c.peakRss);
-        jcp.push_back({{"t_s", c.t}, {"wall_s", c.wall}, {"events", n}, {"vmrss_MB", c.vmRss}, {"peak_rss_MB", c.peakRss}});
+        jcp.push_back(
+            {{"t_s", c.t}, {"wall_s", c.wall}, {"events", n}, {"vmrss_MB", c.vmRss}, {"peak_rss_MB", c.peakRss}});
     }
 
     // Shifts: gearbox transitions into Engaged* from a synchroniser (a
@@ -126,8 +127,10 @@ int main(int argc, char** argv) {
         ++gearboxEvents;
         if (e.to.rfind("Engaged", 0) == 0) {
             visited.insert(e.to);
-            if (e.from.rfind("Synchro", 0) == 0) ++shifts;
-            else ++bounces;
+            if (e.from.rfind("Synchro", 0) == 0)
+                ++shifts;
+            else
+                ++bounces;
         }
     }
     std::string gears;

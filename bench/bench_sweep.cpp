@@ -11,9 +11,10 @@
 #include "studies/Sweep.h"
 #include "studies/SweepMpi.h"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -21,7 +22,6 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 using namespace amt;
 namespace fs = std::filesystem;
@@ -37,14 +37,15 @@ std::string slurp(const fs::path& p) {
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"bench_sweep: amtsim sweep throughput vs threads and MPI ranks"};
     std::string scenarioFile, amtsim, mpirun = "mpirun", outDir = "bench_sweep_out";
     int cases = 4;
     app.add_option("--scenario", scenarioFile, "Scenario file (default: the embedded upshift_1_2)");
-    app.add_option("--cases", cases, "Grid size (drivetrain.kcg from 2800 to 3600 N*m/rad)")->check(CLI::Range(1, 1000));
+    app.add_option("--cases", cases, "Grid size (drivetrain.kcg from 2800 to 3600 N*m/rad)")
+        ->check(CLI::Range(1, 1000));
     app.add_option("--amtsim", amtsim, "amtsim program for the MPI runs (default: beside bench/)");
     app.add_option("--mpirun", mpirun, "mpirun program");
     app.add_option("--out", outDir, "Scratch directory");
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
     const fs::path dir = fs::absolute(outDir);
     fs::create_directories(dir);
     { std::ofstream(dir / "grid.yaml") << grid; }
-    const std::string text = scenarioFile.empty() ? std::string(defaultScenarioText()) : detail::readTextFile(scenarioFile);
+    const std::string text =
+        scenarioFile.empty() ? std::string(defaultScenarioText()) : detail::readTextFile(scenarioFile);
     const SweepStudy study(SweepSpec::loadString(grid, (dir / "grid.yaml").string()), text,
                            scenarioFile.empty() ? "<default upshift_1_2>" : scenarioFile);
 

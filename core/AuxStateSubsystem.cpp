@@ -3,7 +3,6 @@
 
 #include <stdexcept>
 
-
 namespace amt {
 
 class AuxStateSubsystem::Guts : public Subsystem::Guts {
@@ -30,8 +29,8 @@ public:
         // Discrete variables are numbered per subsystem in allocation order, so
         // mode i lives at DiscreteVariableIndex(i).
         for (std::size_t i = 0; i < modes_.size(); ++i) {
-            const DiscreteVariableIndex dv = allocateDiscreteVariable(
-                s, Stage::Instance, new Value<int>(modes_[i].initial));
+            const DiscreteVariableIndex dv =
+                allocateDiscreteVariable(s, Stage::Instance, new Value<int>(modes_[i].initial));
             if (dv != DiscreteVariableIndex(int(i)))
                 throw std::logic_error("AuxStateSubsystem: unexpected discrete variable index");
         }
@@ -62,9 +61,7 @@ AuxStateSubsystem::AuxStateSubsystem(MultibodySystem& system) {
 const AuxStateSubsystem::Guts& AuxStateSubsystem::getGuts() const {
     return static_cast<const Guts&>(getSubsystemGuts());
 }
-AuxStateSubsystem::Guts& AuxStateSubsystem::updGuts() {
-    return static_cast<Guts&>(updSubsystemGuts());
-}
+AuxStateSubsystem::Guts& AuxStateSubsystem::updGuts() { return static_cast<Guts&>(updSubsystemGuts()); }
 
 void throwInvalidHandle(const char* kind) {
     throw std::logic_error(std::string("AuxStateSubsystem: the ") + kind +
@@ -84,14 +81,13 @@ void AuxStateSubsystem::requireOpen(const std::string& what) const {
         throw std::logic_error("AuxStateSubsystem: " + what + " registered after realizeTopology");
 }
 
-ZBlock AuxStateSubsystem::addZBlock(const std::string& name, const Vector& initial,
-                                    const Vector& scale, Derivative derivative) {
+ZBlock AuxStateSubsystem::addZBlock(const std::string& name, const Vector& initial, const Vector& scale,
+                                    Derivative derivative) {
     requireOpen("Z block '" + name + "'");
     if (initial.size() != scale.size())
         throw std::invalid_argument("AuxStateSubsystem: block '" + name + "': scale size mismatch");
     for (int i = 0; i < scale.size(); ++i)
-        if (!(scale[i] > 0))
-            throw std::invalid_argument("AuxStateSubsystem: block '" + name + "': scale must be > 0");
+        if (!(scale[i] > 0)) throw std::invalid_argument("AuxStateSubsystem: block '" + name + "': scale must be > 0");
     Guts& g = updGuts();
     Guts::Block b{name, initial, scale, std::move(derivative), g.nz_};
     g.nz_ += initial.size();
@@ -138,4 +134,4 @@ void AuxStateSubsystem::applyZWeights(State& s) const {
 int AuxStateSubsystem::getNumZ() const { return getGuts().nz_; }
 const std::string& AuxStateSubsystem::getZName(int i) const { return getGuts().znames_.at(i); }
 
-} // namespace amt
+}  // namespace amt

@@ -76,8 +76,8 @@ public:
     std::logic_error). `scale` is the typical magnitude of each state (e.g.
     1e6 Pa for a pressure); its inverse becomes the integrator's error weight.
     Blocks take consecutive ranges of this subsystem's Z in registration order. */
-    ZBlock addZBlock(const std::string& name, const SimTK::Vector& initial,
-                     const SimTK::Vector& scale, Derivative derivative);
+    ZBlock addZBlock(const std::string& name, const SimTK::Vector& initial, const SimTK::Vector& scale,
+                     Derivative derivative);
 
     /** Registers a mode, an integer discrete variable of Instance stage, with
     its initial value (before realizeTopology, else std::logic_error); the
@@ -103,6 +103,7 @@ public:
     const std::string& getZName(int i) const;
 
     class Guts;
+
 private:
     int addModeValue(const std::string& name, int initial);
     void requireOpen(const std::string& what) const;
@@ -126,4 +127,4 @@ void Mode<T>::set(SimTK::State& s, T value) const {
     aux_->setModeValue(s, index_, static_cast<int>(value));
 }
 
-} // namespace amt
+}  // namespace amt

@@ -6,8 +6,8 @@
 
 namespace amt {
 
-double EventLog::firstTime(const std::string& subsystem, const std::string& from,
-                           const std::string& to, double after) const {
+double EventLog::firstTime(const std::string& subsystem, const std::string& from, const std::string& to,
+                           double after) const {
     for (const auto& e : events_)
         if (e.time >= after && e.subsystem == subsystem && (from.empty() || e.from == from) &&
             (to.empty() || e.to == to))
@@ -17,9 +17,8 @@ double EventLog::firstTime(const std::string& subsystem, const std::string& from
 
 std::string EventLog::toCsv() const {
     std::string out = "time,subsystem,from,to\n";
-    for (const auto& e : events_)
-        out += fmt::format("{:.9g},{},{},{}\n", e.time, e.subsystem, e.from, e.to);
+    for (const auto& e : events_) out += fmt::format("{:.9g},{},{},{}\n", e.time, e.subsystem, e.from, e.to);
     return out;
 }
 
-} // namespace amt
+}  // namespace amt

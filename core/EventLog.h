@@ -27,8 +27,7 @@ public:
         events_.push_back({time, std::move(subsystem), std::move(from), std::move(to)});
     }
     /** A contact impact with its approach speed [m/s] and impulse [N·s]. */
-    void add(double time, std::string subsystem, std::string from, std::string to, double speed,
-             double impulse) {
+    void add(double time, std::string subsystem, std::string from, std::string to, double speed, double impulse) {
         events_.push_back({time, std::move(subsystem), std::move(from), std::move(to), speed, impulse});
     }
     const std::vector<LoggedEvent>& getEvents() const { return events_; }
@@ -39,8 +38,8 @@ public:
         return n;
     }
     /** First time subsystem went from→to at or after `after`; NaN if never. */
-    double firstTime(const std::string& subsystem, const std::string& from,
-                     const std::string& to, double after = -1e300) const;
+    double firstTime(const std::string& subsystem, const std::string& from, const std::string& to,
+                     double after = -1e300) const;
     /** CSV text with header `time,subsystem,from,to`. */
     std::string toCsv() const;
     void clear() { events_.clear(); }
@@ -49,4 +48,4 @@ private:
     std::vector<LoggedEvent> events_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -6,8 +6,7 @@
 
 namespace amt {
 
-double applyImpulse(const MultibodySystem& system, State& s, double tol,
-                    const std::vector<VelocityTarget>& extra) {
+double applyImpulse(const MultibodySystem& system, State& s, double tol, const std::vector<VelocityTarget>& extra) {
     const SimbodyMatterSubsystem& matter = system.getMatterSubsystem();
     system.realize(s, Stage::Velocity);
     const double ke0 = system.calcKineticEnergy(s);
@@ -51,4 +50,4 @@ double applyImpulse(const MultibodySystem& system, State& s, double tol,
     return ke0 - system.calcKineticEnergy(s);
 }
 
-} // namespace amt
+}  // namespace amt

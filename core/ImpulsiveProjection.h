@@ -28,9 +28,8 @@ double applyImpulse(const SimTK::MultibodySystem& system, SimTK::State& s, doubl
                     const std::vector<VelocityTarget>& extra = {});
 
 /** applyImpulse without extra targets: a perfectly inelastic engagement. */
-inline double applyInelasticImpulse(const SimTK::MultibodySystem& system, SimTK::State& s,
-                                    double tol) {
+inline double applyInelasticImpulse(const SimTK::MultibodySystem& system, SimTK::State& s, double tol) {
     return applyImpulse(system, s, tol);
 }
 
-} // namespace amt
+}  // namespace amt

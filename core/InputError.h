@@ -42,8 +42,7 @@ private:
         return s;
     }
 
-    static std::string compose(const std::string& file, int line, const std::string& key,
-                               const std::string& rule) {
+    static std::string compose(const std::string& file, int line, const std::string& key, const std::string& rule) {
         std::string location = oneLine(file);
         if (line > 0) location += (location.empty() ? "line " : ":") + std::to_string(line);
         std::string msg;

@@ -21,4 +21,4 @@ double interpolateTrace(const std::vector<double>& t, const std::vector<double>&
     return w == 0.0 ? y[i - 1] : y[i - 1] + w * (y[i] - y[i - 1]);
 }
 
-} // namespace amt
+}  // namespace amt

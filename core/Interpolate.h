@@ -15,4 +15,4 @@ namespace amt {
     @throws std::invalid_argument if t and y differ in size */
 double interpolateTrace(const std::vector<double>& t, const std::vector<double>& y, double tq);
 
-} // namespace amt
+}  // namespace amt

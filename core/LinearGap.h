@@ -32,8 +32,7 @@ public:
     /** ∂ġ/∂u over the system's generalized speeds. */
     SimTK::Vector row(const SimTK::State& s) const {
         SimTK::Vector r(s.getNU(), 0.0);
-        for (std::size_t i = 0; i < bodies_.size(); ++i)
-            r[int(bodies_[i].getFirstUIndex(s))] += coef_[i];
+        for (std::size_t i = 0; i < bodies_.size(); ++i) r[int(bodies_[i].getFirstUIndex(s))] += coef_[i];
         return r;
     }
     /** Adds the generalized forces of a force F along +g. */
@@ -51,4 +50,4 @@ private:
     double offset_;
 };
 
-} // namespace amt
+}  // namespace amt

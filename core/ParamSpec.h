@@ -24,20 +24,20 @@ enum class ParamSource { Paper, Chosen, Derived };
 
 /// The rule a parameter's value must obey.
 enum class ParamRule {
-    Positive,          ///< > 0
-    NonNegative,       ///< >= 0
-    Negative,          ///< < 0
-    Finite,            ///< any finite number
-    AtLeastOne,        ///< >= 1
-    Fraction01,        ///< in [0, 1]
-    FractionHalfOpen01,///< in [0, 1)
-    Accuracy,          ///< in (0, 0.1)
-    AboveVacuum,       ///< > -101325 Pa (gauge pressure above absolute vacuum)
-    Integrator,        ///< one of cpodes | rkmerson
-    StopLaw,           ///< one of rigid | compliant
-    Polynomial,        ///< non-empty list of finite coefficients
-    TableNonNegative,  ///< table (may be empty) with y >= 0
-    TableIncreasing,   ///< table (may be empty) with y strictly increasing
+    Positive,            ///< > 0
+    NonNegative,         ///< >= 0
+    Negative,            ///< < 0
+    Finite,              ///< any finite number
+    AtLeastOne,          ///< >= 1
+    Fraction01,          ///< in [0, 1]
+    FractionHalfOpen01,  ///< in [0, 1)
+    Accuracy,            ///< in (0, 0.1)
+    AboveVacuum,         ///< > -101325 Pa (gauge pressure above absolute vacuum)
+    Integrator,          ///< one of cpodes | rkmerson
+    StopLaw,             ///< one of rigid | compliant
+    Polynomial,          ///< non-empty list of finite coefficients
+    TableNonNegative,    ///< table (may be empty) with y >= 0
+    TableIncreasing,     ///< table (may be empty) with y strictly increasing
 };
 
 /// "paper" | "chosen" | "derived"

@@ -46,8 +46,7 @@ private:
     const std::vector<double>& times_;
 };
 
-Plant::Plant(double energyScale)
-    : matter_(system_), forces_(system_), aux_(system_), energyScale_(energyScale) {
+Plant::Plant(double energyScale) : matter_(system_), forces_(system_), aux_(system_), energyScale_(energyScale) {
     system_.setUseUniformBackground(true);
     // The unlabelled impulse integral: its Z block is handed out before
     // finalize (FrictionClutch, GearPair), so it is allocated now.
@@ -171,8 +170,10 @@ EnergyAccount Plant::getEnergy(const State& s) const {
     for (std::size_t i = 0; i < integrals_.size(); ++i) {
         EnergyTerm t = integrals_[i];
         t.value = z[int(i)];
-        if (t.kind == EnergyTerm::Kind::Impulse) e.impulseLoss += t.value;
-        else channel[int(t.channel)] += t.value;
+        if (t.kind == EnergyTerm::Kind::Impulse)
+            e.impulseLoss += t.value;
+        else
+            channel[int(t.channel)] += t.value;
         e.terms.push_back(t);
     }
     e.boundaryWork = channel[int(EnergyChannel::Input)];
@@ -201,4 +202,4 @@ EnergyAccount Plant::getEnergy(const State& s) const {
     return e;
 }
 
-} // namespace amt
+}  // namespace amt

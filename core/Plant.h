@@ -63,22 +63,20 @@ Balance: inputWork = Δ stored() + dissipated(), exactly along the model's
 solution; inputWork includes exchangeWork (see EnergyChannel), so code that
 checks inputWork − Δstored − dissipated closes over every channel. */
 struct EnergyAccount {
-    double kinetic = 0;        ///< ½ Σ m v² + ½ Σ J ω² (Simbody) + registered kinetic stores (spools, oil columns)
-    double elastic = 0;        ///< potential energy of all force elements (springs) + registered elastic stores
-    double fluid = 0;          ///< energy stored in oil compressibility (hydraulics)
-    double inputWork = 0;      ///< ∫ (boundary + exchange) power dt: torque sources, loads (negative), pumps
-    double boundaryWork = 0;   ///< the Input-channel part of inputWork [J]
-    double exchangeWork = 0;   ///< the Exchange-channel part of inputWork [J]
-    double dampingLoss = 0;    ///< ∫ viscous dissipation dt (shafts, bearings, pistons, spools)
-    double clutchLoss = 0;     ///< ∫ Tc·ω_slip dt while slipping
-    double frictionLoss = 0;   ///< ∫ Coulomb-type dissipation dt (seals, synchronisers)
-    double hydraulicLoss = 0;  ///< ∫ throttling dissipation dt (orifices, lines, flow forces)
-    double impulseLoss = 0;    ///< energy removed by impulses (locks, impacts, spool stops)
+    double kinetic = 0;    ///< ½ Σ m v² + ½ Σ J ω² (Simbody) + registered kinetic stores (spools, oil columns)
+    double elastic = 0;    ///< potential energy of all force elements (springs) + registered elastic stores
+    double fluid = 0;      ///< energy stored in oil compressibility (hydraulics)
+    double inputWork = 0;  ///< ∫ (boundary + exchange) power dt: torque sources, loads (negative), pumps
+    double boundaryWork = 0;        ///< the Input-channel part of inputWork [J]
+    double exchangeWork = 0;        ///< the Exchange-channel part of inputWork [J]
+    double dampingLoss = 0;         ///< ∫ viscous dissipation dt (shafts, bearings, pistons, spools)
+    double clutchLoss = 0;          ///< ∫ Tc·ω_slip dt while slipping
+    double frictionLoss = 0;        ///< ∫ Coulomb-type dissipation dt (seals, synchronisers)
+    double hydraulicLoss = 0;       ///< ∫ throttling dissipation dt (orifices, lines, flow forces)
+    double impulseLoss = 0;         ///< energy removed by impulses (locks, impacts, spool stops)
     std::vector<EnergyTerm> terms;  ///< the breakdown (same order for every state of one plant)
     double stored() const { return kinetic + elastic + fluid; }
-    double dissipated() const {
-        return dampingLoss + clutchLoss + frictionLoss + hydraulicLoss + impulseLoss;
-    }
+    double dissipated() const { return dampingLoss + clutchLoss + frictionLoss + hydraulicLoss + impulseLoss; }
     /** inputWork − Δstored − dissipated from `initial` to this account [J]. */
     double residual(const EnergyAccount& initial) const;
     /** Total throughput from `initial` [J]: Σ |ΔW| over every work, loss and
@@ -198,7 +196,7 @@ private:
     AuxStateSubsystem aux_;
     EventLog log_;
     std::vector<std::pair<int, StateFunction>> powers_;  // (term, power)
-    std::vector<EnergyTerm> integrals_;                   // Power and Impulse terms, one Z each
+    std::vector<EnergyTerm> integrals_;                  // Power and Impulse terms, one Z each
     std::vector<Store> stores_;
     std::vector<double> breakpoints_;
     std::vector<Releasable> releasables_;
@@ -208,4 +206,4 @@ private:
     bool finalized_ = false;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -41,12 +41,14 @@ std::string Recorder::toCsv() const {
     for (std::size_t r = 0; r < time_.size(); ++r) {
         out += fmt::format("{:.10g}", time_[r]);
         for (std::size_t i = 0; i < signals_.size(); ++i) {
-            if (signals_[i].text) out += "," + texts_[i][r];
-            else out += fmt::format(",{:.10g}", values_[i][r]);
+            if (signals_[i].text)
+                out += "," + texts_[i][r];
+            else
+                out += fmt::format(",{:.10g}", values_[i][r]);
         }
         out += "\n";
     }
     return out;
 }
 
-} // namespace amt
+}  // namespace amt

@@ -37,4 +37,4 @@ private:
     std::vector<std::vector<std::string>> texts_;  // [signal][row] for discrete signals
 };
 
-} // namespace amt
+}  // namespace amt

@@ -41,4 +41,4 @@ using SimTK::Vec3;
 using SimTK::Vector;
 using SimTK::Vector_;
 using SimTK::VectorView;
-} // namespace amt
+}  // namespace amt

@@ -7,7 +7,8 @@ compile error rather than a mysterious crash. */
 #pragma once
 
 #if defined(NDEBUG)
-#error "amtsim: NDEBUG is defined, but Debian's Simbody is built without it (SimTK::State layout differs). Build with -O2 and no -DNDEBUG."
+#error \
+    "amtsim: NDEBUG is defined, but Debian's Simbody is built without it (SimTK::State layout differs). Build with -O2 and no -DNDEBUG."
 #endif
 
 #include <Simbody.h>

@@ -8,21 +8,16 @@
 #include <cmath>
 #include <sstream>
 
-
 namespace amt {
 
-Simulation::Simulation(const MultibodySystem& system, const SolverOptions& options)
-    : system_(system), opt_(options) {
+Simulation::Simulation(const MultibodySystem& system, const SolverOptions& options) : system_(system), opt_(options) {
     if (!isKnownIntegrator(opt_.integrator))
-        throw std::invalid_argument("unknown integrator '" + opt_.integrator +
-                                    "' (expected cpodes or rkmerson)");
+        throw std::invalid_argument("unknown integrator '" + opt_.integrator + "' (expected cpodes or rkmerson)");
 }
 
 Simulation::~Simulation() = default;
 
-bool Simulation::isKnownIntegrator(const std::string& name) {
-    return name == "cpodes" || name == "rkmerson";
-}
+bool Simulation::isKnownIntegrator(const std::string& name) { return name == "cpodes" || name == "rkmerson"; }
 
 namespace {
 std::unique_ptr<Integrator> makeIntegrator(const MultibodySystem& sys, const SolverOptions& o) {
@@ -48,7 +43,7 @@ std::string describeState(const State& s) {
     if (text.size() > 600) text = text.substr(0, 600) + "...";
     return text;
 }
-} // namespace
+}  // namespace
 
 RunStats Simulation::run(State& state, double tEnd, const Sampler& sample) {
     const double t0 = state.getTime();
@@ -65,16 +60,14 @@ RunStats Simulation::runAt(State& state, const std::vector<double>& sampleTimes,
     for (std::size_t k = 0; k < sampleTimes.size(); ++k)
         if (!std::isfinite(sampleTimes[k]) || (k > 0 && !(sampleTimes[k] > sampleTimes[k - 1])))
             throw std::invalid_argument("sample times must be finite and strictly increasing");
-    if (sampleTimes.front() < t0 - 1e-12)
-        throw std::invalid_argument("the first sample time precedes the start time");
+    if (sampleTimes.front() < t0 - 1e-12) throw std::invalid_argument("the first sample time precedes the start time");
     // A first sample at the start time is the initial state itself.
     const bool atStart = std::abs(sampleTimes.front() - t0) <= 1e-12;
     std::vector<double> rest(sampleTimes.begin() + (atStart ? 1 : 0), sampleTimes.end());
     return runTimes(state, rest, atStart, sample);
 }
 
-RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bool sampleStart,
-                              const Sampler& sample) {
+RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bool sampleStart, const Sampler& sample) {
     const double tEnd = times.empty() ? state.getTime() : times.back();
     auto integ = makeIntegrator(system_, opt_);
     TimeStepper ts(system_, *integ);
@@ -148,9 +141,8 @@ RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bo
     bank();
     RunStats r = done;
     r.simulatedSeconds = ts.getTime() - t0;
-    r.wallSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return r;
 }
 
-} // namespace amt
+}  // namespace amt

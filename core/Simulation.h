@@ -22,9 +22,9 @@ struct SolverOptions {
 
 /** Counts and timings of one run. */
 struct RunStats {
-    long steps = 0;          ///< accepted steps
-    long attempts = 0;       ///< attempted steps
-    long realizations = 0;   ///< right-hand-side evaluations (realize calls)
+    long steps = 0;         ///< accepted steps
+    long attempts = 0;      ///< attempted steps
+    long realizations = 0;  ///< right-hand-side evaluations (realize calls)
     long projections = 0;
     long errorTestFailures = 0;
     long convergenceFailures = 0;
@@ -77,12 +77,11 @@ public:
 
 private:
     /** Shared loop: samples at t0 (if `sampleStart`), then at each of `times`. */
-    RunStats runTimes(SimTK::State& state, const std::vector<double>& times, bool sampleStart,
-                      const Sampler& sample);
+    RunStats runTimes(SimTK::State& state, const std::vector<double>& times, bool sampleStart, const Sampler& sample);
     const SimTK::MultibodySystem& system_;
     SolverOptions opt_;
     ModeDescriber describe_, describeState_;
     Progress progress_;
 };
 
-} // namespace amt
+}  // namespace amt

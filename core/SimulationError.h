@@ -15,9 +15,10 @@ public:
     SimulationError(double time, std::string mode, std::string what)
         // fmt::runtime: this header may be included where `using namespace
         // SimTK` is active, whose catch-all comparisons break fmt's constexpr check.
-        : std::runtime_error(oneLine(fmt::format(fmt::runtime("simulation failed at t = {:.9g} s (mode: {}): {}"),
-                                                 time, mode, what))),
-          time_(time), mode_(std::move(mode)) {}
+        : std::runtime_error(
+              oneLine(fmt::format(fmt::runtime("simulation failed at t = {:.9g} s (mode: {}): {}"), time, mode, what))),
+          time_(time),
+          mode_(std::move(mode)) {}
     double getTime() const { return time_; }
     const std::string& getMode() const { return mode_; }
 
@@ -43,4 +44,4 @@ private:
     std::string mode_;
 };
 
-} // namespace amt
+}  // namespace amt

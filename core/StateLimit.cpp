@@ -21,8 +21,8 @@ void addStateLimit(Plant& plant, StateLimitSpec spec) {
             const double v = limit->value(s);
             throw ImpossibleState(s.getTime(), limit->variable,
                                   fmt::format("impossible state: {} = {:.6g} {} reached its limit {:.6g} {} ({}){}",
-                                              limit->variable, v, limit->unit, limit->floor, limit->unit,
-                                              limit->rule, limit->context ? "; " + limit->context(s) : std::string()));
+                                              limit->variable, v, limit->unit, limit->floor, limit->unit, limit->rule,
+                                              limit->context ? "; " + limit->context(s) : std::string()));
         });
 }
 

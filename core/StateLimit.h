@@ -11,7 +11,9 @@ never changes the trajectory before that instant. */
 #include <stdexcept>
 #include <string>
 
-namespace SimTK { class State; }
+namespace SimTK {
+class State;
+}
 
 namespace amt {
 

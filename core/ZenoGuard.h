@@ -23,9 +23,9 @@ public:
             count_ = 0;
         }
         if (++count_ > limit_)
-            throw SimulationError(t, element_,
-                                  "more than " + std::to_string(limit_) +
-                                      " mode changes within an instant (Zeno chattering)");
+            throw SimulationError(
+                t, element_,
+                "more than " + std::to_string(limit_) + " mode changes within an instant (Zeno chattering)");
     }
 
 private:
@@ -36,4 +36,4 @@ private:
     mutable int count_ = 0;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -4,9 +4,9 @@
 // against the nuisance-only null on the training and the held-out files.
 #include "diagnosis/Stages_internal.h"
 
-#include "io/ParameterFile.h"
 #include "core/InputError.h"
 #include "core/ParallelFor.h"
+#include "io/ParameterFile.h"
 
 #include <fmt/format.h>
 
@@ -45,9 +45,11 @@ Parameters paramsAt(const Calibration& cal, const Prepared& f, const Candidate* 
     Parameters q = f.params;
     const int off = c ? 1 : 0;
     for (std::size_t k = 0; k < nKeys.size(); ++k)
-        setParameter(q, fmt::format("{}={:.17g}", nKeys[k], f.params.get(nKeys[k]) * (1 + th[Eigen::Index(off + int(k))])));
+        setParameter(
+            q, fmt::format("{}={:.17g}", nKeys[k], f.params.get(nKeys[k]) * (1 + th[Eigen::Index(off + int(k))])));
     if (c)
-        for (const EffectParam* ep : c->params) setParameter(q, fmt::format("{}={:.17g}", ep->key, effectValue(ep, th[0])));
+        for (const EffectParam* ep : c->params)
+            setParameter(q, fmt::format("{}={:.17g}", ep->key, effectValue(ep, th[0])));
     q.validate();
     return q;
 }
@@ -169,7 +171,8 @@ void linearModel(Calibration& cal, const FileSet& files, const Sensitivities& G,
     cal.Gtr = stackG(G, sCs);
     {
         std::vector<Eigen::VectorXd> z;
-        for (std::size_t f = 0; f < nT; ++f) z.push_back(physResiduals(trainP[f], trainP[f].nominal).cwiseQuotient(sC[f]));
+        for (std::size_t f = 0; f < nT; ++f)
+            z.push_back(physResiduals(trainP[f], trainP[f].nominal).cwiseQuotient(sC[f]));
         cal.z0c = concat(z);
     }
     for (std::size_t h2 = 0; h2 < holdP.size(); ++h2)
@@ -225,8 +228,8 @@ void calibratedScreen(const Calibration& cal, Screening& scr, std::vector<std::s
     // 0.3 %, the truth fourth and never fitted); the plain screen's order,
     // from replays at each size, is kept then.
     if (calScreened >= 2 && calHi - calLo < 1e-2 * calLo) {
-        calWarnings.push_back(fmt::format("calibrated screen flat (costs {:.6g} to {:.6g}): the plain screen's order kept",
-                                          calLo, calHi));
+        calWarnings.push_back(fmt::format(
+            "calibrated screen flat (costs {:.6g} to {:.6g}): the plain screen's order kept", calLo, calHi));
         say(o, calWarnings.back());
     } else {
         std::sort(order.begin(), order.end(),
@@ -366,8 +369,7 @@ void trials(const CalRun& x, LmState& s, CalFit& r, const Eigen::VectorXd& P, co
             cost = cn;
             th = tn;
             z = zn;
-            if (std::isfinite(gain))
-                lambda *= std::max(1.0 / 3.0, 1 - std::pow(2 * std::min(gain, 1.0) - 1, 3));
+            if (std::isfinite(gain)) lambda *= std::max(1.0 / 3.0, 1 - std::pow(2 * std::min(gain, 1.0) - 1, 3));
             nu = 2;
             if (rel < 1e-4) return;
         } else {
@@ -440,7 +442,8 @@ CalFit refreshNull(const CalRun& x, const CalFit& null, double h) {
     const std::vector<Prepared>& trainP = x.files.train;
     const DiagnosisOptions& o = x.o;
     const std::size_t K = nKeys.size(), nT = trainP.size();
-    say(o, fmt::format("calibrated fit: sensitivities refreshed at the null's point ({} replays)", nKeys.size() * trainP.size()));
+    say(o, fmt::format("calibrated fit: sensitivities refreshed at the null's point ({} replays)",
+                       nKeys.size() * trainP.size()));
     std::vector<std::vector<Eigen::VectorXd>> zk(K, std::vector<Eigen::VectorXd>(nT));
     std::vector<Eigen::VectorXd> z0f(nT);  // the null's training residual per file
     for (std::size_t f = 0, o0 = 0; f < nT; ++f) {
@@ -455,16 +458,17 @@ CalFit refreshNull(const CalRun& x, const CalFit& null, double h) {
         th[Eigen::Index(k)] += stepOf(k);
         try {
             zk[k][f] = replayCal(x.cal, x.files, f, 1, nullptr, th)[0];
-        } catch (const std::exception&) {
-        }
+        } catch (const std::exception&) {}
     });
     CalFit start = null;
     for (std::size_t k = 0; k < K; ++k) {
         std::vector<Eigen::VectorXd> col;
         bool ok = true;
         for (std::size_t f = 0; f < nT; ++f) {
-            if (zk[k][f].size() != z0f[f].size()) ok = false;
-            else col.push_back((zk[k][f] - z0f[f]) / stepOf(k));
+            if (zk[k][f].size() != z0f[f].size())
+                ok = false;
+            else
+                col.push_back((zk[k][f] - z0f[f]) / stepOf(k));
         }
         if (ok) start.A.col(Eigen::Index(k)) = concat(col);
     }
@@ -488,13 +492,16 @@ void fitCandidatesCal(const CalRun& x, const std::vector<const Candidate*>& jobs
     const DiagnosisOptions& o = x.o;
     constexpr int kStarts = 3;
     say(o, fmt::format("calibrated fits: {} candidates, each from the null's point, the nominal one and the "
-                       "uncalibrated fit's start", jobs.size() - 1));
+                       "uncalibrated fit's start",
+                       jobs.size() - 1));
     std::vector<CalFit> tries(kStarts * (jobs.size() - 1));
     parallelFor(int(tries.size()), o.threads, [&](int j) {
         const Candidate* c = jobs[std::size_t(j) / kStarts + 1];
         const int s = j % kStarts;
-        tries[std::size_t(j)] = fitCal(x, c, s == 0 ? &outs[0] : nullptr, std::max(1, o.calibrationIterations - 1), 1,
-                                       false, s == 2 ? magnitudeOf(*c->params.front(), fitStartValue(*c->params.front(), c->alpha, o.screenSizes.back())) : NAN);
+        tries[std::size_t(j)] = fitCal(
+            x, c, s == 0 ? &outs[0] : nullptr, std::max(1, o.calibrationIterations - 1), 1, false,
+            s == 2 ? magnitudeOf(*c->params.front(), fitStartValue(*c->params.front(), c->alpha, o.screenSizes.back()))
+                   : NAN);
     });
     parallelFor(int(jobs.size()) - 1, o.threads, [&](int j) {
         CalFit* best = nullptr;
@@ -513,9 +520,9 @@ void fitCandidatesCal(const CalRun& x, const std::vector<const Candidate*>& jobs
 
 /** The nuisance-only null's gaps that judge every calibrated fit. */
 struct NullGaps {
-    double n = 0, s2 = 0;                    // training rows; their scale max(1, χ²/n)
-    double holdNull2 = 0, nHoldRows = 0;     // held-out Σz² and rows
-    double holdGapNull = 0, s2h = 0;         // held-out gap; its scale
+    double n = 0, s2 = 0;                 // training rows; their scale max(1, χ²/n)
+    double holdNull2 = 0, nHoldRows = 0;  // held-out Σz² and rows
+    double holdGapNull = 0, s2h = 0;      // held-out gap; its scale
 };
 NullGaps nullGapsOf(const Calibration& cal, const FileSet& files) {
     const CalFit& nullFit = cal.nullFit;
@@ -683,8 +690,9 @@ Calibration calibrate(const Parameters& p, const FileSet& files, Screening& scr,
 }  // namespace diagnosis_internal
 
 const std::vector<std::string>& defaultNuisanceKeys() {
-    static const std::vector<std::string> keys{"clutch.Acp", "clutch.cr0", "clutch.fc0", "valve.kf", "actuator.x1_min", "actuator.x2_max",
-                                                  "valve.Ac", "actuator.Ap", "clutch.kc", "actuator.bvp", "clutch.mu_c", "gearbox.kgS"};
+    static const std::vector<std::string> keys{"clutch.Acp",      "clutch.cr0",      "clutch.fc0",  "valve.kf",
+                                               "actuator.x1_min", "actuator.x2_max", "valve.Ac",    "actuator.Ap",
+                                               "clutch.kc",       "actuator.bvp",    "clutch.mu_c", "gearbox.kgS"};
     return keys;
 }
 

@@ -39,10 +39,10 @@ Method (docs/diagnosis.md has the full account):
    the held-out gap exceeds `noneGap`, `unexplained` otherwise. */
 #pragma once
 
-#include "model/Effects.h"
 #include "io/MeasuredData.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Effects.h"
+#include "model/Parameters.h"
 #include "studies/Synth.h"
 
 #include <Eigen/Core>
@@ -62,7 +62,7 @@ namespace amt {
 struct DiagnosisFile {
     std::string path;  ///< for messages and the report
     MeasuredData data;
-    Scenario base;     ///< initial state and any inputs the file lacks (studies/Replay.h)
+    Scenario base;  ///< initial state and any inputs the file lacks (studies/Replay.h)
 };
 
 /** Replays shared between diagnoses in one process. A replay at a point that
@@ -114,15 +114,15 @@ struct DiagnosisOptions {
     /// calibration's effect column); default {1, 4}. Each added size costs one
     /// replay per candidate and training file. checkScreenSizes states the rules.
     std::vector<double> screenSizes = {1.0, 4.0};
-    int refine = 3;                    ///< screened candidates fitted by least squares (default 3)
-    int maxEvaluations = 10;           ///< per fit (studies/LeastSquares); default 10
+    int refine = 3;           ///< screened candidates fitted by least squares (default 3)
+    int maxEvaluations = 10;  ///< per fit (studies/LeastSquares); default 10
     /// Relative cost and step tolerance of a fit: 1e-3 of the step is far below
     /// a fitted size's standard error, and each evaluation is a replay of every training file.
     double fitTolerance = 1e-3;
     /// Held-out reduction an effect must reach [-], of the gap beyond the
     /// noise-and-tolerance floor: 1 − √(g_after² − 1)/√(g_before² − 1); default 0.5.
     double minShrink = 0.5;
-    double noneGap = 2.0;              ///< held-out overall gap [σ_tot] below which the verdict is "none" (default 2)
+    double noneGap = 2.0;  ///< held-out overall gap [σ_tot] below which the verdict is "none" (default 2)
     /// A named effect has high confidence when the runner-up's held-out shrink
     /// is this much lower [-]; passing candidates closer than this are reported
     /// as not told apart (verdict.ambiguous_with, notToldApart); default 0.2.

@@ -1,9 +1,9 @@
 #include "diagnosis/DiagnosisPlots.h"
 
 #include "io/GnuplotPng.h"
-#include "studies/ShiftPhases.h"
 #include "io/TraceCsv.h"
 #include "io/TracePlot.h"
+#include "studies/ShiftPhases.h"
 
 #include <fmt/format.h>
 
@@ -39,7 +39,8 @@ std::vector<std::string> writeDiagnosisPlots(const DiagnosisResult& r, const std
             for (const auto& c : table)
                 if (c["signal"] == signals[s] && c["phase"] == phases[p]) v = c["gap"].get<double>();
             // A cell the records do not have (a vehicle signal in a bench phase): blank, marked "-".
-            g << fmt::format("{} {} {} {}\n", p, s, std::isnan(v) ? "NaN" : fmt::format("{:.6g}", std::log10(std::max(v, 1e-3))),
+            g << fmt::format("{} {} {} {}\n", p, s,
+                             std::isnan(v) ? "NaN" : fmt::format("{:.6g}", std::log10(std::max(v, 1e-3))),
                              std::isnan(v) ? "-" : fmt::format("{:.3g}", v));
         }
     g << "EOD\n";
@@ -52,7 +53,8 @@ std::vector<std::string> writeDiagnosisPlots(const DiagnosisResult& r, const std
     g << ") noenhanced\n";
     g << fmt::format("set xrange [-0.5:{}]\nset yrange [-0.5:{}]\n", double(phases.size()) - 0.5,
                      double(signals.size()) - 0.5);
-    g << "set cblabel 'log10 gap'\nset cbrange [-1:3]\nset palette defined (-1 '#ffffff', 0 '#ffffcc', 1 '#fd8d3c', 3 '#800026')\n";
+    g << "set cblabel 'log10 gap'\nset cbrange [-1:3]\nset palette defined (-1 '#ffffff', 0 '#ffffcc', 1 '#fd8d3c', 3 "
+         "'#800026')\n";
     g << "plot $M using 1:2:3 with image notitle, $M using 1:2:4 with labels notitle\n";
     const std::string map = dir + "/gap_map.png";
     renderPngWithGnuplot(map, g.str(), 1100, 120 + 70 * int(signals.size()));

@@ -100,12 +100,13 @@ struct NamingEvidence {
 A cell is one file's signal × phase; `cellOf[r]` names row r's (−1: no
 phase, never left out). */
 struct LeftOutCell {
-    int cell = -1;             ///< the cell of largest Σ(before² − after²) (−1: no cell reduces)
-    double reduction = 0;      ///< its share of the whole Σ(before² − after²) [-]
-    double gapBefore = 0;      ///< RMS of the other rows, before [σ_tot]
-    double gapAfter = 0;       ///< and after
+    int cell = -1;         ///< the cell of largest Σ(before² − after²) (−1: no cell reduces)
+    double reduction = 0;  ///< its share of the whole Σ(before² − after²) [-]
+    double gapBefore = 0;  ///< RMS of the other rows, before [σ_tot]
+    double gapAfter = 0;   ///< and after
 };
-LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd& after, const std::vector<int>& cellOf);
+LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd& after,
+                            const std::vector<int>& cellOf);
 
 /** The verdict's tests for naming an effect: a held-out nominal gap above
 `noneGap`, BIC on training, the excess shrink of the training gap *and* of
@@ -141,15 +142,16 @@ than the effect plausibly gives — another effect may stand in for the cause
 (4 % entrained air fitted as a 30 ms valve dead time) — and a standard error
 from the local curvature means little at an active bound. A verdict on such
 a fit has low confidence. */
-std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps, const std::vector<double>& values);
+std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps,
+                                           const std::vector<double>& values);
 
 /** One shift event of a measured record against the nominal replay. */
 struct EventCheck {
-    std::string event;                       ///< gear_out, synchro_start, synchro_end, clutch_lock
-    double measured = NAN, nominal = NAN;    ///< [s]; NaN: not seen in that record
-    double tolerance = 0;                    ///< [s] RMS offset of the tolerance draws (0: none ran)
-    int drawsMissing = 0;                    ///< tolerance draws in which the event did not occur
-    std::string kind;                        ///< "missing", "extra", "beyond_tolerance" or "" (within)
+    std::string event;                     ///< gear_out, synchro_start, synchro_end, clutch_lock
+    double measured = NAN, nominal = NAN;  ///< [s]; NaN: not seen in that record
+    double tolerance = 0;                  ///< [s] RMS offset of the tolerance draws (0: none ran)
+    int drawsMissing = 0;                  ///< tolerance draws in which the event did not occur
+    std::string kind;                      ///< "missing", "extra", "beyond_tolerance" or "" (within)
 };
 
 /** Compares a record's event times with the nominal replay's: an event the

@@ -84,7 +84,8 @@ Json evaluateGiven(const Parameters& p, const FileSet& files, const Nominal& nom
             j["error"] = eerr[h];
         } else {
             const std::vector<Eigen::VectorXd> tz(ez.begin() + long(h * nF), ez.begin() + long(h * nF + trainP.size()));
-            const std::vector<Eigen::VectorXd> hz(ez.begin() + long(h * nF + trainP.size()), ez.begin() + long((h + 1) * nF));
+            const std::vector<Eigen::VectorXd> hz(ez.begin() + long(h * nF + trainP.size()),
+                                                  ez.begin() + long((h + 1) * nF));
             judgeGiven(j, p, o.evaluate[h], tz, hz, files, nom, cells, o);
         }
         evaluated.push_back(j);

@@ -66,11 +66,12 @@ std::map<std::string, double> detectEvents(const std::vector<double>& t,
 namespace diagnosis_internal {
 
 std::map<std::string, double> eventsOfRecord(const MeasuredData& d, const ActuatorParams& a) {
-    return detectEvents(d.time(), [&](const std::string& c) { return d.has(c) ? &d.channel(c).values : nullptr; }, a);
+    return detectEvents(
+        d.time(), [&](const std::string& c) { return d.has(c) ? &d.channel(c).values : nullptr; }, a);
 }
 
-Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
-                                 const std::map<std::string, double>& meas, const std::map<std::string, double>& simEv) {
+Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim, const std::map<std::string, double>& meas,
+                                 const std::map<std::string, double>& simEv) {
     std::vector<std::pair<double, double>> knots{{f.file->data.time().front(), sim.time().front()}};
     for (const auto& [name, tm] : meas)
         if (auto it = simEv.find(name); it != simEv.end()) knots.emplace_back(tm, it->second);
@@ -87,7 +88,8 @@ Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
     for (const std::string& c : f.outputs) {
         MeasuredChannel mc = sim.channel(c);
         for (std::size_t i = 0; i < mc.values.size(); ++i)
-            mc.values[i] = interpolateTrace(sim.time(), sim.channel(c).values, interpolateTrace(km, ks, f.file->data.time()[i]));
+            mc.values[i] =
+                interpolateTrace(sim.time(), sim.channel(c).values, interpolateTrace(km, ks, f.file->data.time()[i]));
         chans.push_back(mc);
     }
     return residuals(f, MeasuredData(sim.origin(), sim.time(), chans));

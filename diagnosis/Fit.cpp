@@ -38,7 +38,8 @@ void fitOne(Candidate& c, const FileSet& files, const Nominal& nom, int replayTh
     const double holdGap0 = nom.holdGap0;
     std::vector<FitParameter> fp;
     for (const EffectParam* ep : c.params)
-        fp.push_back({ep->key, fitStartValue(*ep, c.alpha, o.screenSizes.back()), ep->min, ep->max, std::abs(ep->typical - ep->off)});
+        fp.push_back({ep->key, fitStartValue(*ep, c.alpha, o.screenSizes.back()), ep->min, ep->max,
+                      std::abs(ep->typical - ep->off)});
     FitOptions fo;
     fo.loss = FitOptions::Loss::Huber;
     fo.lossScale = 3;
@@ -47,7 +48,8 @@ void fitOne(Candidate& c, const FileSet& files, const Nominal& nom, int replayTh
     fo.relativeStep = 1e-2;
     fo.tolerance = o.fitTolerance;
     try {
-        c.fit = fitLeastSquares(fp, [&](const std::vector<double>& x) { return stacked(trainP, &c, x, replayThreads); }, fo);
+        c.fit = fitLeastSquares(
+            fp, [&](const std::vector<double>& x) { return stacked(trainP, &c, x, replayThreads); }, fo);
         c.fitted = true;
         c.trainN = long(c.fit.residuals.size());
         c.trainCostNominal = 0.5 * z0.squaredNorm();

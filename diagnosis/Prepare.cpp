@@ -105,7 +105,8 @@ std::vector<Prepared> prepareFiles(const Parameters& p, const std::vector<Diagno
         }
     });
     for (std::size_t k = 0; k < prep.size(); ++k)
-        if (!errors[k].empty()) throw InputError(prep[k].file->path, 0, "replay", "nominal replay failed: " + errors[k]);
+        if (!errors[k].empty())
+            throw InputError(prep[k].file->path, 0, "replay", "nominal replay failed: " + errors[k]);
     return prep;
 }
 

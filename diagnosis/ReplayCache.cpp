@@ -85,7 +85,6 @@ Replayed replayRecord(const Parameters& q, const Prepared& f) {
     return Replayed{std::move(rec), TraceTable::readString(run.trace.toCsv(), f.file->path + " (replay)")};
 }
 
-
 /** replayRecord through the cache (null: no cache). One replay per key: a
 request for a key in flight waits for it (a hit). A failed replay is not
 stored; its waiters get its error. */

@@ -23,14 +23,16 @@ std::string fmtParams(const Candidate& c, const std::vector<double>& x) {
 Json candidateJson(const Candidate& c, const Screening& scr, const CellIndex& cells, const Calibration& cal) {
     const double detectThr = scr.detectThr;
     const std::vector<std::string>& nKeys = cal.nKeys;
-    Json j = {{"effect", c.effect->name}, {"subsystem", c.effect->subsystem},
+    Json j = {{"effect", c.effect->name},
+              {"subsystem", c.effect->subsystem},
               {"screen_cost", std::isfinite(c.screenCost) ? Json(c.screenCost) : Json(nullptr)},
               {"fitted", c.fitted}};
     if (!c.screenValues.empty()) j["screen_value"] = c.screenValues.front();  // the screened size kept
     if (!c.signature.empty()) {
         Json sig = Json::array();
         for (const auto& [m, s] : c.signature) sig.push_back({{"magnitude", m}, {"rms", s}});
-        Json det = {{"signature", sig}, {"threshold", detectThr},
+        Json det = {{"signature", sig},
+                    {"threshold", detectThr},
                     {"magnitude", std::isfinite(c.detectable) ? Json(c.detectable) : Json(nullptr)}};
         if (std::isfinite(c.detectable)) {
             Json v = Json::object();
@@ -141,8 +143,13 @@ void addTraces(DiagnosisResult& out, const ReportInputs& in, const DiagnosisOpti
         if (!done.insert(c.channel).second) continue;
         const Prepared& f = trainP.front();
         if (std::find(f.outputs.begin(), f.outputs.end(), c.channel) == f.outputs.end()) continue;
-        DiagnosisResult::Trace t{f.file->path, c.channel, c.phase, f.file->data.time(), f.meas(c.channel),
-                                 f.nominal.channel(c.channel).values, {}};
+        DiagnosisResult::Trace t{f.file->path,
+                                 c.channel,
+                                 c.phase,
+                                 f.file->data.time(),
+                                 f.meas(c.channel),
+                                 f.nominal.channel(c.channel).values,
+                                 {}};
         if (corr) t.corrected = corrected.front().channel(c.channel).values;
         out.traces.push_back(std::move(t));
     }
@@ -171,27 +178,30 @@ Json reportJson(const ReportInputs& in, const Json& ranking, const Json& howFar,
                    {"ranking", ranking},
                    {"verdict", in.verdict.json},
                    {"evaluated", in.evaluated},
-                   {"how_far", {{"holdout_gap_before", holdGap0},
-                                {"holdout_gap_after", best && verdictName == best->effect->name ? best->holdAfter : holdGap0},
-                                {"cells", howFar}}},
-                   {"settings", {{"tolerance_samples", o.toleranceSamples},
-                                 {"tolerance_window", o.toleranceWindow},
-                                 {"tolerance_spread", o.toleranceSpread},
-                                 {"screen_sizes", o.screenSizes},
-                                 {"refine", o.refine},
-                                 {"min_shrink", o.minShrink},
-                                 {"none_gap", o.noneGap},
-                                 {"max_evaluations", o.maxEvaluations},
-                                 {"calibrate", o.calibrate},
-                                 {"rank_by", rankByTolerance(o) ? "tolerance_corrected" : "holdout_shrink"},
-                                 {"tolerance_null_sds", o.toleranceNullSds}}}};
+                   {"how_far",
+                    {{"holdout_gap_before", holdGap0},
+                     {"holdout_gap_after", best && verdictName == best->effect->name ? best->holdAfter : holdGap0},
+                     {"cells", howFar}}},
+                   {"settings",
+                    {{"tolerance_samples", o.toleranceSamples},
+                     {"tolerance_window", o.toleranceWindow},
+                     {"tolerance_spread", o.toleranceSpread},
+                     {"screen_sizes", o.screenSizes},
+                     {"refine", o.refine},
+                     {"min_shrink", o.minShrink},
+                     {"none_gap", o.noneGap},
+                     {"max_evaluations", o.maxEvaluations},
+                     {"calibrate", o.calibrate},
+                     {"rank_by", rankByTolerance(o) ? "tolerance_corrected" : "holdout_shrink"},
+                     {"tolerance_null_sds", o.toleranceNullSds}}}};
     if (cal.on) {
         report["calibration"] = calJson;
         report["how_far"]["calibrated"] = {
             {"holdout_gap_nominal", holdGap0c},
             {"holdout_gap_nuisance_only", calJson["holdout_gap_nuisance_only"]},
-            {"holdout_gap_after", best && verdictName == best->effect->name ? best->holdAfter
-                                                                            : calJson["holdout_gap_nuisance_only"].get<double>()}};
+            {"holdout_gap_after", best && verdictName == best->effect->name
+                                      ? best->holdAfter
+                                      : calJson["holdout_gap_nuisance_only"].get<double>()}};
         report["settings"]["nuisance"] = nKeys;
         report["settings"]["nuisance_prior_sd"] = sPrior;
         report["settings"]["calibration_iterations"] = o.calibrationIterations;
@@ -211,7 +221,8 @@ std::string mdVerdict(const ReportInputs& in, const DiagnosisOptions& o) {
     const double holdGap0c = cal.holdGap0c;
     const double sPrior = cal.sPrior;
     std::string md = fmt::format("## Verdict: **{}**\n\n", in.verdict.name);
-    if (verdict.contains("reason")) md += verdict["reason"].get<std::string>() + ".\n\n";
+    if (verdict.contains("reason"))
+        md += verdict["reason"].get<std::string>() + ".\n\n";
     else {
         md += fmt::format("Held-out gap {:.3g} → {:.3g} (shrink {:.0f} %), confidence {}.\n\n", best->holdBefore,
                           best->holdAfter, 100 * best->shrink, verdict["confidence"].get<std::string>());
@@ -219,41 +230,46 @@ std::string mdVerdict(const ReportInputs& in, const DiagnosisOptions& o) {
             md += fmt::format("- {} = {:.4g} ± {:.2g} {}\n", best->params[k]->key, best->fit.value[k],
                               best->fit.stdError[k], best->params[k]->unit);
         if (bestLeftOut.checked)
-            md += fmt::format("- without its strongest cell ({}, {:.0f} % of the held-out reduction) the held-out gap "
-                              "{:.3g} → {:.3g}, the training gap {:.3g} → {:.3g} without {}: its signature is more than "
-                              "one cell\n",
-                              cellText(in.cells, bestLeftOut.hold), 100 * bestLeftOut.hold.reduction, bestLeftOut.hold.gapBefore,
-                              bestLeftOut.hold.gapAfter, bestLeftOut.train.gapBefore, bestLeftOut.train.gapAfter,
-                              cellText(in.cells, bestLeftOut.train));
+            md += fmt::format(
+                "- without its strongest cell ({}, {:.0f} % of the held-out reduction) the held-out gap "
+                "{:.3g} → {:.3g}, the training gap {:.3g} → {:.3g} without {}: its signature is more than "
+                "one cell\n",
+                cellText(in.cells, bestLeftOut.hold), 100 * bestLeftOut.hold.reduction, bestLeftOut.hold.gapBefore,
+                bestLeftOut.hold.gapAfter, bestLeftOut.train.gapBefore, bestLeftOut.train.gapAfter,
+                cellText(in.cells, bestLeftOut.train));
         for (const Json& a : verdict["ambiguous_with"]) {
             std::string vals;
             for (const auto& [name, v] : a["params"].items())
                 vals += fmt::format("{}{} = {:.4g} {}", vals.empty() ? "" : ", ", name, v["value"].get<double>(),
                                     v["unit"].get<std::string>());
-            md += fmt::format("- **not told apart from {}** ({}): it passes every test too and its held-out shrink "
-                              "{:.0f} % is within {:.0f} points of this one's; a manoeuvre or channel that separates "
-                              "the two decides (confidence low)\n",
-                              a["effect"].get<std::string>(), vals, 100 * a["holdout_shrink"].get<double>(),
-                              100 * o.confidenceMargin);
+            md += fmt::format(
+                "- **not told apart from {}** ({}): it passes every test too and its held-out shrink "
+                "{:.0f} % is within {:.0f} points of this one's; a manoeuvre or channel that separates "
+                "the two decides (confidence low)\n",
+                a["effect"].get<std::string>(), vals, 100 * a["holdout_shrink"].get<double>(),
+                100 * o.confidenceMargin);
         }
         for (const Json& a : verdict["excluded_stand_ins"])
-            md += fmt::format("- **may stand in for the excluded {}**: on these training files its screen predicts "
-                              "{:.0f} % of the gap's cost away against {:.0f} % for this effect; excluding it does "
-                              "not make this effect the cause (confidence low)\n",
-                              a["effect"].get<std::string>(), 100 * a["screen_gain"].get<double>(),
-                              100 * a["named_screen_gain"].get<double>());
+            md += fmt::format(
+                "- **may stand in for the excluded {}**: on these training files its screen predicts "
+                "{:.0f} % of the gap's cost away against {:.0f} % for this effect; excluding it does "
+                "not make this effect the cause (confidence low)\n",
+                a["effect"].get<std::string>(), 100 * a["screen_gain"].get<double>(),
+                100 * a["named_screen_gain"].get<double>());
         for (const auto& name : verdict["at_range_edge"])
-            md += fmt::format("- {} lies at an edge of its plausible range: the data ask for more than this effect "
-                              "gives, so another effect may stand in for the cause (confidence low; the ± is not "
-                              "reliable at a bound).\n",
-                              name.get<std::string>());
+            md += fmt::format(
+                "- {} lies at an edge of its plausible range: the data ask for more than this effect "
+                "gives, so another effect may stand in for the cause (confidence low; the ± is not "
+                "reliable at a bound).\n",
+                name.get<std::string>());
         md += "\n";
     }
     if (cal.on)
-        md += fmt::format("Nuisance calibration ({} keys, prior sd {:.3g} relative): held-out gap nominal {:.3g}, "
-                          "nuisance-only {:.3g} (σ_cal units); a candidate's shrink is measured against the "
-                          "nuisance-only null.\n\n",
-                          nKeys.size(), sPrior, holdGap0c, calJson["holdout_gap_nuisance_only"].get<double>());
+        md += fmt::format(
+            "Nuisance calibration ({} keys, prior sd {:.3g} relative): held-out gap nominal {:.3g}, "
+            "nuisance-only {:.3g} (σ_cal units); a candidate's shrink is measured against the "
+            "nuisance-only null.\n\n",
+            nKeys.size(), sPrior, holdGap0c, calJson["holdout_gap_nuisance_only"].get<double>());
     return md;
 }
 
@@ -296,14 +312,16 @@ std::string mdCandidates(const ReportInputs& in, const DiagnosisOptions& o) {
                               fmtParams(c, c.fit.value), c.trainGapBefore, c.trainGapAfter, c.holdBefore, c.holdAfter,
                               100 * c.shrink, c.bicPass ? "pass" : "fail");
         else
-            md += fmt::format("| {} | screened | | | | | | {} |\n", c.effect->name, c.error.empty() ? "" : "run failed");
+            md +=
+                fmt::format("| {} | screened | | | | | | {} |\n", c.effect->name, c.error.empty() ? "" : "run failed");
     }
-    md += fmt::format("\n## What the training files can see\n\nAn effect's signature is the RMS change it makes to the "
-                      "training residuals, in σ_tot; from {:.3g} on, the effect alone lifts the gap of a vehicle within its "
-                      "tolerance to {:.3g}, where the verdict stops saying `none`. Smaller effects of these kinds are not "
-                      "told apart from noise and tolerance by these files.\n\n"
-                      "| effect | signature at the screened sizes (× typical: σ_tot) | smallest size seen |\n|---|---|---|\n",
-                      detectThr, o.noneGap);
+    md += fmt::format(
+        "\n## What the training files can see\n\nAn effect's signature is the RMS change it makes to the "
+        "training residuals, in σ_tot; from {:.3g} on, the effect alone lifts the gap of a vehicle within its "
+        "tolerance to {:.3g}, where the verdict stops saying `none`. Smaller effects of these kinds are not "
+        "told apart from noise and tolerance by these files.\n\n"
+        "| effect | signature at the screened sizes (× typical: σ_tot) | smallest size seen |\n|---|---|---|\n",
+        detectThr, o.noneGap);
     for (std::size_t idx : in.ranked) {
         const Candidate& c = cands[idx];
         if (c.signature.empty()) continue;
@@ -313,7 +331,8 @@ std::string mdCandidates(const ReportInputs& in, const DiagnosisOptions& o) {
         if (std::isfinite(c.detectable)) {
             std::string v;
             for (const EffectParam* ep : c.params)
-                v += fmt::format("{}{} = {:.3g} {}", v.empty() ? "" : ", ", ep->name, valueAtMagnitude(*ep, c.detectable), ep->unit);
+                v += fmt::format("{}{} = {:.3g} {}", v.empty() ? "" : ", ", ep->name,
+                                 valueAtMagnitude(*ep, c.detectable), ep->unit);
             seen = fmt::format("{:.3g} × typical ({})", c.detectable, v);
         }
         md += fmt::format("| {} | {} | {} |\n", c.effect->name, sig, seen);
@@ -325,11 +344,13 @@ std::string mdCandidates(const ReportInputs& in, const DiagnosisOptions& o) {
 std::string mdGiven(const Json& evaluated) {
     if (evaluated.empty()) return "";
     std::string md;
-    md += "\n## Given hypotheses (evaluated as given, not fitted)\n\n| effect spec | training gap | held-out gap "
-          "before → after | shrink | beyond the floor | passes the verdict's tests |\n|---|---|---|---|---|---|\n";
+    md +=
+        "\n## Given hypotheses (evaluated as given, not fitted)\n\n| effect spec | training gap | held-out gap "
+        "before → after | shrink | beyond the floor | passes the verdict's tests |\n|---|---|---|---|---|---|\n";
     for (const Json& e : evaluated)
         md += e.contains("error")
-                  ? fmt::format("| {} | run failed: {} | | | | |\n", e["spec"].get<std::string>(), e["error"].get<std::string>())
+                  ? fmt::format("| {} | run failed: {} | | | | |\n", e["spec"].get<std::string>(),
+                                e["error"].get<std::string>())
                   : fmt::format("| {} | {:.3g} → {:.3g} | {:.3g} → {:.3g} | {:.0f} % | {:.0f} % | {} |\n",
                                 e["spec"].get<std::string>(), e["training_gap_before"].get<double>(),
                                 e["training_gap"].get<double>(), e["holdout_gap_before"].get<double>(),
@@ -349,13 +370,15 @@ DiagnosisResult writeReport(const ReportInputs& in, const DiagnosisOptions& o) {
     out.report = reportJson(in, ranking, howFar, o);
     // report.md
     std::string md = "# Sim-to-real gap diagnosis\n\n";
-    md += fmt::format("Training files: {}; held-out files: {}. Gaps are RMS of (measured − model) in units of "
-                      "sqrt(σ_sensor² + σ_tolerance²): about 1 for a model that is right within its parameter tolerance.\n\n",
-                      in.numTrain, in.numHoldout);
+    md += fmt::format(
+        "Training files: {}; held-out files: {}. Gaps are RMS of (measured − model) in units of "
+        "sqrt(σ_sensor² + σ_tolerance²): about 1 for a model that is right within its parameter tolerance.\n\n",
+        in.numTrain, in.numHoldout);
     md += mdVerdict(in, o);
     md += mdWhere(in);
-    md += "\n## Which: candidates\n\n| effect | fitted | params | training gap before → after | held-out before | after "
-          "| shrink | BIC |\n|---|---|---|---|---|---|---|---|\n";
+    md +=
+        "\n## Which: candidates\n\n| effect | fitted | params | training gap before → after | held-out before | after "
+        "| shrink | BIC |\n|---|---|---|---|---|---|---|---|\n";
     md += mdCandidates(in, o);
     md += mdGiven(in.evaluated);
     out.report["markdown"] = nullptr;

@@ -1,8 +1,8 @@
 // Residuals and gaps of the diagnosis: measured − model, in σ_tot units, stacked per file.
 #include "diagnosis/Stages_internal.h"
 
-#include "io/ParameterFile.h"
 #include "core/ParallelFor.h"
+#include "io/ParameterFile.h"
 
 #include <fmt/format.h>
 
@@ -84,14 +84,15 @@ Eigen::VectorXd concat(const std::vector<Eigen::VectorXd>& v) {
 
 Parameters withValues(const Parameters& base, const Candidate& c, const std::vector<double>& x) {
     Parameters q = base;
-    for (std::size_t k = 0; k < c.params.size(); ++k) setParameter(q, fmt::format("{}={:.17g}", c.params[k]->key, x[k]));
+    for (std::size_t k = 0; k < c.params.size(); ++k)
+        setParameter(q, fmt::format("{}={:.17g}", c.params[k]->key, x[k]));
     q.validate();
     return q;
 }
 
 Eigen::VectorXd stacked(const std::vector<Prepared>& files, const Candidate* c, const std::vector<double>& x,
-                        int threads, std::vector<Eigen::VectorXd>* each,
-                        std::vector<MeasuredData>* records, ReplayCache* cache) {
+                        int threads, std::vector<Eigen::VectorXd>* each, std::vector<MeasuredData>* records,
+                        ReplayCache* cache) {
     // The files are independent replays: in parallel (a one-parameter fit
     // has a single Jacobian column, so this is where its parallelism is).
     std::vector<Eigen::VectorXd> zs(files.size());

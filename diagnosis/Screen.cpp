@@ -57,7 +57,8 @@ void runScreens(std::vector<Candidate>& list, const std::vector<Prepared>& train
         }
         try {
             // Non-typical parameters (e.g. tyre damping) stay at their typical value.
-            const Eigen::VectorXd z1 = stacked(trainP, &c, sc.values, 1, nullptr, nullptr, o.cache.get());  // candidates already run in parallel
+            const Eigen::VectorXd z1 = stacked(trainP, &c, sc.values, 1, nullptr, nullptr,
+                                               o.cache.get());  // candidates already run in parallel
             sc.dz = z1 - z0;
         } catch (const std::exception& e) {
             sc.error = e.what();
@@ -78,7 +79,8 @@ void predictFromScreens(Candidate& c, const Eigen::VectorXd& z0, double detectTh
         // What the training files can see of this effect: its signature
         // at each screened size (detectable, below).
         if (sc.dz.size() > 0)
-            c.signature.emplace_back(magnitudeOf(ep, sc.values.front()), sc.dz.norm() / std::sqrt(double(sc.dz.size())));
+            c.signature.emplace_back(magnitudeOf(ep, sc.values.front()),
+                                     sc.dz.norm() / std::sqrt(double(sc.dz.size())));
         // From the previous run (or nominal) along d to this run: z(t) = a + t·d.
         const Eigen::VectorXd a = prev ? Eigen::VectorXd(z0 + prev->dz) : z0;
         const Eigen::VectorXd d = prev ? Eigen::VectorXd(sc.dz - prev->dz) : sc.dz;
@@ -123,7 +125,8 @@ Screening screenCandidates(const FileSet& files, const Nominal& nom, const Diagn
     std::vector<std::size_t>& order = s.order;
     order.resize(cands.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cands[a].screenCost < cands[b].screenCost; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return cands[a].screenCost < cands[b].screenCost; });
     return s;
 }
 

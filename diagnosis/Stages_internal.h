@@ -44,17 +44,17 @@ struct Replayed {
 /** One file prepared for the fits: its outputs, σ_sensor, phases. */
 struct Prepared {
     const DiagnosisFile* file = nullptr;
-    Parameters params;                  // nominal + the base scenario's overrides
+    Parameters params;  // nominal + the base scenario's overrides
     ReplaySetup replay;
-    std::vector<std::string> outputs;   // measured output channels
-    std::vector<double> sigmaSensor;    // per output [SI]
-    ShiftPhases phases;                 // of the nominal replay
-    std::vector<int> phaseOf;           // per sample
-    MeasuredData nominal{"", {}, {}};   // nominal record
+    std::vector<std::string> outputs;  // measured output channels
+    std::vector<double> sigmaSensor;   // per output [SI]
+    ShiftPhases phases;                // of the nominal replay
+    std::vector<int> phaseOf;          // per sample
+    MeasuredData nominal{"", {}, {}};  // nominal record
     TraceTable nominalTrace;
-    std::vector<std::vector<double>> sigmaTol;  // [output][phase]
-    std::vector<double> sigmaTolRow;             // per stacked row (output × sample) [SI]
-    const char* role = "train";         // "train" | "holdout"
+    std::vector<std::vector<double>> sigmaTol;                    // [output][phase]
+    std::vector<double> sigmaTolRow;                              // per stacked row (output × sample) [SI]
+    const char* role = "train";                                   // "train" | "holdout"
     std::map<std::string, double> measuredEvents, nominalEvents;  // [s], of the file and of the nominal record
     std::map<std::string, std::vector<double>> drawEventOffsets;  // per event: each draw's offset [s], NaN: lost
     std::vector<EventCheck> eventChecks;                          // measured against nominal (checkEvents)
@@ -103,8 +103,8 @@ Eigen::VectorXd concat(const std::vector<Eigen::VectorXd>& v);
 /** Event times [s] of a record (gear out, synchro start/end, clutch lock). */
 std::map<std::string, double> eventsOfRecord(const MeasuredData& d, const ActuatorParams& a);
 /** Residuals after mapping measured time onto simulated time through the matched events. */
-Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim,
-                                 const std::map<std::string, double>& meas, const std::map<std::string, double>& simEv);
+Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim, const std::map<std::string, double>& meas,
+                                 const std::map<std::string, double>& simEv);
 
 // ---- candidates ------------------------------------------------------------------
 
@@ -118,8 +118,8 @@ struct LeftOut {
 struct Candidate {
     const EffectInfo* effect = nullptr;
     std::vector<const EffectParam*> params;  // primary only
-    double screenCost = 0;                    // predicted ½Σz² at the linearised optimum
-    double alpha = 1;                         // screened optimum as a scale of (typical − off): the fit's start
+    double screenCost = 0;                   // predicted ½Σz² at the linearised optimum
+    double alpha = 1;                        // screened optimum as a scale of (typical − off): the fit's start
     std::string error;
     // fit
     bool fitted = false;
@@ -128,28 +128,28 @@ struct Candidate {
     long trainN = 0;
     bool bicPass = false;
     double holdBefore = 0, holdAfter = 0, shrink = 0;
-    double excessShrink = 0;                  // of the gap beyond the noise-and-tolerance floor
+    double excessShrink = 0;                       // of the gap beyond the noise-and-tolerance floor
     double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
-    std::vector<Eigen::VectorXd> holdZ;       // per held-out file, corrected
-    Eigen::VectorXd trainZ;                   // training, stacked, corrected
-    LeftOut leftOut;                          // of the fit (set once the fits are done)
-    ToleranceNullGain tolNull;                // held-out gain of its change on the tolerance draws
-    double tolShrink = 0;                     // held-out shrink with tolNull's mean + k·sd gain taken off
-    struct Screen {                           // one screening size
-        std::vector<double> values;           // the primary parameters' values run
-        Eigen::VectorXd dz;                   // z(values) − z(nominal), training
+    std::vector<Eigen::VectorXd> holdZ;            // per held-out file, corrected
+    Eigen::VectorXd trainZ;                        // training, stacked, corrected
+    LeftOut leftOut;                               // of the fit (set once the fits are done)
+    ToleranceNullGain tolNull;                     // held-out gain of its change on the tolerance draws
+    double tolShrink = 0;                          // held-out shrink with tolNull's mean + k·sd gain taken off
+    struct Screen {                                // one screening size
+        std::vector<double> values;                // the primary parameters' values run
+        Eigen::VectorXd dz;                        // z(values) − z(nominal), training
         std::string error;
     };
-    std::vector<Screen> screens;              // one per DiagnosisOptions::screenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
-    std::vector<double> screenValues;         // the size whose prediction was kept
+    std::vector<Screen> screens;  // one per DiagnosisOptions::screenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α
+    std::vector<double> screenValues;                  // the size whose prediction was kept
     std::vector<std::pair<double, double>> signature;  // (magnitude, training RMS of dz [σ_tot]) per screen run
-    double detectable = NAN;                  // detectableMagnitude (NaN: not within the range)
+    double detectable = NAN;                           // detectableMagnitude (NaN: not within the range)
     // nuisance calibration (o.calibrate)
     double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
     bool calFitted = false, holdPass = false;
-    double alphaCal = 0, alphaStd = 0;        // scale of (typical − off)
-    Eigen::VectorXd uCal;                     // nuisance relative changes
-    double chi2Cal = 0, priorCal = 0;         // Σz² and Σ(u/s)² at the fit (training)
+    double alphaCal = 0, alphaStd = 0;  // scale of (typical − off)
+    Eigen::VectorXd uCal;               // nuisance relative changes
+    double chi2Cal = 0, priorCal = 0;   // Σz² and Σ(u/s)² at the fit (training)
     double holdNominalCal = 0, shrinkVsNominal = 0;
 };
 
@@ -197,7 +197,7 @@ std::vector<std::vector<Eigen::VectorXd>> toleranceBand(std::vector<Prepared>& p
 /** One signal × phase of the gap map, pooled over the training files. */
 struct GapCell {
     std::string channel, phase;
-    std::string bench;                            // the bench model of a bench record's cell, else empty
+    std::string bench;                           // the bench model of a bench record's cell, else empty
     double sum = 0, alignedSum = 0, tolSum = 0;  // Σz², Σz² aligned, Σσ_tol² [SI²]
     long n = 0;
 };
@@ -243,8 +243,8 @@ struct Calibration {
     Eigen::VectorXd z0c;                  // training nominal residual [σ_cal]
     std::vector<Eigen::VectorXd> holdZ0c;
     double holdGap0c = 0;
-    CalFit nullFit;                       // the nuisance-only null
-    Json json;                            // the report's `calibration`
+    CalFit nullFit;  // the nuisance-only null
+    Json json;       // the report's `calibration`
 };
 /** Calibrate: the calibrated screen (it may reorder scr.order) and the calibrated fits of the best. */
 Calibration calibrate(const Parameters& p, const FileSet& files, Screening& scr, const DiagnosisOptions& o);

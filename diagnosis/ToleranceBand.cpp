@@ -85,9 +85,9 @@ void bandOfFile(Prepared& f, std::size_t k, const std::vector<std::vector<Eigen:
 
 std::vector<std::vector<Eigen::VectorXd>> toleranceBand(std::vector<Prepared>& prep, const DiagnosisOptions& o) {
     std::vector<std::vector<Eigen::VectorXd>> tolDev;  // [file][draw], empty if the draw failed
-    say(o, fmt::format("tolerance band: {} perturbed replays per file (±{:g} %)", o.toleranceSamples, 100 * o.toleranceSpread));
-    for (Prepared& f : prep)
-        f.sigmaTol.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
+    say(o, fmt::format("tolerance band: {} perturbed replays per file (±{:g} %)", o.toleranceSamples,
+                       100 * o.toleranceSpread));
+    for (Prepared& f : prep) f.sigmaTol.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
     const std::vector<std::map<std::string, double>> evD = runDraws(prep, tolDev, o);
     for (std::size_t k = 0; k < prep.size(); ++k) bandOfFile(prep[k], k, tolDev, evD, o);
     return tolDev;

@@ -124,8 +124,10 @@ std::vector<std::size_t> rankCandidates(const Screening& scr, const DiagnosisOpt
 Json fittedParams(const Candidate& c) {
     Json p = Json::object();
     for (std::size_t k = 0; k < c.params.size(); ++k)
-        p[c.params[k]->name] = {{"value", c.fit.value[k]}, {"std_error", c.fit.stdError[k]},
-                                {"unit", c.params[k]->unit}, {"key", c.params[k]->key}};
+        p[c.params[k]->name] = {{"value", c.fit.value[k]},
+                                {"std_error", c.fit.stdError[k]},
+                                {"unit", c.params[k]->unit},
+                                {"key", c.params[k]->key}};
     return p;
 }
 
@@ -216,19 +218,20 @@ Json namedVerdict(const Verdict& v, const Screening& scr, const std::vector<std:
     const Json standIns = standInsFor(best, verdictName, files, nom, scr.detectThr, o);
     const double gain = 1 - best->trainCost / best->trainCostNominal;
     const std::vector<std::string> atEdge = paramsAtRangeEdge(best->params, best->fit.value);
-    verdict = {{"effect", verdictName},
-               {"params", params},
-               {"holdout_shrink", best->shrink},
-               {"holdout_excess_shrink", best->excessShrink},
-               {"training_gain", gain},
-               {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
-               {"confidence",
-                rankShrink(*best, o) - second >= o.confidenceMargin && atEdge.empty() && standIns.empty() ? "high" : "low"},
-               {"runner_up_shrink", second},
-               {"ambiguous_with", ambiguous},
-               {"excluded_stand_ins", standIns},
-               {"at_range_edge", atEdge},
-               {"left_out_cell", leftOutJson(cells, bestLeftOut)}};
+    verdict = {
+        {"effect", verdictName},
+        {"params", params},
+        {"holdout_shrink", best->shrink},
+        {"holdout_excess_shrink", best->excessShrink},
+        {"training_gain", gain},
+        {"training_excess_shrink", excessShrinkOf(best->trainGapBefore, best->trainGapAfter)},
+        {"confidence",
+         rankShrink(*best, o) - second >= o.confidenceMargin && atEdge.empty() && standIns.empty() ? "high" : "low"},
+        {"runner_up_shrink", second},
+        {"ambiguous_with", ambiguous},
+        {"excluded_stand_ins", standIns},
+        {"at_range_edge", atEdge},
+        {"left_out_cell", leftOutJson(cells, bestLeftOut)}};
     if (cal.on) {
         verdict["holdout_shrink_vs_nominal"] = best->shrinkVsNominal;
         verdict["holdout_gap_nuisance_only"] = best->holdBefore;
@@ -257,33 +260,34 @@ Json unnamedVerdict(Verdict& v, bool failsOnOneCell, const FileSet& files, const
     if (failsOnOneCell) {
         const bool holdFails = excessShrinkOf(bestLeftOut.hold.gapBefore, bestLeftOut.hold.gapAfter) < o.minShrink;
         const LeftOutCell& c = holdFails ? bestLeftOut.hold : bestLeftOut.train;
-        oneCell = fmt::format("; {} passes every test but rests on one cell: without {} ({:.0f} % of its {} "
-                              "reduction) the {} gap {:.3g} → {:.3g} shrinks by {:.0f} % of its excess",
-                              best->effect->name, cellText(cells, c), 100 * c.reduction, holdFails ? "held-out" : "training",
-                              holdFails ? "held-out" : "training", c.gapBefore, c.gapAfter,
-                              100 * excessShrinkOf(c.gapBefore, c.gapAfter));
+        oneCell = fmt::format(
+            "; {} passes every test but rests on one cell: without {} ({:.0f} % of its {} "
+            "reduction) the {} gap {:.3g} → {:.3g} shrinks by {:.0f} % of its excess",
+            best->effect->name, cellText(cells, c), 100 * c.reduction, holdFails ? "held-out" : "training",
+            holdFails ? "held-out" : "training", c.gapBefore, c.gapAfter,
+            100 * excessShrinkOf(c.gapBefore, c.gapAfter));
     }
-    verdict = {{"effect", verdictName},
-               {"params", Json::object()},
-               {"holdout_shrink", best ? best->shrink : 0.0},
-               {"holdout_excess_shrink", best ? best->excessShrink : 0.0},
-               {"holdout_gap", holdGapV},
-               {"training_gap", trainGap},
-               {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
-               {"rests_on_one_cell", failsOnOneCell},
-               {"left_out_cell", leftOutJson(cells, bestLeftOut)},
-               {"reason", verdictName == "none"
-                              ? fmt::format("training gap {:.3g} and held-out gap {:.3g} are within {:.3g} (sensor noise "
-                                            "and parameter tolerance) and no candidate passes",
-                                            trainGap, holdGapV, o.noneGap)
-                              : fmt::format("no allowed effect removes the gap{} (best: {}, training gain {:.0f} %, "
-                                            "training excess shrink {:.0f} %, held-out shrink {:.0f} %)",
-                                            cal.on ? " left by the nuisance-only null" : "",
-                                            best ? best->effect->name : "-",
-                                            best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
-                                            best ? 100 * excessShrinkOf(best->trainGapBefore, best->trainGapAfter) : 0.0,
-                                            100 * (best ? best->shrink : 0.0)) +
-                                  oneCell}};
+    verdict = {
+        {"effect", verdictName},
+        {"params", Json::object()},
+        {"holdout_shrink", best ? best->shrink : 0.0},
+        {"holdout_excess_shrink", best ? best->excessShrink : 0.0},
+        {"holdout_gap", holdGapV},
+        {"training_gap", trainGap},
+        {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
+        {"rests_on_one_cell", failsOnOneCell},
+        {"left_out_cell", leftOutJson(cells, bestLeftOut)},
+        {"reason", verdictName == "none"
+                       ? fmt::format("training gap {:.3g} and held-out gap {:.3g} are within {:.3g} (sensor noise "
+                                     "and parameter tolerance) and no candidate passes",
+                                     trainGap, holdGapV, o.noneGap)
+                       : fmt::format("no allowed effect removes the gap{} (best: {}, training gain {:.0f} %, "
+                                     "training excess shrink {:.0f} %, held-out shrink {:.0f} %)",
+                                     cal.on ? " left by the nuisance-only null" : "", best ? best->effect->name : "-",
+                                     best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
+                                     best ? 100 * excessShrinkOf(best->trainGapBefore, best->trainGapAfter) : 0.0,
+                                     100 * (best ? best->shrink : 0.0)) +
+                             oneCell}};
     return verdict;
 }
 
@@ -321,7 +325,8 @@ Verdict decideVerdict(const Screening& scr, const std::vector<std::size_t>& rank
 
 }  // namespace diagnosis_internal
 
-std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps, const std::vector<double>& values) {
+std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps,
+                                           const std::vector<double>& values) {
     std::vector<std::string> out;
     for (std::size_t k = 0; k < ps.size(); ++k) {
         const EffectParam& e = *ps[k];
@@ -340,7 +345,8 @@ double excessShrinkOf(double before, double after) {
     return eb > 0 ? 1 - ea / eb : 0.0;
 }
 
-LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd& after, const std::vector<int>& cellOf) {
+LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd& after,
+                            const std::vector<int>& cellOf) {
     if (before.size() != after.size() || std::size_t(before.size()) != cellOf.size())
         throw std::invalid_argument("leaveOneCellOut: before, after and cellOf differ in length");
     std::map<int, double> gain;

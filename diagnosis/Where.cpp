@@ -62,7 +62,8 @@ std::vector<GapCell> gapMap(const std::vector<Prepared>& trainP, const std::vect
     }
     std::vector<GapCell> sorted;
     for (auto& [key, c] : cells) sorted.push_back(c);
-    std::sort(sorted.begin(), sorted.end(), [](const GapCell& a, const GapCell& b) { return a.sum / a.n > b.sum / b.n; });
+    std::sort(sorted.begin(), sorted.end(),
+              [](const GapCell& a, const GapCell& b) { return a.sum / a.n > b.sum / b.n; });
     return sorted;
 }
 
@@ -85,13 +86,15 @@ Json subsystemAlone(const std::vector<Prepared>& trainP, const std::vector<Eigen
                 const TruthLookup look = traceLookup(run.trace);
                 for (const std::string& c : chans) {
                     if (run.trace.findSignal(c) < 0) continue;
-                    const std::size_t k = std::size_t(std::find(f.outputs.begin(), f.outputs.end(), c) - f.outputs.begin());
+                    const std::size_t k =
+                        std::size_t(std::find(f.outputs.begin(), f.outputs.end(), c) - f.outputs.begin());
                     const auto& m = f.file->data.channel(c).values;
                     double sA = 0, sW = 0;
                     long n = 0;
                     const std::size_t N = f.file->data.numSamples();
                     for (std::size_t i = 0; i < N; ++i) {
-                        if (f.phaseOf[i] < 0 || f.phases.phases()[std::size_t(f.phaseOf[i])].name != top.phase) continue;
+                        if (f.phaseOf[i] < 0 || f.phases.phases()[std::size_t(f.phaseOf[i])].name != top.phase)
+                            continue;
                         const double tol = f.sigmaTolRow[k * N + i];
                         const double sig = std::sqrt(f.sigmaSensor[k] * f.sigmaSensor[k] + tol * tol);
                         const double za = (m[i] - look(c, f.file->data.time()[i])) / sig;
@@ -101,7 +104,10 @@ Json subsystemAlone(const std::vector<Prepared>& trainP, const std::vector<Eigen
                         ++n;
                     }
                     if (!n) continue;
-                    alone.push_back({{"file", f.file->path}, {"subsystem", own}, {"signal", c}, {"phase", top.phase},
+                    alone.push_back({{"file", f.file->path},
+                                     {"subsystem", own},
+                                     {"signal", c},
+                                     {"phase", top.phase},
                                      {"gap_whole_model", std::sqrt(sW / double(n))},
                                      {"gap_subsystem_alone", std::sqrt(sA / double(n))}});
                 }
@@ -124,15 +130,18 @@ Json eventFlagsOf(const std::vector<Prepared>& prep) {
             auto num = [](double x) { return std::isnan(x) ? Json(nullptr) : Json(x); };
             std::string msg;
             if (e.kind == "missing")
-                msg = fmt::format("{}: {} (nominal {:.3f} s) not seen in the measured record: a failed or unfinished shift",
-                                  f.file->path, e.event, e.nominal);
+                msg = fmt::format(
+                    "{}: {} (nominal {:.3f} s) not seen in the measured record: a failed or unfinished shift",
+                    f.file->path, e.event, e.nominal);
             else if (e.kind == "extra")
-                msg = fmt::format("{}: {} at {:.3f} s in the measured record, none in the nominal replay of {} "
-                                  "(is that the file's manoeuvre? FILE.csv@SCENARIO.yaml names it)",
-                                  f.file->path, e.event, e.measured, f.file->base.name);
+                msg = fmt::format(
+                    "{}: {} at {:.3f} s in the measured record, none in the nominal replay of {} "
+                    "(is that the file's manoeuvre? FILE.csv@SCENARIO.yaml names it)",
+                    f.file->path, e.event, e.measured, f.file->base.name);
             else
-                msg = fmt::format("{}: {} {:+.1f} ms from nominal, beyond the tolerance draws' ±{:.1f} ms: a re-timed shift",
-                                  f.file->path, e.event, 1e3 * (e.measured - e.nominal), 1e3 * e.tolerance);
+                msg = fmt::format(
+                    "{}: {} {:+.1f} ms from nominal, beyond the tolerance draws' ±{:.1f} ms: a re-timed shift",
+                    f.file->path, e.event, 1e3 * (e.measured - e.nominal), 1e3 * e.tolerance);
             eventFlags.push_back({{"file", f.file->path},
                                   {"role", f.role},
                                   {"event", e.event},
@@ -176,7 +185,9 @@ Where locateGap(const FileSet& files, const Nominal& nom) {
         if (a.contains("signal") && a["signal"] == top.channel && a["subsystem"] == subsystem &&
             a["gap_subsystem_alone"].get<double>() < 0.5 * a["gap_whole_model"].get<double>())
             subsystem = "drivetrain";
-    where["top"] = {{"signal", top.channel}, {"phase", top.phase}, {"subsystem", subsystem},
+    where["top"] = {{"signal", top.channel},
+                    {"phase", top.phase},
+                    {"subsystem", subsystem},
                     {"gap", std::sqrt(top.sum / double(top.n))}};
     where["table"] = table;
     where["events"] = eventsJson;

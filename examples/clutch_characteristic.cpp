@@ -2,10 +2,10 @@
 // the clutch pressure pcp 0 -> pMax -> 0 on the actuator alone. Writes the CSV
 // p_cp,x_c1,x_c2,n_c,T_cM and prints the located lift-off and landing against
 // the analytic lift-off point cr(xc1)·fcb(xc1) = fc0.
-#include "rigs/ClutchCharacteristic.h"
 #include "core/InputError.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
+#include "rigs/ClutchCharacteristic.h"
 
 #include <CLI/CLI.hpp>
 
@@ -55,9 +55,10 @@ int main(int argc, char** argv) {
                     r.stats.wallSeconds);
         std::printf("lift-off: t = %.6f s, p_cp = %.6g Pa, x_c1 = %.6g m\n", r.liftOffTime, r.liftOffPressure,
                     r.liftOffPiston);
-        std::printf("  analytic: cr*fcb = fc0 at x_c1 = %.6g m, p = fcb/Acp = %.6g Pa (friction-free); "
-                    "with seal friction at %.3g Pa/s: %.6g Pa up, %.6g Pa down\n",
-                    x0, p0, pdot, pUp, pDown);
+        std::printf(
+            "  analytic: cr*fcb = fc0 at x_c1 = %.6g m, p = fcb/Acp = %.6g Pa (friction-free); "
+            "with seal friction at %.3g Pa/s: %.6g Pa up, %.6g Pa down\n",
+            x0, p0, pdot, pUp, pDown);
         std::printf("  deviation: %.3g %% from the friction-free value, %.3g %% from the friction-corrected one\n",
                     100 * (r.liftOffPressure / p0 - 1), 100 * (r.liftOffPressure / pUp - 1));
         std::printf("landing: t = %.6f s, p_cp = %.6g Pa (%.3g %% from the friction-corrected %.6g Pa)\n",

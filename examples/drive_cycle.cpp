@@ -23,8 +23,8 @@ current A, speed rad/s (rpm where labelled).
 
     drive_cycle [--out FILE]     (default: standard output; predictions on stderr)
 */
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <array>
 #include <cmath>
@@ -42,10 +42,10 @@ namespace {
 
 // Default parameters (model/Parameters.h) the prediction and blip sizing use.
 const std::array<double, 7> kR{0, 3.286, 2.158, 1.609, 1.269, 1.034, 0.848};  // gear ratios
-constexpr double kJfree = 0.159 + 0.0159;                // engine + primary disk, free when the clutch is open [kg·m²]
-constexpr double kJeng = kJfree + 0.0159 + 0.039;        // everything before the gear pair [kg·m²]
-constexpr double kJw = 193 + 0.039;                      // vehicle + secondary cogwheel [kg·m²]
-constexpr double kRpm = 60.0 / (2.0 * M_PI);             // rad/s -> rpm
+constexpr double kJfree = 0.159 + 0.0159;          // engine + primary disk, free when the clutch is open [kg·m²]
+constexpr double kJeng = kJfree + 0.0159 + 0.039;  // everything before the gear pair [kg·m²]
+constexpr double kJw = 193 + 0.039;                // vehicle + secondary cogwheel [kg·m²]
+constexpr double kRpm = 60.0 / (2.0 * M_PI);       // rad/s -> rpm
 
 /** A piecewise-linear table built in time order. */
 class Table {
@@ -85,8 +85,8 @@ private:
 };
 
 struct Shift {
-    double t;      ///< template time 0 [s] (the shift request is at t + 0.01)
-    int to;        ///< target gear; the source gear is the previous one
+    double t;  ///< template time 0 [s] (the shift request is at t + 0.01)
+    int to;    ///< target gear; the source gear is the previous one
 };
 
 /** Cruise after a shift (and before the first): engine torque, road load. */
@@ -98,7 +98,7 @@ using Rows = std::vector<std::pair<double, double>>;
 
 // --- templates (times from the template's 0, values as in the library files) ---
 const Rows kUpTe{{0, 200}, {0.01, 200}, {0.05, 90}, {0.105, 90}, {0.125, -20}, {0.20, -20}, {0.40, 200}};
-const Rows kUpPcp12{{0, 0},      {0.02, 0},     {0.06, 2.0e6},  {0.10, 2.45e6}, {0.12, 3.2e6}, {0.20, 3.2e6},
+const Rows kUpPcp12{{0, 0},        {0.02, 0},     {0.06, 2.0e6}, {0.10, 2.45e6}, {0.12, 3.2e6}, {0.20, 3.2e6},
                     {0.24, 2.0e6}, {0.28, 1.4e6}, {0.34, 1.5e6}, {0.40, 1.75e6}, {0.55, 0}};
 const Rows kUpPcp23{{0, 0},        {0.02, 0},     {0.06, 2.0e6}, {0.10, 2.45e6}, {0.12, 3.2e6},
                     {0.20, 3.2e6}, {0.24, 2.0e6}, {0.30, 1.5e6}, {0.55, 0}};
@@ -112,9 +112,9 @@ Rows downTe(double blip) {
 0.14·B + 0.6 N·m·s, raises the free engine by dw [rad/s]. */
 double blipFor(double dw) { return (kJfree * dw - 0.6) / 0.14; }
 
-constexpr double kHoldOff = 1.2;     // holding current released after the shift [s] (piston at its stop, clutch locked)
-constexpr double kPrep = 1.5;        // torque/load ramp to the template values starts this long before a shift [s]
-constexpr double kPrepEnd = 0.5;     // ... and ends this long before it [s]
+constexpr double kHoldOff = 1.2;  // holding current released after the shift [s] (piston at its stop, clutch locked)
+constexpr double kPrep = 1.5;     // torque/load ramp to the template values starts this long before a shift [s]
+constexpr double kPrepEnd = 0.5;  // ... and ends this long before it [s]
 constexpr double kBack0 = 0.6, kBack1 = 1.6;  // ramp back to cruise after the shift [s]
 
 }  // namespace
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     const std::vector<Shift> shifts{{8, 2},  {16, 3}, {25, 4}, {34, 5}, {43, 6}, {52, 5},
                                     {61, 4}, {70, 3}, {79, 2}, {88, 1}, {92, 2}, {102, 3}};
     const std::vector<Cruise> cruise{{250, 20}, {300, 20}, {300, 20}, {300, 20}, {300, 20}, {100, 200}, {50, 650},
-                                     {50, 650}, {50, 650},  {50, 650},  {150, 20}, {250, 20}, {150, 20}};
+                                     {50, 650}, {50, 650}, {50, 650}, {150, 20}, {250, 20}, {150, 20}};
 
     Table Te, Tw, pcp, i1, i2, rank;
     const double w0 = kRpm0 / kRpm / kR[1];
@@ -204,9 +204,10 @@ int main(int argc, char** argv) {
         Te.add(s.t + kBack1, after.Te);
         Tw.add(s.t + kBack0, 20);
         Tw.add(s.t + kBack1, after.Tw);
-        plan += fmt::format("shift {:2} at {:6.2f} s: {} -> {}  {:<4} ww {:5.1f} rad/s, engine {:4.0f} -> {:4.0f} rpm{}\n",
-                            k + 1, s.t, from, s.to, up ? "up" : "down", wwShift, kR[from] * wwShift * kRpm,
-                            kR[s.to] * wwShift * kRpm, up ? "" : fmt::format(", blip {:.0f} N·m", blip));
+        plan +=
+            fmt::format("shift {:2} at {:6.2f} s: {} -> {}  {:<4} ww {:5.1f} rad/s, engine {:4.0f} -> {:4.0f} rpm{}\n",
+                        k + 1, s.t, from, s.to, up ? "up" : "down", wwShift, kR[from] * wwShift * kRpm,
+                        kR[s.to] * wwShift * kRpm, up ? "" : fmt::format(", blip {:.0f} N·m", blip));
         checks << fmt::format(
             "  - name: shift {} ({} -> {}) gear in\n"
             "    event: {{subsystem: gearbox, from: Synchro{}, to: Engaged{}}}\n"

@@ -7,10 +7,10 @@
 // worst penetration, and the cost (wall time, steps, realizations).
 //
 //   stop_study --out FILE [--params FILE] [--accuracy A]
-#include "model/GearActuator.h"
+#include "core/Simulation.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
-#include "core/Simulation.h"
+#include "model/GearActuator.h"
 
 #include "core/SimTKUsing.h"
 
@@ -40,7 +40,7 @@ struct Row {
     long steps = 0, realizations = 0;
 };
 
-const double kP = 3e6, kG = 2e-10;                    // source pressure [Pa], restrictor [m³/(s·Pa)]
+const double kP = 3e6, kG = 2e-10;                          // source pressure [Pa], restrictor [m³/(s·Pa)]
 const std::vector<double> kSwitch{0.05, 0.20, 0.35, 0.50};  // command switch times [s]
 const double kRamp = 5e-3, kEnd = 0.65;
 
@@ -118,9 +118,12 @@ int main(int argc, char** argv) {
         Parameters P = Parameters::defaults();
         if (!params.empty()) loadParameterFile(P, params);
         using L = UnilateralContactSpec::Law;
-        const std::vector<Case> cases{{"rigid_e0", L::Rigid, 0.0, 0},       {"rigid_e0.2", L::Rigid, 0.2, 0},
-                                      {"rigid_e0.5", L::Rigid, 0.5, 0},     {"compliant_k1e6", L::Compliant, 0.2, 1e6},
-                                      {"compliant_k1e7", L::Compliant, 0.2, 1e7}, {"compliant_k1e8", L::Compliant, 0.2, 1e8},
+        const std::vector<Case> cases{{"rigid_e0", L::Rigid, 0.0, 0},
+                                      {"rigid_e0.2", L::Rigid, 0.2, 0},
+                                      {"rigid_e0.5", L::Rigid, 0.5, 0},
+                                      {"compliant_k1e6", L::Compliant, 0.2, 1e6},
+                                      {"compliant_k1e7", L::Compliant, 0.2, 1e7},
+                                      {"compliant_k1e8", L::Compliant, 0.2, 1e8},
                                       {"compliant_k1e9", L::Compliant, 0.2, 1e9}};
         std::ostringstream csv;
         csv.precision(6);
@@ -133,9 +136,10 @@ int main(int argc, char** argv) {
                 << (rigid ? NAN : c.k) << ',' << (rigid ? NAN : P.actuator.stop_damping) << ',' << r.impacts << ','
                 << r.events << ',' << r.peakSpeed << ',' << r.peakForce << ',' << r.settling << ',' << r.minGap << ','
                 << r.wall << ',' << r.steps << ',' << r.realizations << '\n';
-            std::printf("%-15s impacts %3d  peak speed %.4f m/s  peak force %9.1f N  settling %.4f s  min gap %.2e m"
-                        "  wall %.2f s  steps %ld\n",
-                        c.name.c_str(), r.impacts, r.peakSpeed, r.peakForce, r.settling, r.minGap, r.wall, r.steps);
+            std::printf(
+                "%-15s impacts %3d  peak speed %.4f m/s  peak force %9.1f N  settling %.4f s  min gap %.2e m"
+                "  wall %.2f s  steps %ld\n",
+                c.name.c_str(), r.impacts, r.peakSpeed, r.peakForce, r.settling, r.minGap, r.wall, r.steps);
         }
         writeFileAtomically(out, csv.str());
     } catch (const std::exception& e) {

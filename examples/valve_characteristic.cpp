@@ -3,10 +3,10 @@
 // (valve → pipeline → blocked chamber, rigs/ValveBench.h) by a slow
 // current sweep 0 → 2 A → 0. Writes the CSV `i,p_u` (rising branch, then
 // falling branch) and a PNG beside it, and prints the checks.
-#include "studies/BenchRuns.h"
 #include "io/GnuplotPng.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
+#include "studies/BenchRuns.h"
 
 #include <CLI/CLI.hpp>
 
@@ -48,21 +48,23 @@ int main(int argc, char** argv) {
         if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) png = png.substr(0, dot);
         png += ".png";
         const std::string rows = std::to_string(r.nRising + 1);  // header + rising rows
-        amt::renderPngWithGnuplot(
-            png, "set title 'Servovalve steady-state characteristic (paper Fig. 6)'\n"
-                 "set xlabel 'current i [A]'\nset ylabel 'user pressure p_u [MPa]'\nset grid\n"
-                 "set key top left\nset datafile separator ','\n"
-                 "plot '" + out + "' every ::1::" + std::to_string(r.nRising) +
-                 " using 1:($2/1e6) with lines lw 2 title 'rising', '" + out + "' every ::" + rows +
-                 " using 1:($2/1e6) with lines lw 2 dt 2 title 'falling'");
+        amt::renderPngWithGnuplot(png,
+                                  "set title 'Servovalve steady-state characteristic (paper Fig. 6)'\n"
+                                  "set xlabel 'current i [A]'\nset ylabel 'user pressure p_u [MPa]'\nset grid\n"
+                                  "set key top left\nset datafile separator ','\n"
+                                  "plot '" +
+                                      out + "' every ::1::" + std::to_string(r.nRising) +
+                                      " using 1:($2/1e6) with lines lw 2 title 'rising', '" + out +
+                                      "' every ::" + rows + " using 1:($2/1e6) with lines lw 2 dt 2 title 'falling'");
 
         const double sl = p.valve.kf / p.valve.Ac, band = p.valve.kv * (p.valve.xvf - p.valve.xvd) / p.valve.Ac;
         const double i0 = (p.valve.kv * p.valve.xvf - p.valve.fv0) / p.valve.kf;
         std::printf("wrote %s (%zu rows) and %s; %ld steps, %.2f s wall, %d spool stop events\n", out.c_str(),
                     r.i.size(), png.c_str(), r.stats.steps, r.stats.wallSeconds, r.stopEvents);
-        std::printf("dead-zone current: fit intercept %.4f A, first p_u > 5 kPa at %.4f A (MODEL.md %.4f A; "
-                    "accept 0.64 +- 0.01 A); max |p_u| below it %.3g Pa\n",
-                    r.deadZoneCurrent, r.onsetCurrent, i0, r.maxBelowOnset);
+        std::printf(
+            "dead-zone current: fit intercept %.4f A, first p_u > 5 kPa at %.4f A (MODEL.md %.4f A; "
+            "accept 0.64 +- 0.01 A); max |p_u| below it %.3g Pa\n",
+            r.deadZoneCurrent, r.onsetCurrent, i0, r.maxBelowOnset);
         std::printf("p_u(1.0 A) = %.4f MPa (accept 1.23 MPa +- 3 %%: %+.2f %%)\n", r.pAt1 / 1e6,
                     100 * (r.pAt1 / 1.23e6 - 1));
         std::printf("p_u(1.5 A) = %.4f MPa (accept 2.94 MPa +- 3 %%: %+.2f %%)\n", r.pAt15 / 1e6,

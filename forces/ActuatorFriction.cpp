@@ -5,8 +5,7 @@
 
 namespace amt {
 
-ActuatorFriction::ActuatorFriction(const MobilizedBody& body, const ActuatorFrictionParams& p)
-    : body_(body), p_(p) {}
+ActuatorFriction::ActuatorFriction(const MobilizedBody& body, const ActuatorFrictionParams& p) : body_(body), p_(p) {}
 
 double ActuatorFriction::resistance(double v) const {
     return p_.viscous * v + p_.coulomb * std::tanh(v / p_.vsmooth);  // paper eq. 3: bc1(v), bc2(v)
@@ -24,9 +23,8 @@ double ActuatorFriction::getCoulombPower(const State& s) const {
     return p_.coulomb * v * std::tanh(v / p_.vsmooth);
 }
 
-void ActuatorFriction::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                                 Vector& mobilityForces) const {
+void ActuatorFriction::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     body_.applyOneMobilityForce(s, 0, getForce(s), mobilityForces);
 }
 
-} // namespace amt
+}  // namespace amt

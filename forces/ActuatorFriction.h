@@ -10,9 +10,9 @@ namespace amt {
 /** Parameters of one friction element (MODEL.md §3:
 bc1(v) = 900·v + 30·tanh(v/1e-3), bc2(v) = 2000·v). */
 struct ActuatorFrictionParams {
-    double viscous = 0;    ///< viscous coefficient [N·s/m], >= 0
-    double coulomb = 0;    ///< seal friction level [N], >= 0
-    double vsmooth = 1e-3; ///< tanh smoothing speed of the seal friction [m/s], > 0
+    double viscous = 0;     ///< viscous coefficient [N·s/m], >= 0
+    double coulomb = 0;     ///< seal friction level [N], >= 0
+    double vsmooth = 1e-3;  ///< tanh smoothing speed of the seal friction [m/s], > 0
 };
 
 /** Resisting force −b(v) with b(v) = viscous·v + coulomb·tanh(v/vsmooth) on
@@ -31,8 +31,7 @@ public:
     const ActuatorFrictionParams& getParams() const { return p_; }
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
 
@@ -41,4 +40,4 @@ private:
     ActuatorFrictionParams p_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -11,9 +11,9 @@ chambers acting on the piston and the two tappets (paper eq. 9). */
 namespace amt {
 
 /// Pressure areas of the piston and tappets (MODEL.md §4.3, paper Table V); lines as in core/ParamSpec.h.
-#define AMT_CHAMBER_FORCE_AREA_PARAMS(X)                                                              \
-    X(double, Ap, 2.1e-4, "m^2", Paper, Positive, "piston area")       /* faces the inner chambers */ \
-    X(double, At, 4.76e-4, "m^2", Paper, Positive, "tappet outer area") /* faces the outer chamber */ \
+#define AMT_CHAMBER_FORCE_AREA_PARAMS(X)                                                                \
+    X(double, Ap, 2.1e-4, "m^2", Paper, Positive, "piston area")         /* faces the inner chambers */ \
+    X(double, At, 4.76e-4, "m^2", Paper, Positive, "tappet outer area")  /* faces the outer chamber */  \
     X(double, Ati, 1.32e-4, "m^2", Paper, Positive, "tappet inner area") /* faces the inner chamber */
 
 /** Pressure areas of the piston and tappets (MODEL.md §4.3, paper Table V). */
@@ -49,8 +49,7 @@ public:
     const ChamberPressureForcesParams& getParams() const { return p_; }
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:

@@ -39,8 +39,7 @@ public:
     double getSlip(const SimTK::State& s) const;
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:
@@ -49,4 +48,4 @@ private:
     Capacity capacity_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -10,8 +10,7 @@ double ClutchPlateSprings::getForce(const State& s) const {
     return -p_.kc * plate_.getOneQ(s, 0) - p_.fc0;  // paper eq. 3: −kc·xc2 − fc0
 }
 
-void ClutchPlateSprings::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                                   Vector& mobilityForces) const {
+void ClutchPlateSprings::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     plate_.applyOneMobilityForce(s, 0, getForce(s), mobilityForces);
 }
 
@@ -20,4 +19,4 @@ Real ClutchPlateSprings::calcPotentialEnergy(const State& s) const {
     return 0.5 * p_.kc * x * x + p_.fc0 * x;
 }
 
-} // namespace amt
+}  // namespace amt

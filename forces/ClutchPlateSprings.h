@@ -9,8 +9,8 @@ namespace amt {
 
 /** Parameters of the plate springs (MODEL.md §3). */
 struct ClutchPlateSpringsParams {
-    double kc = 4.0e5;   ///< lift stiffness [N/m], > 0
-    double fc0 = 8000;   ///< preload (clamp load with the piston home) [N], > 0
+    double kc = 4.0e5;  ///< lift stiffness [N/m], > 0
+    double fc0 = 8000;  ///< preload (clamp load with the piston home) [N], > 0
 };
 
 /** Force −kc·xc2 − fc0 on the plate slider (toward the disks); conservative,
@@ -24,8 +24,7 @@ public:
     const ClutchPlateSpringsParams& getParams() const { return p_; }
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override;
 
 private:
@@ -33,4 +32,4 @@ private:
     ClutchPlateSpringsParams p_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -7,8 +7,8 @@
 
 namespace amt {
 
-CompliantStop::CompliantStop(std::vector<MobilizedBody> bodies, std::vector<double> coef,
-                             double offset, const CompliantStopParams& p)
+CompliantStop::CompliantStop(std::vector<MobilizedBody> bodies, std::vector<double> coef, double offset,
+                             const CompliantStopParams& p)
     : gap_(std::move(bodies), std::move(coef), offset), p_(p) {}
 
 double CompliantStop::getGap(const State& s) const { return gap_.value(s); }
@@ -30,8 +30,7 @@ double CompliantStop::getDissipatedPower(const State& s) const {
     return F * (-getGapRate(s)) - p_.stiffness * (-g) * (-getGapRate(s));
 }
 
-void CompliantStop::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                              Vector& mobilityForces) const {
+void CompliantStop::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     const double F = getForce(s);
     if (F == 0) return;
     gap_.applyForce(s, F, mobilityForces);
@@ -42,4 +41,4 @@ Real CompliantStop::calcPotentialEnergy(const State& s) const {
     return g < 0 ? 0.5 * p_.stiffness * g * g : 0.0;
 }
 
-} // namespace amt
+}  // namespace amt

@@ -21,8 +21,8 @@ struct CompliantStopParams {
 
 class CompliantStop : public SimTK::Force::Custom::Implementation {
 public:
-    CompliantStop(std::vector<SimTK::MobilizedBody> bodies, std::vector<double> coef,
-                  double offset, const CompliantStopParams& p);
+    CompliantStop(std::vector<SimTK::MobilizedBody> bodies, std::vector<double> coef, double offset,
+                  const CompliantStopParams& p);
 
     double getGap(const SimTK::State& s) const;      ///< g [m]
     double getGapRate(const SimTK::State& s) const;  ///< ġ [m/s]
@@ -33,8 +33,7 @@ public:
     double getDissipatedPower(const SimTK::State& s) const;
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     /** ½kδ² while penetrating: the clipped part is not conservative, the
     damper accounts for the difference (see getDissipatedPower). */
     SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override;
@@ -44,4 +43,4 @@ private:
     CompliantStopParams p_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -30,7 +30,7 @@ double tableIntegral(const Table1D& t, double x) {
     }
     return acc + Y.back() * (x - X.back());
 }
-} // namespace
+}  // namespace
 
 double DiaphragmSpring::springEnergy(double x) const {
     if (!p_.table.empty()) return tableIntegral(p_.table, x) - tableIntegral(p_.table, 0.0);
@@ -48,18 +48,13 @@ double DiaphragmSpring::getPistonForce(const State& s) const {
     return -springForce(piston_.getOneQ(s, 0));  // paper eq. 3: −fcb(xc1) on the piston
 }
 
-double DiaphragmSpring::getLeverPower(const State& s) const {
-    return getPlateForce(s) * plate_.getOneU(s, 0);
-}
+double DiaphragmSpring::getLeverPower(const State& s) const { return getPlateForce(s) * plate_.getOneU(s, 0); }
 
-void DiaphragmSpring::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                                Vector& mobilityForces) const {
+void DiaphragmSpring::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     piston_.applyOneMobilityForce(s, 0, getPistonForce(s), mobilityForces);
     plate_.applyOneMobilityForce(s, 0, getPlateForce(s), mobilityForces);
 }
 
-Real DiaphragmSpring::calcPotentialEnergy(const State& s) const {
-    return springEnergy(piston_.getOneQ(s, 0));
-}
+Real DiaphragmSpring::calcPotentialEnergy(const State& s) const { return springEnergy(piston_.getOneQ(s, 0)); }
 
-} // namespace amt
+}  // namespace amt

@@ -52,8 +52,7 @@ public:
     const DiaphragmSpringParams& getParams() const { return p_; }
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override;
 
 private:
@@ -61,4 +60,4 @@ private:
     DiaphragmSpringParams p_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -28,8 +28,7 @@ public:
     double getPower(const SimTK::State& s) const;
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
 
@@ -39,4 +38,4 @@ private:
     double sign_;
 };
 
-} // namespace amt
+}  // namespace amt

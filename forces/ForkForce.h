@@ -21,11 +21,10 @@ public:
     ForkForce(const SimTK::MobilizedBody& piston, std::shared_ptr<Source> source);
 
     double getForce(const SimTK::State& s) const { return *source_ ? (*source_)(s) : 0.0; }  ///< fg [N]
-    double getPower(const SimTK::State& s) const;  ///< fg·vp [W]
+    double getPower(const SimTK::State& s) const;                                            ///< fg·vp [W]
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
 
@@ -34,4 +33,4 @@ private:
     std::shared_ptr<Source> source_;
 };
 
-} // namespace amt
+}  // namespace amt

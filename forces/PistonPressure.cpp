@@ -12,9 +12,8 @@ double PistonPressure::getForce(const State& s) const {
 
 double PistonPressure::getPower(const State& s) const { return getForce(s) * piston_.getOneU(s, 0); }
 
-void PistonPressure::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                               Vector& mobilityForces) const {
+void PistonPressure::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     piston_.applyOneMobilityForce(s, 0, getForce(s), mobilityForces);
 }
 
-} // namespace amt
+}  // namespace amt

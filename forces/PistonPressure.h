@@ -24,12 +24,11 @@ public:
     PistonPressure(const SimTK::MobilizedBody& piston, Source pressure, const PistonPressureParams& p);
 
     double getPressure(const SimTK::State& s) const { return pressure_(s.getTime()); }  ///< p [Pa]
-    double getForce(const SimTK::State& s) const;  ///< A·p [N]
-    double getPower(const SimTK::State& s) const;  ///< A·p·v [W]
+    double getForce(const SimTK::State& s) const;                                       ///< A·p [N]
+    double getPower(const SimTK::State& s) const;                                       ///< A·p·v [W]
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
 
@@ -39,4 +38,4 @@ private:
     PistonPressureParams p_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -5,17 +5,12 @@
 
 namespace amt {
 
-ShaftSpringDamper::ShaftSpringDamper(const MobilizedBody& a, const MobilizedBody& b,
-                                     const ShaftSpringDamperParams& p)
+ShaftSpringDamper::ShaftSpringDamper(const MobilizedBody& a, const MobilizedBody& b, const ShaftSpringDamperParams& p)
     : a_(a), b_(b), p_(p) {}
 
-double ShaftSpringDamper::getTwist(const State& s) const {
-    return a_.getOneQ(s, 0) - b_.getOneQ(s, 0);
-}
+double ShaftSpringDamper::getTwist(const State& s) const { return a_.getOneQ(s, 0) - b_.getOneQ(s, 0); }
 
-double ShaftSpringDamper::getRelativeSpeed(const State& s) const {
-    return a_.getOneU(s, 0) - b_.getOneU(s, 0);
-}
+double ShaftSpringDamper::getRelativeSpeed(const State& s) const { return a_.getOneU(s, 0) - b_.getOneU(s, 0); }
 
 double ShaftSpringDamper::deadZone(double th) const {
     const double a = 0.5 * p_.lash, d = 0.05 * a, x = std::abs(th);
@@ -49,8 +44,7 @@ double ShaftSpringDamper::getDissipatedPower(const State& s) const {
     return (hasPlay() ? deadZoneSlope(getTwist(s)) : 1.0) * p_.c * w * w;
 }
 
-void ShaftSpringDamper::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                                  Vector& mobilityForces) const {
+void ShaftSpringDamper::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     const double T = getTorque(s);
     a_.applyOneMobilityForce(s, 0, -T, mobilityForces);  // paper eq. 1: reaction on the driver
     b_.applyOneMobilityForce(s, 0, T, mobilityForces);
@@ -61,4 +55,4 @@ Real ShaftSpringDamper::calcPotentialEnergy(const State& s) const {
     return hasPlay() ? p_.k * deadZoneEnergy(th) : 0.5 * p_.k * th * th;
 }
 
-} // namespace amt
+}  // namespace amt

@@ -30,8 +30,7 @@ k·∫d dθ, exact. The rounding keeps the right-hand side C¹ for the
 error-controlled integrator instead of an impact event per tooth flank. */
 class ShaftSpringDamper : public SimTK::Force::Custom::Implementation {
 public:
-    ShaftSpringDamper(const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b,
-                      const ShaftSpringDamperParams& p);
+    ShaftSpringDamper(const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b, const ShaftSpringDamperParams& p);
 
     /** Twist θ = qa − qb [rad]. */
     double getTwist(const SimTK::State& s) const;
@@ -48,8 +47,7 @@ public:
     void setLinearised(bool on) const { linearised_ = on; }
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override;
 
 private:
@@ -62,4 +60,4 @@ private:
     double deadZoneEnergy(double th) const;  ///< ∫₀^θ d [rad²]
 };
 
-} // namespace amt
+}  // namespace amt

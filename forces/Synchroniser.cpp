@@ -6,10 +6,13 @@
 
 namespace amt {
 
-Synchroniser::Synchroniser(const MobilizedBody& g1, const MobilizedBody& g2,
-                           const SynchroniserParams& p, StateFunction ratio, StateFunction forkForce,
-                           StateFunction direction)
-    : g1_(g1), g2_(g2), p_(p), ratio_(std::move(ratio)), forkForce_(std::move(forkForce)),
+Synchroniser::Synchroniser(const MobilizedBody& g1, const MobilizedBody& g2, const SynchroniserParams& p,
+                           StateFunction ratio, StateFunction forkForce, StateFunction direction)
+    : g1_(g1),
+      g2_(g2),
+      p_(p),
+      ratio_(std::move(ratio)),
+      forkForce_(std::move(forkForce)),
       direction_(std::move(direction)) {}
 
 double Synchroniser::getSlip(const State& s) const {
@@ -39,12 +42,11 @@ double Synchroniser::getDissipatedPower(const State& s) const {
     return getPrimaryTorque(s) * getSlip(s);  // ≥ 0 while the frozen sign matches the slip
 }
 
-void Synchroniser::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                             Vector& mobilityForces) const {
+void Synchroniser::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     const double T1 = getPrimaryTorque(s);
     if (T1 == 0) return;
-    g1_.applyOneMobilityForce(s, 0, -T1, mobilityForces);              // −Tg1 on the main shaft
-    g2_.applyOneMobilityForce(s, 0, ratio_(s) * T1, mobilityForces);   // +Tg2 = r·Tg1
+    g1_.applyOneMobilityForce(s, 0, -T1, mobilityForces);             // −Tg1 on the main shaft
+    g2_.applyOneMobilityForce(s, 0, ratio_(s) * T1, mobilityForces);  // +Tg2 = r·Tg1
 }
 
-} // namespace amt
+}  // namespace amt

@@ -26,9 +26,8 @@ class Synchroniser : public SimTK::Force::Custom::Implementation {
 public:
     using StateFunction = std::function<double(const SimTK::State&)>;
 
-    Synchroniser(const SimTK::MobilizedBody& g1, const SimTK::MobilizedBody& g2,
-                 const SynchroniserParams& p, StateFunction ratio, StateFunction forkForce,
-                 StateFunction direction = nullptr);
+    Synchroniser(const SimTK::MobilizedBody& g1, const SimTK::MobilizedBody& g2, const SynchroniserParams& p,
+                 StateFunction ratio, StateFunction forkForce, StateFunction direction = nullptr);
 
     /** Slip ωg1 − r·ωg2 for the active ratio [rad/s] (0 when inactive). */
     double getSlip(const SimTK::State& s) const;
@@ -41,8 +40,7 @@ public:
     double getDissipatedPower(const SimTK::State& s) const;
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:
@@ -51,4 +49,4 @@ private:
     StateFunction ratio_, forkForce_, direction_;
 };
 
-} // namespace amt
+}  // namespace amt

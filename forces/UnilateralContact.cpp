@@ -28,7 +28,7 @@ Constraint::CoordinateCoupler makeCoupler(SimbodyMatterSubsystem& matter, const 
     k.setDisabledByDefault(true);
     return k;
 }
-} // namespace
+}  // namespace
 
 /** Open: witness g falling through zero (an impact); g + h while disarmed
 (see the class comment: a witness that starts at 0 shows no transition). */
@@ -90,17 +90,18 @@ void UnilateralContact::onApex(State& s) const {
 }
 
 UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector<MobilizedBody> bodies,
-                                     std::vector<double> coef, double offset,
-                                     const UnilateralContactSpec& spec)
-    : name_(std::move(name)), plant_(plant), gap_(std::move(bodies), std::move(coef), offset),
-      spec_(spec), mode_(plant.updAux().addMode("contact:" + name_, false)),
+                                     std::vector<double> coef, double offset, const UnilateralContactSpec& spec)
+    : name_(std::move(name)),
+      plant_(plant),
+      gap_(std::move(bodies), std::move(coef), offset),
+      spec_(spec),
+      mode_(plant.updAux().addMode("contact:" + name_, false)),
       armed_(plant.updAux().addMode("contact:" + name_ + ":armed", true)),
       constraint_(makeCoupler(plant.updMatter(), gap_)),
       zeno_("contact " + name_, spec.zenoLimit, spec.zenoWindow) {
     if (!(spec_.restitution >= 0 && spec_.restitution <= 1))
         throw std::invalid_argument("contact " + name_ + ": restitution must be in [0, 1]");
-    if (!(spec_.captureSpeed >= 0))
-        throw std::invalid_argument("contact " + name_ + ": capture speed must be >= 0");
+    if (!(spec_.captureSpeed >= 0)) throw std::invalid_argument("contact " + name_ + ": capture speed must be >= 0");
     if (!(spec_.touchHysteresis > 0))
         throw std::invalid_argument("contact " + name_ + ": touch hysteresis must be > 0");
     if (!(spec_.releaseTolerance > 0))
@@ -128,15 +129,19 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
     const bool rigid = spec_.law == UnilateralContactSpec::Law::Rigid;
     const double window = spec_.localizationWindow;
     MultibodySystem& sys = plant.updSystem();
-    addWitnessEvent(sys, {Stage::Position, Crossing::Falling, window},
-                    [this](const State& s) { return touchWitness(s); }, [this](State& s) { onTouch(s); });
-    addWitnessEvent(sys, {rigid ? Stage::Acceleration : Stage::Position, Crossing::Falling, window},
-                    [this](const State& s) { return releaseWitness(s); }, [this](State& s) { onRelease(s); });
-    addWitnessEvent(sys, {Stage::Velocity, Crossing::Falling, window},
-                    [this](const State& s) { return apexWitness(s); }, [this](State& s) { onApex(s); });
+    addWitnessEvent(
+        sys, {Stage::Position, Crossing::Falling, window}, [this](const State& s) { return touchWitness(s); },
+        [this](State& s) { onTouch(s); });
+    addWitnessEvent(
+        sys, {rigid ? Stage::Acceleration : Stage::Position, Crossing::Falling, window},
+        [this](const State& s) { return releaseWitness(s); }, [this](State& s) { onRelease(s); });
+    addWitnessEvent(
+        sys, {Stage::Velocity, Crossing::Falling, window}, [this](const State& s) { return apexWitness(s); },
+        [this](State& s) { onApex(s); });
     if (rigid)
-        addWitnessEvent(sys, {Stage::Acceleration, Crossing::Rising, window},
-                        [this](const State& s) { return releaseArmWitness(s); }, [this](State& s) { onReleaseArm(s); });
+        addWitnessEvent(
+            sys, {Stage::Acceleration, Crossing::Rising, window},
+            [this](const State& s) { return releaseArmWitness(s); }, [this](State& s) { onReleaseArm(s); });
 }
 
 bool UnilateralContact::isClosed(const State& s) const { return mode_.get(s); }
@@ -230,8 +235,10 @@ void UnilateralContact::initialize(State& s, double tol) const {
         setClosed(s, getGap(s) < 0);
         return;
     }
-    if (getGap(s) <= tol && calcClosedForce(s) >= 0) closeWithImpulse(s);
-    else setClosed(s, false);
+    if (getGap(s) <= tol && calcClosedForce(s) >= 0)
+        closeWithImpulse(s);
+    else
+        setClosed(s, false);
 }
 
 bool UnilateralContact::touch(State& s, bool located) const {
@@ -279,8 +286,7 @@ bool UnilateralContact::touch(State& s, bool located) const {
         // The event leaves g ≈ −ε: put it on g = 0 first, or a small hop
         // (rebound height ~ ε) would never bring the witness above zero.
         projectOntoContact(s);
-        const double loss = applyImpulse(plant_.getSystem(), s, 1e-12,
-                                         {{gapRow(s), spec_.restitution * v}});
+        const double loss = applyImpulse(plant_.getSystem(), s, 1e-12, {{gapRow(s), spec_.restitution * v}});
         lossSlot.upd(s)[0] += loss;
         setArmed(s);  // leaves from g = 0: disarmed until clear of h
         logImpact("open", spec_.restitution);
@@ -303,4 +309,4 @@ void UnilateralContact::log(double t, const char* from, const char* to) const {
     plant_.updEventLog().add(t, "contact:" + name_, from, to);
 }
 
-} // namespace amt
+}  // namespace amt

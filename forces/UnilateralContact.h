@@ -4,11 +4,11 @@ of slider (or pin) coordinates, 0 ≤ g ⊥ F ≥ 0, as an event-driven rigid
 constraint with Newton restitution, or as a compliant stop. */
 #pragma once
 
-#include "forces/CompliantStop.h"
 #include "core/LinearGap.h"
 #include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
+#include "forces/CompliantStop.h"
 
 #include <string>
 #include <vector>
@@ -19,11 +19,11 @@ namespace amt {
 struct UnilateralContactSpec {
     enum class Law { Rigid, Compliant };
     Law law = Law::Rigid;
-    double restitution = 0.2;     ///< Newton coefficient e ∈ [0, 1] (rigid law)
-    double captureSpeed = 1e-3;   ///< approach speed [m/s] below which an impact sticks
-    CompliantStopParams compliant;  ///< stiffness and damping (compliant law)
-    int zenoLimit = 50;           ///< max mode changes within zenoWindow before failing
-    double zenoWindow = 1e-9;     ///< [s]
+    double restitution = 0.2;         ///< Newton coefficient e ∈ [0, 1] (rigid law)
+    double captureSpeed = 1e-3;       ///< approach speed [m/s] below which an impact sticks
+    CompliantStopParams compliant;    ///< stiffness and damping (compliant law)
+    int zenoLimit = 50;               ///< max mode changes within zenoWindow before failing
+    double zenoWindow = 1e-9;         ///< [s]
     double localizationWindow = 0.1;  ///< Simbody relative event window (see eventWindowFor)
     /** Touch hysteresis h [m] (rad for a Pin gap), rigid law: a contact that
     opens at a shut gap (g ≤ h) watches g + h until g has risen past h. Must
@@ -148,4 +148,4 @@ private:
     ZenoGuard zeno_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -1,7 +1,6 @@
 #include "forces/ViscousLoss.h"
 #include "core/SimTKUsing.h"
 
-
 namespace amt {
 
 ViscousLoss::ViscousLoss(const MobilizedBody& body, double b) : body_(body), b_(b) {}
@@ -15,9 +14,8 @@ double ViscousLoss::getDissipatedPower(const State& s) const {
     return b_ * w * w;
 }
 
-void ViscousLoss::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                            Vector& mobilityForces) const {
+void ViscousLoss::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const {
     body_.applyOneMobilityForce(s, 0, getTorque(s), mobilityForces);
 }
 
-} // namespace amt
+}  // namespace amt

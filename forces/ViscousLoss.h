@@ -16,8 +16,7 @@ public:
     double getDissipatedPower(const SimTK::State& s) const;  ///< b·ω² [W]
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:
@@ -25,4 +24,4 @@ private:
     double b_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -125,12 +125,13 @@ ActuatorChambers::ActuatorChambers(Plant& plant, const ActuatorChambersParams& p
     z_ = plant.updAux().addZBlock("actuator_pressures", init, scale,
                                   [this](const State& s, VectorView zdot) { derivative(s, zdot); });
     plant.addFluidEnergy([this](const State& s) { return getFluidEnergy(s); }, "chamber_fluid");
-    plant.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getOrificeLoss(s); },
-                   "chamber_orifice_loss");
-    plant.addPower(EnergyChannel::Exchange, [this](const State& s) { return getAreaMismatchPower(s); },
-                   "chamber_area_mismatch_work");
-    plant.addPower(EnergyChannel::Exchange, [this](const State& s) { return getCompressibilityPower(s); },
-                   "compressibility_work");
+    plant.addPower(
+        EnergyChannel::Hydraulic, [this](const State& s) { return getOrificeLoss(s); }, "chamber_orifice_loss");
+    plant.addPower(
+        EnergyChannel::Exchange, [this](const State& s) { return getAreaMismatchPower(s); },
+        "chamber_area_mismatch_work");
+    plant.addPower(
+        EnergyChannel::Exchange, [this](const State& s) { return getCompressibilityPower(s); }, "compressibility_work");
     // Parameters validate only the stroke between rigid stops; compliant stops
     // let a tappet or the piston go past them, and a chamber could then empty
     // (docs/verification.md "Robustness"): the run stops there with the chamber named.
@@ -141,8 +142,8 @@ ActuatorChambers::ActuatorChambers(Plant& plant, const ActuatorChambersParams& p
         addStateLimit(plant, {std::string("effective volume of chamber ") + name(c), "m^3", rules[j],
                               [this, c](const State& s) { return getEffectiveVolume(s, c); }, 0.0,
                               [this](const State& s) {
-                                  return fmt::format("x_p = {:.6g} m, x_1 = {:.6g} m, x_2 = {:.6g} m", x(s, 0),
-                                                     x(s, 1), x(s, 2));
+                                  return fmt::format("x_p = {:.6g} m, x_1 = {:.6g} m, x_2 = {:.6g} m", x(s, 0), x(s, 1),
+                                                     x(s, 2));
                               }});
     }
 }
@@ -152,8 +153,8 @@ void ActuatorChambers::setInflow(int k, std::function<double(const State&)> q, b
     inflow_[k - 1] = std::move(q);
     externalInflow_[k - 1] = external;
     if (external && !inflowBooked_) {  // the first external inflow opens the boundary term
-        plant_.addPower(EnergyChannel::Input, [this](const State& s) { return getInflowPower(s, true); },
-                        "chamber_inflow_work");
+        plant_.addPower(
+            EnergyChannel::Input, [this](const State& s) { return getInflowPower(s, true); }, "chamber_inflow_work");
         inflowBooked_ = true;
     }
 }
@@ -166,18 +167,16 @@ double ActuatorChambers::getPressure(const State& s, Chamber c) const {
     return z[int(c)];
 }
 
-void ActuatorChambers::setPressure(State& s, Chamber c, double p) const {
-    z_.upd(s)[int(c)] = p;
-}
+void ActuatorChambers::setPressure(State& s, Chamber c, double p) const { z_.upd(s)[int(c)] = p; }
 
 double ActuatorChambers::getVolume(const State& s, Chamber c) const {
     const double xp = x(s, 0), x1 = x(s, 1), x2 = x(s, 2);
     switch (c) {
-        case P1: return p_.V10 + p_.A1 * x1;              // V1  = V10 + A1·x1         (paper eq. 10)
-        case P2: return p_.V20 - p_.A2 * x2;              // V2  = V20 − A2·x2         (paper eq. 10)
-        case P1i: return p_.V1i0 + p_.A1i * (xp - x1);    // V1i = V1i0 + A1i·(xp − x1) (paper eq. 10)
-        case P2i: return p_.V2i0 + p_.A2i * (x2 - xp);    // V2i = V2i0 + A2i·(x2 − xp) (MODEL.md §4.3;
-    }                                                     //  the paper prints xp + x2, a typo)
+        case P1: return p_.V10 + p_.A1 * x1;            // V1  = V10 + A1·x1         (paper eq. 10)
+        case P2: return p_.V20 - p_.A2 * x2;            // V2  = V20 − A2·x2         (paper eq. 10)
+        case P1i: return p_.V1i0 + p_.A1i * (xp - x1);  // V1i = V1i0 + A1i·(xp − x1) (paper eq. 10)
+        case P2i: return p_.V2i0 + p_.A2i * (x2 - xp);  // V2i = V2i0 + A2i·(x2 − xp) (MODEL.md §4.3;
+    }                                                   //  the paper prints xp + x2, a typo)
     return 0;
 }
 
@@ -230,8 +229,10 @@ double ActuatorChambers::getPressureRate(const State& s, Chamber c) const {
     const double mOrifice = 0.5 * (rho_o + rho_i) * getOrificeFlow(s, k);  // ṁki = ρ̄·qki
     const double p = (c == outer) ? po : pi, rho = (c == outer) ? rho_o : rho_i;
     double mIn;
-    if (c == outer) mIn = rho_o * getInflow(s, k) - mOrifice;  // q_k − q_ki
-    else mIn = mOrifice;                                       // q_ki
+    if (c == outer)
+        mIn = rho_o * getInflow(s, k) - mOrifice;  // q_k − q_ki
+    else
+        mIn = mOrifice;  // q_ki
     // ṗ_j = β_eff(p_j)/V′_j · (ṁ_in/ρ(p_j) − V̇_j)   (paper eq. 10, mass form; β → β_eff(p))
     return (mIn / rho - getVolumeRate(s, c)) / (oil_.invBulkModulus(p) * getEffectiveVolume(s, c));
 }

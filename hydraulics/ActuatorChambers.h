@@ -34,9 +34,9 @@ wall (tests/test_gear_actuator.cpp, examples/stop_study.cpp); the wired
 circuit (valves + lines) 0.45 s in ≈ 3.6e3 steps, 3 s. */
 #pragma once
 
-#include "hydraulics/Oil.h"
 #include "core/ParamSpec.h"
 #include "core/Plant.h"
+#include "hydraulics/Oil.h"
 
 #include <array>
 #include <functional>
@@ -55,8 +55,8 @@ struct ChamberOil {
     std::function<double(double)> energyDensity;
     double rho0 = 846;
     double betaEff(double p) const { return 1.0 / invBulkModulus(p); }
-    double density(double p) const;             ///< ρ(p) = ρ0·exp(I(p)) [kg/m³]
-    double storedEnergy(double p) const;        ///< E(p) [J/m³]
+    double density(double p) const;       ///< ρ(p) = ρ0·exp(I(p)) [kg/m³]
+    double storedEnergy(double p) const;  ///< E(p) [J/m³]
 };
 
 /* Energy account, exact for the mass form above. With the stored energy
@@ -94,8 +94,8 @@ oil model): I(p) = ∫₀ᵖ dp/β_eff, tabulated on [pMin, pMax] with `n` nodes
 interpolated by cubic Hermite with slopes 1/β_eff at the nodes; the
 returned 1/β_eff is the interpolant's exact derivative, so the chambers'
 mass invariant holds exactly. Outside the range the end slopes continue. */
-ChamberOil makeTabulatedOil(const std::function<double(double)>& betaEff, double rho0, double pMin,
-                            double pMax, int n = 4000);
+ChamberOil makeTabulatedOil(const std::function<double(double)>& betaEff, double rho0, double pMin, double pMax,
+                            int n = 4000);
 
 /// Chamber geometry (MODEL.md §4.3, paper Table V); lines as in core/ParamSpec.h.
 #define AMT_CHAMBER_GEOMETRY_PARAMS(X)                                                    \
@@ -109,8 +109,9 @@ ChamberOil makeTabulatedOil(const std::function<double(double)>& betaEff, double
     X(double, A2i, 2.1e-4, "m^2", Paper, Positive, "inner chamber 2 area")
 
 /// The outer/inner orifice (MODEL.md §4.3, §6, paper Table V); lines as in core/ParamSpec.h.
-#define AMT_CHAMBER_ORIFICE_PARAMS(X) \
-    X(double, goa, 3.6e-7, "m^3/(s Pa)", Paper, NonNegative, "outer/inner chamber orifice conductance") /* laminar; as printed */
+#define AMT_CHAMBER_ORIFICE_PARAMS(X)                        \
+    X(double, goa, 3.6e-7, "m^3/(s Pa)", Paper, NonNegative, \
+      "outer/inner chamber orifice conductance") /* laminar; as printed */
 
 /** Geometry and orifice of the chambers (MODEL.md §4.3, paper Table V). */
 struct ActuatorChambersParams {
@@ -130,9 +131,9 @@ public:
     /** @param piston, tappet1, tappet2 the Slider bodies (x_p, x_1, x_2).
     @param p0 initial pressures {p1, p2, p1i, p2i} [Pa]. Registers the Z
     block, the fluid energy, the throttling loss and the boundary power. */
-    ActuatorChambers(Plant& plant, const ActuatorChambersParams& p, ChamberOil oil,
-                     const SimTK::MobilizedBody& piston, const SimTK::MobilizedBody& tappet1,
-                     const SimTK::MobilizedBody& tappet2, std::array<double, 4> p0 = {{0, 0, 0, 0}});
+    ActuatorChambers(Plant& plant, const ActuatorChambersParams& p, ChamberOil oil, const SimTK::MobilizedBody& piston,
+                     const SimTK::MobilizedBody& tappet1, const SimTK::MobilizedBody& tappet2,
+                     std::array<double, 4> p0 = {{0, 0, 0, 0}});
 
     /** Line flow q_k [m³/s] into outer chamber k ∈ {1, 2} (default none:
     a closed chamber). Set before simulating; read at Acceleration stage.
@@ -193,4 +194,4 @@ private:
     ZBlock z_;  ///< [p1, p2, p1i, p2i]
 };
 
-} // namespace amt
+}  // namespace amt

@@ -92,4 +92,4 @@ double OilModel::calcStoredEnergy(double p) const {
     return e;
 }
 
-} // namespace amt
+}  // namespace amt

@@ -47,10 +47,10 @@ conserves V·Φ(p) exactly, which is what the volume-balance tests use. */
 namespace amt {
 
 /// Hydraulic oil (MODEL.md §4.2, §4.3, paper Table IV); lines as in core/ParamSpec.h.
-#define AMT_OIL_PARAMS(X)                                                                   \
-    X(double, rho, 846, "kg/m^3", Paper, Positive, "oil density")                           \
-    X(double, nu, 51e-6, "m^2/s", Paper, Positive, "oil kinematic viscosity")               \
-    X(double, beta, 600e6, "Pa", Paper, Positive, "oil bulk modulus")                       \
+#define AMT_OIL_PARAMS(X)                                                     \
+    X(double, rho, 846, "kg/m^3", Paper, Positive, "oil density")             \
+    X(double, nu, 51e-6, "m^2/s", Paper, Positive, "oil kinematic viscosity") \
+    X(double, beta, 600e6, "Pa", Paper, Positive, "oil bulk modulus")         \
     X(double, p_vapour, -0.99e5, "Pa", Chosen, AboveVacuum, "vapour (cavitation) pressure, gauge")
 
 /// Hydraulic oil (MODEL.md §4.2, §4.3, paper Table IV).
@@ -77,9 +77,9 @@ public:
     p_vapour at or below absolute vacuum, x_a ∉ [0, 1), Δ ≤ 0, x_n < 0). */
     explicit OilModel(const OilParams& p, const OilModelOptions& o = {});
 
-    double getDensity() const { return p_.rho; }          ///< ρ [kg/m³]
-    double getViscosity() const { return p_.nu; }         ///< ν [m²/s]
-    double getBulkModulus() const { return p_.beta; }     ///< β of the pure liquid [Pa]
+    double getDensity() const { return p_.rho; }              ///< ρ [kg/m³]
+    double getViscosity() const { return p_.nu; }             ///< ν [m²/s]
+    double getBulkModulus() const { return p_.beta; }         ///< β of the pure liquid [Pa]
     double getVapourPressure() const { return p_.p_vapour; }  ///< p_v, gauge [Pa]
     const OilParams& getParams() const { return p_; }
     const OilModelOptions& getOptions() const { return o_; }
@@ -98,8 +98,8 @@ public:
 
 private:
     double airVolume(double p) const;
-    double vapourVolume(double p) const;      ///< x_vap(p)
-    double vapourCompliance(double p) const;  ///< κ_vap(p)
+    double vapourVolume(double p) const;          ///< x_vap(p)
+    double vapourCompliance(double p) const;      ///< κ_vap(p)
     double vapourVolumeIntegral(double y) const;  ///< ∫_Δ^y x_vap dy′
 
     OilParams p_;
@@ -107,4 +107,4 @@ private:
     double delta0_ = 0;  ///< y below which κ_vap is continued linearly [Pa]
 };
 
-} // namespace amt
+}  // namespace amt

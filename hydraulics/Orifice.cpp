@@ -24,4 +24,4 @@ double laminarTransitionDrop(double area, double cd, double rho, double nu, doub
     return 0.5 * rho * v * v;
 }
 
-} // namespace amt
+}  // namespace amt

@@ -30,4 +30,4 @@ coefficient cd passes the critical Reynolds number Re = cd·v·d/ν (d the
 diameter of a round hole of area A, v = √(2Δp/ρ)) [Pa]. */
 double laminarTransitionDrop(double area, double cd, double rho, double nu, double reCritical);
 
-} // namespace amt
+}  // namespace amt

@@ -10,7 +10,7 @@ namespace amt {
 namespace {
 enum { PU = 0, Q = 1 };
 constexpr double kEightOverPi2 = 8.0 / (M_PI * M_PI);
-}
+}  // namespace
 
 Pipeline::Pipeline(std::string name, Plant& plant, const PipelineParams& p, const OilModel& oil,
                    const PipelineOptions& opt)
@@ -19,29 +19,31 @@ Pipeline::Pipeline(std::string name, Plant& plant, const PipelineParams& p, cons
     if (!(p_.lp > 0 && p_.Ap > 0 && p_.rp > 0 && p_.beta_p > 0 && p_.alpha_pf > 0))
         throw std::invalid_argument("pipeline " + name_ + ": lp, Ap, rp, beta_p, alpha_pf must be > 0");
     if (!(p_.beta_p <= oil_.getBulkModulus()))
-        throw std::invalid_argument("pipeline " + name_ +
-                                    ": hose modulus beta_p must not exceed the oil's beta (1/beta_p = 1/beta + 1/beta_wall)");
+        throw std::invalid_argument(
+            "pipeline " + name_ +
+            ": hose modulus beta_p must not exceed the oil's beta (1/beta_p = 1/beta + 1/beta_wall)");
     const double rho = oil_.getDensity(), nu = oil_.getViscosity();
-    c_ = std::sqrt(p_.beta_p / rho);                                    // (10)
-    C_ = p_.lp * p_.Ap / p_.beta_p;                                     // (10)
-    L_ = rho * p_.lp / p_.Ap;                                           // (10)
-    R_ = 8 * rho * nu * p_.lp / (p_.Ap * p_.rp * p_.rp);                // (10)
-    Z0_ = rho * c_ / p_.Ap;                                             // (10)
-    Dn_ = nu * p_.lp / (c_ * p_.rp * p_.rp);                            // (10)
-    Lm_ = kEightOverPi2 * L_;                                           // (9), MODEL.md §4.2
-    Rm_ = p_.alpha_pf * kEightOverPi2 * R_;                             // (9), MODEL.md §4.2
+    c_ = std::sqrt(p_.beta_p / rho);                      // (10)
+    C_ = p_.lp * p_.Ap / p_.beta_p;                       // (10)
+    L_ = rho * p_.lp / p_.Ap;                             // (10)
+    R_ = 8 * rho * nu * p_.lp / (p_.Ap * p_.rp * p_.rp);  // (10)
+    Z0_ = rho * c_ / p_.Ap;                               // (10)
+    Dn_ = nu * p_.lp / (c_ * p_.rp * p_.rp);              // (10)
+    Lm_ = kEightOverPi2 * L_;                             // (9), MODEL.md §4.2
+    Rm_ = p_.alpha_pf * kEightOverPi2 * R_;               // (9), MODEL.md §4.2
     dR_ = opt_.staticCorrection ? R_ - Rm_ : 0.0;
     halfVolume_ = 0.5 * p_.lp * p_.Ap;
 
     Vector init(2, 0.0), scale(2);
     scale[PU] = 1e6;
     scale[Q] = 1e-5;
-    z_ = plant_.updAux().addZBlock(name_, init, scale,
-                                   [this](const State& s, VectorView zdot) { derivative(s, zdot); });
+    z_ =
+        plant_.updAux().addZBlock(name_, init, scale, [this](const State& s, VectorView zdot) { derivative(s, zdot); });
     plant_.addFluidEnergy([this](const State& s) { return getCapacitiveEnergy(s); }, "line_capacitive");
-    plant_.addStoredEnergy(EnergyStore::Kinetic, [this](const State& s) { return getInductiveEnergy(s); },
-                           "line_inductive");
-    plant_.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getDissipatedPower(s); }, "line_loss");
+    plant_.addStoredEnergy(
+        EnergyStore::Kinetic, [this](const State& s) { return getInductiveEnergy(s); }, "line_inductive");
+    plant_.addPower(
+        EnergyChannel::Hydraulic, [this](const State& s) { return getDissipatedPower(s); }, "line_loss");
 }
 
 void Pipeline::setUpstreamFlow(Flow qu) {
@@ -117,8 +119,8 @@ double Pipeline::getInductiveEnergy(const State& s) const {
 void Pipeline::derivative(const State& s, VectorView zdot) const {
     const VectorView z = z_.get(s);
     const double pu = z[PU], q = z[Q];
-    zdot[PU] = (getUpstreamFlow(s) - q) / getHalfCapacitance(pu);         // (9): (C/2) ṗu = qu − q
-    zdot[Q] = (pu - getDownstreamPressure(s) - Rm_ * q) / Lm_;           // (9): Lm q̇ = pu − pk − Rm q
+    zdot[PU] = (getUpstreamFlow(s) - q) / getHalfCapacitance(pu);  // (9): (C/2) ṗu = qu − q
+    zdot[Q] = (pu - getDownstreamPressure(s) - Rm_ * q) / Lm_;     // (9): Lm q̇ = pu − pk − Rm q
 }
 
-} // namespace amt
+}  // namespace amt

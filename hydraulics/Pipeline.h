@@ -4,9 +4,9 @@ fundamental mode (paper eqs. 9, 10; MODEL.md §4.2), as a block of auxiliary
 Simbody Z states [pu, q]. */
 #pragma once
 
-#include "hydraulics/Oil.h"
 #include "core/ParamSpec.h"
 #include "core/Plant.h"
+#include "hydraulics/Oil.h"
 
 #include <functional>
 #include <string>
@@ -14,12 +14,12 @@ Simbody Z states [pu, q]. */
 namespace amt {
 
 /// Pipeline, one modal approximation per line (MODEL.md §4.2, paper Table IV); lines as in core/ParamSpec.h.
-#define AMT_PIPELINE_PARAMS(X)                                                                                    \
-    X(double, lp, 0.7, "m", Paper, Positive, "line length")                                                       \
-    X(double, Ap, 3.16e-5, "m^2", Paper, Positive, "line inner area")                                             \
-    X(double, rp, 3.175e-3, "m", Derived, Positive, "line inner radius (the table's 6.35e-3 m is the diameter)")  \
-    X(double, beta_p, 52e6, "Pa", Paper, Positive, "effective bulk modulus of the hose")                          \
-    X(double, alpha_pf, 1.07, "-", Paper, Positive, "modal friction correction factor")                           \
+#define AMT_PIPELINE_PARAMS(X)                                                                                   \
+    X(double, lp, 0.7, "m", Paper, Positive, "line length")                                                      \
+    X(double, Ap, 3.16e-5, "m^2", Paper, Positive, "line inner area")                                            \
+    X(double, rp, 3.175e-3, "m", Derived, Positive, "line inner radius (the table's 6.35e-3 m is the diameter)") \
+    X(double, beta_p, 52e6, "Pa", Paper, Positive, "effective bulk modulus of the hose")                         \
+    X(double, alpha_pf, 1.07, "-", Paper, Positive, "modal friction correction factor")                          \
     X(double, beta_pf, 2, "-", Paper, NonNegative, "second modal correction term (as printed)")
 
 /// Pipeline, one modal approximation per line (MODEL.md §4.2, paper Table IV).
@@ -86,8 +86,8 @@ public:
     Pipeline(std::string name, Plant& plant, const PipelineParams& p, const OilModel& oil,
              const PipelineOptions& opt = {});
 
-    void setUpstreamFlow(Flow qu);             ///< qu: valve → line (required before finalize)
-    void setDownstreamPressure(Pressure pk);   ///< pk: chamber pressure (required before finalize)
+    void setUpstreamFlow(Flow qu);            ///< qu: valve → line (required before finalize)
+    void setDownstreamPressure(Pressure pk);  ///< pk: chamber pressure (required before finalize)
 
     const std::string& getName() const { return name_; }
     const ZBlock& getZBlock() const { return z_; }  ///< [pu, q]
@@ -96,21 +96,21 @@ public:
     /** Inlet pressure p_in = pu + ΔR·q [Pa]: the valve's user-port pressure
     (equals the modal state pu when staticCorrection is off). */
     double getPu(const SimTK::State& s) const;
-    double getModalPressure(const SimTK::State& s) const;  ///< state pu [Pa]
-    double getQ(const SimTK::State& s) const;               ///< q into the chamber [m³/s]
-    double getUpstreamFlow(const SimTK::State& s) const;    ///< qu [m³/s] (from the port)
+    double getModalPressure(const SimTK::State& s) const;       ///< state pu [Pa]
+    double getQ(const SimTK::State& s) const;                   ///< q into the chamber [m³/s]
+    double getUpstreamFlow(const SimTK::State& s) const;        ///< qu [m³/s] (from the port)
     double getDownstreamPressure(const SimTK::State& s) const;  ///< pk [Pa] (from the port)
     void setState(SimTK::State& s, double pu, double q) const;
 
     // ---- line constants (eq. 10) ----
-    double getWaveSpeed() const { return c_; }   ///< c = √(βp/ρ) [m/s]
-    double getCapacitance() const { return C_; } ///< C = lp·A/βp [m³/Pa]
-    double getInductance() const { return L_; }  ///< L = ρ·lp/A [kg/m⁴]
-    double getResistance() const { return R_; }  ///< R = 8ρν·lp/(A r²) [Pa·s/m³]
-    double getZ0() const { return Z0_; }         ///< ρc/A [Pa·s/m³]
-    double getDn() const { return Dn_; }         ///< ν·lp/(c r²) [-]
-    double getModalInductance() const { return Lm_; }  ///< Lm = (8/π²)L
-    double getModalResistance() const { return Rm_; }  ///< Rm = αpf(8/π²)R
+    double getWaveSpeed() const { return c_; }              ///< c = √(βp/ρ) [m/s]
+    double getCapacitance() const { return C_; }            ///< C = lp·A/βp [m³/Pa]
+    double getInductance() const { return L_; }             ///< L = ρ·lp/A [kg/m⁴]
+    double getResistance() const { return R_; }             ///< R = 8ρν·lp/(A r²) [Pa·s/m³]
+    double getZ0() const { return Z0_; }                    ///< ρc/A [Pa·s/m³]
+    double getDn() const { return Dn_; }                    ///< ν·lp/(c r²) [-]
+    double getModalInductance() const { return Lm_; }       ///< Lm = (8/π²)L
+    double getModalResistance() const { return Rm_; }       ///< Rm = αpf(8/π²)R
     double getCorrectionResistance() const { return dR_; }  ///< ΔR (0 when off)
     /** Undamped first-mode angular frequency √(2/(C·Lm)) = πc/(2lp) [rad/s]. */
     double getModeFrequency() const;
@@ -149,7 +149,7 @@ private:
     Pressure pk_;
     double c_ = 0, C_ = 0, L_ = 0, R_ = 0, Z0_ = 0, Dn_ = 0, Lm_ = 0, Rm_ = 0, dR_ = 0;
     double halfVolume_ = 0;  ///< lp·A/2 [m³]
-    ZBlock z_;  ///< [pu, q]
+    ZBlock z_;               ///< [pu, q]
 };
 
-} // namespace amt
+}  // namespace amt

@@ -1,9 +1,9 @@
 #include "hydraulics/PressureControlValve.h"
 
-#include "hydraulics/Orifice.h"
 #include "core/SimTKUsing.h"
 #include "core/SimulationError.h"
 #include "core/WitnessEvent.h"
+#include "hydraulics/Orifice.h"
 
 #include <algorithm>
 #include <cmath>
@@ -59,17 +59,20 @@ void PressureControlValve::onRelease(State& s) const {
     log(s.getTime(), side, "closed", "open");
 }
 
-PressureControlValve::PressureControlValve(std::string name, Plant& plant, const ValveParams& p,
-                                           const OilModel& oil, Current current,
-                                           const PressureControlValveOptions& opt)
-    : name_(std::move(name)), plant_(plant), p_(p), oil_(oil), current_(std::move(current)), opt_(opt),
+PressureControlValve::PressureControlValve(std::string name, Plant& plant, const ValveParams& p, const OilModel& oil,
+                                           Current current, const PressureControlValveOptions& opt)
+    : name_(std::move(name)),
+      plant_(plant),
+      p_(p),
+      oil_(oil),
+      current_(std::move(current)),
+      opt_(opt),
       zeno_("valve " + name_, opt.zenoLimit, opt.zenoWindow) {
     plant_.requireOpen("PressureControlValve");
-    auto bad = [&](const std::string& what) {
-        throw std::invalid_argument("valve " + name_ + ": " + what);
-    };
+    auto bad = [&](const std::string& what) { throw std::invalid_argument("valve " + name_ + ": " + what); };
     if (!current_) bad("no current function");
-    if (!(p_.mv > 0 && p_.kv > 0 && p_.Ac > 0 && p_.Ac0 > 0 && p_.Vc0 > 0 && p_.w > 0)) bad("mv, kv, Ac, Ac0, Vc0, w must be > 0");
+    if (!(p_.mv > 0 && p_.kv > 0 && p_.Ac > 0 && p_.Ac0 > 0 && p_.Vc0 > 0 && p_.w > 0))
+        bad("mv, kv, Ac, Ac0, Vc0, w must be > 0");
     if (!(p_.xvd < p_.xvf)) bad("the dumping edge xvd must lie below the filling edge xvf");
     if (!(p_.xv_min < p_.xv_max)) bad("xv_min must be < xv_max");
     if (!(p_.Vc0 - p_.Ac0 * std::max(std::abs(p_.xv_min), std::abs(p_.xv_max)) > 0))
@@ -89,35 +92,42 @@ PressureControlValve::PressureControlValve(std::string name, Plant& plant, const
     scale[XV] = 1e-3;
     scale[VV] = 0.1;
     scale[PC] = 1e6;
-    z_ = plant_.updAux().addZBlock(name_, init, scale,
-                                   [this](const State& s, VectorView zdot) { derivative(s, zdot); });
+    z_ =
+        plant_.updAux().addZBlock(name_, init, scale, [this](const State& s, VectorView zdot) { derivative(s, zdot); });
     mode_ = plant_.updAux().addMode(name_ + ".stop", 0);
     const WitnessSpec stop{Stage::Acceleration, Crossing::Falling, opt_.localizationWindow};
     for (int side : {+1, -1})
-        addWitnessEvent(plant_.updSystem(), stop, [this, side](const State& s) { return arrivalWitness(s, side); },
-                        [this, side](State& s) { onArrival(s, side); });
-    addWitnessEvent(plant_.updSystem(), stop, [this](const State& s) { return releaseWitness(s); },
-                    [this](State& s) { onRelease(s); });
+        addWitnessEvent(
+            plant_.updSystem(), stop, [this, side](const State& s) { return arrivalWitness(s, side); },
+            [this, side](State& s) { onArrival(s, side); });
+    addWitnessEvent(
+        plant_.updSystem(), stop, [this](const State& s) { return releaseWitness(s); },
+        [this](State& s) { onRelease(s); });
 
     // Energy account (class comment): boundary, stores, losses, exchange.
     Plant& P = plant_;
-    P.addPower(EnergyChannel::Input, [this](const State& s) { return getSupplyPower(s) + getTankPower(s); },
-               "supply_work");
-    P.addPower(EnergyChannel::Input, [this](const State& s) { return getSolenoidPower(s); }, "solenoid_work");
-    P.addStoredEnergy(EnergyStore::Kinetic, [this](const State& s) { return getSpoolKineticEnergy(s); },
-                      "valve_spool_kinetic");
-    P.addStoredEnergy(EnergyStore::Elastic, [this](const State& s) { return getSpringEnergy(s); }, "valve_spring");
+    P.addPower(
+        EnergyChannel::Input, [this](const State& s) { return getSupplyPower(s) + getTankPower(s); }, "supply_work");
+    P.addPower(
+        EnergyChannel::Input, [this](const State& s) { return getSolenoidPower(s); }, "solenoid_work");
+    P.addStoredEnergy(
+        EnergyStore::Kinetic, [this](const State& s) { return getSpoolKineticEnergy(s); }, "valve_spool_kinetic");
+    P.addStoredEnergy(
+        EnergyStore::Elastic, [this](const State& s) { return getSpringEnergy(s); }, "valve_spring");
     P.addFluidEnergy([this](const State& s) { return getSensingFluidEnergy(s); }, "valve_sensing_fluid");
-    P.addPower(EnergyChannel::Damping, [this](const State& s) { return getDampingPower(s); }, "valve_damping_loss");
-    P.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getMeteringLoss(s); },
-               "valve_throttling_loss");
-    P.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getSensingLoss(s); }, "valve_sensing_loss");
-    P.addPower(EnergyChannel::Hydraulic, [this](const State& s) { return getFlowForceLoss(s); },
-               "valve_flow_force_loss");
-    P.addPower(EnergyChannel::Exchange, [this](const State& s) { return getAreaMismatchPower(s); },
-               "valve_area_mismatch_work");
-    P.addPower(EnergyChannel::Exchange, [this](const State& s) { return getCompressibilityPower(s); },
-               "compressibility_work");
+    P.addPower(
+        EnergyChannel::Damping, [this](const State& s) { return getDampingPower(s); }, "valve_damping_loss");
+    P.addPower(
+        EnergyChannel::Hydraulic, [this](const State& s) { return getMeteringLoss(s); }, "valve_throttling_loss");
+    P.addPower(
+        EnergyChannel::Hydraulic, [this](const State& s) { return getSensingLoss(s); }, "valve_sensing_loss");
+    P.addPower(
+        EnergyChannel::Hydraulic, [this](const State& s) { return getFlowForceLoss(s); }, "valve_flow_force_loss");
+    P.addPower(
+        EnergyChannel::Exchange, [this](const State& s) { return getAreaMismatchPower(s); },
+        "valve_area_mismatch_work");
+    P.addPower(
+        EnergyChannel::Exchange, [this](const State& s) { return getCompressibilityPower(s); }, "compressibility_work");
     impactTerm_ = P.addImpulseTerm("valve_stop_impact_loss");
 }
 
@@ -163,11 +173,11 @@ double PressureControlValve::sensingFlow(double pu, double pc) const {
 }
 
 double PressureControlValve::netForce(const State& s, double xv, double vv, double pc, double pu) const {
-    const double Fe = p_.kf * std::abs(current_(s.getTime()));                  // (6)
+    const double Fe = p_.kf * std::abs(current_(s.getTime()));  // (6)
     const double Ad = p_.w * std::max(0.0, p_.xvd - xv);
     const double Af = p_.w * std::max(0.0, xv - p_.xvf);
     const double Fb = 2 * p_.no * p_.cdb * (Ad * (pu - p_.p0) - Af * (p_.ps - pu));  // (6)
-    return Fe - p_.kv * xv + p_.fv0 - p_.bv * vv + Fb - p_.Ac * pc;            // (6)
+    return Fe - p_.kv * xv + p_.fv0 - p_.bv * vv + Fb - p_.Ac * pc;                  // (6)
 }
 
 void PressureControlValve::derivative(const State& s, VectorView zdot) const {
@@ -175,9 +185,9 @@ void PressureControlValve::derivative(const State& s, VectorView zdot) const {
     const double xv = z[XV], vv = z[VV], pc = z[PC];
     const double pu = getUserPressure(s);
     if (getStop(s) == 0) {
-        zdot[XV] = vv;                                                          // (6)
-        zdot[VV] = netForce(s, xv, vv, pc, pu) / p_.mv;                         // (6)
-    } else {  // on a stop: held, the reaction cancels the net force
+        zdot[XV] = vv;                                   // (6)
+        zdot[VV] = netForce(s, xv, vv, pc, pu) / p_.mv;  // (6)
+    } else {                                             // on a stop: held, the reaction cancels the net force
         zdot[XV] = 0;
         zdot[VV] = 0;
     }
@@ -187,22 +197,16 @@ void PressureControlValve::derivative(const State& s, VectorView zdot) const {
 
 double PressureControlValve::getFlow(const State& s) const { return flow(getXv(s), getUserPressure(s)); }
 
-double PressureControlValve::getSensingFlow(const State& s) const {
-    return sensingFlow(getUserPressure(s), getPc(s));
-}
+double PressureControlValve::getSensingFlow(const State& s) const { return sensingFlow(getUserPressure(s), getPc(s)); }
 
 double PressureControlValve::getDeliveredFlow(const State& s) const {
     const double pu = getUserPressure(s);
     return flow(getXv(s), pu) - sensingFlow(pu, getPc(s));
 }
 
-double PressureControlValve::getSupplyFlow(const State& s) const {
-    return getXv(s) >= p_.xvf ? getFlow(s) : 0.0;
-}
+double PressureControlValve::getSupplyFlow(const State& s) const { return getXv(s) >= p_.xvf ? getFlow(s) : 0.0; }
 
-double PressureControlValve::getTankFlow(const State& s) const {
-    return getXv(s) <= p_.xvd ? -getFlow(s) : 0.0;
-}
+double PressureControlValve::getTankFlow(const State& s) const { return getXv(s) <= p_.xvd ? -getFlow(s) : 0.0; }
 
 double PressureControlValve::getBernoulliForce(const State& s) const {
     const double xv = getXv(s), pu = getUserPressure(s);
@@ -219,13 +223,9 @@ double PressureControlValve::getNetForce(const State& s) const {
     return netForce(s, getXv(s), getVv(s), getPc(s), getUserPressure(s));
 }
 
-double PressureControlValve::getStopForce(const State& s) const {
-    return getStop(s) != 0 ? -getNetForce(s) : 0.0;
-}
+double PressureControlValve::getStopForce(const State& s) const { return getStop(s) != 0 ? -getNetForce(s) : 0.0; }
 
-double PressureControlValve::getThrottlingPower(const State& s) const {
-    return getMeteringLoss(s) + getSensingLoss(s);
-}
+double PressureControlValve::getThrottlingPower(const State& s) const { return getMeteringLoss(s) + getSensingLoss(s); }
 
 double PressureControlValve::getXvRate(const State& s) const { return getStop(s) == 0 ? getVv(s) : 0.0; }
 
@@ -252,9 +252,7 @@ double PressureControlValve::getSensingLoss(const State& s) const {
     return sensingFlow(pu, pc) * (pu - pc);
 }
 
-double PressureControlValve::getFlowForceLoss(const State& s) const {
-    return -getBernoulliForce(s) * getXvRate(s);
-}
+double PressureControlValve::getFlowForceLoss(const State& s) const { return -getBernoulliForce(s) * getXvRate(s); }
 
 double PressureControlValve::getAreaMismatchPower(const State& s) const {
     return (p_.Ac0 - p_.Ac) * getPc(s) * getXvRate(s);
@@ -300,8 +298,10 @@ void PressureControlValve::initializeMode(State& s) const {
     mode_.set(s, 0);
     const double xv = getXv(s);
     int side = 0;
-    if (xv >= p_.xv_max) side = +1;
-    else if (xv <= p_.xv_min) side = -1;
+    if (xv >= p_.xv_max)
+        side = +1;
+    else if (xv <= p_.xv_min)
+        side = -1;
     if (side == 0) return;
     VectorView z = z_.upd(s);
     z[XV] = side > 0 ? p_.xv_max : p_.xv_min;
@@ -314,4 +314,4 @@ void PressureControlValve::log(double t, int stop, const char* from, const char*
     plant_.updEventLog().add(t, "contact:" + name_ + (stop > 0 ? ".xv_max" : ".xv_min"), from, to);
 }
 
-} // namespace amt
+}  // namespace amt

@@ -4,11 +4,11 @@ servovalve (paper eqs. 6–8, MODEL.md §4.1) as a block of auxiliary Simbody Z
 states [xv, vv, pc] with located spool stroke-limit events. */
 #pragma once
 
-#include "hydraulics/Oil.h"
-#include "core/ParamSpec.h"
 #include "core/NonCopyable.h"
+#include "core/ParamSpec.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
+#include "hydraulics/Oil.h"
 
 #include <functional>
 #include <string>
@@ -16,27 +16,27 @@ states [xv, vv, pc] with located spool stroke-limit events. */
 namespace amt {
 
 /// Pressure-control servovalve (MODEL.md §4.1, paper Table III); lines as in core/ParamSpec.h.
-#define AMT_VALVE_PARAMS(X)                                                                                        \
-    X(double, mv, 0.021, "kg", Paper, Positive, "spool mass")                                                      \
-    X(double, kv, 2700, "N/m", Paper, Positive, "spool spring stiffness")                                          \
-    X(double, fv0, -3.33, "N", Paper, Finite, "spool spring preload")                                              \
-    X(double, ps, 50e5, "Pa", Paper, Positive, "supply pressure")                                                  \
-    X(double, p0, 0, "Pa", Paper, Finite, "tank pressure")                                                         \
-    X(double, kf, 9, "N/A", Paper, Positive, "solenoid force gain")                                                \
-    X(double, xvd, 8.5e-4, "m", Paper, Finite, "dumping edge spool position")                                      \
-    X(double, xvf, 9.0e-4, "m", Paper, Finite, "filling edge spool position")                                      \
-    X(double, cd, 0.6, "-", Paper, Positive, "port discharge coefficient")                                         \
-    X(double, cdb, 0.32, "-", Paper, NonNegative, "steady flow-force coefficient")                                 \
-    X(double, no, 2, "-", Paper, Positive, "number of ports")                                                      \
-    X(double, Ac, 2.63e-6, "m^2", Paper, Positive, "spool feedback area")                                          \
-    X(double, Ac0, 2.99e-6, "m^2", Paper, Positive, "sensing chamber area")                                        \
-    X(double, Vc0, 1.66e-4, "m^3", Paper, Positive, "sensing chamber volume (as printed)")                         \
-    X(double, Aoc, 7.85e-7, "m^2", Paper, Positive, "sensing orifice area")                                        \
-    X(double, noc, 4, "-", Paper, Positive, "number of sensing orifices")                                          \
-    X(double, cdoc, 0.6, "-", Paper, Positive, "sensing orifice discharge coefficient")                            \
-    X(double, w, 3e-3, "m", Chosen, Positive, "port area gradient: Ad = w*(xvd - x), Af = w*(x - xvf)")            \
-    X(double, bv, 30, "N s/m", Chosen, NonNegative, "spool viscous damping")                                       \
-    X(double, xv_min, -1.5e-3, "m", Chosen, Finite, "spool stroke lower limit")                                    \
+#define AMT_VALVE_PARAMS(X)                                                                             \
+    X(double, mv, 0.021, "kg", Paper, Positive, "spool mass")                                           \
+    X(double, kv, 2700, "N/m", Paper, Positive, "spool spring stiffness")                               \
+    X(double, fv0, -3.33, "N", Paper, Finite, "spool spring preload")                                   \
+    X(double, ps, 50e5, "Pa", Paper, Positive, "supply pressure")                                       \
+    X(double, p0, 0, "Pa", Paper, Finite, "tank pressure")                                              \
+    X(double, kf, 9, "N/A", Paper, Positive, "solenoid force gain")                                     \
+    X(double, xvd, 8.5e-4, "m", Paper, Finite, "dumping edge spool position")                           \
+    X(double, xvf, 9.0e-4, "m", Paper, Finite, "filling edge spool position")                           \
+    X(double, cd, 0.6, "-", Paper, Positive, "port discharge coefficient")                              \
+    X(double, cdb, 0.32, "-", Paper, NonNegative, "steady flow-force coefficient")                      \
+    X(double, no, 2, "-", Paper, Positive, "number of ports")                                           \
+    X(double, Ac, 2.63e-6, "m^2", Paper, Positive, "spool feedback area")                               \
+    X(double, Ac0, 2.99e-6, "m^2", Paper, Positive, "sensing chamber area")                             \
+    X(double, Vc0, 1.66e-4, "m^3", Paper, Positive, "sensing chamber volume (as printed)")              \
+    X(double, Aoc, 7.85e-7, "m^2", Paper, Positive, "sensing orifice area")                             \
+    X(double, noc, 4, "-", Paper, Positive, "number of sensing orifices")                               \
+    X(double, cdoc, 0.6, "-", Paper, Positive, "sensing orifice discharge coefficient")                 \
+    X(double, w, 3e-3, "m", Chosen, Positive, "port area gradient: Ad = w*(xvd - x), Af = w*(x - xvf)") \
+    X(double, bv, 30, "N s/m", Chosen, NonNegative, "spool viscous damping")                            \
+    X(double, xv_min, -1.5e-3, "m", Chosen, Finite, "spool stroke lower limit")                         \
     X(double, xv_max, 1.5e-3, "m", Chosen, Finite, "spool stroke upper limit")
 
 /// Pressure-control servovalve (MODEL.md §4.1, paper Table III).
@@ -123,8 +123,8 @@ public:
     1e6 Pa), the stop mode and the stop events. Initial state: spool at rest
     at its no-current position fv0/kv (within the stroke), pc = p0.
     @throws std::invalid_argument for an inconsistent ValveParams */
-    PressureControlValve(std::string name, Plant& plant, const ValveParams& p, const OilModel& oil,
-                         Current current, const PressureControlValveOptions& opt = {});
+    PressureControlValve(std::string name, Plant& plant, const ValveParams& p, const OilModel& oil, Current current,
+                         const PressureControlValveOptions& opt = {});
 
     /** Sets the user-port pressure source (required before finalize). */
     void setUserPressure(PortPressure pu);
@@ -135,18 +135,18 @@ public:
 
     // ---- states and port quantities (Acceleration stage of the port's source is not needed) ----
     double getCurrent(const SimTK::State& s) const { return current_(s.getTime()); }  ///< i [A]
-    double getXv(const SimTK::State& s) const;           ///< spool position [m]
-    double getVv(const SimTK::State& s) const;           ///< spool speed [m/s]
-    double getPc(const SimTK::State& s) const;           ///< sensing chamber pressure [Pa]
-    double getUserPressure(const SimTK::State& s) const;  ///< pu [Pa] (from the port)
+    double getXv(const SimTK::State& s) const;                                        ///< spool position [m]
+    double getVv(const SimTK::State& s) const;                                        ///< spool speed [m/s]
+    double getPc(const SimTK::State& s) const;                                        ///< sensing chamber pressure [Pa]
+    double getUserPressure(const SimTK::State& s) const;                              ///< pu [Pa] (from the port)
     /** qu [m³/s], paper eq. 8: > 0 filling from supply, < 0 dumping to tank,
     0 in the overlap dead zone xvd < xv < xvf. */
     double getFlow(const SimTK::State& s) const;
-    double getSensingFlow(const SimTK::State& s) const;   ///< qoc [m³/s], user port → sensing chamber
-    double getDeliveredFlow(const SimTK::State& s) const;  ///< qu − qoc [m³/s] into the line
-    double getSupplyFlow(const SimTK::State& s) const;    ///< flow drawn from the supply ps [m³/s]
-    double getTankFlow(const SimTK::State& s) const;      ///< flow returned to the tank p0 [m³/s]
-    double getBernoulliForce(const SimTK::State& s) const;  ///< Fb [N] (paper eq. 6)
+    double getSensingFlow(const SimTK::State& s) const;           ///< qoc [m³/s], user port → sensing chamber
+    double getDeliveredFlow(const SimTK::State& s) const;         ///< qu − qoc [m³/s] into the line
+    double getSupplyFlow(const SimTK::State& s) const;            ///< flow drawn from the supply ps [m³/s]
+    double getTankFlow(const SimTK::State& s) const;              ///< flow returned to the tank p0 [m³/s]
+    double getBernoulliForce(const SimTK::State& s) const;        ///< Fb [N] (paper eq. 6)
     double getElectromagneticForce(const SimTK::State& s) const;  ///< Fe = kf|i| [N]
     /** Fe − kv xv + fv0 − bv vv + Fb − Ac pc [N]: the spool's net force
     without the stop reaction. */
@@ -162,18 +162,18 @@ public:
     // ---- energy (see the class comment) ----
     /** Spool speed ẋv [m/s] the ODE uses: vv when free, 0 on a stop. */
     double getXvRate(const SimTK::State& s) const;
-    double getSupplyPower(const SimTK::State& s) const;    ///< ps·q_s [W]
-    double getTankPower(const SimTK::State& s) const;      ///< −p0·q_t [W]
-    double getSolenoidPower(const SimTK::State& s) const;  ///< Fe·ẋv [W]
-    double getDampingPower(const SimTK::State& s) const;   ///< bv·vv² [W]
-    double getMeteringLoss(const SimTK::State& s) const;   ///< q_s(ps − pu) + q_t(pu − p0) [W]
-    double getSensingLoss(const SimTK::State& s) const;    ///< qoc(pu − pc) [W]
-    double getFlowForceLoss(const SimTK::State& s) const;  ///< −Fb·ẋv [W]
-    double getAreaMismatchPower(const SimTK::State& s) const;   ///< (Ac0 − Ac)·pc·ẋv [W]
+    double getSupplyPower(const SimTK::State& s) const;           ///< ps·q_s [W]
+    double getTankPower(const SimTK::State& s) const;             ///< −p0·q_t [W]
+    double getSolenoidPower(const SimTK::State& s) const;         ///< Fe·ẋv [W]
+    double getDampingPower(const SimTK::State& s) const;          ///< bv·vv² [W]
+    double getMeteringLoss(const SimTK::State& s) const;          ///< q_s(ps − pu) + q_t(pu − p0) [W]
+    double getSensingLoss(const SimTK::State& s) const;           ///< qoc(pu − pc) [W]
+    double getFlowForceLoss(const SimTK::State& s) const;         ///< −Fb·ẋv [W]
+    double getAreaMismatchPower(const SimTK::State& s) const;     ///< (Ac0 − Ac)·pc·ẋv [W]
     double getCompressibilityPower(const SimTK::State& s) const;  ///< V̇c·E(pc) [W]
-    double getSpoolKineticEnergy(const SimTK::State& s) const;  ///< ½mv·vv² [J]
-    double getSpringEnergy(const SimTK::State& s) const;        ///< ½kv·xv² − fv0·xv [J]
-    double getSensingFluidEnergy(const SimTK::State& s) const;  ///< Vc·E(pc) [J]
+    double getSpoolKineticEnergy(const SimTK::State& s) const;    ///< ½mv·vv² [J]
+    double getSpringEnergy(const SimTK::State& s) const;          ///< ½kv·xv² − fv0·xv [J]
+    double getSensingFluidEnergy(const SimTK::State& s) const;    ///< Vc·E(pc) [J]
 
     /** Steady-state user pressure of paper Fig. 6 for current i [A] with the
     spool resting at the filling edge (rising = true) or the dumping edge:
@@ -216,12 +216,12 @@ private:
     double kPort_ = 0;   ///< no·cd·√(2/ρ) [m³/(s·m²·√Pa)]
     double kSense_ = 0;  ///< noc·cdoc·Aoc·√(2/ρ) [m³/(s·√Pa)]
     double dptSense_ = 0;
-    ZBlock z_;              ///< [xv, vv, pc]
-    Mode<int> mode_;        ///< the closed stop: −1 lower, +1 upper, 0 free
+    ZBlock z_;                ///< [xv, vv, pc]
+    Mode<int> mode_;          ///< the closed stop: −1 lower, +1 upper, 0 free
     ImpulseTerm impactTerm_;  ///< Plant impulse term of the stop impacts
     mutable int stopEvents_ = 0;
     mutable int impacts_ = 0;
     ZenoGuard zeno_;
 };
 
-} // namespace amt
+}  // namespace amt

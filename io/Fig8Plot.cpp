@@ -1,7 +1,7 @@
 #include "io/Fig8Plot.h"
 
-#include "io/GnuplotPng.h"
 #include "core/InputError.h"
+#include "io/GnuplotPng.h"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,6 @@ namespace amt {
 namespace {
 
 constexpr double kRpmPerRadS = 60.0 / (2.0 * 3.14159265358979323846);
-
 
 /** One curve: a column scaled by `factor` (SI → plotted unit). */
 struct Curve {
@@ -40,7 +39,6 @@ int columnOf(const std::vector<std::string>& present, const std::string& s) {
     return it == present.end() ? -1 : int(it - present.begin()) + 2;
 }
 
-
 /** The gnuplot curves (", "-joined) of those `curves` that data block `block`
 (columns `cols`) has; `color` and `suffix`, when given, replace each curve's
 colour and extend its title. */
@@ -50,8 +48,9 @@ std::string curveList(const std::string& block, const std::vector<std::string>& 
     for (const Curve& c : curves) {
         const int col = columnOf(cols, c.signal);
         if (col < 0) continue;
-        plot += fmt::format("{}${} using 1:(${}*{:.17g}) with lines lw 1.5 lc rgb '{}' title {}", plot.empty() ? "" : ", ",
-                            block, col, c.factor, color.empty() ? c.color : color, gnuplotQuote(c.title + suffix));
+        plot +=
+            fmt::format("{}${} using 1:(${}*{:.17g}) with lines lw 1.5 lc rgb '{}' title {}", plot.empty() ? "" : ", ",
+                        block, col, c.factor, color.empty() ? c.color : color, gnuplotQuote(c.title + suffix));
     }
     return plot;
 }
@@ -59,9 +58,9 @@ std::string curveList(const std::string& block, const std::vector<std::string>& 
 }  // namespace
 
 const std::vector<std::string>& fig8Signals() {
-    static const std::vector<std::string> s{"T_e", "p_cp", "i_1", "i_2", "p_1", "p_2", "x_p", "x_1",
-                                            "x_2", "x_c2", "omega_e", "omega_g1", "omega_g2", "omega_w",
-                                            "gear_state", "clutch_state"};
+    static const std::vector<std::string> s{"T_e",      "p_cp",    "i_1",        "i_2",         "p_1",     "p_2",
+                                            "x_p",      "x_1",     "x_2",        "x_c2",        "omega_e", "omega_g1",
+                                            "omega_g2", "omega_w", "gear_state", "clutch_state"};
     return s;
 }
 
@@ -77,7 +76,8 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     if (!missing.empty()) {
         std::string list;
         for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
-        throw InputError(sim.origin(), 0, list, "the Fig. 8 plot needs these signals (a run with p_cp, i_1, i_2 inputs)");
+        throw InputError(sim.origin(), 0, list,
+                         "the Fig. 8 plot needs these signals (a run with p_cp, i_1, i_2 inputs)");
     }
     std::string g = "set encoding utf8\nset termoption noenhanced\n";
     std::vector<std::string> simCols, measCols;
@@ -87,9 +87,10 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     const double t0 = sim.time().front(), t1 = std::max(sim.time().back(), t0 + 1e-9);
     // Explicit margins and spacing: leaves room for the figure title above row 1
     // and for the second y axis of panel (i).
-    g += fmt::format("set multiplot layout 3,3 columnsfirst margins 0.05,0.95,0.05,0.92 spacing 0.08,0.11 "
-                     "title {} font ',13'\n",
-                     gnuplotQuote(title));
+    g += fmt::format(
+        "set multiplot layout 3,3 columnsfirst margins 0.05,0.95,0.05,0.92 spacing 0.08,0.11 "
+        "title {} font ',13'\n",
+        gnuplotQuote(title));
     g += fmt::format("set xrange [{:.10g}:{:.10g}]\nset grid\nset key top right opaque box\n", t0, t1);
     g += "set xlabel 'time [s]'\n";
 
@@ -130,11 +131,14 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     const TraceColumn& gear = sim.column("gear_state");
     const TraceColumn& clutch = sim.column("clutch_state");
     g += "set title '(i) Gear and clutch states'\nset ylabel ''\nset y2label ''\n";
-    g += fmt::format("set ytics {} nomirror\nset yrange [-0.5:{}]\n", gnuplotLevelTics(gear.levels), gear.levels.size() - 0.5);
-    g += fmt::format("set y2tics {}\nset y2range [-0.7:{}]\n", gnuplotLevelTics(clutch.levels), clutch.levels.size() - 0.3);
-    g += fmt::format("plot $sim using 1:{} axes x1y1 with steps lw 2 lc rgb '{}' title 'gear_state', "
-                     "$sim using 1:{} axes x1y2 with steps lw 2 dt 2 lc rgb '{}' title 'clutch_state'\n",
-                     columnOf(simCols, "gear_state"), blue, columnOf(simCols, "clutch_state"), red);
+    g += fmt::format("set ytics {} nomirror\nset yrange [-0.5:{}]\n", gnuplotLevelTics(gear.levels),
+                     gear.levels.size() - 0.5);
+    g += fmt::format("set y2tics {}\nset y2range [-0.7:{}]\n", gnuplotLevelTics(clutch.levels),
+                     clutch.levels.size() - 0.3);
+    g += fmt::format(
+        "plot $sim using 1:{} axes x1y1 with steps lw 2 lc rgb '{}' title 'gear_state', "
+        "$sim using 1:{} axes x1y2 with steps lw 2 dt 2 lc rgb '{}' title 'clutch_state'\n",
+        columnOf(simCols, "gear_state"), blue, columnOf(simCols, "clutch_state"), red);
     return g + "unset multiplot\n";
 }
 

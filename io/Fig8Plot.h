@@ -36,7 +36,7 @@ std::string fig8Commands(const TraceTable& simulated, double r2, const std::stri
 
 /** Renders the PNG atomically (1500 × 1050 px). @throws InputError for a
 missing signal; std::runtime_error if gnuplot is missing or fails. */
-void plotFig8(const TraceTable& simulated, double r2, const std::string& pngPath,
-              const std::string& title, const TraceTable* measured = nullptr);
+void plotFig8(const TraceTable& simulated, double r2, const std::string& pngPath, const std::string& title,
+              const TraceTable* measured = nullptr);
 
 }  // namespace amt

@@ -2,10 +2,10 @@
 
 #include "io/OutputFiles.h"
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace amt {
 
@@ -34,7 +34,7 @@ std::string quoteShell(const std::string& s) {
     for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
     return q + "'";
 }
-} // namespace
+}  // namespace
 
 void renderPngWithGnuplot(const std::string& pngPath, const std::string& plotCommands, int width, int height) {
     if (!gnuplotAvailable())
@@ -45,8 +45,7 @@ void renderPngWithGnuplot(const std::string& pngPath, const std::string& plotCom
     const std::string script = pngPath + ".gp.tmp." + pid;
     const char* term = hasTerminal("pngcairo") ? "pngcairo" : "png";
     std::string text = std::string("set terminal ") + term + " size " + std::to_string(width) + "," +
-                       std::to_string(height) + "\nset output '" + tmpPng + "'\n" + plotCommands +
-                       "\nunset output\n";
+                       std::to_string(height) + "\nset output '" + tmpPng + "'\n" + plotCommands + "\nunset output\n";
     writeFileAtomically(script, text);
     const std::string cmd = "gnuplot " + quoteShell(script) + " 2>&1";
     std::string out;
@@ -69,4 +68,4 @@ void renderPngWithGnuplot(const std::string& pngPath, const std::string& plotCom
     }
 }
 
-} // namespace amt
+}  // namespace amt

@@ -23,7 +23,7 @@ bool gnuplotAvailable();
 through a temporary file and a rename. Uses the pngcairo terminal, or png if
 cairo is missing. @throws std::runtime_error with a clear message if gnuplot is
 not installed or fails. */
-void renderPngWithGnuplot(const std::string& pngPath, const std::string& plotCommands,
-                          int width = 1000, int height = 700);
+void renderPngWithGnuplot(const std::string& pngPath, const std::string& plotCommands, int width = 1000,
+                          int height = 700);
 
-} // namespace amt
+}  // namespace amt

@@ -1,8 +1,8 @@
 #include "io/MeasuredData.h"
 
 #include "core/InputError.h"
-#include "io/YamlSupport.h"
 #include "io/OutputFiles.h"
+#include "io/YamlSupport.h"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -60,11 +60,11 @@ std::string text(const YAML::Node& n, const std::string& origin, const std::stri
 
 const std::vector<std::string>& MeasuredData::knownChannels() {
     static const std::vector<std::string> k{
-        "omega_e", "omega_c1", "omega_c2", "omega_g1", "omega_g2", "omega_w", "T_e",   "T_w",  "T_ec",
-        "T_c",     "T_cM",     "T_cg",     "T_g1",     "T_g2",     "T_gw",    "p_cp",  "x_c1", "x_c2",
-        "n_c",     "i_1",      "i_2",      "x_v1",     "x_v2",     "p_c1",    "p_c2",  "p_u1", "p_u2",
-        "q_1",     "q_2",      "p_1",      "p_2",      "p_1i",     "p_2i",    "x_p",   "x_1",  "x_2",
-        "v_p",     "f_g",      "gear_state", "clutch_state"};
+        "omega_e", "omega_c1", "omega_c2", "omega_g1", "omega_g2", "omega_w", "T_e",        "T_w",
+        "T_ec",    "T_c",      "T_cM",     "T_cg",     "T_g1",     "T_g2",    "T_gw",       "p_cp",
+        "x_c1",    "x_c2",     "n_c",      "i_1",      "i_2",      "x_v1",    "x_v2",       "p_c1",
+        "p_c2",    "p_u1",     "p_u2",     "q_1",      "q_2",      "p_1",     "p_2",        "p_1i",
+        "p_2i",    "x_p",      "x_1",      "x_2",      "v_p",      "f_g",     "gear_state", "clutch_state"};
     return k;
 }
 
@@ -102,7 +102,8 @@ MeasuredData MeasuredData::readString(const std::string& csv, const std::string&
     return fromTable(TraceTable::readString(csv, origin), sidecar, sidecarOrigin);
 }
 
-MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sidecar, const std::string& sidecarOrigin) {
+MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sidecar,
+                                     const std::string& sidecarOrigin) {
     const std::string& origin = t.origin();
     const std::vector<std::string>& known = knownChannels();
     for (const TraceColumn& c : t.columns())
@@ -117,7 +118,8 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
     if (sidecar.empty()) return d;
     const std::string so = sidecarOrigin.empty() ? origin + " (sidecar)" : sidecarOrigin;
     const YAML::Node root = detail::parseYaml(sidecar, so);
-    if (!root.IsMap()) throw InputError(so, detail::lineOf(root), "", "the sidecar must be a map (source, sample_time, channels)");
+    if (!root.IsMap())
+        throw InputError(so, detail::lineOf(root), "", "the sidecar must be a map (source, sample_time, channels)");
     double timeFactor = 1;
     for (const auto& kv : root) {
         const std::string key = text(kv.first, so, "");
@@ -134,7 +136,8 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
                 if (u == f.name) timeFactor = f.toSI, ok = true;
             if (!ok) throw InputError(so, detail::lineOf(kv.second), key, "unknown unit '" + u + "' (accepted: s, ms)");
         } else if (key == "channels") {
-            if (!kv.second.IsMap()) throw InputError(so, detail::lineOf(kv.second), key, "must be a map channel: {unit, sigma}");
+            if (!kv.second.IsMap())
+                throw InputError(so, detail::lineOf(kv.second), key, "must be a map channel: {unit, sigma}");
             for (const auto& ch : kv.second) {
                 const std::string name = text(ch.first, so, "channels");
                 auto it = std::find_if(d.channels_.begin(), d.channels_.end(),
@@ -173,7 +176,8 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
                     for (double& v : it->values) v *= factor;
             }
         } else {
-            throw InputError(so, detail::lineOf(kv.first), key, "unknown key (expected source, sample_time, time_unit, channels)");
+            throw InputError(so, detail::lineOf(kv.first), key,
+                             "unknown key (expected source, sample_time, time_unit, channels)");
         }
     }
     for (double& tt : d.time_) tt *= timeFactor;
@@ -182,7 +186,10 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
 
 MeasuredData::MeasuredData(std::string origin, std::vector<double> time, std::vector<MeasuredChannel> channels,
                            std::string source, std::optional<double> sampleTime)
-    : origin_(std::move(origin)), source_(std::move(source)), sampleTime_(sampleTime), time_(std::move(time)),
+    : origin_(std::move(origin)),
+      source_(std::move(source)),
+      sampleTime_(sampleTime),
+      time_(std::move(time)),
       channels_(std::move(channels)) {
     const std::vector<std::string>& known = knownChannels();
     for (const MeasuredChannel& c : channels_) {
@@ -213,7 +220,8 @@ std::string MeasuredData::toCsv(int digits) const {
     for (std::size_t r = 0; r < time_.size(); ++r) {
         s += fmt::format("{:.{}g}", time_[r], digits);
         for (const MeasuredChannel& c : channels_)
-            s += c.discrete ? "," + c.levels.at(std::size_t(c.values[r])) : fmt::format(",{:.{}g}", c.values[r], digits);
+            s +=
+                c.discrete ? "," + c.levels.at(std::size_t(c.values[r])) : fmt::format(",{:.{}g}", c.values[r], digits);
         s += "\n";
     }
     return s;

@@ -41,10 +41,10 @@ namespace amt {
 /** One measured channel, in SI. */
 struct MeasuredChannel {
     std::string name;
-    std::string fileUnit;        ///< unit the file used ("" = SI)
-    double sigma = 0;            ///< sensor noise standard deviation [SI]; 0 if unknown
-    bool discrete = false;       ///< gear_state / clutch_state (level indices, see TraceColumn)
-    std::vector<double> values;  ///< [SI], one per sample
+    std::string fileUnit;             ///< unit the file used ("" = SI)
+    double sigma = 0;                 ///< sensor noise standard deviation [SI]; 0 if unknown
+    bool discrete = false;            ///< gear_state / clutch_state (level indices, see TraceColumn)
+    std::vector<double> values;       ///< [SI], one per sample
     std::vector<std::string> levels;  ///< discrete: state names
 };
 
@@ -53,8 +53,8 @@ public:
     /** Reads `csvPath` and, if present, its `.meta.yaml` sidecar. @throws InputError */
     static MeasuredData readFile(const std::string& csvPath);
     /** From memory: `sidecar` may be empty (none). `origin` names the CSV in messages. */
-    static MeasuredData readString(const std::string& csv, const std::string& origin,
-                                   const std::string& sidecar = "", const std::string& sidecarOrigin = "");
+    static MeasuredData readString(const std::string& csv, const std::string& origin, const std::string& sidecar = "",
+                                   const std::string& sidecarOrigin = "");
 
     /** The sidecar path of a data file: same stem, extension .meta.yaml. */
     static std::string sidecarPath(const std::string& csvPath);

@@ -1,12 +1,12 @@
 #include "io/OutputFiles.h"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace amt {
 
@@ -33,8 +33,8 @@ void ensureDirectory(const std::string& dir) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec || !std::filesystem::is_directory(dir))
-        throw std::runtime_error(dir + ": cannot create output directory: " +
-                                 (ec ? ec.message() : std::string("not a directory")));
+        throw std::runtime_error(
+            dir + ": cannot create output directory: " + (ec ? ec.message() : std::string("not a directory")));
 }
 
-} // namespace amt
+}  // namespace amt

@@ -14,4 +14,4 @@ void writeFileAtomically(const std::string& path, const std::string& content);
 /** Creates a directory (and parents) or throws naming it. */
 void ensureDirectory(const std::string& dir);
 
-} // namespace amt
+}  // namespace amt

@@ -3,9 +3,9 @@
 #include "io/YamlSupport.h"
 #include "model/Effects.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
-#include <fmt/format.h>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -28,8 +28,7 @@ int valueLine(const YAML::Node& v, int keyLine) {
     return l > 0 ? l : keyLine;
 }
 
-void readValue(const ParamInfo& info, const YAML::Node& v, Parameters& target, const std::string& file,
-               int keyLine) {
+void readValue(const ParamInfo& info, const YAML::Node& v, Parameters& target, const std::string& file, int keyLine) {
     const int line = valueLine(v, keyLine);
     const std::string& key = info.key;
     switch (info.type) {
@@ -170,8 +169,8 @@ void loadParameterNode(Parameters& p, const YAML::Node& root, const std::string&
             const YAML::Node body = kv.second;
             const int secLine = detail::lineOf(secNode);
             if (!secNode.IsScalar())
-                throw InputError(origin, secLine, "", "a section name must be a plain word, got " +
-                                                          detail::describe(secNode));
+                throw InputError(origin, secLine, "",
+                                 "a section name must be a plain word, got " + detail::describe(secNode));
             const std::string sec = secNode.Scalar();
             const auto& secs = Parameters::sections();
             if (std::find(secs.begin(), secs.end(), sec) == secs.end()) {
@@ -181,8 +180,7 @@ void loadParameterNode(Parameters& p, const YAML::Node& root, const std::string&
                            sec.substr(sec.find('.') + 1) + ": ...}')";
                 throw InputError(origin, secLine, sec, "unknown section" + hint);
             }
-            if (!seenSections.insert(sec).second)
-                throw InputError(origin, secLine, sec, "section given twice");
+            if (!seenSections.insert(sec).second) throw InputError(origin, secLine, sec, "section given twice");
             if (!body.IsDefined() || body.IsNull()) continue;
             if (!body.IsMap())
                 throw InputError(origin, valueLine(body, secLine), sec,
@@ -192,8 +190,8 @@ void loadParameterNode(Parameters& p, const YAML::Node& root, const std::string&
                 const YAML::Node valNode = pv.second;
                 const int keyLine = detail::lineOf(keyNode);
                 if (!keyNode.IsScalar())
-                    throw InputError(origin, keyLine, sec, "a parameter name must be a plain word, got " +
-                                                               detail::describe(keyNode));
+                    throw InputError(origin, keyLine, sec,
+                                     "a parameter name must be a plain word, got " + detail::describe(keyNode));
                 const std::string sym = keyNode.Scalar();
                 const std::string key = sec + "." + sym;
                 const ParamInfo* pi = Parameters::info(key);
@@ -221,7 +219,8 @@ void setParameter(Parameters& p, const std::string& assignment) {
         std::string hint = detail::didYouMean(key, Parameters::keys());
         if (hint.empty() && key.find('.') != std::string::npos)
             hint = unknownKeyHint(key.substr(0, key.find('.')), key.substr(key.find('.') + 1));
-        if (hint.empty() && key.find('.') == std::string::npos) hint = " (keys are section.symbol, e.g. drivetrain.kcg)";
+        if (hint.empty() && key.find('.') == std::string::npos)
+            hint = " (keys are section.symbol, e.g. drivetrain.kcg)";
         throw InputError(origin, 0, key, "unknown parameter" + hint);
     }
     YAML::Node node;
@@ -291,11 +290,13 @@ const EffectInfo& applyEffectSpec(Parameters& p, const std::string& spec, const 
             const std::string item = body.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
             const std::size_t eq = item.find('=');
             const std::string pname = item.substr(0, eq);
-            auto it = std::find_if(e.params.begin(), e.params.end(), [&](const EffectParam& ep) { return ep.name == pname; });
+            auto it =
+                std::find_if(e.params.begin(), e.params.end(), [&](const EffectParam& ep) { return ep.name == pname; });
             if (it == e.params.end()) {
                 std::string list;
                 for (const EffectParam& ep : e.params) list += (list.empty() ? "" : ", ") + ep.name;
-                throw InputError(origin, 0, name + ":" + pname, "unknown parameter of " + name + " (has: " + list + ")");
+                throw InputError(origin, 0, name + ":" + pname,
+                                 "unknown parameter of " + name + " (has: " + list + ")");
             }
             if (eq == std::string::npos || eq + 1 == item.size())
                 throw InputError(origin, 0, name + ":" + pname, "expected param=value");

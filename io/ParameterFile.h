@@ -8,10 +8,10 @@ and its error names the file, line and key (InputError). */
 #include "model/Effects.h"
 #include "model/Parameters.h"
 
+#include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-#include <yaml-cpp/yaml.h>
 
 namespace amt {
 

@@ -3,11 +3,11 @@
 #include "io/ParameterFile.h"
 #include "io/YamlSupport.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <limits>
 #include <set>
 #include <tuple>
@@ -42,8 +42,7 @@ std::map<std::string, Entry> entries(const YAML::Node& map, const std::vector<st
         if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
             std::string list;
             for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-            throw InputError(file, line, full,
-                             "unknown " + what + detail::didYouMean(k, allowed) + "; known: " + list);
+            throw InputError(file, line, full, "unknown " + what + detail::didYouMean(k, allowed) + "; known: " + list);
         }
         if (out.count(k)) throw InputError(file, line, full, "given twice");
         out[k] = Entry{kv.second, line};
@@ -80,7 +79,8 @@ int gearOf(double v, const std::string& file, int line, const std::string& key, 
 void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
     const YAML::Node& n = e.value;
     if (!n.IsDefined() || n.IsNull())
-        throw InputError(file, e.line, "initial", "expected a map {engine_speed_rpm | omega_e, gear, clutch}, got nothing");
+        throw InputError(file, e.line, "initial",
+                         "expected a map {engine_speed_rpm | omega_e, gear, clutch}, got nothing");
     if (!n.IsMap()) throw InputError(file, valueLine(e), "initial", "expected a map, got " + describe(n));
     // The engine's speed (the clutch dyno's: its input flywheel's) as rpm or rad/s, exactly one.
     auto parseEngineSpeed = [&](const auto& m) {
@@ -112,13 +112,13 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
                              valueLine(m.at("gear")), "initial.gear", "");
         return;
     }
-    static const std::vector<std::string> allowed{"engine_speed_rpm", "omega_e", "omega_w", "gear", "clutch",
-                                                  "steady"};
+    static const std::vector<std::string> allowed{"engine_speed_rpm", "omega_e", "omega_w", "gear", "clutch", "steady"};
     const auto m = entries(n, allowed, file, "initial", "initial-state key");
 
     parseEngineSpeed(m);
 
-    if (!m.count("gear")) throw InputError(file, e.line, "initial.gear", "missing: the initial gear 0..6 (0 = neutral)");
+    if (!m.count("gear"))
+        throw InputError(file, e.line, "initial.gear", "missing: the initial gear 0..6 (0 = neutral)");
     {
         const Entry& ge = m.at("gear");
         const double v = detail::toNumber(ge.value, file, valueLine(ge), "initial.gear");
@@ -145,7 +145,8 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
         const Entry& we = m.at("omega_w");
         const double v = detail::toNumber(we.value, file, valueLine(we), "initial.omega_w");
         if (v < 0)
-            throw InputError(file, valueLine(we), "initial.omega_w", "vehicle speed must be >= 0 rad/s, got " + fmtNum(v));
+            throw InputError(file, valueLine(we), "initial.omega_w",
+                             "vehicle speed must be >= 0 rad/s, got " + fmtNum(v));
         // Locked clutch and an engaged gear tie every speed to ωe (MODEL.md §1).
         if (s.clutch0 == "locked" && s.gear0 != 0)
             throw InputError(file, valueLine(we), "initial.omega_w",
@@ -159,7 +160,8 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
         bool b = true;
         if (!be.value.IsDefined() || !be.value.IsScalar() || be.value.Tag() == "!" ||
             !YAML::convert<bool>::decode(be.value, b))
-            throw InputError(file, valueLine(be), "initial.steady", "expected true or false, got " + describe(be.value));
+            throw InputError(file, valueLine(be), "initial.steady",
+                             "expected true or false, got " + describe(be.value));
         s.steady = b;
     }
 }
@@ -167,7 +169,7 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
 /// One input: a number (constant) or [[t, value], ...] with t >= 0 strictly increasing.
 Table1D parseInput(const std::string& name, const Entry& e, const std::string& file) {
     const std::string key = "inputs." + name;
-    const bool nonNegative = (name == "T_cM" || name == "n_c");  // a capacity / normal force
+    const bool nonNegative = (name == "T_cM" || name == "n_c");                // a capacity / normal force
     const bool pressure = (name == "p_cp" || name == "p_1" || name == "p_2");  // gauge pressure, above vacuum
     const int line = valueLine(e);
     if (e.value.IsDefined() && e.value.IsScalar()) {
@@ -178,8 +180,8 @@ Table1D parseInput(const std::string& name, const Entry& e, const std::string& f
         return Table1D::constant(v);
     }
     if (!e.value.IsDefined() || !e.value.IsSequence())
-        throw InputError(file, line, key, "expected a number or a time table [[t, value], ...], got " +
-                                              describe(e.value));
+        throw InputError(file, line, key,
+                         "expected a number or a time table [[t, value], ...], got " + describe(e.value));
     const detail::Rows r = detail::toRows(e.value, file, line, key, "t");
     if (r.x.empty()) throw InputError(file, line, key, "time table is empty: give at least one row [t, value]");
     for (std::size_t i = 0; i < r.x.size(); ++i) {
@@ -190,9 +192,9 @@ Table1D parseInput(const std::string& name, const Entry& e, const std::string& f
             throw InputError(file, r.lines[i], key,
                              fmt::format("row {}: value {} must be >= 0", i + 1, fmtNum(r.y[i])));
         if (pressure && !(r.y[i] > -101325))
-            throw InputError(file, r.lines[i], key,
-                             fmt::format("row {}: gauge pressure {} Pa must be > -101325 Pa (above vacuum)", i + 1,
-                                         fmtNum(r.y[i])));
+            throw InputError(
+                file, r.lines[i], key,
+                fmt::format("row {}: gauge pressure {} Pa must be > -101325 Pa (above vacuum)", i + 1, fmtNum(r.y[i])));
     }
     return Table1D(r.x, r.y);
 }
@@ -206,8 +208,7 @@ std::string word(const YAML::Node& n, const std::string& file, int line, const s
 }
 
 /// [t0, t1] with 0 <= t0 <= t1 <= duration.
-std::pair<double, double> timeWindow(const Entry& e, const std::string& file, const std::string& key,
-                                     double duration) {
+std::pair<double, double> timeWindow(const Entry& e, const std::string& file, const std::string& key, double duration) {
     const int line = valueLine(e);
     if (!e.value.IsDefined() || !e.value.IsSequence() || e.value.size() != 2)
         throw InputError(file, line, key, "expected a time window [t0, t1] in s, got " + describe(e.value));
@@ -240,10 +241,10 @@ void quantity(const Entry& e, const std::string& file, const std::string& key, b
         return;
     }
     if (!e.value.IsDefined() || !e.value.IsMap())
-        throw InputError(file, valueLine(e), key,
-                         std::string(needsB ? "expected a map {a, b, factor}"
-                                            : "expected a signal name or {a, b, factor}") +
-                             ", got " + describe(e.value));
+        throw InputError(
+            file, valueLine(e), key,
+            std::string(needsB ? "expected a map {a, b, factor}" : "expected a signal name or {a, b, factor}") +
+                ", got " + describe(e.value));
     const auto m = entries(e.value, {"a", "b", "factor"}, file, key, "quantity key");
     for (const char* k : {"a", "b"})
         if (!m.count(k) && (needsB || std::string(k) == "a"))
@@ -275,7 +276,8 @@ void bounds(const std::map<std::string, Entry>& m, const std::string& file, cons
             ScenarioCheck& c) {
     const bool range = m.count("range"), below = m.count("below"), above = m.count("above");
     if (!range && !below && !above)
-        throw InputError(file, line, key + ".range", "missing: the accepted values, range: [lo, hi] or below: / above:");
+        throw InputError(file, line, key + ".range",
+                         "missing: the accepted values, range: [lo, hi] or below: / above:");
     if (range && (below || above))
         throw InputError(file, m.at(below ? "below" : "above").line, key + (below ? ".below" : ".above"),
                          "give either range or below/above, not both");
@@ -287,8 +289,7 @@ void bounds(const std::map<std::string, Entry>& m, const std::string& file, cons
         c.lo = detail::toNumber(r.value[0], file, l, key + ".range", "lo");
         c.hi = detail::toNumber(r.value[1], file, l, key + ".range", "hi");
         if (!(c.lo <= c.hi))
-            throw InputError(file, l, key + ".range",
-                             "lo = " + fmtNum(c.lo) + " must not exceed hi = " + fmtNum(c.hi));
+            throw InputError(file, l, key + ".range", "lo = " + fmtNum(c.lo) + " must not exceed hi = " + fmtNum(c.hi));
     }
     if (below) c.hi = detail::toNumber(m.at("below").value, file, valueLine(m.at("below")), key + ".below");
     if (above) c.lo = detail::toNumber(m.at("above").value, file, valueLine(m.at("above")), key + ".above");
@@ -309,9 +310,9 @@ ScenarioCheck parseCheck(const YAML::Node& n, int index, const std::string& file
             k.push_back(ScenarioCheck::kindName(ScenarioCheck::Kind(i)));
         return k;
     }();
-    static const std::vector<std::string> allowed{"name",   "event", "count",  "value", "max",   "min",
-                                                  "difference", "oscillation", "final", "window", "at",
-                                                  "range",  "below", "above",  "measure", "equals"};
+    static const std::vector<std::string> allowed{"name",       "event",       "count",   "value",  "max", "min",
+                                                  "difference", "oscillation", "final",   "window", "at",  "range",
+                                                  "below",      "above",       "measure", "equals"};
     const auto m = entries(n, allowed, file, key, "check key");
     std::string kind;
     for (const std::string& k : kinds)
@@ -322,8 +323,9 @@ ScenarioCheck parseCheck(const YAML::Node& n, int index, const std::string& file
             kind = k;
         }
     if (kind.empty())
-        throw InputError(file, c.line, key, "missing: the check kind, one of event, count, value, max, min, "
-                                            "difference, oscillation, final");
+        throw InputError(file, c.line, key,
+                         "missing: the check kind, one of event, count, value, max, min, "
+                         "difference, oscillation, final");
     c.kind = ScenarioCheck::Kind(std::find(kinds.begin(), kinds.end(), kind) - kinds.begin());
     c.name = m.count("name") ? toText(m.at("name"), file, key + ".name") : "";
     if (c.name.empty()) c.name = fmt::format("{} {}", kind, index);
@@ -332,14 +334,26 @@ ScenarioCheck parseCheck(const YAML::Node& n, int index, const std::string& file
     using K = ScenarioCheck::Kind;
     std::vector<std::string> needs, takes;
     switch (c.kind) {
-    case K::Event: needs = {"window"}; break;
-    case K::Count: takes = {"range", "below", "above"}; break;
-    case K::Value: needs = {"at"}; takes = {"range", "below", "above"}; break;
-    case K::Max:
-    case K::Min: needs = {"window"}; takes = {"range", "below", "above"}; break;
-    case K::Difference: needs = {"below"}; takes = {"at", "window"}; break;
-    case K::Oscillation: needs = {"window", "measure"}; takes = {"range", "below", "above"}; break;
-    case K::Final: needs = {"equals"}; break;
+        case K::Event: needs = {"window"}; break;
+        case K::Count: takes = {"range", "below", "above"}; break;
+        case K::Value:
+            needs = {"at"};
+            takes = {"range", "below", "above"};
+            break;
+        case K::Max:
+        case K::Min:
+            needs = {"window"};
+            takes = {"range", "below", "above"};
+            break;
+        case K::Difference:
+            needs = {"below"};
+            takes = {"at", "window"};
+            break;
+        case K::Oscillation:
+            needs = {"window", "measure"};
+            takes = {"range", "below", "above"};
+            break;
+        case K::Final: needs = {"equals"}; break;
     }
     for (const auto& [k, e] : m) {
         if (k == "name" || k == kind) continue;
@@ -353,17 +367,18 @@ ScenarioCheck parseCheck(const YAML::Node& n, int index, const std::string& file
     const Entry& body = m.at(kind);
     const std::string bodyKey = key + "." + kind;
     switch (c.kind) {
-    case K::Event:
-    case K::Count: eventPattern(body, file, bodyKey, c); break;
-    case K::Final: {
-        c.a = word(body.value, file, valueLine(body), bodyKey);
-        if (c.a != "gear_state" && c.a != "clutch_state")
-            throw InputError(file, valueLine(body), bodyKey,
-                             "a final check compares a discrete signal: gear_state or clutch_state, got '" + c.a + "'");
-        c.equals = word(m.at("equals").value, file, valueLine(m.at("equals")), key + ".equals");
-        break;
-    }
-    default: quantity(body, file, bodyKey, c.kind == K::Difference, c); break;
+        case K::Event:
+        case K::Count: eventPattern(body, file, bodyKey, c); break;
+        case K::Final: {
+            c.a = word(body.value, file, valueLine(body), bodyKey);
+            if (c.a != "gear_state" && c.a != "clutch_state")
+                throw InputError(
+                    file, valueLine(body), bodyKey,
+                    "a final check compares a discrete signal: gear_state or clutch_state, got '" + c.a + "'");
+            c.equals = word(m.at("equals").value, file, valueLine(m.at("equals")), key + ".equals");
+            break;
+        }
+        default: quantity(body, file, bodyKey, c.kind == K::Difference, c); break;
     }
     if (m.count("window")) std::tie(c.t0, c.t1) = timeWindow(m.at("window"), file, key + ".window", duration);
     if (m.count("at")) {
@@ -401,11 +416,11 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     s.origin = file;
     if (!root.IsDefined() || root.IsNull())
         throw InputError(file, 0, "", "scenario is empty: it needs at least duration and initial");
-    if (!root.IsMap()) throw InputError(file, lineOf(root), "", "expected a map of scenario keys, got " + describe(root));
+    if (!root.IsMap())
+        throw InputError(file, lineOf(root), "", "expected a map of scenario keys, got " + describe(root));
 
-    static const std::vector<std::string> allowed{"name",    "description", "duration",      "output_dt",
-                                                  "initial", "inputs",      "gear_schedule", "parameters",
-                                                  "checks",  "model"};
+    static const std::vector<std::string> allowed{"name",   "description",   "duration",   "output_dt", "initial",
+                                                  "inputs", "gear_schedule", "parameters", "checks",    "model"};
     const auto m = entries(root, allowed, file, "", "scenario key");
 
     if (m.count("model")) {
@@ -445,8 +460,8 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
         const Entry& ie = m.at("inputs");
         if (ie.value.IsDefined() && !ie.value.IsNull()) {
             if (!ie.value.IsMap())
-                throw InputError(file, valueLine(ie), "inputs", "expected a map of input tables, got " +
-                                                                    describe(ie.value));
+                throw InputError(file, valueLine(ie), "inputs",
+                                 "expected a map of input tables, got " + describe(ie.value));
             const auto im = entries(ie.value, Scenario::knownInputs(), file, "inputs", "input");
             if (im.count("T_cM") && im.count("n_c"))
                 throw InputError(file, std::max(im.at("T_cM").line, im.at("n_c").line),
@@ -458,11 +473,11 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
                 const bool supply = name == "p_1" || name == "p_2";
                 const char* mechanics = rigInfo(RigKind::GearActuatorMechanics).name;
                 if (supply != (s.rig == RigKind::GearActuatorMechanics))
-                    throw InputError(file, entry.line, "inputs." + name,
-                                     supply ? fmt::format("a supply pressure drives model: {} only, not {}", mechanics,
-                                                          s.modelName())
-                                            : fmt::format("model: {} is driven by the supply pressures p_1 and p_2 only",
-                                                          mechanics));
+                    throw InputError(
+                        file, entry.line, "inputs." + name,
+                        supply
+                            ? fmt::format("a supply pressure drives model: {} only, not {}", mechanics, s.modelName())
+                            : fmt::format("model: {} is driven by the supply pressures p_1 and p_2 only", mechanics));
                 s.inputs[name] = parseInput(name, entry, file);
             }
         }
@@ -478,9 +493,9 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
                     throw InputError(file, r.lines[i], "gear_schedule",
                                      pre + "time t = " + fmtNum(r.x[i]) + " must be >= 0 s");
                 if (r.x[i] > s.duration)
-                    throw InputError(file, r.lines[i], "gear_schedule",
-                                     pre + "time t = " + fmtNum(r.x[i]) + " s is beyond the duration " +
-                                         fmtNum(s.duration) + " s");
+                    throw InputError(
+                        file, r.lines[i], "gear_schedule",
+                        pre + "time t = " + fmtNum(r.x[i]) + " s is beyond the duration " + fmtNum(s.duration) + " s");
                 s.gearSchedule.emplace_back(r.x[i], gearOf(r.y[i], file, r.lines[i], "gear_schedule", pre));
             }
         }
@@ -537,9 +552,9 @@ double Scenario::input(const std::string& inputName, double t) const {
     if (it == inputs.end()) {
         const auto& known = knownInputs();
         const bool isKnown = std::find(known.begin(), known.end(), inputName) != known.end();
-        throw InputError(origin, 0, "inputs." + inputName,
-                         isKnown ? "input is not given in this scenario"
-                                 : "unknown input" + detail::didYouMean(inputName, known));
+        throw InputError(
+            origin, 0, "inputs." + inputName,
+            isKnown ? "input is not given in this scenario" : "unknown input" + detail::didYouMean(inputName, known));
     }
     return it->second(t);
 }

@@ -56,17 +56,17 @@ Every error is an InputError naming file, line, key and rule. */
 #pragma once
 
 #include "core/InputError.h"
+#include "core/Table.h"
 #include "model/Parameters.h"
 #include "rigs/RigRegistry.h"
-#include "core/Table.h"
 
+#include <yaml-cpp/yaml.h>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-#include <yaml-cpp/yaml.h>
 
 namespace amt {
 
@@ -75,17 +75,17 @@ comment for the format); studies/ScenarioChecks evaluates it on a run. */
 struct ScenarioCheck {
     enum class Kind { Event, Count, Value, Max, Min, Difference, Oscillation, Final };
     Kind kind = Kind::Value;
-    std::string name;     ///< label in summary.json (default "<kind> <n>")
-    std::string key;      ///< "checks[n]" (1-based), for messages
-    int line = 0;         ///< line of the check in the file; 0 if unknown
+    std::string name;  ///< label in summary.json (default "<kind> <n>")
+    std::string key;   ///< "checks[n]" (1-based), for messages
+    int line = 0;      ///< line of the check in the file; 0 if unknown
     /// Event, Count: subsystem (`clutch`, `gearbox`, `contact:<name>`); from/to empty match any state.
     std::string subsystem, from, to;
     /// Value, Max, Min, Difference, Oscillation: the quantity a − factor·b (b empty: a alone).
     std::string a, b;
-    double factor = 1.0;    ///< [-] multiplies b, unless factorKey is set
-    std::string factorKey;  ///< parameter key whose value is the factor (e.g. gearbox.r2)
-    std::optional<double> at;     ///< evaluation time [s] (Value; Difference without window)
-    double t0 = 0.0, t1 = 0.0;    ///< window [s] (Event, Max, Min, Oscillation; Difference with window)
+    double factor = 1.0;        ///< [-] multiplies b, unless factorKey is set
+    std::string factorKey;      ///< parameter key whose value is the factor (e.g. gearbox.r2)
+    std::optional<double> at;   ///< evaluation time [s] (Value; Difference without window)
+    double t0 = 0.0, t1 = 0.0;  ///< window [s] (Event, Max, Min, Oscillation; Difference with window)
     /// Oscillation: `frequency` [Hz], `damping` (ratio ζ [-]) or `amplitude` (units of the quantity).
     std::string measure;
     double lo = -HUGE_VAL, hi = HUGE_VAL;  ///< accepted values, inclusive (event: the window)
@@ -110,14 +110,14 @@ struct Scenario {
         the input flywheel's speed, required).
         The other benches need no `initial:` block. */
     std::optional<RigKind> rig;
-    std::string name;                  ///< scenario name (defaults to the file's stem)
-    std::string description;           ///< free text, may be empty
-    double duration = 0.0;             ///< simulated time span [s], > 0
-    std::optional<double> outputDt;    ///< output interval [s]; unset: solver.output_dt
-    double omegaE0 = 0.0;              ///< initial engine speed [rad/s]
-    int gear0 = 0;                     ///< initial gear, 0 = neutral, 1..6
-    std::string clutch0 = "locked";    ///< initial clutch state: locked | slipping | open
-    bool steady = true;                ///< start from the steady state of the inputs at t = 0
+    std::string name;                ///< scenario name (defaults to the file's stem)
+    std::string description;         ///< free text, may be empty
+    double duration = 0.0;           ///< simulated time span [s], > 0
+    std::optional<double> outputDt;  ///< output interval [s]; unset: solver.output_dt
+    double omegaE0 = 0.0;            ///< initial engine speed [rad/s]
+    int gear0 = 0;                   ///< initial gear, 0 = neutral, 1..6
+    std::string clutch0 = "locked";  ///< initial clutch state: locked | slipping | open
+    bool steady = true;              ///< start from the steady state of the inputs at t = 0
     /// Initial vehicle speed referred to the secondary shaft [rad/s]; unset: ωe/r (see the file comment).
     std::optional<double> omegaW0;
     /** Input time tables by name (see knownInputs()); units: T_e, T_w, T_cM in

@@ -83,7 +83,8 @@ TraceTable TraceTable::readString(const std::string& text, const std::string& or
     for (std::size_t c = 1; c < head.size(); ++c) {
         TraceColumn col;
         col.name = head[c];
-        col.discrete = std::find(o.discreteColumns.begin(), o.discreteColumns.end(), head[c]) != o.discreteColumns.end();
+        col.discrete =
+            std::find(o.discreteColumns.begin(), o.discreteColumns.end(), head[c]) != o.discreteColumns.end();
         t.columns_.push_back(std::move(col));
     }
     const std::size_t n = head.size();
@@ -105,8 +106,7 @@ TraceTable TraceTable::readString(const std::string& text, const std::string& or
             throw InputError(origin, lineNo, "time", "'" + cell[0] + "' is not a finite number");
         if (!t.time_.empty() && !(time > t.time_.back()))
             throw InputError(origin, lineNo, "time",
-                             "time must be strictly increasing (" + cell[0] + " does not follow " +
-                                 previousTime + ")");
+                             "time must be strictly increasing (" + cell[0] + " does not follow " + previousTime + ")");
         t.time_.push_back(time);
         previousTime = cell[0];
         for (std::size_t c = 1; c < n; ++c) {
@@ -123,8 +123,10 @@ TraceTable TraceTable::readString(const std::string& text, const std::string& or
                 double v = 0;
                 if (!parseNumber(x, v))
                     throw InputError(origin, lineNo, col.name,
-                                     "'" + x + "' is not a finite number (numeric column; the columns holding "
-                                     "state names are " + discreteNames + ")");
+                                     "'" + x +
+                                         "' is not a finite number (numeric column; the columns holding "
+                                         "state names are " +
+                                         discreteNames + ")");
                 col.values.push_back(v);
             }
         }

@@ -51,8 +51,7 @@ public:
     /** Reads and checks a file. @throws InputError (file, line, column, rule) */
     static TraceTable readFile(const std::string& path, const TraceCsvOptions& o = {});
     /** Reads and checks CSV text; `origin` names it in messages (e.g. a path). */
-    static TraceTable readString(const std::string& text, const std::string& origin,
-                                 const TraceCsvOptions& o = {});
+    static TraceTable readString(const std::string& text, const std::string& origin, const TraceCsvOptions& o = {});
 
     const std::string& origin() const noexcept { return origin_; }
     std::size_t numRows() const noexcept { return time_.size(); }

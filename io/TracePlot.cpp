@@ -1,7 +1,7 @@
 #include "io/TracePlot.h"
 
-#include "io/GnuplotPng.h"
 #include "core/InputError.h"
+#include "io/GnuplotPng.h"
 
 #include <fmt/format.h>
 
@@ -45,8 +45,8 @@ std::vector<Panel> panels(const TraceTable& t, const std::vector<std::string>& s
         const TraceColumn& col = t.column(sigs[i]);
         const std::string unit = signalUnit(col.name);
         if (layout == TracePlotOptions::Layout::Overlay && !col.discrete && !unit.empty()) {
-            auto it = std::find_if(out.begin(), out.end(),
-                                   [&](const Panel& p) { return !p.discrete && p.unit == unit; });
+            auto it =
+                std::find_if(out.begin(), out.end(), [&](const Panel& p) { return !p.discrete && p.unit == unit; });
             if (it != out.end()) {
                 it->sigs.push_back(int(i));
                 continue;
@@ -94,8 +94,9 @@ std::vector<std::string> labelsFor(const std::vector<TraceTable>& ts, const Trac
         return out;
     }
     if (o.labels.size() != ts.size())
-        throw InputError("--labels", 0, "",
-                         fmt::format("{} label(s) for {} trace file(s); give one per file", o.labels.size(), ts.size()));
+        throw InputError(
+            "--labels", 0, "",
+            fmt::format("{} label(s) for {} trace file(s); give one per file", o.labels.size(), ts.size()));
     for (const std::string& l : o.labels)
         if (l.empty()) throw InputError("--labels", 0, "", "empty label; give one name per trace file");
     return o.labels;
@@ -194,13 +195,12 @@ std::string tracePlotCommands(const std::vector<TraceTable>& ts, const std::vect
     return g;
 }
 
-std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string>& signals,
-                              const TracePlotOptions& o) {
+std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string>& signals, const TracePlotOptions& o) {
     return tracePlotCommands(std::vector<TraceTable>{t}, signals, o);
 }
 
-void plotTraces(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals,
-                const std::string& pngPath, const TracePlotOptions& o) {
+void plotTraces(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals, const std::string& pngPath,
+                const TracePlotOptions& o) {
     const std::string commands = tracePlotCommands(ts, signals, o);  // validates first
     const int n = tracePlotPanels(ts, signals, o);
     renderPngWithGnuplot(pngPath, commands, o.width, std::max(400, 80 + n * o.panelHeight));

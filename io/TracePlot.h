@@ -25,10 +25,10 @@ namespace amt {
 struct TracePlotOptions {
     enum class Layout { Stacked, Overlay };
     Layout layout = Layout::Stacked;
-    std::string title;       ///< default: the table's origin (file name); several: the labels joined by " vs "
+    std::string title;                ///< default: the table's origin (file name); several: the labels joined by " vs "
     std::vector<std::string> labels;  ///< one per table, naming its curves; default: each table's origin
-    int width = 1100;        ///< [px]
-    int panelHeight = 220;   ///< [px] per panel
+    int width = 1100;                 ///< [px]
+    int panelHeight = 220;            ///< [px] per panel
 };
 
 /** The gnuplot commands (after terminal/output) that draw `signals` of `t`.

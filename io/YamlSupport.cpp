@@ -2,11 +2,11 @@
 
 #include "core/InputError.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace amt::detail {
 
@@ -59,8 +59,7 @@ double toNumber(const YAML::Node& n, const std::string& file, int line, const st
     return v;
 }
 
-Rows toRows(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-            const std::string& xName) {
+Rows toRows(const YAML::Node& n, const std::string& file, int line, const std::string& key, const std::string& xName) {
     const int ln = (n.IsDefined() && !n.IsNull() && lineOf(n) > 0) ? lineOf(n) : line;
     if (!n.IsSequence())
         throw InputError(file, ln, key, "expected a table [[" + xName + ", value], ...], got " + describe(n));

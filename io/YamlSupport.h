@@ -7,9 +7,9 @@ non-YAML helpers (core/Text.h) come with them. */
 
 #include "core/Text.h"
 
+#include <yaml-cpp/yaml.h>
 #include <string>
 #include <vector>
-#include <yaml-cpp/yaml.h>
 
 /// Helpers shared by the parameter and scenario readers (not a stable API).
 namespace amt::detail {
@@ -32,7 +32,6 @@ struct Rows {
 };
 /** Parse [[x, y], ...] with finite numbers and strictly increasing x;
     `xName` names the first column in messages ("t", "nc", ...). */
-Rows toRows(const YAML::Node& n, const std::string& file, int line, const std::string& key,
-            const std::string& xName);
+Rows toRows(const YAML::Node& n, const std::string& file, int line, const std::string& key, const std::string& xName);
 
 }  // namespace amt::detail

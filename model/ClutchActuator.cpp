@@ -1,7 +1,7 @@
 #include "model/ClutchActuator.h"
 
-#include "core/WitnessEvent.h"
 #include "core/SimTKUsing.h"
+#include "core/WitnessEvent.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -23,10 +23,12 @@ UnilateralContactSpec contactSpec(const Parameters& p, const MultibodySystem& sy
     spec.localizationWindow = eventWindowFor(sys, p.solver.event_tol, p.solver.accuracy);
     return spec;
 }
-} // namespace
+}  // namespace
 
 ClutchActuator::ClutchActuator(Plant& plant, const Parameters& params, Pressure pcp)
-    : plant_(plant), p_(params), piston_(makeSlider(plant.updMatter(), params.clutch.mc1)),
+    : plant_(plant),
+      p_(params),
+      piston_(makeSlider(plant.updMatter(), params.clutch.mc1)),
       plate_(makeSlider(plant.updMatter(), params.clutch.mc2)) {
     plant.requireOpen("ClutchActuator");
     if (!pcp) throw std::invalid_argument("ClutchActuator: no clutch pressure input pcp(t)");
@@ -43,8 +45,8 @@ ClutchActuator::ClutchActuator(Plant& plant, const Parameters& params, Pressure 
     // work done on the mechanical system from outside the account's storages.
     {
         const DiaphragmSpring* d = diaphragm_;
-        plant.addPower(EnergyChannel::Exchange, [d](const State& s) { return d->getLeverPower(s); },
-                       "clutch_lever_work");
+        plant.addPower(
+            EnergyChannel::Exchange, [d](const State& s) { return d->getLeverPower(s); }, "clutch_lever_work");
     }
 
     plateSprings_ = new ClutchPlateSprings(plate_, {c.kc, c.fc0});
@@ -55,17 +57,20 @@ ClutchActuator::ClutchActuator(Plant& plant, const Parameters& params, Pressure 
     plateFriction_ = new ActuatorFriction(plate_, {c.bc2_visc, 0.0, c.bc1_vsmooth});
     Force::Custom(plant.updForces(), plateFriction_);
     for (const ActuatorFriction* f : {pistonFriction_, plateFriction_}) {
-        plant.addPower(EnergyChannel::Damping, [f](const State& s) { return f->getViscousPower(s); },
-                       "clutch_actuator_damping_loss");
-        plant.addPower(EnergyChannel::Friction, [f](const State& s) { return f->getCoulombPower(s); },
-                       "clutch_actuator_friction_loss");
+        plant.addPower(
+            EnergyChannel::Damping, [f](const State& s) { return f->getViscousPower(s); },
+            "clutch_actuator_damping_loss");
+        plant.addPower(
+            EnergyChannel::Friction, [f](const State& s) { return f->getCoulombPower(s); },
+            "clutch_actuator_friction_loss");
     }
 
     pressure_ = new PistonPressure(piston_, std::move(pcp), {c.Acp});
     Force::Custom(plant.updForces(), pressure_);
     {
         const PistonPressure* f = pressure_;
-        plant.addPower(EnergyChannel::Input, [f](const State& s) { return f->getPower(s); }, "clutch_pressure_work");
+        plant.addPower(
+            EnergyChannel::Input, [f](const State& s) { return f->getPower(s); }, "clutch_pressure_work");
     }
 
     const UnilateralContactSpec spec = contactSpec(p_, plant.getSystem());
@@ -123,4 +128,4 @@ void ClutchActuator::settle(State& s) const {
     plant_.getSystem().realize(s, Stage::Position);
 }
 
-} // namespace amt
+}  // namespace amt

@@ -7,13 +7,13 @@ stops as rigid unilateral contacts. Its clamp load nc gives the clutch
 capacity TcM(nc) (MODEL.md §2). */
 #pragma once
 
+#include "core/Plant.h"
 #include "forces/ActuatorFriction.h"
 #include "forces/ClutchPlateSprings.h"
 #include "forces/DiaphragmSpring.h"
 #include "forces/PistonPressure.h"
-#include "model/Parameters.h"
-#include "core/Plant.h"
 #include "forces/UnilateralContact.h"
+#include "model/Parameters.h"
 
 #include <functional>
 #include <memory>
@@ -107,7 +107,7 @@ private:
     Plant& plant_;
     Parameters p_;
     SimTK::MobilizedBody::Slider piston_, plate_;
-    DiaphragmSpring* diaphragm_ = nullptr;       // owned by the force subsystem
+    DiaphragmSpring* diaphragm_ = nullptr;  // owned by the force subsystem
     ClutchPlateSprings* plateSprings_ = nullptr;
     ActuatorFriction* pistonFriction_ = nullptr;
     ActuatorFriction* plateFriction_ = nullptr;
@@ -115,4 +115,4 @@ private:
     std::unique_ptr<UnilateralContact> plateContact_, homeStop_, endStop_;
 };
 
-} // namespace amt
+}  // namespace amt

@@ -1,9 +1,9 @@
 #include "model/Driveline.h"
 
-#include "model/Effects.h"
-#include "model/InputEffects.h"
 #include "core/InputError.h"
 #include "core/SimTKUsing.h"
+#include "model/Effects.h"
+#include "model/InputEffects.h"
 
 #include <fmt/format.h>
 
@@ -58,8 +58,11 @@ void checkConfig(const DrivelineConfig& c) {
 }  // namespace
 
 Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
-    : p_(params), config_(config), acting_(actingConfig(config, params.effects)),
-      plant_(std::make_unique<Plant>()), net_(*plant_) {
+    : p_(params),
+      config_(config),
+      acting_(actingConfig(config, params.effects)),
+      plant_(std::make_unique<Plant>()),
+      net_(*plant_) {
     checkConfig(config_);
     const DrivetrainParams& d = p_.drivetrain;
     const EffectsParams& fx = p_.effects;
@@ -67,14 +70,13 @@ Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
     // the vehicle behind the tyre/road compliance; off, Jw is one body.
     const bool tyre = fx.tyre_stiffness > 0;
     const double Jwheel = tyre ? fx.tyre_wheel_fraction * d.Jw : d.Jw;
-    const int e = net_.addInertia("e", d.Je), c1 = net_.addInertia("c1", d.Jc1),
-              c2 = net_.addInertia("c2", d.Jc2), g1 = net_.addInertia("g1", d.Jg1),
-              g2 = net_.addInertia("g2", d.Jg2), w = net_.addInertia("w", Jwheel);
-    ec_ = &net_.addShaft("ec", e, c1, {d.kec, d.bec});  // crankshaft, paper eq. 2
+    const int e = net_.addInertia("e", d.Je), c1 = net_.addInertia("c1", d.Jc1), c2 = net_.addInertia("c2", d.Jc2),
+              g1 = net_.addInertia("g1", d.Jg1), g2 = net_.addInertia("g2", d.Jg2), w = net_.addInertia("w", Jwheel);
+    ec_ = &net_.addShaft("ec", e, c1, {d.kec, d.bec});   // crankshaft, paper eq. 2
     cg_ = &net_.addShaft("cg", c2, g1, {d.kcg, d.bcg});  // main shaft
     // Secondary + axle shafts, with the `backlash` free play (0: paper eq. 2).
     gw_ = &net_.addShaft("gw", g2, w, {d.kgw, d.bgw, fx.backlash_lash});
-    bg_ = &net_.addViscousLoss("bg", g1, d.bg);          // paper eq. 1: −bg·ωg1
+    bg_ = &net_.addViscousLoss("bg", g1, d.bg);  // paper eq. 1: −bg·ωg1
     int load = w;
     if (tyre) {
         vehicle_ = net_.addInertia("v", (1 - fx.tyre_wheel_fraction) * d.Jw);
@@ -83,17 +85,16 @@ Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
     }
     const DrivelineConfig* in = &acting_;  // the inputs as the plant sees them (model/InputEffects)
     Te_ = &net_.addTorque("T_e", e, [in](double t) { return in->engineTorque.empty() ? 0.0 : in->engineTorque(t); });
-    Tw_ = &net_.addTorque("T_w", load, [in](double t) { return in->loadTorque.empty() ? 0.0 : in->loadTorque(t); },
-                          -1.0);
+    Tw_ = &net_.addTorque(
+        "T_w", load, [in](double t) { return in->loadTorque.empty() ? 0.0 : in->loadTorque(t); }, -1.0);
     FrictionClutchSpec spec;
     spec.peak = p_.clutch.peak;
     spec.lockMargin = p_.clutch.lock_margin;
-    spec.localizationWindow =
-        eventWindowFor(net_.getSystem(), p_.solver.event_tol, p_.solver.accuracy);
-    clutch_ = &net_.addClutch("clutch", c1, c2, [this](const State& s) { return capacity(s); }, spec);
-    gears_ = &net_.addGearPair("gearbox", g1, g2,
-                               {p_.gearbox.r1, p_.gearbox.r2, p_.gearbox.r3, p_.gearbox.r4,
-                                p_.gearbox.r5, p_.gearbox.r6});
+    spec.localizationWindow = eventWindowFor(net_.getSystem(), p_.solver.event_tol, p_.solver.accuracy);
+    clutch_ = &net_.addClutch(
+        "clutch", c1, c2, [this](const State& s) { return capacity(s); }, spec);
+    gears_ = &net_.addGearPair(
+        "gearbox", g1, g2, {p_.gearbox.r1, p_.gearbox.r2, p_.gearbox.r3, p_.gearbox.r4, p_.gearbox.r5, p_.gearbox.r6});
     if (config_.clutch == ClutchDrive::ActuatorPressure) {
         // MODEL.md §3: the actuator's clamp load nc sets TcM (one Plant for both).
         actuator_ = std::make_unique<ClutchActuator>(*plant_, p_, [in](double t) { return in->clutchInput(t); });
@@ -161,17 +162,22 @@ State Driveline::makeInitialState() {
     net_.setSpeed(s, W, ww);
     if (vehicle_ >= 0) net_.setSpeed(s, vehicle_, ww);
     gears_->setGear(s, g);
-    if (locked) clutch_->setMode(s, ClutchMode::Locked);
-    else clutch_->setMode(s, we >= wg1 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);  // eq. 4: slip sign
+    if (locked)
+        clutch_->setMode(s, ClutchMode::Locked);
+    else
+        clutch_->setMode(s, we >= wg1 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);  // eq. 4: slip sign
     if (actuator_) actuator_->settle(s);  // static at pcp(0): Acp·pcp = fcb(xc1) or a stop
     if (hydraulics_) {
         // Gear k engaged: piston at its engaged end on the tappet at its external
         // stop (odd gears left, even right, MODEL.md §4.3, §5); neutral: centred.
         // Pressures: the steady state of the currents at t = 0 (paper Fig. 6).
         const ActuatorParams& a = p_.actuator;
-        if (g == 0) hydraulics_->initializeAtCurrents(s, 0.0, 0.0, 0.0);
-        else if (g % 2) hydraulics_->initializeAtCurrents(s, a.x1_min, a.x1_min, 0.0);
-        else hydraulics_->initializeAtCurrents(s, a.x2_max, 0.0, a.x2_max);
+        if (g == 0)
+            hydraulics_->initializeAtCurrents(s, 0.0, 0.0, 0.0);
+        else if (g % 2)
+            hydraulics_->initializeAtCurrents(s, a.x1_min, a.x1_min, 0.0);
+        else
+            hydraulics_->initializeAtCurrents(s, a.x2_max, 0.0, a.x2_max);
         automaton_->initialize(s, g);  // after the piston is placed: arms its thresholds
     }
     if (init.steady) net_.settleShafts(s);
@@ -228,17 +234,21 @@ void Driveline::buildSignals() {
         {"T_cM", "N*m", [this](const State& s) { return clutch_->getCapacity(s); }},
         {"T_cg", "N*m", [this](const State& s) { return cg_->getTorque(s); }},
         // Tg1/Tg2: the ratio constraint's torque, plus the synchroniser's in Synchro (MODEL.md §5).
-        {"T_g1", "N*m", [this](const State& s) {
-             return gears_->getPrimaryTorque(s) + (automaton_ ? automaton_->getSynchroniser().getPrimaryTorque(s) : 0.0);
+        {"T_g1", "N*m",
+         [this](const State& s) {
+             return gears_->getPrimaryTorque(s) +
+                    (automaton_ ? automaton_->getSynchroniser().getPrimaryTorque(s) : 0.0);
          }},
-        {"T_g2", "N*m", [this](const State& s) {
+        {"T_g2", "N*m",
+         [this](const State& s) {
              return gears_->getSecondaryTorque(s) +
                     (automaton_ ? automaton_->getSynchroniser().getSecondaryTorque(s) : 0.0);
          }},
         {"T_gw", "N*m", [this](const State& s) { return gw_->getTorque(s); }},
         // Numeric form: the engaged gear; with the automaton 10·phase + gear
         // (0 Neutral, 1k Engaged k, 2k Disengagement k, 3k Synchro k).
-        {"gear_state", "-", [this](const State& s) {
+        {"gear_state", "-",
+         [this](const State& s) {
              if (!automaton_) return double(gears_->getGear(s));
              return double(10 * int(automaton_->getPhase(s)) + automaton_->getGear(s));
          },
@@ -280,7 +290,8 @@ void Driveline::buildSignals() {
             signals_.push_back({"q_" + std::to_string(k), "m^3/s", [l](const State& s) { return l->getQ(s); }});
         }
         for (auto c : {ActuatorChambers::P1, ActuatorChambers::P2, ActuatorChambers::P1i, ActuatorChambers::P2i})
-            signals_.push_back({ActuatorChambers::name(c), "Pa", [act, c](const State& s) { return act->getPressure(s, c); }});
+            signals_.push_back(
+                {ActuatorChambers::name(c), "Pa", [act, c](const State& s) { return act->getPressure(s, c); }});
         signals_.push_back({"x_p", "m", [act](const State& s) { return act->getPistonPosition(s); }});
         signals_.push_back({"x_1", "m", [act](const State& s) { return act->getTappet1Position(s); }});
         signals_.push_back({"x_2", "m", [act](const State& s) { return act->getTappet2Position(s); }});
@@ -290,4 +301,4 @@ void Driveline::buildSignals() {
     }
 }
 
-} // namespace amt
+}  // namespace amt

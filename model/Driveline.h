@@ -4,14 +4,14 @@ ShaftNetwork from Parameters and a DrivelineConfig, with its named output
 signals. */
 #pragma once
 
+#include "core/NonCopyable.h"
+#include "core/Signal.h"
 #include "model/ClutchActuator.h"
 #include "model/DrivelineConfig.h"
 #include "model/GearAutomaton.h"
 #include "model/GearboxHydraulics.h"
 #include "model/Parameters.h"
 #include "model/ShaftNetwork.h"
-#include "core/NonCopyable.h"
-#include "core/Signal.h"
 
 #include <functional>
 #include <memory>
@@ -94,7 +94,7 @@ private:
 
     Parameters p_;
     DrivelineConfig config_;
-    DrivelineConfig acting_;  // config_ with the input effects (model/InputEffects)
+    DrivelineConfig acting_;        // config_ with the input effects (model/InputEffects)
     std::unique_ptr<Plant> plant_;  // one system for shafts and actuators
     ShaftNetwork net_;
     std::unique_ptr<ClutchActuator> actuator_;       // ClutchDrive::ActuatorPressure
@@ -104,7 +104,7 @@ private:
     const ShaftSpringDamper* cg_ = nullptr;
     const ShaftSpringDamper* gw_ = nullptr;
     const ShaftSpringDamper* tyre_ = nullptr;  // `tyre` effect only
-    int vehicle_ = -1;                          // its vehicle inertia, else −1
+    int vehicle_ = -1;                         // its vehicle inertia, else −1
     const ViscousLoss* bg_ = nullptr;
     const ExternalTorque* Te_ = nullptr;
     const ExternalTorque* Tw_ = nullptr;
@@ -114,4 +114,4 @@ private:
     SimTK::State default_;
 };
 
-} // namespace amt
+}  // namespace amt

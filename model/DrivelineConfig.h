@@ -44,10 +44,10 @@ enum class InitialClutch {
 
 /** The initial state of the driveline (Driveline::makeInitialState). */
 struct DrivelineInitial {
-    double omegaE = 0.0;                          ///< engine speed ωe = ωc1 [rad/s]
-    int gear = 0;                                 ///< engaged gear [-], 0 = neutral, 1..6
-    InitialClutch clutch = InitialClutch::Locked; ///< clutch mode
-    bool steady = true;                           ///< start from the quasi-steady shaft twists of the inputs at t = 0
+    double omegaE = 0.0;                           ///< engine speed ωe = ωc1 [rad/s]
+    int gear = 0;                                  ///< engaged gear [-], 0 = neutral, 1..6
+    InitialClutch clutch = InitialClutch::Locked;  ///< clutch mode
+    bool steady = true;                            ///< start from the quasi-steady shaft twists of the inputs at t = 0
     /// Secondary-shaft speed ωg2 = ωw [rad/s]; unset: ωe/r_gear (ωe/r1 in neutral).
     std::optional<double> omegaW;
 };

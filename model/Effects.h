@@ -21,12 +21,12 @@ namespace amt {
 
 /** One parameter of an effect, bound to a key of the `effects` section. */
 struct EffectParam {
-    std::string name;   ///< short name in an effect spec (e.g. "lash")
-    std::string key;    ///< parameter key (e.g. "effects.backlash_lash")
-    std::string unit;   ///< SI unit, ASCII
-    double off;         ///< the value that switches the effect off
-    double min, max;    ///< physically sensible range (fit bounds)
-    double typical;     ///< a typical magnitude (signatures, a bare NAME)
+    std::string name;  ///< short name in an effect spec (e.g. "lash")
+    std::string key;   ///< parameter key (e.g. "effects.backlash_lash")
+    std::string unit;  ///< SI unit, ASCII
+    double off;        ///< the value that switches the effect off
+    double min, max;   ///< physically sensible range (fit bounds)
+    double typical;    ///< a typical magnitude (signatures, a bare NAME)
     /** Half-width around `off` that the nominal parameters' tolerance already
     covers (an effect that rescales a nominal parameter, e.g. sync_mu on
     kgS ±5 %); a diagnosis names the effect only beyond it. 0: none. */
@@ -58,7 +58,9 @@ double magnitudeOf(const EffectParam& p, double v);
 /** The clutch_mu_slip effect's factor on the kinetic capacity TcM [-]:
 μ/μc = 1 + slope·|Δω| at a slip Δω [rad/s], never below 0 (1 at zero slip:
 locked, and the lock and breakaway tests, see the nominal TcM). */
-inline double muSlipFactor(double slope, double slip) { return slope == 0 ? 1.0 : std::max(0.0, 1 + slope * std::abs(slip)); }
+inline double muSlipFactor(double slope, double slip) {
+    return slope == 0 ? 1.0 : std::max(0.0, 1 + slope * std::abs(slip));
+}
 
 /** The catalogue, in a fixed order. */
 const std::vector<EffectInfo>& effectCatalogue();

@@ -6,24 +6,21 @@
 
 #include <cmath>
 
-
 namespace amt {
 
 namespace {
-Constraint::SpeedCoupler makeLock(SimbodyMatterSubsystem& matter, const MobilizedBody& a,
-                                  const MobilizedBody& b) {
+Constraint::SpeedCoupler makeLock(SimbodyMatterSubsystem& matter, const MobilizedBody& a, const MobilizedBody& b) {
     Vector c(3);
     c[0] = 1;
     c[1] = -1;
     c[2] = 0;  // ωa − ωb = 0; multiplier λ = Tc (torque from a to b)
-    Constraint::SpeedCoupler lock(
-        matter, new Function::Linear(c),
-        std::vector<MobilizedBodyIndex>{a.getMobilizedBodyIndex(), b.getMobilizedBodyIndex()},
-        std::vector<MobilizerUIndex>{MobilizerUIndex(0), MobilizerUIndex(0)});
+    Constraint::SpeedCoupler lock(matter, new Function::Linear(c),
+                                  std::vector<MobilizedBodyIndex>{a.getMobilizedBodyIndex(), b.getMobilizedBodyIndex()},
+                                  std::vector<MobilizerUIndex>{MobilizerUIndex(0), MobilizerUIndex(0)});
     lock.setDisabledByDefault(true);
     return lock;
 }
-} // namespace
+}  // namespace
 
 double FrictionClutch::slipReversalWitness(const State& s) const {
     const ClutchMode m = getMode(s);
@@ -63,25 +60,27 @@ void FrictionClutch::onBreakaway(State& s) const {
     if (log_) log_->add(s.getTime(), logSubsystem(), "locked", getStateName(s));
 }
 
-FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system,
-                               GeneralForceSubsystem& forces, AuxStateSubsystem& aux,
-                               const MobilizedBody& a, const MobilizedBody& b,
-                               ClutchFriction::Capacity capacity, const FrictionClutchSpec& spec,
-                               EventLog* log)
-    : name_(std::move(name)), system_(system), mode_(aux.addMode("clutch:" + name_, ClutchMode::SlipForward)),
+FrictionClutch::FrictionClutch(std::string name, MultibodySystem& system, GeneralForceSubsystem& forces,
+                               AuxStateSubsystem& aux, const MobilizedBody& a, const MobilizedBody& b,
+                               ClutchFriction::Capacity capacity, const FrictionClutchSpec& spec, EventLog* log)
+    : name_(std::move(name)),
+      system_(system),
+      mode_(aux.addMode("clutch:" + name_, ClutchMode::SlipForward)),
       friction_(new ClutchFriction(a, b, mode_, std::move(capacity))),
-      lock_(makeLock(system.updMatterSubsystem(), a, b)), spec_(spec), log_(log),
+      lock_(makeLock(system.updMatterSubsystem(), a, b)),
+      spec_(spec),
+      log_(log),
       zeno_("clutch " + name_, spec.zenoLimit, spec.zenoWindow) {
     Force::Custom(forces, friction_);
-    addWitnessEvent(system, {Stage::Velocity, Crossing::Falling, spec_.localizationWindow},
-                    [this](const State& s) { return slipReversalWitness(s); }, [this](State& s) { onSlipReversal(s); });
-    addWitnessEvent(system, {Stage::Acceleration, Crossing::Falling, spec_.localizationWindow},
-                    [this](const State& s) { return breakawayWitness(s); }, [this](State& s) { onBreakaway(s); });
+    addWitnessEvent(
+        system, {Stage::Velocity, Crossing::Falling, spec_.localizationWindow},
+        [this](const State& s) { return slipReversalWitness(s); }, [this](State& s) { onSlipReversal(s); });
+    addWitnessEvent(
+        system, {Stage::Acceleration, Crossing::Falling, spec_.localizationWindow},
+        [this](const State& s) { return breakawayWitness(s); }, [this](State& s) { onBreakaway(s); });
 }
 
-std::string FrictionClutch::logSubsystem() const {
-    return name_ == "clutch" ? name_ : "clutch:" + name_;
-}
+std::string FrictionClutch::logSubsystem() const { return name_ == "clutch" ? name_ : "clutch:" + name_; }
 
 std::string FrictionClutch::getStateName(const State& s) const {
     if (isLocked(s)) return "locked";
@@ -90,8 +89,10 @@ std::string FrictionClutch::getStateName(const State& s) const {
 
 void FrictionClutch::setMode(State& s, ClutchMode m) const {
     mode_.set(s, m);
-    if (m == ClutchMode::Locked) lock_.enable(s);
-    else lock_.disable(s);
+    if (m == ClutchMode::Locked)
+        lock_.enable(s);
+    else
+        lock_.disable(s);
 }
 
 void FrictionClutch::lock(State& s) const {
@@ -110,8 +111,10 @@ void FrictionClutch::initializeMode(State& s) const {
     }
     const double TcM = getCapacity(s);
     const double That = calcLockTorque(s);
-    if (TcM > 0 && std::abs(That) <= (1 - spec_.lockMargin) * spec_.peak * TcM) lock(s);
-    else setMode(s, That >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
+    if (TcM > 0 && std::abs(That) <= (1 - spec_.lockMargin) * spec_.peak * TcM)
+        lock(s);
+    else
+        setMode(s, That >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
 }
 
 double FrictionClutch::getTorque(const State& s) const {
@@ -136,5 +139,4 @@ double FrictionClutch::calcLockTorque(const State& s) const {
     return lock_.getMultipliersAsVector(tmp)[0];
 }
 
-
-} // namespace amt
+}  // namespace amt

@@ -3,13 +3,13 @@ FrictionClutch: a stick-slip dry clutch between two shafts (paper eqs. 4, 5):
 a lock speed constraint switched at located events plus the slipping torque. */
 #pragma once
 
-#include "forces/ClutchFriction.h"
 #include "core/AuxStateSubsystem.h"
 #include "core/EventLog.h"
 #include "core/NonCopyable.h"
 #include "core/SimbodyGuard.h"
 #include "core/WitnessEvent.h"
 #include "core/ZenoGuard.h"
+#include "forces/ClutchFriction.h"
 
 #include <memory>
 #include <string>
@@ -44,11 +44,9 @@ struct FrictionClutchSpec {
 The clutch reports `locked`, `slipping`, or `open` (slipping with TcM = 0). */
 class FrictionClutch : private NonCopyable {
 public:
-    FrictionClutch(std::string name, SimTK::MultibodySystem& system,
-                   SimTK::GeneralForceSubsystem& forces, AuxStateSubsystem& aux,
-                   const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b,
-                   ClutchFriction::Capacity capacity, const FrictionClutchSpec& spec,
-                   EventLog* log);
+    FrictionClutch(std::string name, SimTK::MultibodySystem& system, SimTK::GeneralForceSubsystem& forces,
+                   AuxStateSubsystem& aux, const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b,
+                   ClutchFriction::Capacity capacity, const FrictionClutchSpec& spec, EventLog* log);
 
     const std::string& getName() const { return name_; }
     ClutchMode getMode(const SimTK::State& s) const { return friction_->getMode(s); }
@@ -108,4 +106,4 @@ private:
     ZenoGuard zeno_;
 };
 
-} // namespace amt
+}  // namespace amt

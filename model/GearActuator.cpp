@@ -1,8 +1,8 @@
 #include "model/GearActuator.h"
 
+#include "core/SimTKUsing.h"
 #include "forces/ForkForce.h"
 #include "model/ElementParams.h"
-#include "core/SimTKUsing.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -25,8 +25,8 @@ const char* GearActuatorSpec::contactName(int c) {
 
 GearActuatorSpec GearActuatorSpec::from(const ActuatorParams& a) {
     // Parameters::validate admits only these two names.
-    return from(a, a.stop_law == "compliant" ? UnilateralContactSpec::Law::Compliant
-                                             : UnilateralContactSpec::Law::Rigid);
+    return from(a,
+                a.stop_law == "compliant" ? UnilateralContactSpec::Law::Compliant : UnilateralContactSpec::Law::Rigid);
 }
 
 GearActuatorSpec GearActuatorSpec::from(const ActuatorParams& a, UnilateralContactSpec::Law law) {
@@ -42,13 +42,16 @@ GearActuatorSpec GearActuatorSpec::from(const ActuatorParams& a, UnilateralConta
 }
 
 GearActuator::GearActuator(Plant& plant, const Parameters& p, const GearActuatorSpec& spec)
-    : GearActuator(plant, p.actuator, actuatorChambersParams(p),
-                   makeChamberOil(OilModel(p.oil)), spec) {}
+    : GearActuator(plant, p.actuator, actuatorChambersParams(p), makeChamberOil(OilModel(p.oil)), spec) {}
 
 GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const ActuatorChambersParams& cp,
                            const ChamberOil& oil, const GearActuatorSpec& spec)
-    : plant_(plant), a_(a), piston_(addSlider(plant, a.mp)), tappet1_(addSlider(plant, a.m1)),
-      tappet2_(addSlider(plant, a.m2)), fgHolder_(std::make_shared<StateFunction>()) {
+    : plant_(plant),
+      a_(a),
+      piston_(addSlider(plant, a.mp)),
+      tappet1_(addSlider(plant, a.m1)),
+      tappet2_(addSlider(plant, a.m2)),
+      fgHolder_(std::make_shared<StateFunction>()) {
     plant.requireOpen("GearActuator");
     // Oil chambers (paper eq. 10) and their pressure forces (paper eq. 9).
     chambers_ = std::make_unique<ActuatorChambers>(plant, cp, oil, piston_, tappet1_, tappet2_, spec.initialPressures);
@@ -80,8 +83,8 @@ GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const Actuator
         auto* f = new ActuatorFriction(piston_, {0.0, spec.sealFriction, spec.sealSmoothing});
         Force::Custom(plant.updForces(), f);
         seal_ = f;
-        plant.addPower(EnergyChannel::Friction, [f](const State& s) { return f->getCoulombPower(s); },
-                       "seal_friction_loss");
+        plant.addPower(
+            EnergyChannel::Friction, [f](const State& s) { return f->getCoulombPower(s); }, "seal_friction_loss");
     }
 
     // Fork force fg (+fg on the piston, paper eq. 9).
@@ -118,10 +121,8 @@ double GearActuator::calcPistonAssemblyForce(const State& s) const {
     const ChamberPressureForces& pf = *pressureForces_;
     double f = pf.getPistonForce(s) + dampers_[0]->getTorque(s) + getForkForce(s);
     if (seal_) f += seal_->getForce(s);
-    if (contacts_[GearActuatorSpec::PistonTappet1]->isClosed(s))
-        f += pf.getTappet1Force(s) + dampers_[1]->getTorque(s);
-    if (contacts_[GearActuatorSpec::PistonTappet2]->isClosed(s))
-        f += pf.getTappet2Force(s) + dampers_[2]->getTorque(s);
+    if (contacts_[GearActuatorSpec::PistonTappet1]->isClosed(s)) f += pf.getTappet1Force(s) + dampers_[1]->getTorque(s);
+    if (contacts_[GearActuatorSpec::PistonTappet2]->isClosed(s)) f += pf.getTappet2Force(s) + dampers_[2]->getTorque(s);
     return f;
 }
 

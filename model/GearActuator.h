@@ -4,13 +4,13 @@ GearActuator: the gearbox's hydraulic actuator (paper eqs. 9–10, MODEL.md
 friction, the four oil chambers, and the six unilateral contacts. */
 #pragma once
 
+#include "core/Plant.h"
 #include "forces/ActuatorFriction.h"
 #include "forces/ChamberPressureForces.h"
+#include "forces/UnilateralContact.h"
 #include "forces/ViscousLoss.h"
 #include "hydraulics/ActuatorChambers.h"
 #include "model/Parameters.h"
-#include "core/Plant.h"
-#include "forces/UnilateralContact.h"
 
 #include <array>
 #include <functional>
@@ -72,8 +72,8 @@ public:
     /** Builds the bodies, forces, chambers and contacts into `plant`
     (before finalize). Chamber geometry from `chambers`, masses, dampers,
     areas and stop positions from `a`. */
-    GearActuator(Plant& plant, const ActuatorParams& a, const ActuatorChambersParams& chambers,
-                 const ChamberOil& oil, const GearActuatorSpec& spec);
+    GearActuator(Plant& plant, const ActuatorParams& a, const ActuatorChambersParams& chambers, const ChamberOil& oil,
+                 const GearActuatorSpec& spec);
     /** From a whole parameter set (C/2 of the default pipeline lumped in, the
     project oil model OilModel(p.oil), hydraulics/Oil.h). */
     GearActuator(Plant& plant, const Parameters& p, const GearActuatorSpec& spec);
@@ -101,7 +101,7 @@ public:
     contacting tappet touches no stop. Dynamics stage (no multipliers needed). */
     double calcPistonAssemblyForce(const SimTK::State& s) const;
 
-    double getPistonPosition(const SimTK::State& s) const { return piston_.getOneQ(s, 0); }   ///< x_p [m]
+    double getPistonPosition(const SimTK::State& s) const { return piston_.getOneQ(s, 0); }    ///< x_p [m]
     double getTappet1Position(const SimTK::State& s) const { return tappet1_.getOneQ(s, 0); }  ///< x_1 [m]
     double getTappet2Position(const SimTK::State& s) const { return tappet2_.getOneQ(s, 0); }  ///< x_2 [m]
     double getPistonSpeed(const SimTK::State& s) const { return piston_.getOneU(s, 0); }       ///< v_p [m/s]
@@ -110,7 +110,9 @@ public:
     double getForkForce(const SimTK::State& s) const { return *fgHolder_ ? (*fgHolder_)(s) : 0.0; }  ///< f_g [N]
     /** Contact force λ [N] ≥ 0 (Acceleration stage). */
     double getContactForce(const SimTK::State& s, int contact) const { return getContact(contact).getForce(s); }
-    double getPressure(const SimTK::State& s, ActuatorChambers::Chamber c) const { return chambers_->getPressure(s, c); }
+    double getPressure(const SimTK::State& s, ActuatorChambers::Chamber c) const {
+        return chambers_->getPressure(s, c);
+    }
 
     const UnilateralContact& getContact(int contact) const { return *contacts_.at(contact); }
     const ActuatorChambers& getChambers() const { return *chambers_; }
@@ -131,7 +133,7 @@ private:
     const ChamberPressureForces* pressureForces_ = nullptr;
     std::shared_ptr<StateFunction> fgHolder_;
     std::array<const ViscousLoss*, 3> dampers_{};  // piston, tappet 1, tappet 2
-    const ActuatorFriction* seal_ = nullptr;        // `seal_friction` effect only
+    const ActuatorFriction* seal_ = nullptr;       // `seal_friction` effect only
     std::array<std::unique_ptr<UnilateralContact>, GearActuatorSpec::NumContacts> contacts_;
 };
 

@@ -14,23 +14,17 @@ namespace {
 // + 2000 for a disarmed left / right piston threshold (see thresholdWitness).
 constexpr int kSynchroNegative = 100;
 constexpr int kLeftDisarmed = 1000, kRightDisarmed = 2000;
-} // namespace
+}  // namespace
 
 int GearAutomaton::encode(GearPhase ph, int gear, int slipSign) const {
     return 10 * int(ph) + gear + (ph == GearPhase::Synchro && slipSign < 0 ? kSynchroNegative : 0);
 }
 
-GearPhase GearAutomaton::getPhase(const State& s) const {
-    return GearPhase((mode_.get(s) % kSynchroNegative) / 10);
-}
+GearPhase GearAutomaton::getPhase(const State& s) const { return GearPhase((mode_.get(s) % kSynchroNegative) / 10); }
 
-int GearAutomaton::getGear(const State& s) const {
-    return mode_.get(s) % 10;
-}
+int GearAutomaton::getGear(const State& s) const { return mode_.get(s) % 10; }
 
-int GearAutomaton::slipSign(const State& s) const {
-    return (mode_.get(s) / kSynchroNegative) % 10 == 1 ? -1 : 1;
-}
+int GearAutomaton::slipSign(const State& s) const { return (mode_.get(s) / kSynchroNegative) % 10 == 1 ? -1 : 1; }
 
 std::string GearAutomaton::getStateName(const State& s) const {
     static const char* names[] = {"Neutral", "Engaged", "Disengagement", "Synchro"};
@@ -86,8 +80,10 @@ void GearAutomaton::arm(State& s, bool left) const {
 
 void GearAutomaton::hold(State& s, Hold h) const {
     for (int i = 0; i < NumHolds; ++i) {
-        if (i == h) holds_[i].enable(s);
-        else holds_[i].disable(s);
+        if (i == h)
+            holds_[i].enable(s);
+        else
+            holds_[i].disable(s);
     }
     const MultibodySystem& sys = plant_.getSystem();
     sys.realize(s, Stage::Position);
@@ -144,17 +140,16 @@ double GearAutomaton::turnWitness(const State& s) const {
     // when it moves back at kTurnSpeed.
     const double v = piston_.getOneU(s, 0);
     switch (getPhase(s)) {
-    case GearPhase::Engaged: {  // way: away from neutral
-        const bool left = getGear(s) % 2 == 1;
-        if (!isDisarmed(s, left)) return 1;
-        return (left ? -v : v) + kTurnSpeed;
-    }
-    case GearPhase::Neutral:  // way: toward neutral
-        if (isDisarmed(s, true)) return v + kTurnSpeed;
-        if (isDisarmed(s, false)) return -v + kTurnSpeed;
-        return 1;
-    default:
-        return 1;
+        case GearPhase::Engaged: {  // way: away from neutral
+            const bool left = getGear(s) % 2 == 1;
+            if (!isDisarmed(s, left)) return 1;
+            return (left ? -v : v) + kTurnSpeed;
+        }
+        case GearPhase::Neutral:  // way: toward neutral
+            if (isDisarmed(s, true)) return v + kTurnSpeed;
+            if (isDisarmed(s, false)) return -v + kTurnSpeed;
+            return 1;
+        default: return 1;
     }
 }
 
@@ -222,8 +217,10 @@ void GearAutomaton::settle(State& s) const {
     plant_.restoreConsistency(s);  // the hold's impulse may leave a contact pulling
     sys.realize(s, Stage::Acceleration);
     if (reversalWitness(s) <= 0) {
-        if (getPhase(s) == GearPhase::Disengagement) toEngagedFromDisengagement(s);
-        else toNeutral(s);
+        if (getPhase(s) == GearPhase::Disengagement)
+            toEngagedFromDisengagement(s);
+        else
+            toNeutral(s);
     } else if (disengageWitness(s) <= 0) {
         toNeutral(s);
     } else if (slipWitness(s) <= 0) {
@@ -247,12 +244,11 @@ double GearAutomaton::thresholdWitness(const State& s) const {
     // when the piston reaches the threshold from the far side (arming).
     const auto side = [&](bool left, double armed) { return isDisarmed(s, left) ? -armed : armed; };
     switch (getPhase(s)) {
-    case GearPhase::Engaged:  // toward neutral past xDk
-        return getGear(s) % 2 ? side(true, a_.xD1 - xp) : side(false, xp - a_.xD2);
-    case GearPhase::Neutral:  // out of [xS1, xS2]
-        return std::min(side(true, xp - a_.xS1), side(false, a_.xS2 - xp));
-    default:
-        return 1;
+        case GearPhase::Engaged:  // toward neutral past xDk
+            return getGear(s) % 2 ? side(true, a_.xD1 - xp) : side(false, xp - a_.xD2);
+        case GearPhase::Neutral:  // out of [xS1, xS2]
+            return std::min(side(true, xp - a_.xS1), side(false, a_.xS2 - xp));
+        default: return 1;
     }
 }
 
@@ -282,8 +278,10 @@ void GearAutomaton::onPistonThreshold(State& s) const {
 
 void GearAutomaton::onHoldRelease(State& s) const {
     zeno_.check(s.getTime());
-    if (getPhase(s) == GearPhase::Disengagement) toEngagedFromDisengagement(s);
-    else if (getPhase(s) == GearPhase::Synchro) toNeutral(s);
+    if (getPhase(s) == GearPhase::Disengagement)
+        toEngagedFromDisengagement(s);
+    else if (getPhase(s) == GearPhase::Synchro)
+        toNeutral(s);
 }
 
 void GearAutomaton::onDisengage(State& s) const {
@@ -298,15 +296,20 @@ void GearAutomaton::onSynchroSlip(State& s) const {
 
 void GearAutomaton::onPistonTurn(State& s) const {
     zeno_.check(s.getTime());
-    if (getPhase(s) == GearPhase::Engaged) toDisengagement(s, getGear(s), HoldHere);
+    if (getPhase(s) == GearPhase::Engaged)
+        toDisengagement(s, getGear(s), HoldHere);
     else if (getPhase(s) == GearPhase::Neutral)
         toSynchro(s, sideGear(s, isDisarmed(s, true)), HoldHere);
 }
 
-GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const MobilizedBody& piston,
-                             const ActuatorParams& a, const GearboxParams& g,
-                             std::function<int(double)> rank)
-    : plant_(plant), gears_(gears), piston_(piston), a_(a), g_(g), rank_(std::move(rank)),
+GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const MobilizedBody& piston, const ActuatorParams& a,
+                             const GearboxParams& g, std::function<int(double)> rank)
+    : plant_(plant),
+      gears_(gears),
+      piston_(piston),
+      a_(a),
+      g_(g),
+      rank_(std::move(rank)),
       mode_(plant.updAux().addMode("gearbox:automaton", 0)) {
     for (double x : {a.xD1, a.xS1, a.xS2, a.xD2}) {
         Vector c(2);
@@ -326,9 +329,7 @@ GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const Mobilize
     sp.kgS = g.kgS;
     auto* sync = new Synchroniser(
         gears.getPrimaryBody(), gears.getSecondaryBody(), sp,
-        [this](const State& s) {
-            return getPhase(s) == GearPhase::Synchro ? gears_.getRatio(getGear(s)) : 0.0;
-        },
+        [this](const State& s) { return getPhase(s) == GearPhase::Synchro ? gears_.getRatio(getGear(s)) : 0.0; },
         [this](const State& s) { return getHoldingForceEstimate(s); },
         [this](const State& s) { return double(slipSign(s)); });
     Force::Custom(plant.updForces(), sync);
@@ -339,16 +340,19 @@ GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const Mobilize
     const WitnessSpec velocity{Stage::Velocity, Crossing::Falling, std::nullopt};
     const WitnessSpec acceleration{Stage::Acceleration, Crossing::Falling, std::nullopt};
     MultibodySystem& sys = plant.updSystem();
-    addWitnessEvent(sys, position, [this](const State& s) { return thresholdWitness(s); },
-                    [this](State& s) { onPistonThreshold(s); });
-    addWitnessEvent(sys, acceleration, [this](const State& s) { return reversalWitness(s); },
-                    [this](State& s) { onHoldRelease(s); });
-    addWitnessEvent(sys, acceleration, [this](const State& s) { return disengageWitness(s); },
-                    [this](State& s) { onDisengage(s); });
-    addWitnessEvent(sys, velocity, [this](const State& s) { return slipWitness(s); },
-                    [this](State& s) { onSynchroSlip(s); });
-    addWitnessEvent(sys, velocity, [this](const State& s) { return turnWitness(s); },
-                    [this](State& s) { onPistonTurn(s); });
+    addWitnessEvent(
+        sys, position, [this](const State& s) { return thresholdWitness(s); },
+        [this](State& s) { onPistonThreshold(s); });
+    addWitnessEvent(
+        sys, acceleration, [this](const State& s) { return reversalWitness(s); },
+        [this](State& s) { onHoldRelease(s); });
+    addWitnessEvent(
+        sys, acceleration, [this](const State& s) { return disengageWitness(s); },
+        [this](State& s) { onDisengage(s); });
+    addWitnessEvent(
+        sys, velocity, [this](const State& s) { return slipWitness(s); }, [this](State& s) { onSynchroSlip(s); });
+    addWitnessEvent(
+        sys, velocity, [this](const State& s) { return turnWitness(s); }, [this](State& s) { onPistonTurn(s); });
 }
 
 void GearAutomaton::initialize(State& s, int gear) const {
@@ -359,4 +363,4 @@ void GearAutomaton::initialize(State& s, int gear) const {
     setPhase(s, gear == 0 ? GearPhase::Neutral : GearPhase::Engaged, gear);
 }
 
-} // namespace amt
+}  // namespace amt

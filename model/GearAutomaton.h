@@ -4,16 +4,16 @@ three ranks of the six-speed box, driving the gear constraints, the piston
 hold and the synchroniser. */
 #pragma once
 
-#include "forces/Synchroniser.h"
-#include "model/GearPair.h"
-#include "model/Parameters.h"
 #include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/ZenoGuard.h"
+#include "forces/Synchroniser.h"
+#include "model/GearPair.h"
+#include "model/Parameters.h"
 
-#include <vector>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace amt {
 
@@ -52,8 +52,8 @@ public:
     static constexpr double kTurnSpeed = 1e-3;
 
     /** @param rank selected rank 1..3 as a function of time (gears 2·rank−1, 2·rank) */
-    GearAutomaton(Plant& plant, const GearPair& gears, const SimTK::MobilizedBody& piston,
-                  const ActuatorParams& a, const GearboxParams& g, std::function<int(double)> rank);
+    GearAutomaton(Plant& plant, const GearPair& gears, const SimTK::MobilizedBody& piston, const ActuatorParams& a,
+                  const GearboxParams& g, std::function<int(double)> rank);
 
     /** Quasi-static fork force [N] used by the synchroniser at Dynamics stage:
     minus the applied force on the held piston assembly (the multiplier is only
@@ -130,7 +130,7 @@ private:
     ActuatorParams a_;
     GearboxParams g_;
     std::function<int(double)> rank_;
-    Mode<int> mode_;  // phase, gear, slip sign and disarmed flags, encoded (see the .cpp)
+    Mode<int> mode_;                        // phase, gear, slip sign and disarmed flags, encoded (see the .cpp)
     std::vector<SimTK::Constraint> holds_;  // one per Hold
     StateFunction holdEstimate_;
     TransitionObserver observer_;
@@ -138,4 +138,4 @@ private:
     ZenoGuard zeno_{"gearbox automaton"};
 };
 
-} // namespace amt
+}  // namespace amt

@@ -5,13 +5,16 @@
 
 #include <stdexcept>
 
-
 namespace amt {
 
-GearPair::GearPair(std::string name, MultibodySystem& system, AuxStateSubsystem& aux,
-                   const MobilizedBody& a, const MobilizedBody& b, std::vector<double> ratios)
-    : name_(std::move(name)), system_(system), a_(a), b_(b),
-      ratios_(std::move(ratios)), mode_(aux.addMode("gear:" + name_, 0)) {
+GearPair::GearPair(std::string name, MultibodySystem& system, AuxStateSubsystem& aux, const MobilizedBody& a,
+                   const MobilizedBody& b, std::vector<double> ratios)
+    : name_(std::move(name)),
+      system_(system),
+      a_(a),
+      b_(b),
+      ratios_(std::move(ratios)),
+      mode_(aux.addMode("gear:" + name_, 0)) {
     for (double r : ratios_) {
         if (!(r > 0)) throw std::invalid_argument("GearPair " + name_ + ": ratios must be > 0");
         Vector c(3);
@@ -44,8 +47,10 @@ void GearPair::setGear(State& s, int gear) const {
     if (gear < 0 || gear > getNumGears())
         throw std::out_of_range("GearPair " + name_ + ": no gear " + std::to_string(gear));
     for (int k = 0; k < getNumGears(); ++k) {
-        if (k + 1 == gear) couplers_[k].enable(s);
-        else couplers_[k].disable(s);
+        if (k + 1 == gear)
+            couplers_[k].enable(s);
+        else
+            couplers_[k].disable(s);
     }
     mode_.set(s, gear);
 }
@@ -68,4 +73,4 @@ double GearPair::getMismatch(const State& s, int gear) const {
     return a_.getOneU(s, 0) - getRatio(gear) * b_.getOneU(s, 0);
 }
 
-} // namespace amt
+}  // namespace amt

@@ -20,9 +20,8 @@ Engaging at a speed mismatch applies the inelastic impulse of a dog clutch
 snapping in; the kinetic energy it removes is added to the impulse-loss slot. */
 class GearPair : private NonCopyable {
 public:
-    GearPair(std::string name, SimTK::MultibodySystem& system, AuxStateSubsystem& aux,
-             const SimTK::MobilizedBody& a, const SimTK::MobilizedBody& b,
-             std::vector<double> ratios);
+    GearPair(std::string name, SimTK::MultibodySystem& system, AuxStateSubsystem& aux, const SimTK::MobilizedBody& a,
+             const SimTK::MobilizedBody& b, std::vector<double> ratios);
 
     const std::string& getName() const { return name_; }
     int getNumGears() const { return int(ratios_.size()); }
@@ -45,9 +44,7 @@ public:
     /** Torque taken from the primary shaft Tg1 = Tg and given to the
     secondary Tg2 = r·Tg [N·m]. */
     double getPrimaryTorque(const SimTK::State& s) const { return getTorque(s); }
-    double getSecondaryTorque(const SimTK::State& s) const {
-        return getEngagedRatio(s) * getTorque(s);
-    }
+    double getSecondaryTorque(const SimTK::State& s) const { return getEngagedRatio(s) * getTorque(s); }
     /** Speed mismatch ωa − r_k·ωb for gear k [rad/s]. */
     double getMismatch(const SimTK::State& s, int gear) const;
 
@@ -66,4 +63,4 @@ private:
     ZBlock impulseSlot_;
 };
 
-} // namespace amt
+}  // namespace amt

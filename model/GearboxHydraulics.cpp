@@ -31,7 +31,8 @@ GearboxHydraulics::GearboxHydraulics(Plant& plant, const Parameters& p, Current 
         lines_[k]->setUpstreamFlow([v](const State& s) { return v->getDeliveredFlow(s); });
         lines_[k]->setDownstreamPressure([act, chamber](const State& s) { return act->getPressure(s, chamber); });
         // The line is in the plant: its account holds the pk·q port (not booked as input).
-        actuator_->updChambers().setInflow(k + 1, [l](const State& s) { return l->getQ(s); }, false);
+        actuator_->updChambers().setInflow(
+            k + 1, [l](const State& s) { return l->getQ(s); }, false);
     }
 }
 

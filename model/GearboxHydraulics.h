@@ -26,7 +26,7 @@ struct GearboxHydraulicsSpec {
         GearboxHydraulicsSpec s;
         s.actuator = GearActuatorSpec::from(p.actuator);
         s.actuator.sealFriction = p.effects.seal_friction_force;  // `seal_friction` effect
-        s.oil.airFraction = p.effects.oil_air_fraction;            // `oil_air` effect
+        s.oil.airFraction = p.effects.oil_air_fraction;           // `oil_air` effect
         return s;
     }
 };
@@ -49,8 +49,7 @@ class GearboxHydraulics : private NonCopyable {
 public:
     using Current = PressureControlValve::Current;
 
-    GearboxHydraulics(Plant& plant, const Parameters& p, Current i1, Current i2,
-                      const GearboxHydraulicsSpec& spec);
+    GearboxHydraulics(Plant& plant, const Parameters& p, Current i1, Current i2, const GearboxHydraulicsSpec& spec);
 
     PressureControlValve& valve(int k) { return *valves_.at(k - 1); }
     const PressureControlValve& valve(int k) const { return *valves_.at(k - 1); }

@@ -10,8 +10,8 @@ on a piecewise-linear table, so the integrator still stops at every kink, and
 each returns the table unchanged (bit for bit) at its off value. */
 #pragma once
 
-#include "model/Parameters.h"
 #include "core/Table.h"
+#include "model/Parameters.h"
 
 namespace amt {
 

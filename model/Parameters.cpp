@@ -2,9 +2,9 @@
 
 #include "core/Text.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <initializer_list>
 #include <iterator>
 #include <stdexcept>
@@ -21,8 +21,7 @@ using Rl = ParamInfo::Rule;
 using Ty = ParamInfo::Type;
 
 // The entry's type follows from its accessor's.
-ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc,
-                    double& (*acc)(Parameters&)) {
+ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const char* doc, double& (*acc)(Parameters&)) {
     ParamInfo i{key, unit, doc, src, rule, Ty::Scalar};
     i.scalar = acc;
     return i;
@@ -49,9 +48,9 @@ ParamInfo paramInfo(const char* key, const char* unit, Src src, Rl rule, const c
 // One entry per line of a section's list: the key and the accessor are built
 // from the tokens that declare the member, so a key and its member cannot
 // drift apart.
-#define AMT_ENTRY(sec, type, sym, def, unit, src, rule, doc)                   \
-    r.push_back(paramInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc,         \
-                          [](Parameters& p) -> type& { return p.sec.sym; }));
+#define AMT_ENTRY(sec, type, sym, def, unit, src, rule, doc) \
+    r.push_back(                                             \
+        paramInfo(#sec "." #sym, unit, Src::src, Rl::rule, doc, [](Parameters& p) -> type& { return p.sec.sym; }));
 #define AMT_IN_DRIVETRAIN(...) AMT_ENTRY(drivetrain, __VA_ARGS__)
 #define AMT_IN_CLUTCH(...) AMT_ENTRY(clutch, __VA_ARGS__)
 #define AMT_IN_VALVE(...) AMT_ENTRY(valve, __VA_ARGS__)
@@ -132,14 +131,14 @@ std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters
             const Table1D& t = tableOf(info, p);
             for (std::size_t i = 0; i < t.size(); ++i) {
                 if (info.rule == Rl::TableNonNegative && t.y()[i] < 0)
-                    return ParamViolation{fmt::format("row {}: value {} is negative; {}", i + 1, detail::fmtNum(t.y()[i]),
-                                                 ParamInfo::ruleText(info.rule)),
-                                     static_cast<int>(i)};
+                    return ParamViolation{fmt::format("row {}: value {} is negative; {}", i + 1,
+                                                      detail::fmtNum(t.y()[i]), ParamInfo::ruleText(info.rule)),
+                                          static_cast<int>(i)};
                 if (info.rule == Rl::TableIncreasing && i > 0 && !(t.y()[i] > t.y()[i - 1]))
                     return ParamViolation{fmt::format("row {}: value {} is not greater than the previous row's {}; {}",
-                                                 i + 1, detail::fmtNum(t.y()[i]), detail::fmtNum(t.y()[i - 1]),
-                                                 ParamInfo::ruleText(info.rule)),
-                                     static_cast<int>(i)};
+                                                      i + 1, detail::fmtNum(t.y()[i]), detail::fmtNum(t.y()[i - 1]),
+                                                      ParamInfo::ruleText(info.rule)),
+                                          static_cast<int>(i)};
             }
             return std::nullopt;
         }
@@ -149,7 +148,7 @@ std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters
             for (std::size_t i = 0; i < v.size(); ++i)
                 if (!std::isfinite(v[i]))
                     return ParamViolation{fmt::format("element {} must be finite, got {}", i + 1, detail::fmtNum(v[i])),
-                                     static_cast<int>(i)};
+                                          static_cast<int>(i)};
             return std::nullopt;
         }
         case Ty::String: {
@@ -158,12 +157,13 @@ std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters
                 const auto& names = integratorNames();
                 if (std::find(names.begin(), names.end(), s) == names.end())
                     return ParamViolation{"must be one of cpodes|rkmerson, got '" + s + "'" +
-                                     detail::didYouMean(s, names)};
+                                          detail::didYouMean(s, names)};
             }
             if (info.rule == Rl::StopLaw) {
                 const std::vector<std::string> names{"rigid", "compliant"};
                 if (std::find(names.begin(), names.end(), s) == names.end())
-                    return ParamViolation{"must be one of rigid|compliant, got '" + s + "'" + detail::didYouMean(s, names)};
+                    return ParamViolation{"must be one of rigid|compliant, got '" + s + "'" +
+                                          detail::didYouMean(s, names)};
             }
             return std::nullopt;
         }
@@ -215,17 +215,17 @@ void crossChecks(const Parameters& p, const CrossCheck& cc) {
             const char* key;
             double v;
         };
-        const Pt chain[] = {{"actuator.x1_min", a.x1_min}, {"actuator.xD1", a.xD1}, {"actuator.xS1", a.xS1},
-                            {nullptr, 0.0},                {"actuator.xS2", a.xS2}, {"actuator.xD2", a.xD2},
-                            {"actuator.x2_max", a.x2_max}};
+        const Pt chain[] = {
+            {"actuator.x1_min", a.x1_min}, {"actuator.xD1", a.xD1}, {"actuator.xS1", a.xS1},      {nullptr, 0.0},
+            {"actuator.xS2", a.xS2},       {"actuator.xD2", a.xD2}, {"actuator.x2_max", a.x2_max}};
         for (std::size_t i = 0; i + 1 < std::size(chain); ++i) {
             const Pt& lo = chain[i];
             const Pt& hi = chain[i + 1];
             if (lo.v < hi.v) continue;
             const std::string lo_s = lo.key ? std::string(lo.key) + " = " + fmtNum(lo.v) : "0";
             const std::string hi_s = hi.key ? std::string(hi.key) + " = " + fmtNum(hi.v) : "0";
-            const std::string rule = "must satisfy x1_min < xD1 < xS1 < 0 < xS2 < xD2 < x2_max, but " + lo_s +
-                                     " is not less than " + hi_s;
+            const std::string rule =
+                "must satisfy x1_min < xD1 < xS1 < 0 < xS2 < xD2 < x2_max, but " + lo_s + " is not less than " + hi_s;
             if (!lo.key) cc.fail({hi.key}, rule);
             if (!hi.key) cc.fail({lo.key}, rule);
             cc.fail({lo.key, hi.key}, rule);
@@ -241,8 +241,8 @@ void crossChecks(const Parameters& p, const CrossCheck& cc) {
         cc.fail({"valve.xv_min", "valve.xv_max"},
                 "spool stroke must satisfy xv_min < xv_max, got " + fmtNum(v.xv_min) + " and " + fmtNum(v.xv_max));
     if (!(v.p0 < v.ps))
-        cc.fail({"valve.ps", "valve.p0"}, "supply pressure ps = " + fmtNum(v.ps) +
-                                              " Pa must exceed tank pressure p0 = " + fmtNum(v.p0) + " Pa");
+        cc.fail({"valve.ps", "valve.p0"},
+                "supply pressure ps = " + fmtNum(v.ps) + " Pa must exceed tank pressure p0 = " + fmtNum(v.p0) + " Pa");
     if (!(p.oil.p_vapour < v.p0))
         cc.fail({"oil.p_vapour", "valve.p0"}, "vapour pressure p_vapour = " + fmtNum(p.oil.p_vapour) +
                                                   " Pa must lie below tank pressure p0 = " + fmtNum(v.p0) + " Pa");
@@ -252,8 +252,8 @@ void crossChecks(const Parameters& p, const CrossCheck& cc) {
         const double vmin = v.Vc0 - v.Ac0 * xv;
         if (!(vmin > 0))
             cc.fail({"valve.Vc0", "valve.Ac0", "valve.xv_max", "valve.xv_min"},
-                    "sensing chamber volume Vc0 - Ac0*xv must stay > 0 over [xv_min, xv_max]; it is " +
-                        fmtCalc(vmin) + " m^3 at xv = " + fmtNum(xv));
+                    "sensing chamber volume Vc0 - Ac0*xv must stay > 0 over [xv_min, xv_max]; it is " + fmtCalc(vmin) +
+                        " m^3 at xv = " + fmtNum(xv));
     }
 
     // Effective actuator chamber volumes over the whole stroke (MODEL.md §4.3):
@@ -312,27 +312,27 @@ void crossChecks(const Parameters& p, const CrossCheck& cc) {
         const Table1D& t = c.fcb_table;
         if (!(t.x().front() <= 0.0 && t.x().back() >= c.xc1_max))
             cc.fail({"clutch.fcb_table", "clutch.xc1_max"},
-                    "diaphragm table xc1 -> fcb must span the piston stroke [0, xc1_max] = [0, " +
-                        fmtNum(c.xc1_max) + "] m; it covers [" + fmtNum(t.x().front()) + ", " +
-                        fmtNum(t.x().back()) + "] m");
+                    "diaphragm table xc1 -> fcb must span the piston stroke [0, xc1_max] = [0, " + fmtNum(c.xc1_max) +
+                        "] m; it covers [" + fmtNum(t.x().front()) + ", " + fmtNum(t.x().back()) + "] m");
         if (!(t(0.0) >= 0.0))
-            cc.fail({"clutch.fcb_table"}, "diaphragm force at the home position fcb(0) must be >= 0 (it would "
-                                          "pull the piston through its stop); it is " +
-                                              fmtCalc(t(0.0)) + " N");
+            cc.fail({"clutch.fcb_table"},
+                    "diaphragm force at the home position fcb(0) must be >= 0 (it would "
+                    "pull the piston through its stop); it is " +
+                        fmtCalc(t(0.0)) + " N");
     }
     {
         const double crEnd = p.clutchLeverRatio(c.xc1_max);
         if (!(crEnd > 0))
-            cc.fail({"clutch.cr1", "clutch.cr0", "clutch.xc1_max"},
-                    "lever ratio cr(x) = cr0*(1 + cr1*x) must stay > 0 on [0, xc1_max]; cr(xc1_max) = " +
-                        fmtCalc(crEnd));
+            cc.fail(
+                {"clutch.cr1", "clutch.cr0", "clutch.xc1_max"},
+                "lever ratio cr(x) = cr0*(1 + cr1*x) must stay > 0 on [0, xc1_max]; cr(xc1_max) = " + fmtCalc(crEnd));
     }
 
     // Solver.
     if (!(p.solver.min_step < p.solver.max_step))
-        cc.fail({"solver.min_step", "solver.max_step"}, "min_step = " + fmtNum(p.solver.min_step) +
-                                                            " s must be less than max_step = " +
-                                                            fmtNum(p.solver.max_step) + " s");
+        cc.fail({"solver.min_step", "solver.max_step"},
+                "min_step = " + fmtNum(p.solver.min_step) +
+                    " s must be less than max_step = " + fmtNum(p.solver.max_step) + " s");
 }
 
 /// Every per-key rule, then the cross-field rules.
@@ -355,9 +355,10 @@ const ParamInfo& scalarInfo(const std::string& key) {
     const ParamInfo* pi = Parameters::info(key);
     if (!pi) throw InputError("", 0, key, "unknown parameter" + detail::didYouMean(key, Parameters::keys()));
     if (pi->type != Ty::Scalar)
-        throw InputError("", 0, key, pi->type == Ty::Table    ? "is a table, not a number"
-                                     : pi->type == Ty::Vector ? "is a list, not a number"
-                                                              : "is a name, not a number");
+        throw InputError("", 0, key,
+                         pi->type == Ty::Table    ? "is a table, not a number"
+                         : pi->type == Ty::Vector ? "is a list, not a number"
+                                                  : "is a name, not a number");
     return *pi;
 }
 
@@ -433,10 +434,11 @@ std::pair<double, double> Parameters::fitRange(const std::string& key, double x0
     const ParamInfo* pi = info(key);
     if (!pi) throw InputError("--fit", 0, key, "unknown parameter" + detail::didYouMean(key, keys()));
     if (pi->type != Ty::Scalar)
-        throw InputError("--fit", 0, key, std::string(pi->type == Ty::Table    ? "is a table"
-                                                      : pi->type == Ty::Vector ? "is a list"
-                                                                               : "is a name") +
-                                              "; only scalar parameters can be fitted");
+        throw InputError("--fit", 0, key,
+                         std::string(pi->type == Ty::Table    ? "is a table"
+                                     : pi->type == Ty::Vector ? "is a list"
+                                                              : "is a name") +
+                             "; only scalar parameters can be fitted");
     const std::string sec = pi->section(), sym = pi->symbol();
     if (sec == "solver") throw InputError("--fit", 0, key, "is a solver setting, not a physical parameter");
     if (sec == "effects")
@@ -451,17 +453,14 @@ std::pair<double, double> Parameters::fitRange(const std::string& key, double x0
                          "starts at 0, which gives no relative fit range [x0/3, 3*x0]; start it elsewhere with --set");
     switch (pi->rule) {
         case R::Positive:
-        case R::NonNegative:
-            return {x0 / 3, 3 * x0};
-        case R::AtLeastOne:
-            return {std::max(1.0, x0 / 3), 3 * x0};
-        case R::Negative:
-            return {3 * x0, x0 / 3};
-        case R::Finite:
-            return {x0 - 2 * std::abs(x0), x0 + 2 * std::abs(x0)};
+        case R::NonNegative: return {x0 / 3, 3 * x0};
+        case R::AtLeastOne: return {std::max(1.0, x0 / 3), 3 * x0};
+        case R::Negative: return {3 * x0, x0 / 3};
+        case R::Finite: return {x0 - 2 * std::abs(x0), x0 + 2 * std::abs(x0)};
         default:
-            throw InputError("--fit", 0, key, std::string("has the rule '") + ParamInfo::ruleText(pi->rule) +
-                                                  "', which gives no fit range");
+            throw InputError(
+                "--fit", 0, key,
+                std::string("has the rule '") + ParamInfo::ruleText(pi->rule) + "', which gives no fit range");
     }
 }
 

@@ -30,19 +30,19 @@ All values are SI; pressures are gauge. */
 namespace amt {
 
 /// Transmission shafts (MODEL.md §1, paper Table I). Torsional values per radian.
-#define AMT_DRIVETRAIN_PARAMS(X)                                                                                  \
-    X(double, Je, 0.159, "kg m^2", Paper, Positive, "engine inertia")                                             \
-    X(double, Jc1, 0.0159, "kg m^2", Paper, Positive, "flywheel / primary clutch disk inertia")                   \
-    X(double, Jc2, 0.0159, "kg m^2", Paper, Positive, "secondary clutch disk inertia")                            \
-    X(double, Jg1, 0.039, "kg m^2", Paper, Positive, "gearbox primary (main) shaft inertia")                      \
-    X(double, Jg2, 0.039, "kg m^2", Paper, Positive, "gearbox secondary cogwheel inertia")                        \
-    X(double, Jw, 193, "kg m^2", Paper, Positive, "wheels + vehicle inertia at the secondary shaft")              \
-    X(double, kec, 32000, "N m/rad", Paper, Positive, "crankshaft torsional stiffness (paper prints N/m)")        \
-    X(double, kcg, 3200, "N m/rad", Paper, Positive, "main shaft torsional stiffness")                            \
-    X(double, kgw, 16000, "N m/rad", Paper, Positive, "secondary + axle shafts torsional stiffness")              \
-    X(double, bec, 100, "N m s/rad", Paper, NonNegative, "crankshaft damping")                                    \
-    X(double, bcg, 4.0, "N m s/rad", Chosen, NonNegative, "main shaft damping (paper leaves it empty)")           \
-    X(double, bgw, 90, "N m s/rad", Paper, NonNegative, "secondary + axle shafts damping")                        \
+#define AMT_DRIVETRAIN_PARAMS(X)                                                                           \
+    X(double, Je, 0.159, "kg m^2", Paper, Positive, "engine inertia")                                      \
+    X(double, Jc1, 0.0159, "kg m^2", Paper, Positive, "flywheel / primary clutch disk inertia")            \
+    X(double, Jc2, 0.0159, "kg m^2", Paper, Positive, "secondary clutch disk inertia")                     \
+    X(double, Jg1, 0.039, "kg m^2", Paper, Positive, "gearbox primary (main) shaft inertia")               \
+    X(double, Jg2, 0.039, "kg m^2", Paper, Positive, "gearbox secondary cogwheel inertia")                 \
+    X(double, Jw, 193, "kg m^2", Paper, Positive, "wheels + vehicle inertia at the secondary shaft")       \
+    X(double, kec, 32000, "N m/rad", Paper, Positive, "crankshaft torsional stiffness (paper prints N/m)") \
+    X(double, kcg, 3200, "N m/rad", Paper, Positive, "main shaft torsional stiffness")                     \
+    X(double, kgw, 16000, "N m/rad", Paper, Positive, "secondary + axle shafts torsional stiffness")       \
+    X(double, bec, 100, "N m s/rad", Paper, NonNegative, "crankshaft damping")                             \
+    X(double, bcg, 4.0, "N m s/rad", Chosen, NonNegative, "main shaft damping (paper leaves it empty)")    \
+    X(double, bgw, 90, "N m s/rad", Paper, NonNegative, "secondary + axle shafts damping")                 \
     X(double, bg, 0.012, "N m s/rad", Paper, NonNegative, "main shaft bearing viscous friction")
 
 /// Transmission shafts (MODEL.md §1, paper Table I). Torsional values per radian.
@@ -54,32 +54,32 @@ struct DrivetrainParams {
 inline std::vector<double> defaultFcbCoeffs() { return {6.0e5, -6.0e7, 2.5e9}; }
 
 /// Dry clutch friction and clutch actuator (MODEL.md §2, §3, paper Table II).
-#define AMT_CLUTCH_PARAMS(X)                                                                                      \
-    X(double, mu_c, 0.30, "-", Chosen, Positive, "clutch friction coefficient")                                   \
-    X(double, ns, 2, "-", Chosen, Positive, "number of friction surfaces")                                        \
-    X(double, Rm, 0.12, "m", Chosen, Positive, "mean friction radius")                                            \
-    X(Table1D, TcM_table, {}, "N -> N m", Chosen, TableNonNegative,                                               \
-      "transmissibility table nc -> TcM; empty: mu_c*ns*Rm*nc") /* optional */                                    \
-    X(double, peak, 1.0, "-", Chosen, AtLeastOne, "static/kinetic breakaway factor")                              \
-    X(double, lock_margin, 1e-3, "-", Chosen, FractionHalfOpen01,                                                 \
-      "lock only if |Tc_hat| <= (1 - lock_margin)*peak*TcM") /* a relative lock hysteresis */                     \
-    X(double, mc1, 0.75, "kg", Paper, Positive, "release bearing / piston mass")                                  \
-    X(double, mc2, 6, "kg", Paper, Positive, "pressure plate mass")                                               \
-    X(double, Acp, 665e-6, "m^2", Paper, Positive, "clutch actuator piston area")                                 \
-    X(double, fc0, 8000, "N", Chosen, Positive, "clamp load with the piston home")                                \
-    X(double, kc, 4.0e5, "N/m", Chosen, Positive, "pressure plate lift stiffness")                                \
-    X(std::vector<double>, fcb_coeffs, defaultFcbCoeffs(), "N/m^k", Chosen, Polynomial,                           \
-      "diaphragm spring fcb(x) = c1*x + c2*x^2 + c3*x^3 ...") /* fcb in N, x in m */                              \
-    X(Table1D, fcb_table, {}, "m -> N", Chosen, TableIncreasing,                                                  \
-      "diaphragm spring table xc1 -> fcb; overrides fcb_coeffs when given") /* optional */                        \
-    X(double, cr0, 4.0, "-", Chosen, Positive, "lever ratio cr(x) = cr0*(1 + cr1*x)") /* cr0: at xc1 = 0 */       \
-    X(double, cr1, 20, "1/m", Chosen, Finite, "lever ratio slope")                                                \
-    X(double, bc1_visc, 900, "N s/m", Chosen, NonNegative, "piston viscous damping")                              \
-    X(double, bc1_coulomb, 30, "N", Chosen, NonNegative, "piston seal friction")                                  \
-    X(double, bc1_vsmooth, 1e-3, "m/s", Chosen, Positive, "seal friction tanh smoothing speed")                   \
-    X(double, bc2_visc, 2000, "N s/m", Chosen, NonNegative, "pressure plate viscous damping")                     \
-    X(double, xc1_max, 12e-3, "m", Chosen, Positive, "piston stroke (range of fcb)")                              \
-    X(double, restitution, 0.2, "-", Chosen, Fraction01, "restitution of the plate contact") /* Newton's */       \
+#define AMT_CLUTCH_PARAMS(X)                                                                                \
+    X(double, mu_c, 0.30, "-", Chosen, Positive, "clutch friction coefficient")                             \
+    X(double, ns, 2, "-", Chosen, Positive, "number of friction surfaces")                                  \
+    X(double, Rm, 0.12, "m", Chosen, Positive, "mean friction radius")                                      \
+    X(Table1D, TcM_table, {}, "N -> N m", Chosen, TableNonNegative,                                         \
+      "transmissibility table nc -> TcM; empty: mu_c*ns*Rm*nc") /* optional */                              \
+    X(double, peak, 1.0, "-", Chosen, AtLeastOne, "static/kinetic breakaway factor")                        \
+    X(double, lock_margin, 1e-3, "-", Chosen, FractionHalfOpen01,                                           \
+      "lock only if |Tc_hat| <= (1 - lock_margin)*peak*TcM") /* a relative lock hysteresis */               \
+    X(double, mc1, 0.75, "kg", Paper, Positive, "release bearing / piston mass")                            \
+    X(double, mc2, 6, "kg", Paper, Positive, "pressure plate mass")                                         \
+    X(double, Acp, 665e-6, "m^2", Paper, Positive, "clutch actuator piston area")                           \
+    X(double, fc0, 8000, "N", Chosen, Positive, "clamp load with the piston home")                          \
+    X(double, kc, 4.0e5, "N/m", Chosen, Positive, "pressure plate lift stiffness")                          \
+    X(std::vector<double>, fcb_coeffs, defaultFcbCoeffs(), "N/m^k", Chosen, Polynomial,                     \
+      "diaphragm spring fcb(x) = c1*x + c2*x^2 + c3*x^3 ...") /* fcb in N, x in m */                        \
+    X(Table1D, fcb_table, {}, "m -> N", Chosen, TableIncreasing,                                            \
+      "diaphragm spring table xc1 -> fcb; overrides fcb_coeffs when given")           /* optional */        \
+    X(double, cr0, 4.0, "-", Chosen, Positive, "lever ratio cr(x) = cr0*(1 + cr1*x)") /* cr0: at xc1 = 0 */ \
+    X(double, cr1, 20, "1/m", Chosen, Finite, "lever ratio slope")                                          \
+    X(double, bc1_visc, 900, "N s/m", Chosen, NonNegative, "piston viscous damping")                        \
+    X(double, bc1_coulomb, 30, "N", Chosen, NonNegative, "piston seal friction")                            \
+    X(double, bc1_vsmooth, 1e-3, "m/s", Chosen, Positive, "seal friction tanh smoothing speed")             \
+    X(double, bc2_visc, 2000, "N s/m", Chosen, NonNegative, "pressure plate viscous damping")               \
+    X(double, xc1_max, 12e-3, "m", Chosen, Positive, "piston stroke (range of fcb)")                        \
+    X(double, restitution, 0.2, "-", Chosen, Fraction01, "restitution of the plate contact") /* Newton's */ \
     X(double, capture_speed, 1e-3, "m/s", Chosen, Positive, "impact speed below which the plate sticks")
 
 /// Dry clutch friction and clutch actuator (MODEL.md §2, §3, paper Table II).
@@ -88,37 +88,37 @@ struct ClutchParams {
 };
 
 /// The actuator's masses and friction (MODEL.md §5, paper Table V).
-#define AMT_ACTUATOR_MASS_PARAMS(X)                                                                               \
-    X(double, mp, 0.326, "kg", Paper, Positive, "piston + fork mass")                                             \
-    X(double, m1, 0.062, "kg", Paper, Positive, "left tappet mass")                                               \
-    X(double, m2, 0.062, "kg", Paper, Positive, "right tappet mass")                                              \
-    X(double, bvp, 4500, "N s/m", Paper, NonNegative, "piston viscous friction")                                  \
+#define AMT_ACTUATOR_MASS_PARAMS(X)                                              \
+    X(double, mp, 0.326, "kg", Paper, Positive, "piston + fork mass")            \
+    X(double, m1, 0.062, "kg", Paper, Positive, "left tappet mass")              \
+    X(double, m2, 0.062, "kg", Paper, Positive, "right tappet mass")             \
+    X(double, bvp, 4500, "N s/m", Paper, NonNegative, "piston viscous friction") \
     X(double, bvk, 900, "N s/m", Paper, NonNegative, "tappet viscous friction")
 
 /// The actuator's stops, thresholds and contact law (MODEL.md §5, paper Table V).
-#define AMT_ACTUATOR_STOP_PARAMS(X)                                                                               \
-    X(double, x1_min, -12.2e-3, "m", Paper, Negative, "left tappet external stop")                                \
-    X(double, x2_max, 12.2e-3, "m", Paper, Positive, "right tappet external stop")                                \
-    X(double, xD1, -6.4e-3, "m", Paper, Negative, "disengagement threshold, gear 1 side")                         \
-    X(double, xS1, -4.8e-3, "m", Paper, Negative, "synchronisation threshold, gear 1 side")                       \
-    X(double, xS2, 4.8e-3, "m", Paper, Positive, "synchronisation threshold, gear 2 side")                        \
-    X(double, xD2, 6.4e-3, "m", Paper, Positive, "disengagement threshold, gear 2 side")                          \
+#define AMT_ACTUATOR_STOP_PARAMS(X)                                                                                  \
+    X(double, x1_min, -12.2e-3, "m", Paper, Negative, "left tappet external stop")                                   \
+    X(double, x2_max, 12.2e-3, "m", Paper, Positive, "right tappet external stop")                                   \
+    X(double, xD1, -6.4e-3, "m", Paper, Negative, "disengagement threshold, gear 1 side")                            \
+    X(double, xS1, -4.8e-3, "m", Paper, Negative, "synchronisation threshold, gear 1 side")                          \
+    X(double, xS2, 4.8e-3, "m", Paper, Positive, "synchronisation threshold, gear 2 side")                           \
+    X(double, xD2, 6.4e-3, "m", Paper, Positive, "disengagement threshold, gear 2 side")                             \
     X(double, restitution, 0.2, "-", Chosen, Fraction01, "restitution of the piston/tappet contacts") /* Newton's */ \
-    X(double, capture_speed, 1e-3, "m/s", Chosen, Positive, "impact speed below which a contact sticks")          \
-    X(double, stop_stiffness, 1e8, "N/m", Chosen, Positive, "optional compliant stop stiffness")                  \
-    X(double, stop_damping, 2e3, "N s/m", Chosen, NonNegative, "optional compliant stop damping")                 \
-    X(std::string, stop_law, "rigid", "-", Chosen, StopLaw, "piston/tappet contacts: rigid | compliant")         \
+    X(double, capture_speed, 1e-3, "m/s", Chosen, Positive, "impact speed below which a contact sticks")             \
+    X(double, stop_stiffness, 1e8, "N/m", Chosen, Positive, "optional compliant stop stiffness")                     \
+    X(double, stop_damping, 2e3, "N s/m", Chosen, NonNegative, "optional compliant stop damping")                    \
+    X(std::string, stop_law, "rigid", "-", Chosen, StopLaw, "piston/tappet contacts: rigid | compliant")             \
     /* the six contacts: rigid (event-driven) | compliant (stop_stiffness, stop_damping) */
 
 /** Gearbox hydraulic actuator: piston, tappets, chambers (MODEL.md §4.3, §5,
 Table V), in file order: the chambers' geometry (hydraulics/ActuatorChambers.h),
 the pressure areas (forces/ChamberPressureForces.h), masses and friction, the
 chambers' orifice, stops and contacts. */
-#define AMT_ACTUATOR_PARAMS(X)        \
-    AMT_CHAMBER_GEOMETRY_PARAMS(X)    \
-    AMT_CHAMBER_FORCE_AREA_PARAMS(X)  \
-    AMT_ACTUATOR_MASS_PARAMS(X)       \
-    AMT_CHAMBER_ORIFICE_PARAMS(X)     \
+#define AMT_ACTUATOR_PARAMS(X)       \
+    AMT_CHAMBER_GEOMETRY_PARAMS(X)   \
+    AMT_CHAMBER_FORCE_AREA_PARAMS(X) \
+    AMT_ACTUATOR_MASS_PARAMS(X)      \
+    AMT_CHAMBER_ORIFICE_PARAMS(X)    \
     AMT_ACTUATOR_STOP_PARAMS(X)
 
 /// Gearbox hydraulic actuator: piston, tappets, chambers (MODEL.md §4.3, §5, Table V).
@@ -127,15 +127,15 @@ struct ActuatorParams {
 };
 
 /// Gear ratios and engagement gains (MODEL.md §5).
-#define AMT_GEARBOX_PARAMS(X)                                                                                     \
-    X(double, r1, 3.286, "-", Paper, Positive, "first gear ratio")                                                \
-    X(double, r2, 2.158, "-", Paper, Positive, "second gear ratio")                                               \
-    X(double, r3, 1.609, "-", Chosen, Positive, "third gear ratio")                                               \
-    X(double, r4, 1.269, "-", Chosen, Positive, "fourth gear ratio")                                              \
-    X(double, r5, 1.034, "-", Chosen, Positive, "fifth gear ratio")                                               \
-    X(double, r6, 0.848, "-", Chosen, Positive, "sixth gear ratio")                                               \
-    X(double, kgD, 10, "N/(N m)", Chosen, NonNegative,                                                            \
-      "fork force to pull a gear out per N m of Tg") /* disengagement force per transmitted torque */             \
+#define AMT_GEARBOX_PARAMS(X)                                                                         \
+    X(double, r1, 3.286, "-", Paper, Positive, "first gear ratio")                                    \
+    X(double, r2, 2.158, "-", Paper, Positive, "second gear ratio")                                   \
+    X(double, r3, 1.609, "-", Chosen, Positive, "third gear ratio")                                   \
+    X(double, r4, 1.269, "-", Chosen, Positive, "fourth gear ratio")                                  \
+    X(double, r5, 1.034, "-", Chosen, Positive, "fifth gear ratio")                                   \
+    X(double, r6, 0.848, "-", Chosen, Positive, "sixth gear ratio")                                   \
+    X(double, kgD, 10, "N/(N m)", Chosen, NonNegative,                                                \
+      "fork force to pull a gear out per N m of Tg") /* disengagement force per transmitted torque */ \
     X(double, kgS, 0.15, "N m/N", Chosen, NonNegative, "synchroniser torque per N of fork force")
 
 /// Gear ratios and engagement gains (MODEL.md §5).
@@ -147,27 +147,26 @@ struct GearboxParams {
 sim-to-real diagnosis fits (model/Effects.h lists them with ranges). Each
 default is "off" and recovers the nominal model exactly: the extension is
 then not built at all. */
-#define AMT_EFFECTS_PARAMS(X)                                                                                     \
-    X(double, backlash_lash, 0, "rad", Chosen, NonNegative,                                                       \
-      "backlash: total free play in the secondary/axle shaft") /* 0 = off */                                      \
-    X(double, tyre_stiffness, 0, "N m/rad", Chosen, NonNegative,                                                  \
-      "tyre: road compliance stiffness (0 = rigid)") /* wheel side */                                             \
-    X(double, tyre_damping, 0, "N m s/rad", Chosen, NonNegative, "tyre: road compliance damping")                 \
-    X(double, tyre_wheel_fraction, 0.05, "-", Chosen, Fraction01, "tyre: share of Jw on the wheel side")          \
-    X(double, engine_delay, 0, "s", Chosen, NonNegative,                                                          \
-      "engine_delay: engine torque delay") /* Te(t) = Te,table(t - delay) */                                      \
-    X(double, clutch_mu_slip_slope, 0, "s/rad", Chosen, Finite,                                                   \
-      "clutch_mu_slip: mu = muc (1 + slope |dw|)") /* per rad/s of slip */                                        \
-    X(double, oil_air_fraction, 0, "-", Chosen, FractionHalfOpen01,                                               \
-      "oil_air: entrained free air fraction") /* at atmospheric pressure */                                       \
-    X(double, valve_deadtime, 0, "s", Chosen, NonNegative,                                                        \
-      "valve_deadtime: valve current dead time") /* i(t - delay) */                                               \
-    X(double, valve_hysteresis_width, 0, "A", Chosen, NonNegative,                                                \
-      "valve_hysteresis: current play width") /* of both valves */                                                \
-    X(double, seal_friction_force, 0, "N", Chosen, NonNegative,                                                   \
-      "seal_friction: Coulomb force on the gear piston")                                                          \
-    X(double, sync_mu_factor, 1, "-", Chosen, Positive, "sync_mu: synchroniser torque scale") /* 1 = nominal */   \
-    X(double, sensor_delay, 0, "s", Chosen, NonNegative,                                                          \
+#define AMT_EFFECTS_PARAMS(X)                                                                                      \
+    X(double, backlash_lash, 0, "rad", Chosen, NonNegative,                                                        \
+      "backlash: total free play in the secondary/axle shaft") /* 0 = off */                                       \
+    X(double, tyre_stiffness, 0, "N m/rad", Chosen, NonNegative,                                                   \
+      "tyre: road compliance stiffness (0 = rigid)") /* wheel side */                                              \
+    X(double, tyre_damping, 0, "N m s/rad", Chosen, NonNegative, "tyre: road compliance damping")                  \
+    X(double, tyre_wheel_fraction, 0.05, "-", Chosen, Fraction01, "tyre: share of Jw on the wheel side")           \
+    X(double, engine_delay, 0, "s", Chosen, NonNegative,                                                           \
+      "engine_delay: engine torque delay") /* Te(t) = Te,table(t - delay) */                                       \
+    X(double, clutch_mu_slip_slope, 0, "s/rad", Chosen, Finite,                                                    \
+      "clutch_mu_slip: mu = muc (1 + slope |dw|)") /* per rad/s of slip */                                         \
+    X(double, oil_air_fraction, 0, "-", Chosen, FractionHalfOpen01,                                                \
+      "oil_air: entrained free air fraction") /* at atmospheric pressure */                                        \
+    X(double, valve_deadtime, 0, "s", Chosen, NonNegative,                                                         \
+      "valve_deadtime: valve current dead time") /* i(t - delay) */                                                \
+    X(double, valve_hysteresis_width, 0, "A", Chosen, NonNegative,                                                 \
+      "valve_hysteresis: current play width") /* of both valves */                                                 \
+    X(double, seal_friction_force, 0, "N", Chosen, NonNegative, "seal_friction: Coulomb force on the gear piston") \
+    X(double, sync_mu_factor, 1, "-", Chosen, Positive, "sync_mu: synchroniser torque scale") /* 1 = nominal */    \
+    X(double, sensor_delay, 0, "s", Chosen, NonNegative,                                                           \
       "sensor_delay: delay of the measured channels") /* applied at sampling */
 
 /// Candidate unmodelled effects (MODEL.md §8), all off by default.
@@ -176,12 +175,12 @@ struct EffectsParams {
 };
 
 /// Numerical settings (MODEL.md §6, §10).
-#define AMT_SOLVER_PARAMS(X)                                                                                      \
-    X(std::string, integrator, "cpodes", "-", Chosen, Integrator, "integrator: cpodes | rkmerson")                \
-    X(double, accuracy, 1e-6, "-", Chosen, Accuracy, "integrator relative accuracy")                              \
-    X(double, output_dt, 1e-3, "s", Chosen, Positive, "output sampling interval")                                 \
-    X(double, max_step, 1e-3, "s", Chosen, Positive, "maximum step size")                                         \
-    X(double, event_tol, 1e-9, "s", Chosen, Positive, "minimum event time localisation")                          \
+#define AMT_SOLVER_PARAMS(X)                                                                       \
+    X(std::string, integrator, "cpodes", "-", Chosen, Integrator, "integrator: cpodes | rkmerson") \
+    X(double, accuracy, 1e-6, "-", Chosen, Accuracy, "integrator relative accuracy")               \
+    X(double, output_dt, 1e-3, "s", Chosen, Positive, "output sampling interval")                  \
+    X(double, max_step, 1e-3, "s", Chosen, Positive, "maximum step size")                          \
+    X(double, event_tol, 1e-9, "s", Chosen, Positive, "minimum event time localisation")           \
     X(double, min_step, 1e-12, "s", Chosen, Positive, "minimum step size")
 
 /// Numerical settings (MODEL.md §6, §10).

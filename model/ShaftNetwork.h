@@ -5,14 +5,14 @@ switchable gear pairs. The paper's drivetrain (model/Driveline) and Modelica's
 CoupledClutches benchmark (examples/coupled_clutches) are two instances. */
 #pragma once
 
+#include "core/Plant.h"
+#include "core/SimbodyGuard.h"
 #include "forces/ClutchFriction.h"
 #include "forces/ExternalTorque.h"
 #include "forces/ShaftSpringDamper.h"
 #include "forces/ViscousLoss.h"
 #include "model/FrictionClutch.h"
 #include "model/GearPair.h"
-#include "core/Plant.h"
-#include "core/SimbodyGuard.h"
 
 #include <memory>
 #include <string>
@@ -37,20 +37,17 @@ public:
     MobilizedBody::Pin on Ground. Returns its index in this network. */
     int addInertia(const std::string& name, double J);
     /** A flexible shaft between inertias a and b (paper eq. 2). */
-    const ShaftSpringDamper& addShaft(const std::string& name, int a, int b,
-                                      const ShaftSpringDamperParams& p);
+    const ShaftSpringDamper& addShaft(const std::string& name, int a, int b, const ShaftSpringDamperParams& p);
     /** A viscous loss b·ω of inertia `body` to ground [N·m·s/rad]. */
     const ViscousLoss& addViscousLoss(const std::string& name, int body, double b);
     /** A prescribed torque on `body`; sign −1 makes it a load. */
-    const ExternalTorque& addTorque(const std::string& name, int body,
-                                    ExternalTorque::Source torque, double sign = 1.0);
+    const ExternalTorque& addTorque(const std::string& name, int body, ExternalTorque::Source torque,
+                                    double sign = 1.0);
     /** A stick-slip clutch between a and b with kinetic capacity TcM(state). */
-    const FrictionClutch& addClutch(const std::string& name, int a, int b,
-                                    ClutchFriction::Capacity capacity,
+    const FrictionClutch& addClutch(const std::string& name, int a, int b, ClutchFriction::Capacity capacity,
                                     const FrictionClutchSpec& spec = {});
     /** A gear pair ωa = r_k·ωb with one switchable constraint per ratio. */
-    const GearPair& addGearPair(const std::string& name, int a, int b,
-                                std::vector<double> ratios);
+    const GearPair& addGearPair(const std::string& name, int a, int b, std::vector<double> ratios);
     /** Times at which an input has a kink or a jump: the integrator stops
     there so that no step straddles a discontinuity. */
     void addBreakpoints(const std::vector<double>& times) { plant_.addBreakpoints(times); }
@@ -92,6 +89,7 @@ public:
     const std::vector<const ShaftSpringDamper*>& getShafts() const { return shafts_; }
     const std::vector<std::unique_ptr<FrictionClutch>>& getClutches() const { return clutches_; }
     const std::vector<std::unique_ptr<GearPair>>& getGearPairs() const { return gears_; }
+
 private:
     std::unique_ptr<Plant> ownPlant_;  // null when built into a shared plant
     Plant& plant_;
@@ -103,4 +101,4 @@ private:
     std::vector<std::unique_ptr<GearPair>> gears_;
 };
 
-} // namespace amt
+}  // namespace amt

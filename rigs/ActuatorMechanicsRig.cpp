@@ -1,9 +1,9 @@
 #include "rigs/ActuatorMechanicsRig.h"
 
+#include "core/SimTKUsing.h"
 #include "model/ElementParams.h"
 #include "model/GearboxHydraulics.h"
 #include "rigs/GearActuatorRig.h"
-#include "core/SimTKUsing.h"
 
 #include <array>
 

@@ -6,10 +6,10 @@ p_k(t) by a pressure-controlled supply: no valves, no lines (the hoses' C/2
 stays lumped in V′_k), no automaton, no fork force. */
 #pragma once
 
+#include "core/Table.h"
 #include "model/GearActuator.h"
 #include "model/Parameters.h"
 #include "rigs/Rig.h"
-#include "core/Table.h"
 
 #include <memory>
 #include <vector>

@@ -4,10 +4,10 @@ clutch_actuator`, rigs/RigRegistry.h; MODEL.md §3, model/ClutchActuator)
 driven by the pressure pcp(t). */
 #pragma once
 
+#include "core/Table.h"
 #include "model/ClutchActuator.h"
 #include "model/Parameters.h"
 #include "rigs/Rig.h"
-#include "core/Table.h"
 
 #include <memory>
 #include <vector>

@@ -22,8 +22,7 @@ Table1D clutchSweepTable(const ClutchCharacteristicOptions& o) {
     return Table1D({0, t1, t2, t3, t4, t5}, {0, 0, o.pMax, o.pMax, 0, 0});
 }
 
-ClutchCharacteristicResult runClutchCharacteristic(const Parameters& params,
-                                                   const ClutchCharacteristicOptions& o) {
+ClutchCharacteristicResult runClutchCharacteristic(const Parameters& params, const ClutchCharacteristicOptions& o) {
     const Table1D table = clutchSweepTable(o);
     Parameters p = params;
     p.solver.accuracy = o.solver.accuracy;  // the event window is relative to the run's accuracy
@@ -83,8 +82,8 @@ ClutchCharacteristicResult runClutchCharacteristic(const Parameters& params,
 std::string clutchCharacteristicCsv(const ClutchCharacteristicResult& r) {
     std::string out = "p_cp,x_c1,x_c2,n_c,T_cM\n";
     for (const auto& row : r.rows)
-        out += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", row.p_cp, row.x_c1, row.x_c2, row.n_c,
-                           row.T_cM);
+        out +=
+            fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", row.p_cp, row.x_c1, row.x_c2, row.n_c, row.T_cM);
     return out;
 }
 
@@ -106,9 +105,9 @@ double clutchLiftOffPressure(const Parameters& p, double pdot) {
     const double x = clutchLiftOffPosition(p);
     const double h = 1e-7;
     const double slope = (p.clutchSpringForce(x + h) - p.clutchSpringForce(x - h)) / (2 * h);
-    const double v = c.Acp * pdot / slope;  // quasi-static piston speed
+    const double v = c.Acp * pdot / slope;                                           // quasi-static piston speed
     const double b = c.bc1_visc * v + c.bc1_coulomb * std::tanh(v / c.bc1_vsmooth);  // paper eq. 3: bc1
     return (p.clutchSpringForce(x) + b) / c.Acp;
 }
 
-} // namespace amt
+}  // namespace amt

@@ -5,9 +5,9 @@ plus the analytic lift-off point it is checked against. Used by
 examples/clutch_characteristic and the tests. */
 #pragma once
 
-#include "model/ClutchActuator.h"
 #include "core/EventLog.h"
 #include "core/Simulation.h"
+#include "model/ClutchActuator.h"
 
 #include <string>
 #include <vector>
@@ -17,18 +17,18 @@ namespace amt {
 /** The sweep: hold 0 for `hold`, ramp to pMax in `rampTime`, hold, ramp back
 in `rampTime`, hold. */
 struct ClutchCharacteristicOptions {
-    double pMax = 4e6;       ///< peak pressure [Pa]
-    double rampTime = 40;    ///< duration of each ramp [s]
-    double hold = 0.1;       ///< hold at 0, at pMax and at the end [s]
+    double pMax = 4e6;                                        ///< peak pressure [Pa]
+    double rampTime = 40;                                     ///< duration of each ramp [s]
+    double hold = 0.1;                                        ///< hold at 0, at pMax and at the end [s]
     SolverOptions solver{"cpodes", 1e-8, 1e-2, 1e-12, 1e-2};  ///< outputDt = sample interval [s]
 };
 
 /** One sample. */
 struct ClutchCharacteristicRow {
     double t = 0, p_cp = 0, x_c1 = 0, x_c2 = 0;
-    double n_c = 0;           ///< quasi-static clamp load (ClutchActuator::getNormalForce) [N]
-    double n_c_multiplier = 0;///< the plate contact's multiplier [N]
-    double T_cM = 0;          ///< TcM(nc) [N·m]
+    double n_c = 0;             ///< quasi-static clamp load (ClutchActuator::getNormalForce) [N]
+    double n_c_multiplier = 0;  ///< the plate contact's multiplier [N]
+    double T_cM = 0;            ///< TcM(nc) [N·m]
     bool plateClosed = false;
 };
 
@@ -38,7 +38,7 @@ struct ClutchCharacteristicResult {
     EnergyAccount e0, e1;
     RunStats stats;
     double liftOffTime = NAN, liftOffPressure = NAN, liftOffPiston = NAN;  ///< first plate release
-    double landingTime = NAN, landingPressure = NAN;                      ///< last plate closure
+    double landingTime = NAN, landingPressure = NAN;                       ///< last plate closure
     int plateEvents = 0, homeEvents = 0, endEvents = 0;
     /** Energy residual W_in − ΔE_stored − E_dissipated [J] and its scale. */
     double energyResidual() const;
@@ -64,4 +64,4 @@ piston speed v* = Acp·pdot / fcb'(x*). pdot = 0 gives fcb(x*)/Acp, the
 friction-free value (2.73 MPa with MODEL.md's values). */
 double clutchLiftOffPressure(const Parameters& p, double pdot = 0);
 
-} // namespace amt
+}  // namespace amt

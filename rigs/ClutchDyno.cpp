@@ -1,23 +1,24 @@
 #include "rigs/ClutchDyno.h"
 
+#include "core/SimTKUsing.h"
 #include "model/Effects.h"
 #include "rigs/ClutchActuatorRig.h"
-#include "core/SimTKUsing.h"
 
 namespace amt {
 
-ClutchDyno::ClutchDyno(const Parameters& p, Table1D pcp, double omegaIn)
-    : omegaIn_(omegaIn) {
+ClutchDyno::ClutchDyno(const Parameters& p, Table1D pcp, double omegaIn) : omegaIn_(omegaIn) {
     actuator_ = std::make_unique<ClutchActuator>(*plant_, p, [pcp](double t) { return pcp(t); });
     net_ = std::make_unique<ShaftNetwork>(*plant_);
-    const int in = net_->addInertia("dyno_in", kDynoInputInertia), out = net_->addInertia("dyno_out", kDynoOutputInertia);
+    const int in = net_->addInertia("dyno_in", kDynoInputInertia),
+              out = net_->addInertia("dyno_out", kDynoOutputInertia);
     in_ = in;
     out_ = out;
     const double slope = p.effects.clutch_mu_slip_slope;
     const ShaftNetwork* n = net_.get();
     const ClutchActuator* a = actuator_.get();
     clutch_ = &net_->addClutch("clutch", in, out, [a, n, in, out, slope](const State& st) {
-        return a->getCapacity(st) * muSlipFactor(slope, n->getSpeed(st, in) - n->getSpeed(st, out));  // TcM(nc), MODEL.md §2–3
+        return a->getCapacity(st) *
+               muSlipFactor(slope, n->getSpeed(st, in) - n->getSpeed(st, out));  // TcM(nc), MODEL.md §2–3
     });
     const FrictionClutch* c = clutch_;
     signals_ = {{"omega_e", "rad/s", [n, in](const State& st) { return n->getSpeed(st, in); }},

@@ -5,12 +5,12 @@ driven by pcp(t) closing the friction clutch between the dyno's input
 flywheel, spun to an initial speed, and its output flywheel at rest. */
 #pragma once
 
+#include "core/Table.h"
 #include "model/ClutchActuator.h"
 #include "model/FrictionClutch.h"
 #include "model/Parameters.h"
 #include "model/ShaftNetwork.h"
 #include "rigs/Rig.h"
-#include "core/Table.h"
 
 #include <memory>
 #include <vector>

@@ -62,19 +62,17 @@ std::vector<std::string> splitCsv(const std::string& line) {
     return out;
 }
 
-} // namespace
+}  // namespace
 
-double CoupledClutchesResult::speedAt(int k, double tq) const {
-    return interpolateTrace(t, speeds(k), tq);
-}
+double CoupledClutchesResult::speedAt(int k, double tq) const { return interpolateTrace(t, speeds(k), tq); }
 
 const std::vector<double>& CoupledClutchesResult::speeds(int k) const {
     switch (k) {
-    case 0: return w1;
-    case 1: return w2;
-    case 2: return w3;
-    case 3: return w4;
-    default: throw std::out_of_range("CoupledClutchesResult: speed index must be 0..3");
+        case 0: return w1;
+        case 1: return w2;
+        case 2: return w3;
+        case 3: return w4;
+        default: throw std::out_of_range("CoupledClutchesResult: speed index must be 0..3");
     }
 }
 
@@ -94,14 +92,16 @@ CoupledClutchesResult runCoupledClutches(const SolverOptions& options, const Cou
     spec.peak = p.peak;
     spec.lockMargin = p.lockMargin;
     const double w1 = 2 * M_PI * p.f1, ph1 = p.phase1;
-    net.addClutch("clutch1", J[0], J[1],
-                  [gain, w1, ph1](const State& s) { return gain * std::sin(w1 * s.getTime() + ph1); },
-                  spec);
+    net.addClutch(
+        "clutch1", J[0], J[1], [gain, w1, ph1](const State& s) { return gain * std::sin(w1 * s.getTime() + ph1); },
+        spec);
     AuxStateSubsystem& aux = net.updAux();
     const Mode<int> step2 = aux.addMode("input:clutch2.f_normalized", 0);
     const Mode<int> step3 = aux.addMode("input:clutch3.f_normalized", 0);
-    net.addClutch("clutch2", J[1], J[2], [gain, step2](const State& s) { return gain * step2.get(s); }, spec);
-    net.addClutch("clutch3", J[2], J[3], [gain, step3](const State& s) { return gain * step3.get(s); }, spec);
+    net.addClutch(
+        "clutch2", J[1], J[2], [gain, step2](const State& s) { return gain * step2.get(s); }, spec);
+    net.addClutch(
+        "clutch3", J[2], J[3], [gain, step3](const State& s) { return gain * step3.get(s); }, spec);
     net.updSystem().addEventHandler(new StepInput(step2, p.T2));
     net.updSystem().addEventHandler(new StepInput(step3, p.T3));
     net.addBreakpoints(sineZeros(p.f1, p.phase1, p.tEnd));
@@ -169,8 +169,8 @@ std::vector<SpotRow> readSpotValues(const std::string& path) {
         if (trim(line).empty()) continue;
         const std::vector<std::string> cell = splitCsv(line);
         if (cell.size() != head.size())
-            throw std::runtime_error("spot values '" + path + "' line " + std::to_string(lineNo) +
-                                     ": expected " + std::to_string(head.size()) + " fields");
+            throw std::runtime_error("spot values '" + path + "' line " + std::to_string(lineNo) + ": expected " +
+                                     std::to_string(head.size()) + " fields");
         auto num = [&](int c) {
             std::size_t used = 0;
             double v = 0;
@@ -225,8 +225,7 @@ void writeCoupledClutchesCsv(const CoupledClutchesResult& r, const std::string& 
         if (!f) throw std::runtime_error("cannot write '" + tmp + "'");
         bool ok = std::fprintf(f, "time,J1_w,J2_w,J3_w,J4_w\n") > 0;
         for (std::size_t i = 0; ok && i < r.t.size(); ++i)
-            ok = std::fprintf(f, "%.6f,%.12g,%.12g,%.12g,%.12g\n", r.t[i], r.w1[i], r.w2[i], r.w3[i],
-                              r.w4[i]) > 0;
+            ok = std::fprintf(f, "%.6f,%.12g,%.12g,%.12g,%.12g\n", r.t[i], r.w1[i], r.w2[i], r.w3[i], r.w4[i]) > 0;
         ok = (std::fflush(f) == 0) && ok;
         ok = (std::fclose(f) == 0) && ok;
         if (!ok) {
@@ -240,4 +239,4 @@ void writeCoupledClutchesCsv(const CoupledClutchesResult& r, const std::string& 
     }
 }
 
-} // namespace amt
+}  // namespace amt

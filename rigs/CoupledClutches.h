@@ -22,8 +22,8 @@ scheduled event, so no integrator step ever sees the jump. */
 #pragma once
 
 #include "core/EventLog.h"
-#include "model/ShaftNetwork.h"
 #include "core/Simulation.h"
+#include "model/ShaftNetwork.h"
 
 #include <array>
 #include <string>
@@ -51,12 +51,12 @@ struct CoupledClutchesParams {
 
 /** Trace and bookkeeping of one run. */
 struct CoupledClutchesResult {
-    std::vector<double> t, w1, w2, w3, w4;           ///< every SolverOptions::outputDt
-    std::vector<std::array<int, 3>> modes;           ///< ClutchMode of clutch1..3 per sample
-    std::vector<LoggedEvent> events;                 ///< the network's event log
-    std::array<int, 3> locks{{0, 0, 0}};             ///< lock events per clutch (from samples)
-    std::array<int, 3> unlocks{{0, 0, 0}};           ///< breakaways per clutch (from samples)
-    EnergyAccount energy0, energy1;                  ///< at t0 and tEnd
+    std::vector<double> t, w1, w2, w3, w4;  ///< every SolverOptions::outputDt
+    std::vector<std::array<int, 3>> modes;  ///< ClutchMode of clutch1..3 per sample
+    std::vector<LoggedEvent> events;        ///< the network's event log
+    std::array<int, 3> locks{{0, 0, 0}};    ///< lock events per clutch (from samples)
+    std::array<int, 3> unlocks{{0, 0, 0}};  ///< breakaways per clutch (from samples)
+    EnergyAccount energy0, energy1;         ///< at t0 and tEnd
     RunStats stats;
     /** inputWork − Δ(kinetic + elastic) − dissipated at tEnd [J]. */
     double energyResidual() const {
@@ -68,8 +68,7 @@ struct CoupledClutchesResult {
 };
 
 /** Builds and runs the benchmark from t = 0 to p.tEnd. */
-CoupledClutchesResult runCoupledClutches(const SolverOptions& options,
-                                         const CoupledClutchesParams& p = {});
+CoupledClutchesResult runCoupledClutches(const SolverOptions& options, const CoupledClutchesParams& p = {});
 
 /** One row of spot_values.csv: tool, time [s], J1..J4 speeds [rad/s]. */
 struct SpotRow {
@@ -93,11 +92,10 @@ struct SpotDeviation {
 
 /** Compares the run with every tool in `rows` at each row's own time, in the
 order the tools first appear. */
-std::vector<SpotDeviation> compareSpotValues(const CoupledClutchesResult& r,
-                                             const std::vector<SpotRow>& rows);
+std::vector<SpotDeviation> compareSpotValues(const CoupledClutchesResult& r, const std::vector<SpotRow>& rows);
 
 /** Writes the trace as CSV `time,J1_w,J2_w,J3_w,J4_w` to `path` atomically
 (path.tmp, then rename). Throws std::runtime_error on failure. */
 void writeCoupledClutchesCsv(const CoupledClutchesResult& r, const std::string& path);
 
-} // namespace amt
+}  // namespace amt

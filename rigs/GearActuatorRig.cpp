@@ -1,7 +1,7 @@
 #include "rigs/GearActuatorRig.h"
 
-#include "rigs/ValveBench.h"
 #include "core/SimTKUsing.h"
+#include "rigs/ValveBench.h"
 
 namespace amt {
 

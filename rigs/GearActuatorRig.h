@@ -5,10 +5,10 @@ MODEL.md §4) and the free piston and tappets (model/GearboxHydraulics), no
 automaton and no fork force, driven by the valve currents i1(t), i2(t). */
 #pragma once
 
+#include "core/Table.h"
 #include "model/GearboxHydraulics.h"
 #include "model/Parameters.h"
 #include "rigs/Rig.h"
-#include "core/Table.h"
 
 #include <array>
 #include <memory>

@@ -4,10 +4,10 @@ its runner (studies/SubsystemReplay.h): its Plant, its initial state, its
 signals and the description of its discrete mode for failure messages. */
 #pragma once
 
-#include "rigs/RigRegistry.h"
 #include "core/NonCopyable.h"
 #include "core/Plant.h"
 #include "core/Signal.h"
+#include "rigs/RigRegistry.h"
 
 #include <memory>
 #include <string>

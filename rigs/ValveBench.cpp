@@ -9,12 +9,12 @@ namespace amt {
 
 ValveBench::ValveBench(const Parameters& p, PressureControlValve::Current current, const ValveBenchOptions& o)
     : params_(p), opt_(o), oil_(p.oil, o.oil) {
-    if (opt_.circuit != 1 && opt_.circuit != 2)
-        throw std::invalid_argument("ValveBench: circuit must be 1 or 2");
+    if (opt_.circuit != 1 && opt_.circuit != 2) throw std::invalid_argument("ValveBench: circuit must be 1 or 2");
     if (!(opt_.leakConductance >= 0)) throw std::invalid_argument("ValveBench: leak conductance must be >= 0");
     const std::string k = std::to_string(opt_.circuit);
     V_ = opt_.circuit == 1 ? p.actuator.V10 : p.actuator.V20;
-    valve_ = std::make_unique<PressureControlValve>("valve" + k, *plant_, p.valve, oil_, std::move(current), opt_.valve);
+    valve_ =
+        std::make_unique<PressureControlValve>("valve" + k, *plant_, p.valve, oil_, std::move(current), opt_.valve);
     line_ = std::make_unique<Pipeline>("line" + k, *plant_, p.pipeline, oil_, opt_.pipeline);
     Vector init(1, p.valve.p0), scale(1, 1e6);
     z_ = plant_->updAux().addZBlock("chamber" + k, init, scale,
@@ -26,11 +26,12 @@ ValveBench::ValveBench(const Parameters& p, PressureControlValve::Current curren
     line_->setDownstreamPressure([this](const State& s) { return getChamberPressure(s); });
     Plant& P = *plant_;
     P.addFluidEnergy([this](const State& s) { return getChamberEnergy(s); }, "bench_chamber_fluid");
-    P.addPower(EnergyChannel::Hydraulic,
-               [this](const State& s) { return getLeakFlow(s) * (getChamberPressure(s) - params_.valve.p0); },
-               "bench_leak_loss");
-    P.addPower(EnergyChannel::Input, [this](const State& s) { return -params_.valve.p0 * getLeakFlow(s); },
-               "tank_work");
+    P.addPower(
+        EnergyChannel::Hydraulic,
+        [this](const State& s) { return getLeakFlow(s) * (getChamberPressure(s) - params_.valve.p0); },
+        "bench_leak_loss");
+    P.addPower(
+        EnergyChannel::Input, [this](const State& s) { return -params_.valve.p0 * getLeakFlow(s); }, "tank_work");
     appendCircuitSignals(signals_, opt_.circuit, v, l);
     signals_.push_back({"p_" + k, "Pa", [this](const State& s) { return getChamberPressure(s); }});
 }
@@ -82,4 +83,4 @@ void ValveBench::derivative(const State& s, VectorView zdot) const {
     zdot[0] = (line_->getQ(s) - getLeakFlow(s)) / getChamberCapacitance(pk);
 }
 
-} // namespace amt
+}  // namespace amt

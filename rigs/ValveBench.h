@@ -7,13 +7,13 @@ circuit with a current, as the rig `model: valve_bench` (rigs/RigRegistry.h);
 part B replaces the fixed volume by the real chambers. */
 #pragma once
 
+#include "core/Plant.h"
+#include "core/Signal.h"
 #include "hydraulics/Oil.h"
 #include "hydraulics/Pipeline.h"
 #include "hydraulics/PressureControlValve.h"
 #include "model/Parameters.h"
 #include "rigs/Rig.h"
-#include "core/Plant.h"
-#include "core/Signal.h"
 
 #include <memory>
 #include <vector>
@@ -62,7 +62,7 @@ public:
 
     double getChamberPressure(const SimTK::State& s) const;  ///< pk [Pa]
     double getLeakFlow(const SimTK::State& s) const;         ///< g_leak·(pk − p0) [m³/s]
-    double getChamberVolume() const { return V_; }          ///< Vk0 [m³]
+    double getChamberVolume() const { return V_; }           ///< Vk0 [m³]
     /** Vk0·κ(p) + C/2(p) [m³/Pa] (= V′/β in the liquid range). */
     double getChamberCapacitance(double p) const;
     /** Oil volume stored by compression in line + chamber relative to p = 0
@@ -87,4 +87,4 @@ private:
 /** Signals of circuit k's valve and line (MODEL.md §9 names: i_k x_vk p_ck p_uk q_k), appended to `sig`. */
 void appendCircuitSignals(std::vector<Signal>& sig, int k, const PressureControlValve* v, const Pipeline* l);
 
-} // namespace amt
+}  // namespace amt

@@ -1,7 +1,7 @@
 #include "studies/ActuatorPressureResponse.h"
 
-#include "model/GearboxHydraulics.h"
 #include "core/SimTKUsing.h"
+#include "model/GearboxHydraulics.h"
 
 #include <algorithm>
 #include <limits>
@@ -11,8 +11,9 @@ namespace amt {
 PressureResponseResult runActuatorPressureResponse(const Parameters& p, const PressureResponseOptions& o) {
     const PressureResponseOptions opt = o;
     Plant plant(1.0);
-    GearboxHydraulics h(plant, p, [opt](double t) { return opt.current(t); }, [](double) { return 0.0; },
-                        GearboxHydraulicsSpec::from(p));
+    GearboxHydraulics h(
+        plant, p, [opt](double t) { return opt.current(t); }, [](double) { return 0.0; },
+        GearboxHydraulicsSpec::from(p));
     plant.addBreakpoints({o.tOn, o.tOn + o.rampTime, o.tOff, o.tOff + o.rampTime});
     // A small fork preload keeps piston_tappet2 and tappet2_external closed
     // under a definite force from t = 0 (see the header).
@@ -33,7 +34,12 @@ PressureResponseResult runActuatorPressureResponse(const Parameters& p, const Pr
     const Pipeline& line = h.pipeline(1);
     r.minPressure = std::numeric_limits<double>::infinity();
     r.stats = sim.run(s, o.tEnd, [&](const State& st) {
-        ResponseSample x{st.getTime(), v.getCurrent(st), v.getXv(st), v.getPc(st), line.getPu(st), line.getQ(st),
+        ResponseSample x{st.getTime(),
+                         v.getCurrent(st),
+                         v.getXv(st),
+                         v.getPc(st),
+                         line.getPu(st),
+                         line.getQ(st),
                          act.getPressure(st, ActuatorChambers::P1)};
         x.pki = act.getPressure(st, ActuatorChambers::P1i);
         x.xp = act.getPistonPosition(st);

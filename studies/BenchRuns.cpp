@@ -13,8 +13,8 @@ namespace amt {
 
 namespace {
 /** Least-squares line y = a + b x over samples with x in [lo, hi]. */
-void fitLine(const std::vector<double>& x, const std::vector<double>& y, std::size_t b0, std::size_t b1,
-             double lo, double hi, double& a, double& b) {
+void fitLine(const std::vector<double>& x, const std::vector<double>& y, std::size_t b0, std::size_t b1, double lo,
+             double hi, double& a, double& b) {
     double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (std::size_t k = b0; k < b1; ++k) {
         if (x[k] < lo || x[k] > hi) continue;
@@ -28,7 +28,7 @@ void fitLine(const std::vector<double>& x, const std::vector<double>& y, std::si
     b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
     a = (sy - b * sx) / n;
 }
-} // namespace
+}  // namespace
 
 double CharacteristicResult::branchPressure(bool rising, double ic) const {
     const std::size_t b0 = rising ? 0 : nRising, b1 = rising ? nRising : i.size();
@@ -127,7 +127,8 @@ std::string PressureResponseResult::toCsv(int k) const {
 
 PressureResponseResult runPressureResponse(const Parameters& p, const PressureResponseOptions& o) {
     const PressureResponseOptions opt = o;
-    ValveBench bench(p, [opt](double t) { return opt.current(t); }, o.bench);
+    ValveBench bench(
+        p, [opt](double t) { return opt.current(t); }, o.bench);
     bench.getPlant().addBreakpoints({o.tOn, o.tOn + o.rampTime, o.tOff, o.tOff + o.rampTime});
     State s = bench.makeInitialState();
     SolverOptions so;
@@ -140,7 +141,12 @@ PressureResponseResult runPressureResponse(const Parameters& p, const PressureRe
     const Pipeline& line = bench.getPipeline();
     r.minPressure = std::numeric_limits<double>::infinity();
     r.stats = sim.run(s, o.tEnd, [&](const State& st) {
-        ResponseSample x{st.getTime(), v.getCurrent(st), v.getXv(st), v.getPc(st), line.getPu(st), line.getQ(st),
+        ResponseSample x{st.getTime(),
+                         v.getCurrent(st),
+                         v.getXv(st),
+                         v.getPc(st),
+                         line.getPu(st),
+                         line.getQ(st),
                          bench.getChamberPressure(st)};
         r.trace.push_back(x);
         r.minPressure = std::min({r.minPressure, x.pu, x.pc, x.pk, line.getModalPressure(st)});
@@ -185,4 +191,4 @@ void evaluatePressureResponse(PressureResponseResult& r, const PressureResponseO
     r.fallTime = crossing(p10, o.tOff, false, false) - crossing(p90, o.tOff, false, false);
 }
 
-} // namespace amt
+}  // namespace amt

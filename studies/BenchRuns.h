@@ -6,8 +6,8 @@ at a stop (Fig. 7); with the figures of merit the examples print and the
 tests check. */
 #pragma once
 
-#include "rigs/ValveBench.h"
 #include "core/Simulation.h"
+#include "rigs/ValveBench.h"
 
 #include <string>
 #include <vector>
@@ -20,10 +20,10 @@ every `hold` seconds and pu is sampled at the end of each hold, i.e. settled.
 flow-force stiffness the pressure loop's time constant is ≈ 14 ms, so a
 0.5 A/s ramp reads 24 kPa low on the rising and high on the falling branch.) */
 struct CharacteristicOptions {
-    double iMax = 2.0;        ///< [A]
-    double step = 5e-3;       ///< current increment [A]
-    double hold = 0.05;       ///< hold time of each level [s] (≈ 3.6 loop time constants)
-    double fitLow = 0.8;      ///< linear fit range of the branches [A]
+    double iMax = 2.0;    ///< [A]
+    double step = 5e-3;   ///< current increment [A]
+    double hold = 0.05;   ///< hold time of each level [s] (≈ 3.6 loop time constants)
+    double fitLow = 0.8;  ///< linear fit range of the branches [A]
     double fitHigh = 1.8;
     double accuracy = 1e-6;
     ValveBenchOptions bench;
@@ -51,11 +51,11 @@ CharacteristicResult runValveCharacteristic(const Parameters& p, const Character
 /** Current profile shaped like the paper's Fig. 7: 0 until tOn, a ramp of
 rampTime to iHigh, hold until tOff, a ramp of rampTime down to 0, run to tEnd. */
 struct PressureResponseOptions {
-    double iHigh = 1.5;     ///< [A]
-    double tOn = 0.05;      ///< [s]
-    double tOff = 0.35;     ///< [s]
+    double iHigh = 1.5;       ///< [A]
+    double tOn = 0.05;        ///< [s]
+    double tOff = 0.35;       ///< [s]
     double rampTime = 0.005;  ///< [s]
-    double tEnd = 0.6;      ///< [s]
+    double tEnd = 0.6;        ///< [s]
     double sampleDt = 1e-4;   ///< trace sampling [s]
     double accuracy = 1e-6;
     ValveBenchOptions bench;
@@ -73,14 +73,14 @@ struct ResponseSample {
 
 struct PressureResponseResult {
     std::vector<ResponseSample> trace;
-    double steadyFig6 = 0;   ///< Fig. 6 rising steady pressure at iHigh [Pa]
-    double settled = 0;      ///< mean chamber pressure over the last 20 % of the hold [Pa]
-    double riseTime = 0;     ///< 10–90 % of `settled`, chamber pressure p_k, from the first 10 % crossing [s]
-    double riseTimeUser = 0; ///< same for the user-port pressure p_u [s]
-    double overshoot = 0;    ///< (max p_k during the hold − settled)/settled [-]
-    double ripple = 0;       ///< peak-to-peak p_k over the last 20 % of the hold [Pa]
-    double fallTime = 0;     ///< 90–10 % of p_k after the step down [s]
-    double minPressure = 0;  ///< lowest of p_u, p_c, p_k over the run [Pa]
+    double steadyFig6 = 0;    ///< Fig. 6 rising steady pressure at iHigh [Pa]
+    double settled = 0;       ///< mean chamber pressure over the last 20 % of the hold [Pa]
+    double riseTime = 0;      ///< 10–90 % of `settled`, chamber pressure p_k, from the first 10 % crossing [s]
+    double riseTimeUser = 0;  ///< same for the user-port pressure p_u [s]
+    double overshoot = 0;     ///< (max p_k during the hold − settled)/settled [-]
+    double ripple = 0;        ///< peak-to-peak p_k over the last 20 % of the hold [Pa]
+    double fallTime = 0;      ///< 90–10 % of p_k after the step down [s]
+    double minPressure = 0;   ///< lowest of p_u, p_c, p_k over the run [Pa]
     int stopEvents = 0;
     std::vector<LoggedEvent> events;
     RunStats stats;
@@ -100,4 +100,4 @@ fall times, from r.trace) for the profile `o`; needs r.steadyFig6 set
 beforehand only for reporting. Shared by the bench and the real actuator. */
 void evaluatePressureResponse(PressureResponseResult& r, const PressureResponseOptions& o);
 
-} // namespace amt
+}  // namespace amt

@@ -1,8 +1,8 @@
 #include "studies/EffectSignatures.h"
 
+#include "core/ParallelFor.h"
 #include "io/ParameterFile.h"
 #include "model/Effects.h"
-#include "core/ParallelFor.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SensorModel.h"
 
@@ -38,7 +38,8 @@ std::vector<SignatureCell> EffectSignature::above(double threshold) const {
     std::vector<SignatureCell> out;
     for (const SignatureCell& c : cells)
         if (c.score > threshold) out.push_back(c);
-    std::stable_sort(out.begin(), out.end(), [](const SignatureCell& a, const SignatureCell& b) { return a.score > b.score; });
+    std::stable_sort(out.begin(), out.end(),
+                     [](const SignatureCell& a, const SignatureCell& b) { return a.score > b.score; });
     return out;
 }
 
@@ -108,11 +109,12 @@ nlohmann::json SignatureResult::toJson() const {
     nlohmann::json effs = nlohmann::json::array();
     for (const EffectSignature& e : effects) {
         nlohmann::json cells = nlohmann::json::array(), moved = nlohmann::json::array();
-        for (const SignatureCell& c : e.cells) cells.push_back({{"channel", c.channel}, {"phase", c.phase}, {"score", c.score}});
+        for (const SignatureCell& c : e.cells)
+            cells.push_back({{"channel", c.channel}, {"phase", c.phase}, {"score", c.score}});
         for (const SignatureCell& c : e.above(threshold))
             moved.push_back({{"channel", c.channel}, {"phase", c.phase}, {"score", c.score}});
-        nlohmann::json x = {{"effect", e.effect}, {"spec", e.spec}, {"subsystem", e.subsystem},
-                            {"moves", moved},     {"cells", cells}};
+        nlohmann::json x = {
+            {"effect", e.effect}, {"spec", e.spec}, {"subsystem", e.subsystem}, {"moves", moved}, {"cells", cells}};
         if (!e.error.empty()) x["error"] = e.error;
         effs.push_back(x);
     }
@@ -123,7 +125,8 @@ nlohmann::json SignatureResult::toJson() const {
 std::string SignatureResult::toText() const {
     std::string out = fmt::format("phases (nominal run):");
     for (const ShiftPhase& ph : phases.phases()) out += fmt::format(" {} [{:.3f}, {:.3f})", ph.name, ph.t0, ph.t1);
-    out += fmt::format("\nscore = RMS (effect - nominal) / sensor sigma per channel x phase; listed above {:g}\n", threshold);
+    out += fmt::format("\nscore = RMS (effect - nominal) / sensor sigma per channel x phase; listed above {:g}\n",
+                       threshold);
     for (const EffectSignature& e : effects) {
         out += fmt::format("\n{} ({}, {})", e.effect, e.subsystem, e.spec);
         if (!e.error.empty()) {

@@ -15,8 +15,8 @@ threshold (default 3) are the effect's signature. Input channels (recorded
 as commanded) cannot move and are left out. */
 #pragma once
 
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/ShiftPhases.h"
 
 #include <nlohmann/json.hpp>
@@ -35,8 +35,8 @@ struct SignatureCell {
 /** One effect's signature. */
 struct EffectSignature {
     std::string effect, spec, subsystem;
-    std::string error;                ///< non-empty if the effect's run failed
-    std::vector<SignatureCell> cells; ///< every channel × present phase
+    std::string error;                 ///< non-empty if the effect's run failed
+    std::vector<SignatureCell> cells;  ///< every channel × present phase
     /** Cells with score > threshold, largest first. */
     std::vector<SignatureCell> above(double threshold) const;
 };
@@ -48,7 +48,7 @@ struct SignatureOptions {
 };
 
 struct SignatureResult {
-    ShiftPhases phases;       ///< of the nominal run
+    ShiftPhases phases;  ///< of the nominal run
     std::vector<std::string> channels;
     std::vector<EffectSignature> effects;
     double threshold = 3.0;

@@ -70,8 +70,8 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
         r.files.push_back(data[f].origin());
         r.setups.push_back(makeSubsystemReplay(o.subsystem, base, data[f]));
         const SubsystemSetup& su = r.setups.back();
-        log(fmt::format("{}: {} replay of {} samples on {} (boundary: {})", data[f].origin(), subsystemName(o.subsystem),
-                        su.sampleTimes.size(), su.scenario.modelName(),
+        log(fmt::format("{}: {} replay of {} samples on {} (boundary: {})", data[f].origin(),
+                        subsystemName(o.subsystem), su.sampleTimes.size(), su.scenario.modelName(),
                         su.imposed.empty() ? std::string("none") : fmt::format("{}", fmt::join(su.imposed, ", "))));
         r.before.push_back(runSubsystem(start, su));
         const Recorder& tr = r.before.back().trace;
@@ -89,7 +89,8 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
                              fmt::format("no measured channel that the {} run predicts (it gives the boundary {} and "
                                          "predicts other channels, e.g. {})",
                                          subsystemName(o.subsystem),
-                                         su.imposed.empty() ? std::string("nothing") : fmt::format("{}", fmt::join(su.imposed, ", ")),
+                                         su.imposed.empty() ? std::string("nothing")
+                                                            : fmt::format("{}", fmt::join(su.imposed, ", ")),
                                          tr.getSignals().empty() ? "" : tr.getSignals().front().name));
     }
     std::size_t m = 0;
@@ -193,7 +194,8 @@ nlohmann::json IdentifyResult::toJson() const {
             {"iterations", fit.iterations},
             {"converged", fit.converged},
             {"status", fit.status},
-            {"condition_number", std::isfinite(fit.conditionNumber) ? nlohmann::json(fit.conditionNumber) : nlohmann::json("inf")},
+            {"condition_number",
+             std::isfinite(fit.conditionNumber) ? nlohmann::json(fit.conditionNumber) : nlohmann::json("inf")},
             {"warnings", fit.warnings}};
 }
 
@@ -203,10 +205,11 @@ std::string IdentifyResult::toMarkdown() const {
     md << fmt::format("Subsystem: **{}**. Data: ", subsystemName(subsystem));
     for (std::size_t f = 0; f < files.size(); ++f)
         md << (f ? ", " : "") << "`" << files[f] << "` (" << setups[f].scenario.modelName() << ")";
-    md << fmt::format(".\n\n{} residual evaluations in {} iterations; {}{}.\n", fit.evaluations,
-                      fit.iterations, fit.status, fit.converged ? "" : " (not converged)");
-    md << fmt::format("Normalised RMS residual {:.4g} σ → {:.4g} σ at the optimiser's point (cost {:.6g} → {:.6g}).\n\n", fit.rmsInitial, fit.rms,
-                      fit.costInitial, fit.cost);
+    md << fmt::format(".\n\n{} residual evaluations in {} iterations; {}{}.\n", fit.evaluations, fit.iterations,
+                      fit.status, fit.converged ? "" : " (not converged)");
+    md << fmt::format(
+        "Normalised RMS residual {:.4g} σ → {:.4g} σ at the optimiser's point (cost {:.6g} → {:.6g}).\n\n",
+        fit.rmsInitial, fit.rms, fit.costInitial, fit.cost);
     md << "| parameter | unit | start | fitted | std. error | range | identifiable |\n|---|---|---|---|---|---|---|\n";
     for (std::size_t j = 0; j < fit.names.size(); ++j) {
         const bool ok = fit.identifiable[j];
@@ -249,11 +252,11 @@ std::string IdentifyResult::paramsYaml() const {
         const ParamInfo* pi = Parameters::info(fit.names[j]);
         if (!sections.count(pi->section())) order.push_back(pi->section());
         std::string& dummy = sections[pi->section()].emplace_back();
-        dummy = fit.identifiable[j]
-                    ? fmt::format("  {}: {}  # [{}] identified, std. error {:.3g} (start {})", pi->symbol(),
-                                  detail::fmtNum(fit.value[j]), pi->unit, fit.stdError[j], detail::fmtNum(fit.initial[j]))
-                    : fmt::format("  # {}: not identifiable from these data (start {} kept)", pi->symbol(),
-                                  detail::fmtNum(fit.initial[j]));
+        dummy = fit.identifiable[j] ? fmt::format("  {}: {}  # [{}] identified, std. error {:.3g} (start {})",
+                                                  pi->symbol(), detail::fmtNum(fit.value[j]), pi->unit, fit.stdError[j],
+                                                  detail::fmtNum(fit.initial[j]))
+                                    : fmt::format("  # {}: not identifiable from these data (start {} kept)",
+                                                  pi->symbol(), detail::fmtNum(fit.initial[j]));
     }
     std::ostringstream y;
     y << "# amtsim identify: parameters fitted on the " << subsystemName(subsystem) << " (load with --params)\n";

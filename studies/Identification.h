@@ -16,10 +16,10 @@ Levenberg–Marquardt, Huber loss by default, c = 3 σ), with the bounds of
 Parameters::fitRange from each key's rule and starting value. */
 #pragma once
 
-#include "studies/LeastSquares.h"
 #include "io/MeasuredData.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
+#include "studies/LeastSquares.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SubsystemReplay.h"
 
@@ -32,7 +32,7 @@ Parameters::fitRange from each key's rule and starting value. */
 namespace amt {
 
 struct IdentifyOptions {
-    std::vector<std::string> keys;          ///< parameter keys to fit (`--fit`)
+    std::vector<std::string> keys;                   ///< parameter keys to fit (`--fit`)
     SubsystemKind subsystem = SubsystemKind::Whole;  ///< `--subsystem`
     FitOptions fit = [] {
         FitOptions o;
@@ -45,24 +45,24 @@ struct IdentifyOptions {
 
 /** One fitted channel of one file. */
 struct ChannelFit {
-    std::size_t file = 0;          ///< index into the data files
+    std::size_t file = 0;  ///< index into the data files
     std::string channel;
-    double sigma = 0;              ///< residual scale [SI]
-    std::string sigmaSource;       ///< "sidecar" | "sensor model" | "1 % of range"
+    double sigma = 0;         ///< residual scale [SI]
+    std::string sigmaSource;  ///< "sidecar" | "sensor model" | "1 % of range"
     std::size_t samples = 0;
     double rmsBefore = 0, rmsAfter = 0;  ///< RMS of (y_sim − y_meas) [SI]
 };
 
 struct IdentifyResult {
     FitResult fit;
-    std::vector<std::string> units;                   ///< per key
-    std::vector<std::pair<double, double>> bounds;    ///< per key [SI]
+    std::vector<std::string> units;                 ///< per key
+    std::vector<std::pair<double, double>> bounds;  ///< per key [SI]
     std::vector<ChannelFit> channels;
-    std::vector<std::string> files;                   ///< data origins
+    std::vector<std::string> files;  ///< data origins
     SubsystemKind subsystem = SubsystemKind::Whole;
-    std::vector<SubsystemSetup> setups;               ///< per file
-    std::vector<ScenarioRunResult> before, after;     ///< runs at the start and the fitted values, per file
-    Parameters start, fitted;                          ///< fitted: identifiable keys at their fitted values
+    std::vector<SubsystemSetup> setups;            ///< per file
+    std::vector<ScenarioRunResult> before, after;  ///< runs at the start and the fitted values, per file
+    Parameters start, fitted;                      ///< fitted: identifiable keys at their fitted values
     double wallSeconds = 0;
 
     /** identify.json (see docs/identify.md). */

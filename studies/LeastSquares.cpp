@@ -91,8 +91,8 @@ struct Functor : Eigen::DenseFunctor<double> {
             const FitParameter& p = params[std::size_t(j)];
             Eigen::VectorXd zj = z;
             const double x = toPhysical(p, z[j]);
-            const double h = bounded(p) ? opt.relativeStep * (p.upper - p.lower)
-                                        : opt.relativeStep * std::max(std::abs(x), p.scale);
+            const double h =
+                bounded(p) ? opt.relativeStep * (p.upper - p.lower) : opt.relativeStep * std::max(std::abs(x), p.scale);
             // Step in z that moves x by about h, away from the nearer bound.
             double dz;
             if (bounded(p)) {
@@ -209,8 +209,9 @@ FitResult fitLeastSquares(const std::vector<FitParameter>& params, const Residua
         case S::RelativeErrorAndReductionTooSmall: res.status = "cost reduction and step below tolerance"; break;
         case S::CosinusTooSmall: res.status = "gradient orthogonal to the residuals"; break;
         case S::TooManyFunctionEvaluation: res.status = "evaluation budget used up"; break;
-        case S::FtolTooSmall: case S::XtolTooSmall: case S::GtolTooSmall:
-            res.status = "no further improvement possible at machine precision"; break;
+        case S::FtolTooSmall:
+        case S::XtolTooSmall:
+        case S::GtolTooSmall: res.status = "no further improvement possible at machine precision"; break;
         default: res.status = "optimiser stopped (status " + std::to_string(int(st)) + ")"; break;
     }
     res.converged = st == S::RelativeReductionTooSmall || st == S::RelativeErrorTooSmall ||
@@ -264,24 +265,23 @@ FitResult fitLeastSquares(const std::vector<FitParameter>& params, const Residua
         for (int j = i + 1; j < n; ++j)
             if (std::abs(res.correlation(i, j)) > 0.95) {
                 res.identifiable[std::size_t(i)] = res.identifiable[std::size_t(j)] = false;
-                res.warnings.push_back(fmt::format("{} and {} are correlated ({:+.3f}): not separately identifiable "
-                                                   "from these data",
-                                                   res.names[std::size_t(i)], res.names[std::size_t(j)],
-                                                   res.correlation(i, j)));
+                res.warnings.push_back(
+                    fmt::format("{} and {} are correlated ({:+.3f}): not separately identifiable "
+                                "from these data",
+                                res.names[std::size_t(i)], res.names[std::size_t(j)], res.correlation(i, j)));
             }
     }
     for (int i = 0; i < n; ++i) {
         if (!res.identifiable[std::size_t(i)] &&
-            std::none_of(res.warnings.begin(), res.warnings.end(), [&](const std::string& w) {
-                return w.find(res.names[std::size_t(i)]) != std::string::npos;
-            }))
+            std::none_of(res.warnings.begin(), res.warnings.end(),
+                         [&](const std::string& w) { return w.find(res.names[std::size_t(i)]) != std::string::npos; }))
             res.warnings.push_back(res.names[std::size_t(i)] +
                                    " does not change the residuals measurably: not identifiable from these data");
         const FitParameter& p = params[std::size_t(i)];
         const double v = res.value[std::size_t(i)];
         if (bounded(p) && boundSide(v, p.lower, p.upper) != 0)
-            res.warnings.push_back(fmt::format("{} = {:.6g} is at a bound of [{:.6g}, {:.6g}]", p.name, v, p.lower,
-                                               p.upper));
+            res.warnings.push_back(
+                fmt::format("{} = {:.6g} is at a bound of [{:.6g}, {:.6g}]", p.name, v, p.lower, p.upper));
     }
     res.evaluations = evaluations.load();
     return res;

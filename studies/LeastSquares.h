@@ -35,11 +35,11 @@ namespace amt {
 
 /** One fitted parameter (physical units). */
 struct FitParameter {
-    std::string name;   ///< e.g. a parameter key `actuator.bvp`
-    double initial;     ///< starting value, inside [lower, upper]
+    std::string name;  ///< e.g. a parameter key `actuator.bvp`
+    double initial;    ///< starting value, inside [lower, upper]
     double lower = -std::numeric_limits<double>::infinity();
     double upper = std::numeric_limits<double>::infinity();
-    double scale = 1;   ///< typical magnitude, for unbounded steps and scaling
+    double scale = 1;  ///< typical magnitude, for unbounded steps and scaling
 };
 
 struct FitOptions {
@@ -61,17 +61,17 @@ using ResidualFunction = std::function<Eigen::VectorXd(const std::vector<double>
 struct FitResult {
     std::vector<std::string> names;
     std::vector<double> initial, value, stdError;
-    Eigen::MatrixXd correlation;      ///< n × n
-    double costInitial = 0;           ///< ½Σρ(r) at the start
-    double cost = 0;                  ///< ½Σρ(r) at the solution
-    double rmsInitial = 0, rms = 0;   ///< √(Σr²/m) of the plain residuals
+    Eigen::MatrixXd correlation;     ///< n × n
+    double costInitial = 0;          ///< ½Σρ(r) at the start
+    double cost = 0;                 ///< ½Σρ(r) at the solution
+    double rmsInitial = 0, rms = 0;  ///< √(Σr²/m) of the plain residuals
     Eigen::VectorXd residualsInitial, residuals;
-    int evaluations = 0;              ///< residual evaluations in all
+    int evaluations = 0;  ///< residual evaluations in all
     int iterations = 0;
     bool converged = false;
-    std::string status;               ///< the optimiser's stop reason
-    double conditionNumber = 0;       ///< of the scaled JᵀJ
-    std::vector<bool> identifiable;   ///< per parameter
+    std::string status;                 ///< the optimiser's stop reason
+    double conditionNumber = 0;         ///< of the scaled JᵀJ
+    std::vector<bool> identifiable;     ///< per parameter
     std::vector<std::string> warnings;  ///< identifiability and bound warnings, one line each
     int dof() const { return int(residuals.size()) - int(value.size()); }
 };

@@ -21,8 +21,9 @@ ReplaySetup makeReplay(const Scenario& base, const MeasuredData& data) {
     if (!data.has("T_e")) throw InputError(f, 1, "T_e", "missing input channel (the engine torque drives the replay)");
     const bool clutchGiven = base.hasInput("p_cp") || base.hasInput("T_cM") || base.hasInput("n_c");
     if (!data.has("p_cp") && !clutchGiven)
-        throw InputError(f, 1, "p_cp",
-                         "missing input channel (scenario '" + base.name + "' gives no clutch input p_cp, T_cM or n_c)");
+        throw InputError(
+            f, 1, "p_cp",
+            "missing input channel (scenario '" + base.name + "' gives no clutch input p_cp, T_cM or n_c)");
     for (const char* cur : {"i_1", "i_2"})
         if (!data.has(cur) && !base.hasInput(cur))
             throw InputError(f, 1, cur,

@@ -17,8 +17,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 
 /// The samples in [t0, t1] with the interpolated values at both ends.
-void window(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1,
-            std::vector<double>& tw, std::vector<double>& yw) {
+void window(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1, std::vector<double>& tw,
+            std::vector<double>& yw) {
     tw = {t0};
     yw = {interpolateTrace(t, y, t0)};
     for (std::size_t i = 0; i < t.size(); ++i)
@@ -45,9 +45,9 @@ const std::vector<double>& column(const ScenarioRunResult& r, const Scenario& sc
     if (i < 0) {
         std::string list;
         for (const Signal& s : r.trace.getSignals()) list += (list.empty() ? "" : " ") + s.name;
-        throw InputError(sc.origin, c.line, c.key + "." + field,
-                         "signal '" + name + "' is not in this run's trace (it depends on the inputs); available: " +
-                             list);
+        throw InputError(
+            sc.origin, c.line, c.key + "." + field,
+            "signal '" + name + "' is not in this run's trace (it depends on the inputs); available: " + list);
     }
     if (unit) *unit = r.trace.getSignals()[i].unit;
     return r.trace.getColumn(name);
@@ -81,84 +81,89 @@ CheckResult evaluate(const ScenarioCheck& c, const Scenario& sc, const Parameter
     out.kind = ScenarioCheck::kindName(c.kind);
     const std::vector<double>& t = r.trace.getTime();
     switch (c.kind) {
-    case K::Event: {
-        double first = kNaN, inside = kNaN;
-        for (const LoggedEvent& e : r.events.getEvents()) {
-            if (!eventMatches(e, c)) continue;
-            if (std::isnan(first)) first = e.time;
-            if (std::isnan(inside) && within(e.time, c.t0, c.t1)) inside = e.time;
+        case K::Event: {
+            double first = kNaN, inside = kNaN;
+            for (const LoggedEvent& e : r.events.getEvents()) {
+                if (!eventMatches(e, c)) continue;
+                if (std::isnan(first)) first = e.time;
+                if (std::isnan(inside) && within(e.time, c.t0, c.t1)) inside = e.time;
+            }
+            out.passed = !std::isnan(inside);
+            out.value = out.passed ? inside : first;
+            out.limit = eventText(c) + " " + rangeText(c.t0, c.t1, "s");
+            if (std::isnan(first)) out.detail = "no " + eventText(c) + " event";
+            break;
         }
-        out.passed = !std::isnan(inside);
-        out.value = out.passed ? inside : first;
-        out.limit = eventText(c) + " " + rangeText(c.t0, c.t1, "s");
-        if (std::isnan(first)) out.detail = "no " + eventText(c) + " event";
-        break;
-    }
-    case K::Count: {
-        int n = 0;
-        for (const LoggedEvent& e : r.events.getEvents()) n += eventMatches(e, c);
-        out.value = n;
-        out.passed = within(n, c.lo, c.hi);
-        out.limit = eventText(c) + " count " + rangeText(c.lo, c.hi, "");
-        break;
-    }
-    case K::Value: {
-        std::string unit;
-        const std::vector<double> q = quantity(r, sc, p, c, unit);
-        out.value = interpolateTrace(t, q, *c.at);
-        out.passed = within(out.value, c.lo, c.hi);
-        out.limit = rangeText(c.lo, c.hi, unit) + " at " + num(*c.at) + " s";
-        break;
-    }
-    case K::Max:
-    case K::Min: {
-        std::string unit;
-        const std::vector<double> q = quantity(r, sc, p, c, unit);
-        std::vector<double> tw, yw;
-        window(t, q, c.t0, c.t1, tw, yw);
-        out.value = c.kind == K::Max ? *std::max_element(yw.begin(), yw.end()) : *std::min_element(yw.begin(), yw.end());
-        out.passed = within(out.value, c.lo, c.hi);
-        out.limit = rangeText(c.lo, c.hi, unit) + " over [" + num(c.t0) + ", " + num(c.t1) + "] s";
-        break;
-    }
-    case K::Difference: {
-        std::string unit;
-        const std::vector<double> q = quantity(r, sc, p, c, unit);
-        if (c.at) {
-            out.value = std::abs(interpolateTrace(t, q, *c.at));
-            out.limit = "<= " + num(c.hi) + " " + unit + " at " + num(*c.at) + " s";
-        } else {
+        case K::Count: {
+            int n = 0;
+            for (const LoggedEvent& e : r.events.getEvents()) n += eventMatches(e, c);
+            out.value = n;
+            out.passed = within(n, c.lo, c.hi);
+            out.limit = eventText(c) + " count " + rangeText(c.lo, c.hi, "");
+            break;
+        }
+        case K::Value: {
+            std::string unit;
+            const std::vector<double> q = quantity(r, sc, p, c, unit);
+            out.value = interpolateTrace(t, q, *c.at);
+            out.passed = within(out.value, c.lo, c.hi);
+            out.limit = rangeText(c.lo, c.hi, unit) + " at " + num(*c.at) + " s";
+            break;
+        }
+        case K::Max:
+        case K::Min: {
+            std::string unit;
+            const std::vector<double> q = quantity(r, sc, p, c, unit);
             std::vector<double> tw, yw;
             window(t, q, c.t0, c.t1, tw, yw);
-            out.value = 0;
-            for (double v : yw) out.value = std::max(out.value, std::abs(v));
-            out.limit = "<= " + num(c.hi) + " " + unit + " over [" + num(c.t0) + ", " + num(c.t1) + "] s";
+            out.value =
+                c.kind == K::Max ? *std::max_element(yw.begin(), yw.end()) : *std::min_element(yw.begin(), yw.end());
+            out.passed = within(out.value, c.lo, c.hi);
+            out.limit = rangeText(c.lo, c.hi, unit) + " over [" + num(c.t0) + ", " + num(c.t1) + "] s";
+            break;
         }
-        out.passed = within(out.value, 0.0, c.hi);
-        break;
-    }
-    case K::Oscillation: {
-        std::string unit;
-        const std::vector<double> q = quantity(r, sc, p, c, unit);
-        const Oscillation o = measureOscillation(t, q, c.t0, c.t1);
-        if (c.measure == "frequency") out.value = o.frequency, unit = "Hz";
-        else if (c.measure == "damping") out.value = o.damping, unit = "-";
-        else out.value = o.amplitude;
-        out.passed = within(out.value, c.lo, c.hi);
-        out.limit = c.measure + " " + rangeText(c.lo, c.hi, unit) + " over [" + num(c.t0) + ", " + num(c.t1) + "] s";
-        if (std::isnan(out.value))
-            out.detail = fmt::format("only {} extrema above 2 % of the largest swing (4 needed)", o.extrema);
-        break;
-    }
-    case K::Final: {
-        column(r, sc, c, c.a, "final", nullptr);  // the signal must exist in this run
-        const auto& fin = r.summary.at("final");
-        out.text = fin.contains(c.a) && fin.at(c.a).is_string() ? fin.at(c.a).get<std::string>() : "";
-        out.value = kNaN;
-        out.passed = out.text == c.equals;
-        out.limit = "== " + c.equals;
-        break;
-    }
+        case K::Difference: {
+            std::string unit;
+            const std::vector<double> q = quantity(r, sc, p, c, unit);
+            if (c.at) {
+                out.value = std::abs(interpolateTrace(t, q, *c.at));
+                out.limit = "<= " + num(c.hi) + " " + unit + " at " + num(*c.at) + " s";
+            } else {
+                std::vector<double> tw, yw;
+                window(t, q, c.t0, c.t1, tw, yw);
+                out.value = 0;
+                for (double v : yw) out.value = std::max(out.value, std::abs(v));
+                out.limit = "<= " + num(c.hi) + " " + unit + " over [" + num(c.t0) + ", " + num(c.t1) + "] s";
+            }
+            out.passed = within(out.value, 0.0, c.hi);
+            break;
+        }
+        case K::Oscillation: {
+            std::string unit;
+            const std::vector<double> q = quantity(r, sc, p, c, unit);
+            const Oscillation o = measureOscillation(t, q, c.t0, c.t1);
+            if (c.measure == "frequency")
+                out.value = o.frequency, unit = "Hz";
+            else if (c.measure == "damping")
+                out.value = o.damping, unit = "-";
+            else
+                out.value = o.amplitude;
+            out.passed = within(out.value, c.lo, c.hi);
+            out.limit =
+                c.measure + " " + rangeText(c.lo, c.hi, unit) + " over [" + num(c.t0) + ", " + num(c.t1) + "] s";
+            if (std::isnan(out.value))
+                out.detail = fmt::format("only {} extrema above 2 % of the largest swing (4 needed)", o.extrema);
+            break;
+        }
+        case K::Final: {
+            column(r, sc, c, c.a, "final", nullptr);  // the signal must exist in this run
+            const auto& fin = r.summary.at("final");
+            out.text = fin.contains(c.a) && fin.at(c.a).is_string() ? fin.at(c.a).get<std::string>() : "";
+            out.value = kNaN;
+            out.passed = out.text == c.equals;
+            out.limit = "== " + c.equals;
+            break;
+        }
     }
     return out;
 }
@@ -168,7 +173,7 @@ struct Extremum {
     int sign;  // +1 maximum, −1 minimum
 };
 
-} // namespace
+}  // namespace
 
 Oscillation measureOscillation(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1) {
     Oscillation o;
@@ -230,9 +235,12 @@ nlohmann::json checksToJson(const std::vector<CheckResult>& results) {
     nlohmann::json a = nlohmann::json::array();
     for (const CheckResult& c : results) {
         nlohmann::json j = {{"name", c.name}, {"kind", c.kind}, {"passed", c.passed}};
-        if (c.kind == "final") j["value"] = c.text;
-        else if (std::isfinite(c.value)) j["value"] = c.value;
-        else j["value"] = nullptr;
+        if (c.kind == "final")
+            j["value"] = c.text;
+        else if (std::isfinite(c.value))
+            j["value"] = c.value;
+        else
+            j["value"] = nullptr;
         j["limit"] = c.limit;
         if (!c.detail.empty()) j["detail"] = c.detail;
         a.push_back(j);
@@ -244,4 +252,4 @@ int countPassed(const std::vector<CheckResult>& results) {
     return int(std::count_if(results.begin(), results.end(), [](const CheckResult& c) { return c.passed; }));
 }
 
-} // namespace amt
+}  // namespace amt

@@ -15,8 +15,8 @@ namespace amt {
 
 /** Outcome of one check. */
 struct CheckResult {
-    std::string name;    ///< the check's name
-    std::string kind;    ///< ScenarioCheck::kindName
+    std::string name;  ///< the check's name
+    std::string kind;  ///< ScenarioCheck::kindName
     bool passed = false;
     /** Measured value in SI units (event: time [s], count: number, oscillation:
     Hz, ratio or signal units); NaN when there is none (no matching event, too
@@ -57,4 +57,4 @@ struct Oscillation {
 };
 Oscillation measureOscillation(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1);
 
-} // namespace amt
+}  // namespace amt

@@ -72,10 +72,12 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
         std::string key = t.label;
         if (key.empty()) {
             const bool labelledSibling = std::any_of(e1.terms.begin(), e1.terms.end(), [&](const EnergyTerm& u) {
-                return !u.label.empty() && u.kind == t.kind && (t.kind == EnergyTerm::Kind::Impulse || u.channel == t.channel);
+                return !u.label.empty() && u.kind == t.kind &&
+                       (t.kind == EnergyTerm::Kind::Impulse || u.channel == t.channel);
             });
             if (!labelledSibling) continue;
-            key = t.kind == EnergyTerm::Kind::Impulse ? "impulse_other" : std::string(channelName(t.channel)) + "_other";
+            key =
+                t.kind == EnergyTerm::Kind::Impulse ? "impulse_other" : std::string(channelName(t.channel)) + "_other";
         }
         j[key + "_J"] = t.value - v0;
         if (t.kind == EnergyTerm::Kind::Power && t.channel == EnergyChannel::Input)
@@ -93,10 +95,10 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
         "|residual| / throughput, throughput = sum of |work| of every input, exchange, loss and impulse term";
     return j;
 }
-} // namespace
+}  // namespace
 
-ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
-                              const Simulation::Progress& progress, const std::vector<double>& sampleTimes) {
+ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress,
+                              const std::vector<double>& sampleTimes) {
     Driveline dl(p, drivelineConfig(sc));
     SimTK::State s = dl.makeInitialState();
     ScenarioRunResult r;
@@ -114,13 +116,17 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
 
     nlohmann::json fin;
     for (const Signal& sg : dl.getSignals())
-        if (sg.text) fin[sg.name] = sg.text(s);
-        else if (sg.name.rfind("omega_", 0) == 0) fin[sg.name] = sg.value(s);
+        if (sg.text)
+            fin[sg.name] = sg.text(s);
+        else if (sg.name.rfind("omega_", 0) == 0)
+            fin[sg.name] = sg.value(s);
     r.summary = {
         {"scenario", sc.name},
         {"duration_s", sc.duration},
         {"solver",
-         {{"integrator", opt.integrator}, {"accuracy", opt.accuracy}, {"max_step_s", opt.maxStep},
+         {{"integrator", opt.integrator},
+          {"accuracy", opt.accuracy},
+          {"max_step_s", opt.maxStep},
           {"output_dt_s", opt.outputDt}}},
         {"stats",
          {{"steps", r.stats.steps},
@@ -180,12 +186,12 @@ nlohmann::json timingJson(const RunStats& stats) {
 void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir) {
     ensureDirectory(dir);
     // Render everything first so a failure leaves no partial set behind.
-    const std::string trace = r.trace.toCsv(), events = r.events.toCsv(),
-                      summary = r.summary.dump(2) + "\n", timing = r.timing.dump(2) + "\n";
+    const std::string trace = r.trace.toCsv(), events = r.events.toCsv(), summary = r.summary.dump(2) + "\n",
+                      timing = r.timing.dump(2) + "\n";
     writeFileAtomically(dir + "/trace.csv", trace);
     writeFileAtomically(dir + "/events.csv", events);
     writeFileAtomically(dir + "/summary.json", summary);
     writeFileAtomically(dir + "/timing.json", timing);
 }
 
-} // namespace amt
+}  // namespace amt

@@ -2,11 +2,11 @@
 ScenarioRun: one scenario from parameters to trace, events and summary. */
 #pragma once
 
-#include "io/Scenario.h"
-#include "model/Driveline.h"
 #include "core/EventLog.h"
 #include "core/Recorder.h"
 #include "core/Simulation.h"
+#include "io/Scenario.h"
+#include "model/Driveline.h"
 
 #include <nlohmann/json.hpp>
 
@@ -52,11 +52,10 @@ from the scenario's start t = 0; replay of measured data) the trace has one
 row at exactly each of them and the run ends at the last one instead of
 every output_dt up to the duration; summary.json then says
 "sampling": "given" and "samples" their count. */
-ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc,
-                              const Simulation::Progress& progress = {},
+ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress = {},
                               const std::vector<double>& sampleTimes = {});
 
 /** Writes DIR/trace.csv, DIR/events.csv, DIR/summary.json and DIR/timing.json, each atomically. */
 void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir);
 
-} // namespace amt
+}  // namespace amt

@@ -14,11 +14,20 @@ double SensorSpec::totalSigma() const { return std::sqrt(sigma * sigma + quantum
 const std::vector<SensorSpec>& sensorSpecs() {
     // See the table of the file comment for the sensors behind the figures.
     static const std::vector<SensorSpec> s{
-        {"omega_e", 0.3, 0.1, false},      {"omega_c2", 0.3, 0.1, false},    {"omega_g1", 0.3, 0.1, false},
-        {"omega_w", 0.1, 0.05, false},     {"x_c2", 5e-6, 10e-3 / 4096, false},
-        {"x_p", 10e-6, 30e-3 / 4096, false}, {"p_u1", 5e3, 10e6 / 4096, false}, {"p_u2", 5e3, 10e6 / 4096, false},
-        {"p_1", 5e3, 10e6 / 4096, false},  {"p_2", 5e3, 10e6 / 4096, false},  {"T_e", 0, 0, true},
-        {"p_cp", 0, 0, true},              {"i_1", 0, 0, true},               {"i_2", 0, 0, true},
+        {"omega_e", 0.3, 0.1, false},
+        {"omega_c2", 0.3, 0.1, false},
+        {"omega_g1", 0.3, 0.1, false},
+        {"omega_w", 0.1, 0.05, false},
+        {"x_c2", 5e-6, 10e-3 / 4096, false},
+        {"x_p", 10e-6, 30e-3 / 4096, false},
+        {"p_u1", 5e3, 10e6 / 4096, false},
+        {"p_u2", 5e3, 10e6 / 4096, false},
+        {"p_1", 5e3, 10e6 / 4096, false},
+        {"p_2", 5e3, 10e6 / 4096, false},
+        {"T_e", 0, 0, true},
+        {"p_cp", 0, 0, true},
+        {"i_1", 0, 0, true},
+        {"i_2", 0, 0, true},
     };
     return s;
 }
@@ -32,7 +41,7 @@ const SensorSpec* findSensor(const std::string& channel) {
 std::vector<std::string> parseChannelSet(const std::string& option) {
     static const std::vector<std::string> vehicle{"omega_e", "omega_g1", "omega_w", "x_c2", "x_p",
                                                   "i_1",     "i_2",      "p_cp",    "T_e"};
-    static const std::vector<std::string> bench{"p_u1", "p_u2", "p_1", "p_2",      "x_p",  "i_1",
+    static const std::vector<std::string> bench{"p_u1", "p_u2",    "p_1",      "p_2",  "x_p", "i_1",
                                                 "i_2",  "omega_e", "omega_c2", "x_c2", "p_cp"};
     if (option == "vehicle") return vehicle;
     if (option == "bench") return bench;
@@ -78,9 +87,7 @@ std::vector<double> truthSampleTimes(const std::vector<double>& grid, double del
 }
 
 TruthLookup traceLookup(const Recorder& r) {
-    return [&r](const std::string& name, double x) {
-        return interpolateTrace(r.getTime(), r.getColumn(name), x);
-    };
+    return [&r](const std::string& name, double x) { return interpolateTrace(r.getTime(), r.getColumn(name), x); };
 }
 
 ChannelNoise channelNoise(const MeasuredChannel& c) {

@@ -25,8 +25,8 @@ start), plus noise, then quantised: y = q·round((x + σ·n)/q). The σ written
 to the data sidecar is the total sqrt(σ² + q²/12). */
 #pragma once
 
-#include "io/MeasuredData.h"
 #include "core/Recorder.h"
+#include "io/MeasuredData.h"
 #include "io/Scenario.h"
 
 #include <cstdint>

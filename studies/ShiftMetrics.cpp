@@ -26,9 +26,12 @@ double timeBelow(const std::vector<double>& t, const std::vector<double>& y, dou
         const double t0 = std::max(t[k], a), t1 = std::min(t[k + 1], b);
         if (!(t1 > t0)) continue;
         const double y0 = interpolateTrace(t, y, t0) - thr, y1 = interpolateTrace(t, y, t1) - thr;
-        if (y0 < 0 && y1 < 0) total += t1 - t0;
-        else if (y0 < 0) total += (t1 - t0) * y0 / (y0 - y1);  // up-crossing inside
-        else if (y1 < 0) total += (t1 - t0) * y1 / (y1 - y0);  // down-crossing inside
+        if (y0 < 0 && y1 < 0)
+            total += t1 - t0;
+        else if (y0 < 0)
+            total += (t1 - t0) * y0 / (y0 - y1);  // up-crossing inside
+        else if (y1 < 0)
+            total += (t1 - t0) * y1 / (y1 - y0);  // down-crossing inside
     }
     return total;
 }
@@ -48,7 +51,7 @@ double requestFromTrace(const Recorder& tr) {
     return first < t.size() ? t[first - 1] : kNaN;
 }
 
-} // namespace
+}  // namespace
 
 const std::vector<ShiftMetricInfo>& shiftMetricColumns() {
     static const std::vector<ShiftMetricInfo> c{
@@ -58,8 +61,7 @@ const std::vector<ShiftMetricInfo>& shiftMetricColumns() {
          [](const ShiftMetrics& m) { return m.torqueInterruptionTime; }},
         {"peak_jerk", "rad/s^3", "largest |d/dt (T_gw - T_w)/Jw|, vehicle jerk at the secondary shaft",
          [](const ShiftMetrics& m) { return m.peakJerk; }},
-        {"synchro_time", "s", "Synchro<k> entered to Engaged<k>",
-         [](const ShiftMetrics& m) { return m.synchroTime; }},
+        {"synchro_time", "s", "Synchro<k> entered to Engaged<k>", [](const ShiftMetrics& m) { return m.synchroTime; }},
         {"clutch_energy", "J", "energy dissipated by the slipping clutch",
          [](const ShiftMetrics& m) { return m.clutchEnergy; }},
         {"impacts", "-", "contact impacts (bounces and closures)",
@@ -108,12 +110,16 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
                 if (startsWith(e.to, "Engaged")) m.gearInTime = e.time;
             }
         } else if (e.subsystem == "clutch") {
-            if (std::isnan(m.gearInTime)) clutchBeforeIn = e.to;
-            else if (std::isnan(m.endTime) && e.to == "locked") m.endTime = e.time;
+            if (std::isnan(m.gearInTime))
+                clutchBeforeIn = e.to;
+            else if (std::isnan(m.endTime) && e.to == "locked")
+                m.endTime = e.time;
         }
     }
-    if (std::isnan(m.gearInTime)) m.synchroStartTime = kNaN;
-    else if (clutchBeforeIn.empty() || clutchBeforeIn == "locked") m.endTime = m.gearInTime;
+    if (std::isnan(m.gearInTime))
+        m.synchroStartTime = kNaN;
+    else if (clutchBeforeIn.empty() || clutchBeforeIn == "locked")
+        m.endTime = m.gearInTime;
     m.shiftTime = m.endTime - m.requestTime;
     m.synchroTime = m.gearInTime - m.synchroStartTime;
 
@@ -148,4 +154,4 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
     return m;
 }
 
-} // namespace amt
+}  // namespace amt

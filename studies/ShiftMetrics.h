@@ -20,8 +20,8 @@ A metric whose instants do not all occur within the run is NaN (an empty
 field in cases.csv). */
 #pragma once
 
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/ScenarioRun.h"
 
 #include <limits>
@@ -89,7 +89,6 @@ double shiftRequestTime(const Scenario& sc);
 
 /** Metrics of a finished run. `p` supplies Jw (the parameters the run used).
 @throws std::invalid_argument if the trace lacks time, T_gw or T_w */
-ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p,
-                                 const ShiftMetricsOptions& o = {});
+ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p, const ShiftMetricsOptions& o = {});
 
-} // namespace amt
+}  // namespace amt

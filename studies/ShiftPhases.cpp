@@ -24,7 +24,7 @@ constexpr double kSettled = 0.5e-3;
 }  // namespace
 
 const std::vector<std::string>& ShiftPhases::names() {
-    static const std::vector<std::string> n{"engaged_before", "clutch_opening", "disengagement", "neutral",
+    static const std::vector<std::string> n{"engaged_before", "clutch_opening", "disengagement",  "neutral",
                                             "synchro",        "engagement",     "clutch_closing", "engaged_after"};
     return n;
 }
@@ -83,9 +83,8 @@ ShiftPhases ShiftPhases::fromStates(const std::vector<double>& time, const std::
     }
     // engaged_after: the first lock after a non-locked sample, from the cursor on.
     const std::size_t from = cursor;
-    b[7] = first(from == 0 ? 1 : from, [&](std::size_t i) {
-        return clutch[i] == "locked" && (i == 0 || clutch[i - 1] != "locked");
-    });
+    b[7] = first(from == 0 ? 1 : from,
+                 [&](std::size_t i) { return clutch[i] == "locked" && (i == 0 || clutch[i - 1] != "locked"); });
     if (b[7] == none && from > 0 && clutch[from] == "locked" && b[6] != none && b[6] == from) {
         // Locked already at gear in: no clutch_closing, engaged from there.
         b[7] = b[6];
@@ -123,8 +122,8 @@ ShiftPhases ShiftPhases::fromMeasured(const MeasuredData& d) {
 
 ShiftPhases ShiftPhases::fromCommands(const std::vector<double>& time,
                                       const std::vector<std::pair<std::string, std::vector<double>>>& commands) {
-    constexpr std::size_t kHalf = 5;     // samples either side of the slope test
-    constexpr double kMoving = 5e-3;     // of a command's range
+    constexpr std::size_t kHalf = 5;  // samples either side of the slope test
+    constexpr double kMoving = 5e-3;  // of a command's range
     ShiftPhases sp;
     const std::size_t n = time.size();
     if (n == 0) return sp;

@@ -1,16 +1,16 @@
 #include "studies/SubsystemReplay.h"
 
+#include "core/InputError.h"
+#include "core/SimTKUsing.h"
+#include "core/Text.h"
 #include "rigs/ActuatorMechanicsRig.h"
 #include "rigs/ClutchActuatorRig.h"
 #include "rigs/ClutchDyno.h"
 #include "rigs/GearActuatorRig.h"
 #include "rigs/Rig.h"
 #include "rigs/ValveBench.h"
-#include "core/InputError.h"
-#include "core/Text.h"
 #include "studies/DrivelineSetup.h"
 #include "studies/Replay.h"
-#include "core/SimTKUsing.h"
 
 #include <fmt/format.h>
 
@@ -93,7 +93,8 @@ ScenarioRunResult runValveBench(const Parameters& p, const Scenario& sc, const s
         const Table1D cur = sc.inputs.at("i_" + std::to_string(k));
         ValveBenchOptions o;
         o.circuit = k;
-        ValveBench bench(p, [cur](double t) { return cur(t); }, o);
+        ValveBench bench(
+            p, [cur](double t) { return cur(t); }, o);
         bench.getPlant().addBreakpoints(inputBreakpoints(sc));
         State s = bench.makeInitialState();
         std::vector<Signal> sig = bench.getSignals();
@@ -105,9 +106,8 @@ ScenarioRunResult runValveBench(const Parameters& p, const Scenario& sc, const s
             });
             for (std::size_t j = 0; j < sig.size(); ++j) {
                 const std::vector<double>* col = &extra[base + j];
-                extraSignals.push_back({sig[j].name, sig[j].unit, [col, row](const State&) {
-                                            return (*col)[std::min(*row, col->size() - 1)];
-                                        }});
+                extraSignals.push_back({sig[j].name, sig[j].unit,
+                                        [col, row](const State&) { return (*col)[std::min(*row, col->size() - 1)]; }});
             }
             continue;
         }
@@ -143,8 +143,9 @@ ScenarioRunResult runRig(Rig& rig, const Parameters& p, const Scenario& sc, cons
     State s = rig.makeInitialState();
     ScenarioRunResult r;
     r.trace = Recorder(rig.getSignals());
-    r.stats = integrate(rig.getPlant().getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
-                        [&rig](const State& st) { return rig.describeMode(st); });
+    r.stats = integrate(
+        rig.getPlant().getSystem(), s, p, sc, times, [&](const State& st) { r.trace.sample(st); },
+        [&rig](const State& st) { return rig.describeMode(st); });
     r.events = rig.getPlant().getEventLog();
     return r;
 }
@@ -239,8 +240,9 @@ SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, cons
     r.sampleTimes = data.time();
     auto need = [&](const std::string& name, const std::string& why) {
         if (!data.has(name) && !r.scenario.hasInput(name))
-            throw InputError(f, 1, name, "missing boundary channel: " + why + " (the scenario '" + base.name +
-                                             "' does not give it either)");
+            throw InputError(
+                f, 1, name,
+                "missing boundary channel: " + why + " (the scenario '" + base.name + "' does not give it either)");
     };
     switch (sub) {
         case SubsystemKind::Whole:  // a bench scenario replayed as a whole, or a drivetrain-level one
@@ -251,9 +253,9 @@ SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, cons
             [[fallthrough]];
         case SubsystemKind::Drivetrain: {
             if (base.rig)
-                throw InputError(base.origin, 0, "model",
-                                 std::string("--subsystem drivetrain needs a driveline scenario, not model: ") +
-                                     base.modelName());
+                throw InputError(
+                    base.origin, 0, "model",
+                    std::string("--subsystem drivetrain needs a driveline scenario, not model: ") + base.modelName());
             need("T_e", "the engine torque drives the drivetrain");
             const bool automaton = base.hasInput("i_1") || base.hasInput("i_2");
             for (const char* k : {"i_1", "i_2", "rank"}) r.scenario.inputs.erase(k);
@@ -266,7 +268,8 @@ SubsystemSetup makeSubsystemReplay(SubsystemKind sub, const Scenario& base, cons
                 if (!data.has("gear_state"))
                     throw InputError(f, 1, "gear_state",
                                      "missing: the drivetrain alone takes its gear changes from the scenario's "
-                                     "gear_schedule or the data's gear_state, and '" + base.name + "' has neither");
+                                     "gear_schedule or the data's gear_state, and '" +
+                                         base.name + "' has neither");
                 r.scenario.gearSchedule = gearScheduleFrom(data, base.gear0);
                 r.imposed.push_back("gear_state");
             }

@@ -34,9 +34,9 @@ them instead, as in Replay); first sample at t = 0; at least two samples. */
 #pragma once
 
 #include "io/MeasuredData.h"
+#include "io/Scenario.h"
 #include "model/Parameters.h"
 #include "studies/Replay.h"
-#include "io/Scenario.h"
 #include "studies/ScenarioRun.h"
 
 #include <string>

@@ -1,28 +1,28 @@
 #include "studies/Sweep.h"
 
+#include "core/SimulationError.h"
+#include "core/Text.h"
 #include "io/GnuplotPng.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
 #include "studies/ScenarioRun.h"
 #include "studies/ShiftMetrics.h"
-#include "core/SimulationError.h"
-#include "core/Text.h"
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
-#include <sys/file.h>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
 #include <thread>
-#include <unistd.h>
 
 namespace amt {
 
@@ -52,7 +52,7 @@ double nowSeconds() {
 
 const char* kJournalTag = "# amtsim sweep journal, fingerprint ";
 
-} // namespace
+}  // namespace
 
 // ---------------------------------------------------------------------------
 // SweepStudy
@@ -72,7 +72,8 @@ SweepStudy::SweepStudy(SweepSpec spec, const std::string& scenarioText, const st
     for (const ShiftMetricInfo& m : shiftMetricColumns()) columns_.push_back(m.name);
     columns_.push_back("steps");
     columns_.push_back("error");
-    fingerprint_ = fnv1a(header() + "\n" + spec_.canonical() + "\n" + scenarioText + "\n" + parametersToJson(base_).dump());
+    fingerprint_ =
+        fnv1a(header() + "\n" + spec_.canonical() + "\n" + scenarioText + "\n" + parametersToJson(base_).dump());
 }
 
 bool SweepStudy::rowFailed(const std::string& row) const {
@@ -134,12 +135,18 @@ std::vector<std::string> splitCsvRow(const std::string& row) {
     for (std::size_t i = 0; i < row.size(); ++i) {
         const char c = row[i];
         if (quoted) {
-            if (c == '"' && i + 1 < row.size() && row[i + 1] == '"') f.back() += '"', ++i;
-            else if (c == '"') quoted = false;
-            else f.back() += c;
-        } else if (c == '"') quoted = true;
-        else if (c == ',') f.emplace_back();
-        else f.back() += c;
+            if (c == '"' && i + 1 < row.size() && row[i + 1] == '"')
+                f.back() += '"', ++i;
+            else if (c == '"')
+                quoted = false;
+            else
+                f.back() += c;
+        } else if (c == '"')
+            quoted = true;
+        else if (c == ',')
+            f.emplace_back();
+        else
+            f.back() += c;
     }
     return f;
 }
@@ -309,8 +316,9 @@ void SweepProgress::draw() {
     const double eta = rate > 0 ? double(total_ - done_) / rate : 0;
     const int width = 30, fill = int(width * done_ / total_);
     const std::string bar = std::string(std::size_t(fill), '#') + std::string(std::size_t(width - fill), '-');
-    std::fprintf(stderr, tty_ ? "\ramtsim sweep [%s] %zu/%zu cases, %zu failed, %.2f cases/s, ETA %.0f s "
-                              : "amtsim sweep [%s] %zu/%zu cases, %zu failed, %.2f cases/s, ETA %.0f s\n",
+    std::fprintf(stderr,
+                 tty_ ? "\ramtsim sweep [%s] %zu/%zu cases, %zu failed, %.2f cases/s, ETA %.0f s "
+                      : "amtsim sweep [%s] %zu/%zu cases, %zu failed, %.2f cases/s, ETA %.0f s\n",
                  bar.c_str(), done_, total_, failed_, rate, eta);
     std::fflush(stderr);
 }
@@ -390,9 +398,14 @@ nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t,
     for (const SweepAxis& ax : spec.axes) {
         nlohmann::json a{{"key", ax.key}};
         if (const ParamInfo* pi = Parameters::info(ax.key)) a["unit"] = pi->unit;
-        if (ax.dist) a["distribution"] = {{"dist", ax.dist->kindName()}, {"a", ax.dist->a}, {"b", ax.dist->b},
-                                          {"mean", ax.dist->mean()}, {"sd", std::sqrt(ax.dist->variance())}};
-        else a["values"] = ax.values;
+        if (ax.dist)
+            a["distribution"] = {{"dist", ax.dist->kindName()},
+                                 {"a", ax.dist->a},
+                                 {"b", ax.dist->b},
+                                 {"mean", ax.dist->mean()},
+                                 {"sd", std::sqrt(ax.dist->variance())}};
+        else
+            a["values"] = ax.values;
         axes.push_back(a);
     }
     j["parameters"] = axes;
@@ -485,22 +498,23 @@ void plotKey(const SweepStudy& study, const std::map<std::size_t, std::string>& 
     const int panels = int(std::count(has.begin(), has.end(), true));
     if (panels == 0) return;
     const int cols = 2, rowsN = (panels + 1) / 2;
-    std::string cmd = data + "set termoption noenhanced\nset datafile missing '?'\nset grid\nset key off\n"
-                             "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
+    std::string cmd = data +
+                      "set termoption noenhanced\nset datafile missing '?'\nset grid\nset key off\n"
+                      "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
     if (ax.logScale) cmd += "set logscale x\n";
     cmd += fmt::format("set multiplot layout {},{} title '{} — {} sweep of {}'\n", rowsN, cols,
                        study.getScenario().name, spec.kindName(), ax.key);
     for (std::size_t m = 0; m < metrics.size(); ++m) {
         if (!has[m]) continue;
-        cmd += fmt::format("set xlabel '{} [{}]'\nset ylabel '{} [{}]'\n", ax.key, pi ? pi->unit : "",
-                           metrics[m].name, metrics[m].unit);
+        cmd += fmt::format("set xlabel '{} [{}]'\nset ylabel '{} [{}]'\n", ax.key, pi ? pi->unit : "", metrics[m].name,
+                           metrics[m].unit);
         cmd += fmt::format("plot $D using 1:{} with points pt 7 ps 0.8\n", m + 2);
     }
     cmd += "unset multiplot\n";
     renderPngWithGnuplot(png, cmd, 1100, 300 * rowsN);
 }
 
-} // namespace
+}  // namespace
 
 void writeSweepOutputs(const SweepStudy& study, const std::map<std::size_t, std::string>& rows,
                        const SweepOutcome& outcome, const SweepOptions& o) {
@@ -533,12 +547,14 @@ void writeSweepOutputs(const SweepStudy& study, const std::map<std::size_t, std:
 std::string sweepReportLine(const SweepOutcome& r, const std::string& outDir) {
     const double rate = r.wallSeconds > 0 ? double(r.ran) / r.wallSeconds : 0;
     if (!r.complete)
-        return fmt::format("sweep stopped: {} of {} cases finished ({} this run); rerun the same command to "
-                           "continue\n",
-                           r.resumed + r.ran, r.cases, r.ran);
-    return fmt::format("sweep: {} cases ({} resumed, {} run in {:.1f} s, {:.2f} cases/s, {} rank(s) x {} "
-                       "thread(s)), {} failed\nwrote {}/cases.csv, summary.json, timing.json, plots/\n",
-                       r.cases, r.resumed, r.ran, r.wallSeconds, rate, r.ranks, r.threads, r.failed, outDir);
+        return fmt::format(
+            "sweep stopped: {} of {} cases finished ({} this run); rerun the same command to "
+            "continue\n",
+            r.resumed + r.ran, r.cases, r.ran);
+    return fmt::format(
+        "sweep: {} cases ({} resumed, {} run in {:.1f} s, {:.2f} cases/s, {} rank(s) x {} "
+        "thread(s)), {} failed\nwrote {}/cases.csv, summary.json, timing.json, plots/\n",
+        r.cases, r.resumed, r.ran, r.wallSeconds, rate, r.ranks, r.threads, r.failed, outDir);
 }
 
-} // namespace amt
+}  // namespace amt

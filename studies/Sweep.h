@@ -21,8 +21,8 @@ and any number of MPI ranks (studies/SweepMpi.h). */
 #pragma once
 
 #include "core/InputError.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/SweepSpec.h"
 
 #include <nlohmann/json.hpp>
@@ -167,11 +167,11 @@ private:
 
 /** Options of a sweep run. */
 struct SweepOptions {
-    std::string outDir;          ///< DIR
-    int threads = 0;             ///< compute threads; <= 0: all cores
-    bool restart = false;        ///< discard a journal of another sweep (or of this one)
-    bool quiet = false;          ///< no progress bar or summary line
-    bool plots = true;           ///< write DIR/plots/*.png (needs gnuplot)
+    std::string outDir;    ///< DIR
+    int threads = 0;       ///< compute threads; <= 0: all cores
+    bool restart = false;  ///< discard a journal of another sweep (or of this one)
+    bool quiet = false;    ///< no progress bar or summary line
+    bool plots = true;     ///< write DIR/plots/*.png (needs gnuplot)
     /// Stop after this many new cases, leaving the journal (as if interrupted).
     std::size_t maxNewCases = std::numeric_limits<std::size_t>::max();
 };
@@ -224,4 +224,4 @@ void writeSweepOutputs(const SweepStudy& study, const std::map<std::size_t, std:
 /** The one-line report of a finished or stopped sweep. */
 std::string sweepReportLine(const SweepOutcome& r, const std::string& outDir);
 
-} // namespace amt
+}  // namespace amt

@@ -15,7 +15,8 @@ namespace amt {
 
 bool sweepUseMpi() {
     bool launched = false;
-    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) launched |= std::getenv(v) != nullptr;
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+        launched |= std::getenv(v) != nullptr;
     if (!launched || sweepHasMpi()) return launched;
     for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
         if (const char* n = std::getenv(v)) return std::string(n) != "1";
@@ -28,8 +29,9 @@ bool sweepHasMpi() { return false; }
 
 SweepOutcome runSweepMpi(const std::function<SweepStudy()>&, const SweepOptions&, bool& report) {
     report = true;
-    throw std::runtime_error("this amtsim was built without MPI: reconfigure with -DAMT_WITH_MPI=ON (Open MPI), "
-                             "or run the sweep without mpirun (threads only)");
+    throw std::runtime_error(
+        "this amtsim was built without MPI: reconfigure with -DAMT_WITH_MPI=ON (Open MPI), "
+        "or run the sweep without mpirun (threads only)");
 }
 
 #else
@@ -85,8 +87,8 @@ void agreeOnRootFailure(Failure& f, int rank) {
 }
 
 /** Rank 0: hand out ids to remote slots while local threads take from the same queue. */
-void serve(const SweepStudy& study, SweepJournal& journal, SweepQueue& queue, SweepProgress& progress,
-           int localThreads, int remoteSlots) {
+void serve(const SweepStudy& study, SweepJournal& journal, SweepQueue& queue, SweepProgress& progress, int localThreads,
+           int remoteSlots) {
     const auto record = sweepRecorder(study, journal, progress);
     std::exception_ptr localError;
     std::thread local([&] {
@@ -165,7 +167,7 @@ std::size_t work(const SweepStudy& study, int threads) {
     return ran;
 }
 
-} // namespace
+}  // namespace
 
 SweepOutcome runSweepMpi(const std::function<SweepStudy()>& load, const SweepOptions& o, bool& report) {
     int provided = 0;
@@ -225,8 +227,7 @@ SweepOutcome runSweepMpi(const std::function<SweepStudy()>& load, const SweepOpt
     SweepQueue queue(pending);
     int remote = 0;
     for (int k = 1; k < size; ++k) remote += slots[std::size_t(k)];
-    serve(*study, *journal, queue, progress, int(std::min<std::size_t>(std::size_t(threads), pending.size())),
-          remote);
+    serve(*study, *journal, queue, progress, int(std::min<std::size_t>(std::size_t(threads), pending.size())), remote);
     progress.finish();
     r.ran = progress.sessionCases();
     r.wallSeconds = progress.elapsedSeconds();
@@ -237,4 +238,4 @@ SweepOutcome runSweepMpi(const std::function<SweepStudy()>& load, const SweepOpt
 
 #endif
 
-} // namespace amt
+}  // namespace amt

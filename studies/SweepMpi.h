@@ -39,4 +39,4 @@ outcome with complete = true and ran = their case count); `isRoot` tells the
 caller whether to print. @throws InputError (all ranks agree), std::runtime_error */
 SweepOutcome runSweepMpi(const std::function<SweepStudy()>& load, const SweepOptions& o, bool& isRoot);
 
-} // namespace amt
+}  // namespace amt

@@ -4,14 +4,14 @@
 #include "io/YamlSupport.h"
 #include "model/Parameters.h"
 
-#include <algorithm>
-#include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
-#include <yaml-cpp/yaml.h>
 
 namespace amt {
 
@@ -26,7 +26,7 @@ std::uint64_t splitmix64(std::uint64_t& x) {
     return z ^ (z >> 31);
 }
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-} // namespace
+}  // namespace
 
 SweepRng::SweepRng(std::uint64_t seed, std::uint64_t caseId) {
     std::uint64_t a = seed, b = caseId ^ 0x632BE59BD9B4E019ull;
@@ -109,8 +109,9 @@ struct Reader {
     std::uint64_t integer(const YAML::Node& n, const std::string& key, double lo, double hi) const {
         const double v = number(n, key);
         if (v != std::floor(v) || v < lo || v > hi)
-            fail(n, key, fmt::format("must be a whole number in [{}, {}], got {}", detail::fmtNum(lo),
-                                     detail::fmtNum(hi), n.Scalar()));
+            fail(n, key,
+                 fmt::format("must be a whole number in [{}, {}], got {}", detail::fmtNum(lo), detail::fmtNum(hi),
+                             n.Scalar()));
         return std::uint64_t(v);
     }
 
@@ -122,8 +123,9 @@ struct Reader {
             const YAML::Node k = kv.first;
             const std::string name = k.IsScalar() ? k.Scalar() : "";
             if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-                fail(k, key, "unknown field '" + name + "'" + detail::didYouMean(name, allowed) + " (expected " +
-                                 fmt::format("{}", fmt::join(allowed, ", ")) + ")");
+                fail(k, key,
+                     "unknown field '" + name + "'" + detail::didYouMean(name, allowed) + " (expected " +
+                         fmt::format("{}", fmt::join(allowed, ", ")) + ")");
             if (out.count(name)) fail(k, key, "field '" + name + "' given twice");
             out[name] = kv.second;
         }
@@ -194,12 +196,10 @@ struct Reader {
                 if (s != "linear" && s != "log") fail(sc, ax.key, "scale must be linear or log, got '" + s + "'");
                 log = ax.logScale = s == "log";
             }
-            if (log && !(from > 0 && to > 0))
-                fail(v, ax.key, "a log scale needs from > 0 and to > 0");
+            if (log && !(from > 0 && to > 0)) fail(v, ax.key, "a log scale needs from > 0 and to > 0");
             for (std::size_t i = 0; i < steps; ++i) {
                 const double u = double(i) / double(steps - 1);
-                double x = log ? from * std::pow(to / from, u)
-                               : from + u * (to - from);
+                double x = log ? from * std::pow(to / from, u) : from + u * (to - from);
                 if (i == 0) x = from;
                 if (i + 1 == steps) x = to;  // ends exact
                 const std::string text = detail::fmtNum(x);
@@ -218,27 +218,32 @@ struct Reader {
         ax.key = pi.key;
         ax.line = detail::lineOf(k);
         if (!v.IsMap())
-            fail(v, ax.key, "expected a distribution {dist: normal|uniform|lognormal, ...}, got " + detail::describe(v));
+            fail(v, ax.key,
+                 "expected a distribution {dist: normal|uniform|lognormal, ...}, got " + detail::describe(v));
         const auto f = fields(v, ax.key, {"dist", "mean", "sd", "min", "max", "mu", "sigma"});
         const YAML::Node dn = need(f, "dist", v, ax.key);
         const std::string d = dn.IsScalar() ? dn.Scalar() : "";
         SweepDistribution dist;
         std::vector<std::string> want;
-        if (d == "normal") dist.kind = SweepDistribution::Kind::Normal, want = {"mean", "sd"};
-        else if (d == "uniform") dist.kind = SweepDistribution::Kind::Uniform, want = {"min", "max"};
-        else if (d == "lognormal") dist.kind = SweepDistribution::Kind::LogNormal, want = {"mu", "sigma"};
-        else fail(dn, ax.key, "dist must be normal, uniform or lognormal, got '" + d + "'");
+        if (d == "normal")
+            dist.kind = SweepDistribution::Kind::Normal, want = {"mean", "sd"};
+        else if (d == "uniform")
+            dist.kind = SweepDistribution::Kind::Uniform, want = {"min", "max"};
+        else if (d == "lognormal")
+            dist.kind = SweepDistribution::Kind::LogNormal, want = {"mu", "sigma"};
+        else
+            fail(dn, ax.key, "dist must be normal, uniform or lognormal, got '" + d + "'");
         for (const auto& [name, node] : f)
             if (name != "dist" && std::find(want.begin(), want.end(), name) == want.end())
-                fail(node, ax.key, "field '" + name + "' does not belong to a " + d + " distribution (it takes " +
-                                       want[0] + ", " + want[1] + ")");
+                fail(node, ax.key,
+                     "field '" + name + "' does not belong to a " + d + " distribution (it takes " + want[0] + ", " +
+                         want[1] + ")");
         dist.a = number(need(f, want[0].c_str(), v, ax.key), ax.key + "." + want[0]);
         const YAML::Node bn = need(f, want[1].c_str(), v, ax.key);
         dist.b = number(bn, ax.key + "." + want[1]);
         if (dist.kind == SweepDistribution::Kind::Uniform && !(dist.b > dist.a))
             fail(bn, ax.key, "a uniform distribution needs max > min");
-        if (dist.kind != SweepDistribution::Kind::Uniform && !(dist.b > 0))
-            fail(bn, ax.key, want[1] + " must be > 0");
+        if (dist.kind != SweepDistribution::Kind::Uniform && !(dist.b > 0)) fail(bn, ax.key, want[1] + " must be > 0");
         ax.dist = dist;
         return ax;
     }
@@ -247,8 +252,8 @@ struct Reader {
     template <class F>
     std::vector<SweepAxis> axes(const YAML::Node& m, const char* what, F make) const {
         if (!m.IsMap() || m.size() == 0)
-            fail(m, what, std::string("expected a map of parameter keys (section.symbol: ...), got ") +
-                              detail::describe(m));
+            fail(m, what,
+                 std::string("expected a map of parameter keys (section.symbol: ...), got ") + detail::describe(m));
         std::vector<SweepAxis> out;
         std::set<std::string> seen;
         for (const auto& kv : m) {
@@ -261,7 +266,7 @@ struct Reader {
     }
 };
 
-} // namespace
+}  // namespace
 
 SweepSpec SweepSpec::loadFile(const std::string& path) { return loadString(detail::readTextFile(path), path); }
 
@@ -287,7 +292,8 @@ SweepSpec SweepSpec::loadString(const std::string& text, const std::string& orig
             rd.fail(k, "grid", fmt::format("{:.0f} cases is more than the limit of {}", n, kMaxCases));
     } else if (kind == "monte_carlo") {
         s.kind = Kind::MonteCarlo;
-        if (!body.IsMap()) rd.fail(body, "monte_carlo", "expected {count, seed, parameters}, got " + detail::describe(body));
+        if (!body.IsMap())
+            rd.fail(body, "monte_carlo", "expected {count, seed, parameters}, got " + detail::describe(body));
         const auto f = rd.fields(body, "monte_carlo", {"count", "seed", "parameters"});
         s.count = rd.integer(rd.need(f, "count", body, "monte_carlo"), "monte_carlo.count", 1, double(kMaxCases));
         s.seed = rd.integer(rd.need(f, "seed", body, "monte_carlo"), "monte_carlo.seed", 0, 9007199254740992.0);
@@ -341,4 +347,4 @@ std::string SweepSpec::canonical() const {
     return s;
 }
 
-} // namespace amt
+}  // namespace amt

@@ -71,11 +71,11 @@ struct SweepDistribution {
 
 /** One varied key: a list of values (grid) or a distribution (Monte Carlo). */
 struct SweepAxis {
-    std::string key;                 ///< `section.symbol`
-    int line = 0;                    ///< line in the grid file
-    bool numeric = true;             ///< false for name-valued keys (solver.integrator)
-    bool logScale = false;           ///< a range with `scale: log` (plotted on a log axis)
-    std::vector<std::string> values; ///< grid: the values as --set text (numbers exact)
+    std::string key;                        ///< `section.symbol`
+    int line = 0;                           ///< line in the grid file
+    bool numeric = true;                    ///< false for name-valued keys (solver.integrator)
+    bool logScale = false;                  ///< a range with `scale: log` (plotted on a log axis)
+    std::vector<std::string> values;        ///< grid: the values as --set text (numbers exact)
     std::optional<SweepDistribution> dist;  ///< Monte Carlo
 };
 
@@ -105,4 +105,4 @@ struct SweepSpec {
     const char* kindName() const { return kind == Kind::Grid ? "grid" : "monte_carlo"; }
 };
 
-} // namespace amt
+}  // namespace amt

@@ -1,8 +1,8 @@
 #include "studies/Synth.h"
 
+#include "core/InputError.h"
 #include "io/ParameterFile.h"
 #include "model/Effects.h"
-#include "core/InputError.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SubsystemReplay.h"
 
@@ -16,7 +16,7 @@ namespace amt {
 
 namespace {
 bool perturbable(const ParamInfo& i) {
-    static const std::vector<std::string> sections{"drivetrain", "clutch", "valve", "pipeline",
+    static const std::vector<std::string> sections{"drivetrain", "clutch",   "valve",  "pipeline",
                                                    "oil",        "actuator", "gearbox"};
     if (i.type != ParamInfo::Type::Scalar) return false;
     if (std::find(sections.begin(), sections.end(), i.section()) == sections.end()) return false;
@@ -31,8 +31,9 @@ bool perturbable(const ParamInfo& i) {
 
 void checkPerturbSpread(double spread, const std::string& field) {
     if (!(spread > 0 && spread <= kMaxPerturbSpread))
-        throw InputError(field, 0, fmt::format("{}", spread),
-                         fmt::format("must be in (0, {}] (relative half-width of the parameter tolerance)", kMaxPerturbSpread));
+        throw InputError(
+            field, 0, fmt::format("{}", spread),
+            fmt::format("must be in (0, {}] (relative half-width of the parameter tolerance)", kMaxPerturbSpread));
 }
 
 nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double spread) {
@@ -82,7 +83,8 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
     for (const std::string& c : wanted) {
         const SensorSpec* s = findSensor(c);
         const bool have = s->input ? sc.hasInput(c) : run.trace.findSignal(c) >= 0;
-        if (have) channels.push_back(c);
+        if (have)
+            channels.push_back(c);
         else if (!named)
             throw InputError("--channels", 0, c,
                              "scenario '" + sc.name + "' has no such " + (s->input ? "input" : "signal"));
@@ -92,7 +94,8 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
     so.delay = delay;
     so.noise = o.noiseSeed.has_value();
     so.seed = o.noiseSeed.value_or(0);
-    SynthResult r{recordChannels(channels, grid, sc, traceLookup(run.trace), so, o.origin, "test rig record, " + sc.name), {}, p};
+    SynthResult r{
+        recordChannels(channels, grid, sc, traceLookup(run.trace), so, o.origin, "test rig record, " + sc.name), {}, p};
     r.truth = {{"scenario", sc.name},
                {"scenario_origin", sc.origin},
                {"effects", effects},

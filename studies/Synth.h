@@ -17,8 +17,8 @@ is drawn again from the same stream, up to 50 times. */
 #pragma once
 
 #include "io/MeasuredData.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/SensorModel.h"
 
 #include <nlohmann/json.hpp>

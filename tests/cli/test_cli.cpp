@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -16,7 +17,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -67,12 +67,13 @@ TEST(Cli, BenchScenarioRunsOnItsBench) {
     const amt::TraceTable t = amt::TraceTable::readFile((d / "out/trace.csv").string());
     const std::vector<double>& xp = t.column("x_p").values;
     EXPECT_EQ(t.find("omega_e"), -1);
-    EXPECT_NEAR(xp.front(), -12.2e-3, 1e-9);  // first gear's stop
+    EXPECT_NEAR(xp.front(), -12.2e-3, 1e-9);                   // first gear's stop
     EXPECT_GT(*std::max_element(xp.begin(), xp.end()), 5e-3);  // across neutral at 0.4 MPa
     const auto summary = nlohmann::json::parse(slurp(d / "out/summary.json"));
     EXPECT_EQ(summary["model"], "gear_actuator_mechanics");
     // Its record, replayed from the measured supply pressures, gives the stroke back.
-    const Result s = run("synth --scenario " + bench + " --channels bench --out " + (d / "rec.csv").string() + " --quiet", d);
+    const Result s =
+        run("synth --scenario " + bench + " --channels bench --out " + (d / "rec.csv").string() + " --quiet", d);
     ASSERT_EQ(s.status, 0) << s.err;
     const Result rr = run("simulate --scenario " + bench + " --inputs " + (d / "rec.csv").string() + " --out " +
                               (d / "replay").string() + " --quiet",
@@ -142,8 +143,8 @@ TEST(Cli, BadInputsGiveOneLineErrorAndWriteNothing) {
 TEST(Cli, ImpossibleLockedStartIsRejected) {
     const fs::path d = scratch("lock");
     write(d / "s.yaml", std::string(kScenario) + "  T_cM: 1\n");
-    const Result r = run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " +
-                             (d / "out").string(), d);
+    const Result r =
+        run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " + (d / "out").string(), d);
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("initial.clutch"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(d / "out/trace.csv"));
@@ -153,8 +154,8 @@ TEST(Cli, UnwritableOutputIsAnError) {
     const fs::path d = scratch("unwritable");
     write(d / "ok.yaml", kScenario);
     write(d / "afile", "x");
-    const Result r = run("simulate --quiet --scenario " + (d / "ok.yaml").string() + " --out " +
-                             (d / "afile").string(), d);
+    const Result r =
+        run("simulate --quiet --scenario " + (d / "ok.yaml").string() + " --out " + (d / "afile").string(), d);
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find("afile"), std::string::npos) << r.err;
 }

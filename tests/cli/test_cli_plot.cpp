@@ -8,13 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -43,7 +43,8 @@ inputs:
 /** Simulates kScenario into d/run; returns its trace.csv ("" if the run failed). */
 std::string simulatedTrace(const fs::path& d) {
     write(d / "s.yaml", kScenario);
-    const Result sim = run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " + (d / "run").string(), d);
+    const Result sim =
+        run("simulate --quiet --scenario " + (d / "s.yaml").string() + " --out " + (d / "run").string(), d);
     EXPECT_EQ(sim.status, 0) << sim.err;
     return sim.status == 0 ? (d / "run/trace.csv").string() : std::string();
 }
@@ -61,8 +62,11 @@ TEST(CliPlot, PlotsASimulatedTraceStackedAndOverlaid) {
     ASSERT_EQ(a.status, 0) << a.err;
     EXPECT_NE(a.out.find("5 panel(s)"), std::string::npos) << a.out;
     EXPECT_TRUE(isPng(d / "png/stacked.png"));
-    const Result b = run("plot " + trace + " --signals omega_e --signals omega_w,T_e,T_c --layout overlay --title 'Upshift' "
-                         "--quiet --out " + (d / "overlay.png").string(), d);
+    const Result b = run("plot " + trace +
+                             " --signals omega_e --signals omega_w,T_e,T_c --layout overlay --title 'Upshift' "
+                             "--quiet --out " +
+                             (d / "overlay.png").string(),
+                         d);
     ASSERT_EQ(b.status, 0) << b.err;
     EXPECT_TRUE(b.out.empty()) << b.out;
     EXPECT_TRUE(isPng(d / "overlay.png"));
@@ -76,22 +80,25 @@ TEST(CliPlot, OverlaysSeveralTracesInTheSamePanels) {
     const std::string trace = simulatedTrace(d);
     ASSERT_FALSE(trace.empty());
     // A record of the same run: other sample times, the states in another order.
-    write(d / "rec.csv", "time,omega_e,T_e,gear_state\n0,314,100,Neutral\n0.02,320,150,Engaged1\n0.05,330,150,Engaged1\n");
+    write(d / "rec.csv",
+          "time,omega_e,T_e,gear_state\n0,314,100,Neutral\n0.02,320,150,Engaged1\n0.05,330,150,Engaged1\n");
     const std::string rec = (d / "rec.csv").string();
-    const Result a = run("plot " + rec + " " + trace + " --signals omega_e,T_e,gear_state --labels measured,simulated --out " +
-                             (d / "png/both.png").string(),
-                         d);
+    const Result a =
+        run("plot " + rec + " " + trace + " --signals omega_e,T_e,gear_state --labels measured,simulated --out " +
+                (d / "png/both.png").string(),
+            d);
     ASSERT_EQ(a.status, 0) << a.err;
     EXPECT_NE(a.out.find("3 panel(s), 2 traces"), std::string::npos) << a.out;
     EXPECT_TRUE(isPng(d / "png/both.png"));
-    const Result b = run("plot " + trace + " " + rec + " " + trace + " --signals omega_e,T_e --layout overlay --quiet --out " +
-                             (d / "three.png").string(),
+    const Result b = run("plot " + trace + " " + rec + " " + trace +
+                             " --signals omega_e,T_e --layout overlay --quiet --out " + (d / "three.png").string(),
                          d);
     ASSERT_EQ(b.status, 0) << b.err;
     EXPECT_TRUE(isPng(d / "three.png"));
     // A signal one file lacks names that file; a label count that does not match is refused: exit 2, nothing written.
     const std::vector<std::pair<std::string, std::vector<std::string>>> bad = {
-        {trace + " " + rec + " --signals omega_e,omega_w", {"rec.csv", "omega_w", "unknown signal", "available: omega_e, T_e"}},
+        {trace + " " + rec + " --signals omega_e,omega_w",
+         {"rec.csv", "omega_w", "unknown signal", "available: omega_e, T_e"}},
         {trace + " " + rec + " --signals omega_e --labels one", {"--labels", "1 label(s) for 2 trace file(s)"}},
         {trace + " " + (d / "nope.csv").string() + " --signals omega_e", {"nope.csv", "cannot open"}},
     };
@@ -155,8 +162,8 @@ TEST(CliPlot, MissingGnuplotIsAClearError) {
     const fs::path d = scratch("nognuplot");
     write(d / "good.csv", "time,p_1\n0,0\n0.001,1e6\n");
     // An empty PATH hides gnuplot (amtsim is started by absolute path).
-    const Result r = run("plot " + (d / "good.csv").string() + " --signals p_1 --out " + (d / "sub/x.png").string(),
-                         d, "PATH=/nonexistent ");
+    const Result r = run("plot " + (d / "good.csv").string() + " --signals p_1 --out " + (d / "sub/x.png").string(), d,
+                         "PATH=/nonexistent ");
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find("gnuplot is not installed"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(d / "sub")) << "not even the directory is created";

@@ -55,7 +55,8 @@ TEST(Robustness, ChamberThatEmptiesStopsTheRunNamingTimeModeAndVolume) {
     write(d / "s.yaml", kEmptying);
     const Result r = run("simulate --quiet --no-plot --scenario " + (d / "s.yaml").string() +
                              " --set actuator.stop_law=compliant --set actuator.stop_stiffness=1e6"
-                             " --set pipeline.lp=0.002 --out " + (d / "out").string(),
+                             " --set pipeline.lp=0.002 --out " +
+                             (d / "out").string(),
                          d);
     const std::string line = failureLine(r);
     EXPECT_NE(line.find("simulation failed at t = 0.14"), std::string::npos) << line;
@@ -76,9 +77,8 @@ inputs:
   T_e: [[0, 100], [0.05, 100], [0.06, 1.0e300]]
   T_w: 10
 )");
-    const Result r = run("simulate --quiet --no-plot --scenario " + (d / "s.yaml").string() + " --out " +
-                             (d / "out").string(),
-                         d);
+    const Result r =
+        run("simulate --quiet --no-plot --scenario " + (d / "s.yaml").string() + " --out " + (d / "out").string(), d);
     const std::string line = failureLine(r);
     EXPECT_NE(line.find("simulation failed at t = 0.0"), std::string::npos) << line;
     EXPECT_NE(line.find("mode: gear=Engaged1 clutch=locked"), std::string::npos) << line;
@@ -89,7 +89,8 @@ inputs:
 TEST(Robustness, InterruptedRunLeavesNoFinalFile) {
     const fs::path d = scratch("interrupted");
     const fs::path out = d / "out";
-    const std::string cmd = kAmtsim + " simulate --quiet --no-plot --out " + out.string() + " >/dev/null 2>&1 & echo $!";
+    const std::string cmd =
+        kAmtsim + " simulate --quiet --no-plot --out " + out.string() + " >/dev/null 2>&1 & echo $!";
     FILE* p = ::popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
     int pid = 0;

@@ -11,10 +11,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <thread>
-#include <unistd.h>
 
 using namespace amt::testing;
 
@@ -50,8 +50,8 @@ TEST(SweepCli, KilledSweepResumesToTheUninterruptedFile) {
 
     // Start on one thread in a child process, kill -9 once two rows are journaled.
     const fs::path out = d / "out";
-    const std::string cmd = "exec " + kAmtsim + " " + sweepArgs(d / "grid.yaml", out, "--threads 1 --quiet --no-plots") +
-                            " >/dev/null 2>&1";
+    const std::string cmd = "exec " + kAmtsim + " " +
+                            sweepArgs(d / "grid.yaml", out, "--threads 1 --quiet --no-plots") + " >/dev/null 2>&1";
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {

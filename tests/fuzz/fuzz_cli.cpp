@@ -11,8 +11,8 @@
 //     then a `--set section.key=value` (setParameter) with validate().
 // Other subcommands that run the model are left out: a valid input would simulate.
 #include "FuzzSupport.h"
-#include "io/ParameterFile.h"
 #include "apps/Amtsim.h"
+#include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "model/Parameters.h"
 

@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         loadParameterString(p, text, origin);
     } catch (const InputError& e) {
         fuzz::checkRejection(e, {origin});
-        fuzz::require(parametersToYaml(p) == parametersToYaml(Parameters::defaults()), "a rejected file changed the set");
+        fuzz::require(parametersToYaml(p) == parametersToYaml(Parameters::defaults()),
+                      "a rejected file changed the set");
         return 0;
     }
     try {

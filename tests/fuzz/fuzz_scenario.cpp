@@ -4,8 +4,8 @@
 // validation, a gear schedule strictly increasing within the duration, and
 // overrides that leave a valid parameter set (or are rejected naming the file).
 #include "FuzzSupport.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 
 #include <cmath>
 #include <cstddef>

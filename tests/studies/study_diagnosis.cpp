@@ -4,11 +4,11 @@
 // three train, two are held out (Design); the diagnoser sees every effect and is never
 // told the label. Null cases (no effect) and excluded-cause cases complete it.
 // Writes the table to AMT_BINARY_DIR/study_diagnosis.md and prints it.
+#include "core/ParallelFor.h"
 #include "diagnosis/Diagnosis.h"
-#include "model/Effects.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
-#include "core/ParallelFor.h"
+#include "model/Effects.h"
 #include "studies/SensorModel.h"
 #include "studies/Synth.h"
 
@@ -35,11 +35,11 @@ Scenario library(const std::string& name) {
 }
 
 struct Case {
-    std::string label;               // effect name, "none" or "excluded:<name>"
+    std::string label;                 // effect name, "none" or "excluded:<name>"
     std::vector<std::string> effects;  // truth specs
-    double truthValue = NAN;         // primary parameter
+    double truthValue = NAN;           // primary parameter
     std::vector<std::string> exclude;
-    double magnitude = NAN;          // times the typical effect (valueAtMagnitude)
+    double magnitude = NAN;  // times the typical effect (valueAtMagnitude)
 };
 
 /** The harness's manoeuvres: three train, two are held out. Default: design
@@ -122,10 +122,11 @@ TEST(DiagnosisStudy, CalibratedBlindCases) {
     const char* calEnv = std::getenv("AMT_DIAG_CALIBRATE");
     const bool calibrate = !calEnv || std::string(calEnv) != "0";
     const char* sel = std::getenv("AMT_DIAG_CASES");
-    std::string md = fmt::format("calibrate {}\n\n| truth | seed | verdict | true-effect fit | size error | shrink vs null "
-                                 "| shrink vs nominal | held-out gap nominal / null / after | BIC | hold pass | wall s |\n"
-                                 "|---|---|---|---|---|---|---|---|---|---|---|\n",
-                                 calibrate);
+    std::string md = fmt::format(
+        "calibrate {}\n\n| truth | seed | verdict | true-effect fit | size error | shrink vs null "
+        "| shrink vs nominal | held-out gap nominal / null / after | BIC | hold pass | wall s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n",
+        calibrate);
     for (std::size_t i = 0; i < cases.size(); ++i) {
         if (sel && std::string(sel).find(std::to_string(i)) == std::string::npos) continue;
         const C& k = cases[i];
@@ -156,13 +157,15 @@ TEST(DiagnosisStudy, CalibratedBlindCases) {
             break;
         }
         const std::string row = fmt::format(
-            "| {} | {} | {} | {:.4g} | {:+.1f} % | {:.0f} % | {:.0f} % | {:.3g} / {:.3g} / {:.3g} | {} | {} | {:.0f} |\n",
+            "| {} | {} | {} | {:.4g} | {:+.1f} % | {:.0f} % | {:.0f} % | {:.3g} / {:.3g} / {:.3g} | {} | {} | {:.0f} "
+            "|\n",
             k.c.label, k.seed, v["effect"].get<std::string>(), val, 100 * (val - k.c.truthValue) / k.c.truthValue,
             100 * shr, 100 * shrNom, gNom, gNull, gAfter, bic, hp, secs);
         md += row;
         std::fprintf(stderr, "%s", row.c_str());
-        writeFileAtomically(fmt::format("{}/study_diagnosis_case{}_{}.json", AMT_BINARY_DIR, i, calibrate ? "cal" : "nocal"),
-                            r.report.dump(1));
+        writeFileAtomically(
+            fmt::format("{}/study_diagnosis_case{}_{}.json", AMT_BINARY_DIR, i, calibrate ? "cal" : "nocal"),
+            r.report.dump(1));
     }
     std::printf("%s", md.c_str());
 }
@@ -207,7 +210,8 @@ std::vector<Case> harnessCases() {
     cases.push_back({"excluded:clutch_mu_slip", {"clutch_mu_slip:slope=0.003"}, 0.003, {"clutch_mu_slip"}});
     cases.push_back({"excluded:oil_air", {"oil_air:fraction=0.02"}, 0.02, {"oil_air"}});
     for (const EffectInfo& e : effectCatalogue())
-        if (valueAtMagnitude(e.params.front(), 4.0) != valueAtMagnitude(e.params.front(), 2.0)) cases.push_back(at(e, 4.0));
+        if (valueAtMagnitude(e.params.front(), 4.0) != valueAtMagnitude(e.params.front(), 2.0))
+            cases.push_back(at(e, 4.0));
     return cases;
 }
 
@@ -264,8 +268,10 @@ std::string flagsOf(const nlohmann::json& report) {
     for (const auto& f : report["where"]["event_flags"]) {
         std::string file = f["file"];
         if (file.size() > 4 && file.compare(file.size() - 4, 4, ".csv") == 0) file.resize(file.size() - 4);
-        const std::string kind = f["kind"] == "beyond_tolerance" ? fmt::format("{:+.0f} ms", 1e3 * (f["measured_s"].get<double>() - f["nominal_s"].get<double>()))
-                                                                 : f["kind"].get<std::string>();
+        const std::string kind =
+            f["kind"] == "beyond_tolerance"
+                ? fmt::format("{:+.0f} ms", 1e3 * (f["measured_s"].get<double>() - f["nominal_s"].get<double>()))
+                : f["kind"].get<std::string>();
         s += fmt::format("{}{} {} {}", s.empty() ? "" : "; ", file, f["event"].get<std::string>(), kind);
     }
     return s.empty() ? "-" : s;
@@ -347,7 +353,8 @@ std::string describe(const Design& d) {
         return s;
     };
     return fmt::format("training {}; held out {}; channels {}; vehicle seeds case + 1{}; vehicles within ±{:g} %",
-                       join(true), join(false), d.channels, seedBase() ? fmt::format(" + {}", seedBase()) : std::string(),
+                       join(true), join(false), d.channels,
+                       seedBase() ? fmt::format(" + {}", seedBase()) : std::string(),
                        100 * spreadFromEnv(kPerturbSpread));
 }
 }  // namespace
@@ -389,10 +396,12 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
     const DiagnosisOptions::RankBy rankBy = rankByFromEnv();
     const std::string suffix = std::string(perturb ? "" : "_exact") + (calibrate ? "_cal" : "") +
                                (design.channels == "vehicle" ? "" : "_" + design.channels) + benchSuffix(design) +
-                               spreadSuffix(spread) + screenSuffix(screenSizes) + (rankBy == DiagnosisOptions::RankBy::HoldoutShrink ? "_rankhold" : "");
+                               spreadSuffix(spread) + screenSuffix(screenSizes) +
+                               (rankBy == DiagnosisOptions::RankBy::HoldoutShrink ? "_rankhold" : "");
     const auto cache = std::make_shared<ReplayCache>();
     const std::string header =
-        "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the truth's) "
+        "| # | truth | value | observable (truth's excess shrink training / held-out) | visible from (× typical; the "
+        "truth's) "
         "| verdict | confidence | true effect's rank | fitted | size error "
         "| held-out gap nominal / fitted / truth | shrink | excess shrink | event flags | wall s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -421,7 +430,8 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         o.rankBy = rankBy;
         o.evaluate = c.effects;
         o.calibrate = calibrate;
-        if (calibrate) o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
+        if (calibrate)
+            o.progress = [i](const std::string& m) { std::fprintf(stderr, "[case %zu] %s\n", i, m.c_str()); };
         const auto t0 = std::chrono::steady_clock::now();
         const DiagnosisResult r = runDiagnosis(c, vehicleSeed(i), o, perturb, design);
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -440,7 +450,8 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         // Observability: the truth given as a hypothesis.
         double gapTruth = NAN, truthExcess = NAN, truthTrainExcess = NAN;
         bool obs = false;
-        if (!c.effects.empty() && !r.report["evaluated"].empty() && r.report["evaluated"][0].contains("excess_shrink")) {
+        if (!c.effects.empty() && !r.report["evaluated"].empty() &&
+            r.report["evaluated"][0].contains("excess_shrink")) {
             const auto& ev = r.report["evaluated"][0];
             gapTruth = ev["holdout_gap_after"];
             truthExcess = ev["excess_shrink"];
@@ -450,7 +461,8 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
         // The true effect's place in the ranking and its fitted size.
         int rank = 0;
         double fitted = NAN, shrink = NAN, excess = NAN, gapAfter = NAN;
-        double visibleFrom = NAN;  // the truth's smallest visible size, as the diagnoser reports it (NaN: none in range)
+        double visibleFrom =
+            NAN;  // the truth's smallest visible size, as the diagnoser reports it (NaN: none in range)
         for (std::size_t k = 0; k < r.report["ranking"].size(); ++k) {
             const auto& j = r.report["ranking"][k];
             if (j["effect"] != truthName) continue;
@@ -521,30 +533,38 @@ TEST(DiagnosisStudy, BlindHarnessOverTheCatalogue) {
                               : fmt::format("{} ({:.0f} % / {:.0f} %)", obs ? "yes" : "no", 100 * truthTrainExcess,
                                             100 * truthExcess),
             !isEffect ? std::string("-")
-                      : fmt::format("{} ({:g})", std::isfinite(visibleFrom) ? fmt::format("{:.2g}", visibleFrom) : "beyond range",
+                      : fmt::format("{} ({:g})",
+                                    std::isfinite(visibleFrom) ? fmt::format("{:.2g}", visibleFrom) : "beyond range",
                                     c.magnitude),
-            verdict + alsoNamed, v.value("confidence", std::string("-")), rank ? std::to_string(rank) : std::string("-"), g(fitted),
+            verdict + alsoNamed, v.value("confidence", std::string("-")),
+            rank ? std::to_string(rank) : std::string("-"), g(fitted),
             std::isfinite(sizeErr) ? fmt::format("{:+.0f} %", 100 * sizeErr) : std::string("-"), g3(gapBefore),
             g3(gapAfter), g3(gapTruth), gp(shrink), gp(excess), flagsOf(r.report), secs);
         rows += row;
         std::fprintf(stderr, "%s", row.c_str());  // progress: the study runs for over an hour
         auto pc = [](int a, int b) { return b ? fmt::format("{:.0f} %", 100.0 * a / b) : std::string("-"); };
-        summary = "\n" + describe(design) + ".\n" + fmt::format(
-            "\nEffect cases {}: top-1 (truth heads the ranking) {} ({}), mean |size error| there {:.0f} %; verdict names "
-            "the truth {} ({}). Observable (the truth given as a hypothesis passes the verdict's tests) {}: top-1 {} ({}), "
-            "mean held-out excess shrink of the fitted truth {:.0f} %, verdict names it {} ({}). Null vehicles {}: false "
-            "alarms {} ({}). Excluded cause {}: unexplained, none or low confidence {}. Replays cached across cases: {} "
-            "({} hits). Wrong effect named: {} (high confidence {}; the truth among the candidates the verdict says it cannot tell apart {}). Visible (the truth's size at least the smallest "
-            "one the diagnoser reports its training files can see) {}: top-1 {} ({}), observable {}.\n",
-            effectCases, top1, pc(top1, effectCases), nTopFitted ? 100 * sizeErrTop / nTopFitted : 0.0, named,
-            pc(named, effectCases), observable, top1Obs, pc(top1Obs, observable),
-            top1Obs ? 100 * excessObs / top1Obs : 0.0, namedObs, pc(namedObs, observable), nulls, falseAlarms,
-            pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh, wrongTruthAlso, visible, top1Vis,
-            pc(top1Vis, visible), obsVis);
+        summary = "\n" + describe(design) + ".\n" +
+                  fmt::format(
+                      "\nEffect cases {}: top-1 (truth heads the ranking) {} ({}), mean |size error| there {:.0f} %; "
+                      "verdict names "
+                      "the truth {} ({}). Observable (the truth given as a hypothesis passes the verdict's tests) {}: "
+                      "top-1 {} ({}), "
+                      "mean held-out excess shrink of the fitted truth {:.0f} %, verdict names it {} ({}). Null "
+                      "vehicles {}: false "
+                      "alarms {} ({}). Excluded cause {}: unexplained, none or low confidence {}. Replays cached "
+                      "across cases: {} "
+                      "({} hits). Wrong effect named: {} (high confidence {}; the truth among the candidates the "
+                      "verdict says it cannot tell apart {}). Visible (the truth's size at least the smallest "
+                      "one the diagnoser reports its training files can see) {}: top-1 {} ({}), observable {}.\n",
+                      effectCases, top1, pc(top1, effectCases), nTopFitted ? 100 * sizeErrTop / nTopFitted : 0.0, named,
+                      pc(named, effectCases), observable, top1Obs, pc(top1Obs, observable),
+                      top1Obs ? 100 * excessObs / top1Obs : 0.0, namedObs, pc(namedObs, observable), nulls, falseAlarms,
+                      pc(falseAlarms, nulls), excl, exclOk, cache->size(), cache->getHits(), wrong, wrongHigh,
+                      wrongTruthAlso, visible, top1Vis, pc(top1Vis, visible), obsVis);
         if (!byMagnitude.empty()) summary += "\nBy size:";
         for (const auto& [m, t] : byMagnitude)
-            summary += fmt::format(" {:g} × typical: {} cases, top-1 {} ({}), observable {}, named {}.", m, t.cases, t.top1,
-                                   pc(t.top1, t.cases), t.observable, t.named);
+            summary += fmt::format(" {:g} × typical: {} cases, top-1 {} ({}), observable {}, named {}.", m, t.cases,
+                                   t.top1, pc(t.top1, t.cases), t.observable, t.named);
         summary += "\n";
         writeFileAtomically(std::string(AMT_BINARY_DIR) + "/study_diagnosis" + suffix + ".md", header + rows + summary);
     }
@@ -568,8 +588,10 @@ TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
     const Design design = designFromEnv();
     const bool perturb = perturbFromEnv();
     const auto cache = std::make_shared<ReplayCache>();
-    std::string md = describe(design) + "\n\n| # | truth | value | held-out gap nominal / truth | training gap nominal / truth "
-                     "| excess shrink training / held-out | observable | event flags |\n|---|---|---|---|---|---|---|---|\n";
+    std::string md =
+        describe(design) +
+        "\n\n| # | truth | value | held-out gap nominal / truth | training gap nominal / truth "
+        "| excess shrink training / held-out | observable | event flags |\n|---|---|---|---|---|---|---|---|\n";
     int n = 0, obs = 0;
     for (std::size_t i : caseOrder(cases.size())) {
         const Case& c = cases[i];
@@ -591,18 +613,19 @@ TEST(DiagnosisStudy, DISABLED_ObservabilityOfTheManoeuvreDesign) {
         }
         const auto& ev = r.report["evaluated"][0];
         if (!ev.contains("excess_shrink")) {
-            md += fmt::format("| {} | {} | {:.4g} | error: {} | | | | |\n", i, c.label, c.truthValue, ev.value("error", "?"));
+            md += fmt::format("| {} | {} | {:.4g} | error: {} | | | | |\n", i, c.label, c.truthValue,
+                              ev.value("error", "?"));
             continue;
         }
         const bool ok = ev["passes_verdict_tests"];
         ++n;
         obs += ok;
-        const std::string row = fmt::format(
-            "| {} | {} | {:.4g} | {:.3g} / {:.3g} | {:.3g} / {:.3g} | {:.0f} % / {:.0f} % | {} | {} |\n", i, c.label,
-            c.truthValue, ev["holdout_gap_before"].get<double>(), ev["holdout_gap_after"].get<double>(),
-            ev["training_gap_before"].get<double>(), ev["training_gap"].get<double>(),
-            100 * ev["training_excess_shrink"].get<double>(), 100 * ev["excess_shrink"].get<double>(), ok ? "yes" : "no",
-            flagsOf(r.report));
+        const std::string row =
+            fmt::format("| {} | {} | {:.4g} | {:.3g} / {:.3g} | {:.3g} / {:.3g} | {:.0f} % / {:.0f} % | {} | {} |\n", i,
+                        c.label, c.truthValue, ev["holdout_gap_before"].get<double>(),
+                        ev["holdout_gap_after"].get<double>(), ev["training_gap_before"].get<double>(),
+                        ev["training_gap"].get<double>(), 100 * ev["training_excess_shrink"].get<double>(),
+                        100 * ev["excess_shrink"].get<double>(), ok ? "yes" : "no", flagsOf(r.report));
         md += row;
         std::fprintf(stderr, "%s", row.c_str());
     }
@@ -640,10 +663,12 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
                             spreadSuffix(spread);
     std::string list;
     for (std::uint64_t v : seeds) list += (list.empty() ? "" : ", ") + std::to_string(v);
-    std::string md = describe(design) + fmt::format(" (null vehicles: seeds {}; {} tolerance draws a file, tolerance window {})\n\n| seed "
-                                                    "| training gap | held-out gap | verdict | event flags |\n"
-                                                    "|---|---|---|---|---|\n",
-                                                    list, draws, window);
+    std::string md =
+        describe(design) + fmt::format(
+                               " (null vehicles: seeds {}; {} tolerance draws a file, tolerance window {})\n\n| seed "
+                               "| training gap | held-out gap | verdict | event flags |\n"
+                               "|---|---|---|---|---|\n",
+                               list, draws, window);
     std::vector<double> train, hold;
     for (const std::uint64_t seed : seeds) {
         DiagnosisOptions o;
@@ -652,9 +677,9 @@ TEST(DiagnosisStudy, DISABLED_NullGapDistribution) {
         o.toleranceWindow = window;
         o.toleranceSpread = spread;
         const DiagnosisResult r = runDiagnosis(null, seed, o, true, design);
-        writeFileAtomically(
-            fmt::format("{}/study_null_{}_tol{}_win{}{}.json", AMT_BINARY_DIR, seed, draws, window, spreadSuffix(spread)),
-            r.report.dump(1));
+        writeFileAtomically(fmt::format("{}/study_null_{}_tol{}_win{}{}.json", AMT_BINARY_DIR, seed, draws, window,
+                                        spreadSuffix(spread)),
+                            r.report.dump(1));
         const auto& v = r.report["verdict"];
         train.push_back(v["training_gap"]);
         hold.push_back(v["holdout_gap"]);
@@ -718,8 +743,7 @@ TEST(DiagnosisStudy, DISABLED_NuisanceSensitivityScan) {
                 }
             }
             score[k][f] = std::sqrt(s / double(n));
-        } catch (const std::exception&) {
-        }
+        } catch (const std::exception&) {}
     });
     std::vector<std::size_t> idx(names.size());
     for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = k;

@@ -2,9 +2,9 @@
 // Fig. 8 upshift, about a minute): the main-shaft stiffness from the vehicle
 // channels of the default run, the model driven by the record's T_e, p_cp,
 // i_1, i_2 (studies/Replay.h), every other parameter at the truth's value.
-#include "studies/Identification.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
+#include "studies/Identification.h"
 #include "studies/Synth.h"
 
 #include <gtest/gtest.h>
@@ -13,7 +13,8 @@
 #include <cstdio>
 
 TEST(IdentifyStudy, ShaftStiffnessOnTheWholeModelFromVehicleData) {
-    const amt::Scenario sc = amt::Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/upshift_1_2.yaml");
+    const amt::Scenario sc =
+        amt::Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/upshift_1_2.yaml");
     amt::Parameters truth = amt::Parameters::defaults();
     amt::perturbParameters(truth, 1);  // kcg −4.3 %
     amt::SynthOptions so;

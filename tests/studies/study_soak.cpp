@@ -9,12 +9,12 @@ and that memory is flat: the resident set (VmRSS, MB) grows from the 30 s to
 the 120 s checkpoint by no more than the trace's own storage plus 20 MB.
 Wall time is printed, never asserted (bench/bench_soak.cpp measures it).
 */
-#include "model/Parameters.h"
 #include "core/ProcessMemory.h"
+#include "core/SimulationError.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/ScenarioChecks.h"
 #include "studies/ScenarioRun.h"
-#include "core/SimulationError.h"
 
 #include <gtest/gtest.h>
 
@@ -45,7 +45,8 @@ TEST(SoakStudy, DriveCycle120sTwelveShiftsFlatMemoryClosedEnergy) {
     std::size_t samples = 0;
     auto progress = [&](double t, double) {
         ++samples;
-        if (std::isnan(rss30) && t >= 30.0 - 1e-9) rss30 = amt::residentSetMB(), rows30 = samples + 1;  // + the t = 0 row
+        if (std::isnan(rss30) && t >= 30.0 - 1e-9)
+            rss30 = amt::residentSetMB(), rows30 = samples + 1;  // + the t = 0 row
         if (t >= 120.0 - 1e-9) rss120 = amt::residentSetMB();
     };
     amt::ScenarioRunResult r;
@@ -81,9 +82,10 @@ TEST(SoakStudy, DriveCycle120sTwelveShiftsFlatMemoryClosedEnergy) {
     double bytesPerRow = 8;  // time
     for (const amt::Signal& s : r.trace.getSignals()) bytesPerRow += s.text ? 32 : 8;
     const double traceMB = bytesPerRow * capacity(rows) / (1024.0 * 1024.0);
-    std::printf("soak: %zu samples (%zu at 30 s), %d shifts, residual %.3e, VmRSS %.1f MB at 30 s, %.1f MB at 120 s "
-                "(growth %.1f MB, bound %.1f MB), %.1f s wall (%.3f s per simulated s)\n",
-                std::size_t(rows), rows30, shifts, residual, rss30, rss120, rss120 - rss30, traceMB + 20.0,
-                r.stats.wallSeconds, r.stats.wallSeconds / sc.duration);
+    std::printf(
+        "soak: %zu samples (%zu at 30 s), %d shifts, residual %.3e, VmRSS %.1f MB at 30 s, %.1f MB at 120 s "
+        "(growth %.1f MB, bound %.1f MB), %.1f s wall (%.3f s per simulated s)\n",
+        std::size_t(rows), rows30, shifts, residual, rss30, rss120, rss120 - rss30, traceMB + 20.0, r.stats.wallSeconds,
+        r.stats.wallSeconds / sc.duration);
     EXPECT_LT(rss120 - rss30, traceMB + 20.0);
 }

@@ -2,12 +2,12 @@
 // Define AMT_CLI_SUITE (the scratch folder name) before including.
 #pragma once
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace amt::testing {
 
@@ -46,4 +46,4 @@ inline Result run(const std::string& args, const fs::path& dir, const std::strin
 
 inline void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-} // namespace amt::testing
+}  // namespace amt::testing

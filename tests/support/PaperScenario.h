@@ -2,8 +2,8 @@
 // data tests (replay, synth, signatures, shift phases).
 #pragma once
 
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 
 #include <string>
 

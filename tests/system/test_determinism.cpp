@@ -44,7 +44,8 @@ TEST(Determinism, SynthTwiceWithTheSameSeedsGivesByteIdenticalData) {
     for (const char* f : {"a.csv", "b.csv"}) {
         const Result r = run(std::string("synth --quiet --scenario ") + kLib +
                                  "upshift_1_2_drivetrain.yaml --perturb 3 --noise 4 --effect sensor_delay:delay=0.002 "
-                                 "--out " + (d / f).string(),
+                                 "--out " +
+                                 (d / f).string(),
                              d);
         ASSERT_EQ(r.status, 0) << r.err;
     }

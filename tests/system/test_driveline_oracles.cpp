@@ -1,8 +1,8 @@
 // Paper eqs. 5 and 11 as oracles of the lock and gear constraint multipliers,
 // energy closure and accuracy convergence of the drivetrain.
+#include "core/Simulation.h"
 #include "model/Driveline.h"
 #include "studies/DrivelineSetup.h"
-#include "core/Simulation.h"
 
 #include <gtest/gtest.h>
 
@@ -57,8 +57,7 @@ TEST(DrivelineOracles, LockAndGearMultipliersMatchPaperEq5AndEq11) {
             // paper eq. 5
             const double That = d.Jc1 * d.Jc2 / (d.Jc1 + d.Jc2) * (Tec / d.Jc1 + Tcg / d.Jc2);
             // paper eq. 11
-            const double Tg = d.Jg1 * d.Jg2 / (r * r * d.Jg1 + d.Jg2) *
-                              ((Tcg - d.bg * wg1) / d.Jg1 + r * Tgw / d.Jg2);
+            const double Tg = d.Jg1 * d.Jg2 / (r * r * d.Jg1 + d.Jg2) * ((Tcg - d.bg * wg1) / d.Jg1 + r * Tgw / d.Jg2);
             ASSERT_TRUE(dl.getClutch().isLocked(s));
             EXPECT_NEAR(dl.getClutch().getTorque(s), That, 1e-6 * std::abs(That) + 1e-9);
             EXPECT_NEAR(dl.getGearbox().getTorque(s), Tg, 1e-6 * std::abs(Tg) + 1e-9);
@@ -116,10 +115,9 @@ TEST(DrivelineOracles, EnergyBalanceOverSlipLockAndShift) {
         const ShiftRun r = runShift(integ, 1e-7);
         const double lhs = r.e1.inputWork;
         const double rhs = (r.e1.stored() - r.e0.stored()) + r.e1.dissipated();
-        std::cout << integ << ": input work " << lhs << " J, stored change "
-                  << r.e1.stored() - r.e0.stored() << " J, damping " << r.e1.dampingLoss
-                  << " J, clutch slip " << r.e1.clutchLoss << " J, impulses " << r.e1.impulseLoss
-                  << " J, residual " << lhs - rhs << " J\n";
+        std::cout << integ << ": input work " << lhs << " J, stored change " << r.e1.stored() - r.e0.stored()
+                  << " J, damping " << r.e1.dampingLoss << " J, clutch slip " << r.e1.clutchLoss << " J, impulses "
+                  << r.e1.impulseLoss << " J, residual " << lhs - rhs << " J\n";
         EXPECT_GT(r.e1.clutchLoss, 0);
         EXPECT_GT(r.e1.impulseLoss, 0);
         EXPECT_LT(std::abs(lhs - rhs), 1e-4 * std::abs(lhs)) << integ;
@@ -146,7 +144,6 @@ TEST(DrivelineOracles, TighterAccuracyConverges) {
         std::cout << integ << ": max relative speed change at 10x tighter accuracy " << worst << "\n";
         EXPECT_LT(worst, acc) << integ;
         ASSERT_EQ(a.events.size(), b.events.size());
-        for (std::size_t i = 0; i < a.events.size(); ++i)
-            EXPECT_NEAR(a.events[i].time, b.events[i].time, 1e-4);
+        for (std::size_t i = 0; i < a.events.size(); ++i) EXPECT_NEAR(a.events[i].time, b.events[i].time, 1e-4);
     }
 }

@@ -4,9 +4,9 @@
 // and loss of valves, lines and chambers booked inside. Checked on the
 // default run, on a valve bench, on a pipeline alone, and for convergence
 // with the integrator's accuracy.
+#include "core/SimTKUsing.h"
 #include "rigs/ValveBench.h"
 #include "studies/ScenarioRun.h"
-#include "core/SimTKUsing.h"
 
 #include <gtest/gtest.h>
 
@@ -42,11 +42,16 @@ double term(const EnergyAccount& e, const std::string& label) {
 void expectBreakdownAddsUp(const EnergyAccount& e) {
     double in = 0, ex = 0, loss = 0, stored = 0;
     for (const EnergyTerm& t : e.terms) {
-        if (t.kind == EnergyTerm::Kind::Store) stored += t.value;
-        else if (t.kind == EnergyTerm::Kind::Impulse) loss += t.value;
-        else if (t.channel == EnergyChannel::Input) in += t.value;
-        else if (t.channel == EnergyChannel::Exchange) ex += t.value;
-        else loss += t.value;
+        if (t.kind == EnergyTerm::Kind::Store)
+            stored += t.value;
+        else if (t.kind == EnergyTerm::Kind::Impulse)
+            loss += t.value;
+        else if (t.channel == EnergyChannel::Input)
+            in += t.value;
+        else if (t.channel == EnergyChannel::Exchange)
+            ex += t.value;
+        else
+            loss += t.value;
     }
     const double tol = 1e-12 * (std::abs(e.inputWork) + e.dissipated() + 1);
     EXPECT_NEAR(in, e.boundaryWork, tol);
@@ -67,13 +72,14 @@ TEST(EnergyBalance, DefaultRunClosesOverTheWholeDriveline) {
     const ScenarioRunResult r = runDefault(1e-6);
     const EnergyAccount &e0 = r.initialEnergy, &e1 = r.finalEnergy;
     const double res = e1.residual(e0), rel = e1.relativeResidual(e0);
-    std::printf("default run: input %.6f J (boundary %.6f, exchange %.6f), stored change %.6f J, losses %.6f J, "
-                "throughput %.3f J, residual %.3g J, relative %.3g\n",
-                e1.inputWork, e1.boundaryWork, e1.exchangeWork, e1.stored() - e0.stored(), e1.dissipated(),
-                e1.throughput(e0), res, rel);
+    std::printf(
+        "default run: input %.6f J (boundary %.6f, exchange %.6f), stored change %.6f J, losses %.6f J, "
+        "throughput %.3f J, residual %.3g J, relative %.3g\n",
+        e1.inputWork, e1.boundaryWork, e1.exchangeWork, e1.stored() - e0.stored(), e1.dissipated(), e1.throughput(e0),
+        res, rel);
     for (const char* k : {"T_e_work", "T_w_work", "clutch_pressure_work", "supply_work", "solenoid_work",
-                          "valve_throttling_loss", "valve_sensing_loss", "valve_flow_force_loss",
-                          "valve_damping_loss", "line_loss", "chamber_orifice_loss", "compressibility_work"})
+                          "valve_throttling_loss", "valve_sensing_loss", "valve_flow_force_loss", "valve_damping_loss",
+                          "line_loss", "chamber_orifice_loss", "compressibility_work"})
         std::printf("  %-24s %.6g J\n", k, term(e1, k));
     EXPECT_LE(rel, 1e-3);
     const double supply = term(e1, "supply_work");
@@ -130,10 +136,10 @@ BenchRun runBench(double accuracy) {
     o.leakConductance = 1e-12;  // 3 cm³/s at 3 MPa: the steady state keeps a supply flow
     const auto current = [](double t) {
         if (t < 0.005) return 0.0;
-        if (t < 0.040) return 2.5;   // spool driven onto xv_max
-        if (t < 0.080) return 1.2;   // metering near 1.9 MPa
-        if (t < 0.110) return 0.3;   // below the dead zone: dumps to tank
-        return 1.5;                  // fills again and settles near 2.9 MPa
+        if (t < 0.040) return 2.5;  // spool driven onto xv_max
+        if (t < 0.080) return 1.2;  // metering near 1.9 MPa
+        if (t < 0.110) return 0.3;  // below the dead zone: dumps to tank
+        return 1.5;                 // fills again and settles near 2.9 MPa
     };
     ValveBench b(P, current, o);
     b.getPlant().addBreakpoints({0.005, 0.040, 0.080, 0.110});
@@ -161,13 +167,14 @@ BenchRun runBench(double accuracy) {
 TEST(EnergyBalance, ValveBenchBalances) {
     const BenchRun r = runBench(1e-8);
     const EnergyAccount &e0 = r.e0, &e1 = r.e1;
-    std::printf("valve bench: supply %.6g J, solenoid %.3g J, stored change %.6g J, throttling %.6g J, sensing "
-                "%.3g J, flow force %.3g J, damping %.3g J, line %.3g J, leak %.6g J, stop impacts %.3g J (%d), "
-                "residual %.3g J, relative %.3g\n",
-                term(e1, "supply_work"), term(e1, "solenoid_work"), e1.stored() - e0.stored(),
-                term(e1, "valve_throttling_loss"), term(e1, "valve_sensing_loss"), term(e1, "valve_flow_force_loss"),
-                term(e1, "valve_damping_loss"), term(e1, "line_loss"), term(e1, "bench_leak_loss"),
-                term(e1, "valve_stop_impact_loss"), r.impacts, e1.residual(e0), e1.relativeResidual(e0));
+    std::printf(
+        "valve bench: supply %.6g J, solenoid %.3g J, stored change %.6g J, throttling %.6g J, sensing "
+        "%.3g J, flow force %.3g J, damping %.3g J, line %.3g J, leak %.6g J, stop impacts %.3g J (%d), "
+        "residual %.3g J, relative %.3g\n",
+        term(e1, "supply_work"), term(e1, "solenoid_work"), e1.stored() - e0.stored(),
+        term(e1, "valve_throttling_loss"), term(e1, "valve_sensing_loss"), term(e1, "valve_flow_force_loss"),
+        term(e1, "valve_damping_loss"), term(e1, "line_loss"), term(e1, "bench_leak_loss"),
+        term(e1, "valve_stop_impact_loss"), r.impacts, e1.residual(e0), e1.relativeResidual(e0));
     ASSERT_GE(r.impacts, 1);  // the stop impact path is exercised
     EXPECT_GT(term(e1, "valve_stop_impact_loss"), 0);
     EXPECT_GT(term(e1, "supply_work"), 0);
@@ -206,8 +213,10 @@ TEST(EnergyBalance, PipelineAloneBalances) {
     const double q0 = 1e-5, pk0 = 1e6, tDump = 0.4;
     line.setUpstreamFlow([&](const State& s) { return s.getTime() < tDump ? q0 : -3 * q0; });
     line.setDownstreamPressure([&](const State& s) { return s.getTime() < tDump ? pk0 : 0.0; });
-    plant.addPower(EnergyChannel::Input, [&](const State& s) { return line.getInletPower(s); }, "inlet_work");
-    plant.addPower(EnergyChannel::Input, [&](const State& s) { return -line.getOutletPower(s); }, "outlet_work");
+    plant.addPower(
+        EnergyChannel::Input, [&](const State& s) { return line.getInletPower(s); }, "inlet_work");
+    plant.addPower(
+        EnergyChannel::Input, [&](const State& s) { return -line.getOutletPower(s); }, "outlet_work");
     plant.addBreakpoints({tDump});
     State s = plant.finalize();
     plant.updAux().applyZWeights(s);
@@ -229,10 +238,11 @@ TEST(EnergyBalance, PipelineAloneBalances) {
     });
     const EnergyAccount e1 = plant.getEnergy(s);
     const double R = line.getResistance();
-    std::printf("pipeline: inlet %.6g J, outlet %.6g J, stored change %.6g J, loss %.6g J, residual %.3g J "
-                "(relative %.3g); steady loss %.6g W vs R q^2 = %.6g W; lowest pu %.0f Pa\n",
-                term(e1, "inlet_work"), term(e1, "outlet_work"), e1.stored() - e0.stored(), term(e1, "line_loss"),
-                e1.residual(e0), e1.relativeResidual(e0), lossAtDump, R * q0 * q0, minPu);
+    std::printf(
+        "pipeline: inlet %.6g J, outlet %.6g J, stored change %.6g J, loss %.6g J, residual %.3g J "
+        "(relative %.3g); steady loss %.6g W vs R q^2 = %.6g W; lowest pu %.0f Pa\n",
+        term(e1, "inlet_work"), term(e1, "outlet_work"), e1.stored() - e0.stored(), term(e1, "line_loss"),
+        e1.residual(e0), e1.relativeResidual(e0), lossAtDump, R * q0 * q0, minPu);
     EXPECT_LE(e1.relativeResidual(e0), 1e-6);
     // Steady flow (0.4 s ≈ 9 decay times of the ringing): the modal loss
     // Rm q² + ΔR q·qu is the Hagen–Poiseuille R q².

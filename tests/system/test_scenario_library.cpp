@@ -5,14 +5,14 @@
 // The directory is globbed, so a new file is covered without editing this
 // test (files longer than 10 s simulated are soak cycles: tests/study_soak). tipin_2's shuffle is compared with the second-gear torsional mode
 // computed here from the inertias, stiffnesses and dampings.
-#include "io/Scenario.h"
 #include "io/ParameterFile.h"
+#include "io/Scenario.h"
 #include "studies/ScenarioChecks.h"
 #include "studies/ScenarioRun.h"
 #include "studies/Synth.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -69,7 +69,7 @@ double minGap(const Recorder& t, const std::vector<std::pair<std::string, double
 
 class ScenarioLibrary : public ::testing::TestWithParam<std::string> {};
 
-} // namespace
+}  // namespace
 
 TEST_P(ScenarioLibrary, RunsAndMeetsItsChecks) {
     const Outcome x = runFile(GetParam());
@@ -99,8 +99,8 @@ TEST_P(ScenarioLibrary, RunsAndMeetsItsChecks) {
 
     // Energy: input work = stored change + losses.
     const double rel = x.r.summary["energy"]["relative_residual"].get<double>();
-    std::printf("  energy: input %.4g J, relative residual %.3g\n",
-                x.r.summary["energy"]["input_work_J"].get<double>(), rel);
+    std::printf("  energy: input %.4g J, relative residual %.3g\n", x.r.summary["energy"]["input_work_J"].get<double>(),
+                rel);
     EXPECT_LT(rel, 1e-3);
 
     // Unilateral contacts never penetrate (MODEL.md §3, §4.3).
@@ -125,8 +125,8 @@ INSTANTIATE_TEST_SUITE_P(Examples, ScenarioLibrary, ::testing::ValuesIn(libraryS
 
 TEST(ScenarioLibraryContents, HasTheManoeuvresOfModelSection10) {
     const std::vector<std::string> have = libraryStems();
-    for (const char* n : {"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high", "upshift_2_3", "downshift_2_1",
-                          "launch_1", "tipin_2"})
+    for (const char* n :
+         {"upshift_1_2", "upshift_1_2_low", "upshift_1_2_high", "upshift_2_3", "downshift_2_1", "launch_1", "tipin_2"})
         EXPECT_NE(std::find(have.begin(), have.end(), n), have.end()) << n;
 }
 
@@ -164,10 +164,10 @@ TEST(ScenarioLibraryContents, TipIn2ShuffleIsTheSecondGearTorsionalMode) {
     for (std::size_t i = 0; i < we.size(); ++i) rel[i] = we[i] - r * ww[i];  // trend-free relative speed
     const Oscillation in = measureOscillation(x.r.trace.getTime(), rel, 0.05, 0.6);
     const Oscillation out = measureOscillation(x.r.trace.getTime(), rel, 0.6, 1.2);
-    std::printf("  analytic: %.4f Hz, zeta %.4f; tip-in: %.4f Hz, zeta %.4f, amplitude %.3f rad/s (%d extrema); "
-                "tip-out: %.4f Hz, zeta %.4f, amplitude %.3f rad/s\n",
-                fd, zeta, in.frequency, in.damping, in.amplitude, in.extrema, out.frequency, out.damping,
-                out.amplitude);
+    std::printf(
+        "  analytic: %.4f Hz, zeta %.4f; tip-in: %.4f Hz, zeta %.4f, amplitude %.3f rad/s (%d extrema); "
+        "tip-out: %.4f Hz, zeta %.4f, amplitude %.3f rad/s\n",
+        fd, zeta, in.frequency, in.damping, in.amplitude, in.extrema, out.frequency, out.damping, out.amplitude);
     EXPECT_NEAR(in.frequency, fd, 2e-3 * fd);
     EXPECT_NEAR(out.frequency, fd, 2e-3 * fd);
     EXPECT_NEAR(in.damping, zeta, 0.02 * zeta);

@@ -41,7 +41,7 @@ namespace {
 // contacts carry < 2 kN (the clutch plate's 8 kN clamp sits within 1e-13 m).
 constexpr double kGapTol = 1e-8;      // m
 constexpr double kForceTol = 1e-6;    // N: UnilateralContactSpec::releaseTolerance (a contact closed at rest
-                                       // under no load opens when F falls through −tol)
+                                      // under no load opens when F falls through −tol)
 constexpr double kProductTol = 2e-5;  // N·m, kGapTol · 2 kN (measured 1.5e-6)
 
 /** Worst complementarity values of one contact over a run. */
@@ -61,7 +61,7 @@ struct ShiftRun {
     long samples = 0;
     bool finite = true;
     double nonFiniteTime = -1;
-    double maxPassThrough = 0;  ///< max of x1 − xp and xp − x2 [m] (> 0: piston beyond a tappet)
+    double maxPassThrough = 0;          ///< max of x1 − xp and xp − x2 [m] (> 0: piston beyond a tappet)
     std::vector<double> t, xp, x1, x2;  ///< at output times
     EventLog events;
     std::string finalGear;
@@ -150,8 +150,7 @@ ShiftRun runShift(const std::string& text, const std::string& origin, const std:
         for (int i = 0; i < y.size(); ++i)
             if (!std::isfinite(y[i]) && r.finite) r.finite = false, r.nonFiniteTime = st.getTime();
         for (const auto& [name, c] : contacts) r.contacts[name].add(st.getTime(), c->getGap(st), c->getForce(st));
-        const double xp = act.getPistonPosition(st), x1 = act.getTappet1Position(st),
-                     x2 = act.getTappet2Position(st);
+        const double xp = act.getPistonPosition(st), x1 = act.getTappet1Position(st), x2 = act.getTappet2Position(st);
         r.maxPassThrough = std::max({r.maxPassThrough, x1 - xp, xp - x2});
     };
     auto record = [&](const State& st) {
@@ -185,12 +184,12 @@ ShiftRun runShift(const std::string& text, const std::string& origin, const std:
 }
 
 void report(const char* label, const ShiftRun& r) {
-    std::printf("%s: %ld checked states, %ld steps, %zu events, final %s, max pass-through %.3e m\n", label,
-                r.samples, r.steps, r.events.getEvents().size(), r.finalGear.c_str(), r.maxPassThrough);
+    std::printf("%s: %ld checked states, %ld steps, %zu events, final %s, max pass-through %.3e m\n", label, r.samples,
+                r.steps, r.events.getEvents().size(), r.finalGear.c_str(), r.maxPassThrough);
     for (const auto& [name, w] : r.contacts)
-        std::printf("  %-17s min g %+.2e m (t %.6f)  min F %+.2e N (t %.6f)  max F %.0f N  max |g F| %.2e N m (t %.6f)\n",
-                    name.c_str(), w.minGap, w.tMinGap, w.minForce, w.tMinForce, w.maxForce, w.maxProduct,
-                    w.tMaxProduct);
+        std::printf(
+            "  %-17s min g %+.2e m (t %.6f)  min F %+.2e N (t %.6f)  max F %.0f N  max |g F| %.2e N m (t %.6f)\n",
+            name.c_str(), w.minGap, w.tMinGap, w.minForce, w.tMinForce, w.maxForce, w.maxProduct, w.tMaxProduct);
 }
 
 /** The rigid complementarity checks of one run. */
@@ -274,13 +273,14 @@ TEST(ShiftContacts, CompliantStopsStayCloseToRigid) {
     ASSERT_EQ(c.t.size(), rigid.t.size());
     double dx = 0, tdx = 0;
     for (std::size_t i = 0; i < c.t.size(); ++i)
-        for (double d : {std::abs(c.xp[i] - rigid.xp[i]), std::abs(c.x1[i] - rigid.x1[i]),
-                         std::abs(c.x2[i] - rigid.x2[i])})
+        for (double d :
+             {std::abs(c.xp[i] - rigid.xp[i]), std::abs(c.x1[i] - rigid.x1[i]), std::abs(c.x2[i] - rigid.x2[i])})
             if (d > dx) dx = d, tdx = c.t[i];
     std::printf("compliant vs rigid: max |dx| %.3e m at t = %.3f s\n", dx, tdx);
-    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-             {"Engaged1", "Disengagement1"}, {"Disengagement1", "Neutral"}, {"Neutral", "Synchro2"},
-             {"Synchro2", "Engaged2"}}) {
+    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"Engaged1", "Disengagement1"},
+                                                                                   {"Disengagement1", "Neutral"},
+                                                                                   {"Neutral", "Synchro2"},
+                                                                                   {"Synchro2", "Engaged2"}}) {
         const double tr = gearEvent(rigid, from, to), tc = gearEvent(c, from, to);
         std::printf("  %s -> %s: rigid %.6f s, compliant %.6f s\n", from.c_str(), to.c_str(), tr, tc);
         EXPECT_NEAR(tc, tr, 1e-3) << from << " -> " << to;

@@ -73,8 +73,9 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
     std::istringstream in(ref);
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line, "case,drivetrain.kcg,drivetrain.bcg,status,shift_time,torque_interruption,peak_jerk,"
-                    "synchro_time,clutch_energy,impacts,peak_impact_speed,peak_impact_impulse,steps,error");
+    EXPECT_EQ(line,
+              "case,drivetrain.kcg,drivetrain.bcg,status,shift_time,torque_interruption,peak_jerk,"
+              "synchro_time,clutch_energy,impacts,peak_impact_speed,peak_impact_impulse,steps,error");
     for (int id = 0; id < 4; ++id) {
         ASSERT_TRUE(std::getline(in, line));
         const std::vector<std::string> f = splitCsvRow(line);
@@ -97,8 +98,8 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
 TEST(Sweep, FailedCasesAreRecordedAndTheSweepGoesOn) {
     // (Jw, xS1): a 1e-9 kg·m² vehicle makes CPodes fail; xS1 = −7 mm breaks xD1 < xS1.
     const fs::path d = scratch("failed");
-    const SweepOutcome r = runSweep(
-        study("grid:\n  drivetrain.Jw: [193, 1.0e-9]\n  actuator.xS1: [-4.8e-3, -7.0e-3]\n"), options(d, 2));
+    const SweepOutcome r =
+        runSweep(study("grid:\n  drivetrain.Jw: [193, 1.0e-9]\n  actuator.xS1: [-4.8e-3, -7.0e-3]\n"), options(d, 2));
     ASSERT_TRUE(r.complete);
     EXPECT_EQ(r.failed, 3u);
     std::istringstream in(slurp(d / "cases.csv"));
@@ -124,8 +125,9 @@ TEST(Sweep, FailedCasesAreRecordedAndTheSweepGoesOn) {
 
     // A sampled value that breaks its key's rule fails that case only.
     const fs::path d2 = scratch("sampled");
-    const SweepStudy mc = study("monte_carlo:\n  count: 4\n  seed: 1\n  parameters:\n"
-                                "    drivetrain.bcg: {dist: normal, mean: 0, sd: 3}\n");
+    const SweepStudy mc = study(
+        "monte_carlo:\n  count: 4\n  seed: 1\n  parameters:\n"
+        "    drivetrain.bcg: {dist: normal, mean: 0, sd: 3}\n");
     ASSERT_TRUE(runSweep(mc, options(d2, 2)).complete);
     std::istringstream in2(slurp(d2 / "cases.csv"));
     std::getline(in2, line);

@@ -68,12 +68,12 @@ TEST(Table, AccessorsAndConstant) {
 
 TEST(Table, SlopeIsRightDerivative) {
     const Table1D t({0.0, 1.0, 3.0}, {10.0, 20.0, 0.0});
-    EXPECT_DOUBLE_EQ(t.slope(-0.5), 0.0);   // clamped part
-    EXPECT_DOUBLE_EQ(t.slope(0.0), 10.0);   // right-derivative at the first breakpoint
+    EXPECT_DOUBLE_EQ(t.slope(-0.5), 0.0);  // clamped part
+    EXPECT_DOUBLE_EQ(t.slope(0.0), 10.0);  // right-derivative at the first breakpoint
     EXPECT_DOUBLE_EQ(t.slope(0.5), 10.0);
     EXPECT_DOUBLE_EQ(t.slope(1.0), -10.0);  // at a kink: the segment to the right
     EXPECT_DOUBLE_EQ(t.slope(2.9), -10.0);
-    EXPECT_DOUBLE_EQ(t.slope(3.0), 0.0);    // at/after the last breakpoint: held constant
+    EXPECT_DOUBLE_EQ(t.slope(3.0), 0.0);  // at/after the last breakpoint: held constant
     EXPECT_DOUBLE_EQ(t.slope(10.0), 0.0);
 }
 

@@ -19,8 +19,8 @@ namespace {
 
 constexpr double kMass = 0.5, kForce = -1.0;  // a = F/m = −2 m/s²
 constexpr double kV0 = 1.0, kX = 0.16;
-constexpr double kRise = 0.2, kFall = 0.8;    // roots of t − t² = x*
-constexpr double kTol = 1e-10;               // event localisation [s]
+constexpr double kRise = 0.2, kFall = 0.8;  // roots of t − t² = x*
+constexpr double kTol = 1e-10;              // event localisation [s]
 constexpr double kAccuracy = 1e-9;
 
 /** A slider body under a constant force, released at x = 0 with v0. */
@@ -42,7 +42,8 @@ struct Fall {
         body.setOneU(s, 0, kV0);
         return s;
     }
-    void run(State& s, double tEnd, const Simulation::Sampler& sample = [](const State&) {}) {
+    void run(
+        State& s, double tEnd, const Simulation::Sampler& sample = [](const State&) {}) {
         SolverOptions o;
         o.integrator = "rkmerson";
         o.accuracy = kAccuracy;
@@ -103,6 +104,7 @@ TEST(WitnessEvent, HandlerStateChangeTakesEffect) {
 TEST(WitnessEvent, RejectsMissingCallables) {
     Fall f;
     EXPECT_THROW(WitnessEvent(f.spec(Crossing::Both), nullptr, [](State&) {}), std::invalid_argument);
-    EXPECT_THROW(WitnessEvent(f.spec(Crossing::Both), [](const State&) { return 1.0; }, nullptr),
+    EXPECT_THROW(WitnessEvent(
+                     f.spec(Crossing::Both), [](const State&) { return 1.0; }, nullptr),
                  std::invalid_argument);
 }

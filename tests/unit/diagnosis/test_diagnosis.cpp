@@ -2,9 +2,9 @@
 // not told (the default-suite subset; the blind harness over the whole
 // catalogue is study_diagnosis). Each case restricts the candidates so that
 // a case costs a few dozen replays.
+#include "core/Interpolate.h"
 #include "diagnosis/Diagnosis.h"
 #include "diagnosis/Diagnosis_internal.h"
-#include "core/Interpolate.h"
 #include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "studies/Synth.h"
@@ -86,7 +86,8 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     EXPECT_FALSE(r.markdown.empty());
     // Shrink of the gap beyond the floor of 1 (noise): 1 − √(a² − 1)/√(b² − 1).
     const double b = r.report["how_far"]["holdout_gap_before"], a = r.report["how_far"]["holdout_gap_after"];
-    EXPECT_NEAR(v["holdout_excess_shrink"].get<double>(), 1 - std::sqrt(std::max(a * a - 1, 0.0)) / std::sqrt(b * b - 1), 1e-12);
+    EXPECT_NEAR(v["holdout_excess_shrink"].get<double>(),
+                1 - std::sqrt(std::max(a * a - 1, 0.0)) / std::sqrt(b * b - 1), 1e-12);
     EXPECT_GE(v["holdout_excess_shrink"].get<double>(), v["holdout_shrink"].get<double>());
     // More than one cell: with the held-out cell that gains most left out,
     // the rest of the rows still loses half of its gap beyond the noise.
@@ -130,8 +131,8 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     ASSERT_EQ(det["signature"].size(), 2u) << det.dump();
     EXPECT_DOUBLE_EQ(det["signature"][1]["magnitude"].get<double>(), 1.5);
     const double sig = det["signature"][1]["rms"], g0 = ev[0]["training_gap_before"], gt = ev[0]["training_gap"];
-    std::printf("signature at 1.5 x typical %.3g, truth removes sqrt(%.3g^2 - %.3g^2) = %.3g; visible from %s\n", sig, g0,
-                gt, std::sqrt(g0 * g0 - gt * gt), det["magnitude"].dump().c_str());
+    std::printf("signature at 1.5 x typical %.3g, truth removes sqrt(%.3g^2 - %.3g^2) = %.3g; visible from %s\n", sig,
+                g0, gt, std::sqrt(g0 * g0 - gt * gt), det["magnitude"].dump().c_str());
     EXPECT_NEAR(sig, std::sqrt(g0 * g0 - gt * gt), 0.1 * sig);
     EXPECT_NEAR(det["threshold"].get<double>(), std::sqrt(3.0), 1e-12);  // noneGap 2
     ASSERT_TRUE(det["magnitude"].is_number());
@@ -170,11 +171,13 @@ void printRanking(const DiagnosisResult& r) {
                 r.report["where"]["top"]["phase"].get<std::string>().c_str());
     for (const auto& c : r.report["ranking"])
         if (c.contains("holdout_gap_after"))
-            std::printf("  %-14s %s held-out gap %.3g -> %.3g, shrink %.3g, tolerance-corrected %.3g (null gain %.3g +- %.3g)\n",
-                        c["effect"].get<std::string>().c_str(), c["params"].dump().c_str(),
-                        c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>(),
-                        c["shrink"].get<double>(), c["tolerance_null"]["shrink"].get<double>(),
-                        c["tolerance_null"]["gain_mean"].get<double>(), c["tolerance_null"]["gain_sd"].get<double>());
+            std::printf(
+                "  %-14s %s held-out gap %.3g -> %.3g, shrink %.3g, tolerance-corrected %.3g (null gain %.3g +- "
+                "%.3g)\n",
+                c["effect"].get<std::string>().c_str(), c["params"].dump().c_str(),
+                c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>(), c["shrink"].get<double>(),
+                c["tolerance_null"]["shrink"].get<double>(), c["tolerance_null"]["gain_mean"].get<double>(),
+                c["tolerance_null"]["gain_sd"].get<double>());
 }
 
 /** By default the fitted candidates are ranked by their tolerance-corrected
@@ -218,8 +221,8 @@ TEST(Diagnosis, ABenchRecordTellsAValvePlayFromADelay) {
                     r->report["where"]["top"]["subsystem"].get<std::string>().c_str());
         for (const auto& c : r->report["ranking"])
             if (c.contains("holdout_gap_after"))
-                std::printf("  %-16s %.4g  held-out gap %.3g -> %.3g\n", c["effect"].get<std::string>().c_str(), fitted(c),
-                            c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>());
+                std::printf("  %-16s %.4g  held-out gap %.3g -> %.3g\n", c["effect"].get<std::string>().c_str(),
+                            fitted(c), c["holdout_gap_before"].get<double>(), c["holdout_gap_after"].get<double>());
     }
     const auto& pr = play.report["ranking"];
     ASSERT_EQ(pr[0]["effect"], "valve_hysteresis");
@@ -425,8 +428,8 @@ TEST(Diagnosis, AnEffectNamedForOneCellItHappensToFitIsRefused) {
     }
     LeftOutCell one = leaveOneCellOut(before, after, cellOf);
     EXPECT_EQ(one.cell, 0);
-    EXPECT_DOUBLE_EQ(one.reduction, 1.0);               // all of Σ(b² − a²) = 240 is cell 0's
-    EXPECT_DOUBLE_EQ(one.gapBefore, std::sqrt(2.5));    // (10·4 + 10·1)/20
+    EXPECT_DOUBLE_EQ(one.reduction, 1.0);             // all of Σ(b² − a²) = 240 is cell 0's
+    EXPECT_DOUBLE_EQ(one.gapBefore, std::sqrt(2.5));  // (10·4 + 10·1)/20
     EXPECT_DOUBLE_EQ(one.gapAfter, std::sqrt(2.5));
     // The whole gap √10 → √2 passes (excess shrink 1 − 1/3); the rest does not.
     DiagnosisOptions o;
@@ -623,8 +626,8 @@ TEST(Diagnosis, ShiftEventsBeyondTheToleranceDrawsAreFlagged) {
         return std::string("(absent)");
     };
     // Within: synchro end 7.9 ms late (band 8 ms), lock 31 ms early (band 32 ms).
-    std::vector<EventCheck> v = checkEvents({{"gear_out", 0.1049}, {"synchro_end", 0.2179}, {"clutch_lock", 0.379}},
-                                            nominal, draws, 1e-3);
+    std::vector<EventCheck> v =
+        checkEvents({{"gear_out", 0.1049}, {"synchro_end", 0.2179}, {"clutch_lock", 0.379}}, nominal, draws, 1e-3);
     ASSERT_EQ(v.size(), 3u);
     for (const EventCheck& c : v) EXPECT_EQ(c.kind, "") << c.event;
     EXPECT_NEAR(v[0].tolerance, 0.010, 1e-12);  // map order: clutch_lock, gear_out, synchro_end
@@ -724,7 +727,8 @@ TEST(Diagnosis, ToleranceBandScalesWithTheToleranceSpread) {
     EXPECT_NEAR(median, 0.4, 0.04);
     // A vehicle known better has smaller gaps to explain away: the same
     // record's nominal gap is larger against the narrower band.
-    EXPECT_GT(narrow.report["verdict"]["training_gap"].get<double>(), wide.report["verdict"]["training_gap"].get<double>());
+    EXPECT_GT(narrow.report["verdict"]["training_gap"].get<double>(),
+              wide.report["verdict"]["training_gap"].get<double>());
 }
 
 // Entrained air and a valve dead time both delay the gear actuator. With the
@@ -793,14 +797,15 @@ TEST(Diagnosis, NuisanceCalibrationRecoversTheEffectSizeUnderAPerturbedParameter
     const DiagnosisResult cal = diagnose(nominal, train, hold, o);
     auto slopeOf = [](const DiagnosisResult& r) {
         for (const auto& j : r.report["ranking"])
-            if (j["effect"] == "clutch_mu_slip" && j["fitted"].get<bool>()) return j["params"]["slope"]["value"].get<double>();
+            if (j["effect"] == "clutch_mu_slip" && j["fitted"].get<bool>())
+                return j["params"]["slope"]["value"].get<double>();
         return double(NAN);
     };
     const double s0 = slopeOf(plain), s1 = slopeOf(cal);
     const auto& c = cal.report["ranking"][0]["calibrated"];
     const double u = c["nuisance"]["clutch.mu_c"];
-    std::printf("slope alone %.4g, calibrated %.4g (mu_c %+.4f), verdict %s, shrink vs null %.3f, vs nominal %.3f\n", s0,
-                s1, u, cal.report["verdict"]["effect"].get<std::string>().c_str(),
+    std::printf("slope alone %.4g, calibrated %.4g (mu_c %+.4f), verdict %s, shrink vs null %.3f, vs nominal %.3f\n",
+                s0, s1, u, cal.report["verdict"]["effect"].get<std::string>().c_str(),
                 cal.report["ranking"][0]["shrink"].get<double>(), c["shrink_vs_nominal"].get<double>());
     // Measured: alone 2.78e-3 (+39 %), calibrated 2.02e-3 (+1 %), μ_c +4.9 %:
     // the fit from the null's point (μ_c at +5 %, where the null put it) wins
@@ -848,23 +853,25 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     // A real file, but an unknown effect to exclude.
     const Result s = run("synth --quiet --out " + (d / "a.csv").string(), d);
     ASSERT_EQ(s.status, 0) << s.err;
-    const Result b = run("diagnose --train " + (d / "a.csv").string() + " --exclude backlashh --out " +
-                             (d / "out").string(), d);
+    const Result b =
+        run("diagnose --train " + (d / "a.csv").string() + " --exclude backlashh --out " + (d / "out").string(), d);
     EXPECT_EQ(b.status, 2);
     EXPECT_NE(b.err.find("backlashh"), std::string::npos) << b.err;
     EXPECT_NE(b.err.find("unknown effect"), std::string::npos) << b.err;
     EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
     // A non-physical hypothesis (negative free play) is refused before any replay.
-    const Result e = run("diagnose --train " + (d / "a.csv").string() + " --evaluate backlash:lash=-0.01 --no-plot --out " +
-                             (d / "out").string(), d);
+    const Result e = run("diagnose --train " + (d / "a.csv").string() +
+                             " --evaluate backlash:lash=-0.01 --no-plot --out " + (d / "out").string(),
+                         d);
     EXPECT_EQ(e.status, 2) << e.err;
     EXPECT_NE(e.err.find("--evaluate"), std::string::npos) << e.err;
     EXPECT_NE(e.err.find("lash"), std::string::npos) << e.err;
     EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
     EXPECT_FALSE(fs::exists(d / "out" / "report.json"));
     // A numeric option out of its range: one line naming the option and the rule.
-    const Result n = run("diagnose --train " + (d / "a.csv").string() + " --calibrate --calibration-iterations 0 --out " +
-                             (d / "out").string(), d);
+    const Result n = run("diagnose --train " + (d / "a.csv").string() +
+                             " --calibrate --calibration-iterations 0 --out " + (d / "out").string(),
+                         d);
     EXPECT_EQ(n.status, 2) << n.err;
     EXPECT_NE(n.err.find("--calibration-iterations: must be a number > 0, got '0'"), std::string::npos) << n.err;
     EXPECT_EQ(std::count(n.err.begin(), n.err.end(), '\n'), 1) << n.err;
@@ -874,13 +881,14 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
     // typical one, are not strictly ascending or finite, or are more than six;
     // a ranking rule that is not one of the two.
     const std::vector<std::pair<std::string, std::string>> badOptions{
-        {"--tolerance-spread", "nan"}, {"--tolerance-spread", "0"},  {"--tolerance-spread", "0.7"},
-        {"--screen-sizes", "2,4"},     {"--screen-sizes", "1,4,2"},  {"--screen-sizes", "1,1"},
-        {"--screen-sizes", "1,nan"},   {"--screen-sizes", "1,inf"},  {"--screen-sizes", "1,2,3,4,5,6,7"},
+        {"--tolerance-spread", "nan"}, {"--tolerance-spread", "0"}, {"--tolerance-spread", "0.7"},
+        {"--screen-sizes", "2,4"},     {"--screen-sizes", "1,4,2"}, {"--screen-sizes", "1,1"},
+        {"--screen-sizes", "1,nan"},   {"--screen-sizes", "1,inf"}, {"--screen-sizes", "1,2,3,4,5,6,7"},
         {"--rank-by", "shrinkage"}};
     for (const auto& [option, bad] : badOptions) {
-        const Result t = run("diagnose --train " + (d / "a.csv").string() + " " + option + " " + bad + " --no-plot --out " +
-                                 (d / "out").string(), d);
+        const Result t = run("diagnose --train " + (d / "a.csv").string() + " " + option + " " + bad +
+                                 " --no-plot --out " + (d / "out").string(),
+                             d);
         EXPECT_EQ(t.status, 2) << option << " " << bad << ": " << t.err;
         EXPECT_NE(t.err.find(option), std::string::npos) << t.err;
         EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;

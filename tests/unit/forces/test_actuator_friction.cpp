@@ -91,7 +91,7 @@ TEST(ActuatorFriction, SlidingBodyFollowsTheClosedFormAndStopsAtItsDistanceWitho
                 vmin = std::min(vmin, v);
                 if (v > 20 * r.p.vsmooth) err = std::max(err, std::abs(v - r.speed(st.getTime())) / r.v0);
             });
-            EXPECT_GT(vmin, -10 * acc);  // no reversal, but for the integrator's overshoot
+            EXPECT_GT(vmin, -10 * acc);                             // no reversal, but for the integrator's overshoot
             EXPECT_LT(std::abs(r.body.getOneU(r.s, 0)), 10 * acc);  // at rest by 2·ts
             const double creep = r.m * std::pow(20 * r.p.vsmooth, 2) / r.p.coulomb;  // travel left at 20·vs
             EXPECT_NEAR(r.body.getOneQ(r.s, 0), r.stopDistance(), creep);

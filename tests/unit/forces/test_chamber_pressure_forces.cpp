@@ -31,7 +31,9 @@ struct Actuator {
     const ChamberPressureForces* forces;
     State s;
     explicit Actuator(ChamberPressureInputs timed = {}, double booked = 1.0)
-        : piston(addSlider(plant, mp)), tappet1(addSlider(plant, m1)), tappet2(addSlider(plant, m2)),
+        : piston(addSlider(plant, mp)),
+          tappet1(addSlider(plant, m1)),
+          tappet2(addSlider(plant, m2)),
           forces(adopt(plant, new ChamberPressureForces(timed.p1 ? timed : held(), piston, tappet1, tappet2, a))) {
         const ChamberPressureForces* f = forces;
         plant.addPower(EnergyChannel::Input, [f, booked](const State& st) { return booked * f->getPower(st); });
@@ -59,8 +61,8 @@ TEST(ChamberPressureForces, EachChamberPushesItsOwnWallsByTheirAreas) {
     // piston away (+Ap for 1i, −Ap for 2i) and its tappet back (−Ati, +Ati).
     Actuator r;
     const double P = 1e6, Ap = r.a.Ap, At = r.a.At, Ati = r.a.Ati;
-    const std::array<std::array<double, 3>, 4> expected{{
-        {0.0, At * P, 0.0}, {0.0, 0.0, -At * P}, {Ap * P, -Ati * P, 0.0}, {-Ap * P, 0.0, Ati * P}}};
+    const std::array<std::array<double, 3>, 4> expected{
+        {{0.0, At * P, 0.0}, {0.0, 0.0, -At * P}, {Ap * P, -Ati * P, 0.0}, {-Ap * P, 0.0, Ati * P}}};
     for (int j = 0; j < 4; ++j) {
         r.p = {};
         r.p[j] = P;
@@ -96,10 +98,10 @@ TEST(ChamberPressureForces, PowerIsForceTimesSpeedSummedAndThereIsNoPotential) {
 namespace {
 const double P0 = 1e5, W = 2 * M_PI * 25;
 ChamberPressureInputs timed() {
-    return {[](const State&) { return 0.4 * P0; },                               // p1
-            [](const State& s) { return P0 * std::cos(W * s.getTime()); },       // p2
-            [](const State& s) { return P0 * std::sin(W * s.getTime()); },       // p1i
-            [](const State&) { return 0.0; }};                                   // p2i
+    return {[](const State&) { return 0.4 * P0; },                          // p1
+            [](const State& s) { return P0 * std::cos(W * s.getTime()); },  // p2
+            [](const State& s) { return P0 * std::sin(W * s.getTime()); },  // p1i
+            [](const State&) { return 0.0; }};                              // p2i
 }
 }  // namespace
 
@@ -134,7 +136,9 @@ TEST(ChamberPressureForces, EnergyAccountClosesWithThePressurePowerAsInput) {
         const AccountRun a = runAccount(r.plant, r.s, 0.08, solverAt(1e-9, 4e-3));
         const double dKE = a.e1.kinetic - a.e0.kinetic;
         EXPECT_GT(dKE, 1.0);
-        if (booked == 1.0) EXPECT_LT(a.relativeResidual(), 1e-8);
-        else EXPECT_NEAR(a.e1.residual(a.e0), -dKE, 1e-8 * dKE);
+        if (booked == 1.0)
+            EXPECT_LT(a.relativeResidual(), 1e-8);
+        else
+            EXPECT_NEAR(a.e1.residual(a.e0), -dKE, 1e-8 * dKE);
     }
 }

@@ -33,12 +33,12 @@ struct Clutch {
     const ClutchFriction* friction;
     State s;
     explicit Clutch(ClutchFriction::Capacity capacity = nullptr, bool book = true)
-        : a(addPin(plant, Ja)), b(addPin(plant, Jb)),
+        : a(addPin(plant, Ja)),
+          b(addPin(plant, Jb)),
           mode(plant.updAux().addMode("clutch", ClutchMode::SlipForward)),
-          friction(adopt(plant, new ClutchFriction(a, b, mode,
-                                                   capacity ? capacity : [this](const State& st) {
-                                                       return alpha * st.getTime();
-                                                   }))) {
+          friction(adopt(
+              plant, new ClutchFriction(
+                         a, b, mode, capacity ? capacity : [this](const State& st) { return alpha * st.getTime(); }))) {
         const ClutchFriction* f = friction;
         if (book)
             plant.addPower(EnergyChannel::ClutchSlip,
@@ -60,8 +60,8 @@ TEST(ClutchFriction, TorqueIsCapacityTimesTheModesSignMinusOnAPlusOnB) {
     // TcM = 12 N·m: SlipForward brakes a and drives b, SlipBackward the reverse,
     // Locked applies nothing; the mode's sign holds even against the live slip.
     Clutch r([](const State&) { return 12.0; });
-    for (auto [m, dir] : {std::pair{ClutchMode::SlipForward, 1.0}, {ClutchMode::SlipBackward, -1.0},
-                          {ClutchMode::Locked, 0.0}}) {
+    for (auto [m, dir] :
+         {std::pair{ClutchMode::SlipForward, 1.0}, {ClutchMode::SlipBackward, -1.0}, {ClutchMode::Locked, 0.0}}) {
         r.setMode(m);
         for (double wb : {100.0, 200.0}) {  // slip +50, then −50
             r.set(150.0, wb);

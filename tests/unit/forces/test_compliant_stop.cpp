@@ -27,12 +27,12 @@ struct Impact {
     const CompliantStop *stop, *pair;
     State s;
     Impact(const CompliantStopParams& p, bool book = true)
-        : a(addSlider(plant, m)), b(addSlider(plant, 2.0)),
+        : a(addSlider(plant, m)),
+          b(addSlider(plant, 2.0)),
           stop(adopt(plant, new CompliantStop({a}, {1.0}, 0.0, p))),
           pair(adopt(plant, new CompliantStop({a, b}, {2.0, -2.0}, 5.0, p))) {
         const CompliantStop* f = stop;
-        if (book)
-            plant.addPower(EnergyChannel::Damping, [f](const State& st) { return f->getDissipatedPower(st); });
+        if (book) plant.addPower(EnergyChannel::Damping, [f](const State& st) { return f->getDissipatedPower(st); });
         s = plant.finalize();
         set(x0, -v0, -10.0, 0.0);  // b far behind: the pair's gap 2·(xa − xb) + 5 stays open
     }
@@ -77,8 +77,9 @@ TEST(CompliantStop, PotentialGivesTheSpringForcesAndTheDamperPowerIsNonNegative)
     for (double xb : {2.503, 2.51, 2.4}) {
         r.set(0.0, 0.0, xb, 0.0);
         for (const MobilizedBody& body : {MobilizedBody(r.a), MobilizedBody(r.b)})
-            EXPECT_NEAR(potentialSlope(r.plant, *r.pair, r.s, body, 1e-8),
-                        -appliedForce(r.plant, *r.pair, r.s, body), 1e-6 * k * 0.02) << xb;
+            EXPECT_NEAR(potentialSlope(r.plant, *r.pair, r.s, body, 1e-8), -appliedForce(r.plant, *r.pair, r.s, body),
+                        1e-6 * k * 0.02)
+                << xb;
     }
     EXPECT_EQ(r.pair->calcPotentialEnergy(r.s), 0.0);  // xb = 2.4: open
     const double c = 50;
@@ -106,9 +107,8 @@ TEST(CompliantStop, UndampedImpactLastsHalfAPeriodAndReboundsAtTheImpactSpeed) {
             };
             Simulation sim(r.plant.getSystem(), solverAt(acc, 2.5e-3));
             double err = 0;
-            sim.run(r.s, 0.06, [&](const State& st) {
-                err = std::max(err, std::abs(r.a.getOneQ(st, 0) - x(st.getTime())));
-            });
+            sim.run(r.s, 0.06,
+                    [&](const State& st) { err = std::max(err, std::abs(r.a.getOneQ(st, 0) - x(st.getTime()))); });
             EXPECT_NEAR(r.a.getOneU(r.s, 0), r.v0, 100 * acc);
             return err / (r.v0 / w);
         },

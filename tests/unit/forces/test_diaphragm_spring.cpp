@@ -28,11 +28,11 @@ struct Clutch {
     const DiaphragmSpring* spring;
     State s;
     explicit Clutch(const DiaphragmSpringParams& p = {}, bool bookLever = true)
-        : piston(addSlider(plant, m1)), plate(addSlider(plant, m2)),
+        : piston(addSlider(plant, m1)),
+          plate(addSlider(plant, m2)),
           spring(adopt(plant, new DiaphragmSpring(piston, plate, p))) {
         const DiaphragmSpring* d = spring;
-        if (bookLever)
-            plant.addPower(EnergyChannel::Exchange, [d](const State& st) { return d->getLeverPower(st); });
+        if (bookLever) plant.addPower(EnergyChannel::Exchange, [d](const State& st) { return d->getLeverPower(st); });
         s = plant.finalize();
         set(0.0, 0.0, 0.0, 0.0);
     }

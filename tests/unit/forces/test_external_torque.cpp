@@ -25,13 +25,17 @@ struct TwoShafts {
     const ExternalTorque *te, *tw;
     State s;
     explicit TwoShafts(double bookedLoad = 1.0)
-        : engine(addPin(plant, Je)), wheel(addPin(plant, Jw)),
+        : engine(addPin(plant, Je)),
+          wheel(addPin(plant, Jw)),
           te(adopt(plant, new ExternalTorque(engine, [this](double t) { return T0 + a * t; }))),
-          tw(adopt(plant, new ExternalTorque(wheel, [this](double) { return Tw; }, -1.0))) {
+          tw(adopt(plant, new ExternalTorque(
+                              wheel, [this](double) { return Tw; }, -1.0))) {
         const ExternalTorque *e = te, *w = tw;
-        plant.addPower(EnergyChannel::Input, [e](const State& st) { return e->getPower(st); }, "engine_work");
-        plant.addPower(EnergyChannel::Input, [w, bookedLoad](const State& st) { return bookedLoad * w->getPower(st); },
-                       "load_work");
+        plant.addPower(
+            EnergyChannel::Input, [e](const State& st) { return e->getPower(st); }, "engine_work");
+        plant.addPower(
+            EnergyChannel::Input, [w, bookedLoad](const State& st) { return bookedLoad * w->getPower(st); },
+            "load_work");
         s = plant.finalize();
         setState(plant, s, {engine, wheel}, {0.0, 0.0}, {we0, ww0});
     }
@@ -105,7 +109,9 @@ TEST(ExternalTorque, EnergyAccountClosesWithEngineAndLoadWorksAsInputs) {
         const double ww1 = r.ww0 - r.Tw / r.Jw, loadWork = -r.Tw * (r.ww0 + ww1) / 2;  // ω linear in t
         EXPECT_NEAR(a.e1.inputWork - a.e0.inputWork, a.e1.kinetic - a.e0.kinetic - (1 - booked) * loadWork,
                     1e-9 * a.e1.inputWork);
-        if (booked == 1.0) EXPECT_LT(a.relativeResidual(), 1e-10);
-        else EXPECT_NEAR(a.e1.residual(a.e0), -loadWork, 1e-8);
+        if (booked == 1.0)
+            EXPECT_LT(a.relativeResidual(), 1e-10);
+        else
+            EXPECT_NEAR(a.e1.residual(a.e0), -loadWork, 1e-8);
     }
 }

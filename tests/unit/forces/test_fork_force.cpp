@@ -97,7 +97,9 @@ TEST(ForkForce, PortReplacedBetweenRunsActsAtOnceAndTheAccountCloses) {
         const EnergyAccount e1 = r.plant.getEnergy(r.s);
         const double ke = 0.5 * r.m * v * v;
         EXPECT_NEAR(e1.kinetic - e0.kinetic, ke, 1e-12);
-        if (booked) EXPECT_LT(e1.relativeResidual(e0), 1e-10);
-        else EXPECT_NEAR(e1.residual(e0), -ke, 1e-12);
+        if (booked)
+            EXPECT_LT(e1.relativeResidual(e0), 1e-10);
+        else
+            EXPECT_NEAR(e1.residual(e0), -ke, 1e-12);
     }
 }

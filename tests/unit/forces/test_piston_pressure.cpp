@@ -26,9 +26,11 @@ struct Piston {
     const PistonPressure* pressure;
     State s;
     explicit Piston(double booked = 1.0)
-        : piston(addSlider(plant, m)), other(addSlider(plant, 1.0)),
-          pressure(adopt(plant, new PistonPressure(piston, [this](double t) { return p0 * std::sin(W * t); },
-                                                   PistonPressureParams{A}))) {
+        : piston(addSlider(plant, m)),
+          other(addSlider(plant, 1.0)),
+          pressure(
+              adopt(plant, new PistonPressure(
+                               piston, [this](double t) { return p0 * std::sin(W * t); }, PistonPressureParams{A}))) {
         const PistonPressure* f = pressure;
         plant.addPower(EnergyChannel::Input, [f, booked](const State& st) { return booked * f->getPower(st); });
         s = plant.finalize();

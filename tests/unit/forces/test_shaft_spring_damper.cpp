@@ -151,7 +151,9 @@ TEST(ShaftSpringDamper, EnergyAccountClosesOverADampedRattle) {
         const AccountRun run = runAccount(r.plant, r.s, 0.2, solverAt(1e-10, 1e-3));
         const double lost = run.e0.stored() - run.e1.stored();
         EXPECT_GT(lost, 0.05 * run.e0.kinetic);
-        if (booked == 1.0) EXPECT_LT(std::abs(run.e1.residual(run.e0)), 1e-8 * lost);
-        else EXPECT_NEAR(run.e1.residual(run.e0), lost, 1e-8 * lost);
+        if (booked == 1.0)
+            EXPECT_LT(std::abs(run.e1.residual(run.e0)), 1e-8 * lost);
+        else
+            EXPECT_NEAR(run.e1.residual(run.e0), lost, 1e-8 * lost);
     }
 }

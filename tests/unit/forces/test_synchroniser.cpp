@@ -30,12 +30,13 @@ struct Synchro {
     const Synchroniser* sync;
     State s;
     explicit Synchro(bool frozen = false, bool book = true)
-        : g1(addPin(plant, J1)), g2(addPin(plant, J2)),
-          sync(adopt(plant, new Synchroniser(g1, g2, SynchroniserParams{kgS}, [this](const State&) { return ratio; },
-                                             [this](const State&) { return fg; }, frozen ? direction() : nullptr))) {
+        : g1(addPin(plant, J1)),
+          g2(addPin(plant, J2)),
+          sync(adopt(plant, new Synchroniser(
+                                g1, g2, SynchroniserParams{kgS}, [this](const State&) { return ratio; },
+                                [this](const State&) { return fg; }, frozen ? direction() : nullptr))) {
         const Synchroniser* f = sync;
-        if (book)
-            plant.addPower(EnergyChannel::Friction, [f](const State& st) { return f->getDissipatedPower(st); });
+        if (book) plant.addPower(EnergyChannel::Friction, [f](const State& st) { return f->getDissipatedPower(st); });
         s = plant.finalize();
         set(w10, w20);
     }
@@ -116,7 +117,9 @@ TEST(Synchroniser, EnergyAccountBooksTheSlipEnergyAsFriction) {
         const double s0 = r.w10 - r.ratio * r.w20, loss = 0.5 * r.Jeff() * s0 * s0;
         const AccountRun a = runAccount(r.plant, r.s, r.syncTime(), solverAt(1e-8, r.syncTime() / 20));
         EXPECT_NEAR(a.e0.kinetic - a.e1.kinetic, loss, 1e-9 * loss);
-        if (book) EXPECT_LT(a.relativeResidual(), 1e-10);
-        else EXPECT_NEAR(a.e1.residual(a.e0), loss, 1e-9 * loss);
+        if (book)
+            EXPECT_LT(a.relativeResidual(), 1e-10);
+        else
+            EXPECT_NEAR(a.e1.residual(a.e0), loss, 1e-9 * loss);
     }
 }

@@ -7,8 +7,8 @@
 // simultaneous impacts that must not leave a contact open at a shut gap
 // (the piston passing through its tappet), and a release at zero gap under
 // zero force followed by a landing (touch hysteresis, armed at the apex).
-#include "core/WitnessEvent.h"
 #include "core/Simulation.h"
+#include "core/WitnessEvent.h"
 #include "forces/UnilateralContact.h"
 
 #include "core/SimTKUsing.h"
@@ -178,9 +178,7 @@ TEST(UnilateralContact, TwoBodyContactCarriesAnalyticForce) {
     EXPECT_NEAR(c.calcClosedForce(s), m2 / (m1 + m2) * F, 1e-12);
     Simulation sim(plant.getSystem(), opts());
     double worst = 0;
-    sim.run(s, 0.1, [&](const State& st) {
-        worst = std::max(worst, std::abs(c.getForce(st) - m2 / (m1 + m2) * F));
-    });
+    sim.run(s, 0.1, [&](const State& st) { worst = std::max(worst, std::abs(c.getForce(st) - m2 / (m1 + m2) * F)); });
     EXPECT_LT(worst, 1e-9);
     EXPECT_TRUE(c.isClosed(s));
     EXPECT_NEAR(b2.getOneQ(s, 0), 0.5 * F / (m1 + m2) * 0.01, 1e-9);
@@ -258,7 +256,9 @@ TEST(UnilateralContact, CompliantConvergesToRigidAsStiffnessGrows) {
     rigid.restitution = std::exp(-2.0);
     Drop r(rigid);
     std::vector<double> xr;
-    Simulation(r.plant.getSystem(), opts()).run(r.s, tEnd, [&](const State& st) { xr.push_back(r.body.getOneQ(st, 0)); });
+    Simulation(r.plant.getSystem(), opts()).run(r.s, tEnd, [&](const State& st) {
+        xr.push_back(r.body.getOneQ(st, 0));
+    });
     double prevErr = 1e9;
     for (double k : {1e6, 1e7, 1e8}) {
         UnilateralContactSpec spec;
@@ -361,7 +361,9 @@ TEST(UnilateralContact, ReleaseAtZeroGapUnderZeroForceThenLandingIsLocated) {
     plant.updAux().applyZWeights(s);
     ASSERT_TRUE(c.isClosed(s));
     double minGap = 0;
-    Simulation(plant.getSystem(), opts()).run(s, 0.02, [&](const State& st) { minGap = std::min(minGap, c.getGap(st)); });
+    Simulation(plant.getSystem(), opts()).run(s, 0.02, [&](const State& st) {
+        minGap = std::min(minGap, c.getGap(st));
+    });
     const EventLog& log = plant.getEventLog();
     ASSERT_EQ(log.count("contact:stop"), 2) << log.toCsv();
     EXPECT_NEAR(log.firstTime("contact:stop", "closed", "open"), t1, 1e-9);

@@ -75,7 +75,9 @@ TEST(ViscousLoss, EnergyAccountClosesWithTheLossBookedAsDamping) {
         const double lost = a.e0.kinetic - a.e1.kinetic;
         EXPECT_NEAR(lost, 0.5 * r.J * r.w0 * r.w0 * (1 - std::exp(-2 * r.b * 2.0 / r.J)), 1e-7 * lost);
         EXPECT_NEAR(a.e1.dampingLoss, booked * lost, 1e-7 * lost);
-        if (booked == 1.0) EXPECT_LT(a.relativeResidual(), 1e-8);
-        else EXPECT_NEAR(a.relativeResidual(), 1.0 / 9.0, 1e-6);
+        if (booked == 1.0)
+            EXPECT_LT(a.relativeResidual(), 1e-8);
+        else
+            EXPECT_NEAR(a.relativeResidual(), 1.0 / 9.0, 1e-6);
     }
 }

@@ -2,12 +2,12 @@
 // stored volume/energy, entrained air; cavitation handled physically (no
 // pressure below the vapour limit in a column separation and a sudden dump);
 // oil volume balance on the valve bench at steady flow and in a transient.
-#include "studies/BenchRuns.h"
+#include "core/SimTKUsing.h"
+#include "core/Simulation.h"
 #include "hydraulics/Oil.h"
 #include "hydraulics/Pipeline.h"
 #include "rigs/ValveBench.h"
-#include "core/SimTKUsing.h"
-#include "core/Simulation.h"
+#include "studies/BenchRuns.h"
 
 #include <gtest/gtest.h>
 
@@ -34,9 +34,9 @@ TEST(OilModel, BulkModulusLimits) {
         EXPECT_LE(be, b);
         prev = be;
     }
-    EXPECT_LT(oil.calcBulkModulus(pv + 1.0), 1.0);    // ~ y²/(x_n Δ): 0.2 Pa at 1 Pa above p_v
+    EXPECT_LT(oil.calcBulkModulus(pv + 1.0), 1.0);  // ~ y²/(x_n Δ): 0.2 Pa at 1 Pa above p_v
     EXPECT_LT(oil.calcBulkModulus(pv + 100.0), 1e4);
-    EXPECT_GT(oil.calcBulkModulus(pv - 1.0), 0.0);     // the C¹ continuation stays positive
+    EXPECT_GT(oil.calcBulkModulus(pv - 1.0), 0.0);  // the C¹ continuation stays positive
     // C¹ at the onset: compliance and its slope continuous
     const double h = 1e-3;
     EXPECT_NEAR(oil.calcCompliance(pv + D - h), 1 / b, 1e-12 / b);

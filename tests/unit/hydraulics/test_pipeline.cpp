@@ -3,10 +3,10 @@
 // std::complex: Γ(s) = (lp/c)·√(s(s + 8ν/r²)), Zc(s) = Z0·√((s + 8ν/r²)/s),
 // pu = Zc tanh(Γ) qu + sech(Γ) pk. With pk held, the input impedance
 // pu/qu = Zc tanh Γ: first resonance within 2 %, DC drop R·q within 1 %.
-#include "hydraulics/Pipeline.h"
 #include "core/Plant.h"
 #include "core/SimTKUsing.h"
 #include "core/Simulation.h"
+#include "hydraulics/Pipeline.h"
 #include "model/Parameters.h"
 
 #include <gtest/gtest.h>
@@ -61,8 +61,10 @@ double firstPeak(const std::function<cplx(double)>& H, double w0, double w1) {
     const double g = 0.5 * (std::sqrt(5.0) - 1);
     for (int it = 0; it < 100; ++it) {
         const double c = b - g * (b - a), d = a + g * (b - a);
-        if (std::abs(H(c)) > std::abs(H(d))) b = d;
-        else a = c;
+        if (std::abs(H(c)) > std::abs(H(d)))
+            b = d;
+        else
+            a = c;
     }
     return 0.5 * (a + b);
 }

@@ -2,10 +2,10 @@
 // bench: the Fig. 6 steady characteristic (dead zone, slope kf/Ac, hysteresis
 // kv(xvf − xvd)/Ac), the Fig. 7 response, the overlap dead zone of eq. 8, the
 // orifice regularisation, and the located spool stroke-limit events.
-#include "studies/BenchRuns.h"
+#include "core/SimTKUsing.h"
 #include "hydraulics/Orifice.h"
 #include "rigs/ValveBench.h"
-#include "core/SimTKUsing.h"
+#include "studies/BenchRuns.h"
 
 #include <gtest/gtest.h>
 
@@ -28,8 +28,8 @@ TEST(Orifice, RegularisedLawIsC1AndMonotone) {
     for (double sgn : {1.0, -1.0}) {
         const double a = orificeFlow(K, sgn * dpt * (1 - 1e-9), dpt), b = orificeFlow(K, sgn * dpt * (1 + 1e-9), dpt);
         EXPECT_NEAR(a, b, 1e-8 * K * std::sqrt(dpt));  // = slope·2e-9·dpt + roundoff
-        EXPECT_NEAR(orificeConductance(K, sgn * dpt * (1 - 1e-12), dpt), orificeConductance(K, sgn * dpt * (1 + 1e-12), dpt),
-                    1e-6 * orificeConductance(K, dpt, dpt));
+        EXPECT_NEAR(orificeConductance(K, sgn * dpt * (1 - 1e-12), dpt),
+                    orificeConductance(K, sgn * dpt * (1 + 1e-12), dpt), 1e-6 * orificeConductance(K, dpt, dpt));
     }
     // the exact square-root law above the transition
     EXPECT_DOUBLE_EQ(orificeFlow(K, 4e6, dpt), K * 2000.0);
@@ -107,10 +107,10 @@ TEST(PressureControlValve, Fig6SteadyCharacteristic) {
 TEST(PressureControlValve, Fig7ResponseSettlesOnFig6Value) {
     const PressureResponseResult r = runPressureResponse(P);
     EXPECT_NEAR(r.settled, r.steadyFig6, 0.01 * r.steadyFig6);
-    EXPECT_GT(r.riseTime, 5e-3);   // MODEL.md: 17–25 ms with bv = 30
+    EXPECT_GT(r.riseTime, 5e-3);  // MODEL.md: 17–25 ms with bv = 30
     EXPECT_LT(r.riseTime, 40e-3);
     EXPECT_LT(r.overshoot, 0.10);
-    EXPECT_LT(r.ripple, 44e3);     // MODEL.md §4.1: ≤ 44 kPa with bv = 30
+    EXPECT_LT(r.ripple, 44e3);                                    // MODEL.md §4.1: ≤ 44 kPa with bv = 30
     EXPECT_LT(std::abs(r.trace.back().pk), 0.02 * r.steadyFig6);  // dumped after the step down
     EXPECT_GT(r.minPressure, P.oil.p_vapour);
 }

@@ -1,8 +1,8 @@
 // The Fig. 8 figure: nine panels in the paper's order from a trace with the
 // actuator signals, speeds converted to rpm with r2, the measured overlay,
 // and a clear error for a trace that lacks the actuators' signals.
-#include "io/Fig8Plot.h"
 #include "core/InputError.h"
+#include "io/Fig8Plot.h"
 
 #include <gtest/gtest.h>
 
@@ -60,8 +60,8 @@ TEST(Fig8Plot, NinePanelsInThePapersOrder) {
 
 TEST(Fig8Plot, MeasuredTraceGivesRealCurvesAndThePapersSpeedPanels) {
     const amt::TraceTable sim = amt::TraceTable::readString(traceText(), "trace.csv");
-    const amt::TraceTable meas = amt::TraceTable::readString(
-        "time,omega_e,omega_g1,omega_w,x_p,x_c2\n0,1,2,3,4,5\n0.1,1,2,3,4,5\n", "data.csv");
+    const amt::TraceTable meas =
+        amt::TraceTable::readString("time,omega_e,omega_g1,omega_w,x_p,x_c2\n0,1,2,3,4,5\n0.1,1,2,3,4,5\n", "data.csv");
     const std::string g = amt::fig8Commands(sim, 2.0, "title", &meas);
     EXPECT_NE(g.find("(h) Real speeds"), std::string::npos);
     EXPECT_NE(g.find("(i) Simulated speeds"), std::string::npos);

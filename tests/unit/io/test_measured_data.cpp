@@ -50,8 +50,8 @@ TEST(MeasuredData, SidecarUnitsAndSigmaConvertToSi) {
     EXPECT_DOUBLE_EQ(d.channel("T_e").values[0], 100);
     EXPECT_EQ(d.source(), "bench 3");
     EXPECT_DOUBLE_EQ(*d.getSampleTime(), 0.005);
-    const amt::MeasuredData ms = amt::MeasuredData::readString(
-        "time,omega_e\n0,1\n5,2\n", "run.csv", "time_unit: ms\n", "run.meta.yaml");
+    const amt::MeasuredData ms =
+        amt::MeasuredData::readString("time,omega_e\n0,1\n5,2\n", "run.csv", "time_unit: ms\n", "run.meta.yaml");
     EXPECT_DOUBLE_EQ(ms.time()[1], 0.005);
 }
 
@@ -81,7 +81,8 @@ TEST(MeasuredData, EveryBrokenRuleIsOneClearLine) {
         {"time,omega_e,oil_temp\n0,1,2\n", "", "run.csv:1: oil_temp: unknown channel"},
         {"time,omega_e\n0,1\n", "channels:\n  omega_e: {unit: furlong/s}\n", "run.meta.yaml:2: channels.omega_e.unit"},
         {"time,omega_e\n0,1\n", "channels:\n  omega_e: {unit: mm}\n", "accepted: rad/s, rpm"},
-        {"time,omega_e\n0,1\n", "channels:\n  x_p: {unit: mm}\n", "run.meta.yaml:2: channels.x_p: channel not in run.csv"},
+        {"time,omega_e\n0,1\n", "channels:\n  x_p: {unit: mm}\n",
+         "run.meta.yaml:2: channels.x_p: channel not in run.csv"},
         {"time,omega_e\n0,1\n", "channels:\n  omega_e: {sigma: -1}\n", "channels.omega_e.sigma: must be >= 0"},
         {"time,omega_e\n0,1\n", "channels:\n  omega_e: {sigma: .nan}\n", "must be finite"},
         {"time,omega_e\n0,1\n", "chanels: {}\n", "run.meta.yaml:1: chanels: unknown key"},

@@ -13,8 +13,8 @@
 #include <string>
 
 using amt::InputError;
-using amt::ParamInfo;
 using amt::Parameters;
+using amt::ParamInfo;
 using amt::testing::contains;
 using amt::testing::expectError;
 using amt::testing::perturbedSet;
@@ -118,7 +118,8 @@ TEST(ParametersIO, JsonFileLoads) {
     EXPECT_EQ(parametersToJson(p), parametersToJson(src));
 
     // A compact JSON subset.
-    const std::string sub = writeFile("subset.json", R"({"drivetrain":{"kcg":3000,"Je":0.2},"solver":{"integrator":"rkmerson"}})");
+    const std::string sub =
+        writeFile("subset.json", R"({"drivetrain":{"kcg":3000,"Je":0.2},"solver":{"integrator":"rkmerson"}})");
     Parameters q;
     loadParameterFile(q, sub);
     EXPECT_DOUBLE_EQ(q.drivetrain.kcg, 3000);
@@ -132,12 +133,13 @@ TEST(ParametersIO, JsonFileLoads) {
 }
 
 TEST(ParametersIO, SubsetFileMergesOverCurrentValues) {
-    const std::string path = writeFile("subset.yaml",
-                                       "# partial set\n"
-                                       "drivetrain:\n"
-                                       "  kcg: 3000\n"
-                                       "clutch: {TcM_table: [[0, 0], [8000, 500]], fcb_coeffs: [6.0e5, -6.0e7, 2.5e9]}\n"
-                                       "oil:\n");
+    const std::string path =
+        writeFile("subset.yaml",
+                  "# partial set\n"
+                  "drivetrain:\n"
+                  "  kcg: 3000\n"
+                  "clutch: {TcM_table: [[0, 0], [8000, 500]], fcb_coeffs: [6.0e5, -6.0e7, 2.5e9]}\n"
+                  "oil:\n");
     Parameters p;
     p.drivetrain.Je = 0.2;
     loadParameterFile(p, path);
@@ -181,8 +183,8 @@ TEST(ParametersErrors, UnknownSectionOrKeySuggestsClosest) {
     expectFileError("key.yaml", "drivetrain:\n  Je: 0.2\n  kcgg: 3000\n", 3, "drivetrain.kcgg",
                     "did you mean 'drivetrain.kcg'");
     expectFileError("key2.yaml", "clutch:\n  kec: 1\n", 2, "clutch.kec", "did you mean 'drivetrain.kec'");
-    const std::string w = expectFileError("key3.yaml", "valve:\n  completely_wrong: 1\n", 2,
-                                          "valve.completely_wrong", "unknown parameter");
+    const std::string w = expectFileError("key3.yaml", "valve:\n  completely_wrong: 1\n", 2, "valve.completely_wrong",
+                                          "unknown parameter");
     EXPECT_FALSE(contains(w, "did you mean")) << w;
     const std::string w2 = expectFileError("sec2.yaml", "\n\nhydraulics: {}\n", 3, "hydraulics", "unknown section");
     EXPECT_FALSE(contains(w2, "did you mean")) << w2;
@@ -293,8 +295,8 @@ TEST(ParametersErrors, CrossFieldRules) {
         // A quadratic spring peaking at 5 mm is fine on a 4 mm stroke, not on a 6 mm one.
         Parameters q;
         ASSERT_NO_THROW(loadParameterString(q, "clutch:\n  fcb_coeffs: [6.0e5, -6.0e7]\n  xc1_max: 4e-3\n", "q.yaml"));
-        expectError([&] { loadParameterString(q, "\nclutch:\n  xc1_max: 6e-3\n", "q2.yaml"); }, "q2.yaml", 3, "clutch.xc1_max",
-                    "strictly increasing");
+        expectError([&] { loadParameterString(q, "\nclutch:\n  xc1_max: 6e-3\n", "q2.yaml"); }, "q2.yaml", 3,
+                    "clutch.xc1_max", "strictly increasing");
         EXPECT_DOUBLE_EQ(q.clutch.xc1_max, 4e-3);
     }
     expectFileError("c16.yaml", "clutch:\n  cr1: -100\n", 2, "clutch.cr1", "cr0*(1 + cr1*x)");
@@ -303,7 +305,8 @@ TEST(ParametersErrors, CrossFieldRules) {
 
     // With a diaphragm table the coefficients are not used, so not checked.
     Parameters p;
-    EXPECT_NO_THROW(loadParameterString(p, "clutch:\n  fcb_coeffs: [-1]\n  fcb_table: [[0, 0], [0.012, 3000]]\n", "ok.yaml"));
+    EXPECT_NO_THROW(
+        loadParameterString(p, "clutch:\n  fcb_coeffs: [-1]\n  fcb_table: [[0, 0], [0.012, 3000]]\n", "ok.yaml"));
     EXPECT_DOUBLE_EQ(p.clutchSpringForce(0.006), 1500);
 }
 
@@ -312,9 +315,11 @@ TEST(ParametersErrors, FailedLoadLeavesObjectUnchanged) {
     p.drivetrain.kcg = 2500;  // a prior, valid edit
     const nlohmann::json before = parametersToJson(p);
     // The first values are fine and would be applied by a non-transactional loader.
-    EXPECT_THROW(loadParameterString(p, "drivetrain:\n  Je: 0.2\n  kec: 1000\nclutch:\n  fc0: -1\n", "a.yaml"), InputError);
+    EXPECT_THROW(loadParameterString(p, "drivetrain:\n  Je: 0.2\n  kec: 1000\nclutch:\n  fc0: -1\n", "a.yaml"),
+                 InputError);
     EXPECT_EQ(parametersToJson(p), before);
-    EXPECT_THROW(loadParameterString(p, "drivetrain:\n  Je: 0.2\nactuator:\n  xD1: -13e-3\n", "b.yaml"), InputError);  // cross
+    EXPECT_THROW(loadParameterString(p, "drivetrain:\n  Je: 0.2\nactuator:\n  xD1: -13e-3\n", "b.yaml"),
+                 InputError);  // cross
     EXPECT_EQ(parametersToJson(p), before);
     EXPECT_THROW(loadParameterString(p, "drivetrain: {Je: 0.2}\nbogus: 1\n", "c.yaml"), InputError);
     EXPECT_EQ(parametersToJson(p), before);
@@ -353,8 +358,10 @@ TEST(ParametersSet, BadAssignments) {
     const nlohmann::json before = parametersToJson(p);
     expectError([&] { setParameter(p, "drivetrain.kcg"); }, "--set", 0, "drivetrain.kcg", "no '='");
     expectError([&] { setParameter(p, "=3000"); }, "--set", 0, "", "missing key");
-    expectError([&] { setParameter(p, "drivetrain.kcgg=3000"); }, "--set", 0, "drivetrain.kcgg", "did you mean 'drivetrain.kcg'");
-    expectError([&] { setParameter(p, "drivetrian.kcg=3000"); }, "--set", 0, "drivetrian.kcg", "did you mean 'drivetrain.kcg'");
+    expectError([&] { setParameter(p, "drivetrain.kcgg=3000"); }, "--set", 0, "drivetrain.kcgg",
+                "did you mean 'drivetrain.kcg'");
+    expectError([&] { setParameter(p, "drivetrian.kcg=3000"); }, "--set", 0, "drivetrian.kcg",
+                "did you mean 'drivetrain.kcg'");
     expectError([&] { setParameter(p, "kcg=3000"); }, "--set", 0, "kcg", "unknown parameter");
     expectError([&] { setParameter(p, "drivetrain.kcg=abc"); }, "--set", 0, "drivetrain.kcg", "expected a number");
     expectError([&] { setParameter(p, "drivetrain.kcg="); }, "--set", 0, "drivetrain.kcg", "expected a number");
@@ -366,7 +373,8 @@ TEST(ParametersSet, BadAssignments) {
     expectError([&] { setParameter(p, "clutch.fcb_coeffs=[1,2"); }, "--set", 0, "clutch.fcb_coeffs", "syntax");
     expectError([&] { setParameter(p, "clutch.TcM_table=[[1,0],[0,1]]"); }, "--set", 0, "clutch.TcM_table",
                 "strictly increasing");
-    expectError([&] { setParameter(p, "solver.integrator=euler"); }, "--set", 0, "solver.integrator", "cpodes|rkmerson");
+    expectError([&] { setParameter(p, "solver.integrator=euler"); }, "--set", 0, "solver.integrator",
+                "cpodes|rkmerson");
     expectError([&] { setParameter(p, "solver.accuracy=0.5"); }, "--set", 0, "solver.accuracy", "(0, 0.1)");
     EXPECT_EQ(parametersToJson(p), before);
 }

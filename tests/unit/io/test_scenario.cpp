@@ -1,6 +1,6 @@
 // Scenario files: parsing, inputs, parameter overrides, and every error rule.
-#include "io/Scenario.h"
 #include "io/ParameterFile.h"
+#include "io/Scenario.h"
 
 #include <gtest/gtest.h>
 
@@ -34,8 +34,7 @@ bool contains(const std::string& s, const std::string& sub) { return s.find(sub)
 
 /// Expect an InputError at file:line (line <= 0: none) naming key, with ruleSub in the message.
 template <class F>
-std::string expectError(F&& f, const std::string& file, int line, const std::string& key,
-                        const std::string& ruleSub) {
+std::string expectError(F&& f, const std::string& file, int line, const std::string& key, const std::string& ruleSub) {
     try {
         f();
     } catch (const InputError& e) {
@@ -63,16 +62,16 @@ std::string expectError(F&& f, const std::string& file, int line, const std::str
 
 /// A valid scenario with one line replaced (1-based `lineNo`), for targeted errors.
 const char* kBase =
-    "name: base\n"                                 // 1
-    "duration: 0.6\n"                              // 2
-    "initial:\n"                                   // 3
-    "  engine_speed_rpm: 4020\n"                   // 4
-    "  gear: 1\n"                                  // 5
-    "  clutch: locked\n"                           // 6
-    "inputs:\n"                                    // 7
-    "  T_e: [[0, 200], [0.01, 200], [0.05, 90]]\n" // 8
-    "  T_w: 20\n"                                  // 9
-    "gear_schedule: [[0.1, 0], [0.2, 2]]\n";       // 10
+    "name: base\n"                                  // 1
+    "duration: 0.6\n"                               // 2
+    "initial:\n"                                    // 3
+    "  engine_speed_rpm: 4020\n"                    // 4
+    "  gear: 1\n"                                   // 5
+    "  clutch: locked\n"                            // 6
+    "inputs:\n"                                     // 7
+    "  T_e: [[0, 200], [0.01, 200], [0.05, 90]]\n"  // 8
+    "  T_w: 20\n"                                   // 9
+    "gear_schedule: [[0.1, 0], [0.2, 2]]\n";        // 10
 
 std::string withLine(int lineNo, const std::string& replacement) {
     std::string out;
@@ -166,8 +165,8 @@ TEST(Scenario, FullValidFileParses) {
 }
 
 TEST(Scenario, MinimalFileAndDefaults) {
-    const Scenario s = Scenario::loadString(
-        "duration: 1\ninitial: {omega_e: 100, gear: 0, clutch: open}\n", "examples/scenarios/launch_1.yaml");
+    const Scenario s = Scenario::loadString("duration: 1\ninitial: {omega_e: 100, gear: 0, clutch: open}\n",
+                                            "examples/scenarios/launch_1.yaml");
     EXPECT_EQ(s.name, "launch_1");  // from the origin's stem
     EXPECT_TRUE(s.description.empty());
     EXPECT_DOUBLE_EQ(s.omegaE0, 100);
@@ -231,8 +230,8 @@ TEST(ScenarioErrors, WrongTypes) {
     expectScenarioError("w12.yaml", "name: x\nduration: 1\ninitial: 3\n", 3, "initial", "expected a map");
     expectScenarioError("w13.yaml", withLine(10, "gear_schedule: 3"), 10, "gear_schedule", "expected a table");
     expectScenarioError("w14.yaml", kBase + std::string("parameters: [1]\n"), 11, "parameters", "expected a map");
-    expectScenarioError("w15.yaml", kBase + std::string("parameters:\n  drivetrain: {Je: abc}\n"), 12,
-                        "drivetrain.Je", "expected a number");
+    expectScenarioError("w15.yaml", kBase + std::string("parameters:\n  drivetrain: {Je: abc}\n"), 12, "drivetrain.Je",
+                        "expected a number");
 }
 
 TEST(ScenarioErrors, NonFinite) {
@@ -309,8 +308,7 @@ TEST(ScenarioErrors, ParameterOverrides) {
     expectScenarioError("p1.yaml", kBase + std::string("parameters:\n  drivetrain:\n    kcg: -1\n"), 13,
                         "drivetrain.kcg", "> 0");
     // A cross-field error is found when the overrides meet the final set.
-    const std::string path =
-        writeFile("p2.yaml", kBase + std::string("parameters:\n  actuator:\n    xD1: -13e-3\n"));
+    const std::string path = writeFile("p2.yaml", kBase + std::string("parameters:\n  actuator:\n    xD1: -13e-3\n"));
     const Scenario s = Scenario::loadFile(path);
     Parameters p;
     p.drivetrain.kcg = 2500;

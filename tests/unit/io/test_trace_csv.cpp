@@ -150,7 +150,8 @@ TEST(TraceCsv, SignalUnitsFollowModelSection9) {
 
 TEST(TracePlot, StackedHasOnePanelPerSignalOverlayOnePerUnit) {
     const TraceTable t = TraceTable::readString(
-        "time,p_1,p_2,x_p,gear_state,clutch_state,foo,bar\n0,0,0,0,Neutral,open,1,2\n1,2e6,1e6,0.01,Engaged2,locked,3,4\n",
+        "time,p_1,p_2,x_p,gear_state,clutch_state,foo,bar\n0,0,0,0,Neutral,open,1,2\n1,2e6,1e6,0.01,Engaged2,locked,3,"
+        "4\n",
         "t.csv");
     const std::vector<std::string> all{"p_1", "p_2", "x_p", "gear_state", "clutch_state", "foo", "bar"};
     TracePlotOptions o;
@@ -172,10 +173,11 @@ TEST(TracePlot, StackedHasOnePanelPerSignalOverlayOnePerUnit) {
 
 TEST(TracePlot, SeveralTracesShareThePanelsOneCurveEach) {
     const TraceTable a = TraceTable::readString("time,p_1,gear_state\n0,0,Neutral\n1,2e6,Engaged2\n", "sim.csv");
-    const TraceTable b = TraceTable::readString("time,x_p,p_1,gear_state\n0.5,0,1e6,Engaged1\n2,0,3e6,Neutral\n",
-                                                "rec.csv");
+    const TraceTable b =
+        TraceTable::readString("time,x_p,p_1,gear_state\n0.5,0,1e6,Engaged1\n2,0,3e6,Neutral\n", "rec.csv");
     const std::vector<std::string> sigs{"p_1", "gear_state"};
-    EXPECT_EQ(tracePlotCommands(std::vector<TraceTable>{a}, sigs), tracePlotCommands(a, sigs)) << "one table: as before";
+    EXPECT_EQ(tracePlotCommands(std::vector<TraceTable>{a}, sigs), tracePlotCommands(a, sigs))
+        << "one table: as before";
     TracePlotOptions o;
     o.labels = {"simulated", "measured"};
     const std::string g = tracePlotCommands({a, b}, sigs, o);

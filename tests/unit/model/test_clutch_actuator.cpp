@@ -2,12 +2,12 @@
 // release characteristic against cr·fcb = fc0, the quasi-static clamp load
 // against the contact multiplier, energy closure, and the event-driven
 // lift-off / landing against an independent dense hybrid RK4 reference.
+#include "core/InputError.h"
+#include "core/Simulation.h"
+#include "io/ParameterFile.h"
+#include "io/Scenario.h"
 #include "model/ClutchActuator.h"
 #include "rigs/ClutchCharacteristic.h"
-#include "core/InputError.h"
-#include "io/Scenario.h"
-#include "io/ParameterFile.h"
-#include "core/Simulation.h"
 
 #include <gtest/gtest.h>
 
@@ -157,9 +157,7 @@ private:
 };
 
 /** A pressure step 0 -> pHigh -> 0 (0.5 ms rise, 1 ms fall; on the reference's grid). */
-Table1D stepTable(double pHigh) {
-    return Table1D({0, 0.005, 0.0055, 0.06, 0.061, 0.12}, {0, 0, pHigh, pHigh, 0, 0});
-}
+Table1D stepTable(double pHigh) { return Table1D({0, 0.005, 0.0055, 0.06, 0.061, 0.12}, {0, 0, pHigh, pHigh, 0, 0}); }
 
 struct SimSample {
     double t, x1, v1, x2, v2, nc, ncMult;
@@ -209,7 +207,8 @@ double residual(const EnergyAccount& e0, const EnergyAccount& e1) {
 
 void printEvents(const char* title, const std::vector<LoggedEvent>& ev) {
     std::cout << title << ": " << ev.size() << " events\n";
-    for (const auto& e : ev) std::printf("  %.9f %s %s -> %s\n", e.time, e.subsystem.c_str(), e.from.c_str(), e.to.c_str());
+    for (const auto& e : ev)
+        std::printf("  %.9f %s %s -> %s\n", e.time, e.subsystem.c_str(), e.from.c_str(), e.to.c_str());
 }
 
 }  // namespace
@@ -265,8 +264,10 @@ TEST(ClutchActuatorStatics, SettleIsAStaticEquilibriumOfTheAssembledSystem) {
         EXPECT_FALSE(act.getHomeStop().isClosed(s));  // pcp = 0: home at zero force stays open
         const double lift = p.clutchLeverRatio(x1) * fcb;
         EXPECT_EQ(act.getPlateContact().isClosed(s), lift < c.fc0) << pcp;
-        if (lift < c.fc0) EXPECT_NEAR(act.getContactMultiplier(s), c.fc0 - lift, 1e-9 * c.fc0);
-        else EXPECT_NEAR(act.getPlateLift(s), (lift - c.fc0) / c.kc, 1e-15);
+        if (lift < c.fc0)
+            EXPECT_NEAR(act.getContactMultiplier(s), c.fc0 - lift, 1e-9 * c.fc0);
+        else
+            EXPECT_NEAR(act.getPlateLift(s), (lift - c.fc0) / c.kc, 1e-15);
         // Nothing moves: both sliders' accelerations vanish.
         EXPECT_NEAR(act.getPiston().getOneUDot(s, 0), 0, 1e-9) << pcp;
         EXPECT_NEAR(act.getPlate().getOneUDot(s, 0), 0, 1e-9) << pcp;
@@ -322,8 +323,10 @@ void checkCharacteristic(const Parameters& p, const ClutchCharacteristicResult& 
         minX2 = std::min(minX2, row.x_c2);
         minNc = std::min(minNc, row.n_c);
         maxCompl = std::max(maxCompl, std::abs(row.n_c * row.x_c2));
-        if (row.plateClosed) EXPECT_NEAR(row.n_c, row.n_c_multiplier, 1e-9 * c.fc0) << what << " t=" << row.t;
-        else EXPECT_EQ(row.n_c, 0.0);
+        if (row.plateClosed)
+            EXPECT_NEAR(row.n_c, row.n_c_multiplier, 1e-9 * c.fc0) << what << " t=" << row.t;
+        else
+            EXPECT_EQ(row.n_c, 0.0);
         EXPECT_NEAR(row.T_cM, p.clutchCapacity(row.n_c), 1e-12);
     }
     EXPECT_GE(minNc, 0.0) << what;
@@ -337,10 +340,11 @@ void checkCharacteristic(const Parameters& p, const ClutchCharacteristicResult& 
         if (std::abs(row.p_cp - 4e6) < 1 && !row.plateClosed)
             EXPECT_LE(std::abs(p.clutchSpringForce(row.x_c1) - c.Acp * row.p_cp), c.bc1_coulomb + 1.0) << what;
     const double res = r.energyResidual();
-    std::printf("%s: lift-off %.6g Pa at x_c1 = %.6g m (x* = %.6g m), landing %.6g Pa; events %d; "
-                "min x_c2 %.3g m; max|nc*xc2| %.3g; energy residual %.3g J of %.3g J\n",
-                what, r.liftOffPressure, r.liftOffPiston, xStar, r.landingPressure, r.plateEvents, minX2, maxCompl,
-                res, r.energyScale());
+    std::printf(
+        "%s: lift-off %.6g Pa at x_c1 = %.6g m (x* = %.6g m), landing %.6g Pa; events %d; "
+        "min x_c2 %.3g m; max|nc*xc2| %.3g; energy residual %.3g J of %.3g J\n",
+        what, r.liftOffPressure, r.liftOffPiston, xStar, r.landingPressure, r.plateEvents, minX2, maxCompl, res,
+        r.energyScale());
     // Integration error of the loss integrals at accuracy 1e-8: 8e-5 of the
     // throughput without seal friction (3.2e-5 J at 1e-7, 4.5e-6 J at 1e-8,
     // 5e-7 J at 1e-9, examples/clutch_characteristic); the convergence itself
@@ -355,8 +359,8 @@ TEST(ClutchCharacteristic, PlateLiftsWhereLeverTimesSpringEqualsPreload) {
     const ClutchCharacteristicResult r = runClutchCharacteristic(p, o);
     checkCharacteristic(p, r, "default");
     const double p0 = clutchLiftOffPressure(p), pdot = o.pMax / o.rampTime;
-    EXPECT_NEAR(p0, 2.73e6, 0.005e6);                 // MODEL.md §3: "≈ 2.7 MPa"
-    EXPECT_NEAR(r.liftOffPressure, p0, 0.01 * p0);     // within 1 % of cr·fcb = fc0
+    EXPECT_NEAR(p0, 2.73e6, 0.005e6);               // MODEL.md §3: "≈ 2.7 MPa"
+    EXPECT_NEAR(r.liftOffPressure, p0, 0.01 * p0);  // within 1 % of cr·fcb = fc0
     // The remaining shift is the piston seal friction (a hysteresis band):
     const double pUp = clutchLiftOffPressure(p, pdot), pDown = clutchLiftOffPressure(p, -pdot);
     EXPECT_GT(pUp, p0 + 0.2 * p.clutch.bc1_coulomb / p.clutch.Acp);
@@ -413,10 +417,10 @@ Comparison compareWithReference(const Parameters& p, double pHigh, const char* w
         c.maxX1 = std::max(c.maxX1, std::abs(sim.samples[i].x1 - refS[i].x1));
         c.maxX2 = std::max(c.maxX2, std::abs(sim.samples[i].x2 - refS[i].x2));
     }
-    std::printf("%s: %zu events (ref %zu), max |dt_event| = %.3g s, max |dx_c1| = %.3g m, max |dx_c2| = %.3g m, "
-                "%ld steps, %.3f s wall\n",
-                what, sim.events.size(), ref.size(), c.maxEventError, c.maxX1, c.maxX2, sim.stats.steps,
-                sim.stats.wallSeconds);
+    std::printf(
+        "%s: %zu events (ref %zu), max |dt_event| = %.3g s, max |dx_c1| = %.3g m, max |dx_c2| = %.3g m, "
+        "%ld steps, %.3f s wall\n",
+        what, sim.events.size(), ref.size(), c.maxEventError, c.maxX1, c.maxX2, sim.stats.steps, sim.stats.wallSeconds);
     for (std::size_t i = 0; i < sim.events.size(); ++i)
         std::printf("  %.9f %-20s %s -> %s   (ref %.9f, impact speed %.4g m/s)\n", sim.events[i].time,
                     sim.events[i].subsystem.c_str(), sim.events[i].from.c_str(), sim.events[i].to.c_str(),
@@ -481,14 +485,14 @@ TEST(ClutchActuatorEvents, PistonEndStopImpactAndReleaseMatchDenseReference) {
 
 TEST(ClutchActuatorEvents, RestitutionAndCaptureSpeedLaws) {
     Parameters p = Parameters::defaults();
-    {   // e = 0: the plate lands once and stays.
+    {  // e = 0: the plate lands once and stays.
         p.clutch.restitution = 0;
         SimRun sim;
         compareWithReference(p, 4e6, "e = 0", &sim);
         EXPECT_EQ(count(sim.events, "contact:plate", "open", "open"), 0);
         EXPECT_EQ(count(sim.events, "contact:plate", "open", "closed"), 1);
     }
-    {   // Capture speed above the impact speed: captured at first touch.
+    {  // Capture speed above the impact speed: captured at first touch.
         p = Parameters::defaults();
         p.clutch.capture_speed = 50;
         SimRun sim;
@@ -496,7 +500,7 @@ TEST(ClutchActuatorEvents, RestitutionAndCaptureSpeedLaws) {
         EXPECT_EQ(count(sim.events, "contact:plate", "open", "open"), 0);
         EXPECT_EQ(count(sim.events, "contact:plate", "open", "closed"), 1);
     }
-    {   // e = 0.4: more bounces, still finitely many and matching the reference.
+    {  // e = 0.4: more bounces, still finitely many and matching the reference.
         p = Parameters::defaults();
         p.clutch.restitution = 0.4;
         SimRun sim;
@@ -521,10 +525,11 @@ TEST(ClutchActuatorEnergy, BalanceClosesOverStepsWithImpactsAndFriction) {
         for (double acc : {1e-6, 1e-9}) {
             const SimRun sim = runActuator(p, stepTable(pHigh), 0.12, acc, 1e-4);
             res[k++] = residual(sim.e0, sim.e1);
-            std::printf("p = %.3g Pa, accuracy %.0e: input %.6g J, stored change %.3g J, damping %.6g J, friction "
-                        "%.6g J, impulses %.6g J, residual %.3g J (scale %.3g J)\n",
-                        pHigh, acc, sim.e1.inputWork, sim.e1.stored() - sim.e0.stored(), sim.e1.dampingLoss,
-                        sim.e1.frictionLoss, sim.e1.impulseLoss, res[k - 1], scale);
+            std::printf(
+                "p = %.3g Pa, accuracy %.0e: input %.6g J, stored change %.3g J, damping %.6g J, friction "
+                "%.6g J, impulses %.6g J, residual %.3g J (scale %.3g J)\n",
+                pHigh, acc, sim.e1.inputWork, sim.e1.stored() - sim.e0.stored(), sim.e1.dampingLoss,
+                sim.e1.frictionLoss, sim.e1.impulseLoss, res[k - 1], scale);
             EXPECT_GT(sim.e1.impulseLoss, 0);
             EXPECT_GT(sim.e1.frictionLoss, 0);
         }
@@ -561,7 +566,8 @@ void expectRejected(const std::string& yaml, const std::string& key, const std::
 TEST(ClutchActuatorParameters, BadKeysAreRejectedWithOneLineMessages) {
     expectRejected("clutch:\n  fcb_table: [[0, 0], [0.006, 2000], [0.012, 1900]]\n", "clutch.fcb_table",
                    "strictly increasing");
-    expectRejected("clutch:\n  fcb_coeffs: [6.0e5, -1.0e8]\n", "clutch.fcb_coeffs", "strictly increasing on [0, xc1_max]");
+    expectRejected("clutch:\n  fcb_coeffs: [6.0e5, -1.0e8]\n", "clutch.fcb_coeffs",
+                   "strictly increasing on [0, xc1_max]");
     expectRejected("clutch:\n  fcb_table: [[0, 0], [0.008, 2000]]\n", "clutch.fcb_table", "span the piston stroke");
     expectRejected("clutch:\n  fcb_table: [[0, -100], [0.012, 2800]]\n", "clutch.fcb_table", "fcb(0) must be >= 0");
     expectRejected("clutch:\n  cr0: 0\n", "clutch.cr0", "must be > 0");

@@ -1,9 +1,9 @@
 // The clutch actuator coupled to the paper's drivetrain in one Plant
 // (MODEL.md §2–3): the clutch opens under engine torque and unlocks exactly
 // when TcM(nc) falls to the torque the lock transmits, T̂c (paper eq. 5).
+#include "core/InputError.h"
 #include "model/Driveline.h"
 #include "studies/DrivelineSetup.h"
-#include "core/InputError.h"
 #include "studies/ScenarioRun.h"
 
 #include <gtest/gtest.h>
@@ -66,9 +66,10 @@ TEST(ClutchCoupling, UnlocksWhenCapacityFallsToTheTransmittedTorque) {
             }
     }
     const double tLift = r.events.firstTime("contact:plate", "closed", "open");
-    std::printf("unlock at %.9f s, predicted T^c = TcM at %.9f s (error %.3g s); max |Tc - T^c(eq. 5)| = %.3g N*m, "
-                "max |TcM - formula| = %.3g N*m; plate lifts at %.6f s; %zu events\n",
-                tUnlock, tPred, tUnlock - tPred, worstLock, worstCap, tLift, r.events.getEvents().size());
+    std::printf(
+        "unlock at %.9f s, predicted T^c = TcM at %.9f s (error %.3g s); max |Tc - T^c(eq. 5)| = %.3g N*m, "
+        "max |TcM - formula| = %.3g N*m; plate lifts at %.6f s; %zu events\n",
+        tUnlock, tPred, tUnlock - tPred, worstLock, worstCap, tLift, r.events.getEvents().size());
     for (const auto& e : r.events.getEvents())
         std::printf("  %.9f %s %s -> %s\n", e.time, e.subsystem.c_str(), e.from.c_str(), e.to.c_str());
     ASSERT_FALSE(std::isnan(tUnlock));
@@ -97,7 +98,7 @@ TEST(ClutchCoupling, UnlocksWhenCapacityFallsToTheTransmittedTorque) {
 
 TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
     const Parameters p = Parameters::defaults();
-    {   // No p_cp: the foundation's behaviour, no actuator, no extra signals.
+    {  // No p_cp: the foundation's behaviour, no actuator, no extra signals.
         const Scenario sc = Scenario::loadString(
             "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
             "inputs: {T_e: 100, T_w: 10, T_cM: 500}\n",
@@ -106,7 +107,7 @@ TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
         EXPECT_EQ(dl.getClutchActuator(), nullptr);
         for (const Signal& s : dl.getSignals()) EXPECT_NE(s.name, "x_c1");
     }
-    {   // p_cp(0) = 2 MPa: piston where Acp·pcp = fcb, plate clamped with fc0 − cr·fcb.
+    {  // p_cp(0) = 2 MPa: piston where Acp·pcp = fcb, plate clamped with fc0 − cr·fcb.
         const Scenario sc = Scenario::loadString(
             "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
             "inputs: {T_e: 100, T_w: 10, p_cp: 2.0e6}\n",
@@ -124,7 +125,7 @@ TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
         EXPECT_NEAR(dl.getClutch().getCapacity(s), p.clutchCapacity(nc), 1e-9);
         EXPECT_NEAR(a->getPiston().getOneUDot(s, 0), 0, 1e-9);
     }
-    {   // A locked start the clamp cannot hold is refused, naming the key.
+    {  // A locked start the clamp cannot hold is refused, naming the key.
         const Scenario sc = Scenario::loadString(
             "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
             "inputs: {T_e: 300, T_w: 10, p_cp: 2.9e6}\n",
@@ -137,7 +138,7 @@ TEST(ClutchCoupling, ActuatorIsBuiltOnlyForAPressureInputAndSettlesStatically) {
             EXPECT_EQ(e.key(), "initial.clutch");
         }
     }
-    {   // p_cp with T_cM is ambiguous.
+    {  // p_cp with T_cM is ambiguous.
         const Scenario sc = Scenario::loadString(
             "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
             "inputs: {T_e: 100, T_cM: 500, p_cp: 1.0e6}\n",

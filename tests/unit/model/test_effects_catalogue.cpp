@@ -1,9 +1,9 @@
 // The effects catalogue: every entry bound to a real parameter key with the
 // same unit, defaults off, typical values inside the ranges, and the
 // NAME:param=value spec parsed with one clear error per mistake.
-#include "model/Effects.h"
 #include "core/InputError.h"
 #include "io/ParameterFile.h"
+#include "model/Effects.h"
 
 #include <gtest/gtest.h>
 

@@ -1,14 +1,14 @@
 // The physics of the catalogue effects (MODEL.md §8): each extension's law
 // against its analytic form, its off value recovering the nominal model to
 // 1e-12, and every extension booked in the energy account.
+#include "core/SimTKUsing.h"
 #include "forces/ShaftSpringDamper.h"
 #include "io/ParameterFile.h"
 #include "model/Effects.h"
 #include "model/InputEffects.h"
+#include "model/ShaftNetwork.h"
 #include "studies/DrivelineSetup.h"
 #include "studies/ScenarioRun.h"
-#include "model/ShaftNetwork.h"
-#include "core/SimTKUsing.h"
 #include "studies/SubsystemReplay.h"
 
 #include "support/PaperScenario.h"
@@ -20,8 +20,8 @@
 #include <cmath>
 
 using namespace amt;
-using amt::testing::paramsOf;
 using amt::testing::paperUpshift;
+using amt::testing::paramsOf;
 
 // ---------------------------------------------------------------------------
 // Input effects: delays and the valve current play
@@ -56,9 +56,9 @@ TEST(InputEffects, PlayOfATriangleIsTheAnalyticHysteresisLoop) {
 TEST(InputEffects, PlayStartsCentredAndZeroWidthIsTheTableItself) {
     const Table1D u({0.0, 0.01, 0.3, 0.35}, {0.0, 2.1, 2.1, 1.0});
     const Table1D y = playTable(u, 0.1);
-    EXPECT_EQ(y(0.0), u(0.0));                        // steady start unchanged
-    EXPECT_NEAR(y(0.2), 2.05, 1e-12);                  // after the rise: u − w/2
-    EXPECT_NEAR(y(0.35), 1.05, 1e-12);                 // after the fall: u + w/2
+    EXPECT_EQ(y(0.0), u(0.0));          // steady start unchanged
+    EXPECT_NEAR(y(0.2), 2.05, 1e-12);   // after the rise: u − w/2
+    EXPECT_NEAR(y(0.35), 1.05, 1e-12);  // after the fall: u + w/2
     const Table1D z = playTable(u, 0.0);
     EXPECT_EQ(z.x(), u.x());
     EXPECT_EQ(z.y(), u.y());
@@ -127,9 +127,9 @@ TEST(Backlash, DeadZoneTorqueEnergyAndDamperAreConsistent) {
 // ---------------------------------------------------------------------------
 
 namespace {
-const std::vector<std::string> kOn{
-    "backlash",      "tyre",          "engine_delay",         "clutch_mu_slip", "oil_air",
-    "valve_deadtime", "valve_hysteresis", "seal_friction", "sync_mu"};
+const std::vector<std::string> kOn{"backlash",         "tyre",          "engine_delay",
+                                   "clutch_mu_slip",   "oil_air",       "valve_deadtime",
+                                   "valve_hysteresis", "seal_friction", "sync_mu"};
 
 Parameters withEffects(const std::vector<std::string>& specs) {
     Parameters p = paramsOf(paperUpshift());
@@ -189,15 +189,17 @@ TEST(EffectsOnModel, EveryExtensionActsByItsLawAndTheEnergyBalanceCloses) {
         if (column(r, "clutch_state", i) != 0 && column(r, "n_c", i) > 100) {
             ++slipRows;
             const double nominalTcM = p.clutchCapacity(column(r, "n_c", i));
-            worstMu = std::max(worstMu, std::abs(column(r, "T_cM", i) / nominalTcM - (1 + fx.clutch_mu_slip_slope * slip)));
+            worstMu =
+                std::max(worstMu, std::abs(column(r, "T_cM", i) / nominalTcM - (1 + fx.clutch_mu_slip_slope * slip)));
         }
         // sync_mu: in Synchro the cone torque is factor·kgS·|fg|.
         const int gs = int(column(r, "gear_state", i));
         if (gs / 10 == 3 && std::abs(column(r, "f_g", i)) > 10) {
             ++syncRows;
-            worstSync = std::max(worstSync, std::abs(std::abs(column(r, "T_g1", i)) -
-                                                     fx.sync_mu_factor * p.gearbox.kgS * std::abs(column(r, "f_g", i))) /
-                                                (p.gearbox.kgS * std::abs(column(r, "f_g", i))));
+            worstSync =
+                std::max(worstSync, std::abs(std::abs(column(r, "T_g1", i)) -
+                                             fx.sync_mu_factor * p.gearbox.kgS * std::abs(column(r, "f_g", i))) /
+                                        (p.gearbox.kgS * std::abs(column(r, "f_g", i))));
         }
     }
     std::printf("T_e delay %.3g N*m, i_1 play %.3g A, mu(slip) %.3g over %d rows, sync %.3g over %d rows\n", worstTe,
@@ -234,8 +236,10 @@ TEST(EffectsOnModel, BacklashStartsSettledInsideThePlay) {
     };
     const ScenarioRunResult r = runScenario(p, sc);
     const double nominal = drift(runScenario(paramsOf(sc), sc)), worst = drift(r);
-    std::printf("backlash 0.06 rad, steady start: max |w_g2 - w_w| over 9 ms %.3g rad/s (nominal %.3g), "
-                "T_gw(0) %.6g N*m\n", worst, nominal, column(r, "T_gw", 0));
+    std::printf(
+        "backlash 0.06 rad, steady start: max |w_g2 - w_w| over 9 ms %.3g rad/s (nominal %.3g), "
+        "T_gw(0) %.6g N*m\n",
+        worst, nominal, column(r, "T_gw", 0));
     // A start off the steady state would ring with amplitudes of rad/s; the
     // settled one drifts only as much as the nominal (integration error).
     EXPECT_LT(worst, 2 * nominal + 1e-9);
@@ -269,7 +273,8 @@ TEST(EffectsOnModel, ValveBenchSeesTheDeadTimeAndThePlay) {
     const double pMax = *std::max_element(nominal.begin(), nominal.end());
     double worst = 0;
     for (std::size_t i = 0; i < nominal.size(); ++i) worst = std::max(worst, std::abs(dead[i] - nominal[i]));
-    std::printf("valve bench, dead time 10 ms: worst |p_1(t + d) - p_1 nominal(t)| = %.3g Pa of %.3g Pa\n", worst, pMax);
+    std::printf("valve bench, dead time 10 ms: worst |p_1(t + d) - p_1 nominal(t)| = %.3g Pa of %.3g Pa\n", worst,
+                pMax);
     EXPECT_LT(worst, 3e-4 * pMax);
 
     const double played = p1(withEffects({"valve_hysteresis:width=0.1"}), 1.2, times).back();

@@ -6,8 +6,8 @@
 // ones, impact counts stay bounded; the printed goa runs with CPodes; the
 // actuator mechanics fed by pressure supplies stroke at the speed of paper
 // eq. 9 with and without a seal friction.
-#include "model/GearActuator.h"
 #include "core/Simulation.h"
+#include "model/GearActuator.h"
 
 #include "core/SimTKUsing.h"
 
@@ -31,8 +31,8 @@ using Command = std::function<std::array<double, 2>(double t)>;
 
 /** Piecewise-constant command with linear ramps of `ramp` seconds. */
 struct Sequence {
-    std::vector<double> t;                   // switch times
-    std::vector<std::array<double, 2>> p;    // levels (p.size() == t.size() + 1)
+    std::vector<double> t;                 // switch times
+    std::vector<std::array<double, 2>> p;  // levels (p.size() == t.size() + 1)
     double ramp = 5e-3;
     std::array<double, 2> operator()(double time) const {
         std::array<double, 2> v = p[0];
@@ -115,8 +115,8 @@ struct SequenceRun {
     RunStats stats;
 };
 
-SequenceRun runSequence(const GearActuatorSpec& spec, double tEnd = 0.65,
-                        std::function<void(Parameters&)> edit = {}, double acc = 1e-6) {
+SequenceRun runSequence(const GearActuatorSpec& spec, double tEnd = 0.65, std::function<void(Parameters&)> edit = {},
+                        double acc = 1e-6) {
     Rig r(spec, fullSequence(), 2e-10, edit);
     const ActuatorParams& a = r.P.actuator;
     r.act->initialize(r.s, a.x1_min, a.x1_min, 0.0, {{0, P0, 0, P0}});
@@ -262,8 +262,8 @@ TEST(GearActuator, CompliantStopsConvergeToRigidAsStiffnessGrows) {
         ASSERT_EQ(c.xp.size(), rigid.xp.size());
         double err = 0;
         for (std::size_t i = 0; i < c.xp.size(); ++i) err = std::max(err, std::abs(c.xp[i] - rigid.xp[i]));
-        std::printf("compliant k = %.0e N/m: max |xp - xp_rigid| = %.3e m, min gap %.3e m, impacts %d, steps %ld\n",
-                    k, err, c.comp.minGap, c.impacts, c.stats.steps);
+        std::printf("compliant k = %.0e N/m: max |xp - xp_rigid| = %.3e m, min gap %.3e m, impacts %d, steps %ld\n", k,
+                    err, c.comp.minGap, c.impacts, c.stats.steps);
         EXPECT_LT(err, prev) << "k = " << k;
         EXPECT_GE(c.comp.minForce, 0.0);
         prev = err;
@@ -282,8 +282,9 @@ TEST(GearboxHydraulics, ValvesLinesAndActuatorShiftLeftToNeutralToRight) {
         return a + u * (b - a);
     };
     Plant plant(1.0);
-    GearboxHydraulics h(plant, P, [ramp](double t) { return ramp(t, 0.05, 0.0, 1.5); },
-                        [ramp](double t) { return ramp(t, 0.25, 1.5, 0.0); }, GearboxHydraulicsSpec::from(P));
+    GearboxHydraulics h(
+        plant, P, [ramp](double t) { return ramp(t, 0.05, 0.0, 1.5); },
+        [ramp](double t) { return ramp(t, 0.25, 1.5, 0.0); }, GearboxHydraulicsSpec::from(P));
     plant.addBreakpoints({0.05, 0.055, 0.25, 0.255});
     State s = plant.finalize();
     const ActuatorParams& a = P.actuator;
@@ -302,9 +303,10 @@ TEST(GearboxHydraulics, ValvesLinesAndActuatorShiftLeftToNeutralToRight) {
         if (std::abs(t - 0.45) < 1e-9) xpRight = act.getPistonPosition(x);
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    std::printf("circuit: p2 (left, 1.5 A) %.4e Pa, xp neutral %.3e m, right %.5e m, min gap %.2e, min F %.2e,"
-                " steps %ld, wall %.2f s\n",
-                p2Left, xpNeutral, xpRight, comp.minGap, comp.minForce, st.steps, wall);
+    std::printf(
+        "circuit: p2 (left, 1.5 A) %.4e Pa, xp neutral %.3e m, right %.5e m, min gap %.2e, min F %.2e,"
+        " steps %ld, wall %.2f s\n",
+        p2Left, xpNeutral, xpRight, comp.minGap, comp.minForce, st.steps, wall);
     EXPECT_NEAR(p2Left, h.valve(2).calcSteadyPressure(1.5, true), 0.1e6);
     EXPECT_NEAR(xpNeutral, 0.0, 1e-4);
     EXPECT_NEAR(xpRight, a.x2_max, 1e-6);
@@ -320,9 +322,11 @@ TEST(GearboxHydraulics, ValvesLinesAndActuatorShiftLeftToNeutralToRight) {
 namespace {
 /** The mechanics bench centred, chamber 1 at `p1` from t = 0, chamber 2 dumped. */
 Scenario mechanicsAt(double p1) {
-    return Scenario::loadString("model: gear_actuator_mechanics\nduration: 0.5\ninitial: {gear: 0}\n"
-                                "inputs: {p_1: " + std::to_string(p1) + ", p_2: 0}\n",
-                                "mechanics.yaml");
+    return Scenario::loadString(
+        "model: gear_actuator_mechanics\nduration: 0.5\ninitial: {gear: 0}\n"
+        "inputs: {p_1: " +
+            std::to_string(p1) + ", p_2: 0}\n",
+        "mechanics.yaml");
 }
 }  // namespace
 
@@ -366,17 +370,17 @@ TEST(GearActuatorMechanics, SupplyPressuresBelongToTheMechanicsBench) {
         }
         return std::string("no error");
     };
-    const std::string driveline = message(
-        "duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\ninputs: {p_1: 1.0e5}\n");
+    const std::string driveline =
+        message("duration: 0.1\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\ninputs: {p_1: 1.0e5}\n");
     EXPECT_NE(driveline.find("inputs.p_1"), std::string::npos) << driveline;
     EXPECT_NE(driveline.find("gear_actuator_mechanics only"), std::string::npos) << driveline;
     const std::string currents = message("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {i_1: 1.0}\n");
     EXPECT_NE(currents.find("inputs.i_1"), std::string::npos) << currents;
-    EXPECT_NE(message("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {p_1: -2.0e5, p_2: 0}\n")
-                  .find("above vacuum"),
-              std::string::npos);
-    const Scenario one = Scenario::loadString("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {p_1: 1.0e5}\n",
-                                              "one.yaml");
+    EXPECT_NE(
+        message("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {p_1: -2.0e5, p_2: 0}\n").find("above vacuum"),
+        std::string::npos);
+    const Scenario one =
+        Scenario::loadString("model: gear_actuator_mechanics\nduration: 0.1\ninputs: {p_1: 1.0e5}\n", "one.yaml");
     try {
         (void)runModelScenario(Parameters::defaults(), one);
         FAIL() << "no error";
@@ -392,7 +396,8 @@ TEST(GearActuatorMechanics, SupplyPressuresBelongToTheMechanicsBench) {
 TEST(GearActuatorMechanics, SupplyFollowsItsSetPointAsAFirstOrderLag) {
     const double t0 = 0.01, r = 1e-5, p0 = 3e4, dP = 3e5, tau = kMechanicsSupplyLag;
     const Scenario sc = Scenario::loadString(
-        "model: gear_actuator_mechanics\nduration: 0.02\ninitial: {gear: 1}\ninputs:\n  p_1: [[0, 3.0e4], [0.01, 3.0e4], "
+        "model: gear_actuator_mechanics\nduration: 0.02\ninitial: {gear: 1}\ninputs:\n  p_1: [[0, 3.0e4], [0.01, "
+        "3.0e4], "
         "[0.01001, 3.3e5]]\n  p_2: 3.0e4\n",
         "step.yaml");
     std::vector<double> times{0, t0};

@@ -11,11 +11,11 @@
 // are ignored; the energy account of the coupled plant closes; strokes that
 // turn back between xSk and xDk are held where they turned (Disengagement k
 // from Engaged k, Synchro k from Neutral); bad input is a one-line InputError.
+#include "core/InputError.h"
+#include "core/Simulation.h"
+#include "io/Scenario.h"
 #include "model/Driveline.h"
 #include "studies/DrivelineSetup.h"
-#include "core/InputError.h"
-#include "io/Scenario.h"
-#include "core/Simulation.h"
 
 #include "core/SimTKUsing.h"
 
@@ -120,8 +120,8 @@ Outcome simulate(const std::string& yaml, double duration) {
         if (e.subsystem == "gearbox") r.gearEvents.push_back(e);
     std::printf("  %s\n  steps %ld, wall %.2f s\n", r.sequence().c_str(), r.stats.steps, r.wall);
     for (const auto& x : r.transitions)
-        std::printf("  t %.6f %-15s -> %-15s fg %9.3f est %9.3f Tg %8.3f slip %9.3e xp %.6e\n", x.t,
-                    x.from.c_str(), x.to.c_str(), x.fg, x.estimate, x.Tg, x.slip, x.xp);
+        std::printf("  t %.6f %-15s -> %-15s fg %9.3f est %9.3f Tg %8.3f slip %9.3e xp %.6e\n", x.t, x.from.c_str(),
+                    x.to.c_str(), x.fg, x.estimate, x.Tg, x.slip, x.xp);
     return r;
 }
 
@@ -159,7 +159,7 @@ const Outcome& upshift() {
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
-} // namespace
+}  // namespace
 
 TEST(GearAutomaton, UpshiftVisitsEveryStateInOrder) {
     const Outcome& r = upshift();
@@ -209,7 +209,7 @@ void expectShiftConditions(const Outcome& r, int from, int to) {
     EXPECT_LT(sy->t, e->t);
 }
 
-} // namespace
+}  // namespace
 
 TEST(GearAutomaton, TransitionsHappenAtTheirAnalyticConditions) {
     const Outcome& r = upshift();
@@ -258,19 +258,19 @@ double energyResidual(const Outcome& r) {
     const double scale = std::max({std::abs(r.e1.inputWork), std::abs(stored), r.e1.dissipated()});
     return std::abs(r.e1.inputWork - stored - r.e1.dissipated()) / scale;
 }
-} // namespace
+}  // namespace
 
 TEST(GearAutomaton, CoupledPlantEnergyBalanceCloses) {
     const Outcome& r = upshift();
     const double stored = r.e1.stored() - r.e0.stored();
     const double residual = r.e1.inputWork - stored - r.e1.dissipated();
     const double scale = std::max({std::abs(r.e1.inputWork), std::abs(stored), r.e1.dissipated()});
-    std::printf("  input %.4f J, stored change %.4f J (fluid %.4f -> %.4f), dissipated %.4f J "
-                "(damping %.4f, clutch %.4f, friction %.4f, hydraulic %.4f, impulse %.4f); residual %.3e J = "
-                "%.3e relative\n",
-                r.e1.inputWork, stored, r.e0.fluid, r.e1.fluid, r.e1.dissipated(), r.e1.dampingLoss,
-                r.e1.clutchLoss, r.e1.frictionLoss, r.e1.hydraulicLoss, r.e1.impulseLoss, residual,
-                std::abs(residual) / scale);
+    std::printf(
+        "  input %.4f J, stored change %.4f J (fluid %.4f -> %.4f), dissipated %.4f J "
+        "(damping %.4f, clutch %.4f, friction %.4f, hydraulic %.4f, impulse %.4f); residual %.3e J = "
+        "%.3e relative\n",
+        r.e1.inputWork, stored, r.e0.fluid, r.e1.fluid, r.e1.dissipated(), r.e1.dampingLoss, r.e1.clutchLoss,
+        r.e1.frictionLoss, r.e1.hydraulicLoss, r.e1.impulseLoss, residual, std::abs(residual) / scale);
     EXPECT_GT(r.e1.frictionLoss, 1.0);  // the synchroniser dissipated the slip energy
     EXPECT_LT(energyResidual(r), 1e-3);
 }
@@ -287,7 +287,7 @@ inputs:
   i_1: [[0, 0], [0.01, 0], [0.02, 1.5], [0.12, 1.5], [0.13, 0]]
   i_2: [[0, 0], [0.12, 0], [0.13, 1.5]]
 )"),
-                           0.35);
+                               0.35);
     const std::vector<std::string> names = r.logged();
     EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Engaged1"}));
     const Transition* back = r.find("Disengagement1", "Engaged1");
@@ -296,7 +296,7 @@ inputs:
     for (const auto& m : r.samples) peak = std::max(peak, std::abs(m.fg));
     EXPECT_GT(peak, 300.0);
     EXPECT_LT(peak, r.P.gearbox.kgD * std::abs(back->Tg));  // never enough to pull the gear out
-    EXPECT_LT(std::abs(back->fg), 1e-6 * peak);  // reversal located at fg = 0
+    EXPECT_LT(std::abs(back->fg), 1e-6 * peak);             // reversal located at fg = 0
     EXPECT_GT(back->t, 0.12);
     EXPECT_NEAR(r.samples.back().xp, r.P.actuator.x1_min, 1e-6);  // back at the first-gear end
 }
@@ -313,7 +313,7 @@ inputs:
   i_1: [[0, 0], [0.01, 0], [0.02, 1.5], [0.22, 1.5], [0.23, 0]]
   i_2: [[0, 0], [0.22, 0], [0.23, 1.5]]
 )"),
-                           0.3);
+                               0.3);
     const std::vector<std::string> names = r.logged();
     ASSERT_GE(names.size(), 4u) << r.sequence();
     EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4),
@@ -362,7 +362,7 @@ inputs:
 TEST(GearAutomaton, DownshiftSynchronisesFirstGearFromTheRight) {
     const Outcome r = simulate(downshift(), 0.35);
     EXPECT_EQ(r.logged(), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
-                                                         "Neutral>Synchro1", "Synchro1>Engaged1"}))
+                                                    "Neutral>Synchro1", "Synchro1>Engaged1"}))
         << r.sequence();
     expectShiftConditions(r, 2, 1);
     const double kgS = r.P.gearbox.kgS;
@@ -378,14 +378,14 @@ TEST(GearAutomaton, DownshiftSynchronisesFirstGearFromTheRight) {
     }
     EXPECT_GT(held, 10);
     EXPECT_NEAR(r.samples.back().xp, r.P.actuator.x1_min, 1e-6);  // on to the first-gear end
-    EXPECT_GT(r.e1.frictionLoss, 1.0);                             // the cone dissipated the slip energy
+    EXPECT_GT(r.e1.frictionLoss, 1.0);                            // the cone dissipated the slip energy
 }
 
 TEST(GearAutomaton, RankChangeInNeutralSelectsThirdGear) {
     // Rank 2 from 0.18 s, while the piston crosses neutral (0.154 → 0.22 s).
     const Outcome r = simulate(downshift("  rank: [[0, 1], [0.18, 1], [0.181, 2]]\n"), 0.35);
     EXPECT_EQ(r.logged(), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
-                                                         "Neutral>Synchro3", "Synchro3>Engaged3"}))
+                                                    "Neutral>Synchro3", "Synchro3>Engaged3"}))
         << r.sequence();
     expectShiftConditions(r, 2, 3);  // third gear on the left, like first
     EXPECT_GT(r.find("Neutral", "Synchro3")->t, 0.181);
@@ -397,10 +397,9 @@ TEST(GearAutomaton, RankCountsOnlyWhenThePistonLeavesNeutral) {
     // Rank 2 while second gear is engaged and disengaged (ignored: the gear
     // of the Engaged and Disengagement states is the one engaged), back to 1
     // in neutral, 3 during Synchro1 (ignored: the synchroniser is engaged).
-    const Outcome r = simulate(
-        downshift("  rank: [[0, 2], [0.17, 2], [0.171, 1], [0.23, 1], [0.231, 3]]\n"), 0.35);
+    const Outcome r = simulate(downshift("  rank: [[0, 2], [0.17, 2], [0.171, 1], [0.23, 1], [0.231, 3]]\n"), 0.35);
     EXPECT_EQ(r.logged(), (std::vector<std::string>{"Engaged2>Disengagement2", "Disengagement2>Neutral",
-                                                         "Neutral>Synchro1", "Synchro1>Engaged1"}))
+                                                    "Neutral>Synchro1", "Synchro1>Engaged1"}))
         << r.sequence();
     const Transition* sy = r.find("Neutral", "Synchro1");
     ASSERT_TRUE(sy);
@@ -468,10 +467,12 @@ void expectEndsEngaged1(const Outcome& r, const Transition& turn) {
 
 /** The upshift's engine torque, load and clutch capacity (kUpshift) with other currents. */
 std::string upshiftLoads(const std::string& i1, const std::string& i2) {
-    return scenario("\ninputs:\n  T_e: [[0, 200], [0.01, 200], [0.05, 90]]\n  T_w: 20\n"
-                    "  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]\n  i_1: " + i1 + "\n  i_2: " + i2 + "\n");
+    return scenario(
+        "\ninputs:\n  T_e: [[0, 200], [0.01, 200], [0.05, 90]]\n  T_w: 20\n"
+        "  T_cM: [[0, 576], [0.02, 576], [0.12, 300], [0.16, 0]]\n  i_1: " +
+        i1 + "\n  i_2: " + i2 + "\n");
 }
-} // namespace
+}  // namespace
 
 TEST(GearAutomaton, StrokeTurningBackBeforeXD2DisengagesWhereItTurned) {
     // The 1.3 A stroke synchronises second gear slowly; its current is cut
@@ -479,9 +480,10 @@ TEST(GearAutomaton, StrokeTurningBackBeforeXD2DisengagesWhereItTurned) {
     // it back. The sleeve is part-way in: Disengagement2 where the piston
     // turned, out at |fg| = kgD·|Tg| as at xD2, and on to first gear (before
     // the turn was handled, Engaged2 stayed on through neutral to x1_min).
-    const Outcome r = simulate(upshiftLoads("[[0, 0], [0.01, 0], [0.02, 1.0], [0.15, 1.0], [0.16, 1.3], [0.386, 1.3], [0.39, 0]]",
-                                            "[[0, 0], [0.386, 0], [0.39, 1.6]]"),
-                               0.7);
+    const Outcome r =
+        simulate(upshiftLoads("[[0, 0], [0.01, 0], [0.02, 1.0], [0.15, 1.0], [0.16, 1.3], [0.386, 1.3], [0.39, 0]]",
+                              "[[0, 0], [0.386, 0], [0.39, 1.6]]"),
+                 0.7);
     const std::vector<std::string> names = r.logged();
     EXPECT_EQ(names, (std::vector<std::string>{"Engaged1>Disengagement1", "Disengagement1>Neutral", "Neutral>Synchro2",
                                                "Synchro2>Engaged2", "Engaged2>Disengagement2", "Disengagement2>Neutral",

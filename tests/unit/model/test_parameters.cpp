@@ -14,38 +14,133 @@
 #include <vector>
 
 using amt::InputError;
-using amt::ParamInfo;
 using amt::Parameters;
+using amt::ParamInfo;
 using amt::testing::contains;
 using amt::testing::expectError;
 
 namespace {
 
 const std::vector<std::string> kExpectedKeys = {
-    "drivetrain.Je", "drivetrain.Jc1", "drivetrain.Jc2", "drivetrain.Jg1", "drivetrain.Jg2", "drivetrain.Jw",
-    "drivetrain.kec", "drivetrain.kcg", "drivetrain.kgw", "drivetrain.bec", "drivetrain.bcg", "drivetrain.bgw",
+    "drivetrain.Je",
+    "drivetrain.Jc1",
+    "drivetrain.Jc2",
+    "drivetrain.Jg1",
+    "drivetrain.Jg2",
+    "drivetrain.Jw",
+    "drivetrain.kec",
+    "drivetrain.kcg",
+    "drivetrain.kgw",
+    "drivetrain.bec",
+    "drivetrain.bcg",
+    "drivetrain.bgw",
     "drivetrain.bg",
-    "clutch.mu_c", "clutch.ns", "clutch.Rm", "clutch.TcM_table", "clutch.peak", "clutch.lock_margin", "clutch.mc1",
-    "clutch.mc2", "clutch.Acp", "clutch.fc0", "clutch.kc", "clutch.fcb_coeffs", "clutch.fcb_table", "clutch.cr0",
-    "clutch.cr1", "clutch.bc1_visc", "clutch.bc1_coulomb", "clutch.bc1_vsmooth", "clutch.bc2_visc",
-    "clutch.xc1_max", "clutch.restitution", "clutch.capture_speed",
-    "valve.mv", "valve.kv", "valve.fv0", "valve.ps", "valve.p0", "valve.kf", "valve.xvd", "valve.xvf", "valve.cd",
-    "valve.cdb", "valve.no", "valve.Ac", "valve.Ac0", "valve.Vc0", "valve.Aoc", "valve.noc", "valve.cdoc",
-    "valve.w", "valve.bv", "valve.xv_min", "valve.xv_max",
-    "pipeline.lp", "pipeline.Ap", "pipeline.rp", "pipeline.beta_p", "pipeline.alpha_pf", "pipeline.beta_pf",
-    "oil.rho", "oil.nu", "oil.beta", "oil.p_vapour",
-    "actuator.V10", "actuator.V20", "actuator.V1i0", "actuator.V2i0", "actuator.A1", "actuator.A2",
-    "actuator.A1i", "actuator.A2i", "actuator.Ap", "actuator.At", "actuator.Ati", "actuator.mp", "actuator.m1",
-    "actuator.m2", "actuator.bvp", "actuator.bvk", "actuator.goa", "actuator.x1_min", "actuator.x2_max",
-    "actuator.xD1", "actuator.xS1", "actuator.xS2", "actuator.xD2", "actuator.restitution",
-    "actuator.capture_speed", "actuator.stop_stiffness", "actuator.stop_damping", "actuator.stop_law",
-    "gearbox.r1", "gearbox.r2", "gearbox.r3", "gearbox.r4", "gearbox.r5", "gearbox.r6", "gearbox.kgD",
+    "clutch.mu_c",
+    "clutch.ns",
+    "clutch.Rm",
+    "clutch.TcM_table",
+    "clutch.peak",
+    "clutch.lock_margin",
+    "clutch.mc1",
+    "clutch.mc2",
+    "clutch.Acp",
+    "clutch.fc0",
+    "clutch.kc",
+    "clutch.fcb_coeffs",
+    "clutch.fcb_table",
+    "clutch.cr0",
+    "clutch.cr1",
+    "clutch.bc1_visc",
+    "clutch.bc1_coulomb",
+    "clutch.bc1_vsmooth",
+    "clutch.bc2_visc",
+    "clutch.xc1_max",
+    "clutch.restitution",
+    "clutch.capture_speed",
+    "valve.mv",
+    "valve.kv",
+    "valve.fv0",
+    "valve.ps",
+    "valve.p0",
+    "valve.kf",
+    "valve.xvd",
+    "valve.xvf",
+    "valve.cd",
+    "valve.cdb",
+    "valve.no",
+    "valve.Ac",
+    "valve.Ac0",
+    "valve.Vc0",
+    "valve.Aoc",
+    "valve.noc",
+    "valve.cdoc",
+    "valve.w",
+    "valve.bv",
+    "valve.xv_min",
+    "valve.xv_max",
+    "pipeline.lp",
+    "pipeline.Ap",
+    "pipeline.rp",
+    "pipeline.beta_p",
+    "pipeline.alpha_pf",
+    "pipeline.beta_pf",
+    "oil.rho",
+    "oil.nu",
+    "oil.beta",
+    "oil.p_vapour",
+    "actuator.V10",
+    "actuator.V20",
+    "actuator.V1i0",
+    "actuator.V2i0",
+    "actuator.A1",
+    "actuator.A2",
+    "actuator.A1i",
+    "actuator.A2i",
+    "actuator.Ap",
+    "actuator.At",
+    "actuator.Ati",
+    "actuator.mp",
+    "actuator.m1",
+    "actuator.m2",
+    "actuator.bvp",
+    "actuator.bvk",
+    "actuator.goa",
+    "actuator.x1_min",
+    "actuator.x2_max",
+    "actuator.xD1",
+    "actuator.xS1",
+    "actuator.xS2",
+    "actuator.xD2",
+    "actuator.restitution",
+    "actuator.capture_speed",
+    "actuator.stop_stiffness",
+    "actuator.stop_damping",
+    "actuator.stop_law",
+    "gearbox.r1",
+    "gearbox.r2",
+    "gearbox.r3",
+    "gearbox.r4",
+    "gearbox.r5",
+    "gearbox.r6",
+    "gearbox.kgD",
     "gearbox.kgS",
-    "effects.backlash_lash", "effects.tyre_stiffness", "effects.tyre_damping", "effects.tyre_wheel_fraction",
-    "effects.engine_delay", "effects.clutch_mu_slip_slope", "effects.oil_air_fraction", "effects.valve_deadtime",
-    "effects.valve_hysteresis_width", "effects.seal_friction_force", "effects.sync_mu_factor",
+    "effects.backlash_lash",
+    "effects.tyre_stiffness",
+    "effects.tyre_damping",
+    "effects.tyre_wheel_fraction",
+    "effects.engine_delay",
+    "effects.clutch_mu_slip_slope",
+    "effects.oil_air_fraction",
+    "effects.valve_deadtime",
+    "effects.valve_hysteresis_width",
+    "effects.seal_friction_force",
+    "effects.sync_mu_factor",
     "effects.sensor_delay",
-    "solver.integrator", "solver.accuracy", "solver.output_dt", "solver.max_step", "solver.event_tol",
+    "solver.integrator",
+    "solver.accuracy",
+    "solver.output_dt",
+    "solver.max_step",
+    "solver.event_tol",
     "solver.min_step",
 };
 
@@ -95,7 +190,7 @@ TEST(ParametersDefaults, DerivedQuantities) {
     EXPECT_GE(p.clutchCapacity(8000) / 451.0, 1.27);
     EXPECT_DOUBLE_EQ(p.clutchCapacity(0), 0.0);
     EXPECT_DOUBLE_EQ(p.clutchCapacity(-100), 0.0);
-    EXPECT_NEAR(p.clutchSpringForce(10e-3), 2500.0, 1e-9);   // MODEL.md §3: 2500 N at 10 mm
+    EXPECT_NEAR(p.clutchSpringForce(10e-3), 2500.0, 1e-9);                   // MODEL.md §3: 2500 N at 10 mm
     EXPECT_NEAR(p.clutchSpringForce(10e-3) / p.clutch.Acp, 3.76e6, 0.01e6);  // 3.76 MPa
     EXPECT_NEAR(p.clutchLeverRatio(5e-3), 4.4, 1e-12);
     // Half line capacitance in the chamber, beta*C/2 ~ 1.28e-4 m^3 (MODEL.md §4.3).
@@ -132,8 +227,8 @@ TEST(ParametersRegistry, HoldsExactlyTheSpecifiedKeys) {
         EXPECT_FALSE(i.unit.empty()) << i.key;
         EXPECT_FALSE(i.doc.empty()) << i.key;
         EXPECT_EQ(Parameters::info(i.key), &i);
-        const int accessors = (i.scalar != nullptr) + (i.table != nullptr) + (i.vector != nullptr) +
-                              (i.string != nullptr);
+        const int accessors =
+            (i.scalar != nullptr) + (i.table != nullptr) + (i.vector != nullptr) + (i.string != nullptr);
         EXPECT_EQ(accessors, 1) << i.key;
         for (char c : i.key) EXPECT_LT(static_cast<unsigned char>(c), 128u) << i.key;
     }
@@ -217,11 +312,11 @@ std::vector<std::string> symbolsOf(const std::string& section) {
 
 TEST(ParametersElements, ElementDefaultsAreTheRegistryDefaults) {
 #define AMT_EXPECT_DEFAULT(type, sym, ...) EXPECT_EQ(element.sym, registryDefault(section + #sym)) << section << #sym;
-#define AMT_EXPECT_DEFAULTS(Struct, sec, LIST)    \
-    {                                             \
-        const amt::Struct element;                \
-        const std::string section = sec;          \
-        LIST(AMT_EXPECT_DEFAULT)                  \
+#define AMT_EXPECT_DEFAULTS(Struct, sec, LIST) \
+    {                                          \
+        const amt::Struct element;             \
+        const std::string section = sec;       \
+        LIST(AMT_EXPECT_DEFAULT)               \
     }
     AMT_EXPECT_DEFAULTS(OilParams, "oil.", AMT_OIL_PARAMS)
     AMT_EXPECT_DEFAULTS(ValveParams, "valve.", AMT_VALVE_PARAMS)
@@ -253,8 +348,8 @@ TEST(ParametersElements, ElementListsAreTheirSectionsInFileOrder) {
 TEST(ParametersElements, ChamberAndForceStructsCarryThePerturbedSet) {
     const Parameters p = amt::testing::perturbedSet();
     const amt::ActuatorChambersParams c = amt::actuatorChambersParams(p);
-#define AMT_EXPECT_CARRIED(type, sym, ...)                   \
-    EXPECT_EQ(out.sym, p.get("actuator." #sym)) << #sym;     \
+#define AMT_EXPECT_CARRIED(type, sym, ...)               \
+    EXPECT_EQ(out.sym, p.get("actuator." #sym)) << #sym; \
     EXPECT_NE(out.sym, std::decay_t<decltype(out)>{}.sym) << #sym << " not perturbed";
 #define AMT_EXPECT_ALL_CARRIED(value, LIST) \
     {                                       \

@@ -1,7 +1,7 @@
 // Physics oracles of the general shaft network: free torsional decay, the
 // stick-slip instants of a ramped clutch, energy closure.
-#include "model/ShaftNetwork.h"
 #include "core/Simulation.h"
+#include "model/ShaftNetwork.h"
 
 #include <gtest/gtest.h>
 
@@ -18,8 +18,8 @@ struct Trace {
 };
 
 // Two inertias on a spring-damper, released from a twist.
-Trace freeDecay(double J1, double J2, double k, double c, double tEnd, double dt,
-                const std::string& integrator, double accuracy) {
+Trace freeDecay(double J1, double J2, double k, double c, double tEnd, double dt, const std::string& integrator,
+                double accuracy) {
     ShaftNetwork net;
     const int a = net.addInertia("a", J1), b = net.addInertia("b", J2);
     const ShaftSpringDamper& sh = net.addShaft("s", a, b, {k, c});
@@ -67,8 +67,8 @@ TEST(ShaftNetwork, FreeDecayFrequencyAndDamping) {
         const double zetaMeas = delta / std::sqrt(4 * M_PI * M_PI + delta * delta);
         const double wnMeas = 2 * M_PI / Td / std::sqrt(1 - zetaMeas * zetaMeas);
         std::cout.precision(8);
-        std::cout << integ << ": wn " << wnMeas << " (analytic " << wn << "), zeta " << zetaMeas
-                  << " (analytic " << zeta << ")\n";
+        std::cout << integ << ": wn " << wnMeas << " (analytic " << wn << "), zeta " << zetaMeas << " (analytic "
+                  << zeta << ")\n";
         EXPECT_NEAR(wnMeas / wn, 1.0, 0.005) << integ;
         EXPECT_NEAR(zetaMeas / zeta, 1.0, 0.005) << integ;
     }
@@ -127,8 +127,8 @@ TEST(ShaftNetwork, StickSlipAtAnalyticInstants) {
         EXPECT_EQ(r.events[0].to, "slipping");
         EXPECT_EQ(r.events[1].to, "locked");
         std::cout.precision(12);
-        std::cout << integ << ": unlock at " << r.events[0].time << " (analytic " << tUnlock
-                  << "), lock at " << r.events[1].time << " (analytic " << tLock << ")\n";
+        std::cout << integ << ": unlock at " << r.events[0].time << " (analytic " << tUnlock << "), lock at "
+                  << r.events[1].time << " (analytic " << tLock << ")\n";
         EXPECT_NEAR(r.events[0].time, tUnlock, 1e-6) << integ;
         EXPECT_NEAR(r.events[1].time, tLock, 1e-6) << integ;
         EXPECT_LT(std::abs(r.energyResidual), 1e-4 * r.energyScale) << integ;

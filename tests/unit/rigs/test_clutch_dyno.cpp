@@ -3,10 +3,10 @@
 // against its closed form, with and without a friction coefficient that
 // changes with the slip; the momentum and energy balances of the engagement;
 // the scenario rules of the bench.
-#include "model/Effects.h"
 #include "core/InputError.h"
-#include "io/Scenario.h"
 #include "io/ParameterFile.h"
+#include "io/Scenario.h"
+#include "model/Effects.h"
 #include "rigs/ClutchDyno.h"
 #include "studies/SubsystemReplay.h"
 
@@ -67,12 +67,13 @@ TEST(ClutchDyno, EngagementAtAConstantClampFollowsItsClosedForm) {
         EXPECT_NEAR(lockTime(r), tLock, 1e-5);
         double worstSlip = 0, worstMomentum = 0;
         for (std::size_t i = 0; i < t.size(); ++i) {
-            const double slip = t[i] < tLock ? (s == 0 ? w0 - a * t[i] : ((1 + s * w0) * std::exp(-a * s * t[i]) - 1) / s)
-                                             : 0.0;
+            const double slip =
+                t[i] < tLock ? (s == 0 ? w0 - a * t[i] : ((1 + s * w0) * std::exp(-a * s * t[i]) - 1) / s) : 0.0;
             worstSlip = std::max(worstSlip, std::abs(we[i] - wo[i] - slip));
             worstMomentum = std::max(worstMomentum, std::abs(Ji * we[i] + Jo * wo[i] - Ji * w0));
         }
-        std::printf("  worst |slip - closed form| %.3g rad/s, worst momentum error %.3g N*m*s\n", worstSlip, worstMomentum);
+        std::printf("  worst |slip - closed form| %.3g rad/s, worst momentum error %.3g N*m*s\n", worstSlip,
+                    worstMomentum);
         EXPECT_LT(worstSlip, 1e-6 * w0);  // measured 3e-9 (s = 0), 9e-8 rad/s (s = 2e-3)
         EXPECT_LT(worstMomentum, 1e-6 * Ji * w0);
         const double lost = 0.5 * Ji * w0 * w0 - 0.5 * (Ji * we.back() * we.back() + Jo * wo.back() * wo.back());
@@ -97,11 +98,13 @@ TEST(ClutchDyno, ScenarioNeedsItsPressureAndItsInputSpeed) {
     };
     EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninitial: {omega_e: 100}\n").find("inputs.p_cp"),
               std::string::npos);
-    EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninitial: {gear: 1}\ninputs: {p_cp: 0}\n").find("initial.gear"),
-              std::string::npos);
+    EXPECT_NE(
+        message("model: clutch_dyno\nduration: 0.1\ninitial: {gear: 1}\ninputs: {p_cp: 0}\n").find("initial.gear"),
+        std::string::npos);
     EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninitial: {}\ninputs: {p_cp: 0}\n").find("engine_speed_rpm"),
               std::string::npos);
-    EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninputs: {p_cp: 0}\n").find("initial: missing"), std::string::npos);
+    EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninputs: {p_cp: 0}\n").find("initial: missing"),
+              std::string::npos);
     EXPECT_NE(message("model: clutch_dyno\nduration: 0.1\ninitial: {omega_e: 100}\ninputs: {p_cp: 0, p_1: 1.0e5}\n")
                   .find("inputs.p_1"),
               std::string::npos);

@@ -2,8 +2,8 @@
 // (rigs/CoupledClutches.h) against the cross-tool reference spot values of
 // the FMI cross-check (reference/coupled_clutches/SOURCE.md), closed-form
 // solutions of its first phases, its clutch events and its energy balance.
-#include "rigs/CoupledClutches.h"
 #include "core/Interpolate.h"
+#include "rigs/CoupledClutches.h"
 
 #include <gtest/gtest.h>
 
@@ -61,9 +61,7 @@ double bisect(const std::function<double(double)>& f, double a, double b) {
 
 // Closed form while clutch1 slips forward with torque 10·cos(0.4πt) and
 // J1 = 1: J1' = 10 sin(10πt) − 10 cos(0.4πt).
-double w1Exact(double t) {
-    return 10 + (1 - std::cos(10 * M_PI * t)) / M_PI - 25 * std::sin(0.4 * M_PI * t) / M_PI;
-}
+double w1Exact(double t) { return 10 + (1 - std::cos(10 * M_PI * t)) / M_PI - 25 * std::sin(0.4 * M_PI * t) / M_PI; }
 // ∫ 10·cos(0.4πt) dt from 0.
 double clutch1Impulse(double t) { return 25 * std::sin(0.4 * M_PI * t) / M_PI; }
 
@@ -123,13 +121,12 @@ TEST(CoupledClutches, MatchesModelicaToolsAtEverySpotTime) {
         std::printf("[%s] max |deviation| [rad/s] per tool (31 spot times each)\n", integ);
         std::printf("  %-24s %10s %10s %10s %10s\n", "tool", "J1_w", "J2_w", "J3_w", "J4_w");
         for (const SpotDeviation& d : dev) {
-            std::printf("  %-24s %10.3g %10.3g %10.3g %10.3g\n", d.tool.c_str(), d.maxAbs[0], d.maxAbs[1],
-                        d.maxAbs[2], d.maxAbs[3]);
+            std::printf("  %-24s %10.3g %10.3g %10.3g %10.3g\n", d.tool.c_str(), d.maxAbs[0], d.maxAbs[1], d.maxAbs[2],
+                        d.maxAbs[3]);
             for (int k = 0; k < 4; ++k) {
                 char value[32];
                 std::snprintf(value, sizeof value, "%.3g", d.maxAbs[k]);
-                ::testing::Test::RecordProperty(std::string(integ) + "_" + d.tool + "_J" +
-                                                    std::to_string(k + 1) + "_w",
+                ::testing::Test::RecordProperty(std::string(integ) + "_" + d.tool + "_J" + std::to_string(k + 1) + "_w",
                                                 value);
             }
             // The three other tools carry their own documented errors
@@ -168,8 +165,8 @@ TEST(CoupledClutches, FirstPhasesMatchClosedForm) {
             } else {
                 w2 = w3 = w23C(t);
             }
-            e = std::max({e, std::abs(r.w1[i] - w1Exact(t)), std::abs(r.w2[i] - w2), std::abs(r.w3[i] - w3),
-                          std::abs(r.w4[i])});
+            e = std::max(
+                {e, std::abs(r.w1[i] - w1Exact(t)), std::abs(r.w2[i] - w2), std::abs(r.w3[i] - w3), std::abs(r.w4[i])});
         }
         std::printf("[%s] max |error| against the closed form on [0, %.3f]: %.3g rad/s\n", integ, tL1, e);
         EXPECT_LT(e, 1e-6) << integ;
@@ -200,7 +197,10 @@ TEST(CoupledClutches, BreakawayUsesPeak) {
     // TcM. The slip J1 − J2 at 0.85 s does not depend on the total momentum,
     // and with peak = 1 (breakaway at 0.827 s) it is 1.4e-3 rad/s larger
     // than SimulationX's; with peak = 1.1 it agrees within 3e-4.
-    struct Ref { const char* tool; double t, slip; };
+    struct Ref {
+        const char* tool;
+        double t, slip;
+    };
     const Ref refs[] = {{"SimulationX3.6_fmi1cs", 0.85, 0}, {"JModelica1.15_fmi1cs", 0.849, 0}};
     const std::vector<SpotRow> rows = readSpotValues(kSpotFile);
     for (const Ref& ref : refs) {
@@ -227,9 +227,12 @@ TEST(CoupledClutches, ClutchEventsHappenAndEnergyBalances) {
         for (const LoggedEvent& e : r.events) {
             std::printf("  t = %.9f  %s %s -> %s\n", e.time, e.subsystem.c_str(), e.from.c_str(), e.to.c_str());
             EXPECT_EQ(e.subsystem.rfind("clutch:", 0), 0u) << e.subsystem;
-            if (e.to == "locked") ++locks, ++perClutch[e.subsystem].first;
-            else if (e.from == "locked") ++unlocks, ++perClutch[e.subsystem].second;
-            else ++other;
+            if (e.to == "locked")
+                ++locks, ++perClutch[e.subsystem].first;
+            else if (e.from == "locked")
+                ++unlocks, ++perClutch[e.subsystem].second;
+            else
+                ++other;
         }
         EXPECT_EQ(r.events.size(), std::size_t(6)) << integ;
         EXPECT_EQ(locks, 4) << integ;
@@ -261,13 +264,14 @@ TEST(CoupledClutches, ClutchEventsHappenAndEnergyBalances) {
         const EnergyAccount& e1 = r.energy1;
         const double dKE = e1.kinetic - e0.kinetic;
         const double scale = std::max({std::abs(e1.inputWork), std::abs(dKE), e1.dissipated()});
-        std::printf("[%s] energy: input %.9g J = dKE %.9g J + clutch %.9g J + impulse %.3g J; residual %.3g J "
-                    "(relative %.3g)\n",
-                    integ, e1.inputWork, dKE, e1.clutchLoss, e1.impulseLoss, r.energyResidual(),
-                    r.energyResidual() / scale);
+        std::printf(
+            "[%s] energy: input %.9g J = dKE %.9g J + clutch %.9g J + impulse %.3g J; residual %.3g J "
+            "(relative %.3g)\n",
+            integ, e1.inputWork, dKE, e1.clutchLoss, e1.impulseLoss, r.energyResidual(), r.energyResidual() / scale);
         EXPECT_NEAR(e0.kinetic, 50.0, 1e-12);
-        EXPECT_NEAR(e1.kinetic, 0.5 * (r.w1.back() * r.w1.back() + r.w2.back() * r.w2.back() +
-                                       r.w3.back() * r.w3.back() + r.w4.back() * r.w4.back()),
+        EXPECT_NEAR(e1.kinetic,
+                    0.5 * (r.w1.back() * r.w1.back() + r.w2.back() * r.w2.back() + r.w3.back() * r.w3.back() +
+                           r.w4.back() * r.w4.back()),
                     1e-9);
         EXPECT_GT(e1.clutchLoss, 0);
         EXPECT_GE(e1.impulseLoss, -1e-12);

@@ -1,6 +1,7 @@
 // Every class that registers callbacks, forces or event handlers referring to
 // itself into a Plant or its System is neither copyable nor movable: the
 // system calls into the object at its address (core/NonCopyable.h).
+#include "core/Plant.h"
 #include "forces/UnilateralContact.h"
 #include "hydraulics/ActuatorChambers.h"
 #include "hydraulics/Pipeline.h"
@@ -14,7 +15,6 @@
 #include "model/GearboxHydraulics.h"
 #include "model/ShaftNetwork.h"
 #include "rigs/ValveBench.h"
-#include "core/Plant.h"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 // settle on the Fig. 6 steady value within 1 %, nothing may move, and the
 // response must stay close to the blocked-chamber bench (the only added
 // volume is inner chamber 1i).
-#include "studies/ActuatorPressureResponse.h"
 #include "model/GearActuator.h"
+#include "studies/ActuatorPressureResponse.h"
 
 #include <gtest/gtest.h>
 
@@ -21,10 +21,11 @@ TEST(ActuatorPressureResponse, Fig7AtTheStopSettlesOnFig6Value) {
     const auto w0 = std::chrono::steady_clock::now();
     const PressureResponseResult r = runActuatorPressureResponse(P);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    std::printf("actuator at stop: settled %.4f MPa vs Fig. 6 %.4f MPa (%+.3f %%), rise %.2f ms, overshoot %.2f %%,"
-                " ripple %.2f kPa, fall %.2f ms, %zu events, %ld steps, %.2f s wall\n",
-                r.settled / 1e6, r.steadyFig6 / 1e6, 100 * (r.settled / r.steadyFig6 - 1), 1e3 * r.riseTime,
-                100 * r.overshoot, r.ripple / 1e3, 1e3 * r.fallTime, r.events.size(), r.stats.steps, wall);
+    std::printf(
+        "actuator at stop: settled %.4f MPa vs Fig. 6 %.4f MPa (%+.3f %%), rise %.2f ms, overshoot %.2f %%,"
+        " ripple %.2f kPa, fall %.2f ms, %zu events, %ld steps, %.2f s wall\n",
+        r.settled / 1e6, r.steadyFig6 / 1e6, 100 * (r.settled / r.steadyFig6 - 1), 1e3 * r.riseTime, 100 * r.overshoot,
+        r.ripple / 1e3, 1e3 * r.fallTime, r.events.size(), r.stats.steps, wall);
     ASSERT_TRUE(r.withActuator);
     EXPECT_NEAR(r.settled, r.steadyFig6, 0.01 * r.steadyFig6);
     EXPECT_GT(r.riseTime, 5e-3);
@@ -41,8 +42,7 @@ TEST(ActuatorPressureResponse, Fig7AtTheStopSettlesOnFig6Value) {
     EXPECT_NEAR(lo, P.actuator.x2_max, 1e-7);
     EXPECT_NEAR(hi, P.actuator.x2_max, 1e-7);
     EXPECT_LT(dpi, 1e3) << "p_1i equals p_1 in the hold";
-    for (const LoggedEvent& e : r.events)
-        EXPECT_TRUE(e.subsystem.rfind("contact:", 0) == 0) << e.subsystem;
+    for (const LoggedEvent& e : r.events) EXPECT_TRUE(e.subsystem.rfind("contact:", 0) == 0) << e.subsystem;
     // and close to the blocked-chamber bench
     const PressureResponseResult b = runPressureResponse(P);
     std::printf("bench: settled %.4f MPa, rise %.2f ms, overshoot %.2f %%\n", b.settled / 1e6, 1e3 * b.riseTime,

@@ -8,11 +8,11 @@
 // the main-shaft stiffness from the speed oscillation after the engagement;
 // a pair that enters only as a sum is flagged, and bad --fit keys are clear
 // errors.
-#include "studies/Identification.h"
 #include "core/InputError.h"
-#include "model/Parameters.h"
-#include "io/Scenario.h"
 #include "io/ParameterFile.h"
+#include "io/Scenario.h"
+#include "model/Parameters.h"
+#include "studies/Identification.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SubsystemReplay.h"
 #include "studies/Synth.h"
@@ -205,7 +205,8 @@ TEST(Identify, FitRangesFollowTheKeysRules) {
         }
         return std::string("no error");
     };
-    EXPECT_NE(message("actuator.bpv").find("did you mean 'actuator.bvp'"), std::string::npos) << message("actuator.bpv");
+    EXPECT_NE(message("actuator.bpv").find("did you mean 'actuator.bvp'"), std::string::npos)
+        << message("actuator.bpv");
     EXPECT_NE(message("clutch.TcM_table").find("only scalar parameters"), std::string::npos);
     EXPECT_NE(message("gearbox.r2").find("gear ratio"), std::string::npos);
     EXPECT_NE(message("solver.accuracy").find("solver setting"), std::string::npos);
@@ -266,18 +267,20 @@ TEST(Identify, DrivetrainAloneTakesTheGearsFromTheRecord) {
 TEST(Identify, CliFitsWritesLoadableParamsAndRejectsBadKeys) {
     const fs::path d = scratch("cli");
     const std::string bench = kBenches + "valve_step.yaml", data = (d / "bench.csv").string();
-    Result r = run("synth --quiet --scenario " + bench + " --channels bench --sample-time 0.002 --set valve.kf=9.4 --out " +
-                       data,
-                   d);
+    Result r = run(
+        "synth --quiet --scenario " + bench + " --channels bench --sample-time 0.002 --set valve.kf=9.4 --out " + data,
+        d);
     ASSERT_EQ(r.status, 0) << r.err;
 
-    r = run("identify --data " + data + " --scenario " + bench + " --fit actuator.bpv --out " + (d / "bad").string(), d);
+    r = run("identify --data " + data + " --scenario " + bench + " --fit actuator.bpv --out " + (d / "bad").string(),
+            d);
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("--fit: actuator.bpv: unknown parameter (did you mean 'actuator.bvp'?)"), std::string::npos)
         << r.err;
     EXPECT_FALSE(fs::exists(d / "bad"));
-    r = run("identify --data " + data + " --scenario " + bench + " --fit clutch.fcb_coeffs --out " + (d / "bad").string(),
-            d);
+    r = run(
+        "identify --data " + data + " --scenario " + bench + " --fit clutch.fcb_coeffs --out " + (d / "bad").string(),
+        d);
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("only scalar parameters can be fitted"), std::string::npos) << r.err;
     r = run("identify --data " + data + " --scenario " + bench + " --fit valve.kf --subsystem gearbx --out " +
@@ -288,8 +291,8 @@ TEST(Identify, CliFitsWritesLoadableParamsAndRejectsBadKeys) {
     EXPECT_FALSE(fs::exists(d / "bad"));
 
     const fs::path out = d / "fit";
-    r = run("identify --quiet --threads 2 --data " + data + " --scenario " + bench +
-                " --fit valve.kf --out " + out.string(),  // the whole model: the bench scenario itself
+    r = run("identify --quiet --threads 2 --data " + data + " --scenario " + bench + " --fit valve.kf --out " +
+                out.string(),  // the whole model: the bench scenario itself
             d);
     ASSERT_EQ(r.status, 0) << r.err;
     const auto j = nlohmann::json::parse(slurp(out / "identify.json"));

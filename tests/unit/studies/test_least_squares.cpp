@@ -85,8 +85,7 @@ TEST(LeastSquares, NonlinearDecayRecoversItsParameters) {
 
 TEST(LeastSquares, BoundsHoldAndAreReported) {
     const Data d = line(1.0, 2.0, 0.1, 50, 11);
-    const amt::FitResult r =
-        amt::fitLeastSquares({{"c0", 0.5, 0.0, 0.8}, {"c1", 1.0, -10, 10}}, lineResiduals(d, 0.1));
+    const amt::FitResult r = amt::fitLeastSquares({{"c0", 0.5, 0.0, 0.8}, {"c1", 1.0, -10, 10}}, lineResiduals(d, 0.1));
     EXPECT_LE(r.value[0], 0.8);
     EXPECT_GT(r.value[0], 0.79);
     ASSERT_FALSE(r.warnings.empty());

@@ -3,13 +3,13 @@
 // trace has exactly the file's sample times, and every data-format error is
 // one line, exit 2, nothing written.
 #include "io/MeasuredData.h"
+#include "io/Scenario.h"
+#include "io/TraceCsv.h"
 #include "model/Parameters.h"
 #include "studies/Replay.h"
-#include "io/Scenario.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SensorModel.h"
 #include "studies/Synth.h"
-#include "io/TraceCsv.h"
 
 #define AMT_CLI_SUITE "test_replay"
 #include "support/CliHarness.h"
@@ -22,7 +22,6 @@
 #include <string>
 
 using namespace amt::testing;
-
 
 // Sampling at a given list equal to the uniform grid steps to the same
 // targets, so the trace is the uniform one (the uniform path is unchanged).
@@ -66,11 +65,13 @@ TEST(Replay, ReplayOfTheModelsOwnRecordReproducesIt) {
 // End to end: irregular sample times come back exactly in trace.csv.
 TEST(Replay, CliWritesTheFilesSampleTimes) {
     const fs::path d = scratch("times");
-    write(d / "data.csv", "time,T_e,p_cp,omega_e\n0,200,0,420\n0.003,200,0,420\n0.0071,195,0,420\n0.0125,190,1e5,421\n"
-                          "0.02,180,2e5,421\n0.0333,170,3e5,421\n");
+    write(d / "data.csv",
+          "time,T_e,p_cp,omega_e\n0,200,0,420\n0.003,200,0,420\n0.0071,195,0,420\n0.0125,190,1e5,421\n"
+          "0.02,180,2e5,421\n0.0333,170,3e5,421\n");
     write(d / "data.meta.yaml", "channels:\n  p_cp: {unit: Pa}\n  omega_e: {unit: rad/s, sigma: 0.3}\n");
     // p_cp without currents: the default scenario gives i_1, i_2.
-    const Result r = run("simulate --quiet --no-plot --inputs " + (d / "data.csv").string() + " --out " + (d / "out").string(), d);
+    const Result r =
+        run("simulate --quiet --no-plot --inputs " + (d / "data.csv").string() + " --out " + (d / "out").string(), d);
     ASSERT_EQ(r.status, 0) << r.err;
     const amt::TraceTable t = amt::TraceTable::readFile((d / "out/trace.csv").string());
     EXPECT_EQ(t.time(), (std::vector<double>{0, 0.003, 0.0071, 0.0125, 0.02, 0.0333}));
@@ -82,8 +83,9 @@ TEST(Replay, CliWritesTheFilesSampleTimes) {
 // Bad data: one line naming the file and the rule, exit 2, no output directory.
 TEST(Replay, BadDataIsOneLineExit2NothingWritten) {
     const fs::path d = scratch("bad");
-    write(d / "nocl.yaml", "name: noclutch\nduration: 0.05\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
-                           "inputs: {T_e: 100, T_w: 10}\n");
+    write(d / "nocl.yaml",
+          "name: noclutch\nduration: 0.05\ninitial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}\n"
+          "inputs: {T_e: 100, T_w: 10}\n");
     struct Case {
         const char* name;
         std::string csv, sidecar, scenario, expect;

@@ -6,18 +6,18 @@
 // format error as a one-line InputError at file:line; and `amtsim simulate`
 // writing the checks into summary.json, printing "checks: n/m passed" and
 // exiting 4 with --strict when one fails.
-#include "model/Driveline.h"
-#include "studies/DrivelineSetup.h"
 #include "core/InputError.h"
 #include "io/Scenario.h"
+#include "model/Driveline.h"
+#include "studies/DrivelineSetup.h"
 #include "studies/ScenarioChecks.h"
 #include "studies/ScenarioRun.h"
 
 #define AMT_CLI_SUITE "test_scenario_checks"
 #include "support/CliHarness.h"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -52,11 +52,12 @@ void expectError(const std::string& text, int line, const std::string& key, cons
 }
 
 // Lines 1-5; checks start on line 6.
-const char* kHead = "duration: 0.3\n"
-                    "initial: {engine_speed_rpm: 3000, gear: 1, clutch: locked, steady: true}\n"
-                    "inputs: {T_e: 100, T_w: 20}\n"
-                    "gear_schedule: [[0.1, 0]]\n"
-                    "checks:\n";
+const char* kHead =
+    "duration: 0.3\n"
+    "initial: {engine_speed_rpm: 3000, gear: 1, clutch: locked, steady: true}\n"
+    "inputs: {T_e: 100, T_w: 20}\n"
+    "gear_schedule: [[0.1, 0]]\n"
+    "checks:\n";
 
 /** ωe(t) of the rigid driveline in gear 1 (locked clutch, quasi-steady
 twists): J·ω̇w = Te·r − Tw − bg·r²·ωw with J = (Je + Jc1 + Jc2 + Jg1)·r² +
@@ -87,7 +88,7 @@ Outcome runText(const std::string& text) {
     return x;
 }
 
-} // namespace
+}  // namespace
 
 TEST(ScenarioChecks, ParsesEveryKind) {
     const Scenario s = Scenario::loadString(std::string(kHead) + R"(
@@ -161,7 +162,8 @@ TEST(ScenarioChecks, ParsesEveryKind) {
 
 TEST(ScenarioChecks, FormatErrorsNameFileLineAndKey) {
     const std::string h = kHead;
-    expectError(h + "  - value: omega_e\n    at: 0.1\n    rnage: [0, 1]\n", 8, "checks[1].rnage", "did you mean 'range'");
+    expectError(h + "  - value: omega_e\n    at: 0.1\n    rnage: [0, 1]\n", 8, "checks[1].rnage",
+                "did you mean 'range'");
     expectError(h + "  - value: omega_e\n    max: omega_e\n    at: 0.1\n    below: 1\n", 7, "checks[1].max",
                 "one kind per check");
     expectError(h + "  - name: nothing\n", 6, "checks[1]", "missing: the check kind");
@@ -192,7 +194,8 @@ TEST(ScenarioChecks, FormatErrorsNameFileLineAndKey) {
     expectError(h + "  - event: {to: Neutral}\n    window: [0, 0.2]\n", 6, "checks[1].event.subsystem", "missing");
     expectError(h + "  - event: {subsystem: gearbox, form: Engaged1}\n    window: [0, 0.2]\n", 6,
                 "checks[1].event.form", "did you mean 'from'");
-    expectError(h + "  - count: {subsystem: gearbox}\n    range: [0, one]\n", 7, "checks[1].range", "expected a number");
+    expectError(h + "  - count: {subsystem: gearbox}\n    range: [0, one]\n", 7, "checks[1].range",
+                "expected a number");
     expectError(h + "  oops: 1\n", 6, "checks", "expected a list of checks");
     expectError(h + "  - [1, 2]\n", 6, "checks[1]", "expected a map");
 }
@@ -212,15 +215,15 @@ TEST(ScenarioChecks, InitialVehicleSpeedRules) {
 TEST(ScenarioChecks, InitialVehicleSpeedSetsTheSecondarySide) {
     const Parameters P = Parameters::defaults();
     auto initialState = [&P](const std::string& initial, const std::string& inputs) {
-        const Scenario s = Scenario::loadString("duration: 0.1\ninitial: " + initial + "\ninputs: " + inputs + "\n",
-                                                "f.yaml");
+        const Scenario s =
+            Scenario::loadString("duration: 0.1\ninitial: " + initial + "\ninputs: " + inputs + "\n", "f.yaml");
         auto dl = std::make_unique<Driveline>(P, drivelineConfig(s));
         const SimTK::State st = dl->makeInitialState();
         return std::make_pair(std::move(dl), st);
     };
     // Standing start: first gear in, clutch open by p_cp(0) = 3.2 MPa, car at rest.
-    const auto [dl, st] = initialState("{engine_speed_rpm: 1500, gear: 1, clutch: open, omega_w: 0}",
-                                       "{T_e: 0, T_w: 0, p_cp: 3.2e6}");
+    const auto [dl, st] =
+        initialState("{engine_speed_rpm: 1500, gear: 1, clutch: open, omega_w: 0}", "{T_e: 0, T_w: 0, p_cp: 3.2e6}");
     const ShaftNetwork& n = dl->getNetwork();
     EXPECT_NEAR(n.getSpeed(st, Driveline::E), 1500 * M_PI / 30, 1e-9);
     EXPECT_NEAR(n.getSpeed(st, Driveline::C1), 1500 * M_PI / 30, 1e-9);
@@ -255,8 +258,8 @@ TEST(ScenarioChecks, MeasuresADampedSinusoid) {
     EXPECT_NEAR(o.frequency, wd / (2 * M_PI), 2e-3 * wd / (2 * M_PI));
     EXPECT_NEAR(o.damping, zeta, 0.01 * zeta);
     // Half the first swing: the first peak and the first trough.
-    const double peak = A * std::exp(-zeta * wn * std::atan2(std::sqrt(1 - zeta * zeta), zeta) / wd) *
-                        std::sqrt(1 - zeta * zeta);
+    const double peak =
+        A * std::exp(-zeta * wn * std::atan2(std::sqrt(1 - zeta * zeta), zeta) / wd) * std::sqrt(1 - zeta * zeta);
     const double trough = peak * std::exp(-zeta * M_PI / std::sqrt(1 - zeta * zeta));
     EXPECT_NEAR(o.amplitude, 0.5 * (peak + trough), 2e-3 * A);
     EXPECT_GE(o.extrema, 8);
@@ -272,10 +275,9 @@ TEST(ScenarioChecks, EveryKindOnADrivetrainRun) {
     // twists follow the slowly falling acceleration: ωe − r1·ωw ≈ 6e-5 rad/s).
     const Parameters P = Parameters::defaults();
     const double w0 = 3000 * M_PI / 30;
-    const double we05 = rigidOmegaE(P, w0, 0.05), we0505 = rigidOmegaE(P, w0, 0.0505),
-                 we09 = rigidOmegaE(P, w0, 0.09);
-    const std::string text = std::string(kHead) +
-                             fmt::format(R"(  - event: {{subsystem: gearbox, from: Engaged1, to: Neutral}}
+    const double we05 = rigidOmegaE(P, w0, 0.05), we0505 = rigidOmegaE(P, w0, 0.0505), we09 = rigidOmegaE(P, w0, 0.09);
+    const std::string text =
+        std::string(kHead) + fmt::format(R"(  - event: {{subsystem: gearbox, from: Engaged1, to: Neutral}}
     window: [0.099, 0.101]
   - event: {{subsystem: gearbox, to: Neutral}}
     window: [0.2, 0.3]
@@ -318,15 +320,16 @@ TEST(ScenarioChecks, EveryKindOnADrivetrainRun) {
     ASSERT_EQ(x.checks.size(), 14u);
     for (const CheckResult& c : x.checks)
         std::printf("  %-14s %-5s %.9g  %s\n", c.name.c_str(), c.passed ? "pass" : "FAIL", c.value, c.limit.c_str());
-    const std::vector<bool> want{true, false, true, true, true, true, false, true, true, true, true, false, true, false};
+    const std::vector<bool> want{true, false, true, true, true,  true, false,
+                                 true, true,  true, true, false, true, false};
     for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(x.checks[i].passed, want[i]) << x.checks[i].name;
     EXPECT_NEAR(x.checks[0].value, 0.1, 1e-12);  // the scheduled time, exactly
     EXPECT_NEAR(x.checks[1].value, 0.1, 1e-12);  // outside its window: the first matching event
     EXPECT_EQ(x.checks[2].value, 1);
     EXPECT_NEAR(x.checks[4].value, we05, 1e-4);
     EXPECT_NEAR(x.checks[5].value, we0505, 1e-4);  // between samples: interpolated
-    EXPECT_NEAR(x.checks[7].value, we09, 1e-4);   // monotonic rise: the max is at the window's end
-    EXPECT_NEAR(x.checks[8].value, w0, 1e-9);     // and the min at its start
+    EXPECT_NEAR(x.checks[7].value, we09, 1e-4);    // monotonic rise: the max is at the window's end
+    EXPECT_NEAR(x.checks[8].value, w0, 1e-9);      // and the min at its start
     EXPECT_NEAR(x.checks[11].value, (P.gearbox.r1 - P.gearbox.r2) * we05 / P.gearbox.r1, 1e-3);
     EXPECT_EQ(x.checks[12].text, "Neutral");
     EXPECT_EQ(x.checks[13].text, "locked");
@@ -341,8 +344,9 @@ TEST(ScenarioChecks, EveryKindOnADrivetrainRun) {
 }
 
 TEST(ScenarioChecks, SignalMissingFromTheRunIsAnInputErrorAtItsLine) {
-    const Scenario sc = Scenario::loadString(std::string(kHead) + "  - value: omega_e\n    at: 0.1\n    above: 0\n"
-                                                                  "  - max: x_p\n    window: [0, 0.1]\n    below: 1\n",
+    const Scenario sc = Scenario::loadString(std::string(kHead) +
+                                                 "  - value: omega_e\n    at: 0.1\n    above: 0\n"
+                                                 "  - max: x_p\n    window: [0, 0.1]\n    below: 1\n",
                                              "run.yaml");
     Parameters p = Parameters::defaults();
     const ScenarioRunResult r = runScenario(p, sc);
@@ -361,9 +365,10 @@ TEST(ScenarioChecks, SignalMissingFromTheRunIsAnInputErrorAtItsLine) {
 TEST(ScenarioChecks, CliWritesChecksAndStrictExitsFour) {
     using namespace amt::testing;
     const fs::path d = scratch("strict");
-    write(d / "s.yaml", std::string(kHead) +
-                            "  - name: gear out\n    event: {subsystem: gearbox, to: Neutral}\n    window: [0.05, 0.15]\n"
-                            "  - name: too late\n    event: {subsystem: gearbox, to: Neutral}\n    window: [0.2, 0.3]\n");
+    write(d / "s.yaml",
+          std::string(kHead) +
+              "  - name: gear out\n    event: {subsystem: gearbox, to: Neutral}\n    window: [0.05, 0.15]\n"
+              "  - name: too late\n    event: {subsystem: gearbox, to: Neutral}\n    window: [0.2, 0.3]\n");
     const std::string args = "simulate --scenario " + (d / "s.yaml").string() + " --out ";
     const Result r = run(args + (d / "a").string(), d);
     ASSERT_EQ(r.status, 0) << r.err;
@@ -383,13 +388,15 @@ TEST(ScenarioChecks, CliWritesChecksAndStrictExitsFour) {
 
     // A passing set under --strict exits 0.
     write(d / "ok.yaml", std::string(kHead) + "  - final: gear_state\n    equals: Neutral\n");
-    EXPECT_EQ(run("simulate --strict --quiet --scenario " + (d / "ok.yaml").string() + " --out " + (d / "c").string(), d)
-                  .status,
-              0);
+    EXPECT_EQ(
+        run("simulate --strict --quiet --scenario " + (d / "ok.yaml").string() + " --out " + (d / "c").string(), d)
+            .status,
+        0);
 
     // A signal this run does not have: bad input, nothing written.
     write(d / "bad.yaml", std::string(kHead) + "  - max: p_cp\n    window: [0, 0.1]\n    below: 1\n");
-    const Result b = run("simulate --quiet --scenario " + (d / "bad.yaml").string() + " --out " + (d / "e").string(), d);
+    const Result b =
+        run("simulate --quiet --scenario " + (d / "bad.yaml").string() + " --out " + (d / "e").string(), d);
     EXPECT_EQ(b.status, 2);
     EXPECT_TRUE(contains(b.err, "bad.yaml:6: checks[1].max: signal 'p_cp'")) << b.err;
     EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;

@@ -1,10 +1,10 @@
 // ShiftPhases: the segmentation rules on hand-made state sequences (each
 // boundary where the file comment puts it) and on the paper's upshift.
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "io/TraceCsv.h"
+#include "model/Parameters.h"
 #include "studies/ScenarioRun.h"
 #include "studies/ShiftPhases.h"
-#include "io/TraceCsv.h"
 
 #include "support/PaperScenario.h"
 
@@ -33,7 +33,11 @@ TEST(ShiftPhases, FullUpshiftGivesEveryPhaseAtItsBoundary) {
         const double ti = 0.01 * i;
         t.push_back(ti);
         c.push_back(i < 5 || i >= 40 ? "locked" : "slipping");  // opens at 0.05, locks at 0.40
-        g.push_back(i < 9 ? "Engaged1" : i < 11 ? "Disengagement1" : i < 15 ? "Neutral" : i < 20 ? "Synchro2" : "Engaged2");
+        g.push_back(i < 9    ? "Engaged1"
+                    : i < 11 ? "Disengagement1"
+                    : i < 15 ? "Neutral"
+                    : i < 20 ? "Synchro2"
+                             : "Engaged2");
         xp.push_back(i < 20 ? -0.01 + 0.0007 * i : (i < 24 ? 0.004 + 0.002 * (i - 20) : 0.012));  // settles at 0.24
     }
     const ShiftPhases s = ShiftPhases::fromStates(t, g, c, xp);

@@ -3,10 +3,10 @@
 // the model untouched, moves the channels that change fast in the phases
 // where they change, and not those it cannot: a delay of a constant is the
 // constant.
-#include "studies/EffectSignatures.h"
+#include "io/Scenario.h"
 #include "model/Effects.h"
 #include "model/Parameters.h"
-#include "io/Scenario.h"
+#include "studies/EffectSignatures.h"
 
 #define AMT_CLI_SUITE "test_signatures"
 #include "support/CliHarness.h"
@@ -64,8 +64,8 @@ TEST(Signatures, EffectsListing) {
     const fs::path d = scratch("list");
     const Result r = run("effects", d);
     ASSERT_EQ(r.status, 0) << r.err;
-    for (const char* s : {"backlash [drivetrain]", "effects.backlash_lash", "sensor_delay [sensors]", "valve_hysteresis",
-                          "seal_friction", "typical"})
+    for (const char* s : {"backlash [drivetrain]", "effects.backlash_lash", "sensor_delay [sensors]",
+                          "valve_hysteresis", "seal_friction", "typical"})
         EXPECT_NE(r.out.find(s), std::string::npos) << s;
     const Result j = run("effects --json", d);
     ASSERT_EQ(j.status, 0) << j.err;
@@ -91,15 +91,16 @@ TEST(Signatures, EachEffectMovesWhatItReachesAndNothingElse) {
     auto maxOver = [](const amt::EffectSignature& e, const std::string& ch, const std::vector<std::string>& phases) {
         double m = 0;
         for (const amt::SignatureCell& c : e.cells)
-            if ((ch.empty() || c.channel == ch) && (phases.empty() || std::count(phases.begin(), phases.end(), c.phase)))
+            if ((ch.empty() || c.channel == ch) &&
+                (phases.empty() || std::count(phases.begin(), phases.end(), c.phase)))
                 m = std::max(m, c.score);
         return m;
     };
     // What each effect must move (channel, any phase), from where it acts.
     const std::map<std::string, std::vector<std::string>> reaches{
-        {"backlash", {"omega_g1"}},        {"tyre", {"omega_w"}},     {"engine_delay", {"omega_e"}},
-        {"clutch_mu_slip", {"omega_e"}},   {"oil_air", {"x_p", "p_1"}}, {"valve_deadtime", {"x_p", "p_1"}},
-        {"valve_hysteresis", {"x_p"}},     {"seal_friction", {"x_p"}}, {"sync_mu", {"omega_g1"}}};
+        {"backlash", {"omega_g1"}},      {"tyre", {"omega_w"}},       {"engine_delay", {"omega_e"}},
+        {"clutch_mu_slip", {"omega_e"}}, {"oil_air", {"x_p", "p_1"}}, {"valve_deadtime", {"x_p", "p_1"}},
+        {"valve_hysteresis", {"x_p"}},   {"seal_friction", {"x_p"}},  {"sync_mu", {"omega_g1"}}};
     for (const amt::EffectSignature& e : r.effects) {
         ASSERT_TRUE(e.error.empty()) << e.effect << ": " << e.error;
         for (const std::string& ch : reaches.at(e.effect))

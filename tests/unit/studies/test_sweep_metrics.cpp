@@ -3,13 +3,13 @@
 // impulse of rigid contacts against m·v·(1 + e) (one body on a stop, two free
 // bodies: effective mass m1·m2/(m1 + m2)); the clutch energy of a real run
 // against the trace's ∫|Tc·(ωc1 − ωc2)| dt.
+#include "core/Simulation.h"
 #include "core/WitnessEvent.h"
-#include "model/Parameters.h"
+#include "forces/UnilateralContact.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/ScenarioRun.h"
 #include "studies/ShiftMetrics.h"
-#include "core/Simulation.h"
-#include "forces/UnilateralContact.h"
 
 #include "core/SimTKUsing.h"
 
@@ -93,8 +93,8 @@ TEST(ShiftMetrics, AnalyticTraceAndEvents) {
     r.events.add(0.09, "gearbox", "Engaged1", "Disengagement1");
     r.events.add(0.10, "gearbox", "Disengagement1", "Neutral");
     r.events.add(0.11, "contact:a", "open", "open", 0.1, 0.02);
-    r.events.add(0.12, "contact:a", "closed", "open");           // a release: no impact
-    r.events.add(0.13, "contact:b", "open", "closed");           // closing at rest: no impact
+    r.events.add(0.12, "contact:a", "closed", "open");  // a release: no impact
+    r.events.add(0.13, "contact:b", "open", "closed");  // closing at rest: no impact
     r.events.add(0.15, "gearbox", "Neutral", "Synchro2");
     r.events.add(0.20, "gearbox", "Synchro2", "Engaged2");
     r.events.add(0.21, "contact:b", "open", "closed", 0.3, 0.05);
@@ -124,7 +124,7 @@ TEST(ShiftMetrics, AnalyticTraceAndEvents) {
     o.requestTime = 0.02;
     const ShiftMetrics m2 = computeShiftMetrics(r2, p, o);
     EXPECT_NEAR(m2.shiftTime, 0.18, 1e-12);
-    EXPECT_TRUE(std::isnan(m2.synchroTime));   // no synchroniser state
+    EXPECT_TRUE(std::isnan(m2.synchroTime));    // no synchroniser state
     EXPECT_EQ(m2.torqueInterruptionTime, 0.0);  // T_gw never dropped
     EXPECT_EQ(m2.peakJerk, 0.0);
     EXPECT_EQ(m2.impacts, 0);
@@ -206,7 +206,8 @@ TEST(ShiftMetrics, ClutchEnergyIsTheSlipLossOfTheTrace) {
     const auto& w2 = r.trace.getColumn("omega_c2");
     double E = 0;
     for (std::size_t k = 0; k + 1 < t.size(); ++k)
-        E += 0.5 * (t[k + 1] - t[k]) * (std::abs(Tc[k] * (w1[k] - w2[k])) + std::abs(Tc[k + 1] * (w1[k + 1] - w2[k + 1])));
+        E += 0.5 * (t[k + 1] - t[k]) *
+             (std::abs(Tc[k] * (w1[k] - w2[k])) + std::abs(Tc[k + 1] * (w1[k + 1] - w2[k + 1])));
     ASSERT_GT(E, 100.0);
     EXPECT_NEAR(m.clutchEnergy, E, 1e-3 * E);
     // The shift ends when the clutch locks in second gear.

@@ -71,7 +71,8 @@ TEST(SweepSpec, LogRangesAndNameValuedKeys) {
     EXPECT_TRUE(s.axes[0].logScale);
     EXPECT_FALSE(s.axes[1].numeric);
     for (int k = 0; k < 4; ++k)
-        EXPECT_NEAR(std::stod(s.caseValues(std::size_t(2 * k))[0]), std::pow(10.0, 6 + k), 1e-6 * std::pow(10.0, 6 + k));
+        EXPECT_NEAR(std::stod(s.caseValues(std::size_t(2 * k))[0]), std::pow(10.0, 6 + k),
+                    1e-6 * std::pow(10.0, 6 + k));
     EXPECT_EQ(s.caseValues(0)[1], "cpodes");
     EXPECT_EQ(s.caseValues(1)[1], "rkmerson");
 }
@@ -114,8 +115,9 @@ TEST(SweepSpec, MonteCarloSamplesFollowTheirDistributions) {
 }
 
 TEST(SweepSpec, MonteCarloCaseDependsOnlyOnSeedAndId) {
-    const std::string text = "monte_carlo:\n  count: 50\n  seed: 5\n  parameters:\n"
-                             "    clutch.mu_c: {dist: normal, mean: 0.3, sd: 0.01}\n";
+    const std::string text =
+        "monte_carlo:\n  count: 50\n  seed: 5\n  parameters:\n"
+        "    clutch.mu_c: {dist: normal, mean: 0.3, sd: 0.01}\n";
     const SweepSpec a = load(text), b = load(text);
     EXPECT_EQ(a.caseValues(17), b.caseValues(17));  // another object, another order of calls
     EXPECT_NE(a.caseValues(17), a.caseValues(18));
@@ -135,10 +137,12 @@ TEST(SweepSpec, BadGridFilesNameFileLineAndKey) {
         const char* message;  // expected in what()
     };
     const Bad bad[] = {
-        {"grid:\n  drivetrain.kcgg: [1, 2]\n", "grid.yaml:2: drivetrain.kcgg: unknown parameter (did you mean 'drivetrain.kcg'?)"},
+        {"grid:\n  drivetrain.kcgg: [1, 2]\n",
+         "grid.yaml:2: drivetrain.kcgg: unknown parameter (did you mean 'drivetrain.kcg'?)"},
         {"grid:\n  drivetrain.Je: [0.1,\n    -1]\n", "grid.yaml:3: drivetrain.Je: must be > 0"},
         {"grid:\n  drivetrain.kcg: [1, abc]\n", "grid.yaml:2: drivetrain.kcg: expected a number"},
-        {"grid:\n  drivetrain.kcg: {from: 1, to: 2, steps: 2.5}\n", "grid.yaml:2: drivetrain.kcg.steps: must be a whole number"},
+        {"grid:\n  drivetrain.kcg: {from: 1, to: 2, steps: 2.5}\n",
+         "grid.yaml:2: drivetrain.kcg.steps: must be a whole number"},
         {"grid:\n  drivetrain.kcg: {from: 1, steps: 3}\n", "grid.yaml:2: drivetrain.kcg: missing field 'to'"},
         {"grid:\n  drivetrain.kcg: {from: 1, to: 2, step: 3}\n", "unknown field 'step' (did you mean 'steps'?)"},
         {"grid:\n  drivetrain.kcg: {from: 0, to: 2, steps: 3, scale: log}\n", "a log scale needs from > 0"},

@@ -4,8 +4,8 @@
 // perturbation within its ±5 % spread.
 #include "core/InputError.h"
 #include "io/MeasuredData.h"
-#include "model/Parameters.h"
 #include "io/Scenario.h"
+#include "model/Parameters.h"
 #include "studies/SensorModel.h"
 #include "studies/Synth.h"
 
@@ -21,15 +21,16 @@
 
 using namespace amt::testing;
 
-
 // The same seeds give byte-identical files; another noise seed other data;
 // the data and sidecar name no effect and no truth parameter.
 TEST(Synth, CliIsDeterministicPerSeedAndHidesTheTruth) {
     const fs::path d = scratch("seeds");
-    const std::string common = "synth --quiet --effect sensor_delay:delay=0.01 --effect sync_mu:factor=0.8 --perturb 7 ";
+    const std::string common =
+        "synth --quiet --effect sensor_delay:delay=0.01 --effect sync_mu:factor=0.8 --perturb 7 ";
     for (const char* name : {"a", "b"}) {
         const Result r = run(common + "--noise 3 --channels all --out " + (d / name / "data.csv").string() +
-                                 " --truth-out " + (d / name / "truth.json").string(), d);
+                                 " --truth-out " + (d / name / "truth.json").string(),
+                             d);
         ASSERT_EQ(r.status, 0) << r.err;
     }
     const Result c = run(common + "--noise 4 --channels all --out " + (d / "c/data.csv").string(), d);
