@@ -77,6 +77,16 @@ add_test(NAME layers_climbing_include_is_refused
          COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DARGS=${climb_args}"
                  "-DEXPECT=model/Driveline.h: No such file" -P ${CMAKE_CURRENT_SOURCE_DIR}/build/expect_compile_error.cmake)
 set_tests_properties(layers_own_and_lower_headers_compile layers_climbing_include_is_refused PROPERTIES LABELS unit)
+# The tree as .clang-format formats it (clang-format is in .ci/packages.txt).
+find_program(AMT_CLANG_FORMAT NAMES clang-format)
+if(AMT_CLANG_FORMAT)
+  add_test(NAME sources_clang_formatted
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DCLANG_FORMAT=${AMT_CLANG_FORMAT}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/build/check_format.cmake)
+  set_tests_properties(sources_clang_formatted PROPERTIES LABELS unit)
+else()
+  message(STATUS "clang-format not found: test sources_clang_formatted not registered")
+endif()
 
 # `mpirun -np 2 amtsim sweep` gathers the threaded run's cases.csv (AMT_WITH_MPI only).
 if(AMT_WITH_MPI)

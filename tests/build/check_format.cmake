@@ -1,0 +1,25 @@
+# The C++ sources against the repository's .clang-format: fails listing every
+# file clang-format would change (reformat with `clang-format -i FILE`).
+#   cmake -DSOURCE=<root> -DCLANG_FORMAT=<exe> -P check_format.cmake
+set(dirs core forces hydraulics model rigs io studies diagnosis apps examples bench tests)
+set(files)
+foreach(d ${dirs})
+  file(GLOB_RECURSE found ${SOURCE}/${d}/*.h ${SOURCE}/${d}/*.cpp)
+  list(APPEND files ${found})
+endforeach()
+list(FILTER files EXCLUDE REGEX "/corpus/")
+set(unformatted 0)
+foreach(f ${files})
+  execute_process(COMMAND ${CLANG_FORMAT} --style=file --dry-run -Werror ${f}
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT rc EQUAL 0)
+    file(RELATIVE_PATH rel ${SOURCE} ${f})
+    message("${rel}: not formatted as .clang-format says (clang-format -i ${rel})")
+    math(EXPR unformatted "${unformatted} + 1")
+  endif()
+endforeach()
+list(LENGTH files n)
+message("${n} C++ files checked, ${unformatted} not formatted")
+if(unformatted GREATER 0)
+  message(FATAL_ERROR "${unformatted} file(s) differ from .clang-format")
+endif()
