@@ -53,7 +53,8 @@ int SweepCommand::run() const {
         if (report && !quiet_) std::cout << sweepReportLine(r, outDir_);
         return 0;
     } catch (const InputError& e) {
-        if (report) std::cerr << "amtsim: error: " << e.what() << "\n";
+        if (report)
+            for (const std::string& line : e.lines()) std::cerr << "amtsim: error: " << line << "\n";
         return 2;
     } catch (const std::exception& e) {
         if (report) std::cerr << "amtsim: error: " << e.what() << "\n";

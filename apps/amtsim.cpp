@@ -97,6 +97,8 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile, co
                 sc.checks.size());
         return 0;
     }
+    if (outDir.empty())  // --check writes nothing, so only a run needs the directory
+        throw amt::InputError("--out", 0, "", "required: the output directory to write (not needed with --check)");
     // Progress on stderr: a live line on a terminal; in a log, one line per
     // 10 % but only once the run has taken more than 2 s of wall time.
     int lastDecile = -1;
@@ -144,21 +146,24 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile, co
 }
 
 /** `amtsim plot`: everything is checked (every trace, signals, labels, output
-path) before gnuplot writes the PNG atomically, so an error leaves nothing behind. */
+path) before gnuplot writes the image atomically, so an error leaves nothing behind. */
 int runPlot(const std::vector<std::string>& traceFiles, const std::vector<std::string>& signals,
-            const std::vector<std::string>& labels, const std::string& layout, const std::string& title,
-            const std::string& outPng, bool quiet) {
+            const std::vector<std::string>& labels, const std::vector<std::string>& units, const std::string& layout,
+            const std::string& title, const std::string& outPng, bool quiet) {
     namespace fs = std::filesystem;
     std::vector<amt::TraceTable> ts;
     for (const std::string& f : traceFiles) ts.push_back(amt::TraceTable::readFile(f));
     amt::TracePlotOptions o;
+    o.units = amt::parseDisplayUnits(units);
     o.layout = layout == "overlay" ? amt::TracePlotOptions::Layout::Overlay : amt::TracePlotOptions::Layout::Stacked;
     o.title = title;
     o.labels = labels;
     (void)amt::tracePlotCommands(ts, signals, o);  // validates the signals before anything is written
     std::error_code ec;
     if (fs::is_directory(outPng, ec))
-        throw amt::InputError("--out", 0, outPng, "is a directory; give the PNG file to write");
+        throw amt::InputError("--out", 0, outPng, "is a directory; give the image file to write");
+    if (amt::imageFormatOf(outPng).empty())
+        throw amt::InputError("--out", 0, outPng, "unknown image type: give a .png, .svg or .pdf file");
     if (!amt::gnuplotAvailable())  // before creating any directory
         throw std::runtime_error("cannot write " + outPng +
                                  ": gnuplot is not installed (install it, e.g. apt-get install gnuplot-nox)");
@@ -194,7 +199,8 @@ int amtsimMain(int argc, char** argv) {
         ->check(CLI::IsMember({"cpodes", "rkmerson"}));
     sim->add_option("--accuracy", accuracy, "Integrator relative accuracy (default solver.accuracy)")
         ->check(CLI::Range(1e-14, 0.1));
-    sim->add_option("--out", outDir, "Output directory (trace.csv, events.csv, summary.json, fig8.png)")->required();
+    sim->add_option("--out", outDir,
+                    "Output directory (trace.csv, events.csv, summary.json, fig8.png); required unless --check");
     std::string inputsFile;
     sim->add_option("--inputs", inputsFile,
                     "Measured data CSV (+ .meta.yaml): replay its T_e, p_cp, i_1, i_2, T_w and sample at its times");
@@ -211,11 +217,11 @@ int amtsimMain(int argc, char** argv) {
         ->check(CLI::IsMember({"yaml", "json"}));
 
     std::string plotOut, layout = "stacked", plotTitle;
-    std::vector<std::string> traceFiles, plotSignals, plotLabels;
+    std::vector<std::string> traceFiles, plotSignals, plotLabels, plotUnits;
     bool plotQuiet = false;
     CLI::App* plt = app.add_subcommand(
         "plot",
-        "Plot signals of one or more trace CSVs against time as a PNG (gnuplot), several files in the same "
+        "Plot signals of one or more trace CSVs against time as a PNG, SVG or PDF (gnuplot), several files in the same "
         "panels; discrete columns (gear_state, clutch_state) as steps of their states in order of first "
         "appearance");
     plt->add_option("trace", traceFiles, "Trace CSV(s), header time,<signals> (e.g. DIR/trace.csv, a measured record)")
@@ -224,10 +230,13 @@ int amtsimMain(int argc, char** argv) {
         ->delimiter(',');
     plt->add_option("--signals", plotSignals, "Signals to plot, comma-separated (MODEL.md section 9 names)")
         ->delimiter(',');
+    plt->add_option("--units", plotUnits,
+                    "Display units by quantity prefix, comma-separated, e.g. omega=rpm,p=bar,x=mm (default: SI)")
+        ->delimiter(',');
     plt->add_option("--layout", layout, "stacked (one panel per signal, default) or overlay (one panel per unit)")
         ->check(CLI::IsMember({"stacked", "overlay"}));
     plt->add_option("--title", plotTitle, "Plot title (default: the trace file name)");
-    plt->add_option("--out", plotOut, "PNG file to write")->required();
+    plt->add_option("--out", plotOut, "Image to write: .png, .svg or .pdf (the extension chooses)")->required();
     plt->add_flag("--quiet", plotQuiet, "No summary line");
 
     const amt::SweepCommand sweep(app);        // apps/SweepCommand: batch studies
@@ -249,14 +258,14 @@ int amtsimMain(int argc, char** argv) {
         if (identify.chosen()) return identify.run();
         if (diagnose.chosen()) return diagnose.run();
         if (sweep.chosen()) return sweep.run();
-        if (*plt) return runPlot(traceFiles, plotSignals, plotLabels, layout, plotTitle, plotOut, plotQuiet);
+        if (*plt) return runPlot(traceFiles, plotSignals, plotLabels, plotUnits, layout, plotTitle, plotOut, plotQuiet);
         if (*par) {
             const amt::Parameters p = effectiveParameters(parCommon, nullptr);
             std::cout << (format == "json" ? amt::parametersToJson(p).dump(2) + "\n" : amt::parametersToYaml(p));
             return 0;
         }
     } catch (const amt::InputError& e) {
-        std::cerr << "amtsim: error: " << e.what() << "\n";
+        for (const std::string& line : e.lines()) std::cerr << "amtsim: error: " << line << "\n";
         return 2;
     } catch (const amt::SimulationError& e) {
         std::cerr << "\namtsim: " << e.what() << "\n";

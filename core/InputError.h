@@ -7,6 +7,7 @@ editor's error parser) can act on: `FILE:LINE: KEY: RULE`. */
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace amt {
 
@@ -33,6 +34,21 @@ public:
     /// The broken rule, in words.
     const std::string& rule() const noexcept { return rule_; }
 
+    /** Independent errors found in the same input after this one (each one line, like
+        what()), so a user mends a file in one pass; what() stays the first error. */
+    const std::vector<std::string>& further() const noexcept { return further_; }
+    /// This error with `more` (their what()) appended to further().
+    InputError& withFurther(const std::vector<InputError>& more) {
+        for (const InputError& e : more) further_.push_back(e.what());
+        return *this;
+    }
+    /// what() then further(): the lines to report, one per error.
+    std::vector<std::string> lines() const {
+        std::vector<std::string> l{what()};
+        l.insert(l.end(), further_.begin(), further_.end());
+        return l;
+    }
+
 private:
     // Newlines would break the one-line contract (yaml-cpp and exceptions
     // from deeper layers may carry them), so they are folded into spaces.
@@ -58,6 +74,7 @@ private:
     int line_;
     std::string key_;
     std::string rule_;
+    std::vector<std::string> further_;
 };
 
 }  // namespace amt

@@ -55,6 +55,23 @@ std::string curveList(const std::string& block, const std::vector<std::string>& 
     return plot;
 }
 
+/** Panel (col, row) of the 3 × 3 grid (columns first) at fixed screen margins. Column 3's
+left gap is wider for the state names of panel (i) ("Disengagement1") and its right
+gap holds the clutch states of y2; the bottom one the last row's time label. */
+std::string placePanel(int col, int row) {
+    static const double left[3] = {0.05, 0.37, 0.715};
+    constexpr double width = 0.235, height = 0.215, gap = 0.1, top = 0.92;
+    const double t = top - row * (height + gap);
+    return fmt::format("set lmargin at screen {:.4g}\nset rmargin at screen {:.4g}\n", left[col], left[col] + width) +
+           fmt::format("set tmargin at screen {:.4g}\nset bmargin at screen {:.4g}\n", t, t - height);
+}
+
+/** Fraction of a panel's height the key takes at its top: rows of two entries. */
+double keyShare(std::size_t entries) { return 0.06 + 0.085 * double((entries + 1) / 2); }
+
+/** The headroom above the data, as a fraction of the y range, that leaves keyShare free. */
+double headroom(std::size_t entries) { return keyShare(entries) / (1 - keyShare(entries)); }
+
 }  // namespace
 
 const std::vector<std::string>& fig8Signals() {
@@ -85,14 +102,18 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     if (measured) g += dataBlock("meas", *measured, fig8Signals(), measCols);
 
     const double t0 = sim.time().front(), t1 = std::max(sim.time().back(), t0 + 1e-9);
-    // Explicit margins and spacing: leaves room for the figure title above row 1
-    // and for the second y axis of panel (i).
-    g += fmt::format(
-        "set multiplot layout 3,3 columnsfirst margins 0.05,0.95,0.05,0.92 spacing 0.08,0.11 "
-        "title {} font ',13'\n",
-        gnuplotQuote(title));
-    g += fmt::format("set xrange [{:.10g}:{:.10g}]\nset grid\nset key top right opaque box\n", t0, t1);
+    // The 3 × 3 grid at explicit margins (placePanel), the figure title above row 1. Each key
+    // lies in the headroom above its panel's data, so it covers no curve.
+    g += fmt::format("set multiplot title {} font ',13'\n", gnuplotQuote(title));
+    g += fmt::format("set xrange [{:.10g}:{:.10g}]\nset grid\nset key top right horizontal maxcols 2 opaque box\n", t0,
+                     t1);
     g += "set xlabel 'time [s]'\n";
+    int next = 0;  // the panel being drawn, columns first
+    auto place = [&] {
+        const std::string at = placePanel(next / 3, next % 3);
+        ++next;
+        return at;
+    };
 
     // Measured curves first (black) so the simulated ones stay visible on top.
     auto panel = [&](const std::string& heading, const std::string& ylabel, const std::vector<Curve>& curves,
@@ -100,7 +121,9 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
         std::string plot = measured && withMeasured ? curveList("meas", measCols, curves, "black", " real") : "";
         const std::string sim = curveList("sim", simCols, curves);
         plot += (plot.empty() || sim.empty() ? "" : ", ") + sim;
-        return fmt::format("set title {}\nset ylabel {}\nplot {}\n", gnuplotQuote(heading), gnuplotQuote(ylabel), plot);
+        const std::size_t entries = std::size_t(std::count(plot.begin(), plot.end(), '$'));
+        return place() + fmt::format("set offsets 0, 0, graph {:.4g}, 0\n", headroom(entries)) +
+               fmt::format("set title {}\nset ylabel {}\nplot {}\n", gnuplotQuote(heading), gnuplotQuote(ylabel), plot);
     };
     const std::string blue = "#1f4fd8", red = "#d62728", magenta = "#c020c0";
     g += panel("(a) Engine torque", "T_e [N·m]", {{"T_e", "T_e", blue, 1}}, true);
@@ -120,6 +143,8 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     if (measured) {
         // The paper's layout: (h) measured speeds, (i) simulated speeds.
         const std::string plot = curveList("meas", measCols, speeds);
+        g += place() + fmt::format("set offsets 0, 0, graph {:.4g}, 0\n",
+                                   headroom(std::size_t(std::count(plot.begin(), plot.end(), '$'))));
         g += "set title '(h) Real speeds'\nset ylabel 'speed [rpm]'\n";
         g += plot.empty() ? "set label 1 'no measured speeds' at graph 0.3,0.5\nplot NaN notitle\nunset label 1\n"
                           : "plot " + plot + "\n";
@@ -130,11 +155,14 @@ std::string fig8Commands(const TraceTable& sim, double r2, const std::string& ti
     // (i) the automaton and clutch states, each against its own axis of names.
     const TraceColumn& gear = sim.column("gear_state");
     const TraceColumn& clutch = sim.column("clutch_state");
-    g += "set title '(i) Gear and clutch states'\nset ylabel ''\nset y2label ''\n";
-    g += fmt::format("set ytics {} nomirror\nset yrange [-0.5:{}]\n", gnuplotLevelTics(gear.levels),
-                     gear.levels.size() - 0.5);
-    g += fmt::format("set y2tics {}\nset y2range [-0.7:{}]\n", gnuplotLevelTics(clutch.levels),
-                     clutch.levels.size() - 0.3);
+    g += place() + "set title '(i) Gear and clutch states'\nset ylabel ''\nset y2label ''\n";
+    // Fixed ranges: the headroom for the key is added to their tops.
+    const double room = headroom(2);
+    const double ng = double(gear.levels.size()), nc = double(clutch.levels.size());
+    g += fmt::format("set ytics {} nomirror\nset yrange [-0.5:{:.6g}]\n", gnuplotLevelTics(gear.levels),
+                     ng - 0.5 + room * ng);
+    g += fmt::format("set y2tics {}\nset y2range [-0.7:{:.6g}]\n", gnuplotLevelTics(clutch.levels),
+                     nc - 0.3 + room * nc);
     g += fmt::format(
         "plot $sim using 1:{} axes x1y1 with steps lw 2 lc rgb '{}' title 'gear_state', "
         "$sim using 1:{} axes x1y2 with steps lw 2 dt 2 lc rgb '{}' title 'clutch_state'\n",

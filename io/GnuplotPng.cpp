@@ -2,7 +2,9 @@
 
 #include "io/OutputFiles.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -36,36 +38,67 @@ std::string quoteShell(const std::string& s) {
 }
 }  // namespace
 
-void renderPngWithGnuplot(const std::string& pngPath, const std::string& plotCommands, int width, int height) {
+std::string imageFormatOf(const std::string& path) {
+    const auto dot = path.find_last_of("./");
+    if (dot == std::string::npos || path[dot] != '.') return "";
+    std::string ext = path.substr(dot + 1);
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == "png" || ext == "svg" || ext == "pdf" ? ext : "";
+}
+
+namespace {
+/** gnuplot writes `path` with `terminal` (a `set terminal` line) through a temporary file and a rename. */
+void render(const std::string& path, const std::string& terminal, const std::string& plotCommands) {
     if (!gnuplotAvailable())
-        throw std::runtime_error("cannot write " + pngPath +
+        throw std::runtime_error("cannot write " + path +
                                  ": gnuplot is not installed (install it, e.g. apt-get install gnuplot-nox)");
     const std::string pid = std::to_string(::getpid());
-    const std::string tmpPng = pngPath + ".tmp." + pid;
-    const std::string script = pngPath + ".gp.tmp." + pid;
-    const char* term = hasTerminal("pngcairo") ? "pngcairo" : "png";
-    std::string text = std::string("set terminal ") + term + " size " + std::to_string(width) + "," +
-                       std::to_string(height) + "\nset output '" + tmpPng + "'\n" + plotCommands + "\nunset output\n";
+    const std::string tmp = path + ".tmp." + pid;
+    const std::string script = path + ".gp.tmp." + pid;
+    std::string text = terminal + "\nset output '" + tmp + "'\n" + plotCommands + "\nunset output\n";
     writeFileAtomically(script, text);
     const std::string cmd = "gnuplot " + quoteShell(script) + " 2>&1";
     std::string out;
     FILE* f = ::popen(cmd.c_str(), "r");
     if (!f) {
         std::remove(script.c_str());
-        throw std::runtime_error("cannot run gnuplot for " + pngPath);
+        throw std::runtime_error("cannot run gnuplot for " + path);
     }
     char buf[512];
     while (std::fgets(buf, sizeof buf, f)) out += buf;
     const int rc = ::pclose(f);
     std::remove(script.c_str());
     if (rc != 0) {
-        std::remove(tmpPng.c_str());
-        throw std::runtime_error("gnuplot failed writing " + pngPath + ": " + out);
+        std::remove(tmp.c_str());
+        throw std::runtime_error("gnuplot failed writing " + path + ": " + out);
     }
-    if (std::rename(tmpPng.c_str(), pngPath.c_str()) != 0) {
-        std::remove(tmpPng.c_str());
-        throw std::runtime_error("cannot rename the temporary PNG to " + pngPath);
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error("cannot rename the temporary file to " + path);
     }
+}
+}  // namespace
+
+void renderPngWithGnuplot(const std::string& pngPath, const std::string& plotCommands, int width, int height) {
+    if (!gnuplotAvailable())  // before probing the terminals
+        throw std::runtime_error("cannot write " + pngPath +
+                                 ": gnuplot is not installed (install it, e.g. apt-get install gnuplot-nox)");
+    const char* term = hasTerminal("pngcairo") ? "pngcairo" : "png";
+    render(pngPath,
+           std::string("set terminal ") + term + " size " + std::to_string(width) + "," + std::to_string(height),
+           plotCommands);
+}
+
+void renderImageWithGnuplot(const std::string& path, const std::string& plotCommands, int width, int height) {
+    const std::string format = imageFormatOf(path);
+    if (format == "png") return renderPngWithGnuplot(path, plotCommands, width, height);
+    if (format == "svg")
+        return render(path, "set terminal svg size " + std::to_string(width) + "," + std::to_string(height),
+                      plotCommands);
+    if (format == "pdf")
+        return render(path, fmt::format("set terminal pdfcairo size {:.4g}in,{:.4g}in", width / 72.0, height / 72.0),
+                      plotCommands);
+    throw std::runtime_error("cannot write " + path + ": unknown image type (give a .png, .svg or .pdf file)");
 }
 
 }  // namespace amt

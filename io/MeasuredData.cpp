@@ -2,6 +2,7 @@
 
 #include "core/InputError.h"
 #include "io/OutputFiles.h"
+#include "io/Units.h"
 #include "io/YamlSupport.h"
 
 #include <fmt/format.h>
@@ -14,29 +15,6 @@
 namespace amt {
 
 namespace {
-
-struct UnitFactor {
-    const char* name;
-    double toSI;
-};
-
-/** Accepted units of each SI unit (factor: value_SI = factor · value_file). */
-const std::vector<UnitFactor>& unitsOf(const std::string& si) {
-    static const std::map<std::string, std::vector<UnitFactor>> table{
-        {"s", {{"s", 1}, {"ms", 1e-3}}},
-        {"rad/s", {{"rad/s", 1}, {"rpm", 2.0 * M_PI / 60.0}}},
-        {"N·m", {{"N·m", 1}, {"Nm", 1}, {"N*m", 1}}},
-        {"Pa", {{"Pa", 1}, {"kPa", 1e3}, {"MPa", 1e6}, {"bar", 1e5}}},
-        {"m", {{"m", 1}, {"mm", 1e-3}, {"um", 1e-6}}},
-        {"m/s", {{"m/s", 1}, {"mm/s", 1e-3}}},
-        {"m³/s", {{"m³/s", 1}, {"m^3/s", 1}, {"l/min", 1e-3 / 60.0}, {"cm^3/s", 1e-6}}},
-        {"A", {{"A", 1}, {"mA", 1e-3}}},
-        {"N", {{"N", 1}, {"kN", 1e3}}},
-    };
-    static const std::vector<UnitFactor> none;
-    const auto it = table.find(si);
-    return it == table.end() ? none : it->second;
-}
 
 double finiteNumber(const YAML::Node& n, const std::string& origin, const std::string& key) {
     double v = 0;

@@ -26,26 +26,59 @@ struct Entry {
     int line = 0;
 };
 
-/** Collect a map's entries, rejecting unknown and repeated keys.
+/** The independent errors of one scenario file, in the order they are found: each
+    section is read on its own, so one bad key does not hide the next (the first stays
+    the error a reader stopping at the first would report). */
+struct Errors {
+    std::vector<InputError> found;
+    /** Runs f; an InputError is recorded. @return false if f threw one */
+    template <class F>
+    bool attempt(F&& f) {
+        try {
+            f();
+            return true;
+        } catch (const InputError& e) {
+            found.push_back(e);
+            return false;
+        }
+    }
+    /// The first error with the others as further(); nothing if none.
+    void throwIfAny() const {
+        if (found.empty()) return;
+        InputError first = found.front();
+        throw first.withFurther(std::vector<InputError>(found.begin() + 1, found.end()));
+    }
+};
+
+/** Collect a map's entries, rejecting unknown and repeated keys (recorded in `errors`,
+    when given, and left out; else thrown).
     @param where  dotted prefix for error keys ("" at top level, "initial", ...) */
 std::map<std::string, Entry> entries(const YAML::Node& map, const std::vector<std::string>& allowed,
-                                     const std::string& file, const std::string& where, const std::string& what) {
+                                     const std::string& file, const std::string& where, const std::string& what,
+                                     Errors* errors = nullptr) {
     std::map<std::string, Entry> out;
     // Copy each pair: yaml-cpp's iterator->first lives in a temporary proxy.
     for (const auto& kv : map) {
         const YAML::Node keyNode = kv.first;
-        const int line = lineOf(keyNode);
-        if (!keyNode.IsScalar())
-            throw InputError(file, line, where, "a key must be a plain word, got " + describe(keyNode));
-        const std::string k = keyNode.Scalar();
-        const std::string full = where.empty() ? k : where + "." + k;
-        if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-            std::string list;
-            for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-            throw InputError(file, line, full, "unknown " + what + detail::didYouMean(k, allowed) + "; known: " + list);
-        }
-        if (out.count(k)) throw InputError(file, line, full, "given twice");
-        out[k] = Entry{kv.second, line};
+        auto check = [&] {
+            const int line = lineOf(keyNode);
+            if (!keyNode.IsScalar())
+                throw InputError(file, line, where, "a key must be a plain word, got " + describe(keyNode));
+            const std::string k = keyNode.Scalar();
+            const std::string full = where.empty() ? k : where + "." + k;
+            if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+                std::string list;
+                for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+                throw InputError(file, line, full,
+                                 "unknown " + what + detail::didYouMean(k, allowed) + "; known: " + list);
+            }
+            if (out.count(k)) throw InputError(file, line, full, "given twice");
+            out[k] = Entry{kv.second, line};
+        };
+        if (errors)
+            errors->attempt(check);
+        else
+            check();
     }
     return out;
 }
@@ -411,6 +444,47 @@ ScenarioCheck parseCheck(const YAML::Node& n, int index, const std::string& file
     return c;
 }
 
+/** initial and inputs, read by the rules of the scenario's model (s.rig); each input on its own. */
+void parseModelSections(const std::map<std::string, Entry>& m, const std::string& file, Scenario& s, Errors& errors) {
+    // A bench (a rig of rigs/RigRegistry.h) has no shafts: initial is optional; the clutch dyno
+    // needs its input flywheel's speed.
+    errors.attempt([&] {
+        if (!m.count("initial") && !s.rig)
+            throw InputError(file, 0, "initial",
+                             "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
+        if (!m.count("initial") && s.rig == RigKind::ClutchDyno)  // else the input flywheel would start at rest
+            throw InputError(file, 0, "initial", "missing: the clutch dyno's input speed {engine_speed_rpm | omega_e}");
+        if (m.count("initial")) parseInitial(m.at("initial"), file, s);
+    });
+
+    if (!m.count("inputs")) return;
+    const Entry& ie = m.at("inputs");
+    if (!ie.value.IsDefined() || ie.value.IsNull()) return;
+    if (!ie.value.IsMap()) {
+        errors.found.emplace_back(file, valueLine(ie), "inputs",
+                                  "expected a map of input tables, got " + describe(ie.value));
+        return;
+    }
+    const auto im = entries(ie.value, Scenario::knownInputs(), file, "inputs", "input", &errors);
+    if (im.count("T_cM") && im.count("n_c"))
+        errors.found.emplace_back(file, std::max(im.at("T_cM").line, im.at("n_c").line),
+                                  im.at("T_cM").line > im.at("n_c").line ? "inputs.T_cM" : "inputs.n_c",
+                                  "give the clutch as either T_cM (capacity) or n_c (normal force), not both");
+    for (const auto& [name, entry] : im)
+        errors.attempt([&, &name = name, &entry = entry] {
+            // The supply pressures drive only the actuator-mechanics bench; elsewhere the
+            // chamber pressures are the model's own.
+            const bool supply = name == "p_1" || name == "p_2";
+            const char* mechanics = rigInfo(RigKind::GearActuatorMechanics).name;
+            if (supply != (s.rig == RigKind::GearActuatorMechanics))
+                throw InputError(
+                    file, entry.line, "inputs." + name,
+                    supply ? fmt::format("a supply pressure drives model: {} only, not {}", mechanics, s.modelName())
+                           : fmt::format("model: {} is driven by the supply pressures p_1 and p_2 only", mechanics));
+            s.inputs[name] = parseInput(name, entry, file);
+        });
+}
+
 Scenario parse(const YAML::Node& root, const std::string& file) {
     Scenario s;
     s.origin = file;
@@ -421,9 +495,12 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
 
     static const std::vector<std::string> allowed{"name",   "description",   "duration",   "output_dt", "initial",
                                                   "inputs", "gear_schedule", "parameters", "checks",    "model"};
-    const auto m = entries(root, allowed, file, "", "scenario key");
+    Errors errors;
+    const auto m = entries(root, allowed, file, "", "scenario key", &errors);
 
-    if (m.count("model")) {
+    // initial and inputs are read by the model's rules: skipped when the model is unknown.
+    const bool modelKnown = errors.attempt([&] {
+        if (!m.count("model")) return;
         const std::string model = toText(m.at("model"), file, "model");
         const auto& models = Scenario::knownModels();
         if (std::find(models.begin(), models.end(), model) == models.end()) {
@@ -433,57 +510,32 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
                              "unknown model '" + model + "'" + detail::didYouMean(model, models) + "; known: " + list);
         }
         if (const RigInfo* r = findRig(model)) s.rig = r->kind;  // else the driveline
-    }
+    });
 
-    if (m.count("name")) {
-        s.name = toText(m.at("name"), file, "name");
-    }
+    errors.attempt([&] {
+        if (m.count("name")) s.name = toText(m.at("name"), file, "name");
+    });
     if (s.name.empty()) {
         s.name = std::filesystem::path(file).stem().string();
         if (s.name.empty()) s.name = "scenario";
     }
-    if (m.count("description")) s.description = toText(m.at("description"), file, "description");
+    errors.attempt([&] {
+        if (m.count("description")) s.description = toText(m.at("description"), file, "description");
+    });
 
-    if (!m.count("duration")) throw InputError(file, 0, "duration", "missing: the simulated time span in s (> 0)");
-    s.duration = positive(m.at("duration"), file, "duration", "s");
-    if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
+    // Without a valid duration, the rules that compare a time with it are left out.
+    const bool durationKnown = errors.attempt([&] {
+        if (!m.count("duration")) throw InputError(file, 0, "duration", "missing: the simulated time span in s (> 0)");
+        s.duration = positive(m.at("duration"), file, "duration", "s");
+    });
+    if (!durationKnown) s.duration = std::numeric_limits<double>::infinity();
+    errors.attempt([&] {
+        if (m.count("output_dt")) s.outputDt = positive(m.at("output_dt"), file, "output_dt", "s");
+    });
+    if (modelKnown) parseModelSections(m, file, s, errors);
 
-    // A bench (a rig of rigs/RigRegistry.h) has no shafts: initial is optional; the clutch dyno
-    // needs its input flywheel's speed.
-    if (!m.count("initial") && !s.rig)
-        throw InputError(file, 0, "initial", "missing: the initial state {engine_speed_rpm | omega_e, gear, clutch}");
-    if (!m.count("initial") && s.rig == RigKind::ClutchDyno)  // else the input flywheel would start at rest
-        throw InputError(file, 0, "initial", "missing: the clutch dyno's input speed {engine_speed_rpm | omega_e}");
-    if (m.count("initial")) parseInitial(m.at("initial"), file, s);
-
-    if (m.count("inputs")) {
-        const Entry& ie = m.at("inputs");
-        if (ie.value.IsDefined() && !ie.value.IsNull()) {
-            if (!ie.value.IsMap())
-                throw InputError(file, valueLine(ie), "inputs",
-                                 "expected a map of input tables, got " + describe(ie.value));
-            const auto im = entries(ie.value, Scenario::knownInputs(), file, "inputs", "input");
-            if (im.count("T_cM") && im.count("n_c"))
-                throw InputError(file, std::max(im.at("T_cM").line, im.at("n_c").line),
-                                 im.at("T_cM").line > im.at("n_c").line ? "inputs.T_cM" : "inputs.n_c",
-                                 "give the clutch as either T_cM (capacity) or n_c (normal force), not both");
-            for (const auto& [name, entry] : im) {
-                // The supply pressures drive only the actuator-mechanics bench; elsewhere the
-                // chamber pressures are the model's own.
-                const bool supply = name == "p_1" || name == "p_2";
-                const char* mechanics = rigInfo(RigKind::GearActuatorMechanics).name;
-                if (supply != (s.rig == RigKind::GearActuatorMechanics))
-                    throw InputError(
-                        file, entry.line, "inputs." + name,
-                        supply
-                            ? fmt::format("a supply pressure drives model: {} only, not {}", mechanics, s.modelName())
-                            : fmt::format("model: {} is driven by the supply pressures p_1 and p_2 only", mechanics));
-                s.inputs[name] = parseInput(name, entry, file);
-            }
-        }
-    }
-
-    if (m.count("gear_schedule")) {
+    errors.attempt([&] {
+        if (!m.count("gear_schedule")) return;
         const Entry& ge = m.at("gear_schedule");
         if (ge.value.IsDefined() && !ge.value.IsNull()) {
             const detail::Rows r = detail::toRows(ge.value, file, valueLine(ge), "gear_schedule", "t");
@@ -499,9 +551,10 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
                 s.gearSchedule.emplace_back(r.x[i], gearOf(r.y[i], file, r.lines[i], "gear_schedule", pre));
             }
         }
-    }
+    });
 
-    if (m.count("parameters")) {
+    errors.attempt([&] {
+        if (!m.count("parameters")) return;
         const Entry& pe = m.at("parameters");
         if (pe.value.IsDefined() && !pe.value.IsNull()) {
             if (!pe.value.IsMap())
@@ -513,17 +566,20 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
             loadParameterNode(probe, pe.value, file, false);
             s.parameterOverrides = pe.value;
         }
-    }
+    });
 
     if (m.count("checks")) {
         const Entry& ce = m.at("checks");
         if (ce.value.IsDefined() && !ce.value.IsNull()) {
             if (!ce.value.IsSequence())
-                throw InputError(file, valueLine(ce), "checks", "expected a list of checks, got " + describe(ce.value));
-            for (std::size_t i = 0; i < ce.value.size(); ++i)
-                s.checks.push_back(parseCheck(ce.value[i], int(i) + 1, file, s.duration));
+                errors.found.emplace_back(file, valueLine(ce), "checks",
+                                          "expected a list of checks, got " + describe(ce.value));
+            else
+                for (std::size_t i = 0; i < ce.value.size(); ++i)
+                    errors.attempt([&] { s.checks.push_back(parseCheck(ce.value[i], int(i) + 1, file, s.duration)); });
         }
     }
+    errors.throwIfAny();
     return s;
 }
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace amt {
 
@@ -70,6 +71,10 @@ TraceTable TraceTable::readString(const std::string& text, const std::string& or
     ++lineNo;
     if (startsWith(line, "\xEF\xBB\xBF")) line.erase(0, 3);  // UTF-8 byte-order mark
     const std::vector<std::string> head = split(line);
+    // A ';' or tab inside the first field: another separator, not a misnamed first column.
+    for (const auto& [sep, name] : {std::pair<char, const char*>{';', "';'"}, {'\t', "a tab"}})
+        if (head[0].find(sep) != std::string::npos)
+            throw InputError(origin, 1, "header", std::string("columns must be separated by ',' (found ") + name + ")");
     if (head[0] != "time")
         throw InputError(origin, 1, head[0].empty() ? "header" : head[0],
                          "the first column of the header must be `time` (header `time,<signals>`)");

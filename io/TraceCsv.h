@@ -6,8 +6,8 @@ for measured data.
 
 File format and rules (each violation is an InputError `FILE:LINE: COLUMN:
 RULE`, one line):
-- Line 1 is the header: comma-separated, non-empty, unique column names, the
-  first one `time`. Surrounding blanks and a trailing CR (CRLF files) are
+- Line 1 is the header: comma-separated (a `;` or tab separator is named as
+  such), non-empty, unique column names, the first one `time`. Surrounding blanks and a trailing CR (CRLF files) are
   ignored everywhere.
 - Every further line is a row with exactly as many fields as the header.
   Blank lines and lines starting with `#` are skipped (they still count for

@@ -16,8 +16,9 @@ namespace {
 
 struct Panel {
     std::vector<int> sigs;  ///< indices into the plotted signals
-    std::string unit;
+    std::string unit;       ///< SI
     bool discrete = false;
+    std::string display;  ///< the display unit of every signal of the panel; "" = SI with a prefix
 };
 
 /** The distinct signals to plot, each checked in every table: none, an empty
@@ -39,20 +40,22 @@ std::vector<std::string> resolve(const std::vector<TraceTable>& ts, const std::v
     return out;
 }
 
-std::vector<Panel> panels(const TraceTable& t, const std::vector<std::string>& sigs, TracePlotOptions::Layout layout) {
+std::vector<Panel> panels(const TraceTable& t, const std::vector<std::string>& sigs, const TracePlotOptions& o) {
     std::vector<Panel> out;
     for (std::size_t i = 0; i < sigs.size(); ++i) {
         const TraceColumn& col = t.column(sigs[i]);
         const std::string unit = signalUnit(col.name);
-        if (layout == TracePlotOptions::Layout::Overlay && !col.discrete && !unit.empty()) {
-            auto it =
-                std::find_if(out.begin(), out.end(), [&](const Panel& p) { return !p.discrete && p.unit == unit; });
+        const std::string display = unit.empty() ? "" : displayUnitFor(o.units, col.name);
+        if (o.layout == TracePlotOptions::Layout::Overlay && !col.discrete && !unit.empty()) {
+            auto it = std::find_if(out.begin(), out.end(), [&](const Panel& p) {
+                return !p.discrete && p.unit == unit && p.display == display;
+            });
             if (it != out.end()) {
                 it->sigs.push_back(int(i));
                 continue;
             }
         }
-        out.push_back(Panel{{int(i)}, unit, col.discrete});
+        out.push_back(Panel{{int(i)}, unit, col.discrete, display});
     }
     return out;
 }
@@ -74,6 +77,11 @@ void scaleFor(const std::vector<TraceTable>& ts, const std::vector<std::string>&
     if (p.unit.empty()) {
         factor = 1;
         unit = "unit unknown";
+    } else if (!p.display.empty()) {  // the user's unit (io/Units.h): value_shown = value_SI / toSI
+        const double toSI = unitToSI(p.unit, p.display);
+        if (!(toSI > 0)) throw InputError("--units", 0, p.display, "not a unit of " + p.unit);
+        factor = 1.0 / toSI;
+        unit = p.display;
     } else if (p.unit == "m³/s" || p.unit == "rad/s") {
         // A prefix would misstate these (mm³/s is 1e-9 m³/s; krad is odd).
         unit = e3 == 0 ? p.unit : fmt::format("1e{} {}", e3, p.unit);
@@ -107,7 +115,7 @@ std::vector<std::string> labelsFor(const std::vector<TraceTable>& ts, const Trac
 int tracePlotPanels(const std::vector<TraceTable>& ts, const std::vector<std::string>& signals,
                     const TracePlotOptions& o) {
     if (ts.empty()) throw InputError("", 0, "", "no trace file to plot");
-    return int(panels(ts.front(), resolve(ts, signals), o.layout).size());
+    return int(panels(ts.front(), resolve(ts, signals), o).size());
 }
 
 int tracePlotPanels(const TraceTable& t, const std::vector<std::string>& signals, const TracePlotOptions& o) {
@@ -119,7 +127,7 @@ std::string tracePlotCommands(const std::vector<TraceTable>& ts, const std::vect
     if (ts.empty()) throw InputError("", 0, "", "no trace file to plot");
     const std::vector<std::string> sigs = resolve(ts, signals);
     const std::vector<std::string> labels = labelsFor(ts, o);
-    const std::vector<Panel> ps = panels(ts.front(), sigs, o.layout);
+    const std::vector<Panel> ps = panels(ts.front(), sigs, o);
     const bool several = ts.size() > 1;
     // A discrete signal's states over every table, in order of first appearance (one table: its own levels).
     std::vector<std::vector<std::string>> levels(sigs.size());
@@ -203,7 +211,7 @@ void plotTraces(const std::vector<TraceTable>& ts, const std::vector<std::string
                 const TracePlotOptions& o) {
     const std::string commands = tracePlotCommands(ts, signals, o);  // validates first
     const int n = tracePlotPanels(ts, signals, o);
-    renderPngWithGnuplot(pngPath, commands, o.width, std::max(400, 80 + n * o.panelHeight));
+    renderImageWithGnuplot(pngPath, commands, o.width, std::max(400, 80 + n * o.panelHeight));
 }
 
 void plotTrace(const TraceTable& t, const std::vector<std::string>& signals, const std::string& pngPath,

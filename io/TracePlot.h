@@ -9,13 +9,17 @@ Layouts: `stacked` (one panel per signal) or `overlay` (one panel per unit:
 signals of the same SI unit share a panel). Panels share the time axis; the
 y label is the quantity and its SI unit (MODEL.md §9), with an SI prefix
 chosen from the panel's data (e.g. pressure [MPa], position [mm]); m³/s,
-which a prefix would misstate, gets a power-of-ten factor instead. Discrete
+which a prefix would misstate, gets a power-of-ten factor instead. A display
+unit (TracePlotOptions::units, e.g. omega → rpm) replaces that choice for the
+signals it names; in `overlay`, signals share a panel only if their display
+units agree too. Discrete
 signals (gear_state, clutch_state) are drawn as steps of their level index,
 the y ticks labelled with the state names in order of first appearance;
 they always get a panel of their own. */
 #pragma once
 
 #include "io/TraceCsv.h"
+#include "io/Units.h"
 
 #include <string>
 #include <vector>
@@ -27,6 +31,7 @@ struct TracePlotOptions {
     Layout layout = Layout::Stacked;
     std::string title;                ///< default: the table's origin (file name); several: the labels joined by " vs "
     std::vector<std::string> labels;  ///< one per table, naming its curves; default: each table's origin
+    DisplayUnits units;               ///< display unit per quantity prefix (io/Units.h); default SI with a prefix
     int width = 1100;                 ///< [px]
     int panelHeight = 220;            ///< [px] per panel
 };
@@ -40,9 +45,10 @@ std::string tracePlotCommands(const TraceTable& t, const std::vector<std::string
 /** Number of panels the plot of `signals` has with layout o.layout. */
 int tracePlotPanels(const TraceTable& t, const std::vector<std::string>& signals, const TracePlotOptions& o = {});
 
-/** Validates, then renders the PNG atomically (nothing is written on error).
-@throws InputError for bad signals; std::runtime_error if gnuplot is missing
-or fails. */
+/** Validates, then renders the image atomically (nothing is written on error),
+PNG, SVG or PDF by the path's extension (io/GnuplotPng.h renderImageWithGnuplot).
+@throws InputError for bad signals or display units; std::runtime_error if
+gnuplot is missing or fails or the extension is none of png, svg, pdf. */
 void plotTrace(const TraceTable& t, const std::vector<std::string>& signals, const std::string& pngPath,
                const TracePlotOptions& o = {});
 

@@ -16,12 +16,30 @@ int lineOf(const YAML::Node& n) {
     return l >= 0 ? l + 1 : 0;  // yaml-cpp marks are 0-based, -1 when not parsed
 }
 
+namespace {
+/** True if 1-based line `line` of `text` has a tab among its leading blanks (yaml-cpp's own
+message, e.g. "illegal map value", does not say so). */
+bool tabInIndentation(const std::string& text, int line) {
+    if (line < 1) return false;
+    std::size_t b = 0;
+    for (int l = 1; l < line; ++l) {
+        b = text.find('\n', b);
+        if (b == std::string::npos) return false;
+        ++b;
+    }
+    const std::size_t e = text.find_first_not_of(" \t", b);
+    return text.substr(b, (e == std::string::npos ? text.size() : e) - b).find('\t') != std::string::npos;
+}
+}  // namespace
+
 YAML::Node parseYaml(const std::string& text, const std::string& origin) {
     try {
         return YAML::Load(text);
     } catch (const YAML::Exception& e) {
         const int line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
-        throw InputError(origin, line, "", "YAML syntax error: " + e.msg);
+        throw InputError(origin, line, "",
+                         "YAML syntax error: " +
+                             (tabInIndentation(text, line) ? "tab in indentation (YAML indents with spaces)" : e.msg));
     }
 }
 

@@ -138,6 +138,18 @@ TEST(Cli, BadInputsGiveOneLineErrorAndWriteNothing) {
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
         EXPECT_FALSE(fs::exists(out / "trace.csv")) << c.args;
     }
+    // Independent errors of one scenario file come in one run, one line each; the first line is
+    // the FILE:LINE: KEY: RULE of the first, and still exit 2 with nothing written.
+    write(d / "two.yaml", std::string(kScenario) + "  T_x: 1\nchecks:\n  - {name: no kind}\n");
+    const Result r =
+        run("simulate --quiet --scenario " + (d / "two.yaml").string() + " --out " + (d / "o2").string(), d);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+    EXPECT_EQ(r.err.rfind("amtsim: error: " + (d / "two.yaml").string() + ":7: inputs.T_x: unknown input", 0), 0u)
+        << r.err;
+    EXPECT_NE(r.err.find("\namtsim: error: " + (d / "two.yaml").string() + ":9: checks[1]: missing"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(d / "o2"));
 }
 
 TEST(Cli, ImpossibleLockedStartIsRejected) {
@@ -170,4 +182,12 @@ TEST(Cli, CheckReadsEverythingAndSimulatesNothing) {
     const Result bad = run("simulate --check --set drivetrain.Jw=0 --out " + (d / "out").string(), d);
     EXPECT_EQ(bad.status, 2);
     EXPECT_NE(bad.err.find("drivetrain.Jw"), std::string::npos) << bad.err;
+    // --check writes nothing, so it needs no --out; a run without --out is one clear line, exit 2.
+    const Result noOut = run("simulate --check --quiet", d);
+    EXPECT_EQ(noOut.status, 0) << noOut.err;
+    EXPECT_TRUE(noOut.err.empty()) << noOut.err;
+    const Result runNoOut = run("simulate --quiet", d);
+    EXPECT_EQ(runNoOut.status, 2) << runNoOut.err;
+    EXPECT_NE(runNoOut.err.find("--out"), std::string::npos) << runNoOut.err;
+    EXPECT_EQ(std::count(runNoOut.err.begin(), runNoOut.err.end(), '\n'), 1) << runNoOut.err;
 }

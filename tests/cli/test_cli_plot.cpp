@@ -15,6 +15,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -168,4 +170,37 @@ TEST(CliPlot, MissingGnuplotIsAClearError) {
     EXPECT_NE(r.err.find("gnuplot is not installed"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(d / "sub")) << "not even the directory is created";
     expectNoLeftovers(d);
+}
+
+TEST(CliPlot, SvgAndPdfByTheExtensionAndDisplayUnits) {
+    if (!amt::gnuplotAvailable()) GTEST_SKIP() << "gnuplot not installed";
+    const fs::path d = scratch("formats");
+    const std::string trace = simulatedTrace(d);
+    ASSERT_FALSE(trace.empty());
+    const std::string args = "plot " + trace + " " + trace + " --labels a,b --signals omega_e,T_e --units omega=rpm";
+    for (const auto& [name, magic] : std::vector<std::pair<std::string, std::string>>{
+             {"p.svg", "<?xml"}, {"p.pdf", "%PDF-"}, {"P.PDF", "%PDF-"}, {"p.png", "\x89PNG"}}) {
+        const Result r = run(args + " --quiet --out " + (d / "img" / name).string(), d);
+        ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+        const std::string s = slurp(d / "img" / name);
+        EXPECT_GT(s.size(), 1000u) << name;
+        EXPECT_EQ(s.compare(0, magic.size(), magic), 0) << name << " starts " << s.substr(0, 8);
+        if (name == "p.svg") {
+            EXPECT_NE(s.find("<svg"), std::string::npos);
+            EXPECT_NE(s.find("[rpm]"), std::string::npos) << "the display unit in the y label";
+            EXPECT_NE(s.find("omega_e (b)"), std::string::npos) << "a legend entry per file";
+        }
+    }
+    expectNoLeftovers(d / "img");
+    // A bad unit, prefix or image type: one line, exit 2, nothing written.
+    for (const auto& [extra, wanted] : std::vector<std::pair<std::string, std::string>>{
+             {"--units p=psi --out " + (d / "bad/x.png").string(), "--units: p=psi: unknown unit 'psi'"},
+             {"--units zeta=rpm --out " + (d / "bad/x.png").string(), "unknown quantity prefix 'zeta'"},
+             {"--out " + (d / "bad/x.jpg").string(), "unknown image type"}}) {
+        const Result r = run("plot " + trace + " --signals omega_e " + extra, d);
+        EXPECT_EQ(r.status, 2) << extra << " -> " << r.err;
+        EXPECT_NE(r.err.find(wanted), std::string::npos) << extra << " -> " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(d / "bad")) << extra;
+    }
 }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -42,7 +43,7 @@ TEST(Fig8Plot, NinePanelsInThePapersOrder) {
     EXPECT_TRUE(amt::fig8MissingSignals(t).empty());
     const std::string g = amt::fig8Commands(t, 2.0, "title");
     EXPECT_EQ(count(g, "\nplot "), 9);
-    EXPECT_NE(g.find("layout 3,3 columnsfirst"), std::string::npos);
+    EXPECT_EQ(count(g, "set lmargin at screen"), 9) << "each panel placed on the 3 x 3 grid";
     std::size_t last = 0;
     for (const char* panel : {"(a) Engine torque", "(b) Clutch actuator pressure", "(c) Gearbox currents",
                               "(d) Gearbox actuator pressures", "(e) Piston position", "(f) Tappet positions",
@@ -81,4 +82,36 @@ TEST(Fig8Plot, TraceWithoutActuatorsIsAClearError) {
         EXPECT_NE(m.find("run/trace.csv"), std::string::npos) << m;
         EXPECT_NE(m.find("p_1, x_p"), std::string::npos) << m;
     }
+}
+
+namespace {
+/** The numbers after each occurrence of `what` in `g`, in order. */
+std::vector<double> numbersAfter(const std::string& g, const std::string& what) {
+    std::vector<double> v;
+    for (std::size_t p = g.find(what); p != std::string::npos; p = g.find(what, p + 1))
+        v.push_back(std::stod(g.substr(p + what.size())));
+    return v;
+}
+}  // namespace
+
+TEST(Fig8Plot, KeysSitAboveTheDataAndStateNamesHaveRoom) {
+    const amt::TraceTable t = amt::TraceTable::readString(traceText(), "trace.csv");
+    const std::string g = amt::fig8Commands(t, 2.0, "title");
+    // Every panel with autoscaled data reserves headroom above it for its key (panel (a): the
+    // engine torque peaks at the top right, where the key is).
+    const std::vector<double> room = numbersAfter(g, "set offsets 0, 0, graph ");
+    ASSERT_EQ(room.size(), 8u) << g;
+    for (double r : room) EXPECT_GE(r, 0.15) << "a key row takes about 13 % of a panel";
+    EXPECT_LT(g.find("set offsets"), g.find("(a) Engine torque"));
+    // Panel (i): the state axes, of fixed range, end above the top state by as much.
+    const std::vector<double> yTop = numbersAfter(g, "set yrange [-0.5:");  // 2 gear states
+    ASSERT_EQ(yTop.size(), 1u);
+    EXPECT_GE(yTop[0], 2 - 0.5 + 0.15 * 2);
+    // Panel (i) sits right of (f) with room for its longest tick label: "Disengagement1" is
+    // 14 characters of about 9 px each at the figure's 1500 px width.
+    const std::vector<double> left = numbersAfter(g, "set lmargin at screen ");
+    const std::vector<double> right = numbersAfter(g, "set rmargin at screen ");
+    ASSERT_EQ(left.size(), 9u);
+    EXPECT_GE((left[8] - right[5]) * 1500, 14 * 9 + 10) << "(f) right " << right[5] << ", (i) left " << left[8];
+    EXPECT_LE(right[8], 0.95) << "room for the clutch states on the right";
 }

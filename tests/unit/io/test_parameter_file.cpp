@@ -168,6 +168,7 @@ TEST(ParametersErrors, MissingFileAndDirectory) {
 TEST(ParametersErrors, SyntaxErrorGivesLine) {
     expectFileError("syntax.yaml", "drivetrain:\n  Je: 0.2\n  kcg: [1, 2\nclutch:\n  fc0: 1\n", 4, "", "syntax");
     expectFileError("syntax2.yaml", "drivetrain:\n  Je: 0.2: 3\n", 2, "", "syntax");
+    expectFileError("tab.yaml", "drivetrain:\n  Je: 0.2\n\tkcg: 3000\n", 3, "", "tab in indentation");
 }
 
 TEST(ParametersErrors, StructureErrors) {

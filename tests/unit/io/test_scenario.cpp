@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <vector>
 
 using amt::InputError;
 using amt::Parameters;
@@ -198,6 +199,14 @@ TEST(ScenarioErrors, FileAndSyntax) {
     const std::string missing = (tmpDir() / "nope.yaml").string();
     expectError([&] { Scenario::loadFile(missing); }, missing, 0, "", "no such file");
     expectScenarioError("syntax.yaml", withLine(8, "  T_e: [[0, 200], [0.01, 200]"), 9, "", "syntax");
+    // A tab among the blanks that indent a line: yaml-cpp's own words ("illegal map value") do not say so.
+    const std::string tab = "tab in indentation (YAML indents with spaces)";
+    expectScenarioError("tab.yaml", withLine(5, "\tgear: 1"), 5, "", tab);
+    expectScenarioError("tab2.yaml", withLine(9, " \tT_w: 20"), 9, "", tab);
+    std::string allTabs = kBase;
+    for (std::size_t at = allTabs.find("\n  "); at != std::string::npos; at = allTabs.find("\n  ", at))
+        allTabs.replace(at, 3, "\n\t");
+    expectScenarioError("tabs.yaml", allTabs, 4, "", tab);
     expectScenarioError("empty.yaml", "# nothing\n", 0, "", "empty");
     expectScenarioError("list.yaml", "- 1\n", 1, "", "expected a map");
 }
@@ -319,4 +328,35 @@ TEST(ScenarioErrors, ParameterOverrides) {
     p.actuator.x1_min = -14e-3;
     EXPECT_NO_THROW(s.applyParameterOverrides(p));
     EXPECT_DOUBLE_EQ(p.actuator.xD1, -13e-3);
+}
+
+TEST(ScenarioErrors, IndependentErrorsOfOneFileAreReportedTogether) {
+    // Four mistakes in four sections: a misspelt top-level key, a negative duration, an unknown
+    // input and a check of no kind. The first found (an unknown key: the keys are read first)
+    // stays what(), the one-line contract; the others come with it, section by section, each
+    // its own FILE:LINE: KEY: RULE line.
+    std::string text = withLine(2, "duration: -0.6");
+    text = text.substr(0, text.find("inputs:")) + "inputs:\n  T_e: 100\n  torque: 20\n" +
+           "checks:\n  - {name: nothing}\n" + "gear_shedule: []\n";
+    const std::string w = expectScenarioError("many.yaml", text, 12, "gear_shedule", "unknown scenario key");
+    try {
+        Scenario::loadString(text, "many.yaml");
+    } catch (const InputError& e) {
+        const std::vector<std::string> more = e.further();
+        ASSERT_EQ(more.size(), 3u) << w;
+        EXPECT_EQ(more[0].rfind("many.yaml:2: duration: must be > 0", 0), 0u) << more[0];
+        EXPECT_EQ(more[1].rfind("many.yaml:9: inputs.torque: unknown input", 0), 0u) << more[1];
+        EXPECT_EQ(more[2].rfind("many.yaml:11: checks[1]: missing: the check kind", 0), 0u) << more[2];
+        for (const std::string& l : e.lines()) EXPECT_EQ(l.find('\n'), std::string::npos) << l;
+        EXPECT_EQ(e.lines().size(), 4u);
+    }
+    // An error that follows from another is not repeated: with the model unknown, its initial
+    // state and inputs are not judged (they would be judged by the wrong model's rules).
+    try {
+        Scenario::loadString("model: bench_of_nothing\nduration: 0.1\ninputs: {p_1: 1}\n", "m.yaml");
+        ADD_FAILURE() << "accepted an unknown model";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown model"), std::string::npos) << e.what();
+        EXPECT_TRUE(e.further().empty()) << e.further().front();
+    }
 }

@@ -9,9 +9,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 using namespace amt;
 
@@ -81,6 +84,8 @@ TEST(TraceCsv, EveryRuleViolationNamesFileLineAndColumn) {
     const std::vector<Case> cases = {
         {"", 1, "", "header"},
         {"t,p_1\n0,1\n", 1, "t", "first column"},
+        {"time;p_1\n0;1\n", 1, "header", "columns must be separated by ',' (found ';')"},  // a European export
+        {"time\tp_1\n0\t1\n", 1, "header", "columns must be separated by ',' (found a tab)"},
         {"time\n0\n", 1, "header", "no signal"},
         {"time,p_1,p_1\n0,1,2\n", 1, "p_1", "duplicate"},
         {"time,p_1,\n0,1,2\n", 1, "header", "empty name"},
@@ -201,4 +206,66 @@ TEST(TracePlot, SeveralTracesShareThePanelsOneCurveEach) {
     EXPECT_THROW(tracePlotCommands({a, b}, sigs, o), InputError) << "one label per table";
     o.labels = {"one", ""};
     EXPECT_THROW(tracePlotCommands({a, b}, sigs, o), InputError) << "no empty label";
+}
+
+namespace {
+/** The factor gnuplot multiplies data column `col` by in the first curve drawn from it: the
+expression `using 1:($col*factor)` of the commands `g`; NaN if there is none. */
+double plottedFactor(const std::string& g, int col) {
+    const std::string pre = "using 1:($" + std::to_string(col) + "*";
+    const std::size_t at = g.find(pre);
+    return at == std::string::npos ? std::nan("") : std::stod(g.substr(at + pre.size()));
+}
+}  // namespace
+
+TEST(TracePlot, DisplayUnitsScaleThePlottedData) {
+    // 3000 rpm, 2 bar, 12 mm in SI; the data block carries SI, the curve scales it.
+    const TraceTable t =
+        TraceTable::readString("time,omega_e,omega_g1,p_1,x_p\n0,314.159265358979,0,2e5,0.012\n1,0,0,0,0\n", "t.csv");
+    const std::vector<std::string> sigs{"omega_e", "omega_g1", "p_1", "x_p"};
+    TracePlotOptions o;
+    o.units = parseDisplayUnits({"omega=rpm", "p=bar", "x=mm"});
+    const std::string g = tracePlotCommands(t, sigs, o);
+    EXPECT_NE(g.find("$trace << EOD\n0 314.1592654 0 200000 0.012\n"), std::string::npos) << g;
+    EXPECT_NEAR(314.159265358979 * plottedFactor(g, 2), 3000.0, 1e-9) << g;
+    EXPECT_NEAR(2e5 * plottedFactor(g, 4), 2.0, 1e-12) << g;
+    EXPECT_NEAR(0.012 * plottedFactor(g, 5), 12.0, 1e-12) << g;
+    for (const char* label : {"'angular speed [rpm]'", "'pressure [bar]'", "'position [mm]'"})
+        EXPECT_NE(g.find(label), std::string::npos) << label << " in " << g;
+    // Without --units: SI, with the automatic prefix.
+    const std::string si = tracePlotCommands(t, sigs);
+    EXPECT_DOUBLE_EQ(plottedFactor(si, 2), 1.0);
+    EXPECT_NE(si.find("'angular speed [rad/s]'"), std::string::npos) << si;
+    EXPECT_NE(si.find("'pressure [kPa]'"), std::string::npos) << si;
+    // A whole name picks one signal: in overlay, rpm and rad/s no longer share a panel.
+    o.units = parseDisplayUnits({"omega_e=rpm"});
+    o.layout = TracePlotOptions::Layout::Overlay;
+    EXPECT_EQ(tracePlotPanels(t, {"omega_e", "omega_g1"}, o), 2);
+    o.units = parseDisplayUnits({"omega=rpm"});
+    EXPECT_EQ(tracePlotPanels(t, {"omega_e", "omega_g1"}, o), 1);
+}
+
+TEST(TracePlot, UnknownDisplayUnitOrPrefixIsOneClearLine) {
+    const std::vector<std::pair<std::string, std::string>> bad = {
+        {"p=psi", "--units: p=psi: unknown unit 'psi' for p (pressure in Pa); accepted: Pa, kPa, MPa, bar"},
+        {"omega=bar", "unknown unit 'bar' for omega (angular speed in rad/s); accepted: rad/s, rpm"},
+        {"z=mm", "--units: z=mm: unknown quantity prefix 'z'"},
+        {"time=ms", "unknown quantity prefix 'time'"},
+        {"omega", "--units: omega: expected prefix=unit"},
+        {"=rpm", "expected prefix=unit"},
+    };
+    for (const auto& [item, wanted] : bad) {
+        try {
+            parseDisplayUnits({"x=mm", item});
+            ADD_FAILURE() << item << " accepted";
+        } catch (const InputError& e) {
+            const std::string w = e.what();
+            EXPECT_NE(w.find(wanted), std::string::npos) << item << " -> " << w;
+            EXPECT_EQ(w.find('\n'), std::string::npos) << w;
+        }
+    }
+    EXPECT_EQ(displayUnitFor(parseDisplayUnits({"omega=rpm", "omega_w=rad/s", "n_c=kN"}), "omega_w"), "rad/s");
+    EXPECT_EQ(displayUnitFor(parseDisplayUnits({"omega=rpm", "n_c=kN"}), "omega_w"), "rpm");
+    EXPECT_EQ(displayUnitFor(parseDisplayUnits({"omega=rpm", "n_c=kN"}), "n_c"), "kN");
+    EXPECT_EQ(displayUnitFor(parseDisplayUnits({"omega=rpm"}), "p_1"), "");
 }
