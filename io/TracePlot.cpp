@@ -166,7 +166,13 @@ std::string tracePlotCommands(const std::vector<TraceTable>& ts, const std::vect
     for (std::size_t k = 0; o.title.empty() && k < labels.size(); ++k) title += (k ? " vs " : "") + labels[k];
     g += fmt::format("set multiplot layout {},1 title {}\n", ps.size(), gnuplotQuote(title));
     g += fmt::format("set xrange [{:.10g}:{:.10g}]\nset grid\nset key top right opaque box width 2\n", t0, t1);
-    g += "set lmargin 14\nset rmargin 3\nset tmargin 1\nset bmargin 1.5\n";
+    // The left margin holds the longest state name of a discrete panel ("Disengagement1") whole.
+    std::size_t longest = 0;
+    for (const Panel& p : ps)
+        if (p.discrete)
+            for (const std::string& l : levels[std::size_t(p.sigs[0])]) longest = std::max(longest, l.size());
+    g += fmt::format("set lmargin {}\nset rmargin 3\nset tmargin 1\nset bmargin 1.5\n",
+                     std::max<std::size_t>(14, longest + 4));
     // Several tables: table k is dash type k + 1; the colour tells the tables apart in a panel of one
     // signal, the signals in a panel of several.
     auto curve = [&](const Panel& p, std::size_t j, std::size_t k) {

@@ -243,6 +243,9 @@ TEST(TracePlot, DisplayUnitsScaleThePlottedData) {
     EXPECT_EQ(tracePlotPanels(t, {"omega_e", "omega_g1"}, o), 2);
     o.units = parseDisplayUnits({"omega=rpm"});
     EXPECT_EQ(tracePlotPanels(t, {"omega_e", "omega_g1"}, o), 1);
+    // The left margin holds the longest state name whole (14 characters and 4 of tick room).
+    const TraceTable states = TraceTable::readString("time,gear_state\n0,Engaged1\n1,Disengagement1\n", "s.csv");
+    EXPECT_NE(tracePlotCommands(states, {"gear_state"}).find("set lmargin 18\n"), std::string::npos);
 }
 
 TEST(TracePlot, UnknownDisplayUnitOrPrefixIsOneClearLine) {
