@@ -5,6 +5,7 @@
 #include "io/GnuplotPng.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
+#include "studies/ScenarioChecks.h"
 #include "studies/ScenarioRun.h"
 #include "studies/ShiftMetrics.h"
 
@@ -51,6 +52,19 @@ double nowSeconds() {
 }
 
 const char* kJournalTag = "# amtsim sweep journal, fingerprint ";
+/// Joins the names in the failed_checks column (a check name is free text without it).
+const char* kCheckSeparator = "; ";
+
+/** The failed check names of a failed_checks field. */
+std::vector<std::string> splitCheckNames(const std::string& field) {
+    std::vector<std::string> names;
+    for (std::size_t b = 0; b < field.size();) {
+        const std::size_t e = std::min(field.find(kCheckSeparator, b), field.size());
+        names.push_back(field.substr(b, e - b));
+        b = e + std::strlen(kCheckSeparator);
+    }
+    return names;
+}
 
 }  // namespace
 
@@ -71,14 +85,15 @@ SweepStudy::SweepStudy(SweepSpec spec, const std::string& scenarioText, const st
     columns_.push_back("status");
     for (const ShiftMetricInfo& m : shiftMetricColumns()) columns_.push_back(m.name);
     columns_.push_back("steps");
+    columns_.push_back("failed_checks");
     columns_.push_back("error");
     fingerprint_ =
         fnv1a(header() + "\n" + spec_.canonical() + "\n" + scenarioText + "\n" + parametersToJson(base_).dump());
 }
 
-bool SweepStudy::rowFailed(const std::string& row) const {
-    return splitCsvRow(row).at(spec_.axes.size() + 1) != SweepStatus::Ok;
-}
+std::string SweepStudy::rowStatus(const std::string& row) const { return splitCsvRow(row).at(spec_.axes.size() + 1); }
+
+bool SweepStudy::rowFailed(const std::string& row) const { return rowStatus(row) != SweepStatus::Ok; }
 
 std::string SweepStudy::header() const { return fmt::format("{}", fmt::join(columns_, ",")); }
 
@@ -96,7 +111,7 @@ Parameters SweepStudy::caseParameters(std::size_t id) const {
 
 std::string SweepStudy::runCase(std::size_t id) const {
     const std::vector<std::string> values = spec_.caseValues(id);
-    std::string status = SweepStatus::Ok, error;
+    std::string status = SweepStatus::Ok, error, failedChecks;
     std::optional<ShiftMetrics> m;
     long steps = -1;
     try {
@@ -106,6 +121,11 @@ std::string SweepStudy::runCase(std::size_t id) const {
         ShiftMetricsOptions mo;
         mo.requestTime = requestTime_;
         m = computeShiftMetrics(r, p, mo);
+        // A run that misses its scenario's checks (a shift that never finished) is not a
+        // result: its metrics stay in the row but out of the statistics.
+        for (const CheckResult& c : evaluateChecks(scenario_, p, r))
+            if (!c.passed) failedChecks += (failedChecks.empty() ? "" : kCheckSeparator) + c.name;
+        if (!failedChecks.empty()) status = SweepStatus::ChecksFailed;
     } catch (const InputError& e) {
         status = SweepStatus::BadInput, error = e.what();
     } catch (const SimulationError& e) {
@@ -118,6 +138,7 @@ std::string SweepStudy::runCase(std::size_t id) const {
     row += "," + status;
     for (const ShiftMetricInfo& mi : shiftMetricColumns()) row += "," + (m ? fmtMetric(mi.get(*m)) : "");
     row += "," + (steps >= 0 ? std::to_string(steps) : std::string());
+    row += "," + csvField(failedChecks);
     row += "," + csvField(error);
     return row;
 }
@@ -362,7 +383,11 @@ std::function<void(std::size_t, const std::string&)> sweepRecorder(const SweepSt
 void finishSweep(const SweepStudy& study, SweepJournal& j, SweepOutcome& r, const SweepOptions& o) {
     r.complete = j.rows().size() == r.cases;
     r.failed = 0;
-    for (const auto& [id, row] : j.rows()) r.failed += study.rowFailed(row);
+    r.byStatus.clear();
+    for (const auto& [id, row] : j.rows()) {
+        r.failed += study.rowFailed(row);
+        ++r.byStatus[study.rowStatus(row)];
+    }
     if (r.complete) {
         writeSweepOutputs(study, j.rows(), r, o);
         j.rewriteSorted();
@@ -419,7 +444,9 @@ nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t,
         const std::string& status = f.at(statusAt);
         ++byStatus[status];
         if (status != SweepStatus::Ok) {
-            failed.push_back({{"case", id}, {"status", status}, {"error", f.back()}});
+            nlohmann::json fc{{"case", id}, {"status", status}, {"error", f.back()}};
+            if (status == SweepStatus::ChecksFailed) fc["failed_checks"] = splitCheckNames(f.at(f.size() - 2));
+            failed.push_back(fc);
             continue;
         }
         for (std::size_t m = 0; m < metrics.size(); ++m) {
@@ -431,12 +458,16 @@ nlohmann::json sweepSummary(const SweepStudy& study, const std::map<std::size_t,
     j["finished"] = rows.size();
     j["ok"] = byStatus[SweepStatus::Ok];
     j["failed"] = rows.size() - byStatus[SweepStatus::Ok];
+    j["completion_rate"] = sweepCompletionRate(byStatus[SweepStatus::Ok], study.numCases());
     j["by_status"] = byStatus;
+    j["statistics_cover"] =
+        "the cases with status ok that have the metric (n of each metric); a case that failed a scenario "
+        "check or did not finish is left out, so a statistic describes the completed shifts only";
     j["failed_cases"] = failed;
     nlohmann::json stats;
     for (std::size_t m = 0; m < metrics.size(); ++m) {
         auto& v = values[m];
-        nlohmann::json s{{"unit", metrics[m].unit}, {"doc", metrics[m].doc}, {"count", v.size()}};
+        nlohmann::json s{{"unit", metrics[m].unit}, {"doc", metrics[m].doc}, {"n", v.size()}};
         if (!v.empty()) {
             double sum = 0;
             for (const auto& x : v) sum += x.first;
@@ -544,6 +575,8 @@ void writeSweepOutputs(const SweepStudy& study, const std::map<std::size_t, std:
     }
 }
 
+double sweepCompletionRate(std::size_t ok, std::size_t cases) { return cases ? double(ok) / double(cases) : 0.0; }
+
 std::string sweepReportLine(const SweepOutcome& r, const std::string& outDir) {
     const double rate = r.wallSeconds > 0 ? double(r.ran) / r.wallSeconds : 0;
     if (!r.complete)
@@ -551,10 +584,16 @@ std::string sweepReportLine(const SweepOutcome& r, const std::string& outDir) {
             "sweep stopped: {} of {} cases finished ({} this run); rerun the same command to "
             "continue\n",
             r.resumed + r.ran, r.cases, r.ran);
+    std::string failures;
+    for (const auto& [status, n] : r.byStatus)
+        if (status != SweepStatus::Ok) failures += fmt::format("{}{} {}", failures.empty() ? "" : ", ", status, n);
+    const std::size_t ok = r.cases - r.failed;
     return fmt::format(
         "sweep: {} cases ({} resumed, {} run in {:.1f} s, {:.2f} cases/s, {} rank(s) x {} "
-        "thread(s)), {} failed\nwrote {}/cases.csv, summary.json, timing.json, plots/\n",
-        r.cases, r.resumed, r.ran, r.wallSeconds, rate, r.ranks, r.threads, r.failed, outDir);
+        "thread(s)), {} failed{}\ncompletion rate {:.3g} ({} of {} cases ok); statistics over the ok cases\n"
+        "wrote {}/cases.csv, summary.json, timing.json, plots/\n",
+        r.cases, r.resumed, r.ran, r.wallSeconds, rate, r.ranks, r.threads, r.failed,
+        failures.empty() ? "" : " (" + failures + ")", sweepCompletionRate(ok, r.cases), ok, r.cases, outDir);
 }
 
 }  // namespace amt

@@ -6,8 +6,9 @@ files:
 
     DIR/cases.csv     one row per case, sorted by case id: case, the varied
                       values, status, the metrics of studies/ShiftMetrics.h,
-                      solver steps, error text
-    DIR/summary.json  counts, failed cases, statistics of every metric
+                      solver steps, the failed scenario checks, error text
+    DIR/summary.json  counts, completion rate, failed cases, statistics of
+                      every metric over the ok cases (with their number n)
     DIR/timing.json   this session's throughput: cases run and resumed, wall
                       time, cases/s, threads per rank, ranks
     DIR/plots/<key>.png  every metric against each numeric varied key (gnuplot)
@@ -44,6 +45,8 @@ namespace amt {
 /** The case statuses written in cases.csv. */
 struct SweepStatus {
     static constexpr const char* Ok = "ok";
+    /// The run finished but a check of the scenario's checks: block failed (names in failed_checks).
+    static constexpr const char* ChecksFailed = "checks_failed";
     static constexpr const char* SolverFailure = "solver_failure";  ///< SimulationError
     static constexpr const char* BadInput = "bad_input";            ///< InputError (e.g. a sampled value)
     static constexpr const char* Error = "error";                   ///< anything else
@@ -71,8 +74,10 @@ public:
     for a failing case: its status and error are in the row. */
     std::string runCase(std::size_t id) const;
 
-    /// cases.csv header: case,<keys>,status,<metrics>,steps,error
+    /// cases.csv header: case,<keys>,status,<metrics>,steps,failed_checks,error
     std::string header() const;
+    /// The row's status (a SweepStatus value).
+    std::string rowStatus(const std::string& row) const;
     /// True if the row's status is not ok.
     bool rowFailed(const std::string& row) const;
     /// Column names of header(), in order.
@@ -185,6 +190,8 @@ struct SweepOutcome {
     double wallSeconds = 0;   ///< this session
     bool complete = false;    ///< every case has a row and the final files are written
     int ranks = 1, threads = 1;
+    /// Rows per status (all rows).
+    std::map<std::string, std::size_t> byStatus;
 };
 
 /** Number of compute threads for `requested` (<= 0: all cores). */
@@ -220,6 +227,11 @@ nlohmann::json sweepTiming(const SweepOutcome& outcome);
 with a note on stderr when gnuplot is missing). */
 void writeSweepOutputs(const SweepStudy& study, const std::map<std::size_t, std::string>& rows,
                        const SweepOutcome& outcome, const SweepOptions& o);
+
+/** Cases with status ok / all cases of the sweep (0 for an empty sweep): the
+share of the study whose every scenario check passed, which every statistic
+of summary.json is conditional on. */
+double sweepCompletionRate(std::size_t ok, std::size_t cases);
 
 /** The one-line report of a finished or stopped sweep. */
 std::string sweepReportLine(const SweepOutcome& r, const std::string& outDir);

@@ -1,6 +1,7 @@
 // Sweep (studies/Sweep.h) on the drivetrain-level upshift: the rows are the same
 // for 1 and 2 threads; failed cases (a solver failure, a sampled value or a
-// combination breaking a rule) are recorded and the sweep goes on; a sweep
+// combination breaking a rule) are recorded and the sweep goes on; a case whose
+// scenario checks fail is checks_failed and out of the statistics; a sweep
 // stopped part-way (with a torn journal line) resumes to the same file as an
 // uninterrupted run; a changed grid or scenario is refused unless restarted.
 #include "core/Text.h"
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 
@@ -75,11 +77,11 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
     std::getline(in, line);
     EXPECT_EQ(line,
               "case,drivetrain.kcg,drivetrain.bcg,status,shift_time,torque_interruption,peak_jerk,"
-              "synchro_time,clutch_energy,impacts,peak_impact_speed,peak_impact_impulse,steps,error");
+              "synchro_time,clutch_energy,impacts,peak_impact_speed,peak_impact_impulse,steps,failed_checks,error");
     for (int id = 0; id < 4; ++id) {
         ASSERT_TRUE(std::getline(in, line));
         const std::vector<std::string> f = splitCsvRow(line);
-        ASSERT_EQ(f.size(), 14u) << line;
+        ASSERT_EQ(f.size(), 15u) << line;
         EXPECT_EQ(f[0], std::to_string(id));
         EXPECT_EQ(f[1], id < 2 ? "2800" : "3600");
         EXPECT_EQ(f[2], id % 2 ? "8" : "2");
@@ -89,7 +91,8 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
         EXPECT_LT(std::stod(f[4]), 0.59);
         EXPECT_EQ(f[7], "");
         EXPECT_GT(std::stod(f[8]), 0.0);
-        EXPECT_EQ(f[13], "");
+        EXPECT_EQ(f[13], "");  // every check of the scenario passed
+        EXPECT_EQ(f[14], "");
     }
     // A different stiffness gives a different run (the values reach the model).
     EXPECT_NE(splitCsvRow(ref.substr(ref.find("\n0,") + 1))[4], splitCsvRow(ref.substr(ref.find("\n2,") + 1))[4]);
@@ -121,7 +124,7 @@ TEST(Sweep, FailedCasesAreRecordedAndTheSweepGoesOn) {
     EXPECT_EQ(s["by_status"]["solver_failure"], 1);
     ASSERT_EQ(s["failed_cases"].size(), 3u);
     EXPECT_EQ(s["failed_cases"][1]["case"], 2);
-    EXPECT_EQ(s["metrics"]["shift_time"]["count"], 1);
+    EXPECT_EQ(s["metrics"]["shift_time"]["n"], 1);
 
     // A sampled value that breaks its key's rule fails that case only.
     const fs::path d2 = scratch("sampled");
@@ -193,4 +196,53 @@ TEST(Sweep, ChangedGridOrScenarioIsRefusedUnlessRestarted) {
     const SweepOutcome r = runSweep(study(other), o);
     EXPECT_EQ(r.resumed, 0u);
     EXPECT_EQ(slurp(d / "journal.csv").find('\n') + 1, slurp(d / "journal.csv").size());  // the header only
+}
+
+TEST(Sweep, CaseFailingItsChecksIsNotOkAndStaysOutOfTheStatistics) {
+    // The paper's upshift with half the synchroniser's cone torque never reaches second gear
+    // (it ends in Synchro2): its scenario checks fail although the run itself succeeds.
+    const std::string upshift =
+        detail::readTextFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/upshift_1_2.yaml");
+    const SweepStudy st(SweepSpec::loadString("grid:\n  gearbox.kgS: [0.10, 0.20]\n", "grid.yaml"), upshift,
+                        "upshift_1_2.yaml");
+    const fs::path d = scratch("checks_failed");
+    const SweepOutcome r = runSweep(st, options(d, 2));
+    ASSERT_TRUE(r.complete);
+    EXPECT_EQ(r.failed, 1u);
+    EXPECT_EQ(r.byStatus.at(SweepStatus::ChecksFailed), 1u);
+    std::istringstream in(slurp(d / "cases.csv"));
+    std::string line;
+    std::getline(in, line);
+    const std::vector<std::string> head = splitCsvRow(line);
+    const std::size_t status = 2, checks = head.size() - 2,
+                      interruption =
+                          std::size_t(std::find(head.begin(), head.end(), "torque_interruption") - head.begin());
+    ASSERT_EQ(head[checks], "failed_checks");
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(in, line)) rows.push_back(splitCsvRow(line));
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0][status], "checks_failed");
+    EXPECT_EQ(rows[1][status], "ok");
+    EXPECT_EQ(rows[1][checks], "");
+    // The names listed are the scenario's own checks, among them the final gear.
+    std::vector<std::string> names;
+    for (const ScenarioCheck& c : st.getScenario().checks) names.push_back(c.name);
+    const nlohmann::json s = nlohmann::json::parse(slurp(d / "summary.json"));
+    ASSERT_EQ(s["failed_cases"].size(), 1u);
+    const nlohmann::json& listed = s["failed_cases"][0]["failed_checks"];
+    ASSERT_FALSE(listed.empty());
+    for (const auto& n : listed)
+        EXPECT_NE(std::find(names.begin(), names.end(), n.get<std::string>()), names.end()) << n;
+    EXPECT_NE(std::find(listed.begin(), listed.end(), "ends in second gear"), listed.end()) << listed;
+    EXPECT_NE(rows[0][checks].find("ends in second gear"), std::string::npos) << rows[0][checks];
+    // The statistics cover the completed case only; the completion rate says how many finished.
+    EXPECT_EQ(s["ok"], 1);
+    EXPECT_EQ(s["by_status"]["checks_failed"], 1);
+    EXPECT_DOUBLE_EQ(s["completion_rate"].get<double>(), 0.5);
+    EXPECT_FALSE(rows[0][interruption].empty());             // the failed case measured a torque interruption ...
+    EXPECT_EQ(s["metrics"]["torque_interruption"]["n"], 1);  // ... that no statistic counts
+    EXPECT_EQ(s["metrics"]["torque_interruption"]["mean"].get<double>(), std::stod(rows[1][interruption]));
+    EXPECT_EQ(s["metrics"]["shift_time"]["n"], 1);
+    EXPECT_NE(sweepReportLine(r, d.string()).find("completion rate 0.5 (1 of 2 cases ok)"), std::string::npos)
+        << sweepReportLine(r, d.string());
 }
