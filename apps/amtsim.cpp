@@ -2,6 +2,7 @@
 // errors to exit codes (0 ok, 1 internal, 2 bad input, 3 solver failure,
 // 4 a failed scenario check with --strict).
 #include "Amtsim.h"
+#include "AmtVersion.h"
 #include "DataCommands.h"
 #include "DefaultScenario.h"
 #include "DiagnoseCommand.h"
@@ -9,12 +10,14 @@
 #include "SweepCommand.h"
 #include "core/InputError.h"
 #include "core/SimulationError.h"
+#include "core/Text.h"
 #include "io/Fig8Plot.h"
 #include "io/GnuplotPng.h"
 #include "io/MeasuredData.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
 #include "io/Scenario.h"
+#include "io/Sha256.h"
 #include "io/TraceCsv.h"
 #include "io/TracePlot.h"
 #include "model/Parameters.h"
@@ -72,6 +75,24 @@ std::string writeFig8(const std::string& outDir, const amt::Parameters& p, const
     return ", fig8.png";
 }
 
+/** What summary.json says of where a run came from: the program and its
+version, the scenario file with the SHA-256 of its bytes (the embedded
+default's own text when none was given) and the effective parameters, which
+DIR/params.yaml holds loadable with --params. */
+void recordProvenance(nlohmann::json& summary, const std::string& scenarioFile, const amt::Parameters& p) {
+    summary["program"] = {{"name", "amtsim"}, {"version", amt::programVersion()}};
+    if (scenarioFile.empty())
+        summary["scenario_file"] = {
+            {"path", "<default upshift_1_2>"},
+            {"embedded", "the default scenario built into this amtsim from examples/scenarios/upshift_1_2.yaml"},
+            {"sha256", amt::sha256Hex(amt::defaultScenarioText())}};
+    else
+        summary["scenario_file"] = {{"path", scenarioFile},
+                                    {"sha256", amt::sha256Hex(amt::detail::readTextFile(scenarioFile))}};
+    summary["parameters"] = amt::parametersToJson(p);
+    summary["parameters_file"] = "params.yaml";
+}
+
 int runSimulate(const CommonOptions& common, const std::string& scenarioFile, const std::string& integrator,
                 double accuracy, const std::string& outDir, bool quiet, bool plot, bool strict,
                 const std::string& inputsFile, bool checkOnly) {
@@ -119,7 +140,8 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile, co
     // The scenario's acceptance checks (studies/ScenarioChecks), before anything is written.
     const std::vector<amt::CheckResult> checks = amt::evaluateChecks(sc, p, r);
     r.summary["checks"] = amt::checksToJson(checks);
-    amt::writeScenarioOutputs(r, outDir);
+    recordProvenance(r.summary, scenarioFile, p);
+    amt::writeScenarioOutputs(r, p, outDir);
     const std::string figNote = plot ? writeFig8(outDir, p, sc) : std::string();
     if (!quiet)
         std::cout << fmt::format(
@@ -179,6 +201,7 @@ int runPlot(const std::vector<std::string>& traceFiles, const std::vector<std::s
 int amtsimMain(int argc, char** argv) {
     CLI::App app{"amtsim: car driveline / AMT gear-shift simulator (Lucente, Montanari, Rossi model)"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("amtsim ") + amt::programVersion(), "Print the version and exit");
     // Bad input is one line on stderr (the rule for every input error).
     app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string(e.what()) + " (see --help)\n"; });
 

@@ -288,8 +288,8 @@ bool UnilateralContact::touch(State& s, bool located) const {
         projectOntoContact(s);
         const double loss = applyImpulse(plant_.getSystem(), s, 1e-12, {{gapRow(s), spec_.restitution * v}});
         lossSlot.upd(s)[0] += loss;
-        setArmed(s);  // leaves from g = 0: disarmed until clear of h
-        logImpact("open", spec_.restitution);
+        setArmed(s);                             // leaves from g = 0: disarmed until clear of h
+        logImpact("impact", spec_.restitution);  // closed and reopened at one instant
         return true;
     }
     closeWithImpulse(s);
@@ -298,7 +298,7 @@ bool UnilateralContact::touch(State& s, bool located) const {
     plant_.getSystem().realize(s, Stage::Acceleration);
     if (getForce(s) < 0) {
         open(s);
-        logImpact("open", 0.0);
+        logImpact("impact", 0.0);
         return true;
     }
     logImpact("closed", 0.0);

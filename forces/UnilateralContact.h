@@ -70,7 +70,9 @@ position projections.)
 
 Compliant law: a CompliantStop force; the contact and release instants are
 still located (they are kinks of the force) and counted. Logged in events.csv
-as subsystem `contact:<name>`, states `open` / `closed`. */
+as subsystem `contact:<name>`, states `open` / `closed`; an impact after
+which the contact is open again (a bounce, or a capture the load pulls apart)
+is logged `open` → `impact`. */
 class UnilateralContact : private NonCopyable {
 public:
     UnilateralContact(std::string name, Plant& plant, std::vector<SimTK::MobilizedBody> bodies,

@@ -227,21 +227,28 @@ std::string MeasuredData::toCsv(int digits) const {
     return s;
 }
 
-std::string MeasuredData::toSidecar() const {
+std::string sidecarYaml(const std::vector<SidecarChannel>& channels, const std::string& source,
+                        std::optional<double> sampleTime) {
     YAML::Emitter e;
     e << YAML::BeginMap;
-    if (!source_.empty()) e << YAML::Key << "source" << YAML::Value << source_;
-    if (sampleTime_) e << YAML::Key << "sample_time" << YAML::Value << *sampleTime_;
+    if (!source.empty()) e << YAML::Key << "source" << YAML::Value << source;
+    if (sampleTime) e << YAML::Key << "sample_time" << YAML::Value << *sampleTime;
     e << YAML::Key << "channels" << YAML::Value << YAML::BeginMap;
-    for (const MeasuredChannel& c : channels_) {
-        if (c.discrete) continue;
+    for (const SidecarChannel& c : channels) {
         e << YAML::Key << c.name << YAML::Value << YAML::Flow << YAML::BeginMap;
-        e << YAML::Key << "unit" << YAML::Value << signalUnit(c.name);
-        e << YAML::Key << "sigma" << YAML::Value << c.sigma;
+        e << YAML::Key << "unit" << YAML::Value << c.unit;
+        if (c.sigma) e << YAML::Key << "sigma" << YAML::Value << *c.sigma;
         e << YAML::EndMap;
     }
     e << YAML::EndMap << YAML::EndMap;
     return std::string(e.c_str()) + "\n";
+}
+
+std::string MeasuredData::toSidecar() const {
+    std::vector<SidecarChannel> list;
+    for (const MeasuredChannel& c : channels_)
+        if (!c.discrete) list.push_back({c.name, signalUnit(c.name), c.sigma});
+    return sidecarYaml(list, source_, sampleTime_);
 }
 
 void MeasuredData::writeFiles(const std::string& csvPath) const {

@@ -17,6 +17,10 @@ sensor noise:
       x_p:     {unit: mm,  sigma: 0.02}
       p_cp:    {unit: bar}
 
+`amtsim simulate` writes one beside its trace (`trace.meta.yaml`: each
+numeric channel's SI unit, the output step, no σ), so a simulated trace reads
+back as a record.
+
 Without a sidecar (or for a channel it does not list) values are SI (the unit
 of signalUnit()) and σ is unknown (0). Accepted units per quantity: time s,
 ms; angular speed rad/s, rpm; torque N·m (also Nm, N*m); pressure Pa, kPa,
@@ -47,6 +51,18 @@ struct MeasuredChannel {
     std::vector<double> values;       ///< [SI], one per sample
     std::vector<std::string> levels;  ///< discrete: state names
 };
+
+/** One channel of a sidecar: its unit and, when known, its σ in that unit. */
+struct SidecarChannel {
+    std::string name, unit;
+    std::optional<double> sigma;
+};
+
+/** Sidecar YAML text in the format above (source and sample_time when given,
+then each channel's {unit, sigma}): what MeasuredData::readFile reads beside
+a CSV, written for a record (MeasuredData::toSidecar) or a simulated trace. */
+std::string sidecarYaml(const std::vector<SidecarChannel>& channels, const std::string& source = "",
+                        std::optional<double> sampleTime = {});
 
 class MeasuredData {
 public:

@@ -1,6 +1,8 @@
 #include "studies/ScenarioRun.h"
 
+#include "io/MeasuredData.h"
 #include "io/OutputFiles.h"
+#include "io/ParameterFile.h"
 #include "studies/DrivelineSetup.h"
 
 #include <fmt/format.h>
@@ -183,14 +185,29 @@ nlohmann::json timingJson(const RunStats& stats) {
     return {{"wall_time_s", stats.wallSeconds}, {"real_time_factor", stats.realTimeFactor()}};
 }
 
-void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir) {
+std::string traceSidecar(const ScenarioRunResult& r) {
+    std::vector<SidecarChannel> channels;
+    for (const Signal& sg : r.trace.getSignals())
+        if (!sg.text) channels.push_back({sg.name, sg.unit, std::nullopt});  // sigma unknown: a model has none
+    std::optional<double> dt;
+    if (!r.summary.contains("sampling") && r.summary.contains("solver"))
+        dt = r.summary["solver"].value("output_dt_s", 0.0);
+    std::string source = "simulated trace of scenario " + r.summary.value("scenario", std::string());
+    if (r.summary.contains("program")) source += ", amtsim " + r.summary["program"].value("version", std::string());
+    return sidecarYaml(channels, source, dt && *dt > 0 ? dt : std::nullopt);
+}
+
+void writeScenarioOutputs(const ScenarioRunResult& r, const Parameters& p, const std::string& dir) {
     ensureDirectory(dir);
     // Render everything first so a failure leaves no partial set behind.
     const std::string trace = r.trace.toCsv(), events = r.events.toCsv(), summary = r.summary.dump(2) + "\n",
-                      timing = r.timing.dump(2) + "\n";
+                      timing = r.timing.dump(2) + "\n", sidecar = traceSidecar(r), params = parametersToYaml(p);
+    // The sidecar first: a reader that finds the trace finds its units too.
+    writeFileAtomically(dir + "/trace.meta.yaml", sidecar);
     writeFileAtomically(dir + "/trace.csv", trace);
     writeFileAtomically(dir + "/events.csv", events);
     writeFileAtomically(dir + "/summary.json", summary);
+    writeFileAtomically(dir + "/params.yaml", params);
     writeFileAtomically(dir + "/timing.json", timing);
 }
 

@@ -55,7 +55,15 @@ every output_dt up to the duration; summary.json then says
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress = {},
                               const std::vector<double>& sampleTimes = {});
 
-/** Writes DIR/trace.csv, DIR/events.csv, DIR/summary.json and DIR/timing.json, each atomically. */
-void writeScenarioOutputs(const ScenarioRunResult& r, const std::string& dir);
+/** The sidecar of DIR/trace.csv (io/MeasuredData.h, the format `--inputs`
+reads): every numeric signal with the unit the plant declares (SI), the
+output step as sample_time unless the run sampled at given times, the
+scenario (and the program version when summary.json has it) as source. */
+std::string traceSidecar(const ScenarioRunResult& r);
+
+/** Writes DIR/trace.meta.yaml, DIR/trace.csv, DIR/events.csv,
+DIR/summary.json, DIR/params.yaml (the effective set `p`, loadable with
+--params) and DIR/timing.json, each atomically. */
+void writeScenarioOutputs(const ScenarioRunResult& r, const Parameters& p, const std::string& dir);
 
 }  // namespace amt

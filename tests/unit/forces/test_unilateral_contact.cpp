@@ -115,7 +115,7 @@ TEST(UnilateralContact, ImpactSpeedBounceSequenceAndCapture) {
     for (int k = 0; k < expected; ++k) {
         EXPECT_NEAR(ev[k].time, times[k], 1e-7) << "impact " << k;
         EXPECT_EQ(ev[k].subsystem, "contact:stop");
-        EXPECT_EQ(ev[k].to, k + 1 < expected ? "open" : "closed");
+        EXPECT_EQ(ev[k].to, k + 1 < expected ? "impact" : "closed");
     }
     EXPECT_GT(minGap, -1e-9);
     // Closed: the contact carries exactly the applied force, F ≥ 0 pushing +g.

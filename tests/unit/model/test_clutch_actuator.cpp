@@ -134,7 +134,7 @@ private:
         y[xi] = i == kEnd ? c_.xc1_max : 0.0;
         if (approach > c_.capture_speed && c_.restitution > 0) {
             y[vi] = -c_.restitution * y[vi];
-            events.push_back({t, names[i], "open", "open", false, approach});
+            events.push_back({t, names[i], "open", "impact", false, approach});
             // Hop duration ~ 2·v·m/|F|; take its first eighth as the next step.
             const double F = i == kPlate ? plateForce(y) : pistonForce(t, y);
             const double m = i == kPlate ? c_.mc2 : c_.mc1;
@@ -146,7 +146,7 @@ private:
         y[vi] = 0;
         const double F = i == kPlate ? -plateForce(y) : (i == kHome ? -pistonForce(t, y) : pistonForce(t, y));
         closed_[i] = F >= 0;
-        events.push_back({t, names[i], "open", closed_[i] ? "closed" : "open", std::abs(F) < 1e-6, approach});
+        events.push_back({t, names[i], "open", closed_[i] ? "closed" : "impact", std::abs(F) < 1e-6, approach});
     }
 
     const Parameters& p_;
@@ -450,7 +450,7 @@ TEST(ClutchActuatorEvents, PressureStepLiftOffAndLandingMatchDenseReference) {
     // then is captured below capture_speed and stays down without penetrating.
     EXPECT_EQ(count(sim.events, "contact:plate", "closed", "open"), 1);
     EXPECT_EQ(count(sim.events, "contact:plate", "open", "closed"), 1);
-    const int bounces = count(sim.events, "contact:plate", "open", "open");
+    const int bounces = count(sim.events, "contact:plate", "open", "impact");
     // v_n = e^n·v_0 falls below the capture speed after log(v_c/v_0)/log(e) bounces.
     const double nMax = std::log(p.clutch.capture_speed / sim.peakImpact) / std::log(p.clutch.restitution);
     EXPECT_GE(bounces, 1);
@@ -489,7 +489,7 @@ TEST(ClutchActuatorEvents, RestitutionAndCaptureSpeedLaws) {
         p.clutch.restitution = 0;
         SimRun sim;
         compareWithReference(p, 4e6, "e = 0", &sim);
-        EXPECT_EQ(count(sim.events, "contact:plate", "open", "open"), 0);
+        EXPECT_EQ(count(sim.events, "contact:plate", "open", "impact"), 0);
         EXPECT_EQ(count(sim.events, "contact:plate", "open", "closed"), 1);
     }
     {  // Capture speed above the impact speed: captured at first touch.
@@ -497,7 +497,7 @@ TEST(ClutchActuatorEvents, RestitutionAndCaptureSpeedLaws) {
         p.clutch.capture_speed = 50;
         SimRun sim;
         compareWithReference(p, 4e6, "capture 50 m/s", &sim);
-        EXPECT_EQ(count(sim.events, "contact:plate", "open", "open"), 0);
+        EXPECT_EQ(count(sim.events, "contact:plate", "open", "impact"), 0);
         EXPECT_EQ(count(sim.events, "contact:plate", "open", "closed"), 1);
     }
     {  // e = 0.4: more bounces, still finitely many and matching the reference.
@@ -505,7 +505,7 @@ TEST(ClutchActuatorEvents, RestitutionAndCaptureSpeedLaws) {
         p.clutch.restitution = 0.4;
         SimRun sim;
         compareWithReference(p, 4e6, "e = 0.4", &sim);
-        EXPECT_GT(count(sim.events, "contact:plate", "open", "open"), 3);
+        EXPECT_GT(count(sim.events, "contact:plate", "open", "impact"), 3);
         EXPECT_LT(sim.events.size(), 40u);
     }
 }

@@ -92,7 +92,7 @@ TEST(ShiftMetrics, AnalyticTraceAndEvents) {
     r.events.add(0.08, "clutch", "locked", "slipping");
     r.events.add(0.09, "gearbox", "Engaged1", "Disengagement1");
     r.events.add(0.10, "gearbox", "Disengagement1", "Neutral");
-    r.events.add(0.11, "contact:a", "open", "open", 0.1, 0.02);
+    r.events.add(0.11, "contact:a", "open", "impact", 0.1, 0.02);
     r.events.add(0.12, "contact:a", "closed", "open");  // a release: no impact
     r.events.add(0.13, "contact:b", "open", "closed");  // closing at rest: no impact
     r.events.add(0.15, "gearbox", "Neutral", "Synchro2");
