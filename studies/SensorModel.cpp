@@ -125,32 +125,9 @@ MeasuredData recordChannels(const std::vector<std::string>& channels, const std:
     return MeasuredData(origin, grid, std::move(out), source, o.sampleTime);
 }
 
-// MT19937-64 (Matsumoto & Nishimura), written out so the stream is fixed.
-GaussianSource::GaussianSource(std::uint64_t seed) : index_(312) {
-    state_[0] = seed;
-    for (int i = 1; i < 312; ++i)
-        state_[i] = 6364136223846793005ULL * (state_[i - 1] ^ (state_[i - 1] >> 62)) + std::uint64_t(i);
-}
+GaussianSource::GaussianSource(std::uint64_t seed) : engine_(seed) {}
 
-std::uint64_t GaussianSource::next() {
-    if (index_ >= 312) {
-        for (int i = 0; i < 312; ++i) {
-            const std::uint64_t x = (state_[i] & 0xFFFFFFFF80000000ULL) | (state_[(i + 1) % 312] & 0x7FFFFFFFULL);
-            std::uint64_t xa = x >> 1;
-            if (x & 1ULL) xa ^= 0xB5026F5AA96619E9ULL;
-            state_[i] = state_[(i + 156) % 312] ^ xa;
-        }
-        index_ = 0;
-    }
-    std::uint64_t y = state_[index_++];
-    y ^= (y >> 29) & 0x5555555555555555ULL;
-    y ^= (y << 17) & 0x71D67FFFEDA60000ULL;
-    y ^= (y << 37) & 0xFFF7EEE000000000ULL;
-    y ^= y >> 43;
-    return y;
-}
-
-double GaussianSource::uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
+double GaussianSource::uniform() { return double(engine_() >> 11) * (1.0 / 9007199254740992.0); }
 
 double GaussianSource::normal() {
     if (spare_) {

@@ -31,6 +31,7 @@ to the data sidecar is the total sqrt(σ² + q²/12). */
 
 #include <cstdint>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -96,8 +97,9 @@ MeasuredData recordChannels(const std::vector<std::string>& channels, const std:
                             const Scenario& sc, const TruthLookup& truth, const SensorOptions& o,
                             const std::string& origin, const std::string& source);
 
-/** Standard normal draws from a 64-bit Mersenne twister with Box–Muller
-(the same numbers on every platform, unlike std::normal_distribution). */
+/** Standard normal draws from std::mt19937_64 with Box–Muller written out
+(the engine's sequence is fixed by the C++ standard; std::normal_distribution's
+is not, so the transformation stays here and every platform draws the same). */
 class GaussianSource {
 public:
     explicit GaussianSource(std::uint64_t seed);
@@ -105,11 +107,9 @@ public:
     double normal();   ///< N(0, 1)
 
 private:
-    std::uint64_t state_[312];
-    int index_;
+    std::mt19937_64 engine_;
     bool spare_ = false;
     double spareValue_ = 0;
-    std::uint64_t next();
 };
 
 }  // namespace amt

@@ -1,7 +1,8 @@
 // Synth: deterministic per seed, nothing of the truth in the data files,
 // sensor noise of the documented size, the sensor delay an exact shift of
 // the measured channels and none of the commanded inputs, and the
-// perturbation within its ±5 % spread.
+// perturbation within its ±5 % spread; the noise engine is the standard's
+// mt19937_64.
 #include "core/InputError.h"
 #include "io/MeasuredData.h"
 #include "io/Scenario.h"
@@ -107,6 +108,18 @@ TEST(Synth, NoiseHasItsSigmaAndTheDelayIsAnExactShift) {
             EXPECT_NEAR(y[0], c.values[0], 1e-9 * (1 + std::abs(c.values[0])));
         }
     }
+}
+
+// The noise engine is the standard's mt19937_64: with its default seed 5489
+// the 10000th output is 9981545732273789042 (C++ [rand.predef]); uniform() is
+// its top 53 bits, so a synth record is the same on every standard library.
+TEST(Synth, NoiseSourceDrawsTheStandardMt19937_64Sequence) {
+    amt::GaussianSource g(5489u);
+    double u = 0;
+    for (int k = 0; k < 10000; ++k) u = g.uniform();
+    EXPECT_EQ(u, double(9981545732273789042ULL >> 11) / 9007199254740992.0);
+    amt::GaussianSource a(11), b(11);
+    for (int k = 0; k < 1000; ++k) ASSERT_EQ(a.normal(), b.normal());  // per seed
 }
 
 // Every perturbed value lies within ±5 % of its nominal; the ratios are exact;
