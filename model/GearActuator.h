@@ -96,8 +96,9 @@ public:
     Fp (+F1) (+F2), the viscous forces −bvp·ẋp (−bvk·ẋk) at the current speeds
     and the fork-force port. While the piston is held by a coordinate
     constraint (gear automaton, MODEL.md §5) the assembly does not accelerate,
-    so the hold force is fg = −(this sum) — the paper's fg1 = (Ap − Ati)p1i −
-    At p1 + Ap p2i with tappet 1 on the piston, in general form. Valid when the
+    so the hold force is fg = −(this sum) — with tappet 1 on the piston
+    fg1 = −(Ap − Ati)p1i − At p1 + Ap p2i (the paper prints the first term
+    without its minus sign; MODEL.md §5), in general form. Valid when the
     contacting tappet touches no stop. Dynamics stage (no multipliers needed). */
     double calcPistonAssemblyForce(const SimTK::State& s) const;
 

@@ -5,7 +5,8 @@
 // moves (also through cavitation), the compliant stops converge to the rigid
 // ones, impact counts stay bounded; the printed goa runs with CPodes; the
 // actuator mechanics fed by pressure supplies stroke at the speed of paper
-// eq. 9 with and without a seal friction.
+// eq. 9 with and without a seal friction; the hold force with tappet 1 on the
+// piston is MODEL.md §5's fg1.
 #include "core/Simulation.h"
 #include "model/GearActuator.h"
 
@@ -245,6 +246,32 @@ TEST(GearActuator, CavitationPinsPressureAtVapourLimitAndConservesMass) {
     std::printf("cavitation at accuracy 1e-9: |dm|/m %.3e, steps %ld\n", tight.worstRel, tight.stats.steps);
     EXPECT_LT(tight.worstRel, 0.5 * r.worstRel);
     EXPECT_LT(tight.worstRel, 5e-9);
+}
+
+// The hold force with tappet 1 on the piston (MODEL.md §5): the force that
+// keeps the assembly at rest, −calcPistonAssemblyForce, is
+// fg1 = −(Ap − Ati)p1i − At p1 + Ap p2i; raising p1i alone lowers it by
+// (Ap − Ati) per pascal (the first term's sign, which the paper misprints).
+TEST(GearActuator, HoldForceWithTappet1IsFg1WithItsFirstTermNegative) {
+    const Parameters P = Parameters::defaults();
+    Rig r(GearActuatorSpec::from(P.actuator), Sequence{}, 0.0);
+    const ActuatorParams& a = r.P.actuator;
+    auto holdAt = [&](double p1, double p1i) {
+        const double p2 = 0.4e6, p2i = 0.3e6;
+        r.act->initialize(r.s, -5e-3, -5e-3, 0.0, {{p1, p2, p1i, p2i}});  // {p1, p2, p1i, p2i}
+        EXPECT_TRUE(r.act->getContact(GearActuatorSpec::PistonTappet1).isClosed(r.s));
+        EXPECT_FALSE(r.act->getContact(GearActuatorSpec::PistonTappet2).isClosed(r.s));
+        r.plant.getSystem().realize(r.s, Stage::Dynamics);
+        const double fg1 = -(a.Ap - a.Ati) * p1i - a.At * p1 + a.Ap * p2i;
+        const double hold = -r.act->calcPistonAssemblyForce(r.s);
+        EXPECT_NEAR(hold, fg1, 1e-9 * std::abs(fg1)) << "p1 " << p1 << " p1i " << p1i;
+        return hold;
+    };
+    const double dp = 1e5, h0 = holdAt(2e6, 1.5e6), h1 = holdAt(2e6, 1.5e6 + dp);
+    std::printf("hold force %.3f N; d/dp1i %.4e m^2 (-(Ap - Ati) = %.4e)\n", h0, (h1 - h0) / dp, -(a.Ap - a.Ati));
+    EXPECT_LT(h1, h0);
+    EXPECT_NEAR((h1 - h0) / dp, -(a.Ap - a.Ati), 1e-6 * (a.Ap - a.Ati));
+    EXPECT_NEAR((holdAt(2e6 + dp, 1.5e6) - h0) / dp, -a.At, 1e-6 * a.At);
 }
 
 TEST(GearActuator, CompliantStopsConvergeToRigidAsStiffnessGrows) {
