@@ -64,10 +64,7 @@ double Pipeline::getQ(const State& s) const {
     const VectorView z = z_.get(s);
     return z[Q];
 }
-double Pipeline::getPu(const State& s) const {
-    const VectorView z = z_.get(s);
-    return z[PU] + dR_ * z[Q];
-}
+double Pipeline::getPu(const State& s) const { return getModalPressure(s); }
 
 double Pipeline::getUpstreamFlow(const State& s) const {
     if (!qu_) throw std::logic_error("pipeline " + name_ + ": upstream flow port not connected");
@@ -102,9 +99,9 @@ double Pipeline::calcHalfStoredEnergy(double p) const {
 }
 
 double Pipeline::getDissipatedPower(const State& s) const {
-    // input p_in·qu − pk·q minus d/dt(½Lm q² + stored) = Rm q² + ΔR q·qu
+    // input pu·qu − pk·q minus d/dt(½Lm q² + stored) = (Rm + ΔR) q²
     const double q = getQ(s);
-    return Rm_ * q * q + (dR_ != 0 ? dR_ * q * getUpstreamFlow(s) : 0.0);
+    return (Rm_ + dR_) * q * q;
 }
 
 double Pipeline::getInletPower(const State& s) const { return getPu(s) * getUpstreamFlow(s); }
@@ -119,8 +116,8 @@ double Pipeline::getInductiveEnergy(const State& s) const {
 void Pipeline::derivative(const State& s, VectorView zdot) const {
     const VectorView z = z_.get(s);
     const double pu = z[PU], q = z[Q];
-    zdot[PU] = (getUpstreamFlow(s) - q) / getHalfCapacitance(pu);  // (9): (C/2) ṗu = qu − q
-    zdot[Q] = (pu - getDownstreamPressure(s) - Rm_ * q) / Lm_;     // (9): Lm q̇ = pu − pk − Rm q
+    zdot[PU] = (getUpstreamFlow(s) - q) / getHalfCapacitance(pu);       // (9): (C/2) ṗu = qu − q
+    zdot[Q] = (pu - getDownstreamPressure(s) - (Rm_ + dR_) * q) / Lm_;  // (9): Lm q̇ = pu − pk − Rm q − ΔR q
 }
 
 }  // namespace amt

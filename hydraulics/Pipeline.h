@@ -29,15 +29,16 @@ struct PipelineParams {
 
 /** Options of one line. */
 struct PipelineOptions {
-    /** Static (DC) residue correction, on by default. A single-mode truncation
-    of the distributed line gets the first pole right (Lm = (8/π²)L, C/2) but
-    its steady-state drop is Rm·q = αpf·(8/π²)·R·q = 0.867·R·q, 13 % short of
-    the Hagen–Poiseuille drop R·q of the real line. The correction adds the
-    missing ΔR = R − Rm as a series resistance at the inlet, p_in = pu + ΔR·q
-    (q is a state, so there is no algebraic loop with the valve's flow law):
-    poles unchanged, DC drop exactly R·q (Hullender & Healey 1981: single-mode
-    approximations need residue correction). false = MODEL.md's bare modal
-    model. */
+    /** Static (DC) correction, on by default. A single-mode truncation of
+    the distributed line gets the first pole's frequency right (Lm = (8/π²)L,
+    C/2) but its steady-state drop is Rm·q = αpf·(8/π²)·R·q = 0.867·R·q, 13 %
+    short of the Hagen–Poiseuille drop R·q of the real line. The correction
+    adds the missing ΔR = R − Rm in series with Rm, on the flow q it carries:
+    DC drop exactly R·q, loss R·q² ≥ 0 (passive), the mode's damping ratio
+    (π²/8)·ζ_linear instead of αpf·ζ_linear — still below the exact laminar
+    line's (MODEL.md §4.2). An inlet feedthrough p_in = pu + ΔR·q would keep
+    the poles but books ΔR·q·qu, negative when q and qu differ in sign.
+    false = the bare modal model (Rm alone). */
     bool staticCorrection = true;
 };
 
@@ -45,12 +46,12 @@ struct PipelineOptions {
 
     c = √(βp/ρ),  C = lp·A/βp,  L = ρ·lp/A,  R = 8ρν·lp/(A·r²),
     (C/2)(pu)·ṗu = qu − q                                   (9)
-    Lm q̇        = pu − pk − Rm q,  Lm = (8/π²)L,  Rm = αpf(8/π²)R     (9)
-    p_in         = pu + ΔR·q,  ΔR = R − Rm  (static correction, optional)
+    Lm q̇        = pu − pk − (Rm + ΔR) q,  Lm = (8/π²)L,  Rm = αpf(8/π²)R   (9)
+    ΔR           = R − Rm  (static correction, optional; 0 when off)
 
 Causality (paper eq. 9): inputs are the valve flow qu (setUpstreamFlow) and
 the downstream chamber pressure pk (setDownstreamPressure); outputs are the
-inlet pressure p_in (getPu, what the valve's user port sees) and the line flow
+inlet pressure pu (getPu, what the valve's user port sees) and the line flow
 q into the chamber. The other half capacitance C/2 belongs to the chamber
 (getHalfCapacitance; part B lumps it as V′ = V + β·C/2).
 
@@ -66,13 +67,12 @@ below it (column separation at a closing valve, a sudden dump).
 The paper's second correction βpf (printed as 2) is *not used*: the
 extraction of eq. 9 does not show where it enters, and MODEL.md §4.2's test
 oracle is the exact line with *linear* friction, which the modal model with
-Lm, Rm above matches (pole at πc/(2lp), modal damping rate 4ν/r² times αpf)
-without it. The value is kept in PipelineParams and reported.
+Lm above matches (pole at πc/(2lp)) without it. The value is kept in PipelineParams and reported.
 
 Energy (registered with the plant): stores — the compression of this half
 line's oil and hose wall, ∫₀^pu p′·C/2(p′) dp′ ("line_capacitive", fluid),
 and the oil column's inertia ½Lm·q² ("line_inductive", kinetic); loss
-Rm·q² + ΔR·q·qu ("line_loss"). Its port powers p_in·qu (from the valve) and
+(Rm + ΔR)·q² ≥ 0 ("line_loss"). Its port powers pu·qu (from the valve) and
 pk·q (into the chamber) join it to elements of the same plant and are not
 booked; a rig that drives the line from outside books them itself
 (getInletPower, getOutletPower). */
@@ -93,8 +93,7 @@ public:
     const ZBlock& getZBlock() const { return z_; }  ///< [pu, q]
 
     // ---- states and ports ----
-    /** Inlet pressure p_in = pu + ΔR·q [Pa]: the valve's user-port pressure
-    (equals the modal state pu when staticCorrection is off). */
+    /** Inlet pressure pu [Pa]: the valve's user-port pressure (the state). */
     double getPu(const SimTK::State& s) const;
     double getModalPressure(const SimTK::State& s) const;       ///< state pu [Pa]
     double getQ(const SimTK::State& s) const;                   ///< q into the chamber [m³/s]
@@ -103,15 +102,16 @@ public:
     void setState(SimTK::State& s, double pu, double q) const;
 
     // ---- line constants (eq. 10) ----
-    double getWaveSpeed() const { return c_; }              ///< c = √(βp/ρ) [m/s]
-    double getCapacitance() const { return C_; }            ///< C = lp·A/βp [m³/Pa]
-    double getInductance() const { return L_; }             ///< L = ρ·lp/A [kg/m⁴]
-    double getResistance() const { return R_; }             ///< R = 8ρν·lp/(A r²) [Pa·s/m³]
-    double getZ0() const { return Z0_; }                    ///< ρc/A [Pa·s/m³]
-    double getDn() const { return Dn_; }                    ///< ν·lp/(c r²) [-]
-    double getModalInductance() const { return Lm_; }       ///< Lm = (8/π²)L
-    double getModalResistance() const { return Rm_; }       ///< Rm = αpf(8/π²)R
-    double getCorrectionResistance() const { return dR_; }  ///< ΔR (0 when off)
+    double getWaveSpeed() const { return c_; }                ///< c = √(βp/ρ) [m/s]
+    double getCapacitance() const { return C_; }              ///< C = lp·A/βp [m³/Pa]
+    double getInductance() const { return L_; }               ///< L = ρ·lp/A [kg/m⁴]
+    double getResistance() const { return R_; }               ///< R = 8ρν·lp/(A r²) [Pa·s/m³]
+    double getZ0() const { return Z0_; }                      ///< ρc/A [Pa·s/m³]
+    double getDn() const { return Dn_; }                      ///< ν·lp/(c r²) [-]
+    double getModalInductance() const { return Lm_; }         ///< Lm = (8/π²)L
+    double getModalResistance() const { return Rm_; }         ///< Rm = αpf(8/π²)R
+    double getCorrectionResistance() const { return dR_; }    ///< ΔR (0 when off)
+    double getBranchResistance() const { return Rm_ + dR_; }  ///< Rm + ΔR, on q [Pa·s/m³]
     /** Undamped first-mode angular frequency √(2/(C·Lm)) = πc/(2lp) [rad/s]. */
     double getModeFrequency() const;
     /** C/2 [m³/Pa] in the liquid range: the half capacitance lumped into the
@@ -126,11 +126,10 @@ public:
     double calcHalfStoredEnergy(double p) const;
     /** Stored volume of this element's half (state pu) [m³]. */
     double getStoredVolume(const SimTK::State& s) const { return calcHalfStoredVolume(getModalPressure(s)); }
-    /** Power lost in the line [W]: inlet power p_in·qu − outlet power pk·q
-    minus the rate of stored energy (½Lm q² + compression) = Rm q² + ΔR q·qu
-    (→ R q² at steady flow). */
+    /** Power lost in the line [W]: inlet power pu·qu − outlet power pk·q
+    minus the rate of stored energy (½Lm q² + compression) = (Rm + ΔR)·q² ≥ 0. */
     double getDissipatedPower(const SimTK::State& s) const;
-    double getInletPower(const SimTK::State& s) const;   ///< p_in·qu [W]
+    double getInletPower(const SimTK::State& s) const;   ///< pu·qu [W]
     double getOutletPower(const SimTK::State& s) const;  ///< pk·q [W]
     /** Compression energy of this half line at its state pu [J]. */
     double getCapacitiveEnergy(const SimTK::State& s) const { return calcHalfStoredEnergy(getModalPressure(s)); }

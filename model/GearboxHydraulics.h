@@ -32,7 +32,7 @@ struct GearboxHydraulicsSpec {
 };
 
 /** Wiring (causality of paper eq. 9):
-    valve k:    user-port pressure ← line k's inlet pressure p_in,k
+    valve k:    user-port pressure ← line k's inlet pressure pu,k
     line k:     upstream flow ← valve k's delivered flow (qu − qoc),
                 downstream pressure ← chamber pressure p_k
     chamber k:  inflow ← line k's flow q_k; V′_k = V_k + β·C/2 with C/2 the

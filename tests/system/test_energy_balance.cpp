@@ -199,7 +199,7 @@ TEST(EnergyBalance, ValveBenchResidualShrinksWithAccuracy) {
     EXPECT_LT(b, 0.1 * a);
 }
 
-// A line alone, driven from outside: a rig books its port powers p_in·qu and
+// A line alone, driven from outside: a rig books its port powers pu·qu and
 // −pk·q as the boundary. A flow step into a line at 1 MPa that rings down to
 // steady flow, then a dump that pulls the inlet into cavitation (column
 // separation and slams, the hardest part for the integrator: the residual
@@ -244,8 +244,8 @@ TEST(EnergyBalance, PipelineAloneBalances) {
         term(e1, "inlet_work"), term(e1, "outlet_work"), e1.stored() - e0.stored(), term(e1, "line_loss"),
         e1.residual(e0), e1.relativeResidual(e0), lossAtDump, R * q0 * q0, minPu);
     EXPECT_LE(e1.relativeResidual(e0), 1e-6);
-    // Steady flow (0.4 s ≈ 9 decay times of the ringing): the modal loss
-    // Rm q² + ΔR q·qu is the Hagen–Poiseuille R q².
+    // Steady flow (0.4 s ≈ 10 decay times of the ringing): the modal loss
+    // (Rm + ΔR) q² is the Hagen–Poiseuille R q².
     EXPECT_NEAR(lossAtDump, R * q0 * q0, 1e-3 * R * q0 * q0);
     // The dump reached the cavitation range (below p_v + Δ) and stayed above p_v.
     EXPECT_LT(minPu, P.oil.p_vapour + oil.getOptions().cavitation.width);

@@ -90,7 +90,7 @@ TEST(OilModel, ColumnSeparationNeverBelowVapourPressure) {
     State s = plant.finalize();
     plant.updAux().applyZWeights(s);
     const double q0 = 1e-4;
-    line.setState(s, 1e5 + line.getModalResistance() * q0, q0);
+    line.setState(s, 1e5 + line.getBranchResistance() * q0, q0);
     SolverOptions so;
     so.outputDt = 1e-5;
     so.maxStep = 1e-4;
