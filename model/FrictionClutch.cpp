@@ -28,17 +28,36 @@ double FrictionClutch::slipReversalWitness(const State& s) const {
     return static_cast<int>(m) * getSlip(s);
 }
 
+bool FrictionClutch::shouldLock(double That, double TcM) const {
+    if (!(TcM > 0)) return false;
+    // At zero slip the slip accelerates as (T̂c − Tc): with |T̂c| < TcM either
+    // slipping direction, Tc = ±TcM, would make the slip run against its
+    // friction (friction driving the slip), so only the lock is consistent —
+    // inside the lock margin too. The margin applies to the static excess
+    // peak·TcM above TcM (paper eq. 4; MODEL.md §2).
+    const double a = std::abs(That);
+    return a < TcM || a <= (1 - spec_.lockMargin) * spec_.peak * TcM;
+}
+
 void FrictionClutch::onSlipReversal(State& s) const {
     if (getMode(s) == ClutchMode::Locked) return;
     zeno_.check(s.getTime());
     const double TcM = getCapacity(s);
     const double That = calcLockTorque(s);
     const std::string from = getStateName(s);
-    if (TcM > 0 && std::abs(That) <= (1 - spec_.lockMargin) * spec_.peak * TcM) {
+    if (shouldLock(That, TcM)) {
         lock(s);  // paper eq. 4, first branch
+        if (std::abs(That) > (1 - spec_.lockMargin) * spec_.peak * TcM) {
+            // Locked inside the margin: if the impulse left |λ| at or past
+            // peak·TcM, the breakaway witness could not fall through zero.
+            system_.realize(s, Stage::Acceleration);
+            if (breakawayWitness(s) <= 0)
+                setMode(s, getTorque(s) >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
+        }
     } else {
-        const int dir = static_cast<int>(getMode(s));
-        setMode(s, static_cast<ClutchMode>(-dir));
+        // |T̂c| ≥ TcM: the slip carries on in the direction of T̂c, where the
+        // friction TcM·dir opposes it (a genuine reversal flips dir).
+        setMode(s, That >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);
         ++reversals_;
     }
     const std::string to = getStateName(s);
@@ -111,7 +130,7 @@ void FrictionClutch::initializeMode(State& s) const {
     }
     const double TcM = getCapacity(s);
     const double That = calcLockTorque(s);
-    if (TcM > 0 && std::abs(That) <= (1 - spec_.lockMargin) * spec_.peak * TcM)
+    if (shouldLock(That, TcM))
         lock(s);
     else
         setMode(s, That >= 0 ? ClutchMode::SlipForward : ClutchMode::SlipBackward);

@@ -21,8 +21,10 @@ struct FrictionClutchSpec {
     /** Breakaway factor: a locked clutch slips once |T̂c| ≥ peak·TcM; while
     slipping the torque is TcM (Modelica's `peak`; the paper's clutch uses 1). */
     double peak = 1.0;
-    /** Relative hysteresis: lock only if |T̂c| ≤ (1 − lockMargin)·peak·TcM, so a
-    lock is never followed by a breakaway at the same instant (no Zeno cascade). */
+    /** Relative hysteresis on the static excess: at a slip zero crossing the
+    clutch locks if |T̂c| < TcM (no slipping direction is then consistent) or
+    |T̂c| ≤ (1 − lockMargin)·peak·TcM, so a lock above TcM is never followed by
+    a breakaway at the same instant (no Zeno cascade). */
     double lockMargin = 1e-3;
     /** More events than this within `zenoWindow` seconds is reported as
     chattering (a SimulationError), never silently integrated. */
@@ -36,9 +38,10 @@ struct FrictionClutchSpec {
 
 /** Mode logic (each switch a located event):
 - slipping, ω_slip crosses zero: T̂c (the multiplier the lock would need, paper
-  eq. 5 for the clutch between two shafts) is computed; if |T̂c| ≤
-  (1 − margin)·peak·TcM the lock constraint is enabled and the residual slip is
-  removed by an inelastic impulse, else the slip direction flips;
+  eq. 5 for the clutch between two shafts) is computed; if |T̂c| < TcM or
+  |T̂c| ≤ (1 − margin)·peak·TcM the lock constraint is enabled and the residual
+  slip is removed by an inelastic impulse, else the clutch slips in the
+  direction of T̂c (the slip direction flips), where friction opposes the slip;
 - locked, |λ| reaches peak·TcM: the constraint is disabled and the clutch slips
   in the direction of λ, with the torque continuous (peak = 1).
 The clutch reports `locked`, `slipping`, or `open` (slipping with TcM = 0). */
@@ -89,6 +92,8 @@ private:
     /** Witness dir·ω_slip while slipping (falls through zero at a slip reversal). */
     double slipReversalWitness(const SimTK::State& s) const;
     void onSlipReversal(SimTK::State& s) const;
+    /** The lock decision at zero slip (see the class comment). */
+    bool shouldLock(double That, double TcM) const;
     /** Witness peak·TcM − |λ| while locked (falls through zero at breakaway). */
     double breakawayWitness(const SimTK::State& s) const;
     void onBreakaway(SimTK::State& s) const;

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 using namespace amt;
@@ -151,4 +153,68 @@ TEST(ShaftNetwork, ChatteringIsReportedNotIntegrated) {
     sim.run(s, 1.0, [](const State&) {});
     // |T̂c| = 5·|sin| reaches the capacity only at the sine's peaks.
     EXPECT_LE(net.getEventLog().getEvents().size(), 40u);
+}
+
+namespace {
+
+// Ja = Jb = 1 kg·m², T = 10 N·m on a, b free: at zero slip a lock needs
+// T̂c = 5 N·m. The capacity is the constant 5/ratio, so |T̂c| = ratio·TcM.
+struct LockBandRun {
+    std::vector<LoggedEvent> events;
+    bool locked = false;
+    double finalSlip = 0;
+    double minSlipPower = 0;  // min over the samples of Tc·ω_slip [W]
+    double energyResidual = 0, energyScale = 0;
+};
+
+LockBandRun runLockBand(double ratio, double slip0) {
+    ShaftNetwork net;
+    const int a = net.addInertia("a", 1.0), b = net.addInertia("b", 1.0);
+    net.addTorque("T", a, [](double) { return 10.0; });
+    const double TcM = 5.0 / ratio;
+    const FrictionClutch& clutch = net.addClutch("clutch", a, b, [TcM](const State&) { return TcM; });
+    State s = net.finalize();
+    net.setSpeed(s, a, 5.0 + slip0);
+    net.setSpeed(s, b, 5.0);
+    net.initializeClutches(s);
+    net.updAux().applyZWeights(s);
+    const EnergyAccount e0 = net.getEnergy(s);
+    SolverOptions o;
+    o.outputDt = 1e-3;
+    Simulation sim(net.getSystem(), o);
+    LockBandRun r;
+    sim.run(s, 0.2, [&](const State& st) { r.minSlipPower = std::min(r.minSlipPower, clutch.getSlipPower(st)); });
+    const EnergyAccount e1 = net.getEnergy(s);
+    r.events = net.getEventLog().getEvents();
+    r.locked = clutch.isLocked(s);
+    r.finalSlip = clutch.getSlip(s);
+    r.energyResidual = e1.residual(e0);
+    r.energyScale = std::abs(e1.inputWork);
+    return r;
+}
+
+}  // namespace
+
+TEST(ShaftNetwork, LockDecisionNeverLetsFrictionDriveTheSlip) {
+    // The slip −1 rad/s closes at ṡ = T + 2·TcM, where |T̂c| = ratio·TcM. Below
+    // TcM (also inside the lock margin, 0.999·TcM < |T̂c| < TcM) no slipping
+    // direction is consistent: the clutch locks. Above TcM it slips on in the
+    // direction of T̂c, friction opposing the slip (Tc·ω_slip ≥ 0). The same
+    // holds for a start at zero slip (initializeMode).
+    for (double slip0 : {-1.0, 0.0})
+        for (double ratio : {0.99, 0.9995, 1.01}) {
+            const LockBandRun r = runLockBand(ratio, slip0);
+            const std::string what = "ratio " + std::to_string(ratio) + ", slip0 " + std::to_string(slip0);
+            EXPECT_GE(r.minSlipPower, -1e-9) << what << ": friction drove the slip";
+            EXPECT_LT(std::abs(r.energyResidual), 1e-6 * r.energyScale) << what;
+            if (ratio < 1) {
+                EXPECT_TRUE(r.locked) << what;
+                EXPECT_LT(std::abs(r.finalSlip), 1e-9) << what;
+                ASSERT_EQ(r.events.size(), slip0 != 0 ? 1u : 0u) << what;
+                if (slip0 != 0) EXPECT_NEAR(r.events[0].time, 1 / (10 + 2 * 5.0 / ratio), 1e-6) << what;
+            } else {
+                EXPECT_FALSE(r.locked) << what;
+                EXPECT_GT(r.finalSlip, 0) << what;  // ṡ = T − 2·TcM > 0 after the crossing
+            }
+        }
 }
