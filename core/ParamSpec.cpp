@@ -27,6 +27,7 @@ const char* paramRuleText(ParamRule r) {
         case ParamRule::Polynomial: return "must be a non-empty list of finite coefficients";
         case ParamRule::TableNonNegative: return "table values must be >= 0";
         case ParamRule::TableIncreasing: return "table values must be strictly increasing";
+        case ParamRule::TableFromZero: return "table values must be >= 0, and 0 at every x <= 0 (start it at [0, 0])";
     }
     return "?";
 }

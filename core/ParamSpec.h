@@ -38,6 +38,7 @@ enum class ParamRule {
     Polynomial,          ///< non-empty list of finite coefficients
     TableNonNegative,    ///< table (may be empty) with y >= 0
     TableIncreasing,     ///< table (may be empty) with y strictly increasing
+    TableFromZero,       ///< table (may be empty) with y >= 0, and y = 0 for every x <= 0
 };
 
 /// "paper" | "chosen" | "derived"

@@ -130,7 +130,7 @@ std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters
         case Ty::Table: {
             const Table1D& t = tableOf(info, p);
             for (std::size_t i = 0; i < t.size(); ++i) {
-                if (info.rule == Rl::TableNonNegative && t.y()[i] < 0)
+                if ((info.rule == Rl::TableNonNegative || info.rule == Rl::TableFromZero) && t.y()[i] < 0)
                     return ParamViolation{fmt::format("row {}: value {} is negative; {}", i + 1,
                                                       detail::fmtNum(t.y()[i]), ParamInfo::ruleText(info.rule)),
                                           static_cast<int>(i)};
@@ -139,6 +139,16 @@ std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters
                                                       i + 1, detail::fmtNum(t.y()[i]), detail::fmtNum(t.y()[i - 1]),
                                                       ParamInfo::ruleText(info.rule)),
                                           static_cast<int>(i)};
+            }
+            // A lifted plate (nc <= 0) transmits nothing (MODEL.md §2): the
+            // table, held constant before its first row, must be 0 there.
+            if (info.rule == Rl::TableFromZero && !t.empty() && t(0.0) != 0) {
+                std::size_t i = 0;
+                while (i + 1 < t.size() && t.x()[i] <= 0 && t.y()[i] == 0) ++i;
+                return ParamViolation{
+                    fmt::format("row {}: [{}, {}] gives {} at x = 0; {}", i + 1, detail::fmtNum(t.x()[i]),
+                                detail::fmtNum(t.y()[i]), detail::fmtNum(t(0.0)), ParamInfo::ruleText(info.rule)),
+                    static_cast<int>(i)};
             }
             return std::nullopt;
         }

@@ -58,8 +58,8 @@ inline std::vector<double> defaultFcbCoeffs() { return {6.0e5, -6.0e7, 2.5e9}; }
     X(double, mu_c, 0.30, "-", Chosen, Positive, "clutch friction coefficient")                             \
     X(double, ns, 2, "-", Chosen, Positive, "number of friction surfaces")                                  \
     X(double, Rm, 0.12, "m", Chosen, Positive, "mean friction radius")                                      \
-    X(Table1D, TcM_table, {}, "N -> N m", Chosen, TableNonNegative,                                         \
-      "transmissibility table nc -> TcM; empty: mu_c*ns*Rm*nc") /* optional */                              \
+    X(Table1D, TcM_table, {}, "N -> N m", Chosen, TableFromZero,                                            \
+      "transmissibility table nc -> TcM, 0 at nc <= 0; empty: mu_c*ns*Rm*nc") /* optional */                \
     X(double, peak, 1.0, "-", Chosen, AtLeastOne, "static/kinetic breakaway factor")                        \
     X(double, lock_margin, 1e-3, "-", Chosen, FractionHalfOpen01,                                           \
       "lock only if |Tc_hat| <= (1 - lock_margin)*peak*TcM") /* a relative lock hysteresis */               \
@@ -298,7 +298,7 @@ struct Parameters {
     double gearRatio(int gear) const;
 
     /// Clutch capacity TcM(nc) [N·m] for normal force nc [N] (MODEL.md §2):
-    /// TcM_table(nc) if given, else mu_c·ns·Rm·max(nc, 0).
+    /// TcM_table(nc) if given (validated to be 0 at nc <= 0), else mu_c·ns·Rm·max(nc, 0).
     double clutchCapacity(double nc) const;
 
     /// Diaphragm spring force fcb(xc1) [N] for piston position xc1 [m] (MODEL.md §3):

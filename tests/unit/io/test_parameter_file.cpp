@@ -251,6 +251,22 @@ TEST(ParametersErrors, TableAndVectorRules) {
                     "negative");
     expectFileError("tab3.yaml", "clutch:\n  TcM_table: [[0, 0], [1, .nan]]\n", 2, "clutch.TcM_table", "finite");
     expectFileError("tab4.yaml", "clutch:\n  TcM_table:\n    - [0, 0, 1]\n", 3, "clutch.TcM_table", "pair");
+    // A lifted plate (nc = 0) transmits nothing: a capacity table must give 0
+    // at nc <= 0, else a lifted clutch keeps capacity and reads `slipping`.
+    expectFileError("tab7.yaml", "clutch:\n  TcM_table:\n    - [1000, 100]\n    - [8000, 576]\n", 3, "clutch.TcM_table",
+                    "0 at every x <= 0");
+    expectFileError("tab8.yaml", "clutch:\n  TcM_table:\n    - [-100, 0]\n    - [100, 20]\n", 4, "clutch.TcM_table",
+                    "gives 10 at x = 0");
+    {
+        Parameters q;
+        expectError([&] { setParameter(q, "clutch.TcM_table=[[1000,100],[8000,576]]"); }, "--set", 0,
+                    "clutch.TcM_table", "start it at [0, 0]");
+        // A table that starts at nc > 0 with 0 is a dead band of clamp load: accepted.
+        loadParameterString(q, "clutch:\n  TcM_table: [[500, 0], [8000, 576]]\n", "dead_band.yaml");
+        EXPECT_EQ(q.clutchCapacity(0.0), 0.0);
+        EXPECT_EQ(q.clutchCapacity(-10.0), 0.0);
+        EXPECT_GT(q.clutchCapacity(1000.0), 0.0);
+    }
     expectFileError("tab5.yaml", "clutch:\n  fcb_table:\n    - [0, 0]\n    - [0.005, 2000]\n    - [0.01, 2000]\n", 5,
                     "clutch.fcb_table", "strictly increasing");
     expectFileError("tab6.yaml", "clutch:\n  fcb_table:\n    - [0, 0]\n    - [0.01, 100]\n    - [0.005, 200]\n", 5,
