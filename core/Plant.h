@@ -21,6 +21,7 @@ sum of the magnitudes of every work and loss term). */
 #pragma once
 
 #include "core/AuxStateSubsystem.h"
+#include "core/CouplingAccount.h"
 #include "core/EventLog.h"
 #include "core/NonCopyable.h"
 #include "core/SimbodyGuard.h"
@@ -165,6 +166,11 @@ public:
     nothing changes; returns the number of changes; leaves the state
     realized to Acceleration. */
     int restoreConsistency(SimTK::State& s, double tol = 1e-9) const;
+    /** Declares a coupling of two elements whose sides' powers are checked
+    against each other outside the integrator (core/CouplingAccount.h); it
+    adds no state, so the run is unchanged. */
+    void addCouplingPort(CouplingPort port) { couplings_.push_back(std::move(port)); }
+    const std::vector<CouplingPort>& getCouplingPorts() const { return couplings_; }
     /** Times of input kinks or jumps: the integrator stops there. */
     void addBreakpoints(const std::vector<double>& times);
     /** The one-state Z block that impulse handlers add losses to (the
@@ -200,6 +206,7 @@ private:
     std::vector<Store> stores_;
     std::vector<double> breakpoints_;
     std::vector<Releasable> releasables_;
+    std::vector<CouplingPort> couplings_;
     double energyScale_ = 1;
     ZBlock impulseSlot_;  // the unlabelled impulse term (Z, allocated at construction)
     ZBlock energy_;       // one Z per integrals_ entry (allocated by finalize)

@@ -46,6 +46,11 @@ public:
     double getTappet2Force(const SimTK::State& s) const;  ///< F2 [N]
     /** Mechanical power Fp·vp + F1·v1 + F2·v2 [W]. */
     double getPower(const SimTK::State& s) const;
+    /** The part of getPower due to chamber c ∈ {0: p1, 1: p2, 2: p1i, 3: p2i}
+    [W]: the law above with the other three pressures at zero (it is linear
+    in the pressures), i.e. the force that chamber applies to its walls times
+    their speeds (core/CouplingAccount.h). */
+    double getChamberPower(const SimTK::State& s, int c) const;
     const ChamberPressureForcesParams& getParams() const { return p_; }
 
     void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -53,6 +58,12 @@ public:
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:
+    struct Forces {
+        double piston, tappet1, tappet2;
+    };
+    /** Paper eq. 9 at pressures p1, p2, p1i, p2i [Pa]. */
+    Forces law(double p1, double p2, double p1i, double p2i) const;
+
     ChamberPressureInputs in_;
     SimTK::MobilizedBody piston_, tappet1_, tappet2_;
     ChamberPressureForcesParams p_;

@@ -277,4 +277,16 @@ double ActuatorChambers::getAreaMismatchPower(const State& s) const {
     return forcePower_(s) - pv;
 }
 
+double ActuatorChambers::getWallPower(const State& s, Chamber c) const {
+    const double vp = v(s, 0), v1 = v(s, 1), v2 = v(s, 2);
+    double rate = 0;  // the volume laws of getVolumeRate, wall by wall, at the pressure areas
+    switch (c) {
+        case P1: rate = p_.At * v1; break;                 // V1  = V10 + A1·x1
+        case P2: rate = -p_.At * v2; break;                // V2  = V20 − A2·x2
+        case P1i: rate = p_.Ap * vp - p_.Ati * v1; break;  // V1i = V1i0 + A1i·(xp − x1)
+        case P2i: rate = p_.Ati * v2 - p_.Ap * vp; break;  // V2i = V2i0 + A2i·(x2 − xp)
+    }
+    return getPressure(s, c) * rate;
+}
+
 }  // namespace amt

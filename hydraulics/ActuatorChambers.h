@@ -121,6 +121,11 @@ struct ActuatorChambersParams {
     /** Half line capacitance C/2 lumped into each outer chamber [m³/Pa]
     (0: a chamber with no line, e.g. a blocked bench). */
     std::array<double, 2> halfLineCapacitance{{0, 0}};
+    /** Pressure areas of the walls [m²]: the tappets' outer faces (At), the
+    piston's faces (Ap) and the tappets' inner faces (Ati) — the paper's force
+    areas, which differ from its volume areas A_k, A_ki. Used only by the
+    coupling check (getWallPower). */
+    double At = 4.76e-4, Ap = 2.1e-4, Ati = 1.32e-4;
 };
 
 class ActuatorChambers : private NonCopyable {
@@ -173,6 +178,11 @@ public:
     the oil and the mechanics; the difference is booked as input so the
     plant's energy account closes. Zero with consistent areas. */
     double getAreaMismatchPower(const SimTK::State& s) const;
+    /** p_j·V̇_j at the walls' pressure areas [W]: the work rate chamber c's
+    oil does on its walls, from its pressure and its own volume law (each wall
+    moving with the sign it has in V_j) with the areas At, Ap, Ati — the
+    hydraulic side of the coupling check, independent of the force element. */
+    double getWallPower(const SimTK::State& s, Chamber c) const;
 
     const ActuatorChambersParams& getParams() const { return p_; }
     const ChamberOil& getOil() const { return oil_; }

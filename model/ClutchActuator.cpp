@@ -47,6 +47,16 @@ ClutchActuator::ClutchActuator(Plant& plant, const Parameters& params, Pressure 
         const DiaphragmSpring* d = diaphragm_;
         plant.addPower(
             EnergyChannel::Exchange, [d](const State& s) { return d->getLeverPower(s); }, "clutch_lever_work");
+        // Coupling check (core/CouplingAccount.h): the work at the plate
+        // against the lever law — the plate is lifted by cr(xc1) times the
+        // load the spring puts on the piston, |fcb| (MODEL.md §3).
+        const MobilizedBody plate = plate_;
+        plant.addCouplingPort({"clutch_lever", "plate", "lever_from_piston",
+                               [d, plate](const State& s) { return d->getPlateForce(s) * plate.getOneU(s, 0); },
+                               [d, plate, this](const State& s) {
+                                   const double x = getPistonPosition(s);
+                                   return std::abs(d->leverRatio(x) * d->getPistonForce(s)) * plate.getOneU(s, 0);
+                               }});
     }
 
     plateSprings_ = new ClutchPlateSprings(plate_, {c.kc, c.fc0});

@@ -13,6 +13,7 @@ ActuatorChambersParams actuatorChambersParams(const Parameters& p) {
     out.beta = p.oil.beta;
     const double half = p.pipelineCapacitance() / 2.0;  // C/2, MODEL.md §4.2
     out.halfLineCapacitance = {{half, half}};
+    out.At = a.At, out.Ap = a.Ap, out.Ati = a.Ati;  // the walls' pressure areas, for the coupling check
     return out;
 }
 

@@ -65,6 +65,14 @@ GearActuator::GearActuator(Plant& plant, const ActuatorParams& a, const Actuator
     Force::Custom(plant.updForces(), pf);
     pressureForces_ = pf;
     chambers_->setForcePower([pf](const State& s) { return pf->getPower(s); });
+    // Coupling check (core/CouplingAccount.h): each chamber's work on its
+    // walls from the hydraulics against the work of its force on the bodies.
+    for (int j = 0; j < 4; ++j) {
+        const auto c = ActuatorChambers::Chamber(j);
+        plant.addCouplingPort({std::string("chamber_") + ActuatorChambers::name(c), "hydraulic", "mechanical",
+                               [ch, c](const State& s) { return ch->getWallPower(s, c); },
+                               [pf, j](const State& s) { return pf->getChamberPower(s, j); }});
+    }
 
     // Viscous friction −bvp·ẋp, −bvk·ẋk (paper eq. 9).
     const std::array<std::pair<MobilizedBody, double>, 3> dampers{

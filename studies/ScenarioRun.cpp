@@ -1,5 +1,6 @@
 #include "studies/ScenarioRun.h"
 
+#include "core/CouplingAccount.h"
 #include "io/OutputFiles.h"
 #include "studies/DrivelineSetup.h"
 
@@ -33,9 +34,26 @@ const char* channelName(EnergyChannel c) {
     return "other";
 }
 
+/** The "coupling" block of summary.json's "energy" (core/CouplingAccount.h). */
+nlohmann::json couplingJson(const CouplingAccount& c) {
+    nlohmann::json ports = nlohmann::json::object();
+    for (const CouplingAccount::Term& t : c.getTerms())
+        ports[t.label] = {{t.sideA + "_work_J", t.workA}, {t.sideB + "_work_J", t.workB}, {"residual_J", t.residual}};
+    return {{"ports", ports},
+            {"residual_J", c.residual()},
+            {"throughput_J", c.throughput()},
+            {"relative_residual", c.relativeResidual()},
+            {"method",
+             "independent of the balance above: at each port the two sides' powers are computed apart (a chamber's "
+             "hydraulic side p*dV/dt from its pressure and volume law at the walls' pressure areas, its mechanical "
+             "side the force it applies times the walls' speeds; the clutch lever's plate-side work against "
+             "cr(xc1)*|fcb| times the plate speed) and agree at every instant in a consistent model; works by the "
+             "trapezoidal rule over the output samples; relative_residual = |residual| / sum of |work| of both sides"}};
+}
+
 /** The "energy" block of summary.json (see ScenarioRun.h): the totals, every
 labelled term, the boundary and the residual relative to the throughput. */
-nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
+nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1, const CouplingAccount& coupling) {
     const double stored = e1.stored() - e0.stored();
     const double residual = e1.residual(e0);
     nlohmann::json j = {{"input_work_J", e1.inputWork},
@@ -93,6 +111,7 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1) {
         (exchange.empty() ? std::string("none") : exchange) +
         "), counted in input_work_J; residual = input_work - stored_change - losses; relative_residual = "
         "|residual| / throughput, throughput = sum of |work| of every input, exchange, loss and impulse term";
+    if (!coupling.empty()) j["coupling"] = couplingJson(coupling);
     return j;
 }
 }  // namespace
@@ -109,7 +128,11 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Sim
     sim.setModeDescriber([&dl](const SimTK::State& st) { return dl.describeMode(st); });
     sim.setStateDescriber([&dl](const SimTK::State& st) { return describeSignals(dl, st); });
     if (progress) sim.setProgress(progress);
-    const auto sampler = [&r](const SimTK::State& st) { r.trace.sample(st); };
+    CouplingAccount coupling(dl.getNetwork().getPlant().getCouplingPorts());
+    const auto sampler = [&r, &coupling](const SimTK::State& st) {
+        r.trace.sample(st);
+        coupling.sample(st);
+    };
     r.stats = sampleTimes.empty() ? sim.run(s, sc.duration, sampler) : sim.runAt(s, sampleTimes, sampler);
     r.finalEnergy = dl.getNetwork().getEnergy(s);
     r.events = dl.getNetwork().getEventLog();
@@ -142,7 +165,7 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Sim
           {"clutch", r.events.count("clutch")},
           {"gearbox", r.events.count("gearbox")},
           {"clutch_slip_reversals", dl.getClutch().getNumReversals()}}},
-        {"energy", energyJson(r.initialEnergy, r.finalEnergy)},
+        {"energy", energyJson(r.initialEnergy, r.finalEnergy, coupling)},
         {"final", fin},
         {"samples", r.trace.getNumRows()},
     };
