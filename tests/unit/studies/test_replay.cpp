@@ -42,9 +42,13 @@ TEST(Replay, GivenSampleTimesEqualToTheGridReproduceTheUniformRun) {
 // the paper's tables lies on the 5 ms grid, so the replayed tables are the
 // scenario's and the replayed outputs equal the record to a small fraction
 // of the sensor noise (differences come only from the extra solver stops).
+// Both runs at accuracy 1e-7: at the default 1e-6 the two runs' solver error
+// alone reaches 320 Pa in p_2 at the engagement's pressure ripple (0.063 σ;
+// 15 Pa at 1e-7, 5 Pa at 1e-8), which is the integrator's figure, not the replay's.
 TEST(Replay, ReplayOfTheModelsOwnRecordReproducesIt) {
     const amt::Scenario sc = paperUpshift();
-    const amt::Parameters p = paramsOf(sc);
+    amt::Parameters p = paramsOf(sc);
+    p.solver.accuracy = 1e-7;
     amt::SynthOptions o;
     o.channels = "all";
     const amt::SynthResult rec = amt::synthesize(p, sc, o);
