@@ -1,6 +1,7 @@
-// Helpers shared by the parameter tests (tests/unit/model/test_parameters.cpp,
-// tests/unit/io/test_parameter_file.cpp): located-error expectations and a set
-// whose every key differs from its default.
+// Helpers shared by the parameter and scenario tests (tests/unit/model/test_parameters.cpp,
+// tests/unit/io/test_parameter_file.cpp, tests/unit/io/test_scenario.cpp): input files
+// written for a test, located-error expectations and a set whose every key differs from
+// its default.
 #pragma once
 
 #include "core/InputError.h"
@@ -8,9 +9,25 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace amt::testing {
+
+/** test_tmp/<folder> in the build tree, created. */
+inline std::filesystem::path testTmpDir(const std::string& folder) {
+    const std::filesystem::path d = std::filesystem::path(AMT_BINARY_DIR) / "test_tmp" / folder;
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+/** Writes `text` to testTmpDir(folder)/name; returns its path. */
+inline std::string writeTestFile(const std::string& folder, const std::string& name, const std::string& text) {
+    const std::filesystem::path p = testTmpDir(folder) / name;
+    std::ofstream(p) << text;
+    return p.string();
+}
 
 inline bool contains(const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; }
 

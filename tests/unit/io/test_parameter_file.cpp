@@ -23,16 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path tmpDir() {
-    const fs::path d = fs::path(AMT_BINARY_DIR) / "test_tmp" / "parameters";
-    fs::create_directories(d);
-    return d;
-}
+fs::path tmpDir() { return amt::testing::testTmpDir("parameters"); }
 
 std::string writeFile(const std::string& name, const std::string& text) {
-    const fs::path p = tmpDir() / name;
-    std::ofstream(p) << text;
-    return p.string();
+    return amt::testing::writeTestFile("parameters", name, text);
 }
 
 /// Load `text` (a section/key pair nested the usual way) from a file and

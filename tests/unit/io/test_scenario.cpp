@@ -2,6 +2,8 @@
 #include "io/ParameterFile.h"
 #include "io/Scenario.h"
 
+#include "support/ParameterTesting.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,51 +16,17 @@
 using amt::InputError;
 using amt::Parameters;
 using amt::Scenario;
+using amt::testing::contains;
+using amt::testing::expectError;
 
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path tmpDir() {
-    const fs::path d = fs::path(AMT_BINARY_DIR) / "test_tmp" / "scenario";
-    fs::create_directories(d);
-    return d;
-}
+fs::path tmpDir() { return amt::testing::testTmpDir("scenario"); }
 
 std::string writeFile(const std::string& name, const std::string& text) {
-    const fs::path p = tmpDir() / name;
-    std::ofstream(p) << text;
-    return p.string();
-}
-
-bool contains(const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; }
-
-/// Expect an InputError at file:line (line <= 0: none) naming key, with ruleSub in the message.
-template <class F>
-std::string expectError(F&& f, const std::string& file, int line, const std::string& key, const std::string& ruleSub) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        const std::string w = e.what();
-        if (line > 0) {
-            EXPECT_TRUE(contains(w, file + ":" + std::to_string(line) + ": ")) << w;
-        } else {
-            EXPECT_EQ(w.rfind(file + ": ", 0), 0u) << w;
-        }
-        EXPECT_EQ(e.line(), line > 0 ? line : 0) << w;
-        EXPECT_EQ(e.key(), key) << w;
-        if (!key.empty()) {
-            EXPECT_TRUE(contains(w, key + ": ")) << w;
-        }
-        EXPECT_TRUE(contains(w, ruleSub)) << "expected '" << ruleSub << "' in: " << w;
-        EXPECT_FALSE(contains(w, "\n")) << w;
-        return w;
-    } catch (const std::exception& e) {
-        ADD_FAILURE() << "expected InputError, got " << e.what();
-        return "";
-    }
-    ADD_FAILURE() << "expected InputError at " << file << ":" << line << " for " << key;
-    return "";
+    return amt::testing::writeTestFile("scenario", name, text);
 }
 
 /// A valid scenario with one line replaced (1-based `lineNo`), for targeted errors.
