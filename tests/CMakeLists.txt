@@ -75,7 +75,7 @@ add_test(NAME layers_own_and_lower_headers_compile COMMAND ${CMAKE_CXX_COMPILER}
 string(REPLACE ";" "," climb_args "${probe_args};-DAMT_PROBE_CLIMB")
 add_test(NAME layers_climbing_include_is_refused
          COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DARGS=${climb_args}"
-                 "-DEXPECT=model/Driveline.h: No such file" -P ${CMAKE_CURRENT_SOURCE_DIR}/build/expect_compile_error.cmake)
+                 "-DEXPECT=model/Driveline.h(: No such file|' file not found)" -P ${CMAKE_CURRENT_SOURCE_DIR}/build/expect_compile_error.cmake)
 set_tests_properties(layers_own_and_lower_headers_compile layers_climbing_include_is_refused PROPERTIES LABELS unit)
 # The tree as .clang-format formats it (clang-format is in .ci/packages.txt).
 find_program(AMT_CLANG_FORMAT NAMES clang-format)
