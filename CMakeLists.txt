@@ -27,6 +27,7 @@ if(AMT_FUZZ)
 endif()
 
 find_package(Simbody REQUIRED)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -219,7 +219,7 @@ int amtsimMain(int argc, char** argv) {
     sim->add_option("--scenario", scenarioFile, "Scenario file (YAML); default: embedded upshift_1_2");
     addParameterOptions(sim, simCommon);
     sim->add_option("--integrator", integrator, "cpodes (BDF/Newton, default) or rkmerson")
-        ->check(CLI::IsMember({"cpodes", "rkmerson"}));
+        ->check(CLI::IsMember({"cvode", "cpodes", "rkmerson"}));
     sim->add_option("--accuracy", accuracy, "Integrator relative accuracy (default solver.accuracy)")
         ->check(CLI::Range(1e-14, 0.1));
     sim->add_option("--out", outDir,

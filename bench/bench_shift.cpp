@@ -1,11 +1,13 @@
 // Benchmark of the default run (the paper's 1st -> 2nd upshift with every
-// actuator in the loop): wall time, real-time factor, steps, right-hand-side
-// evaluations, Newton iterations and events for CPodes (BDF/Newton) and
-// RK-Merson on the same model, side by side in one process, and each one's
-// largest speed error against a tight-tolerance CPodes reference. An explicit
-// integrator on the stiff hydraulics may not finish: it gets a wall-time
-// budget and is reported with the simulated time it reached. Prints a table;
-// never asserts a time.
+// actuator in the loop): for the project's CVODE driver (structured and dense
+// Jacobian), Simbody's CPodes (BDF/Newton) and RK-Merson on the same model,
+// side by side in one process: wall time, real-time factor, steps,
+// realisations per step, Jacobians and their share of the realisations,
+// Newton iterations, events, and each one's largest speed error and event-time
+// offsets against a tight-tolerance CPodes reference. An explicit integrator
+// on the stiff hydraulics may not finish: it gets a wall-time budget and is
+// reported with the simulated time it reached. Prints a table; never asserts
+// a time.
 #include "DefaultScenario.h"
 #include "io/Scenario.h"
 #include "model/Parameters.h"
@@ -18,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +39,29 @@ double maxSpeedError(const amt::ScenarioRunResult& run, const amt::ScenarioRunRe
     }
     return worst;
 }
+
+/** Largest |Δt| [s] between the k-th event of each (subsystem, from, to) in
+`run` and in `ref`, over the subsystems that `pick` accepts; NaN when the two
+logs do not have the same events. */
+template <class Pick>
+double maxEventOffset(const amt::EventLog& run, const amt::EventLog& ref, Pick pick) {
+    std::map<std::string, std::vector<double>> a, b;
+    auto key = [](const amt::LoggedEvent& e) { return e.subsystem + "|" + e.from + "|" + e.to; };
+    for (const auto& e : run.getEvents())
+        if (pick(e.subsystem)) a[key(e)].push_back(e.time);
+    for (const auto& e : ref.getEvents())
+        if (pick(e.subsystem)) b[key(e)].push_back(e.time);
+    if (a.size() != b.size()) return std::nan("");
+    double worst = 0;
+    for (const auto& [k, ta] : a) {
+        const auto it = b.find(k);
+        if (it == b.end() || it->second.size() != ta.size()) return std::nan("");
+        for (std::size_t i = 0; i < ta.size(); ++i) worst = std::max(worst, std::abs(ta[i] - it->second[i]));
+    }
+    return worst;
+}
+
+std::string offsetText(double s) { return std::isnan(s) ? std::string("differ") : fmt::format("{:.1f}", s * 1e6); }
 
 struct OutOfBudget {
     double t;
@@ -56,6 +82,9 @@ int main(int argc, char** argv) {
     app.add_option("--budget", budget,
                    "Wall-time budget per run [s] (an explicit integrator on stiff "
                    "hydraulics may need far more)");
+    std::vector<std::string> integrators{"cvode", "cvode-dense", "cpodes", "rkmerson"};
+    app.add_option("--integrators", integrators, "Rows to run (cvode, cvode-dense, cpodes, rkmerson)")
+        ->check(CLI::IsMember({"cvode", "cvode-dense", "cpodes", "rkmerson"}));
     CLI11_PARSE(app, argc, argv);
 
     const amt::Scenario sc = scenarioFile.empty() ? amt::Scenario::loadString(amt::defaultScenarioText(), "<default>")
@@ -64,9 +93,12 @@ int main(int argc, char** argv) {
     sc.applyParameterOverrides(base);
 
     // A run, or the simulated time it reached when the wall budget ran out.
+    // `integrator` is a solver name, or cvode-dense (the CVODE driver with a
+    // dense difference-quotient Jacobian, as CPodes forms it).
     auto runWith = [&](const std::string& integrator, double acc, double& reached) {
         amt::Parameters p = base;
-        p.solver.integrator = integrator;
+        p.solver.integrator = integrator == "cvode-dense" ? "cvode" : integrator;
+        if (integrator == "cvode-dense") p.solver.jacobian = "dense";
         p.solver.accuracy = acc;
         const auto wall0 = std::chrono::steady_clock::now();
         try {
@@ -88,16 +120,34 @@ int main(int argc, char** argv) {
 
     std::cout << fmt::format("scenario {} ({} s simulated), accuracy {:g}, reference cpodes at {:g}\n", sc.name,
                              sc.duration, accuracy, refAccuracy);
-    const std::string head = "{:<10} {:>9} {:>10} {:>7} {:>8} {:>9} {:>8} {:>7} {:>7} {:>7} {:>14}\n";
-    std::cout << fmt::format(head, "integrator", "wall [s]", "x realtime", "steps", "attempts", "rhs evals", "newton",
-                             "errfail", "convfail", "events", "max |dw| rad/s");
-    auto row = [&](const std::string& label, const amt::ScenarioRunResult& r, const std::string& err) {
-        std::cout << fmt::format("{:<10} {:>9.3f} {:>10.3f} {:>7} {:>8} {:>9} {:>8} {:>7} {:>7} {:>7} {:>14}\n", label,
-                                 r.stats.wallSeconds, r.stats.realTimeFactor(), r.stats.steps, r.stats.attempts,
-                                 r.stats.realizations, r.stats.newtonIterations, r.stats.errorTestFailures,
-                                 r.stats.convergenceFailures, r.events.getEvents().size(), err);
+    std::cout << "realisations: right-hand sides of every kind; jac: Jacobians formed and their share of the "
+                 "realisations (- where Simbody does not say); event offsets: largest |dt| against the reference "
+                 "[us]\n";
+    const std::string head =
+        "{:<12} {:>8} {:>8} {:>6} {:>6} {:>7} {:>6} {:>5} {:>5} {:>6} {:>6} {:>6} {:>10} {:>8} {:>8} {:>8}\n";
+    std::cout << fmt::format(head, "integrator", "wall [s]", "x rtime", "steps", "errf", "realis", "/step", "jac",
+                             "jac %", "newton", "convf", "events", "max|dw|", "gearbox", "clutch", "contact");
+    auto row = [&](const std::string& label, const amt::ScenarioRunResult& r, const amt::ScenarioRunResult* against) {
+        const amt::RunStats& st = r.stats;
+        const bool knowsJac = st.jacobianEvaluations >= 0;
+        auto isContact = [](const std::string& sub) { return sub.rfind("contact:", 0) == 0; };
+        std::cout << fmt::format(
+            head, label, fmt::format("{:.3f}", st.wallSeconds), fmt::format("{:.3f}", st.realTimeFactor()), st.steps,
+            st.errorTestFailures, st.realizations,
+            fmt::format("{:.2f}", double(st.realizations) / std::max(1L, st.steps)),
+            knowsJac ? std::to_string(st.jacobianEvaluations) : "-",
+            knowsJac ? fmt::format("{:.0f}", 100.0 * st.jacobianRealizations / std::max(1L, st.realizations)) : "-",
+            st.newtonIterations, st.convergenceFailures, r.events.getEvents().size(),
+            against ? fmt::format("{:.3e}", maxSpeedError(r, *against)) : "-",
+            against ? offsetText(maxEventOffset(r.events, against->events,
+                                                [](const std::string& sub) { return sub == "gearbox"; }))
+                    : "-",
+            against ? offsetText(maxEventOffset(r.events, against->events,
+                                                [](const std::string& sub) { return sub == "clutch"; }))
+                    : "-",
+            against ? offsetText(maxEventOffset(r.events, against->events, isContact)) : "-");
     };
-    for (const std::string integ : {"cpodes", "rkmerson"}) {
+    for (const std::string& integ : integrators) {
         std::optional<amt::ScenarioRunResult> best;
         for (int k = 0; k < repeats; ++k) {
             std::optional<amt::ScenarioRunResult> r = runWith(integ, accuracy, reached);
@@ -105,13 +155,13 @@ int main(int argc, char** argv) {
             if (!best || r->stats.wallSeconds < best->stats.wallSeconds) best = std::move(r);
         }
         if (best)
-            row(integ, *best, fmt::format("{:.3e}", maxSpeedError(*best, *ref)));
+            row(integ, *best, &*ref);
         else
             std::cout << fmt::format(
                 "{:<10} did not finish within {} s of wall time: reached t = {:.4f} s of {} s "
                 "(x realtime {:.2e})\n",
                 integ, budget, reached, sc.duration, reached / budget);
     }
-    row("reference", *ref, "-");
+    row("reference", *ref, nullptr);
     return 0;
 }

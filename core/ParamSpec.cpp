@@ -22,7 +22,8 @@ const char* paramRuleText(ParamRule r) {
         case ParamRule::FractionHalfOpen01: return "must be in [0, 1)";
         case ParamRule::Accuracy: return "must be in (0, 0.1)";
         case ParamRule::AboveVacuum: return "must be > -101325 Pa (gauge pressure above absolute vacuum)";
-        case ParamRule::Integrator: return "must be one of cpodes|rkmerson";
+        case ParamRule::Integrator: return "must be one of cvode|cpodes|rkmerson";
+        case ParamRule::JacobianKind: return "must be one of structured|dense";
         case ParamRule::StopLaw: return "must be one of rigid|compliant";
         case ParamRule::Polynomial: return "must be a non-empty list of finite coefficients";
         case ParamRule::TableNonNegative: return "table values must be >= 0";

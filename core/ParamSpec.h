@@ -33,7 +33,8 @@ enum class ParamRule {
     FractionHalfOpen01,  ///< in [0, 1)
     Accuracy,            ///< in (0, 0.1)
     AboveVacuum,         ///< > -101325 Pa (gauge pressure above absolute vacuum)
-    Integrator,          ///< one of cpodes | rkmerson
+    Integrator,          ///< one of cvode | cpodes | rkmerson
+    JacobianKind,        ///< one of structured | dense
     StopLaw,             ///< one of rigid | compliant
     Polynomial,          ///< non-empty list of finite coefficients
     TableNonNegative,    ///< table (may be empty) with y >= 0

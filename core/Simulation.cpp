@@ -1,10 +1,14 @@
 #include "core/Simulation.h"
 #include "core/SimTKUsing.h"
 
+#include "core/CvodeStepper.h"
+
 #include "core/SimulationError.h"
 #include "core/StateLimit.h"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <sstream>
 
@@ -12,12 +16,15 @@ namespace amt {
 
 Simulation::Simulation(const MultibodySystem& system, const SolverOptions& options) : system_(system), opt_(options) {
     if (!isKnownIntegrator(opt_.integrator))
-        throw std::invalid_argument("unknown integrator '" + opt_.integrator + "' (expected cpodes or rkmerson)");
+        throw std::invalid_argument("unknown integrator '" + opt_.integrator +
+                                    "' (expected cvode, cpodes or rkmerson)");
 }
 
 Simulation::~Simulation() = default;
 
-bool Simulation::isKnownIntegrator(const std::string& name) { return name == "cpodes" || name == "rkmerson"; }
+bool Simulation::isKnownIntegrator(const std::string& name) {
+    return name == "cvode" || name == "cpodes" || name == "rkmerson";
+}
 
 namespace {
 std::unique_ptr<Integrator> makeIntegrator(const MultibodySystem& sys, const SolverOptions& o) {
@@ -67,7 +74,88 @@ RunStats Simulation::runAt(State& state, const std::vector<double>& sampleTimes,
     return runTimes(state, rest, atStart, sample);
 }
 
+void Simulation::fail(const State& s, const std::string& what) const {
+    // The describers realise the state; one that cannot be (a failed
+    // initialisation) is named by its raw state vector.
+    std::string mode = "?", state;
+    try {
+        if (describe_) mode = describe_(s);
+        state = describeState_ ? describeState_(s) : describeState(s);
+    } catch (const std::exception&) {
+        state = describeState(s);
+    }
+    throw SimulationError(s.getTime(), mode, what + "; offending state " + state);
+}
+
+RunStats Simulation::runCvode(State& state, const std::vector<double>& times, bool sampleStart, const Sampler& sample) {
+    const double tEnd = times.empty() ? state.getTime() : times.back();
+    CvodeOptions co;
+    co.accuracy = opt_.accuracy;
+    co.constraintTolerance = std::min(1e-8, opt_.accuracy * 1e-2);
+    co.maxStep = opt_.maxStep;
+    co.minStep = opt_.minStep;
+    co.jacobian = opt_.jacobian;
+    CvodeStepper stepper(system_, co);
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double t0 = state.getTime();
+    try {
+        stepper.initialize(state);
+    } catch (const SimulationError&) {
+        throw;
+    } catch (const std::exception& e) {
+        fail(state, std::string("initialisation failed: ") + e.what());
+    }
+    if (sampleStart) sample(stepper.getState());
+    RunStats r;
+    double lastRestart = -HUGE_VAL;
+    for (const double tOut : times) {
+        for (;;) {
+            try {
+                stepper.stepTo(tOut);
+                break;
+            } catch (const SimulationError&) {
+                throw;
+            } catch (const ImpossibleState& e) {
+                throw SimulationError(e.getTime(), describe_ ? describe_(stepper.getAdvancedState()) : "?", e.what());
+            } catch (const std::exception& e) {
+                // As for CPodes: one restart at order 1 from the last accepted state.
+                const State last = stepper.getAdvancedState();
+                if (r.restarts >= kMaxRestarts || !(last.getTime() > lastRestart)) fail(last, e.what());
+                lastRestart = last.getTime();
+                ++r.restarts;
+                try {
+                    stepper.initialize(last);
+                } catch (const std::exception& e2) {
+                    fail(last, std::string(e.what()) + "; restart failed: " + e2.what());
+                }
+            }
+        }
+        sample(stepper.getState());
+        if (progress_) progress_(stepper.getTime(), tEnd);
+    }
+    state = stepper.getState();
+    const CvodeStats c = stepper.getStats();
+    if (std::getenv("AMT_CVODE_DEBUG"))
+        fprintf(stderr, "cvode: steps %ld realis %ld jac %ld jacRealis %ld root %ld proj %ld restarts %ld roots %ld sched %ld patterns %ld groups %.1f lsetups %ld\n",
+                c.steps, c.realizations, c.jacobianEvaluations, c.jacobianRealizations, c.rootRealizations, c.projections,
+                c.restarts, c.rootReturns, c.scheduledEvents, c.patternsLearnt, c.meanColumnGroups, c.linearSolverSetups);
+    r.steps = c.steps;
+    r.attempts = c.steps + c.errorTestFailures + c.convergenceFailures;
+    r.realizations = c.realizations;
+    r.projections = c.projections;
+    r.errorTestFailures = c.errorTestFailures;
+    r.convergenceFailures = c.convergenceFailures;
+    r.newtonIterations = c.newtonIterations;
+    r.jacobianEvaluations = c.jacobianEvaluations;
+    r.jacobianRealizations = c.jacobianRealizations;
+    r.rootRealizations = c.rootRealizations;
+    r.simulatedSeconds = stepper.getTime() - t0;
+    r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return r;
+}
+
 RunStats Simulation::runTimes(State& state, const std::vector<double>& times, bool sampleStart, const Sampler& sample) {
+    if (opt_.integrator == "cvode") return runCvode(state, times, sampleStart, sample);
     const double tEnd = times.empty() ? state.getTime() : times.back();
     auto integ = makeIntegrator(system_, opt_);
     TimeStepper ts(system_, *integ);

@@ -13,11 +13,14 @@ namespace amt {
 
 /** Integrator settings (parameter section `solver`). */
 struct SolverOptions {
-    std::string integrator = "cpodes";  ///< cpodes (BDF/Newton) | rkmerson
+    std::string integrator = "cpodes";  ///< cvode (own CVODE driver) | cpodes (Simbody's BDF/Newton) | rkmerson
     double accuracy = 1e-6;             ///< relative accuracy requested
     double maxStep = 1e-3;              ///< largest step [s]
     double minStep = 1e-12;             ///< smallest step before failure [s]
     double outputDt = 1e-3;             ///< sampling interval of the trace [s]
+    /** cvode only: structured (exact q̇ = u rows, grouped columns) | dense
+    (one right-hand side per state). Not a model parameter: benchmarks set it. */
+    std::string jacobian = "structured";
 };
 
 /** Counts and timings of one run. */
@@ -33,7 +36,12 @@ struct RunStats {
     Jacobian costs one right-hand side per state and is included in `realizations`. */
     long newtonIterations = 0;
     long eventsHandled = 0;  ///< triggered + scheduled events handled by Simbody
-    int restarts = 0;        ///< integrator restarts after a failed step (Simulation::kMaxRestarts at most)
+    /** Jacobians formed and the realisations they cost (cvode; −1 where the
+    integrator does not say: Simbody's CPodes and RK-Merson). */
+    long jacobianEvaluations = -1;
+    long jacobianRealizations = -1;
+    long rootRealizations = -1;  ///< realisations spent on event-trigger functions (cvode; −1 unknown)
+    int restarts = 0;            ///< integrator restarts after a failed step (Simulation::kMaxRestarts at most)
     double wallSeconds = 0;
     double simulatedSeconds = 0;
     double realTimeFactor() const { return wallSeconds > 0 ? simulatedSeconds / wallSeconds : 0; }
@@ -78,6 +86,9 @@ public:
 private:
     /** Shared loop: samples at t0 (if `sampleStart`), then at each of `times`. */
     RunStats runTimes(SimTK::State& state, const std::vector<double>& times, bool sampleStart, const Sampler& sample);
+    /** runTimes with the project's CVODE driver (integrator "cvode"). */
+    RunStats runCvode(SimTK::State& state, const std::vector<double>& times, bool sampleStart, const Sampler& sample);
+    [[noreturn]] void fail(const SimTK::State& s, const std::string& what) const;
     const SimTK::MultibodySystem& system_;
     SolverOptions opt_;
     ModeDescriber describe_, describeState_;

@@ -87,7 +87,7 @@ std::vector<ParamInfo> buildRegistry() {
 #undef AMT_IN_SOLVER
 
 const std::vector<std::string>& integratorNames() {
-    static const std::vector<std::string> n{"cpodes", "rkmerson"};
+    static const std::vector<std::string> n{"cvode", "cpodes", "rkmerson"};
     return n;
 }
 
@@ -166,7 +166,13 @@ std::optional<ParamViolation> checkValue(const ParamInfo& info, const Parameters
             if (info.rule == Rl::Integrator) {
                 const auto& names = integratorNames();
                 if (std::find(names.begin(), names.end(), s) == names.end())
-                    return ParamViolation{"must be one of cpodes|rkmerson, got '" + s + "'" +
+                    return ParamViolation{"must be one of cvode|cpodes|rkmerson, got '" + s + "'" +
+                                          detail::didYouMean(s, names)};
+            }
+            if (info.rule == Rl::JacobianKind) {
+                const std::vector<std::string> names{"structured", "dense"};
+                if (std::find(names.begin(), names.end(), s) == names.end())
+                    return ParamViolation{"must be one of structured|dense, got '" + s + "'" +
                                           detail::didYouMean(s, names)};
             }
             if (info.rule == Rl::StopLaw) {

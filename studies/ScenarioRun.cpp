@@ -19,6 +19,7 @@ SolverOptions solverOptionsFrom(const Parameters& p, const Scenario& sc) {
     o.accuracy = p.solver.accuracy;
     o.maxStep = p.solver.max_step;
     o.minStep = p.solver.min_step;
+    o.jacobian = p.solver.jacobian;
     o.outputDt = sc.effectiveOutputDt(p);
     return o;
 }
