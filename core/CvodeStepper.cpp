@@ -60,14 +60,22 @@ public:
     int roots(double t, const double* y, double* g);
     int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector tmp);
     int project(double t, const double* y, double* corr);
+    void keep(SUNMatrix J) {
+        if (!lastJ_) lastJ_ = SUNMatClone(J);
+        SUNMatCopy(J, lastJ_);
+        haveLastJ_ = true;
+    }
     void error(const char* msg) { lastError_ = msg; }
 
 private:
     void release();
     void setup(const State& s);
-    void restart(const State& s);
+    /** (Re)starts CVODE at `s`; `sameMode`: nothing at Instance stage or
+    below changed since the last Jacobian, which then serves the first step. */
+    void restart(const State& s, bool sameMode = false);
     void bankCounters();
     void loadY(State& s, double t, const double* y) const;
+    bool holds(const State& s, double t, const double* y) const;
     void realizeDerivatives(State& s) const;
     void handle(Event::Cause cause, const Array_<EventId>& ids, double t, bool atStopTime);
     void setStopTime(double tStop);
@@ -98,6 +106,9 @@ private:
     long jacSincePattern_ = 0;
     long convFailsAtLastJac_ = 0;
     long groupSum_ = 0, structuredJacs_ = 0;
+    SUNMatrix lastJ_ = nullptr;  // the last Jacobian formed, for the first step after a restart
+    bool haveLastJ_ = false, reuseAtRestart_ = false;
+    long jacReuses_ = 0;
 
     CvodeStats banked_;  // counters of CVODE instances before the last re-initialisation
     long realizations_ = 0, jacRealizations_ = 0, rootRealizations_ = 0, jacobians_ = 0, projections_ = 0;
@@ -123,6 +134,9 @@ void CvodeStepper::Impl::release() {
     if (cv_) CVodeFree(&cv_);
     if (ls_) SUNLinSolFree(ls_);
     if (A_) SUNMatDestroy(A_);
+    if (lastJ_) SUNMatDestroy(lastJ_);
+    lastJ_ = nullptr;
+    haveLastJ_ = reuseAtRestart_ = false;
     for (N_Vector* v : {&y_, &atol_, &ewt_})
         if (*v) N_VDestroy(*v), *v = nullptr;
     ls_ = nullptr;
@@ -133,6 +147,18 @@ void CvodeStepper::Impl::loadY(State& s, double t, const double* y) const {
     s.updTime() = t;
     Vector& Y = s.updY();
     for (int i = 0; i < ny_; ++i) Y[i] = y[i];
+}
+
+/** Whether `s` is at (t, y) to rounding: CVODE adds a projection's
+correction to its own vector, so the projected state it then evaluates the
+root functions on differs from the one projected by an ulp. */
+bool CvodeStepper::Impl::holds(const State& s, double t, const double* y) const {
+    if (s.getTime() != t) return false;
+    const Vector& Y = s.getY();
+    const double eps = 4 * std::numeric_limits<double>::epsilon();
+    for (int i = 0; i < ny_; ++i)
+        if (std::abs(Y[i] - y[i]) > eps * std::max(std::abs(Y[i]), std::abs(y[i]))) return false;
+    return true;
 }
 
 void CvodeStepper::Impl::realizeDerivatives(State& s) const {
@@ -159,7 +185,9 @@ int CvodeStepper::Impl::rhs(double t, const double* y, double* ydot) {
 
 int CvodeStepper::Impl::roots(double t, const double* y, double* g) {
     try {
-        loadY(work_, t, y);
+        // At the end of a step CVODE asks for the roots at the state it has
+        // just projected: keep its Position and Velocity realisation.
+        if (!holds(work_, t, y)) loadY(work_, t, y);
         realizeDerivatives(work_);
         ++realizations_;
         ++rootRealizations_;
@@ -236,6 +264,13 @@ int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix 
     const double* y = N_VGetArrayPointer(yv);
     const double* fy = N_VGetArrayPointer(fyv);
     try {
+        if (reuseAtRestart_ && haveLastJ_) {  // the first Newton matrix after a restart in the same mode
+            reuseAtRestart_ = false;
+            SUNMatCopy(lastJ_, J);
+            ++jacReuses_;
+            return 0;
+        }
+        reuseAtRestart_ = false;
         ++jacobians_;
         long convFails = 0;
         CVodeGetNumNonlinSolvConvFails(cv_, &convFails);
@@ -244,6 +279,7 @@ int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix 
         if (relearn) {
             learnPattern(t, y, fy, J, N_VGetArrayPointer(tmp));
             jacSincePattern_ = 0;
+            keep(J);
             return 0;
         }
         ++jacSincePattern_;
@@ -264,6 +300,7 @@ int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix 
         for (const auto& [qRow, uCol] : structure_.exactRows()) SUNDenseMatrix_Column(J, uCol)[qRow] = 1.0;
         groupSum_ += long(structure_.groups().size());
         ++structuredJacs_;
+        keep(J);
         return 0;
     } catch (const std::exception& e) {
         lastError_ = e.what();
@@ -311,10 +348,10 @@ void CvodeStepper::Impl::setup(const State& s) {
     }
     const int nt = s.getNEventTriggers();
     if (std::getenv("AMT_CVODE_DEBUG"))
-        fprintf(stderr, "cvode: ny %d nq %d nu %d nz %d triggers %d (pos %d vel %d dyn %d acc %d) exact rows %zu\n", ny_, nq_, nu_,
-                s.getNZ(), nt, s.getNEventTriggersByStage(Stage::Position), s.getNEventTriggersByStage(Stage::Velocity),
-                s.getNEventTriggersByStage(Stage::Dynamics), s.getNEventTriggersByStage(Stage::Acceleration),
-                structure_.exactRows().size());
+        fprintf(stderr, "cvode: ny %d nq %d nu %d nz %d triggers %d (pos %d vel %d dyn %d acc %d) exact rows %zu\n",
+                ny_, nq_, nu_, s.getNZ(), nt, s.getNEventTriggersByStage(Stage::Position),
+                s.getNEventTriggersByStage(Stage::Velocity), s.getNEventTriggersByStage(Stage::Dynamics),
+                s.getNEventTriggersByStage(Stage::Acceleration), structure_.exactRows().size());
     rootsFound_.assign(nt, 0);
     if (nt > 0) {
         CVodeRootInit(cv_, nt, cvRoots);
@@ -325,13 +362,14 @@ void CvodeStepper::Impl::setup(const State& s) {
 }
 
 /** Trigger directions from Simbody's trigger info (they may change with the mode). */
-void CvodeStepper::Impl::restart(const State& s) {
+void CvodeStepper::Impl::restart(const State& s, bool sameMode) {
     if (!cv_) {
         setup(s);
     } else {
         bankCounters();
         for (int i = 0; i < ny_; ++i) N_VGetArrayPointer(y_)[i] = s.getY()[i];
         if (CVodeReInit(cv_, s.getTime(), y_) != CV_SUCCESS) fail(CV_ILL_INPUT, s.getTime());
+        reuseAtRestart_ = sameMode;
         stopTime_ = kNoStop;
         CVodeSetStopTime(cv_, stopTime_);
         ++restarts_;
@@ -376,6 +414,7 @@ CvodeStats CvodeStepper::Impl::stats() const {
     r.rootReturns = rootReturns_;
     r.scheduledEvents = scheduled_;
     r.patternsLearnt = patterns_;
+    r.jacobianReuses = jacReuses_;
     r.meanColumnGroups = structuredJacs_ ? double(groupSum_) / structuredJacs_ : 0.0;
     return r;
 }
@@ -436,7 +475,8 @@ void CvodeStepper::Impl::handle(Event::Cause cause, const Array_<EventId>& ids, 
     const Vector& w = s.getEventTriggers();
     bool zeroWitness = false;
     for (int i = 0; i < w.size(); ++i) zeroWitness = zeroWitness || w[i] == 0;
-    if (lowest < Stage::Report || zeroWitness || (atStopTime && opt_.restartAtBreakpoints)) restart(s);
+    if (lowest < Stage::Report || zeroWitness || (atStopTime && opt_.restartAtBreakpoints))
+        restart(s, lowest > Stage::Instance);
     out_ = s;
     realizeDerivatives(out_);
 }

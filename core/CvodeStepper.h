@@ -55,6 +55,7 @@ struct CvodeStats {
     long jacobianRealizations = 0;  ///< of which spent on Jacobians
     long rootRealizations = 0;      ///< of which spent on root functions
     long jacobianEvaluations = 0;   ///< Jacobians formed
+    long jacobianReuses = 0;        ///< restarts served by the Jacobian of the mode they restart in
     long linearSolverSetups = 0;    ///< Newton matrix factorisations
     long projections = 0;           ///< projections onto the constraints
     long restarts = 0;              ///< CVODE re-initialisations (events, breakpoints, recoveries)
