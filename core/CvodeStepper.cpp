@@ -256,7 +256,9 @@ void CvodeStepper::Impl::learnPattern(double t, const double* y, const double* f
         for (int i = 0; i < ny_; ++i) col[i] = (fp[i] - fy[i]) / inc[j];
         yp[j] = y[j];
     }
-    structure_.learn(J);
+    std::vector<const double*> columns(ny_);
+    for (int j = 0; j < ny_; ++j) columns[j] = SUNDenseMatrix_Column(J, j);
+    structure_.learn(columns);
     ++patterns_;
 }
 
@@ -524,6 +526,13 @@ void CvodeStepper::Impl::stepTo(double tOut) {
             continue;
         }
         if (tCur >= tOut) return;
+        if (tOut - tCur <= 64 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(tOut))) {
+            // Closer than CVODE can step (an output time a rounding error past
+            // an event's): the state is the same, only its time moves.
+            out_.updTime() = tOut;
+            realizeDerivatives(out_);
+            return;
+        }
         const double target = std::min(tOut, tSched);
         double tn = 0;
         CVodeGetCurrentTime(cv_, &tn);

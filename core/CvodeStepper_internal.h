@@ -5,8 +5,6 @@ sparsity pattern of the other rows and its column groups). */
 
 #include "core/SimbodyGuard.h"
 
-#include <sunmatrix/sunmatrix_dense.h>
-
 #include <utility>
 #include <vector>
 
@@ -25,9 +23,10 @@ to their known 1. */
 class JacobianStructure {
 public:
     void reset(int ny, int nq, const std::vector<int>& qRate);
-    /** Adds the nonzeros of a full difference-quotient Jacobian `J` to the
-    pattern (the union over the mode's learnt patterns) and regroups. */
-    void learn(SUNMatrix J);
+    /** Adds the nonzeros of a full difference-quotient Jacobian, given by its
+    columns (each ny long), to the pattern (the union of every pattern
+    learnt so far: a superset is still right) and regroups. */
+    void learn(const std::vector<const double*>& columns);
     void invalidate() { valid_ = false; }
     bool valid() const { return valid_; }
     const std::vector<std::vector<int>>& groups() const { return groups_; }

@@ -46,9 +46,9 @@ void JacobianStructure::reset(int ny, int nq, const std::vector<int>& qRate) {
     groups_.clear();
 }
 
-void JacobianStructure::learn(SUNMatrix J) {
+void JacobianStructure::learn(const std::vector<const double*>& columns) {
     for (int j = 0; j < ny_; ++j) {
-        const double* col = SUNDenseMatrix_Column(J, j);
+        const double* col = columns[j];
         for (int i = 0; i < ny_; ++i)
             if (!isExactRow_[i] && col[i] != 0) seen_[j][i] = 1;
     }
