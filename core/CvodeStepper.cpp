@@ -52,6 +52,7 @@ public:
     void stepTo(double tOut);
     const State& state() const { return out_; }
     const State& advanced();
+    const State& lastTrial();
     double time() const { return out_.getTime(); }
     CvodeStats stats() const;
 
@@ -101,7 +102,15 @@ private:
     double lastEventTime_ = -std::numeric_limits<double>::infinity();
     double stopTime_ = kNoStop;
     std::string lastError_;
+    double trialT_ = 0;
+    std::vector<double> trialY_;  // the argument of the last right-hand side
+    State trial_;
+    bool debugErr_ = std::getenv("AMT_CVODE_DEBUG") && std::string(std::getenv("AMT_CVODE_DEBUG")) == "2";
 
+public:
+    std::vector<long> errCount_;
+
+private:
     internal::JacobianStructure structure_;
     long jacSincePattern_ = 0;
     long convFailsAtLastJac_ = 0;
@@ -170,6 +179,8 @@ void CvodeStepper::Impl::realizeDerivatives(State& s) const {
 }
 
 int CvodeStepper::Impl::rhs(double t, const double* y, double* ydot) {
+    trialT_ = t;
+    trialY_.assign(y, y + ny_);
     try {
         loadY(work_, t, y);
         realizeDerivatives(work_);
@@ -184,6 +195,24 @@ int CvodeStepper::Impl::rhs(double t, const double* y, double* ydot) {
 }
 
 int CvodeStepper::Impl::roots(double t, const double* y, double* g) {
+    if (debugErr_) {
+        double tn = 0;
+        CVodeGetCurrentTime(cv_, &tn);
+        if (t == tn) {
+            N_Vector ele = N_VClone(y_);
+            CVodeGetEstLocalErrors(cv_, ele);
+            CVodeGetErrWeights(cv_, ewt_);
+            int worst = 0;
+            double wv = -1;
+            for (int i = 0; i < ny_; ++i) {
+                const double v = std::abs(N_VGetArrayPointer(ele)[i] * N_VGetArrayPointer(ewt_)[i]);
+                if (v > wv) wv = v, worst = i;
+            }
+            if (int(errCount_.size()) < ny_) errCount_.assign(ny_, 0);
+            ++errCount_[worst];
+            N_VDestroy(ele);
+        }
+    }
     try {
         // At the end of a step CVODE asks for the roots at the state it has
         // just projected: keep its Position and Velocity realisation.
@@ -517,12 +546,16 @@ void CvodeStepper::Impl::stepTo(double tOut) {
         Array_<EventId> schedIds;
         sys_.realize(out_, Stage::Time);
         sys_.calcTimeOfNextScheduledEvent(out_, tSched, schedIds, lastEventTime_ != tCur);
-        if (tSched <= tCur * (1 + eps)) {  // due now (at the start, or reported before it was handled)
+        if (tSched <= tCur + eps * std::max(1.0, std::abs(tCur))) {
+            // Due now (at the start, or reported before it was handled), or a
+            // rounding error ahead: handled at its own time, so that the next
+            // query, which excludes that time, moves on.
             for (int i = 0; i < ny_; ++i) N_VGetArrayPointer(y_)[i] = out_.getY()[i];
             work_ = out_;
             ++scheduled_;
-            lastEventTime_ = tCur;
-            handle(Event::Cause::Scheduled, schedIds, tCur, true);
+            const double at = std::max(tCur, tSched);
+            lastEventTime_ = at;
+            handle(Event::Cause::Scheduled, schedIds, at, true);
             continue;
         }
         if (tCur >= tOut) return;
@@ -536,7 +569,7 @@ void CvodeStepper::Impl::stepTo(double tOut) {
         const double target = std::min(tOut, tSched);
         double tn = 0;
         CVodeGetCurrentTime(cv_, &tn);
-        if (tSched < Infinity && tSched > tn) setStopTime(tSched);
+        setStopTime(tSched < Infinity && tSched > tn ? tSched : kNoStop);
         double tret = tCur;
         lastError_.clear();
         const int flag = CVode(cv_, target, y_, &tret, CV_NORMAL);
@@ -562,6 +595,12 @@ void CvodeStepper::Impl::stepTo(double tOut) {
         lastEventTime_ = tret;
         handle(Event::Cause::Scheduled, schedIds, tret, true);
     }
+}
+
+const State& CvodeStepper::Impl::lastTrial() {
+    trial_ = work_;
+    if (int(trialY_.size()) == ny_) loadY(trial_, trialT_, trialY_.data());
+    return trial_;
 }
 
 const State& CvodeStepper::Impl::advanced() {
@@ -590,7 +629,12 @@ void CvodeStepper::initialize(const State& initial) { impl_->initialize(initial)
 void CvodeStepper::stepTo(double tOut) { impl_->stepTo(tOut); }
 const State& CvodeStepper::getState() const { return impl_->state(); }
 const State& CvodeStepper::getAdvancedState() const { return impl_->advanced(); }
+const State& CvodeStepper::getLastTrialState() const { return impl_->lastTrial(); }
 double CvodeStepper::getTime() const { return impl_->time(); }
 CvodeStats CvodeStepper::getStats() const { return impl_->stats(); }
+void CvodeStepper::debugDump() const {
+    for (std::size_t i = 0; i < impl_->errCount_.size(); ++i)
+        if (impl_->errCount_[i]) fprintf(stderr, "err-dominant y[%zu]: %ld steps\n", i, impl_->errCount_[i]);
+}
 
 }  // namespace amt

@@ -84,8 +84,12 @@ public:
     (time ≥ getState()'s), realised to Acceleration: the last good state to
     report or restart from after a failure. */
     const SimTK::State& getAdvancedState() const;
+    /** The state CVODE last evaluated the right-hand side at (not realised):
+    after a failure, the iterate it failed on — what a failure message names. */
+    const SimTK::State& getLastTrialState() const;
     double getTime() const;
     CvodeStats getStats() const;
+    void debugDump() const;
 
     class Impl;
 

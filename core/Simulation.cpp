@@ -120,7 +120,8 @@ RunStats Simulation::runCvode(State& state, const std::vector<double>& times, bo
             } catch (const std::exception& e) {
                 // As for CPodes: one restart at order 1 from the last accepted state.
                 const State last = stepper.getAdvancedState();
-                if (r.restarts >= kMaxRestarts || !(last.getTime() > lastRestart)) fail(last, e.what());
+                if (r.restarts >= kMaxRestarts || !(last.getTime() > lastRestart))
+                    fail(stepper.getLastTrialState(), e.what());
                 lastRestart = last.getTime();
                 ++r.restarts;
                 try {
@@ -135,6 +136,7 @@ RunStats Simulation::runCvode(State& state, const std::vector<double>& times, bo
     }
     state = stepper.getState();
     const CvodeStats c = stepper.getStats();
+    if (std::getenv("AMT_CVODE_DEBUG")) stepper.debugDump();
     if (std::getenv("AMT_CVODE_DEBUG"))
         fprintf(stderr,
                 "cvode: steps %ld realis %ld jac %ld jacRealis %ld root %ld proj %ld restarts %ld roots %ld sched %ld "

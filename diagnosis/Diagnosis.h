@@ -171,6 +171,10 @@ struct DiagnosisResult {
         std::vector<double> t, measured, nominal, corrected;
     };
     std::vector<Trace> traces;
+    /** Wall time of each stage [s], in order (prepare, tolerance band, where,
+    screening, fits or calibration, evaluation, verdict, report): for
+    benchmarks; never in report.json, which stays byte-identical. */
+    std::vector<std::pair<std::string, double>> stageSeconds;
 };
 
 /** Runs the diagnosis. `p`: the nominal parameters (validated; each file's

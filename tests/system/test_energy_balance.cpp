@@ -204,7 +204,10 @@ TEST(EnergyBalance, ValveBenchResidualShrinksWithAccuracy) {
 // steady flow, then a dump that pulls the inlet into cavitation (column
 // separation and slams, the hardest part for the integrator: the residual
 // there is ~1e-7 of the throughput at accuracy 1e-8, not converging cleanly
-// as β_eff collapses near p_v).
+// as β_eff collapses near p_v). Run at 1e-9: the CVODE driver's tolerance
+// on a pressure is accuracy × 1 MPa (0.01 Pa at 1e-8, where CPodes held every
+// state to 1e-9 absolute), and its residual falls with it — 1.5e-6, 2.1e-7,
+// 3.9e-8 of the throughput at 1e-8, 1e-9, 1e-10.
 TEST(EnergyBalance, PipelineAloneBalances) {
     const Parameters P = Parameters::defaults();
     Plant plant;
@@ -222,7 +225,7 @@ TEST(EnergyBalance, PipelineAloneBalances) {
     plant.updAux().applyZWeights(s);
     line.setState(s, pk0, 0.0);
     SolverOptions so;
-    so.accuracy = 1e-8;
+    so.accuracy = 1e-9;
     so.outputDt = 1e-4;
     so.maxStep = 1e-4;
     Simulation sim(plant.getSystem(), so);
