@@ -52,6 +52,14 @@ IdentifyCommand::IdentifyCommand(CLI::App& app) {
     cmd_->add_option("--max-evals", maxEvals_, "Budget of model evaluations (default 60)")->check(positiveNumber());
     cmd_->add_option("--loss", loss_, "huber (default, c = 3 sigma), linear or cauchy")
         ->check(CLI::IsMember({"huber", "linear", "cauchy"}));
+    cmd_->add_option("--tolerance", tolerance_,
+                     "Relative half-width of the tolerance of every parameter not fitted, in the standard errors "
+                     "(default 0.05; 0: sensor noise only)")
+        ->check(CLI::Range(0.0, 0.5));
+    cmd_->add_option("--nuisance", nuisance_,
+                     "Parameters whose tolerance enters the standard errors, comma-separated (default: every "
+                     "perturbable parameter not fitted)")
+        ->delimiter(',');
     cmd_->add_option("--out", outDir_, "Output directory (params.yaml, identify.json, identify.md, PNGs)")->required();
     cmd_->add_flag("--no-plot", noPlot_, "Do not write the PNG overlays");
     cmd_->add_flag("--quiet", quiet_, "No progress on stderr and no summary line");
@@ -72,6 +80,11 @@ int IdentifyCommand::run() const {
         const ParamInfo* pi = Parameters::info(k);
         (void)Parameters::fitRange(k, pi && pi->type == ParamInfo::Type::Scalar ? start.get(k) : 1.0);
     }
+    for (const std::string& k : nuisance_)
+        if (!Parameters::info(k) || Parameters::info(k)->type != ParamInfo::Type::Scalar)
+            throw InputError("--nuisance", 0, k, "not a scalar parameter key (amtsim params lists them)");
+    o.tolerance = tolerance_;
+    o.nuisance = nuisance_;
     std::vector<MeasuredData> data;
     for (const std::string& f : data_) data.push_back(MeasuredData::readFile(f));
     o.fit.loss = lossOf(loss_);
@@ -109,12 +122,22 @@ int IdentifyCommand::run() const {
     if (!quiet_) {
         std::cout << fmt::format("identify ({}): {} evaluations, RMS {:.4g} -> {:.4g} sigma\n",
                                  subsystemName(r.subsystem), r.fit.evaluations, r.fit.rmsInitial, r.fit.rms);
-        for (std::size_t j = 0; j < r.fit.names.size(); ++j)
-            std::cout << (r.fit.identifiable[j]
-                              ? fmt::format("  {} = {:.6g} +- {:.3g} {} (start {:.6g})\n", r.fit.names[j],
-                                            r.fit.value[j], r.fit.stdError[j], r.units[j], r.fit.initial[j])
+        const Uncertainty& u = r.uncertainty;
+        for (std::size_t j = 0; j < r.fit.names.size(); ++j) {
+            std::string dom;
+            for (const NuisanceShare& d : u.dominant[j])
+                dom += fmt::format("{}{} {:.3g}", dom.empty() ? "" : ", ", d.key, d.stdError);
+            const std::string se =
+                fmt::format("+- {:.3g} {} (noise {:.3g}, tolerance {:.3g}{})", u.stdError[j], r.units[j],
+                            u.stdErrorNoise[j], u.stdErrorTolerance[j], dom.empty() ? "" : ": " + dom);
+            std::cout << (r.identified(j) ? fmt::format("  {} = {:.6g} {} (start {:.6g})\n", r.fit.names[j],
+                                                        r.fit.value[j], se, r.fit.initial[j])
+                          : r.fit.identifiable[j]
+                              ? fmt::format("  {}: NOT determined by these data ({:.6g} {}; kept at {:.6g})\n",
+                                            r.fit.names[j], r.fit.value[j], se, r.fit.initial[j])
                               : fmt::format("  {}: NOT identifiable from these data (kept at {:.6g})\n", r.fit.names[j],
                                             r.fit.initial[j]));
+        }
         for (const std::string& w : r.fit.warnings) std::cout << "  warning: " << w << "\n";
         std::cout << fmt::format("wrote {}/params.yaml, identify.json, identify.md, timing.json{}\n", outDir_,
                                  pngs ? fmt::format(", {} PNG(s)", pngs) : "");

@@ -4,7 +4,7 @@ docs/identify.md).
 
     amtsim identify --data A.csv [B.csv ...] --fit key1,key2,... [--subsystem gearbox|clutch|drivetrain]
                     [--scenario S] [--params F] [--set k=v ...] [--threads N] [--max-evals N]
-                    [--loss huber|linear|cauchy] [--no-plot] [--quiet] --out DIR
+                    [--loss huber|linear|cauchy] [--tolerance S] [--nuisance key,...] [--no-plot] [--quiet] --out DIR
 
 Writes DIR/params.yaml, DIR/identify.json, DIR/identify.md and one PNG
 overlay per fitted channel and file (measured, before, after), each
@@ -29,9 +29,10 @@ public:
 
 private:
     CLI::App* cmd_;
-    std::vector<std::string> data_, fit_, sets_;
+    std::vector<std::string> data_, fit_, sets_, nuisance_;
     std::string subsystem_, scenarioFile_, paramsFile_, outDir_, loss_ = "huber";
     int threads_ = 0, maxEvals_ = 60;
+    double tolerance_ = 0.05;
     bool quiet_ = false, noPlot_ = false;
 };
 

@@ -21,23 +21,9 @@ bool isBench(const Prepared& f) { return f.replay.scenario.rig.has_value(); }
 
 namespace {
 
-/** A bench has no automaton: its phases follow the commanded inputs (ShiftPhases::fromCommands):
-the scenario's own table of each, the manoeuvre as commanded, else the record's channel that
-drives the replay. A measured pressure carries the sensor's noise (5 kPa), which over five
-samples beats the 0.5 % slope threshold and would cut a hold into rising and falling runs. */
+/** A bench has no automaton: its phases follow the commanded inputs (ShiftPhases::fromScenarioCommands). */
 ShiftPhases benchPhases(const Prepared& f) {
-    const std::vector<double>& t = f.replay.sampleTimes;
-    std::vector<std::pair<std::string, std::vector<double>>> commands;
-    for (const char* name : {"i_1", "i_2", "p_cp", "p_1", "p_2"}) {
-        const Table1D* command = nullptr;
-        for (const Scenario* sc : {&f.file->base, &f.replay.scenario})
-            if (!command && sc->hasInput(name)) command = &sc->inputs.at(name);
-        if (!command) continue;
-        std::vector<double> u;
-        for (double ti : t) u.push_back((*command)(ti));
-        commands.emplace_back(name, std::move(u));
-    }
-    return ShiftPhases::fromCommands(t, commands);
+    return ShiftPhases::fromScenarioCommands(f.replay.sampleTimes, {&f.file->base, &f.replay.scenario});
 }
 
 /** A file's replay set-up and its outputs: the measured channels with a known σ. */

@@ -3,6 +3,7 @@
 #include "core/InputError.h"
 #include "core/Text.h"
 #include "studies/SensorModel.h"
+#include "studies/ShiftPhases.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -94,7 +95,18 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
                                          tr.getSignals().empty() ? "" : tr.getSignals().front().name));
     }
     std::size_t m = 0;
-    for (const Target& t : targets) m += t.measured->size();
+    std::vector<ResidualSegment> segments;  // each target's rows and its samples' phases
+    for (const Target& t : targets) {
+        const MeasuredData& d = data[t.file];
+        const ShiftPhases ph = d.has("gear_state") && d.has("clutch_state")
+                                   ? ShiftPhases::fromMeasured(d)
+                                   : ShiftPhases::fromScenarioCommands(d.time(), {&base, &r.setups[t.file].scenario});
+        ResidualSegment seg{t.file, t.channel, m, t.measured->size(), {}, ph.indexOf(d.time())};
+        for (const ShiftPhase& p : ph.phases())  // a bench repeats a phase name: the times tell them apart
+            seg.phaseNames.push_back(fmt::format("{} {:.3g}–{:.3g} s", p.name, p.t0, p.t1));
+        segments.push_back(std::move(seg));
+        m += t.measured->size();
+    }
     if (m <= fp.size())
         throw InputError("--data", 0, "", fmt::format("{} residuals for {} parameters: too few samples", m, fp.size()));
     log(fmt::format("fitting {} parameter(s) to {} channel(s), {} residuals", fp.size(), targets.size(), m));
@@ -113,21 +125,36 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
         }
         return res;
     };
-    const ResidualFunction residual = [&](const std::vector<double>& x) {
-        const Parameters q = withValues(start, o.keys, x);
+    const auto residualOf = [&](const Parameters& q) {
         std::vector<ScenarioRunResult> runs;
         for (const SubsystemSetup& su : r.setups) runs.push_back(runSubsystem(q, su));
         return stack(runs);
+    };
+    const ResidualFunction residual = [&](const std::vector<double>& x) {
+        return residualOf(withValues(start, o.keys, x));
     };
     FitOptions fo = o.fit;
     if (!fo.progress)
         fo.progress = [&](int evals, double cost) { log(fmt::format("  {} evaluations, cost {:.6g}", evals, cost)); };
     r.fit = fitLeastSquares(fp, residual, fo);
 
-    // The fitted set: identifiable keys at their values, the rest at the start.
+    UncertaintyInputs ui;
+    ui.fit = &r.fit;
+    ui.point = withValues(start, o.keys, r.fit.value);
+    ui.residual = residualOf;
+    ui.segments = segments;
+    ui.tolerance = r.tolerance = o.tolerance;
+    ui.nuisance = o.nuisance;
+    ui.known = o.known.keys.empty() ? nullptr : &o.known;
+    ui.threads = o.fit.threads;
+    ui.log = o.log;
+    r.uncertainty = assessUncertainty(ui);
+    r.fit.warnings.insert(r.fit.warnings.end(), r.uncertainty.warnings.begin(), r.uncertainty.warnings.end());
+
+    // The fitted set: identified keys at their values, the rest at the start.
     std::vector<double> x = r.fit.initial;
     for (std::size_t j = 0; j < x.size(); ++j)
-        if (r.fit.identifiable[j]) x[j] = r.fit.value[j];
+        if (r.identified(j)) x[j] = r.fit.value[j];
     r.fitted = withValues(start, o.keys, x);
     for (const SubsystemSetup& su : r.setups) r.after.push_back(runSubsystem(r.fitted, su));
     for (ChannelFit& c : r.channels) {
@@ -147,18 +174,34 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
 }
 
 nlohmann::json IdentifyResult::toJson() const {
+    const Uncertainty& u = uncertainty;
     nlohmann::json ps = nlohmann::json::array();
-    for (std::size_t j = 0; j < fit.names.size(); ++j)
+    for (std::size_t j = 0; j < fit.names.size(); ++j) {
+        nlohmann::json dom = nlohmann::json::array();
+        for (const NuisanceShare& d : u.dominant[j]) dom.push_back({{"key", d.key}, {"std_error", d.stdError}});
         ps.push_back({{"key", fit.names[j]},
                       {"unit", units[j]},
                       {"initial", fit.initial[j]},
                       {"value", fit.value[j]},
-                      {"std_error", fit.stdError[j]},
-                      {"relative_std_error", fit.value[j] != 0 ? fit.stdError[j] / std::abs(fit.value[j]) : 0.0},
+                      {"std_error", u.stdError[j]},
+                      {"relative_std_error", fit.value[j] != 0 ? u.stdError[j] / std::abs(fit.value[j]) : 0.0},
+                      {"std_error_noise", u.stdErrorNoise[j]},
+                      {"std_error_tolerance", u.stdErrorTolerance[j]},
+                      {"dominant_nuisance", dom},
                       {"lower", bounds[j].first},
                       {"upper", bounds[j].second},
                       {"identifiable", bool(fit.identifiable[j])},
-                      {"written_to_params", bool(fit.identifiable[j])}});
+                      {"determined", bool(u.determined[j])},
+                      {"written_to_params", identified(j)}});
+    }
+    nlohmann::json cells = nlohmann::json::array();
+    for (const MisfitCell& c : u.misfit.cells)
+        cells.push_back({{"file", files[c.file]},
+                         {"channel", c.channel},
+                         {"phase", c.phase},
+                         {"samples", c.samples},
+                         {"rms_sigma", c.rms},
+                         {"share", c.share}});
     nlohmann::json corr = nlohmann::json::array();
     for (Eigen::Index i = 0; i < fit.correlation.rows(); ++i) {
         nlohmann::json row = nlohmann::json::array();
@@ -196,6 +239,14 @@ nlohmann::json IdentifyResult::toJson() const {
             {"status", fit.status},
             {"condition_number",
              std::isfinite(fit.conditionNumber) ? nlohmann::json(fit.conditionNumber) : nlohmann::json("inf")},
+            {"covariance", ParameterCovariance{fit.names, u.covariance}.toJson()["covariance"]},
+            {"tolerance", {{"spread", tolerance}, {"nuisance_keys", u.nuisanceKeys}, {"nuisance_sd", u.nuisanceSd}}},
+            {"misfit",
+             {{"flagged", u.misfit.flagged},
+              {"rms_sigma", u.misfit.rms},
+              {"threshold_sigma", kMisfitRms},
+              {"noise_widening", u.misfit.widen},
+              {"cells", cells}}},
             {"warnings", fit.warnings}};
 }
 
@@ -210,13 +261,36 @@ std::string IdentifyResult::toMarkdown() const {
     md << fmt::format(
         "Normalised RMS residual {:.4g} σ → {:.4g} σ at the optimiser's point (cost {:.6g} → {:.6g}).\n\n",
         fit.rmsInitial, fit.rms, fit.costInitial, fit.cost);
-    md << "| parameter | unit | start | fitted | std. error | range | identifiable |\n|---|---|---|---|---|---|---|\n";
+    const Uncertainty& u = uncertainty;
+    md << fmt::format(
+        "Standard errors combine sensor noise with the ±{:g} % tolerance of {} parameter(s) not fitted "
+        "that these data see.\n\n",
+        100 * tolerance, u.nuisanceKeys.size());
+    md << "| parameter | unit | start | fitted | std. error | of it: noise | of it: tolerance (largest) | range | "
+          "identified |\n|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t j = 0; j < fit.names.size(); ++j) {
-        const bool ok = fit.identifiable[j];
-        md << fmt::format("| `{}` | {} | {:.6g} | {} | {} | [{:.4g}, {:.4g}] | {} |\n", fit.names[j], units[j],
-                          fit.initial[j], ok ? fmt::format("{:.6g}", fit.value[j]) : "— (kept at start)",
-                          ok ? fmt::format("{:.3g}", fit.stdError[j]) : "—", bounds[j].first, bounds[j].second,
-                          ok ? "yes" : "**no**");
+        const bool ok = identified(j);
+        std::string dom;
+        for (const NuisanceShare& d : u.dominant[j])
+            dom += fmt::format("{}`{}` {:.3g}", dom.empty() ? "" : ", ", d.key, d.stdError);
+        md << fmt::format(
+            "| `{}` | {} | {:.6g} | {} | {:.3g} | {:.3g} | {:.3g}{} | [{:.4g}, {:.4g}] | {} |\n", fit.names[j],
+            units[j], fit.initial[j], ok ? fmt::format("{:.6g}", fit.value[j]) : "— (kept at start)", u.stdError[j],
+            u.stdErrorNoise[j], u.stdErrorTolerance[j], dom.empty() ? "" : " (" + dom + ")", bounds[j].first,
+            bounds[j].second,
+            ok                    ? "yes"
+            : fit.identifiable[j] ? fmt::format("**not determined** ({:.6g} ± {:.3g})", fit.value[j], u.stdError[j])
+                                  : "**no**");
+    }
+    if (u.misfit.flagged) {
+        md << fmt::format(
+            "\n**Misfit**: {:.3g} σ RMS after the fit (more than {:g} σ is more than noise explains); "
+            "noise standard errors widened ×{:.3g}. Cells carrying it:\n\n| file | channel | phase | "
+            "samples | RMS | share of Σr² |\n|---|---|---|---|---|---|\n",
+            u.misfit.rms, kMisfitRms, u.misfit.widen);
+        for (const MisfitCell& c : u.misfit.cells)
+            md << fmt::format("| `{}` | {} | {} | {} | {:.3g} σ | {:.0f} % |\n", files[c.file], c.channel, c.phase,
+                              c.samples, c.rms, 100 * c.share);
     }
     if (!fit.warnings.empty()) {
         md << "\n**Warnings** (values of parameters that are not identifiable are not reported and not written to "
@@ -252,11 +326,14 @@ std::string IdentifyResult::paramsYaml() const {
         const ParamInfo* pi = Parameters::info(fit.names[j]);
         if (!sections.count(pi->section())) order.push_back(pi->section());
         std::string& dummy = sections[pi->section()].emplace_back();
-        dummy = fit.identifiable[j] ? fmt::format("  {}: {}  # [{}] identified, std. error {:.3g} (start {})",
-                                                  pi->symbol(), detail::fmtNum(fit.value[j]), pi->unit, fit.stdError[j],
-                                                  detail::fmtNum(fit.initial[j]))
-                                    : fmt::format("  # {}: not identifiable from these data (start {} kept)",
-                                                  pi->symbol(), detail::fmtNum(fit.initial[j]));
+        dummy = identified(j) ? fmt::format("  {}: {}  # [{}] identified, std. error {:.3g} (start {})", pi->symbol(),
+                                            detail::fmtNum(fit.value[j]), pi->unit, uncertainty.stdError[j],
+                                            detail::fmtNum(fit.initial[j]))
+                : fit.identifiable[j]
+                    ? fmt::format("  # {}: not determined by these data ({} ± {:.3g}; start {} kept)", pi->symbol(),
+                                  detail::fmtNum(fit.value[j]), uncertainty.stdError[j], detail::fmtNum(fit.initial[j]))
+                    : fmt::format("  # {}: not identifiable from these data (start {} kept)", pi->symbol(),
+                                  detail::fmtNum(fit.initial[j]));
     }
     std::ostringstream y;
     y << "# amtsim identify: parameters fitted on the " << subsystemName(subsystem) << " (load with --params)\n";

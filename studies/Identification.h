@@ -19,9 +19,11 @@ Parameters::fitRange from each key's rule and starting value. */
 #include "io/MeasuredData.h"
 #include "io/Scenario.h"
 #include "model/Parameters.h"
+#include "studies/IdentificationUncertainty.h"
 #include "studies/LeastSquares.h"
 #include "studies/ScenarioRun.h"
 #include "studies/SubsystemReplay.h"
+#include "studies/Synth.h"
 
 #include <nlohmann/json.hpp>
 
@@ -39,6 +41,13 @@ struct IdentifyOptions {
         o.loss = FitOptions::Loss::Huber;
         return o;
     }();
+    /// Relative half-width [-] of the uniform tolerance of every parameter not
+    /// fitted (`--tolerance`; studies/IdentificationUncertainty.h); 0: noise only.
+    double tolerance = kPerturbSpread;
+    /// Nuisance keys (`--nuisance`); empty: every perturbable key not fitted.
+    std::vector<std::string> nuisance;
+    /// Keys whose uncertainty is known (a campaign's earlier steps): their covariance replaces ±tolerance.
+    ParameterCovariance known;
     /** Progress lines (e.g. to stderr); may be empty. */
     std::function<void(const std::string&)> log;
 };
@@ -62,8 +71,13 @@ struct IdentifyResult {
     SubsystemKind subsystem = SubsystemKind::Whole;
     std::vector<SubsystemSetup> setups;            ///< per file
     std::vector<ScenarioRunResult> before, after;  ///< runs at the start and the fitted values, per file
-    Parameters start, fitted;                      ///< fitted: identifiable keys at their fitted values
+    Parameters start, fitted;                      ///< fitted: identified keys at their fitted values
+    Uncertainty uncertainty;                       ///< standard errors with tolerance and misfit
+    double tolerance = 0;                          ///< IdentifyOptions::tolerance used
     double wallSeconds = 0;
+
+    /** Key j is identified: identifiable and determined (its value is reported and written). */
+    bool identified(std::size_t j) const { return fit.identifiable[j] && uncertainty.determined[j]; }
 
     /** identify.json (see docs/identify.md). */
     nlohmann::json toJson() const;

@@ -163,6 +163,20 @@ Eigen::VectorXd dampedBoundedStep(const Eigen::MatrixXd& H, const Eigen::VectorX
     return xn;
 }
 
+Eigen::MatrixXd leastSquaresSensitivity(const Eigen::MatrixXd& J, const Eigen::MatrixXd& Jn) {
+    const Eigen::Index n = J.cols();
+    Eigen::VectorXd colScale(n);
+    for (Eigen::Index j = 0; j < n; ++j) colScale[j] = std::max(J.col(j).norm(), 1e-300);
+    const Eigen::MatrixXd Js = J * colScale.cwiseInverse().asDiagonal();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    const double smax = sv.size() ? sv[0] : 0;
+    Eigen::MatrixXd pinv = Eigen::MatrixXd::Zero(n, J.rows());  // (Js)⁺
+    for (Eigen::Index k = 0; k < sv.size(); ++k)
+        if (sv[k] > 1e-6 * smax) pinv += svd.matrixV().col(k) * svd.matrixU().col(k).transpose() / sv[k];
+    return -(colScale.cwiseInverse().asDiagonal() * pinv * Jn);
+}
+
 FitResult fitLeastSquares(const std::vector<FitParameter>& params, const ResidualFunction& residuals,
                           const FitOptions& options) {
     const int n = int(params.size());
@@ -248,6 +262,8 @@ FitResult fitLeastSquares(const std::vector<FitParameter>& params, const Residua
     for (int k = 0; k < sv.size(); ++k)
         if (sv[k] > 1e-6 * smax) Cs += V.col(k) * V.col(k).transpose() / (sv[k] * sv[k]);
     const Eigen::MatrixXd C = s2 * colScale.cwiseInverse().asDiagonal() * Cs * colScale.cwiseInverse().asDiagonal();
+    res.jacobian = J;
+    res.covariance = C;
     res.stdError.resize(std::size_t(n));
     res.identifiable.assign(std::size_t(n), true);
     res.correlation = Eigen::MatrixXd::Identity(n, n);

@@ -73,6 +73,8 @@ struct FitResult {
     double conditionNumber = 0;         ///< of the scaled JᵀJ
     std::vector<bool> identifiable;     ///< per parameter
     std::vector<std::string> warnings;  ///< identifiability and bound warnings, one line each
+    Eigen::MatrixXd jacobian;           ///< ∂r/∂x of the plain residuals at the solution (m × n)
+    Eigen::MatrixXd covariance;         ///< s²·(JᵀJ)⁺ (n × n), the noise part of the uncertainty
     int dof() const { return int(residuals.size()) - int(value.size()); }
 };
 
@@ -90,6 +92,13 @@ diagnosis's calibrated fits update their Jacobian by Broyden). Returns the
 new point. */
 Eigen::VectorXd dampedBoundedStep(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double lambda,
                                   const Eigen::VectorXd& x, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);
+
+/** How the least-squares solution of J moves with columns Jn of other
+inputs: −J⁺·Jn (n × k), the pseudo-inverse J⁺ of the column-scaled J
+truncated as the fit's covariance is (singular values below 1e-6 of the
+largest dropped). Row i, column j: ∂x̂ᵢ/∂uⱼ when the residuals change by
+Jn·Δu (linearised). */
+Eigen::MatrixXd leastSquaresSensitivity(const Eigen::MatrixXd& J, const Eigen::MatrixXd& Jn);
 
 /** Minimises ½Σρ(rᵢ(x)) over the bounded parameters. @throws
 std::invalid_argument for bad bounds or an initial value outside them, and

@@ -160,6 +160,21 @@ ShiftPhases ShiftPhases::fromCommands(const std::vector<double>& time,
     return sp;
 }
 
+ShiftPhases ShiftPhases::fromScenarioCommands(const std::vector<double>& time,
+                                              const std::vector<const Scenario*>& scenarios) {
+    std::vector<std::pair<std::string, std::vector<double>>> commands;
+    for (const char* name : {"i_1", "i_2", "p_cp", "p_1", "p_2"}) {
+        const Table1D* command = nullptr;
+        for (const Scenario* sc : scenarios)
+            if (!command && sc->hasInput(name)) command = &sc->inputs.at(name);
+        if (!command) continue;
+        std::vector<double> u;
+        for (double ti : time) u.push_back((*command)(ti));
+        commands.emplace_back(name, std::move(u));
+    }
+    return fromCommands(time, commands);
+}
+
 const ShiftPhase* ShiftPhases::find(const std::string& name) const {
     for (const ShiftPhase& p : phases_)
         if (p.name == name) return &p;

@@ -27,6 +27,7 @@ The boundary times are sample times (the first sample in the new state). */
 #pragma once
 
 #include "io/MeasuredData.h"
+#include "io/Scenario.h"
 #include "io/TraceCsv.h"
 
 #include <nlohmann/json.hpp>
@@ -65,6 +66,14 @@ public:
     or the seal friction differs between them, a gain error does not. */
     static ShiftPhases fromCommands(const std::vector<double>& time,
                                     const std::vector<std::pair<std::string, std::vector<double>>>& commands);
+
+    /** A bench run's phases from the manoeuvre as commanded: fromCommands on
+    the tables of i_1, i_2, p_cp, p_1, p_2, each from the first scenario of
+    `scenarios` that has it, at `time` [s]. A measured command carries the
+    sensor's noise, which over five samples beats the slope threshold, so the
+    scenario's own table is taken. */
+    static ShiftPhases fromScenarioCommands(const std::vector<double>& time,
+                                            const std::vector<const Scenario*>& scenarios);
 
     const std::vector<ShiftPhase>& phases() const { return phases_; }
     /** The phase called `name`, or nullptr if absent. */

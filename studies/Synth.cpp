@@ -29,6 +29,16 @@ bool perturbable(const ParamInfo& i) {
 
 }  // namespace
 
+const std::vector<std::string>& perturbableKeys() {
+    static const std::vector<std::string> keys = [] {
+        std::vector<std::string> k;
+        for (const ParamInfo& i : Parameters::registry())
+            if (perturbable(i)) k.push_back(i.key);
+        return k;
+    }();
+    return keys;
+}
+
 void checkPerturbSpread(double spread, const std::string& field) {
     if (!(spread > 0 && spread <= kMaxPerturbSpread))
         throw InputError(

@@ -55,6 +55,11 @@ constexpr double kMaxPerturbSpread = 0.5;
 /** @throws InputError naming `field` unless 0 < spread ≤ kMaxPerturbSpread (NaN fails). */
 void checkPerturbSpread(double spread, const std::string& field);
 
+/** The keys perturbParameters draws, in registry order: a unit's
+parameters within tolerance (every one not fitted is a nuisance of an
+identification, studies/Identification.h). */
+const std::vector<std::string>& perturbableKeys();
+
 /** Multiplies the perturbable parameters of p by seeded factors uniform in
 [1 − spread, 1 + spread] (see the file comment). The stream of uniforms does
 not depend on the spread: a draw at spread s is the draw at kPerturbSpread with

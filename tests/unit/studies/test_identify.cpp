@@ -65,6 +65,7 @@ amt::IdentifyOptions options(std::vector<std::string> keys, amt::SubsystemKind s
     o.subsystem = sub;
     o.fit.threads = 2;
     o.fit.maxEvaluations = 40;
+    o.tolerance = 0;  // every other parameter at its truth value: no tolerance to propagate
     return o;
 }
 
