@@ -25,3 +25,62 @@ TEST(IdentifyUncertainty, StandardErrorWithToleranceCoversTheTruth) {
     EXPECT_EQ(covered, n);             // every fit's truth within 3 reported SE
     EXPECT_LT(coveredByNoise, n / 2);  // the noise alone misses most: the tolerance matters
 }
+
+namespace {
+
+/** valve.kf fitted (noise only) to a valve-step record at 1 kHz with noise, the truth made by `set` and `effect`. */
+amt::IdentifyResult fitValveGain(const std::string& set, const std::vector<std::string>& effects) {
+    const amt::Scenario sc = amt::Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/benches/valve_step.yaml");
+    amt::Parameters p = amt::Parameters::defaults();
+    sc.applyParameterOverrides(p);
+    p.validate();
+    amt::Parameters truth = p;
+    truth.setScalar(set.substr(0, set.find('=')), std::stod(set.substr(set.find('=') + 1)));
+    amt::SynthOptions so;
+    so.effects = effects;
+    so.noiseSeed = 5;
+    so.sampleTime = 0.001;
+    so.channels = "bench";
+    so.origin = "valve_step.csv";
+    const amt::MeasuredData d = amt::synthesize(truth, sc, so).data;
+    amt::IdentifyOptions o;
+    o.keys = {"valve.kf"};
+    o.fit.threads = 2;
+    o.tolerance = 0;
+    return amt::identifyParameters(p, sc, {d}, o);
+}
+
+}  // namespace
+
+// A valve dead time the model lacks leaves a residual noise does not explain:
+// flagged, with the pressure channels and the current's steps carrying it,
+// and the noise standard error widened; the same record without it is not.
+TEST(IdentifyUncertainty, MisfitIsFlaggedWithItsChannelsAndPhases) {
+    const amt::IdentifyResult clean = fitValveGain("valve.kf=9.4", {});
+    EXPECT_FALSE(clean.uncertainty.misfit.flagged) << clean.uncertainty.misfit.rms;
+    EXPECT_LT(clean.uncertainty.misfit.rms, amt::kMisfitRms);
+    EXPECT_EQ(clean.uncertainty.misfit.widen, 1.0);
+    EXPECT_TRUE(clean.identified(0));
+
+    const amt::IdentifyResult late = fitValveGain("valve.kf=9.4", {"valve_deadtime:delay=0.004"});
+    const amt::Misfit& m = late.uncertainty.misfit;
+    ASSERT_TRUE(m.flagged) << m.rms;
+    EXPECT_GT(m.rms, amt::kMisfitRms);
+    ASSERT_FALSE(m.cells.empty());
+    bool pressure = false, step = false;
+    for (const amt::MisfitCell& c : m.cells) {
+        pressure |= c.channel == "p_1" || c.channel == "p_u1";
+        step |= c.phase.find("i_1_") == 0;  // a rising or falling current, not a hold
+        EXPECT_GT(c.rms, amt::kMisfitRms);
+    }
+    EXPECT_TRUE(pressure);
+    EXPECT_TRUE(step);
+    EXPECT_GT(m.widen, 1.5);  // the residual of a dead time is correlated over many samples
+    EXPECT_NEAR(late.uncertainty.stdErrorNoise[0], late.fit.stdError[0] * m.widen, 1e-12 * late.fit.stdError[0]);
+    const auto j = late.toJson();
+    EXPECT_TRUE(j["misfit"]["flagged"].get<bool>());
+    EXPECT_NE(late.toMarkdown().find("**Misfit**"), std::string::npos);
+    bool warned = false;
+    for (const std::string& w : late.fit.warnings) warned |= w.rfind("misfit:", 0) == 0;
+    EXPECT_TRUE(warned);
+}
