@@ -72,6 +72,14 @@ ToleranceNullGain toleranceNullGain(const Eigen::VectorXd& trainChange, const Ei
                                     const std::vector<Eigen::VectorXd>& trainDraws,
                                     const std::vector<Eigen::VectorXd>& holdDraws);
 
+/** A fitted size's spread over the unit's tolerance (issue 36): a unit drawn
+within tolerance moves the fit's residuals by the draw's deviation d_s, and
+the fitted values by G·d_s (linearised: G = leastSquaresSensitivity(J, ·),
+J the fit's Jacobian). Per fitted value, the RMS of that shift over the
+draws [its unit]; draws of the wrong size (a failed replay) are skipped;
+empty when none is left. */
+std::vector<double> toleranceStdError(const Eigen::MatrixXd& jacobian, const std::vector<Eigen::VectorXd>& draws);
+
 /** The smallest size of an effect these files can see: the magnitude m
 (times the typical effect, valueAtMagnitude) at which its signature — the
 RMS change it makes to the training residuals [σ_tot] — reaches `threshold`.

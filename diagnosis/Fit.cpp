@@ -75,6 +75,16 @@ void fitOne(Candidate& c, const FileSet& files, const Nominal& nom, int replayTh
     }
 }
 
+/** The fitted size's standard error with the unit's tolerance (toleranceStdError) joined to the fit's own. */
+void addToleranceToStdError(Candidate& c, const std::vector<Eigen::VectorXd>& trainDraws) {
+    if (c.fit.jacobian.cols() != Eigen::Index(c.fit.value.size())) return;
+    const std::vector<double> tol = toleranceStdError(c.fit.jacobian, trainDraws);
+    if (tol.size() != c.fit.value.size()) return;
+    c.stdErrorNoise = c.fit.stdError;
+    c.stdErrorTolerance = tol;
+    for (std::size_t k = 0; k < tol.size(); ++k) c.fit.stdError[k] = std::hypot(c.stdErrorNoise[k], tol[k]);
+}
+
 /** Draws [file first, first + count) of every tolerance draw in σ_tot units, stacked (empty: failed on a file). */
 std::vector<Eigen::VectorXd> drawsOf(const FileSet& files, const std::vector<Eigen::VectorXd>& sigma, std::size_t first,
                                      std::size_t count, const DiagnosisOptions& o) {
@@ -130,6 +140,7 @@ void setToleranceNulls(std::vector<Candidate>& cands, const FileSet& files, cons
     for (Candidate& c : cands) {
         c.tolShrink = c.shrink;  // no draws to judge it by (a failed replay): the plain shrink
         if (!c.fitted || c.trainZ.size() != z0.size()) continue;
+        addToleranceToStdError(c, trainDraws);
         const Eigen::VectorXd hz = concat(c.holdZ);
         if (hz.size() != hz0.size()) continue;
         c.tolNull = toleranceNullGain(c.trainZ - z0, holdP.empty() ? Eigen::VectorXd() : Eigen::VectorXd(hz - hz0),
@@ -144,6 +155,19 @@ void setToleranceNulls(std::vector<Candidate>& cands, const FileSet& files, cons
 }
 
 }  // namespace diagnosis_internal
+
+std::vector<double> toleranceStdError(const Eigen::MatrixXd& jacobian, const std::vector<Eigen::VectorXd>& draws) {
+    std::vector<const Eigen::VectorXd*> use;
+    for (const Eigen::VectorXd& d : draws)
+        if (d.size() == jacobian.rows()) use.push_back(&d);
+    if (use.empty()) return {};
+    Eigen::MatrixXd D(jacobian.rows(), Eigen::Index(use.size()));
+    for (std::size_t s = 0; s < use.size(); ++s) D.col(Eigen::Index(s)) = *use[s];
+    const Eigen::MatrixXd G = leastSquaresSensitivity(jacobian, D);  // each draw's shift of the fitted values
+    std::vector<double> se;
+    for (Eigen::Index k = 0; k < G.rows(); ++k) se.push_back(std::sqrt(G.row(k).squaredNorm() / double(use.size())));
+    return se;
+}
 
 ToleranceNullGain toleranceNullGain(const Eigen::VectorXd& trainChange, const Eigen::VectorXd& holdChange,
                                     const std::vector<Eigen::VectorXd>& trainDraws,

@@ -227,8 +227,12 @@ std::string mdVerdict(const ReportInputs& in, const DiagnosisOptions& o) {
         md += fmt::format("Held-out gap {:.3g} → {:.3g} (shrink {:.0f} %), confidence {}.\n\n", best->holdBefore,
                           best->holdAfter, 100 * best->shrink, verdict["confidence"].get<std::string>());
         for (std::size_t k = 0; k < best->params.size(); ++k)
-            md += fmt::format("- {} = {:.4g} ± {:.2g} {}\n", best->params[k]->key, best->fit.value[k],
-                              best->fit.stdError[k], best->params[k]->unit);
+            md += fmt::format("- {} = {:.4g} ± {:.2g} {}{}\n", best->params[k]->key, best->fit.value[k],
+                              best->fit.stdError[k], best->params[k]->unit,
+                              best->stdErrorTolerance.size() == best->params.size()
+                                  ? fmt::format(" (noise {:.2g}, the unit's tolerance {:.2g})", best->stdErrorNoise[k],
+                                                best->stdErrorTolerance[k])
+                                  : "");
         if (bestLeftOut.checked)
             md += fmt::format(
                 "- without its strongest cell ({}, {:.0f} % of the held-out reduction) the held-out gap "

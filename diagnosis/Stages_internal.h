@@ -135,9 +135,11 @@ struct Candidate {
     LeftOut leftOut;                               // of the fit (set once the fits are done)
     ToleranceNullGain tolNull;                     // held-out gain of its change on the tolerance draws
     double tolShrink = 0;                          // held-out shrink with tolNull's mean + k·sd gain taken off
-    struct Screen {                                // one screening size
-        std::vector<double> values;                // the primary parameters' values run
-        Eigen::VectorXd dz;                        // z(values) − z(nominal), training
+    // fit.stdError's parts: the fit's own (noise) and the spread of the fitted size over the tolerance draws
+    std::vector<double> stdErrorNoise, stdErrorTolerance;
+    struct Screen {                  // one screening size
+        std::vector<double> values;  // the primary parameters' values run
+        Eigen::VectorXd dz;          // z(values) − z(nominal), training
         std::string error;
     };
     std::vector<Screen> screens;  // one per DiagnosisOptions::screenSizes; [0]: z(typical) − z(nominal) = ∂z/∂α

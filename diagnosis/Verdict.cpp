@@ -128,6 +128,11 @@ Json fittedParams(const Candidate& c) {
                                 {"std_error", c.fit.stdError[k]},
                                 {"unit", c.params[k]->unit},
                                 {"key", c.params[k]->key}};
+    if (c.stdErrorTolerance.size() == c.params.size())
+        for (std::size_t k = 0; k < c.params.size(); ++k) {
+            p[c.params[k]->name]["std_error_noise"] = c.stdErrorNoise[k];
+            p[c.params[k]->name]["std_error_tolerance"] = c.stdErrorTolerance[k];
+        }
     return p;
 }
 
