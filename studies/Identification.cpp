@@ -35,6 +35,29 @@ std::pair<double, std::string> channelSigma(const MeasuredChannel& c) {
     return {range > 0 ? 0.01 * range : 1.0, "1 % of range"};
 }
 
+/** The perturbable keys of the sections a replay's plant is built from (the
+default nuisance keys): a gearbox bench's hydraulics and actuator, a clutch
+bench's clutch; the driveline every section. */
+std::vector<std::string> plantNuisance(const std::vector<SubsystemSetup>& setups) {
+    std::vector<std::string> sections;
+    for (const SubsystemSetup& su : setups) {
+        std::vector<std::string> s{"valve", "pipeline", "oil", "actuator", "gearbox", "clutch", "drivetrain"};
+        if (su.scenario.rig) switch (*su.scenario.rig) {
+                case RigKind::ValveBench:
+                case RigKind::GearActuator:
+                case RigKind::GearActuatorMechanics: s = {"valve", "pipeline", "oil", "actuator", "gearbox"}; break;
+                case RigKind::ClutchActuator:
+                case RigKind::ClutchDyno: s = {"clutch", "oil", "drivetrain"}; break;
+            }
+        for (const std::string& x : s)
+            if (std::find(sections.begin(), sections.end(), x) == sections.end()) sections.push_back(x);
+    }
+    std::vector<std::string> keys;
+    for (const std::string& k : perturbableKeys())
+        if (std::find(sections.begin(), sections.end(), k.substr(0, k.find('.'))) != sections.end()) keys.push_back(k);
+    return keys;
+}
+
 }  // namespace
 
 IdentifyResult identifyParameters(const Parameters& start, const Scenario& base, const std::vector<MeasuredData>& data,
@@ -144,7 +167,7 @@ IdentifyResult identifyParameters(const Parameters& start, const Scenario& base,
     ui.residual = residualOf;
     ui.segments = segments;
     ui.tolerance = r.tolerance = o.tolerance;
-    ui.nuisance = o.nuisance;
+    ui.nuisance = o.nuisance.empty() ? plantNuisance(r.setups) : o.nuisance;
     ui.known = o.known.keys.empty() ? nullptr : &o.known;
     ui.threads = o.fit.threads;
     ui.log = o.log;

@@ -44,7 +44,9 @@ struct IdentifyOptions {
     /// Relative half-width [-] of the uniform tolerance of every parameter not
     /// fitted (`--tolerance`; studies/IdentificationUncertainty.h); 0: noise only.
     double tolerance = kPerturbSpread;
-    /// Nuisance keys (`--nuisance`); empty: every perturbable key not fitted.
+    /// Nuisance keys (`--nuisance`); empty: every perturbable key not fitted of the
+    /// sections the plant is built from (a gearbox bench: valve, pipeline, oil,
+    /// actuator, gearbox; a clutch bench: clutch, oil, drivetrain; the driveline: all).
     std::vector<std::string> nuisance;
     /// Keys whose uncertainty is known (a campaign's earlier steps): their covariance replaces ±tolerance.
     ParameterCovariance known;

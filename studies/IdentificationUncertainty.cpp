@@ -184,6 +184,19 @@ Uncertainty assessUncertainty(const UncertaintyInputs& in) {
     }
     u.sensitivity = k ? leastSquaresSensitivity(fit.jacobian, Jn) : Eigen::MatrixXd::Zero(n, 0);
     u.covarianceTolerance = u.sensitivity * u.nuisanceCovariance * u.sensitivity.transpose();
+    // The residual the tolerance leaves after the fit, against the one left (κ, file comment).
+    const double m = double(fit.residuals.size()), dof = std::max(1.0, m - double(n));
+    double predicted = 0;
+    if (k) {
+        const Eigen::MatrixXd perp = Jn + fit.jacobian * u.sensitivity;  // P⊥·Jφ
+        predicted = (perp * u.nuisanceCovariance).cwiseProduct(perp).sum();
+    }
+    u.residualPredicted = std::sqrt((dof + predicted) / m);
+    const double kappa = predicted > 0 ? (fit.residuals.squaredNorm() - dof) / predicted : 1.0;
+    if (kappa > 1) {
+        u.toleranceWiden = std::sqrt(kappa);
+        u.covarianceTolerance *= kappa;
+    }
     u.covariance = u.covarianceNoise + u.covarianceTolerance;
     for (Eigen::Index i = 0; i < n; ++i) {
         u.stdErrorNoise.push_back(std::sqrt(std::max(0.0, u.covarianceNoise(i, i))));
@@ -207,6 +220,11 @@ Uncertainty assessUncertainty(const UncertaintyInputs& in) {
                             fit.names[std::size_t(i)], 300 * u.stdError.back() / std::abs(v), 100 * kDeterminedFraction,
                             shares.empty() ? "" : ", mostly from the tolerance of " + shares[0].key));
     }
+    if (u.toleranceWiden > 1 && u.misfit.flagged)
+        u.warnings.push_back(
+            fmt::format("the residual after the fit ({:.3g} σ RMS) exceeds what noise and the "
+                        "tolerance predict ({:.3g} σ): tolerance standard errors widened ×{:.3g}",
+                        u.misfit.rms, u.residualPredicted, u.toleranceWiden));
     if (u.misfit.flagged) {
         std::string where;
         for (std::size_t c = 0; c < std::min<std::size_t>(4, u.misfit.cells.size()); ++c)

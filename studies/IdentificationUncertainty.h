@@ -22,6 +22,12 @@ and the fit absorbs that error into the fitted keys.
   independent residuals, is widened by the residuals' integrated
   autocorrelation τ = 1 + 2Σρₖ (a systematic misfit is correlated over τ
   samples: m/τ independent ones).
+- **Misfit beyond the tolerance.** The tolerance also predicts the residual
+  it leaves after the fit: E|r|² = (m − n) + tr(P⊥·Jφ·Σφ·Jφᵀ·P⊥), P⊥ the
+  projection off J's columns. Where the residual is larger (a ±5 % change
+  that acts nonlinearly, a model error), the tolerance covariance is scaled
+  by κ = (|r|² − (m − n)) / tr(…) ≥ 1 (a Birge ratio on the tolerance part):
+  what moved the residuals that far moved the fitted values in proportion.
 - **Determined.** A value is identified only if its 3-standard-error
   interval is within kDeterminedFraction of it; else the report says the
   data do not determine it. */
@@ -97,6 +103,8 @@ struct Uncertainty {
     std::vector<double> stdErrorNoise, stdErrorTolerance, stdError;    ///< per fitted key
     std::vector<std::vector<NuisanceShare>> dominant;                  ///< per fitted key, the largest three
     std::vector<bool> determined;                                      ///< per fitted key
+    double residualPredicted = 0;  ///< RMS residual [σ] noise and the tolerance predict after the fit
+    double toleranceWiden = 1;     ///< √κ, the factor on the tolerance standard errors [-]
     Misfit misfit;
     std::vector<std::string> warnings;
 };
