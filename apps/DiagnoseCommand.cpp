@@ -3,12 +3,14 @@
 #include "CliChecks.h"
 #include "DataCommands.h"
 #include "core/InputError.h"
+#include "core/Text.h"
 #include "diagnosis/Diagnosis.h"
 #include "diagnosis/DiagnosisPlots.h"
 #include "io/GnuplotPng.h"
 #include "io/OutputFiles.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <filesystem>
@@ -45,6 +47,9 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_option("--tolerance-spread", tolSpread_,
                      "Relative half-width of the nominal parameters' tolerance the band assumes (default 0.05: the "
                      "documented +-5 %; smaller for a vehicle identified on a bench)");
+    cmd_->add_option("--tolerance-from", toleranceFrom_,
+                     "Covariance JSON of a calibration campaign (amtsim calibrate's covariance.json): its keys are "
+                     "drawn from it, the others keep --tolerance-spread");
     cmd_->add_option("--screen-sizes", screenSizes_,
                      "Sizes, times the typical effect, each candidate is screened at: ascending, the first 1 "
                      "(default 1,4; each more costs a replay per candidate and training file)")
@@ -112,6 +117,15 @@ int DiagnoseCommand::run() const {
     o.toleranceSamples = tolSamples_;
     o.toleranceWindow = tolWindow_;
     o.toleranceSpread = tolSpread_;
+    if (!toleranceFrom_.empty()) {
+        nlohmann::json j;
+        try {
+            j = nlohmann::json::parse(detail::readTextFile(toleranceFrom_));
+        } catch (const nlohmann::json::exception& e) {
+            throw InputError(toleranceFrom_, 0, "", std::string("not JSON: ") + e.what());
+        }
+        o.toleranceCovariance = ParameterCovariance::fromJson(j, toleranceFrom_);
+    }
     o.screenSizes = screenSizes_;
     o.refine = refine_;
     o.maxEvaluations = maxEvals_;

@@ -33,7 +33,7 @@ public:
 private:
     CLI::App* cmd_;
     std::vector<std::string> train_, holdout_, exclude_, evaluate_, sets_, nuisance_;
-    std::string scenarioFile_, paramsFile_, outDir_;
+    std::string scenarioFile_, paramsFile_, outDir_, toleranceFrom_;
     int threads_ = 0, tolSamples_ = 12, tolWindow_ = 2, refine_ = 3, maxEvals_ = 10, calIters_ = 6;
     double nuisancePrior_ = -1, tolSpread_ = kPerturbSpread;
     std::vector<double> screenSizes_ = DiagnosisOptions{}.screenSizes;

@@ -3,6 +3,7 @@
 // 4 a failed scenario check with --strict).
 #include "Amtsim.h"
 #include "AmtVersion.h"
+#include "CalibrateCommand.h"
 #include "DataCommands.h"
 #include "DefaultScenario.h"
 #include "DiagnoseCommand.h"
@@ -262,10 +263,11 @@ int amtsimMain(int argc, char** argv) {
     plt->add_option("--out", plotOut, "Image to write: .png, .svg or .pdf (the extension chooses)")->required();
     plt->add_flag("--quiet", plotQuiet, "No summary line");
 
-    const amt::SweepCommand sweep(app);        // apps/SweepCommand: batch studies
-    const amt::DataCommands data(app);         // apps/DataCommands: synth, effects
-    const amt::IdentifyCommand identify(app);  // apps/IdentifyCommand: parameter identification
-    const amt::DiagnoseCommand diagnose(app);  // apps/DiagnoseCommand: sim-to-real gap diagnosis
+    const amt::SweepCommand sweep(app);          // apps/SweepCommand: batch studies
+    const amt::DataCommands data(app);           // apps/DataCommands: synth, effects
+    const amt::IdentifyCommand identify(app);    // apps/IdentifyCommand: parameter identification
+    const amt::CalibrateCommand calibrate(app);  // apps/CalibrateCommand: bench-by-bench campaign
+    const amt::DiagnoseCommand diagnose(app);    // apps/DiagnoseCommand: sim-to-real gap diagnosis
 
     try {
         app.parse(argc, argv);
@@ -279,6 +281,7 @@ int amtsimMain(int argc, char** argv) {
                                inputsFile, checkOnly);
         if (data.chosen()) return data.run();
         if (identify.chosen()) return identify.run();
+        if (calibrate.chosen()) return calibrate.run();
         if (diagnose.chosen()) return diagnose.run();
         if (sweep.chosen()) return sweep.run();
         if (*plt) return runPlot(traceFiles, plotSignals, plotLabels, plotUnits, layout, plotTitle, plotOut, plotQuiet);

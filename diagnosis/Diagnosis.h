@@ -43,6 +43,7 @@ Method (docs/diagnosis.md has the full account):
 #include "io/Scenario.h"
 #include "model/Effects.h"
 #include "model/Parameters.h"
+#include "studies/ParameterCovariance.h"
 #include "studies/Synth.h"
 
 #include <Eigen/Core>
@@ -107,6 +108,11 @@ struct DiagnosisOptions {
     /// default; smaller for a vehicle whose parameters were identified on a
     /// bench. It scales σ_tol and (when nuisancePrior is 0) the calibration's prior.
     double toleranceSpread = kPerturbSpread;
+    /// Covariance of the keys a calibration campaign identified (`--tolerance-from`,
+    /// studies/Campaign.h): the tolerance draws take those keys from it around
+    /// their nominal values (perturbWithCovariance), the rest keep ±toleranceSpread.
+    /// Empty (default): every key ±toleranceSpread.
+    ParameterCovariance toleranceCovariance;
     std::uint64_t toleranceSeed = 1000;  ///< seed of draw 0 (draw s: toleranceSeed + s); default 1000
     /// Sizes [× the typical effect] each candidate is screened at
     /// (valueAtMagnitude; a size the range clamps to the previous one's value

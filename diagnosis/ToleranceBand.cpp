@@ -3,6 +3,7 @@
 #include "diagnosis/Stages_internal.h"
 
 #include "core/ParallelFor.h"
+#include "studies/ParameterCovariance.h"
 #include "studies/Synth.h"
 
 #include <fmt/format.h>
@@ -28,7 +29,14 @@ std::vector<std::map<std::string, double>> runDraws(const std::vector<Prepared>&
         const int s = job % S;
         const Prepared& f = prep[k];
         Parameters q = f.params;
-        perturbParameters(q, o.toleranceSeed + std::uint64_t(s), o.toleranceSpread);
+        try {
+            if (o.toleranceCovariance.keys.empty())
+                perturbParameters(q, o.toleranceSeed + std::uint64_t(s), o.toleranceSpread);
+            else
+                perturbWithCovariance(q, o.toleranceSeed + std::uint64_t(s), o.toleranceSpread, o.toleranceCovariance);
+        } catch (const std::runtime_error&) {
+            return;  // no valid draw: it contributes nothing
+        }
         MeasuredData rec("", {}, {});
         try {
             rec = replayCached(q, f, o.cache.get()).record;
@@ -85,8 +93,11 @@ void bandOfFile(Prepared& f, std::size_t k, const std::vector<std::vector<Eigen:
 
 std::vector<std::vector<Eigen::VectorXd>> toleranceBand(std::vector<Prepared>& prep, const DiagnosisOptions& o) {
     std::vector<std::vector<Eigen::VectorXd>> tolDev;  // [file][draw], empty if the draw failed
-    say(o, fmt::format("tolerance band: {} perturbed replays per file (±{:g} %)", o.toleranceSamples,
-                       100 * o.toleranceSpread));
+    say(o, fmt::format(
+               "tolerance band: {} perturbed replays per file (±{:g} %{})", o.toleranceSamples, 100 * o.toleranceSpread,
+               o.toleranceCovariance.keys.empty()
+                   ? ""
+                   : fmt::format("; {} key(s) from the campaign's covariance", o.toleranceCovariance.keys.size())));
     for (Prepared& f : prep) f.sigmaTol.assign(f.outputs.size(), std::vector<double>(f.phases.phases().size(), 0.0));
     const std::vector<std::map<std::string, double>> evD = runDraws(prep, tolDev, o);
     for (std::size_t k = 0; k < prep.size(); ++k) bandOfFile(prep[k], k, tolDev, evD, o);

@@ -35,6 +35,7 @@ and the fit absorbs that error into the fitted keys.
 
 #include "model/Parameters.h"
 #include "studies/LeastSquares.h"
+#include "studies/ParameterCovariance.h"
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
@@ -49,19 +50,6 @@ namespace amt {
 constexpr double kMisfitRms = 1.5;
 /** 3 SE / |value| [-] at or below which the data determine a value. */
 constexpr double kDeterminedFraction = 0.10;
-
-/** A covariance of named parameters [SI], e.g. a calibration campaign's. */
-struct ParameterCovariance {
-    std::vector<std::string> keys;
-    Eigen::MatrixXd covariance;  ///< keys.size() square [unit of key i · unit of key j]
-    /** Index of `key` in keys, −1 if absent. */
-    int indexOf(const std::string& key) const;
-    /** {keys, covariance (rows)}. */
-    nlohmann::json toJson() const;
-    /** From toJson's form (`origin` for messages). @throws InputError naming the field and rule
-    (unknown key, not square, not symmetric positive semi-definite, a non-finite entry). */
-    static ParameterCovariance fromJson(const nlohmann::json& j, const std::string& origin);
-};
 
 /** One stretch of the stacked residuals: a channel of a file, and its samples' phase. */
 struct ResidualSegment {
