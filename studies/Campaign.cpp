@@ -215,6 +215,30 @@ CampaignResult runCampaign(const Campaign& c, int threads, const std::function<v
                                    u.sensitivity(Eigen::Index(det[std::size_t(a)]), Eigen::Index(col)) *
                                    P.covariance(kk, b);
             }
+        // The step's values combined with the keys' prior tolerance (x0 ± tol/√3, independent of all
+        // else): C' = (P0⁻¹ + C⁻¹)⁻¹, x' = C'(P0⁻¹x0 + C⁻¹x̂), and Cov(x', K) = C'C⁻¹·Cov(x̂, K). A bench
+        // that sees a key less sharply than its tolerance then does not loosen it.
+        Eigen::MatrixXd C(nT, nT), P0inv = Eigen::MatrixXd::Zero(nT, nT);
+        Eigen::VectorXd xhat(nT), x0(nT);
+        for (Eigen::Index a = 0; a < nT; ++a) {
+            const std::size_t ja = det[std::size_t(a)];
+            xhat[a] = id.fit.value[ja];
+            x0[a] = id.fit.initial[ja];
+            const double sd = c.tolerance * std::abs(x0[a]) / std::sqrt(3.0);
+            P0inv(a, a) = sd > 0 ? 1 / (sd * sd) : 0.0;
+            for (Eigen::Index b = 0; b < nT; ++b)
+                C(a, b) = u.covariance(Eigen::Index(ja), Eigen::Index(det[std::size_t(b)]));
+        }
+        Eigen::MatrixXd post = C, gain = Eigen::MatrixXd::Identity(nT, nT);
+        if (nT > 0 && c.tolerance > 0) {
+            const Eigen::MatrixXd Cinv = C.ldlt().solve(Eigen::MatrixXd::Identity(nT, nT));
+            post = (P0inv + Cinv).ldlt().solve(Eigen::MatrixXd::Identity(nT, nT));
+            gain = post * Cinv;
+            const Eigen::VectorXd x = post * (P0inv * x0 + Cinv * xhat);
+            for (Eigen::Index a = 0; a < nT; ++a)
+                Parameters::info(st.fit[det[std::size_t(a)]])->scalar(r.calibrated) = x[a];
+        }
+        cross = gain * cross;
         ParameterCovariance next;
         next.keys = P.keys;
         for (std::size_t j : det) next.keys.push_back(st.fit[j]);
@@ -222,10 +246,7 @@ CampaignResult runCampaign(const Campaign& c, int threads, const std::function<v
         next.covariance.topLeftCorner(nK, nK) = P.covariance;
         next.covariance.bottomLeftCorner(nT, nK) = cross;
         next.covariance.topRightCorner(nK, nT) = cross.transpose();
-        for (Eigen::Index a = 0; a < nT; ++a)
-            for (Eigen::Index b = 0; b < nT; ++b)
-                next.covariance(nK + a, nK + b) =
-                    u.covariance(Eigen::Index(det[std::size_t(a)]), Eigen::Index(det[std::size_t(b)]));
+        next.covariance.bottomRightCorner(nT, nT) = post;
         r.covariance = std::move(next);
         r.steps.push_back(std::move(id));
     }

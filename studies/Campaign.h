@@ -9,7 +9,9 @@ tolerance. A step's fitted values θ err by G·e_φ + noise (G = ∂θ̂/∂φ,
 studies/IdentificationUncertainty.h), so the campaign's covariance grows by
 the block Cov(θ) of the step and the cross block Cov(θ, K) = √κ·G_K·P_KK
 with the keys K found before (one way: a later bench does not refine an
-earlier key). A value the data do not determine (its 3-SE interval beyond
+earlier key). An identified value is combined with its own prior, the
+nominal ± tolerance/√3 (C' = (P0⁻¹ + C⁻¹)⁻¹; a bench that sees a key less
+sharply than its tolerance does not loosen it). A value the data do not determine (its 3-SE interval beyond
 10 %) is left at its start and out of the covariance: it keeps ±5 %.
 
 The campaign file (YAML; paths relative to it):

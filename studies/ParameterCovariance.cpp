@@ -84,11 +84,7 @@ nlohmann::json perturbWithCovariance(Parameters& p, std::uint64_t seed, double s
             Parameters::info(k)->scalar(q) = p.get(k) + d[i];
             values[k] = q.get(k);
         }
-        try {
-            q.validate();
-        } catch (const InputError&) {
-            continue;
-        }
+        if (!passesValidation(q)) continue;
         p = q;
         return values;
     }

@@ -46,6 +46,15 @@ void checkPerturbSpread(double spread, const std::string& field) {
             fmt::format("must be in (0, {}] (relative half-width of the parameter tolerance)", kMaxPerturbSpread));
 }
 
+bool passesValidation(const Parameters& q) {
+    try {
+        q.validate();
+        return true;
+    } catch (const InputError&) {
+        return false;
+    }
+}
+
 nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double spread) {
     checkPerturbSpread(spread, "--perturb-spread");
     GaussianSource rng(seed);
@@ -59,11 +68,7 @@ nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double sprea
             v *= f;
             values[i.key] = v;
         }
-        try {
-            q.validate();
-        } catch (const InputError&) {
-            continue;
-        }
+        if (!passesValidation(q)) continue;
         p = q;
         return values;
     }

@@ -60,6 +60,9 @@ parameters within tolerance (every one not fitted is a nuisance of an
 identification, studies/Identification.h). */
 const std::vector<std::string>& perturbableKeys();
 
+/** q passes Parameters::validate (a tolerance draw that does not is drawn again). */
+bool passesValidation(const Parameters& q);
+
 /** Multiplies the perturbable parameters of p by seeded factors uniform in
 [1 − spread, 1 + spread] (see the file comment). The stream of uniforms does
 not depend on the spread: a draw at spread s is the draw at kPerturbSpread with
