@@ -1,7 +1,7 @@
 // A bench campaign (studies/Campaign, `amtsim calibrate`, issue 36) and the
 // tolerance band drawn from its covariance (studies/ParameterCovariance,
 // `diagnose --tolerance-from`): a unit whose every parameter is drawn within
-// ±5 % is calibrated from its clutch actuator and clutch dyno records; each
+// ±1 % is calibrated from its clutch actuator and clutch dyno records; each
 // identified value's truth lies within 3 reported standard errors, the
 // clamp load found first enters the dyno step with its own uncertainty, and a
 // campaign out of the paper's order is refused before anything runs.
@@ -53,7 +53,8 @@ amt::Parameters writeCampaign(const fs::path& d, std::uint64_t seed, bool revers
                              "clutch_dyno.yaml\n"
                              "    data: [clutch_dyno.csv]\n"
                              "    fit: [clutch.mu_c]\n";
-    write(d / "campaign.yaml", "name: unit\ntolerance: 0.01\nsteps:\n" + (reversed ? dyno + actuator : actuator + dyno));
+    write(d / "campaign.yaml",
+          "name: unit\ntolerance: 0.01\nsteps:\n" + (reversed ? dyno + actuator : actuator + dyno));
     return truth;
 }
 
