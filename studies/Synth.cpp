@@ -29,11 +29,30 @@ bool perturbable(const ParamInfo& i) {
 
 }  // namespace
 
+const std::vector<std::string>& perturbableKeys() {
+    static const std::vector<std::string> keys = [] {
+        std::vector<std::string> k;
+        for (const ParamInfo& i : Parameters::registry())
+            if (perturbable(i)) k.push_back(i.key);
+        return k;
+    }();
+    return keys;
+}
+
 void checkPerturbSpread(double spread, const std::string& field) {
     if (!(spread > 0 && spread <= kMaxPerturbSpread))
         throw InputError(
             field, 0, fmt::format("{}", spread),
             fmt::format("must be in (0, {}] (relative half-width of the parameter tolerance)", kMaxPerturbSpread));
+}
+
+bool passesValidation(const Parameters& q) {
+    try {
+        q.validate();
+        return true;
+    } catch (const InputError&) {
+        return false;
+    }
 }
 
 nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double spread) {
@@ -49,11 +68,7 @@ nlohmann::json perturbParameters(Parameters& p, std::uint64_t seed, double sprea
             v *= f;
             values[i.key] = v;
         }
-        try {
-            q.validate();
-        } catch (const InputError&) {
-            continue;
-        }
+        if (!passesValidation(q)) continue;
         p = q;
         return values;
     }
