@@ -43,7 +43,7 @@ option(AMT_WITH_MPI "Distribute amtsim sweep cases over MPI ranks (Open MPI)" OF
 if(AMT_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
-foreach(layer core forces hydraulics model rigs io studies diagnosis apps)
+foreach(layer core forces hydraulics model control rigs io studies diagnosis apps)
   add_subdirectory(${layer})
 endforeach()
 

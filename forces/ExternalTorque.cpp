@@ -6,7 +6,7 @@ namespace amt {
 ExternalTorque::ExternalTorque(const MobilizedBody& body, Source torque, double sign)
     : body_(body), torque_(std::move(torque)), sign_(sign) {}
 
-double ExternalTorque::getAppliedTorque(const State& s) const { return sign_ * torque_(s.getTime()); }
+double ExternalTorque::getAppliedTorque(const State& s) const { return sign_ * torque_(s); }
 
 double ExternalTorque::getPower(const State& s) const { return getAppliedTorque(s) * body_.getOneU(s, 0); }
 

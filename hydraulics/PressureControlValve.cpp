@@ -173,7 +173,7 @@ double PressureControlValve::sensingFlow(double pu, double pc) const {
 }
 
 double PressureControlValve::netForce(const State& s, double xv, double vv, double pc, double pu) const {
-    const double Fe = p_.kf * std::abs(current_(s.getTime()));  // (6)
+    const double Fe = p_.kf * std::abs(current_(s));  // (6)
     const double Ad = p_.w * std::max(0.0, p_.xvd - xv);
     const double Af = p_.w * std::max(0.0, xv - p_.xvf);
     const double Fb = 2 * p_.no * p_.cdb * (Ad * (pu - p_.p0) - Af * (p_.ps - pu));  // (6)

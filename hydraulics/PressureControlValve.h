@@ -4,6 +4,7 @@ servovalve (paper eqs. 6–8, MODEL.md §4.1) as a block of auxiliary Simbody Z
 states [xv, vv, pc] with located spool stroke-limit events. */
 #pragma once
 
+#include "core/InputSource.h"
 #include "core/NonCopyable.h"
 #include "core/ParamSpec.h"
 #include "core/Plant.h"
@@ -116,7 +117,7 @@ open port, so the term is positive while the spool opens a port (it pushes
 against the jet) and negative while the jet pushes it closed. */
 class PressureControlValve : private NonCopyable {
 public:
-    using Current = std::function<double(double t)>;                  ///< i(t) [A]
+    using Current = InputSource;                                      ///< i(t) [A], or a held command
     using PortPressure = std::function<double(const SimTK::State&)>;  ///< [Pa]
 
     /** Registers the Z block "<name>" [xv, vv, pc] (scales 1e-3 m, 0.1 m/s,
@@ -134,11 +135,11 @@ public:
     const ZBlock& getZBlock() const { return z_; }  ///< [xv, vv, pc]
 
     // ---- states and port quantities (Acceleration stage of the port's source is not needed) ----
-    double getCurrent(const SimTK::State& s) const { return current_(s.getTime()); }  ///< i [A]
-    double getXv(const SimTK::State& s) const;                                        ///< spool position [m]
-    double getVv(const SimTK::State& s) const;                                        ///< spool speed [m/s]
-    double getPc(const SimTK::State& s) const;                                        ///< sensing chamber pressure [Pa]
-    double getUserPressure(const SimTK::State& s) const;                              ///< pu [Pa] (from the port)
+    double getCurrent(const SimTK::State& s) const { return current_(s); }  ///< i [A]
+    double getXv(const SimTK::State& s) const;                              ///< spool position [m]
+    double getVv(const SimTK::State& s) const;                              ///< spool speed [m/s]
+    double getPc(const SimTK::State& s) const;                              ///< sensing chamber pressure [Pa]
+    double getUserPressure(const SimTK::State& s) const;                    ///< pu [Pa] (from the port)
     /** qu [m³/s], paper eq. 8: > 0 filling from supply, < 0 dumping to tank,
     0 in the overlap dead zone xvd < xv < xvf. */
     double getFlow(const SimTK::State& s) const;

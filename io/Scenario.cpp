@@ -485,6 +485,78 @@ void parseModelSections(const std::map<std::string, Entry>& m, const std::string
         });
 }
 
+/** The `controller:` block (see Scenario.h): types, numbers and lines here;
+each controller's own parameter rules where it is made (control/). */
+ControllerSpec parseController(const Entry& e, const std::string& file, double duration) {
+    ControllerSpec c;
+    c.origin = file;
+    c.line = e.line;
+    if (!e.value.IsMap())
+        throw InputError(file, valueLine(e), "controller",
+                         "expected a map {type | plugin, period, shifts, parameters}, got " + describe(e.value));
+    const auto m =
+        entries(e.value, {"type", "plugin", "period", "shifts", "parameters"}, file, "controller", "controller key");
+    if (m.count("plugin")) {
+        const Entry& pe = m.at("plugin");
+        c.pluginLine = valueLine(pe);
+        const std::string path = toText(pe, file, "controller.plugin");
+        if (path.empty())
+            throw InputError(file, c.pluginLine, "controller.plugin", "expected the path of a shared library");
+        std::filesystem::path full(path);
+        if (full.is_relative()) full = std::filesystem::path(file).parent_path() / full;
+        if (!std::filesystem::is_regular_file(full))
+            throw InputError(file, c.pluginLine, "controller.plugin", "no such file: " + full.string());
+        c.plugin = full.string();
+        c.type = "plugin";
+    }
+    if (m.count("type")) {
+        const Entry& te = m.at("type");
+        c.typeLine = valueLine(te);
+        const std::string type = toText(te, file, "controller.type");
+        const auto& known = controllerTypes();
+        if (std::find(known.begin(), known.end(), type) == known.end()) {
+            std::string list;
+            for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+            throw InputError(
+                file, c.typeLine, "controller.type",
+                "unknown controller type '" + type + "'" + detail::didYouMean(type, known) + "; known: " + list);
+        }
+        if (type == "plugin" && c.plugin.empty())
+            throw InputError(file, c.typeLine, "controller.plugin", "missing: type plugin needs the library's path");
+        if (type != "plugin" && !c.plugin.empty())
+            throw InputError(file, c.pluginLine, "controller.plugin", "a plugin is type plugin, not " + type);
+        c.type = type;
+    }
+    if (c.type.empty()) throw InputError(file, e.line, "controller.type", "missing: give type (amt_shift) or plugin");
+    if (m.count("period")) c.period = positive(m.at("period"), file, "controller.period", "s");
+    if (m.count("parameters")) {
+        const Entry& pe = m.at("parameters");
+        if (!pe.value.IsMap())
+            throw InputError(file, valueLine(pe), "controller.parameters",
+                             "expected a map of numbers, got " + describe(pe.value));
+        for (const auto& kv : pe.value) {
+            const YAML::Node keyNode = kv.first;
+            const std::string key = "controller.parameters." + keyNode.Scalar();
+            const int line = lineOf(keyNode);
+            for (const ControllerSetting& other : c.parameters)
+                if (other.key == keyNode.Scalar()) throw InputError(file, line, key, "given twice");
+            c.parameters.push_back({keyNode.Scalar(), detail::toNumber(kv.second, file, line, key), line});
+        }
+    }
+    if (m.count("shifts")) {
+        const Entry& se = m.at("shifts");
+        const detail::Rows r = detail::toRows(se.value, file, valueLine(se), "controller.shifts", "t");
+        for (std::size_t i = 0; i < r.x.size(); ++i) {
+            const std::string pre = fmt::format("row {}: ", i + 1);
+            if (r.x[i] < 0 || r.x[i] > duration)
+                throw InputError(file, r.lines[i], "controller.shifts",
+                                 pre + "time t = " + fmtNum(r.x[i]) + " s must lie in [0, duration]");
+            c.shifts.push_back({r.x[i], gearOf(r.y[i], file, r.lines[i], "controller.shifts", pre), r.lines[i]});
+        }
+    }
+    return c;
+}
+
 Scenario parse(const YAML::Node& root, const std::string& file) {
     Scenario s;
     s.origin = file;
@@ -493,8 +565,9 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
     if (!root.IsMap())
         throw InputError(file, lineOf(root), "", "expected a map of scenario keys, got " + describe(root));
 
-    static const std::vector<std::string> allowed{"name",   "description",   "duration",   "output_dt", "initial",
-                                                  "inputs", "gear_schedule", "parameters", "checks",    "model"};
+    static const std::vector<std::string> allowed{"name",    "description", "duration",      "output_dt",
+                                                  "initial", "inputs",      "gear_schedule", "parameters",
+                                                  "checks",  "model",       "controller"};
     Errors errors;
     const auto m = entries(root, allowed, file, "", "scenario key", &errors);
 
@@ -566,6 +639,14 @@ Scenario parse(const YAML::Node& root, const std::string& file) {
             loadParameterNode(probe, pe.value, file, false);
             s.parameterOverrides = pe.value;
         }
+    });
+
+    errors.attempt([&] {
+        if (!m.count("controller")) return;
+        if (s.rig)
+            throw InputError(file, m.at("controller").line, "controller",
+                             std::string("a controller drives the driveline, not model: ") + s.modelName());
+        s.controller = parseController(m.at("controller"), file, s.duration);
     });
 
     if (m.count("checks")) {

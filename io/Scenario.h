@@ -20,6 +20,21 @@ MODEL.md §1; default ωe/r_gear, or ωe/r1 in neutral) for a clutch that is not
 locked or a box in neutral, e.g. a standing start `omega_w: 0`. With the
 clutch locked and a gear engaged the speeds are tied and omega_w is an error.
 
+`controller:` puts a sampled controller in the loop (control/ControlLoop.h):
+
+    controller:
+      type: amt_shift              # the built-in shift controller, or plugin
+      plugin: my_controller.so     # type plugin (implied by this key): a shared
+                                   #   library of the C ABI control/amt_controller.h,
+                                   #   relative to the scenario's folder
+      period: 1.0e-3               # s, > 0 (default 1 ms): zero-order hold
+      shifts: [[0.01, 2]]          # amt_shift: shift requests [[t (s), target gear]]
+      parameters: {kp_x: 400}      # numbers in SI, the controller's own keys
+
+The commands the controller writes (T_e, p_cp, i_1, i_2, rank) replace their
+tables; a table given for one of them is what the controller may read as
+`table:<name>` (amt_shift: T_e is the driver's torque demand).
+
 `checks:` is a list of acceptance checks that `amtsim simulate` evaluates on
 the run (studies/ScenarioChecks) and reports in summary.json. Each check is a
 map with an optional `name` and exactly one kind key:
@@ -55,6 +70,7 @@ the inputs), all else when the file is read.
 Every error is an InputError naming file, line, key and rule. */
 #pragma once
 
+#include "control/ControllerSpec.h"
 #include "core/InputError.h"
 #include "core/Table.h"
 #include "model/Parameters.h"
@@ -129,6 +145,8 @@ struct Scenario {
     std::vector<std::pair<double, int>> gearSchedule;
     /// The `parameters:` block as parsed (null if absent); marks point into the file.
     YAML::Node parameterOverrides;
+    /// The `controller:` block, if any (the controller is made when the run is built).
+    std::optional<ControllerSpec> controller;
     /// The `checks:` block, in file order (empty if absent).
     std::vector<ScenarioCheck> checks;
     /// File path or origin label the scenario came from (for error messages).

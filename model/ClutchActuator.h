@@ -52,7 +52,7 @@ which getNormalForce() evaluates from positions and speeds (0 when the plate
 is lifted); tests check it against the multiplier. */
 class ClutchActuator {
 public:
-    using Pressure = std::function<double(double t)>;
+    using Pressure = PistonPressure::Source;  ///< pcp(t), or a held command
 
     /** Builds the actuator into `plant` (before finalize). `pcp` is the
     clutch pressure [Pa] versus time; its kinks must be declared to the plant

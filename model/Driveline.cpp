@@ -57,7 +57,7 @@ void checkConfig(const DrivelineConfig& c) {
 
 }  // namespace
 
-Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
+Driveline::Driveline(const Parameters& params, const DrivelineConfig& config, const Attach& attach)
     : p_(params),
       config_(config),
       acting_(actingConfig(config, params.effects)),
@@ -84,7 +84,15 @@ Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
         load = vehicle_;  // the road load acts on the vehicle
     }
     const DrivelineConfig* in = &acting_;  // the inputs as the plant sees them (model/InputEffects)
-    Te_ = &net_.addTorque("T_e", e, [in](double t) { return in->engineTorque.empty() ? 0.0 : in->engineTorque(t); });
+    // A commanded input (setCommand) replaces its table; the table otherwise.
+    const auto* cmd = &commands_;
+    auto input = [cmd](Command c, const Table1D* table, double absent) {
+        return [cmd, c, table, absent](const State& s) {
+            const InputSource::OfState& u = (*cmd)[int(c)];
+            return u ? u(s) : (table->empty() ? absent : (*table)(s.getTime()));
+        };
+    };
+    Te_ = &net_.addTorque("T_e", e, input(Command::EngineTorque, &in->engineTorque, 0.0));
     Tw_ = &net_.addTorque(
         "T_w", load, [in](double t) { return in->loadTorque.empty() ? 0.0 : in->loadTorque(t); }, -1.0);
     FrictionClutchSpec spec;
@@ -97,13 +105,14 @@ Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
         "gearbox", g1, g2, {p_.gearbox.r1, p_.gearbox.r2, p_.gearbox.r3, p_.gearbox.r4, p_.gearbox.r5, p_.gearbox.r6});
     if (config_.clutch == ClutchDrive::ActuatorPressure) {
         // MODEL.md §3: the actuator's clamp load nc sets TcM (one Plant for both).
-        actuator_ = std::make_unique<ClutchActuator>(*plant_, p_, [in](double t) { return in->clutchInput(t); });
+        actuator_ =
+            std::make_unique<ClutchActuator>(*plant_, p_, input(Command::ClutchPressure, &in->clutchInput, 0.0));
     }
     if (config_.gearbox == GearboxDrive::Automaton) {
         // MODEL.md §4: valves → lines → chambers → piston and tappets (one Plant).
-        hydraulics_ = std::make_unique<GearboxHydraulics>(
-            *plant_, p_, [in](double t) { return in->current1(t); }, [in](double t) { return in->current2(t); },
-            GearboxHydraulicsSpec::from(p_));
+        hydraulics_ = std::make_unique<GearboxHydraulics>(*plant_, p_, input(Command::Current1, &in->current1, 0.0),
+                                                          input(Command::Current2, &in->current2, 0.0),
+                                                          GearboxHydraulicsSpec::from(p_));
         // MODEL.md §5 / paper Fig. 5: the automaton on the same piston and gear pair.
         const GearActuator* act = &hydraulics_->actuator();
         // `sync_mu` effect: the cone friction, hence kgS, scaled (1: nominal).
@@ -111,7 +120,7 @@ Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
         gb.kgS *= p_.effects.sync_mu_factor;
         automaton_ = std::make_unique<GearAutomaton>(
             *plant_, *gears_, act->getPiston(), p_.actuator, gb,
-            [in](double t) { return in->rank.empty() ? 1 : int(std::lround(in->rank(t))); });
+            [r = input(Command::Rank, &in->rank, 1.0)](const State& s) { return int(std::lround(r(s))); });
         // Quasi-static fork force: the held piston assembly does not accelerate,
         // so fg = −(applied forces on the piston and the tappet joined to it).
         automaton_->setHoldingForceEstimate([act](const State& s) { return -act->calcPistonAssemblyForce(s); });
@@ -124,7 +133,25 @@ Driveline::Driveline(const Parameters& params, const DrivelineConfig& config)
     if (config_.gearbox == GearboxDrive::Schedule && !config_.gearSchedule.empty())
         net_.updSystem().addEventHandler(new GearSchedule(*this, net_.updEventLog()));
     buildSignals();
+    if (attach) {
+        attaching_ = true;
+        attach(*this);
+        attaching_ = false;
+    }
     default_ = net_.finalize();
+}
+
+void Driveline::setCommand(Command c, InputSource::OfState source) {
+    if (!attaching_) throw std::logic_error("Driveline::setCommand outside the Attach callback");
+    const bool has = c == Command::EngineTorque || (c == Command::ClutchPressure && actuator_) ||
+                     ((c == Command::Current1 || c == Command::Current2 || c == Command::Rank) && hydraulics_);
+    if (!has) throw std::logic_error(std::string("Driveline: no input ") + commandName(c) + " in this topology");
+    commands_[int(c)] = std::move(source);
+}
+
+void Driveline::addSignal(Signal signal) {
+    if (!attaching_) throw std::logic_error("Driveline::addSignal outside the Attach callback");
+    signals_.push_back(std::move(signal));
 }
 
 double Driveline::capacity(const State& s) const {

@@ -13,6 +13,7 @@ signals. */
 #include "model/Parameters.h"
 #include "model/ShaftNetwork.h"
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -50,9 +51,24 @@ class Driveline : private NonCopyable {
 public:
     enum Body { E = 0, C1, C2, G1, G2, W };
 
+    /** Called once the plant is assembled and before it is finalized: what a
+    sampled controller uses to add its discrete state, its events, its command
+    sources (setCommand) and its signals (addSignal). */
+    using Attach = std::function<void(Driveline&)>;
+
     /** @throws std::invalid_argument if the configuration lacks a table its
     topology reads (the clutch input, the valve currents) */
-    Driveline(const Parameters& params, const DrivelineConfig& config);
+    Driveline(const Parameters& params, const DrivelineConfig& config, const Attach& attach = {});
+
+    /** Drives command `c` from `source` (a held controller output) instead of
+    its table; only from the Attach callback. The input effects of the
+    parameters are then the source's to apply. @throws std::logic_error after
+    construction or if the topology has no such input */
+    void setCommand(Command c, InputSource::OfState source);
+    /** Whether command `c` is driven by a setCommand source. */
+    bool isCommanded(Command c) const { return bool(commands_[int(c)]); }
+    /** Appends an output channel (only from the Attach callback). */
+    void addSignal(Signal signal);
 
     /** The initial state: speeds from config.initial (ωe = ωc1; ωg2 = ωw =
     its omegaW, default ωe/r_k in gear k, ωe/r1 in neutral; ωc2 = ωg1 = ωe
@@ -111,6 +127,8 @@ private:
     const FrictionClutch* clutch_ = nullptr;
     const GearPair* gears_ = nullptr;
     std::vector<Signal> signals_;
+    std::array<InputSource::OfState, kNumCommands> commands_;  // setCommand sources, else empty
+    bool attaching_ = false;
     SimTK::State default_;
 };
 

@@ -35,6 +35,23 @@ enum class GearboxDrive {
     Automaton,
 };
 
+/** The actuator commands a sampled controller may write instead of their
+tables (control/ControlLoop.h): engine torque request T_e [N·m], clutch
+actuator pressure p_cp [Pa], valve currents i_1, i_2 [A], and the rank the
+gear selector sets (1..3, the second actuator of MODEL.md §5). */
+enum class Command { EngineTorque = 0, ClutchPressure, Current1, Current2, Rank };
+constexpr int kNumCommands = 5;
+/** The input name of a command: T_e, p_cp, i_1, i_2, rank (the gear selector, 1..3). */
+inline const char* commandName(Command c) {
+    static const char* names[kNumCommands] = {"T_e", "p_cp", "i_1", "i_2", "rank"};
+    return names[int(c)];
+}
+/** The SI unit of a command: N*m, Pa, A or - (rank). */
+inline const char* commandUnit(Command c) {
+    static const char* units[kNumCommands] = {"N*m", "Pa", "A", "A", "-"};
+    return units[int(c)];
+}
+
 /** The clutch at t = 0. */
 enum class InitialClutch {
     Locked,    ///< c1 and c2 turn together (needs |T^c| <= TcM at t = 0)

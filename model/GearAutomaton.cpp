@@ -155,7 +155,7 @@ double GearAutomaton::turnWitness(const State& s) const {
 
 int GearAutomaton::sideGear(const State& s, bool left) const {
     // The selected rank's gear on that side of neutral.
-    const int rank = std::max(1, std::min(3, rank_(s.getTime())));
+    const int rank = std::max(1, std::min(3, rank_(s)));
     return left ? 2 * rank - 1 : 2 * rank;
 }
 
@@ -303,7 +303,7 @@ void GearAutomaton::onPistonTurn(State& s) const {
 }
 
 GearAutomaton::GearAutomaton(Plant& plant, const GearPair& gears, const MobilizedBody& piston, const ActuatorParams& a,
-                             const GearboxParams& g, std::function<int(double)> rank)
+                             const GearboxParams& g, std::function<int(const State&)> rank)
     : plant_(plant),
       gears_(gears),
       piston_(piston),

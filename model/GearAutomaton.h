@@ -51,9 +51,10 @@ public:
     between the thresholds of a side (about 0.4 % of a stroke's 0.25 m/s). */
     static constexpr double kTurnSpeed = 1e-3;
 
-    /** @param rank selected rank 1..3 as a function of time (gears 2·rank−1, 2·rank) */
+    /** @param rank selected rank 1..3 at a state: the rank table of time, or
+    a controller's held command (gears 2·rank−1, 2·rank) */
     GearAutomaton(Plant& plant, const GearPair& gears, const SimTK::MobilizedBody& piston, const ActuatorParams& a,
-                  const GearboxParams& g, std::function<int(double)> rank);
+                  const GearboxParams& g, std::function<int(const SimTK::State&)> rank);
 
     /** Quasi-static fork force [N] used by the synchroniser at Dynamics stage:
     minus the applied force on the held piston assembly (the multiplier is only
@@ -129,7 +130,7 @@ private:
     SimTK::MobilizedBody piston_;
     ActuatorParams a_;
     GearboxParams g_;
-    std::function<int(double)> rank_;
+    std::function<int(const SimTK::State&)> rank_;
     Mode<int> mode_;                        // phase, gear, slip sign and disarmed flags, encoded (see the .cpp)
     std::vector<SimTK::Constraint> holds_;  // one per Hold
     StateFunction holdEstimate_;

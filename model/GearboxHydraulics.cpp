@@ -46,8 +46,8 @@ void GearboxHydraulics::initialize(State& s, double xp, double x1, double x2, do
     actuator_->initialize(s, xp, x1, x2, {{p, p, p, p}});
 }
 
-double GearboxHydraulics::steadyPressure(int k, double t) const {
-    return valves_.at(k - 1)->calcSteadyPressure(currentAt(k, t), true);
+double GearboxHydraulics::steadyPressure(int k, const State& s) const {
+    return valves_.at(k - 1)->calcSteadyPressure(currentAt(k, s), true);
 }
 
 void GearboxHydraulics::initializeAtCurrents(State& s, double xp, double x1, double x2) const {
@@ -55,7 +55,7 @@ void GearboxHydraulics::initializeAtCurrents(State& s, double xp, double x1, dou
     const ValveParams& vp = params_.valve;
     std::array<double, 2> p{};
     for (int k = 0; k < 2; ++k) {
-        const double i = currentAt(k + 1, s.getTime());
+        const double i = currentAt(k + 1, s);
         p[k] = valves_[k]->calcSteadyPressure(i, true);
         // Spool force balance in the dead zone (paper eq. 6, Fb = 0, pc = pu):
         // kf|i| + fv0 − kv·xv − Ac·p = 0.

@@ -68,11 +68,11 @@ public:
     and ki; spool at rest where kf·|i| + fv0 − kv·xv = Ac·p_k (the filling
     edge when p_k > 0), within its stroke. */
     void initializeAtCurrents(SimTK::State& s, double xp, double x1, double x2) const;
-    /** Steady pressure p_k [Pa] of circuit k = 1, 2 at the current of time t. */
-    double steadyPressure(int k, double t) const;
+    /** Steady pressure p_k [Pa] of circuit k = 1, 2 at the current of state s. */
+    double steadyPressure(int k, const SimTK::State& s) const;
 
 private:
-    double currentAt(int k, double t) const { return currents_.at(k - 1)(t); }
+    double currentAt(int k, const SimTK::State& s) const { return currents_.at(k - 1)(s); }
 
     Plant& plant_;
     const Parameters params_;

@@ -1,2 +1,2 @@
 # rigs: the benches, each a plant of one subsystem with its boundary inputs.
-amt_add_layer(rigs DEPENDS model)
+amt_add_layer(rigs DEPENDS control)

@@ -3,6 +3,7 @@
 #include "core/InputError.h"
 #include "model/InputEffects.h"
 
+#include <algorithm>
 #include <string>
 
 namespace amt {
@@ -67,6 +68,24 @@ DrivelineConfig drivelineConfig(const Scenario& sc) {
     c.initial.steady = sc.steady;
     c.initial.omegaW = sc.omegaW0;
     return c;
+}
+
+Scenario withControllerCommands(const Scenario& sc, const Controller& c) {
+    Scenario out = sc;
+    std::vector<double> x(std::max(c.numStates(), 1)), u(std::max<std::size_t>(c.outputs().size(), 1));
+    c.initialize(x.data(), u.data());
+    bool gearbox = false;
+    for (std::size_t j = 0; j < c.outputs().size(); ++j) {
+        const Command cmd = c.outputs()[j];
+        gearbox = gearbox || cmd == Command::Current1 || cmd == Command::Current2 || cmd == Command::Rank;
+        out.inputs.emplace(commandName(cmd), Table1D::constant(u[j]));  // a given table is kept
+    }
+    if (gearbox)
+        for (const char* i : {"i_1", "i_2"}) out.inputs.emplace(i, Table1D::constant(0.0));
+    if (gearbox && !out.gearSchedule.empty())
+        throw InputError(sc.origin, 0, "gear_schedule",
+                         "the controller drives the gearbox valves: no gear_schedule with it");
+    return out;
 }
 
 Scenario actingInputs(const Scenario& sc, const EffectsParams& e) {

@@ -7,6 +7,7 @@ Here, not in io/: the rules are checked when a run is built, on the scenario
 as a replay or a subsystem run has changed it, as before the split. */
 #pragma once
 
+#include "control/Controller.h"
 #include "io/Scenario.h"
 #include "model/DrivelineConfig.h"
 #include "model/Parameters.h"
@@ -22,6 +23,13 @@ the scenario's. @throws InputError (the scenario's origin, line 0): p_cp
 together with T_cM or n_c; only one of i_1, i_2; rank without the currents;
 the currents together with a gear_schedule */
 DrivelineConfig drivelineConfig(const Scenario& sc);
+
+/** The scenario with a controller's commands (control/Controller.h): each
+command the controller writes that the scenario gives no table for gets the
+constant table of its initial output u0, so that the topology that reads it
+is built (p_cp: the clutch actuator; a current or the rank: the gearbox
+hydraulics and automaton, the other current 0 if absent). */
+Scenario withControllerCommands(const Scenario& sc, const Controller& c);
 
 /** The scenario's inputs as the plant sees them with the effects e: T_e
 delayed by e.engine_delay; i_1, i_2 delayed by e.valve_deadtime and then

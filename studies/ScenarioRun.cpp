@@ -1,5 +1,6 @@
 #include "studies/ScenarioRun.h"
 
+#include "control/ControlLoop.h"
 #include "core/CouplingAccount.h"
 #include "io/MeasuredData.h"
 #include "io/OutputFiles.h"
@@ -120,8 +121,19 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1, cons
 
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress,
                               const std::vector<double>& sampleTimes) {
-    Driveline dl(p, drivelineConfig(sc));
+    // A controller in the loop (control/ControlLoop.h): its commands replace their tables.
+    std::unique_ptr<Controller> controller;
+    std::unique_ptr<ControlLoop> loop;
+    Driveline::Attach attach;
+    if (sc.controller) {
+        controller = makeController(*sc.controller);
+        attach = [&](Driveline& d) {
+            loop = std::make_unique<ControlLoop>(d, *controller, ControlLoop::Options{sc.controller->period});
+        };
+    }
+    Driveline dl(p, drivelineConfig(controller ? withControllerCommands(sc, *controller) : sc), attach);
     SimTK::State s = dl.makeInitialState();
+    if (loop) loop->start(s);
     ScenarioRunResult r;
     r.trace = Recorder(dl.getSignals());
     r.initialEnergy = dl.getNetwork().getEnergy(s);

@@ -97,3 +97,16 @@ if(AMT_WITH_MPI)
   set_tests_properties(sweep_mpi_matches_threads PROPERTIES LABELS unit TIMEOUT 600)
 endif()
 add_subdirectory(fuzz)
+
+# Controller plugins (control/amt_controller.h) that the control tests load:
+# one of the current ABI and one that claims another version; a plugin is C.
+enable_language(C)
+foreach(variant current wrong_abi)
+  add_library(speed_pi_${variant} MODULE plugins/speed_pi_controller.c)
+  target_include_directories(speed_pi_${variant} PRIVATE ${CMAKE_SOURCE_DIR})
+  set_target_properties(speed_pi_${variant} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
+endforeach()
+target_compile_definitions(speed_pi_wrong_abi PRIVATE SPEED_PI_ABI=99)
+if(TARGET test_control_loop)
+  add_dependencies(test_control_loop speed_pi_current speed_pi_wrong_abi)
+endif()
