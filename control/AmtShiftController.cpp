@@ -152,9 +152,12 @@ public:
                 const double sDotRef = -2 * s0 * (1 - tau) / x[DUR];                    // (eq. E2)
                 const double Tc = x[TE] - p_.inertia * (sDotRef + p_.ks * (sRef - s));  // (eq. E3)
                 // The clutch only brakes the slip: its capacity carries Tc of the
-                // engagement's direction (that of s0, not of a slip near zero).
-                const double TcM = std::max(0.0, s0 >= 0 ? Tc : -Tc);
-                x[PCP] = std::clamp((p_.clutch_t0 - TcM) / p_.clutch_gain, 0.0, p_.p_open);
+                // slip's sign; within slip_hold of zero the pressure is held (the
+                // lock is near: the sign of a vanishing slip says nothing).
+                if (std::abs(s) > p_.slip_hold) {
+                    const double TcM = std::max(0.0, s > 0 ? Tc : -Tc);
+                    x[PCP] = std::clamp((p_.clutch_t0 - TcM) / p_.clutch_gain, 0.0, p_.p_open);
+                }
                 if (target > 0) position(xref, p_.i_max);
                 if (locked) enter(ShiftPhase::Recover);
                 break;

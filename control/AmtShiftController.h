@@ -50,9 +50,10 @@ namespace amt {
     X(double, clutch_gain, 2.17e-4, "N*m/Pa", Chosen, Positive, "slope of the capacity map")                   \
     X(double, inertia, 0.1749, "kg*m^2", Chosen, Positive, "engine side inertia Je + Jc1 of the slip loop")    \
     X(double, ks, 40, "1/s", Chosen, NonNegative, "slip loop gain")                                            \
+    X(double, slip_hold, 1.0, "rad/s", Chosen, NonNegative, "slip below which the clutch pressure is held")    \
     X(double, engage_time, 0.15, "s", Chosen, Positive, "duration of the slip trajectory of a shift")          \
     X(double, launch_time, 2.8, "s", Chosen, Positive, "duration of the slip trajectory of a launch")          \
-    X(double, kw, 1.5, "N*m*s/rad", Chosen, NonNegative, "engine speed loop gain in neutral")                  \
+    X(double, kw, 5, "N*m*s/rad", Chosen, NonNegative, "engine speed loop gain in neutral")                    \
     X(double, blip, 10, "rad/s", Chosen, NonNegative, "engine speed above r*omega_w in a downshift")           \
     X(double, kp_x, 400, "A/m", Chosen, Positive, "position loop gain on x_p")                                 \
     X(double, i_deadzone, 0.64, "A", Chosen, NonNegative, "valve current below which no pressure builds")      \

@@ -1,0 +1,94 @@
+// The built-in shift controller (control/AmtShiftController.h) on the nominal
+// plant, upshift_1_2_closed_loop: its position loop on x_p against its design
+// (no overshoot beyond 5 %, a 10-90 % rise on the gear-in stroke within
+// 40 ms — the first-order loop's 2.2·τ, τ = bvp/(force_gain·valve_gain·kp_x) =
+// 5.9 ms, plus the valve and line's pressure rise of 17-25 ms, MODEL.md §4.1),
+// the clutch's tracking of its slip trajectory s0·(1 − τ)² and the lock
+// without lurch (slip acceleration at the lock a fraction of the trajectory's).
+#include "control/AmtShiftController.h"
+#include "io/Scenario.h"
+#include "studies/ScenarioRun.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+using namespace amt;
+
+namespace {
+
+const ScenarioRunResult& upshift() {
+    static const ScenarioRunResult r = [] {
+        const Scenario sc =
+            Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/upshift_1_2_closed_loop.yaml");
+        return runScenario(Parameters::defaults(), sc);
+    }();
+    return r;
+}
+
+/** First row in controller phase `name`. */
+std::size_t firstInPhase(const Recorder& tr, ShiftPhase ph) {
+    const auto& m = tr.getColumn("ctrl_mode");
+    for (std::size_t k = 0; k < m.size(); ++k)
+        if (m[k] == double(ph)) return k;
+    ADD_FAILURE() << "phase " << int(ph) << " never entered";
+    return 0;
+}
+
+}  // namespace
+
+TEST(ShiftControl, PositionLoopMeetsItsDesign) {
+    const Recorder& tr = upshift().trace;
+    const AmtShiftParams p;
+    const auto& t = tr.getTime();
+    const auto& xp = tr.getColumn("x_p");
+    const std::size_t k0 = firstInPhase(tr, ShiftPhase::GearIn);
+    const double x0 = xp[k0], xref = p.x_engaged, step = xref - x0;  // second gear: right of neutral
+    ASSERT_GT(step, 3e-3);
+    double t10 = NAN, t90 = NAN, peak = x0;
+    for (std::size_t k = k0; k < t.size(); ++k) {
+        const double f = (xp[k] - x0) / step;
+        if (std::isnan(t10) && f >= 0.1) t10 = t[k];
+        if (std::isnan(t90) && f >= 0.9) t90 = t[k];
+        peak = std::max(peak, xp[k]);
+    }
+    const double tau = 4500 / (p.force_gain * p.valve_gain * p.kp_x);  // bvp = 4500 N·s/m
+    EXPECT_GT(t90 - t10, 2.2 * tau);                                   // no faster than the linear loop itself
+    EXPECT_LT(t90 - t10, 2.2 * tau + 0.025);
+    EXPECT_LT((peak - xref) / step, 0.05);  // overshoot
+    EXPECT_NEAR(xp.back(), xref, p.x_tol);  // held there
+    EXPECT_LT(peak, 0.0122);                // never on the stop
+}
+
+TEST(ShiftControl, SlipTracksItsTrajectory) {
+    const Recorder& tr = upshift().trace;
+    const AmtShiftParams p;
+    const auto& t = tr.getTime();
+    const auto& we = tr.getColumn("omega_e");
+    const auto& wc2 = tr.getColumn("omega_c2");
+    const auto& clutch = tr.getColumn("clutch_state");
+    const std::size_t k0 = firstInPhase(tr, ShiftPhase::Engage);
+    const double s0 = we[k0] - wc2[k0];
+    ASSERT_GT(s0, 50.0);  // the engine is above r2·ωw at the gear-in: there is slip to remove
+    double sum = 0, worst = 0;
+    std::size_t n = 0, lock = 0;
+    for (std::size_t k = k0; k < t.size(); ++k) {
+        if (clutch[k] == 0) {  // locked
+            lock = k;
+            break;
+        }
+        const double tau = std::min(1.0, (t[k] - t[k0]) / p.engage_time);
+        const double e = (we[k] - wc2[k]) - s0 * (1 - tau) * (1 - tau);
+        sum += e * e, ++n, worst = std::max(worst, std::abs(e));
+    }
+    ASSERT_GT(lock, k0);
+    EXPECT_LT(std::sqrt(sum / n), 0.08 * s0);
+    EXPECT_LT(worst, 0.25 * s0);
+    EXPECT_LT(t[lock] - t[k0], 1.2 * p.engage_time);  // locks by the trajectory's end
+    // No lurch: the slip decelerates at the lock at a fraction of the
+    // trajectory's initial rate 2·s0/engage_time.
+    const double sDot = ((we[lock - 1] - wc2[lock - 1]) - (we[lock - 3] - wc2[lock - 3])) / (t[lock - 1] - t[lock - 3]);
+    EXPECT_LT(std::abs(sDot), 0.25 * 2 * s0 / p.engage_time);
+}
