@@ -63,6 +63,7 @@ foreach(src ${AMT_BENCH})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_BINARY_DIR}/generated)
   target_link_libraries(${name} PRIVATE amt_studies CLI11::CLI11)
+  target_compile_definitions(${name} PRIVATE AMT_SOURCE_DIR_FOR_BENCH="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
 

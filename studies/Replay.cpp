@@ -48,6 +48,21 @@ ReplaySetup makeReplay(const Scenario& base, const MeasuredData& data) {
     // Gear changes after the record would never be reached; keep the rest.
     auto& gs = r.scenario.gearSchedule;
     gs.erase(std::remove_if(gs.begin(), gs.end(), [&](const auto& e) { return e.first > t.back(); }), gs.end());
+    // A closed-loop record: the replay imposes the recorded commands, so the
+    // controller is left out; the rank it set (not a recorded channel) follows
+    // its shift requests, each target gear's rank from its request on.
+    if (base.controller) {
+        if (!r.scenario.hasInput("rank") && !base.controller->shifts.empty()) {
+            std::vector<double> x{0.0}, y{double(std::max(1, (base.gear0 + 1) / 2))};
+            for (const ShiftRequest& q : base.controller->shifts) {
+                if (q.t <= x.back() + 2e-6) continue;
+                x.push_back(q.t - 1e-6), y.push_back(y.back());
+                x.push_back(q.t), y.push_back(double((q.gear + 1) / 2));
+            }
+            r.scenario.inputs["rank"] = Table1D(x, y);
+        }
+        r.scenario.controller.reset();
+    }
     r.sampleTimes = t;
     return r;
 }

@@ -16,7 +16,10 @@ Rules (each an InputError naming the data file, one line):
   initial state is the scenario's and is defined there;
 - at least two samples; the CSV rules of TraceCsv (strictly increasing time,
   finite numbers) and the unit rules of the sidecar apply.
-The scenario's acceptance checks are dropped: they describe its own inputs. */
+The scenario's acceptance checks are dropped: they describe its own inputs.
+A closed-loop scenario's controller is dropped too: the record holds the
+commands it gave (studies/SensorModel.h), and the rank follows its shift
+requests. */
 #pragma once
 
 #include "io/MeasuredData.h"

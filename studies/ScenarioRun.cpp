@@ -6,6 +6,7 @@
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
 #include "studies/DrivelineSetup.h"
+#include "studies/ShiftMetrics.h"
 
 #include <fmt/format.h>
 
@@ -184,6 +185,10 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Sim
         {"samples", r.trace.getNumRows()},
     };
     r.timing = timingJson(r.stats);
+    // The shift's figures of merit (studies/ShiftMetrics.h), as sweep's columns.
+    ShiftMetricsOptions mo;
+    mo.requestTime = shiftRequestTime(sc);
+    r.summary["shift_metrics"] = shiftMetricsJson(computeShiftMetrics(r, p, mo));
     if (!sampleTimes.empty()) {
         r.summary["duration_s"] = sampleTimes.back();
         r.summary["sampling"] = "given";

@@ -108,9 +108,16 @@ MeasuredData recordChannels(const std::vector<std::string>& channels, const std:
         c.name = name;
         c.sigma = o.noise ? spec->totalSigma() : 0.0;
         c.values.reserve(grid.size());
+        bool commanded = false;
+        if (spec->input && sc.controller) try {
+                truth("cmd_" + name, 0.0);
+                commanded = true;
+            } catch (const std::out_of_range&) {  // the controller does not write it: the table
+            }
         for (double t : grid) {
             if (spec->input) {  // as commanded: the scenario's table, noise-free, undelayed
-                c.values.push_back(sc.input(name, t));
+                // A controller's held command (cmd_<input>, control/ControlLoop.h) if it writes this input.
+                c.values.push_back(commanded ? truth("cmd_" + name, t) : sc.input(name, t));
                 continue;
             }
             double v = truth(name, std::max(0.0, t - o.delay));

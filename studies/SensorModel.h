@@ -18,8 +18,10 @@ Channel figures (σ = noise standard deviation, q = quantum; SI):
 | T_e i_1 i_2 p_cp | 0 | 0 | inputs: recorded as commanded |
 
 The inputs T_e, p_cp, i_1, i_2 are recorded as commanded — noise-free,
-undelayed, straight from the scenario's tables — because they are what a
-replay (`simulate --inputs`) imposes: the rig logs its own commands. Every
+undelayed, straight from the scenario's tables, or from the held commands
+cmd_<input> of a controller in the loop (control/ControlLoop.h) — because
+they are what a replay (`simulate --inputs`) imposes: the rig logs its own
+commands. Every
 other channel is the truth at t − sensor_delay (the initial value before the
 start), plus noise, then quantised: y = q·round((x + σ·n)/q). The σ written
 to the data sidecar is the total sqrt(σ² + q²/12). */

@@ -61,6 +61,10 @@ const std::vector<ShiftMetricInfo>& shiftMetricColumns() {
          [](const ShiftMetrics& m) { return m.torqueInterruptionTime; }},
         {"peak_jerk", "rad/s^3", "largest |d/dt (T_gw - T_w)/Jw|, vehicle jerk at the secondary shaft",
          [](const ShiftMetrics& m) { return m.peakJerk; }},
+        {"rms_jerk", "rad/s^3", "RMS of the vehicle jerk over the shift (request to end)",
+         [](const ShiftMetrics& m) { return m.rmsJerk; }},
+        {"lurch", "rad/s^2", "jump of the clutch output shaft's acceleration at the lock that ends the shift",
+         [](const ShiftMetrics& m) { return m.lurch; }},
         {"synchro_time", "s", "Synchro<k> entered to Engaged<k>", [](const ShiftMetrics& m) { return m.synchroTime; }},
         {"clutch_energy", "J", "energy dissipated by the slipping clutch",
          [](const ShiftMetrics& m) { return m.clutchEnergy; }},
@@ -76,6 +80,8 @@ const std::vector<ShiftMetricInfo>& shiftMetricColumns() {
 
 double shiftRequestTime(const Scenario& sc) {
     double t = sc.gearSchedule.empty() ? kNaN : sc.gearSchedule.front().first;
+    if (sc.controller && !sc.controller->shifts.empty() && !(sc.controller->shifts.front().t >= t))
+        t = sc.controller->shifts.front().t;
     for (const std::string& n : requestInputs()) {
         auto it = sc.inputs.find(n);
         if (it == sc.inputs.end()) continue;
@@ -101,6 +107,7 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
     // Instants of the shift (see the header).
     m.requestTime = std::isnan(o.requestTime) ? requestFromTrace(tr) : o.requestTime;
     std::string clutchBeforeIn;  // last clutch state before t_in ("" if it never changed)
+    bool endsAtLock = false;     // t_end is a clutch lock event
     for (const LoggedEvent& e : r.events.getEvents()) {
         if (e.subsystem == "gearbox") {
             if (std::isnan(m.gearOutTime)) {
@@ -113,7 +120,7 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
             if (std::isnan(m.gearInTime))
                 clutchBeforeIn = e.to;
             else if (std::isnan(m.endTime) && e.to == "locked")
-                m.endTime = e.time;
+                m.endTime = e.time, endsAtLock = true;
         }
     }
     if (std::isnan(m.gearInTime))
@@ -140,6 +147,29 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
             peak = std::max(peak, std::abs(da / (t[k + 1] - t[k])));
         }
         m.peakJerk = peak;
+        if (!std::isnan(m.requestTime)) {
+            const double until = std::isnan(m.endTime) ? t.back() : m.endTime;
+            double sum = 0, span = 0;
+            for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+                if (t[k] < m.requestTime || t[k + 1] > until) continue;
+                const double dt = t[k + 1] - t[k];
+                const double j = ((Tgw[k + 1] - Tw[k + 1]) - (Tgw[k] - Tw[k])) / p.drivetrain.Jw / dt;
+                sum += j * j * dt, span += dt;
+            }
+            if (span > 0) m.rmsJerk = std::sqrt(sum / span);
+        }
+    }
+
+    // Lurch: the jump of ω̇c2 across the sample interval that holds the lock.
+    if (endsAtLock && tr.findSignal("omega_c2") >= 0) {
+        const std::vector<double>& w = tr.getColumn("omega_c2");
+        const std::size_t k =
+            std::size_t(std::upper_bound(t.begin(), t.end(), m.endTime) - t.begin());  // t[k-1] <= t_end < t[k]
+        if (k >= 2 && k + 1 < t.size()) {
+            const double before = (w[k - 1] - w[k - 2]) / (t[k - 1] - t[k - 2]);
+            const double after = (w[k + 1] - w[k]) / (t[k + 1] - t[k]);
+            m.lurch = std::abs(after - before);
+        }
     }
 
     const nlohmann::json& en = r.summary.contains("energy") ? r.summary["energy"] : nlohmann::json();
@@ -149,9 +179,32 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
         if (!startsWith(e.subsystem, "contact:") || std::isnan(e.speed)) continue;
         ++m.impacts;
         if (!(e.speed <= m.peakImpactSpeed)) m.peakImpactSpeed = e.speed;
+        const std::string stop = e.subsystem.substr(8);
+        auto it = std::find_if(m.peakImpactSpeedByContact.begin(), m.peakImpactSpeedByContact.end(),
+                               [&](const auto& c) { return c.first == stop; });
+        if (it == m.peakImpactSpeedByContact.end())
+            m.peakImpactSpeedByContact.emplace_back(stop, e.speed);
+        else
+            it->second = std::max(it->second, e.speed);
         if (!std::isnan(e.impulse) && !(e.impulse <= m.peakImpactImpulse)) m.peakImpactImpulse = e.impulse;
     }
     return m;
+}
+
+nlohmann::json shiftMetricsJson(const ShiftMetrics& m) {
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    nlohmann::json j = nlohmann::json::object();
+    for (const ShiftMetricInfo& c : shiftMetricColumns()) j[c.name] = num(c.get(m));
+    j["request_time_s"] = num(m.requestTime);
+    j["gear_out_time_s"] = num(m.gearOutTime);
+    j["synchro_start_time_s"] = num(m.synchroStartTime);
+    j["gear_in_time_s"] = num(m.gearInTime);
+    j["end_time_s"] = num(m.endTime);
+    nlohmann::json stops = nlohmann::json::object();
+    for (const auto& [name, v] : m.peakImpactSpeedByContact) stops[name] = v;
+    j["peak_impact_speed_by_contact"] = stops;
+    j["units"] = "SI, as the cases.csv columns of amtsim sweep (docs/sweep.md)";
+    return j;
 }
 
 }  // namespace amt

@@ -26,6 +26,7 @@ field in cases.csv). */
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace amt {
@@ -54,6 +55,16 @@ struct ShiftMetrics {
     a = ω̇w = (T_gw − T_w)/Jw (paper eq. 1) [rad/s³]. An impulsive dog-clutch
     engagement (drivetrain-level scenarios) is a Dirac in a, not counted. */
     double peakJerk = nan;
+    /** RMS of the same jerk over [t_req, t_end] (to the end of the run if t_end
+    is NaN) [rad/s³]: the shift's comfort on the whole, where peakJerk is its
+    worst instant. NaN without t_req. */
+    double rmsJerk = nan;
+    /** Lurch at the lock that ends the shift (t_end from a clutch event): the
+    jump |ω̇c2(t_end⁺) − ω̇c2(t_end⁻)| of the clutch output shaft's acceleration
+    [rad/s²], each side a one-sample difference of the trace next to the
+    lock's sample interval. A lock at zero slip acceleration (the no-lurch
+    engagement) has none. NaN if the shift ends without a clutch lock. */
+    double lurch = nan;
     /// t_in − t_syn [s]: synchroniser slipping until the new gear's speeds match.
     double synchroTime = nan;
     /// Energy dissipated by the slipping clutch, ∫|Tc·(ωc1 − ωc2)| dt [J] (summary energy.clutch_slip_loss_J).
@@ -67,6 +78,8 @@ struct ShiftMetrics {
     is finite and has none): J = 2ΔE/(v(1 − e)) from the kinetic energy ΔE
     the impact removes (forces/UnilateralContact). NaN if none. */
     double peakImpactImpulse = nan;
+    /// Largest approach speed per contact (stop) [m/s], by contact name (the event's subsystem without `contact:`).
+    std::vector<std::pair<std::string, double>> peakImpactSpeedByContact;
     /// Instants used above [s] (NaN if absent).
     double requestTime = nan, gearOutTime = nan, gearInTime = nan, synchroStartTime = nan, endTime = nan;
 };
@@ -84,11 +97,17 @@ const std::vector<ShiftMetricInfo>& shiftMetricColumns();
 
 /** t_req from the scenario's tables: the earliest breakpoint x[i] with
 y[i+1] != y[i] among T_e, T_cM, n_c, p_cp, i_1, i_2, rank, and the first
-gear-schedule time; NaN if nothing changes. */
+gear-schedule time, and the first shift request of a controller's `shifts:`
+(control/ControllerSpec.h); NaN if nothing changes. */
 double shiftRequestTime(const Scenario& sc);
 
 /** Metrics of a finished run. `p` supplies Jw (the parameters the run used).
 @throws std::invalid_argument if the trace lacks time, T_gw or T_w */
 ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p, const ShiftMetricsOptions& o = {});
+
+/** The metrics as summary.json's "shift_metrics" block: every column of
+shiftMetricColumns() (NaN as null), the instants and
+"peak_impact_speed_by_contact". */
+nlohmann::json shiftMetricsJson(const ShiftMetrics& m);
 
 }  // namespace amt

@@ -4,10 +4,13 @@
 // 40 ms — the first-order loop's 2.2·τ, τ = bvp/(force_gain·valve_gain·kp_x) =
 // 5.9 ms, plus the valve and line's pressure rise of 17-25 ms, MODEL.md §4.1),
 // the clutch's tracking of its slip trajectory s0·(1 − τ)² and the lock
-// without lurch (slip acceleration at the lock a fraction of the trajectory's).
+// without lurch (slip acceleration at the lock a fraction of the trajectory's),
+// and the replay of its rig record on the commands the controller gave.
 #include "control/AmtShiftController.h"
 #include "io/Scenario.h"
+#include "studies/Replay.h"
 #include "studies/ScenarioRun.h"
+#include "studies/Synth.h"
 
 #include <gtest/gtest.h>
 
@@ -91,4 +94,30 @@ TEST(ShiftControl, SlipTracksItsTrajectory) {
     // trajectory's initial rate 2·s0/engage_time.
     const double sDot = ((we[lock - 1] - wc2[lock - 1]) - (we[lock - 3] - wc2[lock - 3])) / (t[lock - 1] - t[lock - 3]);
     EXPECT_LT(std::abs(sDot), 0.25 * 2 * s0 / p.engage_time);
+}
+
+TEST(ShiftControl, AClosedLoopRecordReplaysOnTheCommandsItLogged) {
+    // A rig record of the closed-loop run holds the controller's commands
+    // (cmd_*, not the scenario's tables); its replay drops the controller and
+    // imposes them, so the nominal plant retraces the record.
+    const Scenario sc =
+        Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/upshift_1_2_closed_loop.yaml");
+    SynthOptions o;
+    o.origin = "cl.csv";
+    const SynthResult rec = synthesize(Parameters::defaults(), sc, o);
+    const MeasuredChannel* pcp = rec.data.find("p_cp");
+    ASSERT_NE(pcp, nullptr);
+    EXPECT_GT(*std::max_element(pcp->values.begin(), pcp->values.end()), 3e6);  // the clutch opened: not a table of 0
+    const ReplaySetup rs = makeReplay(sc, rec.data);
+    EXPECT_FALSE(rs.scenario.controller.has_value());
+    const ScenarioRunResult replay = runScenario(Parameters::defaults(), rs.scenario, {}, rs.sampleTimes);
+    EXPECT_EQ(replay.summary["final"]["gear_state"], "Engaged2");
+    EXPECT_EQ(replay.summary["final"]["clutch_state"], "locked");
+    const auto& we = replay.trace.getColumn("omega_e");
+    const MeasuredChannel* rwe = rec.data.find("omega_e");
+    ASSERT_NE(rwe, nullptr);
+    double worst = 0;
+    for (std::size_t k = 0; k < we.size(); ++k) worst = std::max(worst, std::abs(we[k] - rwe->values[k]));
+    // The commands are logged every 5 ms and replayed linearly between: a few rad/s of 400.
+    EXPECT_LT(worst, 5.0);
 }
