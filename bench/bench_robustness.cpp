@@ -3,7 +3,8 @@
 // library run by its amt_shift controller and by today's open-loop tables
 // (the scenario without `_closed_loop`) on the nominal vehicle, on units drawn
 // within ±5 % (synth --perturb seeds 1..N) and with each catalogue effect at
-// its typical size and at twice it. A run completes when it ends in the
+// its typical size and at twice it (the open-loop tables on the nominal
+// vehicle and the units only). A run completes when it ends in the
 // target gear with the clutch locked and no solver failure. Prints a markdown
 // table: completions of both, and the closed loop's metrics (median [min,
 // max]) over the completed runs. Runs on a thread pool; a case is one run.
@@ -122,7 +123,10 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < ms.size(); ++i)
         for (std::size_t j = 0; j < vs.size(); ++j)
             for (bool closed : {true, false})
-                if (closed || openLoop) cases.push_back({i, j, closed});
+                // The open-loop tables on the nominal vehicle and the units (the
+                // question is how many units today's tables fail), not the effects.
+                if (closed || (openLoop && (vs[j].group == "nominal" || vs[j].group == "units")))
+                    cases.push_back({i, j, closed});
     std::vector<amt::Scenario> closedSc, openSc;
     for (const Manoeuvre& m : ms) {
         closedSc.push_back(amt::Scenario::loadFile(dir + "/" + m.name + "_closed_loop.yaml"));
@@ -169,7 +173,7 @@ int main(int argc, char** argv) {
                 }
             }
             std::cout << fmt::format("| {} | {} ({}) | {}/{} | {} | {} | {} | {} | {} | {} |\n", ms[i].name, g, n,
-                                     closedOk, n, openLoop ? fmt::format("{}/{}", openOk, n) : "-",
+                                     closedOk, n, openLoop && g != "effects" ? fmt::format("{}/{}", openOk, n) : "-",
                                      stat(st, 1e3, "{:.0f}"), stat(lu, 1, "{:.0f}"), stat(rj, 1, "{:.1f}"),
                                      stat(sy, 1e3, "{:.0f}"), stat(ce, 1, "{:.0f}"));
         }

@@ -5,6 +5,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
   set(CMAKE_CXX_FLAGS_${cfg} "-O2" CACHE STRING "No -DNDEBUG: Simbody State layout" FORCE)
+  # C too: the controller plugins the tests build (tests/plugins) are C.
+  set(CMAKE_C_FLAGS_${cfg} "-O2" CACHE STRING "No -DNDEBUG" FORCE)
 endforeach()
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "No -DNDEBUG" FORCE)
 set(CMAKE_CXX_FLAGS_DEBUG "-O0 -g" CACHE STRING "Debug" FORCE)

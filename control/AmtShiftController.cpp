@@ -156,7 +156,12 @@ public:
                 // lock is near: the sign of a vanishing slip says nothing).
                 if (std::abs(s) > p_.slip_hold) {
                     const double TcM = std::max(0.0, s > 0 ? Tc : -Tc);
-                    x[PCP] = std::clamp((p_.clutch_t0 - TcM) / p_.clutch_gain, 0.0, p_.p_open);
+                    const double p = std::clamp((p_.clutch_t0 - TcM) / p_.clutch_gain, 0.0, p_.p_open);
+                    // Past the trajectory's end a capacity-map error would leave a
+                    // steady slip: the clutch then closes at least at finish_rate.
+                    x[PCP] = tau < 1 ? p : std::max(0.0, std::min(p, x[PCP] - p_.finish_rate * dt));
+                } else if (tau >= 1) {
+                    x[PCP] = std::max(0.0, x[PCP] - p_.finish_rate * dt);
                 }
                 if (target > 0) position(xref, p_.i_max);
                 if (locked) enter(ShiftPhase::Recover);

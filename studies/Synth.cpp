@@ -82,7 +82,9 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
     std::vector<std::string> channels;
     for (const std::string& c : wanted) {
         const SensorSpec* s = findSensor(c);
-        const bool have = s->input ? sc.hasInput(c) : run.trace.findSignal(c) >= 0;
+        // An input is recorded if the scenario gives its table or a controller commands it (cmd_<input>).
+        const bool have =
+            s->input ? sc.hasInput(c) || run.trace.findSignal("cmd_" + c) >= 0 : run.trace.findSignal(c) >= 0;
         if (have)
             channels.push_back(c);
         else if (!named)
