@@ -121,3 +121,15 @@ TEST(ShiftControl, AClosedLoopRecordReplaysOnTheCommandsItLogged) {
     // The commands are logged every 5 ms and replayed linearly between: a few rad/s of 400.
     EXPECT_LT(worst, 5.0);
 }
+
+TEST(ShiftControl, ACapacityMapErrorStillEndsLocked) {
+    // The controller's capacity map 40 N·m above the plant's (as on a unit
+    // with a weaker clutch): the slip loop alone leaves a steady slip past the
+    // trajectory's end (finish_rate ≈ 0); the finishing ramp closes the clutch.
+    Scenario sc = Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/upshift_1_2_closed_loop.yaml");
+    sc.controller->parameters.push_back({"clutch_t0", 640, 0});
+    Scenario off = sc;
+    off.controller->parameters.push_back({"finish_rate", 1e-3, 0});
+    EXPECT_EQ(runScenario(Parameters::defaults(), off).summary["final"]["clutch_state"], "slipping");
+    EXPECT_EQ(runScenario(Parameters::defaults(), sc).summary["final"]["clutch_state"], "locked");
+}
