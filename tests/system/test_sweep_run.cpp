@@ -76,7 +76,7 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
     std::string line;
     std::getline(in, line);
     EXPECT_EQ(line,
-              "case,drivetrain.kcg,drivetrain.bcg,status,shift_time,torque_interruption,peak_jerk,"
+              "case,drivetrain.kcg,drivetrain.bcg,status,shift_time,torque_interruption,peak_jerk,rms_jerk,lurch,"
               "synchro_time,clutch_energy,impacts,peak_impact_speed,peak_impact_impulse,steps,failed_checks,error");
     for (int id = 0; id < 4; ++id) {
         ASSERT_TRUE(std::getline(in, line));
