@@ -209,10 +209,14 @@ double ControlLoop::nextEventTime(const State& s, bool includeCurrent) const {
     auto ahead = [&](double t) { return t > now + kTimeTol || (includeCurrent && std::abs(t - now) <= kTimeTol); };
     double next = t0 + (k + 1) * T;
     while (!ahead(next)) next += T;  // only if the state's count lags its time
+    const double sampleTime = next;
     for (int j = 0; j < nu_; ++j) {
         if (ring_[j] == 0) continue;
         for (long kk = std::max(0L, k - ring_[j] + 1); kk <= k; ++kk) {
             const double ta = t0 + kk * T + delay_[j];
+            // A delay that is a multiple of the period lands on a sample: one
+            // event (the sample applies what is due), not two a rounding apart.
+            if (std::abs(ta - sampleTime) <= kTimeTol) break;
             if (ahead(ta)) {
                 next = std::min(next, ta);
                 break;

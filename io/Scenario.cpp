@@ -504,7 +504,8 @@ ControllerSpec parseController(const Entry& e, const std::string& file, double d
             throw InputError(file, c.pluginLine, "controller.plugin", "expected the path of a shared library");
         std::filesystem::path full(path);
         if (full.is_relative()) full = std::filesystem::path(file).parent_path() / full;
-        if (!std::filesystem::is_regular_file(full))
+        std::error_code ec;  // a path the system refuses (too long, no access) is no file either
+        if (!std::filesystem::is_regular_file(full, ec))
             throw InputError(file, c.pluginLine, "controller.plugin", "no such file: " + full.string());
         c.plugin = full.string();
         c.type = "plugin";
@@ -536,6 +537,9 @@ ControllerSpec parseController(const Entry& e, const std::string& file, double d
                              "expected a map of numbers, got " + describe(pe.value));
         for (const auto& kv : pe.value) {
             const YAML::Node keyNode = kv.first;
+            if (!keyNode.IsScalar())
+                throw InputError(file, lineOf(keyNode), "controller.parameters",
+                                 "a key must be a plain word, got " + describe(keyNode));
             const std::string key = "controller.parameters." + keyNode.Scalar();
             const int line = lineOf(keyNode);
             for (const ControllerSetting& other : c.parameters)

@@ -76,21 +76,24 @@ TEST(ControlLoop, OutputChangesOnlyAtSampleInstants) {
 }
 
 TEST(ControlLoop, EngineDelayActsOnTheHeldCommand) {
-    const double period = 5e-3, delay = 2e-3;
-    Parameters p = Parameters::defaults();
-    p.effects.engine_delay = delay;
-    const ScenarioRunResult r = run(speedScenario(kPlugin, period), p);
-    const auto& t = r.trace.getTime();
-    const auto& u = r.trace.getColumn("cmd_T_e");
-    const auto& te = r.trace.getColumn("T_e");
-    int compared = 0;
-    for (std::size_t i = 2; i < t.size(); ++i) {
-        // Rows at an instant where something switches are left out (pre/post-event).
-        if (atSample(t[i], period) || atSample(t[i] - delay, period)) continue;
-        EXPECT_EQ(te[i], u[i - 2]) << "t = " << t[i];  // T_e(t) = cmd(t − 2 ms)
-        ++compared;
+    // 2 ms, and 10 ms = two periods (each delayed value lands on a later sample).
+    for (const int rows : {2, 10}) {
+        const double period = 5e-3, delay = rows * 1e-3;
+        Parameters p = Parameters::defaults();
+        p.effects.engine_delay = delay;
+        const ScenarioRunResult r = run(speedScenario(kPlugin, period), p);
+        const auto& t = r.trace.getTime();
+        const auto& u = r.trace.getColumn("cmd_T_e");
+        const auto& te = r.trace.getColumn("T_e");
+        int compared = 0;
+        for (std::size_t i = rows; i < t.size(); ++i) {
+            // Rows at an instant where something switches are left out (pre/post-event).
+            if (atSample(t[i], period) || atSample(t[i] - delay, period)) continue;
+            EXPECT_EQ(te[i], u[i - rows]) << "t = " << t[i] << ", delay " << delay;  // T_e(t) = cmd(t − delay)
+            ++compared;
+        }
+        EXPECT_GT(compared, 500);
     }
-    EXPECT_GT(compared, 500);
 }
 
 TEST(ControlLoop, RunsAreByteIdentical) {
