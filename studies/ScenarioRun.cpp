@@ -1,10 +1,12 @@
 #include "studies/ScenarioRun.h"
 
+#include "control/ControlLoop.h"
 #include "core/CouplingAccount.h"
 #include "io/MeasuredData.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
 #include "studies/DrivelineSetup.h"
+#include "studies/ShiftMetrics.h"
 
 #include <fmt/format.h>
 
@@ -121,8 +123,19 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1, cons
 
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress,
                               const std::vector<double>& sampleTimes) {
-    Driveline dl(p, drivelineConfig(sc));
+    // A controller in the loop (control/ControlLoop.h): its commands replace their tables.
+    std::unique_ptr<Controller> controller;
+    std::unique_ptr<ControlLoop> loop;
+    Driveline::Attach attach;
+    if (sc.controller) {
+        controller = makeController(*sc.controller);
+        attach = [&](Driveline& d) {
+            loop = std::make_unique<ControlLoop>(d, *controller, ControlLoop::Options{sc.controller->period});
+        };
+    }
+    Driveline dl(p, drivelineConfig(controller ? withControllerCommands(sc, *controller) : sc), attach);
     SimTK::State s = dl.makeInitialState();
+    if (loop) loop->start(s);
     ScenarioRunResult r;
     r.trace = Recorder(dl.getSignals());
     r.initialEnergy = dl.getNetwork().getEnergy(s);
@@ -173,6 +186,10 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Sim
         {"samples", r.trace.getNumRows()},
     };
     r.timing = timingJson(r.stats);
+    // The shift's figures of merit (studies/ShiftMetrics.h), as sweep's columns.
+    ShiftMetricsOptions mo;
+    mo.requestTime = shiftRequestTime(sc);
+    r.summary["shift_metrics"] = shiftMetricsJson(computeShiftMetrics(r, p, mo));
     if (!sampleTimes.empty()) {
         r.summary["duration_s"] = sampleTimes.back();
         r.summary["sampling"] = "given";
