@@ -12,8 +12,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -105,12 +103,7 @@ private:
     double trialT_ = 0;
     std::vector<double> trialY_;  // the argument of the last right-hand side
     State trial_;
-    bool debugErr_ = std::getenv("AMT_CVODE_DEBUG") && std::string(std::getenv("AMT_CVODE_DEBUG")) == "2";
 
-public:
-    std::vector<long> errCount_;
-
-private:
     internal::JacobianStructure structure_;
     long jacSincePattern_ = 0;
     long convFailsAtLastJac_ = 0;
@@ -195,24 +188,6 @@ int CvodeStepper::Impl::rhs(double t, const double* y, double* ydot) {
 }
 
 int CvodeStepper::Impl::roots(double t, const double* y, double* g) {
-    if (debugErr_) {
-        double tn = 0;
-        CVodeGetCurrentTime(cv_, &tn);
-        if (t == tn) {
-            N_Vector ele = N_VClone(y_);
-            CVodeGetEstLocalErrors(cv_, ele);
-            CVodeGetErrWeights(cv_, ewt_);
-            int worst = 0;
-            double wv = -1;
-            for (int i = 0; i < ny_; ++i) {
-                const double v = std::abs(N_VGetArrayPointer(ele)[i] * N_VGetArrayPointer(ewt_)[i]);
-                if (v > wv) wv = v, worst = i;
-            }
-            if (int(errCount_.size()) < ny_) errCount_.assign(ny_, 0);
-            ++errCount_[worst];
-            N_VDestroy(ele);
-        }
-    }
     try {
         // At the end of a step CVODE asks for the roots at the state it has
         // just projected: keep its Position and Velocity realisation.
@@ -378,11 +353,6 @@ void CvodeStepper::Impl::setup(const State& s) {
         CVodeSetProjErrEst(cv_, SUNFALSE);
     }
     const int nt = s.getNEventTriggers();
-    if (std::getenv("AMT_CVODE_DEBUG"))
-        fprintf(stderr, "cvode: ny %d nq %d nu %d nz %d triggers %d (pos %d vel %d dyn %d acc %d) exact rows %zu\n",
-                ny_, nq_, nu_, s.getNZ(), nt, s.getNEventTriggersByStage(Stage::Position),
-                s.getNEventTriggersByStage(Stage::Velocity), s.getNEventTriggersByStage(Stage::Dynamics),
-                s.getNEventTriggersByStage(Stage::Acceleration), structure_.exactRows().size());
     rootsFound_.assign(nt, 0);
     if (nt > 0) {
         CVodeRootInit(cv_, nt, cvRoots);
@@ -416,26 +386,26 @@ void CvodeStepper::Impl::restart(const State& s, bool sameMode) {
     if (!rootDir_.empty()) CVodeSetRootDirection(cv_, rootDir_.data());
 }
 
-void CvodeStepper::Impl::bankCounters() {
+namespace {
+/** Adds a CVODE instance's own counters (zeroed by CVodeReInit) to `r`. */
+void addCounters(void* cv, CvodeStats& r) {
     long v = 0;
-    CVodeGetNumSteps(cv_, &v), banked_.steps += v;
-    CVodeGetNumErrTestFails(cv_, &v), banked_.errorTestFailures += v;
-    CVodeGetNumNonlinSolvConvFails(cv_, &v), banked_.convergenceFailures += v;
-    CVodeGetNumNonlinSolvIters(cv_, &v), banked_.newtonIterations += v;
-    CVodeGetNumLinSolvSetups(cv_, &v), banked_.linearSolverSetups += v;
+    CVodeGetNumSteps(cv, &v), r.steps += v;
+    CVodeGetNumErrTestFails(cv, &v), r.errorTestFailures += v;
+    CVodeGetNumNonlinSolvConvFails(cv, &v), r.convergenceFailures += v;
+    CVodeGetNumNonlinSolvIters(cv, &v), r.newtonIterations += v;
+    CVodeGetNumLinSolvSetups(cv, &v), r.linearSolverSetups += v;
+}
+}  // namespace
+
+void CvodeStepper::Impl::bankCounters() {
+    addCounters(cv_, banked_);
     convFailsAtLastJac_ = 0;  // CVodeReInit zeroes CVODE's counter
 }
 
 CvodeStats CvodeStepper::Impl::stats() const {
     CvodeStats r = banked_;
-    if (cv_) {
-        long v = 0;
-        CVodeGetNumSteps(cv_, &v), r.steps += v;
-        CVodeGetNumErrTestFails(cv_, &v), r.errorTestFailures += v;
-        CVodeGetNumNonlinSolvConvFails(cv_, &v), r.convergenceFailures += v;
-        CVodeGetNumNonlinSolvIters(cv_, &v), r.newtonIterations += v;
-        CVodeGetNumLinSolvSetups(cv_, &v), r.linearSolverSetups += v;
-    }
+    if (cv_) addCounters(cv_, r);
     r.realizations = realizations_;
     r.jacobianRealizations = jacRealizations_;
     r.rootRealizations = rootRealizations_;
@@ -579,10 +549,7 @@ void CvodeStepper::Impl::stepTo(double tOut) {
             CVodeGetRootInfo(cv_, rootsFound_.data());
             Array_<EventId> ids;
             for (std::size_t i = 0; i < rootsFound_.size(); ++i)
-                if (rootsFound_[i] != 0) {
-                    ids.push_back(triggers_[i].getEventId());
-                    if (std::getenv("AMT_CVODE_DEBUG")) fprintf(stderr, "root %zu t %.9f\n", i, tret);
-                }
+                if (rootsFound_[i] != 0) ids.push_back(triggers_[i].getEventId());
             handle(Event::Cause::Triggered, ids, tret, false);
             continue;
         }
@@ -632,9 +599,5 @@ const State& CvodeStepper::getAdvancedState() const { return impl_->advanced(); 
 const State& CvodeStepper::getLastTrialState() const { return impl_->lastTrial(); }
 double CvodeStepper::getTime() const { return impl_->time(); }
 CvodeStats CvodeStepper::getStats() const { return impl_->stats(); }
-void CvodeStepper::debugDump() const {
-    for (std::size_t i = 0; i < impl_->errCount_.size(); ++i)
-        if (impl_->errCount_[i]) fprintf(stderr, "err-dominant y[%zu]: %ld steps\n", i, impl_->errCount_[i]);
-}
 
 }  // namespace amt

@@ -89,7 +89,6 @@ public:
     const SimTK::State& getLastTrialState() const;
     double getTime() const;
     CvodeStats getStats() const;
-    void debugDump() const;
 
     class Impl;
 

@@ -136,14 +136,6 @@ RunStats Simulation::runCvode(State& state, const std::vector<double>& times, bo
     }
     state = stepper.getState();
     const CvodeStats c = stepper.getStats();
-    if (std::getenv("AMT_CVODE_DEBUG")) stepper.debugDump();
-    if (std::getenv("AMT_CVODE_DEBUG"))
-        fprintf(stderr,
-                "cvode: steps %ld realis %ld jac %ld jacRealis %ld root %ld proj %ld restarts %ld roots %ld sched %ld "
-                "patterns %ld groups %.1f lsetups %ld reuses %ld\n",
-                c.steps, c.realizations, c.jacobianEvaluations, c.jacobianRealizations, c.rootRealizations,
-                c.projections, c.restarts, c.rootReturns, c.scheduledEvents, c.patternsLearnt, c.meanColumnGroups,
-                c.linearSolverSetups, c.jacobianReuses);
     r.steps = c.steps;
     r.attempts = c.steps + c.errorTestFailures + c.convergenceFailures;
     r.realizations = c.realizations;
