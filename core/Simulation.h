@@ -13,11 +13,11 @@ namespace amt {
 
 /** Integrator settings (parameter section `solver`). */
 struct SolverOptions {
-    std::string integrator = "cvode";  ///< cvode (own CVODE driver) | cpodes (Simbody's BDF/Newton) | rkmerson
-    double accuracy = 1e-6;            ///< relative accuracy requested
-    double maxStep = 1e-3;             ///< largest step [s]
-    double minStep = 1e-12;            ///< smallest step before failure [s]
-    double outputDt = 1e-3;            ///< sampling interval of the trace [s]
+    std::string integrator = "cpodes";  ///< cvode (own CVODE driver) | cpodes (Simbody's BDF/Newton) | rkmerson
+    double accuracy = 1e-6;             ///< relative accuracy requested
+    double maxStep = 1e-3;              ///< largest step [s]
+    double minStep = 1e-12;             ///< smallest step before failure [s]
+    double outputDt = 1e-3;             ///< sampling interval of the trace [s]
     /** cvode only: structured (exact q̇ = u rows, grouped columns) | dense
     (one right-hand side per state). Not a model parameter: benchmarks set it. */
     std::string jacobian = "structured";

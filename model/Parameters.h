@@ -175,14 +175,14 @@ struct EffectsParams {
 };
 
 /// Numerical settings (MODEL.md §6, §10).
-#define AMT_SOLVER_PARAMS(X)                                                                              \
-    X(std::string, integrator, "cvode", "-", Chosen, Integrator, "integrator: cvode | cpodes | rkmerson") \
-    X(double, accuracy, 1e-6, "-", Chosen, Accuracy, "integrator relative accuracy")                      \
-    X(double, output_dt, 1e-3, "s", Chosen, Positive, "output sampling interval")                         \
-    X(double, max_step, 1e-3, "s", Chosen, Positive, "maximum step size")                                 \
-    X(double, event_tol, 1e-9, "s", Chosen, Positive, "minimum event time localisation")                  \
-    X(double, min_step, 1e-12, "s", Chosen, Positive, "minimum step size")                                \
-    X(std::string, jacobian, "structured", "-", Chosen, JacobianKind,                                     \
+#define AMT_SOLVER_PARAMS(X)                                                                               \
+    X(std::string, integrator, "cpodes", "-", Chosen, Integrator, "integrator: cvode | cpodes | rkmerson") \
+    X(double, accuracy, 1e-6, "-", Chosen, Accuracy, "integrator relative accuracy")                       \
+    X(double, output_dt, 1e-3, "s", Chosen, Positive, "output sampling interval")                          \
+    X(double, max_step, 1e-3, "s", Chosen, Positive, "maximum step size")                                  \
+    X(double, event_tol, 1e-9, "s", Chosen, Positive, "minimum event time localisation")                   \
+    X(double, min_step, 1e-12, "s", Chosen, Positive, "minimum step size")                                 \
+    X(std::string, jacobian, "structured", "-", Chosen, JacobianKind,                                      \
       "cvode's Jacobian: structured (exact q' = u rows, grouped columns) | dense")
 
 /// Numerical settings (MODEL.md §6, §10).
