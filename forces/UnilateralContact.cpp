@@ -81,13 +81,8 @@ event cuts the step there, so the witness g of the touch event is positive at
 the start of the descent and its zero crossing is seen. Every return to
 contact passes an apex, so this is also where a disarmed contact that has
 cleared the hysteresis (g > h) is armed. (A separate witness h − g would come
-and go unseen inside the one step that spans a short hop.) Only a disarmed
-contact in flight (g > 0) watches its apex: the handler does nothing for an
-armed one, and at g ≤ 0 — bodies at rest in the hysteresis band — ġ is
-rounding noise about 0 whose every sign change would stop the integrator. */
-double UnilateralContact::apexWitness(const State& s) const {
-    return isClosed(s) || isArmed(s) || getGap(s) <= 0 ? 1.0 : getGapRate(s);
-}
+and go unseen inside the one step that spans a short hop.) */
+double UnilateralContact::apexWitness(const State& s) const { return isClosed(s) ? 1.0 : getGapRate(s); }
 
 void UnilateralContact::onApex(State& s) const {
     if (stop_ || isClosed(s) || isArmed(s)) return;

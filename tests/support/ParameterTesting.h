@@ -87,6 +87,7 @@ inline Parameters perturbedSet() {
     p.clutch.fcb_table = Table1D({0.0, 0.01, 0.0125}, {0.0, 2500.0, 2612.25});
     p.clutch.fcb_coeffs = {5.0e5, -1.0e7, 1.0e9, 3.0e10};
     p.solver.integrator = "rkmerson";
+    p.solver.jacobian = "dense";
     p.actuator.stop_law = "compliant";
     return p;
 }

@@ -142,6 +142,7 @@ const std::vector<std::string> kExpectedKeys = {
     "solver.max_step",
     "solver.event_tol",
     "solver.min_step",
+    "solver.jacobian",
 };
 
 }  // namespace
@@ -178,6 +179,7 @@ TEST(ParametersDefaults, MatchModelMd) {
     EXPECT_DOUBLE_EQ(p.get("gearbox.kgD"), 10);
     EXPECT_DOUBLE_EQ(p.get("solver.accuracy"), 1e-6);
     EXPECT_EQ(p.solver.integrator, "cpodes");
+    EXPECT_EQ(p.solver.jacobian, "structured");
     EXPECT_EQ(p.clutch.fcb_coeffs, (std::vector<double>{6.0e5, -6.0e7, 2.5e9}));
     EXPECT_TRUE(p.clutch.TcM_table.empty());
     EXPECT_TRUE(p.clutch.fcb_table.empty());
@@ -389,7 +391,12 @@ TEST(ParametersErrors, ValidateChecksDirectEdits) {
     {
         Parameters p;
         p.solver.integrator = "euler";
-        expectError([&] { p.validate(); }, "", 0, "solver.integrator", "cpodes|rkmerson");
+        expectError([&] { p.validate(); }, "", 0, "solver.integrator", "cvode|cpodes|rkmerson");
+    }
+    {
+        Parameters p;
+        p.solver.jacobian = "colored";
+        expectError([&] { p.validate(); }, "", 0, "solver.jacobian", "structured|dense");
     }
     {
         Parameters p;
