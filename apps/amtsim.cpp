@@ -219,7 +219,8 @@ int amtsimMain(int argc, char** argv) {
     CLI::App* sim = app.add_subcommand("simulate", "Run a scenario (default: the paper's 1st->2nd upshift)");
     sim->add_option("--scenario", scenarioFile, "Scenario file (YAML); default: embedded upshift_1_2");
     addParameterOptions(sim, simCommon);
-    sim->add_option("--integrator", integrator, "cpodes (BDF/Newton, default) or rkmerson")
+    sim->add_option("--integrator", integrator,
+                    "cpodes (Simbody's BDF/Newton, default), cvode (the project's CVODE driver) or rkmerson")
         ->check(CLI::IsMember({"cvode", "cpodes", "rkmerson"}));
     sim->add_option("--accuracy", accuracy, "Integrator relative accuracy (default solver.accuracy)")
         ->check(CLI::Range(1e-14, 0.1));
