@@ -87,7 +87,8 @@ std::vector<ParamInfo> buildRegistry() {
 #undef AMT_IN_SOLVER
 
 const std::vector<std::string>& integratorNames() {
-    static const std::vector<std::string> n{"cvode", "cpodes", "rkmerson"};
+    static const std::vector<std::string> n{"cpodes", "cvode",
+                                            "rkmerson"};  // the default first: it wins a tie of "did you mean"
     return n;
 }
 

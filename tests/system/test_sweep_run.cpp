@@ -81,7 +81,7 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
     for (int id = 0; id < 4; ++id) {
         ASSERT_TRUE(std::getline(in, line));
         const std::vector<std::string> f = splitCsvRow(line);
-        ASSERT_EQ(f.size(), 15u) << line;
+        ASSERT_EQ(f.size(), 17u) << line;
         EXPECT_EQ(f[0], std::to_string(id));
         EXPECT_EQ(f[1], id < 2 ? "2800" : "3600");
         EXPECT_EQ(f[2], id % 2 ? "8" : "2");
