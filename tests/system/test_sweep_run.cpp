@@ -89,10 +89,10 @@ TEST(Sweep, OneAndTwoThreadsGiveTheSameRows) {
         // Drivetrain level: request 0.01 s, clutch relocked near 0.5 s; no synchroniser.
         EXPECT_GT(std::stod(f[4]), 0.4);
         EXPECT_LT(std::stod(f[4]), 0.59);
-        EXPECT_EQ(f[7], "");
-        EXPECT_GT(std::stod(f[8]), 0.0);
-        EXPECT_EQ(f[13], "");  // every check of the scenario passed
-        EXPECT_EQ(f[14], "");
+        EXPECT_EQ(f[9], "");               // synchro_time
+        EXPECT_GT(std::stod(f[10]), 0.0);  // clutch_energy
+        EXPECT_EQ(f[15], "");              // every check of the scenario passed
+        EXPECT_EQ(f[16], "");
     }
     // A different stiffness gives a different run (the values reach the model).
     EXPECT_NE(splitCsvRow(ref.substr(ref.find("\n0,") + 1))[4], splitCsvRow(ref.substr(ref.find("\n2,") + 1))[4]);
