@@ -106,7 +106,6 @@ private:
 
     internal::JacobianStructure structure_;
     long jacSincePattern_ = 0;
-    long convFailsAtLastJac_ = 0;
     long groupSum_ = 0, structuredJacs_ = 0;
     SUNMatrix lastJ_ = nullptr;  // the last Jacobian formed, for the first step after a restart
     bool haveLastJ_ = false, reuseAtRestart_ = false;
@@ -278,10 +277,7 @@ int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix 
         }
         reuseAtRestart_ = false;
         ++jacobians_;
-        long convFails = 0;
-        CVodeGetNumNonlinSolvConvFails(cv_, &convFails);
         const bool relearn = opt_.jacobian == "dense" || !structure_.valid() || jacSincePattern_ >= kPatternRefresh;
-        convFailsAtLastJac_ = convFails;
         if (relearn) {
             learnPattern(t, y, fy, J, N_VGetArrayPointer(tmp));
             jacSincePattern_ = 0;
@@ -398,10 +394,7 @@ void addCounters(void* cv, CvodeStats& r) {
 }
 }  // namespace
 
-void CvodeStepper::Impl::bankCounters() {
-    addCounters(cv_, banked_);
-    convFailsAtLastJac_ = 0;  // CVodeReInit zeroes CVODE's counter
-}
+void CvodeStepper::Impl::bankCounters() { addCounters(cv_, banked_); }
 
 CvodeStats CvodeStepper::Impl::stats() const {
     CvodeStats r = banked_;
