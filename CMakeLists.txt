@@ -10,6 +10,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The layers are static libraries that the Python module and the FMU link into shared objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Sanitizer and fuzzing builds (docs/verification.md "Robustness"), each in its own build
 # directory, e.g. -DCMAKE_CXX_COMPILER=clang++ -DAMT_SANITIZE=ON -DAMT_FUZZ=ON.
