@@ -134,4 +134,13 @@ void AuxStateSubsystem::applyZWeights(State& s) const {
 int AuxStateSubsystem::getNumZ() const { return getGuts().nz_; }
 const std::string& AuxStateSubsystem::getZName(int i) const { return getGuts().znames_.at(i); }
 
+bool AuxStateSubsystem::isInstanceOf(const Subsystem& s) {
+    return dynamic_cast<const Guts*>(&s.getSubsystemGuts()) != nullptr;
+}
+
+const AuxStateSubsystem& AuxStateSubsystem::downcast(const Subsystem& s) {
+    SimTK_ASSERT_ALWAYS(isInstanceOf(s), "AuxStateSubsystem::downcast(): not an AuxStateSubsystem");
+    return static_cast<const AuxStateSubsystem&>(s);
+}
+
 }  // namespace amt

@@ -102,6 +102,11 @@ public:
     int getNumZ() const;
     const std::string& getZName(int i) const;
 
+    /** Whether a subsystem of a System is one of these, and the handle as
+    one (Simbody's handle idiom: a handle holds nothing but its Guts). */
+    static bool isInstanceOf(const SimTK::Subsystem& s);
+    static const AuxStateSubsystem& downcast(const SimTK::Subsystem& s);
+
     class Guts;
 
 private:

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -57,7 +58,7 @@ public:
     // CVODE callbacks (C linkage wrappers below).
     int rhs(double t, const double* y, double* ydot);
     int roots(double t, const double* y, double* g);
-    int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector tmp);
+    int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector scratch);
     int project(double t, const double* y, double* corr);
     void keep(SUNMatrix J) {
         if (!lastJ_) lastJ_ = SUNMatClone(J);
@@ -80,8 +81,11 @@ private:
     void setStopTime(double tStop);
     void sampleAt(double t);
     [[noreturn]] void fail(int flag, double t) const;
-    void learnPattern(double t, const double* y, const double* fy, SUNMatrix J, double* work);
-    void denseColumns(double t, const double* y, const double* fy, SUNMatrix J, double* work, std::vector<double>& inc);
+    void learnPattern(double t, const double* y, const double* fy, SUNMatrix J);
+    std::vector<double> increments(const double* y, const double* fy) const;
+    /** Realises `s` to Velocity, prescribing and projecting q then u; false if
+    a projection did not succeed (with DontThrow in `po`). */
+    bool projectOnto(State& s, const ProjectOptions& po) const;
 
     const System& sys_;
     CvodeOptions opt_;
@@ -104,8 +108,17 @@ private:
     std::vector<double> trialY_;  // the argument of the last right-hand side
     State trial_;
 
-    internal::JacobianStructure structure_;
-    long jacSincePattern_ = 0;
+    /** The learnt pattern of one mode (modeKey) and the structured Jacobians
+    formed on it since it was last relearnt. A mode's own pattern: a body
+    released by a contact depends on states its constrained motion did not. */
+    struct ModePattern {
+        internal::JacobianStructure structure;
+        long sinceLearnt = 0;
+    };
+    std::map<std::vector<int>, ModePattern> modePatterns_;
+    ModePattern* pattern_ = nullptr;  // the current mode's
+    std::vector<int> structuredQRate_;
+    void selectPattern(const State& s);
     long groupSum_ = 0, structuredJacs_ = 0;
     SUNMatrix lastJ_ = nullptr;  // the last Jacobian formed, for the first step after a restart
     bool haveLastJ_ = false, reuseAtRestart_ = false;
@@ -170,6 +183,20 @@ void CvodeStepper::Impl::realizeDerivatives(State& s) const {
     sys_.realize(s, Stage::Acceleration);
 }
 
+bool CvodeStepper::Impl::projectOnto(State& s, const ProjectOptions& po) const {
+    sys_.realize(s, Stage::Time);
+    sys_.prescribeQ(s);
+    sys_.realize(s, Stage::Position);
+    ProjectResults pr;
+    Vector noErr;
+    sys_.projectQ(s, noErr, po, pr);
+    if (pr.getExitStatus() != ProjectResults::Succeeded) return false;
+    sys_.prescribeU(s);
+    sys_.realize(s, Stage::Velocity);
+    sys_.projectU(s, noErr, po, pr);
+    return pr.getExitStatus() == ProjectResults::Succeeded;
+}
+
 int CvodeStepper::Impl::rhs(double t, const double* y, double* ydot) {
     trialT_ = t;
     trialY_.assign(y, y + ny_);
@@ -206,20 +233,10 @@ int CvodeStepper::Impl::roots(double t, const double* y, double* g) {
 int CvodeStepper::Impl::project(double t, const double* y, double* corr) {
     try {
         loadY(work_, t, y);
-        sys_.realize(work_, Stage::Time);
-        sys_.prescribeQ(work_);
-        sys_.realize(work_, Stage::Position);
         ProjectOptions po(opt_.constraintTolerance);
         po.setOption(ProjectOptions::LocalOnly);
         po.setOption(ProjectOptions::DontThrow);
-        ProjectResults pr;
-        Vector noErr;
-        sys_.projectQ(work_, noErr, po, pr);
-        if (pr.getExitStatus() != ProjectResults::Succeeded) return 1;
-        sys_.prescribeU(work_);
-        sys_.realize(work_, Stage::Velocity);
-        sys_.projectU(work_, noErr, po, pr);
-        if (pr.getExitStatus() != ProjectResults::Succeeded) return 1;
+        if (!projectOnto(work_, po)) return 1;
         ++projections_;
         const Vector& Y = work_.getY();
         for (int i = 0; i < ny_; ++i) corr[i] = Y[i] - y[i];
@@ -232,8 +249,7 @@ int CvodeStepper::Impl::project(double t, const double* y, double* corr) {
 
 /* Jacobian of ẏ = f(t, y). Increments as CVODE's own difference quotient
 (cvLsDenseDQJac): σ_j = max(√ε·|y_j|, minInc/w_j). */
-void CvodeStepper::Impl::denseColumns(double t, const double* y, const double* fy, SUNMatrix J, double* work,
-                                      std::vector<double>& inc) {
+std::vector<double> CvodeStepper::Impl::increments(const double* y, const double* fy) const {
     CVodeGetErrWeights(cv_, ewt_);
     const double* w = N_VGetArrayPointer(ewt_);
     double h = 0;
@@ -243,13 +259,13 @@ void CvodeStepper::Impl::denseColumns(double t, const double* y, const double* f
     fnorm = std::sqrt(fnorm / ny_);
     const double eps = std::numeric_limits<double>::epsilon();
     const double minInc = fnorm != 0 ? 1000 * std::abs(h) * eps * ny_ * fnorm : 1.0;
-    inc.assign(ny_, 0.0);
+    std::vector<double> inc(ny_);
     for (int j = 0; j < ny_; ++j) inc[j] = std::max(std::sqrt(eps) * std::abs(y[j]), minInc / w[j]);
+    return inc;
 }
 
-void CvodeStepper::Impl::learnPattern(double t, const double* y, const double* fy, SUNMatrix J, double* work) {
-    std::vector<double> inc;
-    denseColumns(t, y, fy, J, work, inc);
+void CvodeStepper::Impl::learnPattern(double t, const double* y, const double* fy, SUNMatrix J) {
+    const std::vector<double> inc = increments(y, fy);
     std::vector<double> yp(y, y + ny_), fp(ny_);
     for (int j = 0; j < ny_; ++j) {
         yp[j] = y[j] + inc[j];
@@ -261,11 +277,11 @@ void CvodeStepper::Impl::learnPattern(double t, const double* y, const double* f
     }
     std::vector<const double*> columns(ny_);
     for (int j = 0; j < ny_; ++j) columns[j] = SUNDenseMatrix_Column(J, j);
-    structure_.learn(columns);
+    pattern_->structure.learn(columns);
     ++patterns_;
 }
 
-int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix J, N_Vector tmp) {
+int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix J, N_Vector) {
     const double* y = N_VGetArrayPointer(yv);
     const double* fy = N_VGetArrayPointer(fyv);
     try {
@@ -277,30 +293,30 @@ int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix 
         }
         reuseAtRestart_ = false;
         ++jacobians_;
-        const bool relearn = opt_.jacobian == "dense" || !structure_.valid() || jacSincePattern_ >= kPatternRefresh;
+        const internal::JacobianStructure& structure = pattern_->structure;
+        const bool relearn = opt_.jacobian == "dense" || !structure.valid() || pattern_->sinceLearnt >= kPatternRefresh;
         if (relearn) {
-            learnPattern(t, y, fy, J, N_VGetArrayPointer(tmp));
-            jacSincePattern_ = 0;
+            learnPattern(t, y, fy, J);
+            pattern_->sinceLearnt = 0;
             keep(J);
             return 0;
         }
-        ++jacSincePattern_;
-        std::vector<double> inc;
-        denseColumns(t, y, fy, J, N_VGetArrayPointer(tmp), inc);
+        ++pattern_->sinceLearnt;
+        const std::vector<double> inc = increments(y, fy);
         SUNMatZero(J);
         std::vector<double> yp(y, y + ny_), fp(ny_);
-        for (const std::vector<int>& group : structure_.groups()) {
+        for (const std::vector<int>& group : structure.groups()) {
             for (int j : group) yp[j] = y[j] + inc[j];
             if (rhs(t, yp.data(), fp.data()) != 0) return 1;
             ++jacRealizations_;
             for (int j : group) {
                 double* col = SUNDenseMatrix_Column(J, j);
-                for (int i : structure_.rows(j)) col[i] = (fp[i] - fy[i]) / inc[j];
+                for (int i : structure.rows(j)) col[i] = (fp[i] - fy[i]) / inc[j];
                 yp[j] = y[j];
             }
         }
-        for (const auto& [qRow, uCol] : structure_.exactRows()) SUNDenseMatrix_Column(J, uCol)[qRow] = 1.0;
-        groupSum_ += long(structure_.groups().size());
+        for (const auto& [qRow, uCol] : structure.exactRows()) SUNDenseMatrix_Column(J, uCol)[qRow] = 1.0;
+        groupSum_ += long(structure.groups().size());
         ++structuredJacs_;
         keep(J);
         return 0;
@@ -328,7 +344,9 @@ void CvodeStepper::Impl::setup(const State& s) {
     for (int i = 0; i < nq_; ++i) a[i] = opt_.accuracy / (qRate[i] >= 0 ? wu[qRate[i]] : 1.0);
     for (int i = 0; i < nu_; ++i) a[nq_ + i] = opt_.accuracy / wu[i];
     for (int i = 0; i < s.getNZ(); ++i) a[nq_ + nu_ + i] = opt_.accuracy / wz[i];
-    structure_.reset(ny_, nq_, opt_.jacobian == "structured" ? qRate : std::vector<int>(nq_, -1));
+    structuredQRate_ = opt_.jacobian == "structured" ? qRate : std::vector<int>(nq_, -1);
+    modePatterns_.clear();
+    pattern_ = nullptr;
 
     cv_ = CVodeCreate(CV_BDF, ctx_);
     if (!cv_) throw std::runtime_error("CVODE: CVodeCreate failed");
@@ -372,6 +390,7 @@ void CvodeStepper::Impl::restart(const State& s, bool sameMode) {
         ++restarts_;
     }
     work_ = s;
+    if (!sameMode || !pattern_) selectPattern(s);
     sys_.calcEventTriggerInfo(s, triggers_);
     rootDir_.assign(triggers_.size(), 0);
     for (std::size_t i = 0; i < triggers_.size(); ++i) {
@@ -380,6 +399,14 @@ void CvodeStepper::Impl::restart(const State& s, bool sameMode) {
         rootDir_[i] = falling && rising ? 0 : (falling ? -1 : 1);
     }
     if (!rootDir_.empty()) CVodeSetRootDirection(cv_, rootDir_.data());
+}
+
+void CvodeStepper::Impl::selectPattern(const State& s) {
+    std::vector<int> key = internal::enabledConstraints(sys_, s);
+    if (opt_.appendModeKey) opt_.appendModeKey(s, key);
+    auto [it, created] = modePatterns_.try_emplace(std::move(key));
+    if (created) it->second.structure.reset(ny_, nq_, structuredQRate_);
+    pattern_ = &it->second;
 }
 
 namespace {
@@ -419,13 +446,7 @@ void CvodeStepper::Impl::initialize(const State& initial) {
     sys_.realize(s, Stage::Instance);
     SimTK_ERRCHK_ALWAYS(!sys_.hasTimeAdvancedEvents(), "CvodeStepper::initialize()",
                         "time-advanced events are not supported by the cvode integrator");
-    sys_.realize(s, Stage::Time);
-    sys_.prescribeQ(s);
-    sys_.realize(s, Stage::Position);
-    sys_.projectQ(s, opt_.constraintTolerance);
-    sys_.prescribeU(s);
-    sys_.realize(s, Stage::Velocity);
-    sys_.projectU(s, opt_.constraintTolerance);
+    projectOnto(s, ProjectOptions(opt_.constraintTolerance));  // throws on failure
     HandleEventsOptions ho(opt_.constraintTolerance);
     HandleEventsResults hr;
     sys_.handleEvents(s, Event::Cause::Initialization, Array_<EventId>(), ho, hr);
@@ -479,17 +500,9 @@ void CvodeStepper::Impl::handle(Event::Cause cause, const Array_<EventId>& ids, 
 void CvodeStepper::Impl::sampleAt(double t) {
     out_ = work_;
     loadY(out_, t, N_VGetArrayPointer(y_));
-    sys_.realize(out_, Stage::Time);
-    sys_.prescribeQ(out_);
-    sys_.realize(out_, Stage::Position);
     ProjectOptions po(opt_.constraintTolerance);
     po.setOption(ProjectOptions::LocalOnly);
-    ProjectResults pr;
-    Vector noErr;
-    sys_.projectQ(out_, noErr, po, pr);
-    sys_.prescribeU(out_);
-    sys_.realize(out_, Stage::Velocity);
-    sys_.projectU(out_, noErr, po, pr);
+    projectOnto(out_, po);  // throws on failure
     sys_.realize(out_, Stage::Acceleration);
 }
 

@@ -29,6 +29,7 @@ interpolant, projected onto the constraints. */
 #include "core/NonCopyable.h"
 #include "core/SimbodyGuard.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -46,6 +47,10 @@ struct CvodeOptions {
     /** Restart CVODE (order 1) at scheduled events whose handlers change
     nothing below Report stage (input breakpoints), rather than step across. */
     bool restartAtBreakpoints = true;
+    /** Appends to the mode key (what selects the right-hand side's sparsity;
+    each mode learns its own Jacobian pattern) the choices the system makes
+    beyond which constraints are enabled, e.g. its discrete modes. */
+    std::function<void(const SimTK::State&, std::vector<int>&)> appendModeKey;
 };
 
 /** Counts of one CvodeStepper run. */

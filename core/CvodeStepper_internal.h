@@ -15,6 +15,10 @@ exactly (a one-coordinate mobiliser whose N block is 1), or −1. A system that
 is not a MultibodySystem gets −1 everywhere. */
 std::vector<int> exactRateOfQ(const SimTK::System& system, const SimTK::State& s);
 
+/** Which constraints of `system`'s matter are enabled in `s` (1) or not (0):
+the part of a mode key every multibody system has (CvodeOptions::appendModeKey). */
+std::vector<int> enabledConstraints(const SimTK::System& system, const SimTK::State& s);
+
 /** The pattern of ∂f/∂y learnt from a full difference quotient, and a
 column grouping of it: two columns share a group when no row depends on
 both, so one right-hand side differences the whole group (Curtis, Powell and

@@ -6,6 +6,7 @@
 
 namespace amt::internal {
 
+using SimTK::ConstraintIndex;
 using SimTK::System;
 
 std::vector<int> exactRateOfQ(const System& system, const State& s) {
@@ -32,6 +33,15 @@ std::vector<int> exactRateOfQ(const System& system, const State& s) {
         if (nonzero == 1 && qdot[hit] == 1.0 && owner[j] == hit) rate[hit] = j;
     }
     return rate;
+}
+
+std::vector<int> enabledConstraints(const System& system, const State& s) {
+    std::vector<int> key;
+    if (!MultibodySystem::isInstanceOf(system)) return key;
+    const SimbodyMatterSubsystem& matter = MultibodySystem::downcast(system).getMatterSubsystem();
+    for (ConstraintIndex c(0); c < matter.getNumConstraints(); ++c)
+        key.push_back(matter.getConstraint(c).isDisabled(s) ? 0 : 1);
+    return key;
 }
 
 void JacobianStructure::reset(int ny, int nq, const std::vector<int>& qRate) {

@@ -1,6 +1,7 @@
 #include "core/Simulation.h"
 #include "core/SimTKUsing.h"
 
+#include "core/AuxStateSubsystem.h"
 #include "core/CvodeStepper.h"
 
 #include "core/SimulationError.h"
@@ -95,6 +96,13 @@ RunStats Simulation::runCvode(State& state, const std::vector<double>& times, bo
     co.maxStep = opt_.maxStep;
     co.minStep = opt_.minStep;
     co.jacobian = opt_.jacobian;
+    co.appendModeKey = [this](const State& s, std::vector<int>& key) {  // the plant's discrete modes
+        for (SimTK::SubsystemIndex i(0); i < system_.getNumSubsystems(); ++i)
+            if (AuxStateSubsystem::isInstanceOf(system_.getSubsystem(i))) {
+                const AuxStateSubsystem& aux = AuxStateSubsystem::downcast(system_.getSubsystem(i));
+                for (int m = 0; m < aux.getNumModes(); ++m) key.push_back(aux.getModeValue(s, m));
+            }
+    };
     CvodeStepper stepper(system_, co);
     const auto wall0 = std::chrono::steady_clock::now();
     const double t0 = state.getTime();

@@ -172,7 +172,8 @@ struct SimRun {
     double peakImpact = 0;
 };
 
-SimRun runActuator(const Parameters& params, const Table1D& pcp, double tEnd, double accuracy, double dt) {
+SimRun runActuator(const Parameters& params, const Table1D& pcp, double tEnd, double accuracy, double dt,
+                   const std::string& integrator = "cpodes") {
     Parameters p = params;
     p.solver.accuracy = accuracy;
     Plant plant;
@@ -188,6 +189,7 @@ SimRun runActuator(const Parameters& params, const Table1D& pcp, double tEnd, do
     o.accuracy = accuracy;
     o.outputDt = dt;
     o.maxStep = 1e-3;
+    o.integrator = integrator;
     Simulation sim(plant.getSystem(), o);
     r.stats = sim.run(s, tEnd, [&](const State& st) {
         r.samples.push_back({st.getTime(), act.getPistonPosition(st), act.getPistonSpeed(st), act.getPlateLift(st),
@@ -536,6 +538,30 @@ TEST(ClutchActuatorEnergy, BalanceClosesOverStepsWithImpactsAndFriction) {
         EXPECT_LT(std::abs(res[0]), 2e-5 * scale);
         EXPECT_LT(std::abs(res[1]), 1e-7 * scale);
         EXPECT_LT(std::abs(res[1]), 0.05 * std::abs(res[0]));
+    }
+}
+
+TEST(ClutchActuatorEnergy, CvodeBalanceClosesAtTightAccuracyWithTheReferenceEvents) {
+    // The same balance on the project's CVODE driver at accuracy 1e-9, whose
+    // contact events must be CPodes' (a plate that lifts off is a new mode
+    // whose Jacobian pattern the constrained plate never showed: with the
+    // clamped mode's pattern the free plate drifted into its seat, re-impacted
+    // and the balance missed by 89 J).
+    const Parameters p = Parameters::defaults();
+    const double x2max = (p.clutchLeverRatio(0.0109) * p.clutchSpringForce(0.0109) - p.clutch.fc0) / p.clutch.kc;
+    const double scale = 0.5 * p.clutch.kc * x2max * x2max + p.clutch.fc0 * x2max;
+    for (double pHigh : {4e6, 5e6}) {
+        const SimRun cv = runActuator(p, stepTable(pHigh), 0.12, 1e-9, 1e-4, "cvode");
+        const SimRun ref = runActuator(p, stepTable(pHigh), 0.12, 1e-9, 1e-4, "cpodes");
+        const double res = residual(cv.e0, cv.e1);
+        std::printf("p = %.3g Pa, cvode at 1e-9: residual %.3g J (scale %.3g J), %zu events (CPodes %zu)\n", pHigh, res,
+                    scale, cv.events.size(), ref.events.size());
+        EXPECT_LT(std::abs(res), 1e-7 * scale);
+        ASSERT_EQ(cv.events.size(), ref.events.size());
+        for (std::size_t i = 0; i < ref.events.size(); ++i) {
+            EXPECT_EQ(cv.events[i].subsystem + cv.events[i].to, ref.events[i].subsystem + ref.events[i].to) << i;
+            EXPECT_NEAR(cv.events[i].time, ref.events[i].time, 1e-6) << i;
+        }
     }
 }
 
