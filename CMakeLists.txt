@@ -50,6 +50,10 @@ foreach(layer core forces hydraulics model control rigs io studies diagnosis app
   add_subdirectory(${layer})
 endforeach()
 
+# ---- the Python module (python/, docs/python.md): above apps ------------------
+# Option AMT_WITH_PYTHON, ON by default when pybind11 and a python3 with numpy are found.
+add_subdirectory(python)
+
 # ---- examples ----------------------------------------------------------------
 file(GLOB AMT_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.cpp)
 foreach(src ${AMT_EXAMPLES})

@@ -88,14 +88,12 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
     cmd_->add_flag("--quiet", quiet_, "No progress on stderr and no summary line");
 }
 
-namespace {
-DiagnosisFile loadFile(const std::string& spec, const Scenario& fallback) {
+DiagnosisFile loadDiagnosisFile(const std::string& spec, const Scenario& fallback) {
     const std::size_t at = spec.rfind('@');
     const std::string path = at == std::string::npos ? spec : spec.substr(0, at);
     Scenario base = at == std::string::npos ? fallback : loadScenario(spec.substr(at + 1));
     return DiagnosisFile{path, MeasuredData::readFile(path), std::move(base)};
 }
-}  // namespace
 
 int DiagnoseCommand::run() const {
     namespace fs = std::filesystem;
@@ -108,8 +106,8 @@ int DiagnoseCommand::run() const {
     const Scenario sc = loadScenario(scenarioFile_);
     const Parameters p = parameters(paramsFile_, Scenario{}, sets_);
     std::vector<DiagnosisFile> train, hold;
-    for (const std::string& s : train_) train.push_back(loadFile(s, sc));
-    for (const std::string& s : holdout_) hold.push_back(loadFile(s, sc));
+    for (const std::string& s : train_) train.push_back(loadDiagnosisFile(s, sc));
+    for (const std::string& s : holdout_) hold.push_back(loadDiagnosisFile(s, sc));
     DiagnosisOptions o;
     o.exclude = exclude_;
     o.evaluate = evaluate_;

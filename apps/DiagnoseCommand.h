@@ -24,6 +24,9 @@ stderr. Errors are thrown to amtsim's main (InputError: exit 2, nothing written)
 
 namespace amt {
 
+/** A `--train`/`--holdout` file, FILE.csv or FILE.csv@SCENARIO.yaml (`fallback` without @). @throws InputError */
+DiagnosisFile loadDiagnosisFile(const std::string& spec, const Scenario& fallback);
+
 class DiagnoseCommand {
 public:
     explicit DiagnoseCommand(CLI::App& app);

@@ -21,15 +21,32 @@
 
 namespace amt {
 
-namespace {
-
-FitOptions::Loss lossOf(const std::string& s) {
-    return s == "linear"   ? FitOptions::Loss::Linear
-           : s == "cauchy" ? FitOptions::Loss::Cauchy
-                           : FitOptions::Loss::Huber;
+IdentifyOptions identifyOptions(const Parameters& start, const std::string& subsystem,
+                                const std::vector<std::string>& fit, double tolerance,
+                                const std::vector<std::string>& nuisance, const std::string& loss, int maxEvals,
+                                int threads) {
+    IdentifyOptions o;
+    o.subsystem = parseSubsystem(subsystem);
+    o.keys = fit;
+    // Every key is checked before any data file is read or simulated.
+    for (const std::string& k : o.keys) {
+        const ParamInfo* pi = Parameters::info(k);
+        (void)Parameters::fitRange(k, pi && pi->type == ParamInfo::Type::Scalar ? start.get(k) : 1.0);
+    }
+    for (const std::string& k : nuisance)
+        if (!Parameters::info(k) || Parameters::info(k)->type != ParamInfo::Type::Scalar)
+            throw InputError("--nuisance", 0, k, "not a scalar parameter key (amtsim params lists them)");
+    o.tolerance = tolerance;
+    o.nuisance = nuisance;
+    if (loss != "huber" && loss != "linear" && loss != "cauchy")
+        throw InputError("--loss", 0, loss, "one of huber, linear, cauchy");
+    o.fit.loss = loss == "linear"   ? FitOptions::Loss::Linear
+                 : loss == "cauchy" ? FitOptions::Loss::Cauchy
+                                    : FitOptions::Loss::Huber;
+    o.fit.maxEvaluations = maxEvals;
+    o.fit.threads = threads;
+    return o;
 }
-
-}  // namespace
 
 IdentifyCommand::IdentifyCommand(CLI::App& app) {
     cmd_ = app.add_subcommand("identify", "Fit model parameters to measured data (least squares, docs/identify.md)");
@@ -72,24 +89,9 @@ int IdentifyCommand::run() const {
         throw InputError("--out", 0, outDir_, "is a file; give the directory to write");
     const Scenario sc = loadScenario(scenarioFile_);
     const Parameters start = parameters(paramsFile_, sc, sets_);
-    IdentifyOptions o;
-    o.subsystem = parseSubsystem(subsystem_);
-    o.keys = fit_;
-    // Every key is checked before any data file is read or simulated.
-    for (const std::string& k : o.keys) {
-        const ParamInfo* pi = Parameters::info(k);
-        (void)Parameters::fitRange(k, pi && pi->type == ParamInfo::Type::Scalar ? start.get(k) : 1.0);
-    }
-    for (const std::string& k : nuisance_)
-        if (!Parameters::info(k) || Parameters::info(k)->type != ParamInfo::Type::Scalar)
-            throw InputError("--nuisance", 0, k, "not a scalar parameter key (amtsim params lists them)");
-    o.tolerance = tolerance_;
-    o.nuisance = nuisance_;
+    IdentifyOptions o = identifyOptions(start, subsystem_, fit_, tolerance_, nuisance_, loss_, maxEvals_, threads_);
     std::vector<MeasuredData> data;
     for (const std::string& f : data_) data.push_back(MeasuredData::readFile(f));
-    o.fit.loss = lossOf(loss_);
-    o.fit.maxEvaluations = maxEvals_;
-    o.fit.threads = threads_;
     if (!quiet_) o.log = [](const std::string& s) { std::cerr << "amtsim identify: " << s << "\n"; };
     const IdentifyResult r = identifyParameters(start, sc, data, o);
 

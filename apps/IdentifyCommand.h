@@ -12,12 +12,22 @@ atomically, after the fit. Errors are thrown to amtsim's main (InputError:
 exit 2, nothing written). */
 #pragma once
 
+#include "studies/Identification.h"
+
 #include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
 
 namespace amt {
+
+/** The options of an identification (the `--subsystem`, `--fit`, `--tolerance`, `--nuisance`,
+`--loss`, `--max-evals` and `--threads` values), every key checked against the starting set
+before any data file is read. @throws InputError */
+IdentifyOptions identifyOptions(const Parameters& start, const std::string& subsystem,
+                                const std::vector<std::string>& fit, double tolerance,
+                                const std::vector<std::string>& nuisance, const std::string& loss, int maxEvals,
+                                int threads);
 
 class IdentifyCommand {
 public:

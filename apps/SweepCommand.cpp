@@ -11,6 +11,14 @@
 
 namespace amt {
 
+SweepStudy loadSweepStudy(const std::string& gridFile, const std::string& scenarioFile, const std::string& paramsFile,
+                          const std::vector<std::string>& sets) {
+    const std::string text =
+        scenarioFile.empty() ? std::string(defaultScenarioText()) : detail::readTextFile(scenarioFile);
+    return SweepStudy(SweepSpec::loadFile(gridFile), text,
+                      scenarioFile.empty() ? "<default upshift_1_2>" : scenarioFile, paramsFile, sets);
+}
+
 SweepCommand::SweepCommand(CLI::App& app) {
     cmd_ = app.add_subcommand("sweep",
                               "Run a scenario over a parameter grid or a Monte Carlo sample, on all "
@@ -37,12 +45,7 @@ int SweepCommand::run() const {
     o.quiet = quiet_;
     o.plots = !noPlots_;
     if (maxNew_ >= 0) o.maxNewCases = std::size_t(maxNew_);
-    auto load = [this] {
-        const std::string text =
-            scenarioFile_.empty() ? std::string(defaultScenarioText()) : detail::readTextFile(scenarioFile_);
-        return SweepStudy(SweepSpec::loadFile(gridFile_), text,
-                          scenarioFile_.empty() ? "<default upshift_1_2>" : scenarioFile_, paramsFile_, sets_);
-    };
+    auto load = [this] { return loadSweepStudy(gridFile_, scenarioFile_, paramsFile_, sets_); };
     bool report = true;
     try {
         SweepOutcome r;

@@ -11,12 +11,18 @@ stopped at --max-new (failed cases are rows, not errors), 2 bad input (grid,
 scenario, parameters, a journal of another sweep), 1 anything else. */
 #pragma once
 
+#include "studies/Sweep.h"
+
 #include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
 
 namespace amt {
+
+/** The study of `--grid`, `--scenario` ("": the embedded default), `--params` and `--set`. @throws InputError */
+SweepStudy loadSweepStudy(const std::string& gridFile, const std::string& scenarioFile, const std::string& paramsFile,
+                          const std::vector<std::string>& sets);
 
 /** The options of `amtsim sweep`, bound to its CLI11 subcommand. */
 class SweepCommand {

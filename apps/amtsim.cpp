@@ -8,6 +8,7 @@
 #include "DefaultScenario.h"
 #include "DiagnoseCommand.h"
 #include "IdentifyCommand.h"
+#include "SimulateRun.h"
 #include "SweepCommand.h"
 #include "core/InputError.h"
 #include "core/SimulationError.h"
@@ -76,41 +77,20 @@ std::string writeFig8(const std::string& outDir, const amt::Parameters& p, const
     return ", fig8.png";
 }
 
-/** What summary.json says of where a run came from: the program and its
-version, the scenario file with the SHA-256 of its bytes (the embedded
-default's own text when none was given) and the effective parameters, which
-DIR/params.yaml holds loadable with --params. */
-void recordProvenance(nlohmann::json& summary, const std::string& scenarioFile, const amt::Parameters& p) {
-    summary["program"] = {{"name", "amtsim"}, {"version", amt::programVersion()}};
-    if (scenarioFile.empty())
-        summary["scenario_file"] = {
-            {"path", "<default upshift_1_2>"},
-            {"embedded", "the default scenario built into this amtsim from examples/scenarios/upshift_1_2.yaml"},
-            {"sha256", amt::sha256Hex(amt::defaultScenarioText())}};
-    else
-        summary["scenario_file"] = {{"path", scenarioFile},
-                                    {"sha256", amt::sha256Hex(amt::detail::readTextFile(scenarioFile))}};
-    summary["parameters"] = amt::parametersToJson(p);
-    summary["parameters_file"] = "params.yaml";
-}
-
 int runSimulate(const CommonOptions& common, const std::string& scenarioFile, const std::string& integrator,
                 double accuracy, const std::string& outDir, bool quiet, bool plot, bool strict,
                 const std::string& inputsFile, bool checkOnly) {
-    const amt::Scenario base = scenarioFile.empty()
-                                   ? amt::Scenario::loadString(amt::defaultScenarioText(), "<default upshift_1_2>")
-                                   : amt::Scenario::loadFile(scenarioFile);
-    // --inputs: the data file's input channels replace the scenario's (studies/Replay.h; a
-    // bench's through studies/SubsystemReplay.h).
-    const bool bench = base.rig.has_value();
-    const amt::ReplaySetup replay = inputsFile.empty()
-                                        ? amt::ReplaySetup{base, {}, {}}
-                                        : amt::makeModelReplay(base, amt::MeasuredData::readFile(inputsFile));
-    const amt::Scenario& sc = replay.scenario;
-    CommonOptions o = common;
-    if (!integrator.empty()) o.sets.push_back("solver.integrator=" + integrator);
-    if (accuracy > 0) o.sets.push_back(fmt::format("solver.accuracy={:.17g}", accuracy));
-    const amt::Parameters p = effectiveParameters(o, &sc);
+    amt::SimulateRequest rq;
+    rq.scenarioFile = scenarioFile;
+    rq.paramsFile = common.paramsFile;
+    rq.sets = common.sets;
+    rq.integrator = integrator;
+    rq.accuracy = accuracy;
+    rq.inputsFile = inputsFile;
+    const amt::PreparedSimulation ps = amt::prepareSimulation(rq);
+    const amt::Scenario& sc = ps.replay.scenario;
+    const amt::Parameters& p = ps.params;
+    const bool bench = ps.bench;
     if (checkOnly) {  // every input read and checked; nothing simulated or written
         if (!quiet)
             std::cout << fmt::format(
@@ -136,14 +116,8 @@ int runSimulate(const CommonOptions& common, const std::string& scenarioFile, co
                      sc.name.c_str(), t, tEnd, 10 * decile);
         if (tty && decile >= 10) std::fprintf(stderr, "\n");
     };
-    // A bench scenario runs on its own plant (it has no energy account of the driveline's form).
-    amt::ScenarioRunResult r = bench ? amt::runModelScenario(p, sc, replay.sampleTimes)
-                                     : amt::runScenario(p, sc, progress, replay.sampleTimes);
-    if (!inputsFile.empty()) r.summary["replay"] = {{"inputs_file", inputsFile}, {"imposed", replay.imposed}};
-    // The scenario's acceptance checks (studies/ScenarioChecks), before anything is written.
-    const std::vector<amt::CheckResult> checks = amt::evaluateChecks(sc, p, r);
-    r.summary["checks"] = amt::checksToJson(checks);
-    recordProvenance(r.summary, scenarioFile, p);
+    std::vector<amt::CheckResult> checks;
+    const amt::ScenarioRunResult r = amt::runSimulation(ps, rq, checks, progress);
     amt::writeScenarioOutputs(r, p, outDir);
     const std::string figNote = plot ? writeFig8(outDir, p, sc) : std::string();
     if (!quiet)

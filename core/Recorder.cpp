@@ -34,6 +34,16 @@ const std::vector<double>& Recorder::getColumn(const std::string& name) const {
     return values_[i];
 }
 
+const std::vector<std::string>& Recorder::getTextColumn(const std::string& name) const {
+    const int i = findSignal(name);
+    if (i < 0 || !signals_[i].text) throw std::out_of_range("no discrete signal '" + name + "'");
+    if (texts_.empty()) {
+        static const std::vector<std::string> none;
+        return none;
+    }
+    return texts_[i];
+}
+
 std::string Recorder::toCsv() const {
     std::string out = "time";
     for (const Signal& sg : signals_) out += "," + sg.name;

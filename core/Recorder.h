@@ -22,6 +22,9 @@ public:
     const std::vector<double>& getTime() const { return time_; }
     /** Column of a numeric signal by name; throws std::out_of_range if unknown. */
     const std::vector<double>& getColumn(const std::string& name) const;
+    /** The names a discrete signal (one with a text form) takes, per row, as the CSV writes them;
+    throws std::out_of_range if unknown or not discrete. */
+    const std::vector<std::string>& getTextColumn(const std::string& name) const;
     /** Index of a signal, -1 if absent. */
     int findSignal(const std::string& name) const;
     const std::vector<Signal>& getSignals() const { return signals_; }

@@ -121,18 +121,16 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1, cons
 }
 }  // namespace
 
-ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress,
-                              const std::vector<double>& sampleTimes) {
+namespace {
+ScenarioRunResult runWith(const Parameters& p, const Scenario& sc, const Controller* controller, double period,
+                          const Simulation::Progress& progress, const std::vector<double>& sampleTimes) {
     // A controller in the loop (control/ControlLoop.h): its commands replace their tables.
-    std::unique_ptr<Controller> controller;
     std::unique_ptr<ControlLoop> loop;
     Driveline::Attach attach;
-    if (sc.controller) {
-        controller = makeController(*sc.controller);
+    if (controller)
         attach = [&](Driveline& d) {
-            loop = std::make_unique<ControlLoop>(d, *controller, ControlLoop::Options{sc.controller->period});
+            loop = std::make_unique<ControlLoop>(d, *controller, ControlLoop::Options{period});
         };
-    }
     Driveline dl(p, drivelineConfig(controller ? withControllerCommands(sc, *controller) : sc), attach);
     SimTK::State s = dl.makeInitialState();
     if (loop) loop->start(s);
@@ -195,6 +193,19 @@ ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Sim
         r.summary["sampling"] = "given";
     }
     return r;
+}
+}  // namespace
+
+ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress,
+                              const std::vector<double>& sampleTimes) {
+    const std::unique_ptr<Controller> controller = sc.controller ? makeController(*sc.controller) : nullptr;
+    return runWith(p, sc, controller.get(), sc.controller ? sc.controller->period : 0.0, progress, sampleTimes);
+}
+
+ScenarioRunResult runScenarioWithController(const Parameters& p, const Scenario& sc, const Controller& controller,
+                                            double period, const Simulation::Progress& progress,
+                                            const std::vector<double>& sampleTimes) {
+    return runWith(p, sc, &controller, period, progress, sampleTimes);
 }
 
 std::string describeSignals(const Driveline& dl, const SimTK::State& failed) {

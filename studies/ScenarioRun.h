@@ -2,6 +2,7 @@
 ScenarioRun: one scenario from parameters to trace, events and summary. */
 #pragma once
 
+#include "control/Controller.h"
 #include "core/EventLog.h"
 #include "core/Recorder.h"
 #include "core/Simulation.h"
@@ -54,6 +55,12 @@ every output_dt up to the duration; summary.json then says
 "sampling": "given" and "samples" their count. */
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress = {},
                               const std::vector<double>& sampleTimes = {});
+
+/** As runScenario, with `controller` in the loop at `period` [s] (control/ControlLoop.h) in place of
+the scenario's `controller:` block: a controller made by the caller (the Python module's callback). */
+ScenarioRunResult runScenarioWithController(const Parameters& p, const Scenario& sc, const Controller& controller,
+                                            double period, const Simulation::Progress& progress = {},
+                                            const std::vector<double>& sampleTimes = {});
 
 /** The sidecar of DIR/trace.csv (io/MeasuredData.h, the format `--inputs`
 reads): every numeric signal with the unit the plant declares (SI), the

@@ -98,6 +98,20 @@ if(AMT_WITH_MPI)
 endif()
 add_subdirectory(fuzz)
 
+# The Python module (python/, AMT_WITH_PYTHON): tests/python/test_<name>.py as ctest python_<name>,
+# pytest under the interpreter the module was built for, against the amtsim program.
+if(TARGET amt_python)
+  file(GLOB AMT_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(src ${AMT_PY_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    string(REGEX REPLACE "^test_" "python_" name ${name})
+    add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${src}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 300
+                         ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${AMT_PYTHON_DIR};AMTSIM=$<TARGET_FILE:amtsim>;AMT_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
+  endforeach()
+endif()
+
 # Controller plugins (control/amt_controller.h) that the control tests load:
 # one of the current ABI and one that claims another version; a plugin is C.
 enable_language(C)
