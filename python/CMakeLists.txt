@@ -1,7 +1,7 @@
 # python: the Python module `amtsim` (docs/python.md), above apps/ in the layering. The
 # extension amtsim._amtsim (pybind11) and the package amtsim/ go to build/python, so
 # PYTHONPATH=build/python python3 -c "import amtsim" works after the build; `cmake --install`
-# puts the package in the interpreter's site directory (or AMT_PYTHON_INSTALL_DIR).
+# puts the package under the prefix where the interpreter finds it (or AMT_PYTHON_INSTALL_DIR).
 #
 # The interpreter is one that has numpy: /usr/bin/python3 first (Debian's, where
 # python3-numpy installs), then python3 on PATH; -DPython3_EXECUTABLE=... chooses another.
@@ -68,8 +68,16 @@ endforeach()
 add_custom_target(amt_python_package ALL DEPENDS ${copied})
 add_dependencies(amt_python amt_python_package)
 
+# Under the install prefix, where the interpreter looks: Debian's python3 reads
+# <prefix>/lib/python3.X/dist-packages (/usr/local by default), others site-packages.
 if(NOT AMT_PYTHON_INSTALL_DIR)
-  set(AMT_PYTHON_INSTALL_DIR ${Python3_SITEARCH})
+  set(site site-packages)
+  if(Python3_SITEARCH MATCHES "dist-packages")
+    set(site dist-packages)
+  endif()
+  set(AMT_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${site})
 endif()
-install(TARGETS amt_python LIBRARY DESTINATION ${AMT_PYTHON_INSTALL_DIR}/amtsim)
+# The project's one shared library (amt_cvode, core/CMakeLists.txt) goes beside the module.
+set_target_properties(amt_python PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS amt_python amt_cvode LIBRARY DESTINATION ${AMT_PYTHON_INSTALL_DIR}/amtsim)
 install(FILES ${pkg} DESTINATION ${AMT_PYTHON_INSTALL_DIR}/amtsim)
