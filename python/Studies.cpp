@@ -14,7 +14,8 @@
 
 #include <pybind11/stl.h>
 
-#include <filesystem>
+#include <functional>
+#include <map>
 #include <optional>
 
 namespace amt::py {
@@ -96,44 +97,35 @@ pyb::object diagnose(const pyb::object& train, const pyb::object& holdout, const
     DiagnosisOptions o;
     std::string scenarioFile, paramsFile;
     std::vector<std::string> sets;
+    using Set = std::function<void(const pyb::object&)>;
+    const std::map<std::string, Set> setters = {
+        {"scenario", [&](const pyb::object& v) { scenarioFile = pathOrEmpty(v); }},
+        {"params", [&](const pyb::object& v) { paramsFile = pathOrEmpty(v); }},
+        {"set", [&](const pyb::object& v) { sets = assignments(v); }},
+        {"exclude", [&](const pyb::object& v) { o.exclude = strings(v); }},
+        {"evaluate", [&](const pyb::object& v) { o.evaluate = strings(v); }},
+        {"threads", [&](const pyb::object& v) { o.threads = v.cast<int>(); }},
+        {"tolerance_samples", [&](const pyb::object& v) { o.toleranceSamples = v.cast<int>(); }},
+        {"tolerance_window", [&](const pyb::object& v) { o.toleranceWindow = v.cast<int>(); }},
+        {"tolerance_spread", [&](const pyb::object& v) { o.toleranceSpread = v.cast<double>(); }},
+        {"screen_sizes", [&](const pyb::object& v) { o.screenSizes = v.cast<std::vector<double>>(); }},
+        {"refine", [&](const pyb::object& v) { o.refine = v.cast<int>(); }},
+        {"max_evals", [&](const pyb::object& v) { o.maxEvaluations = v.cast<int>(); }},
+        {"calibrate", [&](const pyb::object& v) { o.calibrate = v.cast<bool>(); }},
+        {"nuisance", [&](const pyb::object& v) { o.nuisance = strings(v); }},
+        {"rank_by",
+         [&](const pyb::object& v) {
+             const std::string s = v.cast<std::string>();
+             if (s != "tolerance" && s != "holdout") throw InputError("rank_by", 0, s, "tolerance or holdout");
+             o.rankBy = s == "tolerance" ? DiagnosisOptions::RankBy::ToleranceCorrected
+                                         : DiagnosisOptions::RankBy::HoldoutShrink;
+         }},
+    };
     for (const auto& kv : kw) {
         const std::string k = pyb::str(kv.first);
-        const pyb::object v = pyb::reinterpret_borrow<pyb::object>(kv.second);
-        if (k == "scenario")
-            scenarioFile = pathOrEmpty(v);
-        else if (k == "params")
-            paramsFile = pathOrEmpty(v);
-        else if (k == "set")
-            sets = assignments(v);
-        else if (k == "exclude")
-            o.exclude = strings(v);
-        else if (k == "evaluate")
-            o.evaluate = strings(v);
-        else if (k == "threads")
-            o.threads = v.cast<int>();
-        else if (k == "tolerance_samples")
-            o.toleranceSamples = v.cast<int>();
-        else if (k == "tolerance_window")
-            o.toleranceWindow = v.cast<int>();
-        else if (k == "tolerance_spread")
-            o.toleranceSpread = v.cast<double>();
-        else if (k == "screen_sizes")
-            o.screenSizes = v.cast<std::vector<double>>();
-        else if (k == "refine")
-            o.refine = v.cast<int>();
-        else if (k == "max_evals")
-            o.maxEvaluations = v.cast<int>();
-        else if (k == "calibrate")
-            o.calibrate = v.cast<bool>();
-        else if (k == "nuisance")
-            o.nuisance = strings(v);
-        else if (k == "rank_by") {
-            const std::string s = v.cast<std::string>();
-            if (s != "tolerance" && s != "holdout") throw InputError("rank_by", 0, s, "tolerance or holdout");
-            o.rankBy = s == "tolerance" ? DiagnosisOptions::RankBy::ToleranceCorrected
-                                        : DiagnosisOptions::RankBy::HoldoutShrink;
-        } else
-            throw pyb::type_error("diagnose() got an unexpected keyword argument '" + k + "'");
+        const auto it = setters.find(k);
+        if (it == setters.end()) throw pyb::type_error("diagnose() got an unexpected keyword argument '" + k + "'");
+        it->second(pyb::reinterpret_borrow<pyb::object>(kv.second));
     }
     const std::vector<std::string> trainSpecs = strings(train), holdSpecs = strings(holdout);
     nlohmann::json report;
