@@ -43,6 +43,18 @@ def test_sweep_summary_equals_the_cli(tmp_path, short_scenario):
         assert a.read() == b.read()
 
 
+def test_identify_equals_the_cli(tmp_path, short_scenario):
+    rec = tmp_path / "rec.csv"
+    run_cli("synth", "--scenario", short_scenario, "--set", "drivetrain.kcg=2600", "--noise", "1", "--out", str(rec),
+            "--quiet")
+    args = dict(scenario=short_scenario, max_evals=3, tolerance=0.0, threads=2)
+    run_cli("identify", "--data", str(rec), "--fit", "drivetrain.kcg", "--scenario", short_scenario, "--max-evals",
+            "3", "--tolerance", "0", "--threads", "2", "--no-plot", "--quiet", "--out", str(tmp_path / "cli"))
+    r = amtsim.identify([rec], ["drivetrain.kcg"], **args)
+    assert r == read_json(tmp_path / "cli" / "identify.json")
+    assert r["channels"] and r["channels"][0]["file"] == str(rec)
+
+
 def test_identify_checks_keys_as_the_cli(tmp_path):
     cli = cli_error("identify", "--data", str(tmp_path / "none.csv"), "--fit", "drivetrain.nokey", "--out",
                     str(tmp_path / "o"))
