@@ -46,7 +46,8 @@ option(AMT_WITH_MPI "Distribute amtsim sweep cases over MPI ranks (Open MPI)" OF
 if(AMT_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
-foreach(layer core forces hydraulics model control rigs io studies diagnosis apps)
+# fmu/ (the FMU, docs/fmu.md) links studies and below; it comes last for apps' generated DefaultScenario.h.
+foreach(layer core forces hydraulics model control rigs io studies diagnosis apps fmu)
   add_subdirectory(${layer})
 endforeach()
 

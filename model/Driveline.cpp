@@ -94,7 +94,11 @@ Driveline::Driveline(const Parameters& params, const DrivelineConfig& config, co
     };
     Te_ = &net_.addTorque("T_e", e, input(Command::EngineTorque, &in->engineTorque, 0.0));
     Tw_ = &net_.addTorque(
-        "T_w", load, [in](double t) { return in->loadTorque.empty() ? 0.0 : in->loadTorque(t); }, -1.0);
+        "T_w", load,
+        [in, u = &load_](const State& s) {
+            return *u ? (*u)(s) : in->loadTorque.empty() ? 0.0 : in->loadTorque(s.getTime());
+        },
+        -1.0);
     FrictionClutchSpec spec;
     spec.peak = p_.clutch.peak;
     spec.lockMargin = p_.clutch.lock_margin;
@@ -147,6 +151,11 @@ void Driveline::setCommand(Command c, InputSource::OfState source) {
                      ((c == Command::Current1 || c == Command::Current2 || c == Command::Rank) && hydraulics_);
     if (!has) throw std::logic_error(std::string("Driveline: no input ") + commandName(c) + " in this topology");
     commands_[int(c)] = std::move(source);
+}
+
+void Driveline::setLoadTorque(InputSource::OfState source) {
+    if (!attaching_) throw std::logic_error("Driveline::setLoadTorque outside the Attach callback");
+    load_ = std::move(source);
 }
 
 void Driveline::addSignal(Signal signal) {

@@ -65,6 +65,10 @@ public:
     parameters are then the source's to apply. @throws std::logic_error after
     construction or if the topology has no such input */
     void setCommand(Command c, InputSource::OfState source);
+    /** Drives the load torque T_w from `source` instead of its table (an FMU's
+    input, fmu/); only from the Attach callback. @throws std::logic_error after
+    construction */
+    void setLoadTorque(InputSource::OfState source);
     /** Whether command `c` is driven by a setCommand source. */
     bool isCommanded(Command c) const { return bool(commands_[int(c)]); }
     /** Appends an output channel (only from the Attach callback). */
@@ -128,6 +132,7 @@ private:
     const GearPair* gears_ = nullptr;
     std::vector<Signal> signals_;
     std::array<InputSource::OfState, kNumCommands> commands_;  // setCommand sources, else empty
+    InputSource::OfState load_;                                // setLoadTorque source, else empty
     bool attaching_ = false;
     SimTK::State default_;
 };

@@ -1,7 +1,7 @@
 # The C++ sources against the repository's .clang-format: fails listing every
 # file clang-format would change (reformat with `clang-format -i FILE`).
 #   cmake -DSOURCE=<root> -DCLANG_FORMAT=<exe> -P check_format.cmake
-set(dirs core forces hydraulics model rigs io studies diagnosis apps examples bench tests)
+set(dirs core forces hydraulics model rigs io studies diagnosis apps fmu examples bench tests)
 set(files)
 foreach(d ${dirs})
   file(GLOB_RECURSE found ${SOURCE}/${d}/*.h ${SOURCE}/${d}/*.cpp)
