@@ -110,3 +110,41 @@ target_compile_definitions(speed_pi_wrong_abi PRIVATE SPEED_PI_ABI=99)
 if(TARGET test_control_loop)
   add_dependencies(test_control_loop speed_pi_current speed_pi_wrong_abi)
 endif()
+
+# The FMU (fmu/, docs/fmu.md) through a master of the project's own (tests/fmu):
+# dlopen of the unpacked build/fmu/amtsim_driveline.fmu.
+if(TARGET amtsim_driveline_fmu)
+  set(AMT_FMU_FILE ${CMAKE_BINARY_DIR}/fmu/amtsim_driveline.fmu)
+  amt_add_test_file(${CMAKE_CURRENT_SOURCE_DIR}/fmu/test_fmu.cpp unit 600)
+  get_property(fmu_root GLOBAL PROPERTY AMT_LAYER_ROOT_fmu)
+  foreach(t test_fmu)
+    target_include_directories(${t} PRIVATE ${fmu_root})
+    target_link_libraries(${t} PRIVATE ${CMAKE_DL_LIBS})
+    target_compile_definitions(${t} PRIVATE AMT_FMU_FILE="${AMT_FMU_FILE}" AMT_CMAKE_COMMAND="${CMAKE_COMMAND}")
+    add_dependencies(${t} amtsim_driveline_fmu amtsim)
+  endforeach()
+  # The Python ctypes master against the C++ master's short run (Debian's python3:
+  # the one on PATH may be another interpreter). Not under the sanitizers: an
+  # instrumented FMU cannot be loaded into an uninstrumented python3.
+  set(Python3_FIND_UNVERSIONED_NAMES FIRST)
+  find_program(AMT_DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(AMT_DEBIAN_PYTHON3)
+    set(Python3_EXECUTABLE ${AMT_DEBIAN_PYTHON3})
+  endif()
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND AND NOT AMT_SANITIZE)
+    add_executable(fmu_master fmu/fmu_master.cpp)
+    target_include_directories(fmu_master PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${fmu_root})
+    target_link_libraries(fmu_master PRIVATE amt_io ${CMAKE_DL_LIBS})
+    target_compile_definitions(fmu_master PRIVATE AMT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" AMT_FMU_FILE="${AMT_FMU_FILE}"
+                                                  AMT_CMAKE_COMMAND="${CMAKE_COMMAND}")
+    add_dependencies(fmu_master amtsim_driveline_fmu)
+    set(fmu_work ${CMAKE_BINARY_DIR}/test_fmu_python)
+    add_test(NAME fmu_cpp_master_reference COMMAND fmu_master ${fmu_work}/cpp_master.csv 0.05 ${fmu_work}/cpp)
+    set_tests_properties(fmu_cpp_master_reference PROPERTIES LABELS unit FIXTURES_SETUP fmu_reference)
+    add_test(NAME fmu_python_ctypes_master
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu_ctypes_master.py ${AMT_FMU_FILE}
+                     ${fmu_work}/cpp_master.csv ${fmu_work}/python)
+    set_tests_properties(fmu_python_ctypes_master PROPERTIES LABELS unit FIXTURES_REQUIRED fmu_reference)
+  endif()
+endif()
