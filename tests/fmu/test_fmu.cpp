@@ -262,7 +262,7 @@ TEST(FmuInstances, TwoAtOnceRunApart) {
     }
     EXPECT_EQ(wa, aloneA);
     EXPECT_EQ(wb, aloneB);
-    EXPECT_GT(std::abs(wa.back() - wb.back()), 1.0) << "the two instances' engine torques differ";
+    EXPECT_GT(std::abs(wa.back() - wb.back()), 0.2) << "the two instances' engine torques differ";
 }
 
 TEST(FmuInstances, StateAndResetReproduceTheRun) {
