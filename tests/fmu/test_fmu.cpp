@@ -265,6 +265,22 @@ TEST(FmuInstances, TwoAtOnceRunApart) {
     EXPECT_GT(std::abs(wa.back() - wb.back()), 0.2) << "the two instances' engine torques differ";
 }
 
+TEST(FmuInstances, TheLoadTorqueInputActsOnTheWheels) {
+    const UnpackedFmu& fmu = theFmu();
+    Fmi2Instance a(fmu, "a"), b(fmu, "b");
+    ASSERT_EQ(a.initialize({}), fmi2OK);
+    ASSERT_EQ(b.initialize({}), fmi2OK);  // the same start: T_w = 20 N*m
+    for (int k = 0; k < 20; ++k) {
+        ASSERT_EQ(b.setReal("T_w", 2000), fmi2OK);
+        ASSERT_EQ(fmu.lib->fmi2DoStep(a.c, k * 1e-3, 1e-3, fmi2True), fmi2OK);
+        ASSERT_EQ(fmu.lib->fmi2DoStep(b.c, k * 1e-3, 1e-3, fmi2True), fmi2OK);
+    }
+    // 1980 N*m more load on Jw = 193 kg m^2 (plus the rest, through first gear) for 20 ms.
+    const double dw = a.real("omega_w") - b.real("omega_w");
+    EXPECT_GT(dw, 0.5 * 1980 / 193 * 0.02) << "T_w brakes the wheels";
+    EXPECT_LT(dw, 1.01 * 1980 / 193 * 0.02) << "no more than the wheels alone would lose";
+}
+
 TEST(FmuInstances, StateAndResetReproduceTheRun) {
     const UnpackedFmu& fmu = theFmu();
     Fmi2Instance in(fmu, "state");
