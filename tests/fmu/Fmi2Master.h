@@ -190,7 +190,8 @@ inline void unpackFmu(const fs::path& fmu, const fs::path& dir) {
 class Fmi2Library {
 public:
     explicit Fmi2Library(const fs::path& so) {
-        handle_ = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
+        // NODELETE: a leak report names the frames of a library still loaded at exit.
+        handle_ = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
         if (!handle_) throw std::runtime_error(std::string("dlopen: ") + dlerror());
 #define AMT_FMI2_LOAD(f) f = reinterpret_cast<decltype(&::f)>(symbol(#f))
         AMT_FMI2_LOAD(fmi2GetVersion);

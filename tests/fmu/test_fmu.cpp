@@ -324,6 +324,10 @@ TEST(FmuErrors, BadCallsReturnErrorWithALoggedMessage) {
     EXPECT_EQ(fmu.lib->fmi2DoStep(in.c, 0.5, 1e-3, fmi2True), fmi2Error) << "a step not from the FMU's time";
     EXPECT_EQ(fmu.lib->fmi2DoStep(in.c, 0, -1e-3, fmi2True), fmi2Error);
     EXPECT_EQ(fmu.lib->fmi2DoStep(in.c, 0, 1e-3, fmi2True), fmi2OK) << "and steps on after the errors";
+    // canHandleVariableCommunicationStepSize: any step size, step by step.
+    EXPECT_EQ(fmu.lib->fmi2DoStep(in.c, 1e-3, 0.25e-3, fmi2True), fmi2OK);
+    EXPECT_EQ(fmu.lib->fmi2DoStep(in.c, 1.25e-3, 3e-3, fmi2True), fmi2OK);
+    EXPECT_NEAR(in.real("omega_e"), 4020 * M_PI / 30, 5.0) << "a steady start stays near 4020 rpm";
     EXPECT_EQ(fmu.lib->fmi2DoStep(nullptr, 0, 1e-3, fmi2True), fmi2Error);
 }
 
