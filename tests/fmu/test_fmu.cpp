@@ -281,6 +281,22 @@ TEST(FmuInstances, TheLoadTorqueInputActsOnTheWheels) {
     EXPECT_LT(dw, 1.01 * 1980 / 193 * 0.02) << "no more than the wheels alone would lose";
 }
 
+TEST(FmuInstances, TheCvodeDriverRunsInsideTheFmu) {
+    // The CVODE driver and its private SUNDIALS are compiled into the FMU (fmu/CMakeLists.txt).
+    const UnpackedFmu& fmu = theFmu();
+    Fmi2Instance a(fmu, "cpodes"), b(fmu, "cvode");
+    const fmi2ValueReference vr = fmu.vr("solver.integrator");
+    const char* cvode = "cvode";
+    ASSERT_EQ(fmu.lib->fmi2SetString(b.c, &vr, 1, &cvode), fmi2OK);
+    ASSERT_EQ(a.initialize({}), fmi2OK);
+    ASSERT_EQ(b.initialize({}), fmi2OK);
+    const std::vector<double> wa = engineSpeeds(a, fmu, 20, 150), wb = engineSpeeds(b, fmu, 20, 150);
+    fmi2String got = nullptr;
+    ASSERT_EQ(fmu.lib->fmi2GetString(b.c, &vr, 1, &got), fmi2OK);
+    EXPECT_STREQ(got, "cvode");
+    EXPECT_NEAR(wb.back(), wa.back(), 0.01) << "the two integrators agree";
+}
+
 TEST(FmuInstances, StateAndResetReproduceTheRun) {
     const UnpackedFmu& fmu = theFmu();
     Fmi2Instance in(fmu, "state");
