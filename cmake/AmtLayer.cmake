@@ -10,6 +10,8 @@
 #                 [EXCLUDE <file>...])
 #
 # defines the target amt_<name> (alias amt::<name>) from <folder>/*.cpp but the EXCLUDE ones.
+# apps/ and fmu/ (the FMU, docs/fmu.md) are top folders defined the same way: no layer
+# DEPENDS on them, so the include-graph test refuses any include of theirs from below.
 function(amt_add_layer name)
   cmake_parse_arguments(L "" "" "DEPENDS;PUBLIC_LIBS;PRIVATE_LIBS;EXCLUDE" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
