@@ -263,7 +263,8 @@ struct UnpackedFmu {
     std::map<std::string, const XmlElement*> vars;  // name -> ScalarVariable
     std::unique_ptr<Fmi2Library> lib;
 
-    explicit UnpackedFmu(const fs::path& into) : dir(into) {
+    /** Unpacks into `into`; with `removeAtEnd` the folder goes with the object. */
+    explicit UnpackedFmu(const fs::path& into, bool removeAtEnd = false) : dir(into), remove_(removeAtEnd) {
         unpackFmu(AMT_FMU_FILE, dir);
         md = XmlReader::parse(slurpFile(dir / "modelDescription.xml"));
         for (const XmlElement* v : md.first("ModelVariables")->all("ScalarVariable")) vars[v->attr("name")] = v;
@@ -274,8 +275,18 @@ struct UnpackedFmu {
         if (it == vars.end()) throw std::runtime_error("no variable " + name);
         return fmi2ValueReference(std::stoul(it->second->attr("valueReference")));
     }
+    ~UnpackedFmu() {
+        lib.reset();
+        std::error_code ec;
+        if (remove_) fs::remove_all(dir, ec);
+    }
+    UnpackedFmu(const UnpackedFmu&) = delete;
+    UnpackedFmu& operator=(const UnpackedFmu&) = delete;
     std::string guid() const { return md.attr("guid"); }
     std::string resourceUri() const { return "file://" + (dir / "resources").string(); }
+
+private:
+    bool remove_ = false;
 };
 
 /** One instance with its log. */

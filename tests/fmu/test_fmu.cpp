@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <set>
 
@@ -16,8 +18,9 @@ namespace {
 
 using namespace amt::testing;
 
+/** The FMU unpacked for this process (ctest runs the cases as parallel processes). */
 const UnpackedFmu& theFmu() {
-    static const UnpackedFmu fmu(scratch("unpacked"));
+    static const UnpackedFmu fmu(scratch("unpacked_" + std::to_string(getpid())), true);
     return fmu;
 }
 
