@@ -58,9 +58,14 @@ double UnilateralContact::releaseWitness(const State& s) const {
 void UnilateralContact::onRelease(State& s) const {
     if (!isClosed(s)) return;
     zeno_.check(s.getTime());
-    open(s);
-    log(s.getTime(), "closed", "open");
+    release(s);
     plant_.restoreConsistency(s);
+}
+
+void UnilateralContact::release(State& s) const {
+    open(s);
+    releasedAt_ = s.getTime();
+    log(s.getTime(), "closed", "open");
 }
 
 /** Closed and disarmed (rigid): witness F − tol rising through zero arms the
@@ -114,10 +119,7 @@ UnilateralContact::UnilateralContact(std::string name, Plant& plant, std::vector
     }
     if (spec_.law == UnilateralContactSpec::Law::Rigid) {
         plant.addReleasable({[this](const State& s) { return isClosed(s) ? getForce(s) : SimTK::Infinity; },
-                             [this](State& s) {
-                                 open(s);
-                                 log(s.getTime(), "closed", "open");
-                             },
+                             [this](State& s) { release(s); },
                              // Left open at a shut gap by another element's event (e.g. a
                              // piston stopped at its tappet by the tappet's own stop): its
                              // witness cannot see the penetration, so resolve it now.
@@ -251,7 +253,15 @@ bool UnilateralContact::touch(State& s, bool located) const {
         plant_.updEventLog().add(s.getTime(), "contact:" + name_, "open", "closed", v, std::nan(""));
         return true;
     }
-    if (v <= restSpeed()) {
+    // Just released (F fell through 0 at this instant): the bodies were held
+    // together, so an approach below the capture speed is the constraint's
+    // velocity round-off, and a capture would only restore the F ≈ 0 whose
+    // sign the release found — the re-closed contact's release crossing then
+    // lies at the event instant, where Simbody does not see it, and the
+    // contact pulls (n_c < 0). A real push shows as a penetration of h soon
+    // after (the disarmed witness g + h).
+    const bool justReleased = !located && s.getTime() == releasedAt_ && v <= spec_.captureSpeed;
+    if (v <= restSpeed() || justReleased) {
         // Not approaching: the gap shut at (near) zero relative speed, or
         // another impulse at the same instant already turned the bodies apart
         // (e.g. a tappet reaching its stop just as the piston it carries

@@ -111,6 +111,8 @@ private:
     void onTouch(SimTK::State& s) const;
     double releaseWitness(const SimTK::State& s) const;
     void onRelease(SimTK::State& s) const;
+    /** Opens a closed contact whose force fell through 0 and logs it. */
+    void release(SimTK::State& s) const;
     double releaseArmWitness(const SimTK::State& s) const;
     void onReleaseArm(SimTK::State& s) const;
     double apexWitness(const SimTK::State& s) const;
@@ -147,6 +149,7 @@ private:
     const CompliantStop* stop_ = nullptr;
     mutable int impacts_ = 0;
     mutable double peakSpeed_ = 0;
+    mutable double releasedAt_ = SimTK::NaN;  // time [s] of the last release (see touch)
     ZenoGuard zeno_;
 };
 
