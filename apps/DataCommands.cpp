@@ -88,7 +88,8 @@ int DataCommands::runSynth() const {
     if (!truthOut_.empty()) writeFileAtomically(truthOut_, r.truth.dump(2) + "\n");
     if (!quiet_)
         std::cout << fmt::format("{}: {} samples x {} channels every {} s; wrote {}, {}{}\n", sc.name,
-                                 r.data.numSamples(), r.data.channels().size(), o.sampleTime, outFile_,
+                                 r.data.numSamples(), r.data.channels().size(),
+                                 r.data.getSampleTime().value_or(o.sampleTime), outFile_,
                                  MeasuredData::sidecarPath(outFile_), truthOut_.empty() ? "" : ", " + truthOut_);
     return 0;
 }

@@ -84,7 +84,7 @@ std::string stat(std::vector<double> v, double scale, const char* fmtSpec) {
 int main(int argc, char** argv) {
     CLI::App app{"Closed-loop robustness table of the shift controller (docs/verification.md)"};
     int threads = 2, units = 20;
-    bool effects = true, openLoop = true;
+    bool effects = true, openLoop = true, closedLoop = true;
     std::vector<std::string> only;
     std::string dir = std::string(AMT_SOURCE_DIR) + "/examples/scenarios";
     app.add_option("--threads", threads, "worker threads (default 2)");
@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
     app.add_option("--only", only, "manoeuvres (default upshift_1_2 upshift_2_3 downshift_2_1 launch_1)");
     app.add_flag("!--no-effects", effects, "leave out the catalogue effects");
     app.add_flag("!--no-open-loop", openLoop, "leave out the open-loop tables");
+    app.add_flag("!--no-closed-loop", closedLoop, "leave out the controller (the open-loop tables only)");
     app.add_option("--scenarios", dir, "folder of the scenario library");
     CLI11_PARSE(app, argc, argv);
 
@@ -125,7 +126,7 @@ int main(int argc, char** argv) {
             for (bool closed : {true, false})
                 // The open-loop tables on the nominal vehicle and the units (the
                 // question is how many units today's tables fail), not the effects.
-                if (closed || (openLoop && (vs[j].group == "nominal" || vs[j].group == "units")))
+                if (closed ? closedLoop : openLoop && (vs[j].group == "nominal" || vs[j].group == "units"))
                     cases.push_back({i, j, closed});
     std::vector<amt::Scenario> closedSc, openSc;
     for (const Manoeuvre& m : ms) {
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
         std::vector<std::string> groups{"nominal", "units"};
         if (effects) groups.push_back("effects");
         for (const std::string& g : groups) {
-            int n = 0, closedOk = 0, openOk = 0;
+            int n = 0, closedOk = 0, nOpen = 0, openOk = 0;
             std::vector<double> st, lu, rj, sy, ce;
             for (std::size_t k = 0; k < cases.size(); ++k) {
                 const Case& c = cases[k];
@@ -168,14 +169,16 @@ int main(int argc, char** argv) {
                     } else {
                         failures.push_back(fmt::format("closed {} {}: {}", ms[i].name, v.label, out[k].why));
                     }
-                } else if (out[k].done) {
-                    ++openOk;
+                } else {
+                    ++nOpen;
+                    openOk += out[k].done;
                 }
             }
-            std::cout << fmt::format("| {} | {} ({}) | {}/{} | {} | {} | {} | {} | {} | {} |\n", ms[i].name, g, n,
-                                     closedOk, n, openLoop && g != "effects" ? fmt::format("{}/{}", openOk, n) : "-",
-                                     stat(st, 1e3, "{:.0f}"), stat(lu, 1, "{:.0f}"), stat(rj, 1, "{:.1f}"),
-                                     stat(sy, 1e3, "{:.0f}"), stat(ce, 1, "{:.0f}"));
+            std::cout << fmt::format("| {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} |\n", ms[i].name, g,
+                                     std::max(n, nOpen), closedLoop ? fmt::format("{}/{}", closedOk, n) : "-",
+                                     nOpen > 0 ? fmt::format("{}/{}", openOk, nOpen) : "-", stat(st, 1e3, "{:.0f}"),
+                                     stat(lu, 1, "{:.0f}"), stat(rj, 1, "{:.1f}"), stat(sy, 1e3, "{:.0f}"),
+                                     stat(ce, 1, "{:.0f}"));
         }
     }
     for (const std::string& f : failures) std::cout << "\n- " << f;

@@ -145,8 +145,15 @@ MeasuredData MeasuredData::fromTable(const TraceTable& t, const std::string& sid
                     } else if (fk == "sigma") {
                         it->sigma = finiteNumber(f.second, so, field);
                         if (it->sigma < 0) throw InputError(so, detail::lineOf(f.second), field, "must be >= 0");
+                    } else if (fk == "hold") {
+                        const std::string h = text(f.second, so, field);
+                        if (h != "true" && h != "false")
+                            throw InputError(so, detail::lineOf(f.second), field,
+                                             "must be true or false (zero-order hold between samples)");
+                        it->held = h == "true";
                     } else {
-                        throw InputError(so, detail::lineOf(f.first), field, "unknown key (expected unit, sigma)");
+                        throw InputError(so, detail::lineOf(f.first), field,
+                                         "unknown key (expected unit, sigma, hold)");
                     }
                 }
                 it->sigma *= factor;
@@ -216,6 +223,7 @@ std::string sidecarYaml(const std::vector<SidecarChannel>& channels, const std::
         e << YAML::Key << c.name << YAML::Value << YAML::Flow << YAML::BeginMap;
         e << YAML::Key << "unit" << YAML::Value << c.unit;
         if (c.sigma) e << YAML::Key << "sigma" << YAML::Value << *c.sigma;
+        if (c.hold) e << YAML::Key << "hold" << YAML::Value << true;
         e << YAML::EndMap;
     }
     e << YAML::EndMap << YAML::EndMap;
@@ -225,7 +233,7 @@ std::string sidecarYaml(const std::vector<SidecarChannel>& channels, const std::
 std::string MeasuredData::toSidecar() const {
     std::vector<SidecarChannel> list;
     for (const MeasuredChannel& c : channels_)
-        if (!c.discrete) list.push_back({c.name, signalUnit(c.name), c.sigma});
+        if (!c.discrete) list.push_back({c.name, signalUnit(c.name), c.sigma, c.held});
     return sidecarYaml(list, source_, sampleTime_);
 }
 

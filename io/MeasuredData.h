@@ -15,7 +15,12 @@ sensor noise:
     channels:                                    # any subset of the file's channels
       omega_e: {unit: rpm, sigma: 3}             # sigma in the channel's unit
       x_p:     {unit: mm,  sigma: 0.02}
-      p_cp:    {unit: bar}
+      p_cp:    {unit: bar, hold: true}            # zero-order hold (see below)
+
+`hold: true` marks a channel whose value holds from its sample to the next
+(zero-order hold: a sampled controller's command logged at every one of its
+samples, as `amtsim synth` writes a closed-loop record); a replay holds it too
+instead of interpolating. Default false: linear between samples.
 
 `amtsim simulate` writes one beside its trace (`trace.meta.yaml`: each
 numeric channel's SI unit, the output step, no σ), so a simulated trace reads
@@ -30,7 +35,7 @@ cm^3/s; current A, mA; force N, kN. Values are converted to SI on reading.
 Rules (each violation is an InputError `FILE:LINE: FIELD: RULE`, one line):
 the CSV rules of TraceCsv; every channel is a MODEL.md §9 name; a sidecar
 channel must be in the CSV; a unit must be one of the above for that
-channel's quantity; σ finite and ≥ 0; no unknown sidecar keys. */
+channel's quantity; σ finite and ≥ 0; hold true or false; no unknown sidecar keys. */
 #pragma once
 
 #include "io/TraceCsv.h"
@@ -50,16 +55,21 @@ struct MeasuredChannel {
     bool discrete = false;            ///< gear_state / clutch_state (level indices, see TraceColumn)
     std::vector<double> values;       ///< [SI], one per sample
     std::vector<std::string> levels;  ///< discrete: state names
+    /** Zero-order hold: each sample's value holds until the next sample (a
+    sampled controller's command logged at its samples); else the channel is
+    linear between samples. Sidecar `hold: true`. */
+    bool held = false;
 };
 
 /** One channel of a sidecar: its unit and, when known, its σ in that unit. */
 struct SidecarChannel {
     std::string name, unit;
     std::optional<double> sigma;
+    bool hold = false;
 };
 
 /** Sidecar YAML text in the format above (source and sample_time when given,
-then each channel's {unit, sigma}): what MeasuredData::readFile reads beside
+then each channel's {unit, sigma, hold}): what MeasuredData::readFile reads beside
 a CSV, written for a record (MeasuredData::toSidecar) or a simulated trace. */
 std::string sidecarYaml(const std::vector<SidecarChannel>& channels, const std::string& source = "",
                         std::optional<double> sampleTime = {});

@@ -9,6 +9,19 @@
 
 namespace amt {
 
+Table1D replayTable(const std::vector<double>& t, const MeasuredChannel& c) {
+    if (!c.held) return Table1D(t, c.values);
+    std::vector<double> x{t.front()}, y{c.values.front()};
+    for (std::size_t k = 1; k < t.size(); ++k) {
+        if (c.values[k] == y.back()) continue;
+        // The step ends at the sample: the value from there on is the sample's.
+        const double start = t[k] - std::min(kHoldStep, 0.25 * (t[k] - t[k - 1]));
+        if (start > x.back()) x.push_back(start), y.push_back(y.back());
+        x.push_back(t[k]), y.push_back(c.values[k]);
+    }
+    return Table1D(std::move(x), std::move(y));
+}
+
 ReplaySetup makeReplay(const Scenario& base, const MeasuredData& data) {
     const std::string& f = data.origin();
     const std::vector<double>& t = data.time();
@@ -38,7 +51,7 @@ ReplaySetup makeReplay(const Scenario& base, const MeasuredData& data) {
     for (const std::string& name : MeasuredData::inputChannels()) {
         const MeasuredChannel* c = data.find(name);
         if (!c) continue;
-        r.scenario.inputs[name] = Table1D(t, c->values);
+        r.scenario.inputs[name] = replayTable(t, *c);
         r.imposed.push_back(name);
         if (name == "p_cp") {  // the pressure drives the clutch actuator; a capacity table would compete
             r.scenario.inputs.erase("T_cM");

@@ -3,7 +3,10 @@ Replay: a scenario driven by measured data (`amtsim simulate --inputs
 DATA.csv`). The data file's input channels (T_e, p_cp, i_1, i_2 and T_w if
 present; io/MeasuredData.h) become piecewise-linear tables through every
 sample, replacing the scenario's tables of the same name; the scenario keeps
-its initial state, parameters and (drivetrain-level runs) gear schedule; the
+its initial state, parameters and (drivetrain-level runs) gear schedule; a
+channel the sidecar marks `hold: true` (a sampled controller's command,
+io/MeasuredData.h) holds each sample's value until the next instead (a
+zero-order hold: steps at the samples where it changes); the
 duration is the file's last sample time and the run samples the model at
 exactly the file's sample times.
 
@@ -36,6 +39,13 @@ struct ReplaySetup {
     std::vector<double> sampleTimes;   ///< the file's sample times [s]
     std::vector<std::string> imposed;  ///< input channels taken from the file
 };
+
+/** A record's input channel as the table its replay imposes: linear through
+the samples, or, for a held channel, each value held until the next sample
+where it changes, then a step to the new value (a ramp of kHoldStep [s]
+ending at that sample, so the integrator stops at both ends of it). */
+Table1D replayTable(const std::vector<double>& time, const MeasuredChannel& c);
+constexpr double kHoldStep = 1e-9;  ///< [s], far below any record's sampling
 
 /** Builds the replay of `data` on `base`. @throws InputError (see the file comment) */
 ReplaySetup makeReplay(const Scenario& base, const MeasuredData& data);

@@ -114,10 +114,19 @@ MeasuredData recordChannels(const std::vector<std::string>& channels, const std:
                 commanded = true;
             } catch (const std::out_of_range&) {  // the controller does not write it: the table
             }
-        for (double t : grid) {
+        c.held = commanded;  // a sampled controller's command: zero-order hold between its samples
+        for (std::size_t k = 0; k < grid.size(); ++k) {
+            const double t = grid[k];
+            if (commanded) {
+                // A controller's held command (cmd_<input>, control/ControlLoop.h),
+                // logged as issued at t: the value held after t. The trace's row at
+                // a sample instant precedes that sample's event, so it is read at
+                // the next grid time (at most one period later: the hold's end).
+                c.values.push_back(truth("cmd_" + name, k + 1 < grid.size() ? grid[k + 1] : t));
+                continue;
+            }
             if (spec->input) {  // as commanded: the scenario's table, noise-free, undelayed
-                // A controller's held command (cmd_<input>, control/ControlLoop.h) if it writes this input.
-                c.values.push_back(commanded ? truth("cmd_" + name, t) : sc.input(name, t));
+                c.values.push_back(sc.input(name, t));
                 continue;
             }
             double v = truth(name, std::max(0.0, t - o.delay));

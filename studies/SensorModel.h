@@ -21,7 +21,8 @@ The inputs T_e, p_cp, i_1, i_2 are recorded as commanded — noise-free,
 undelayed, straight from the scenario's tables, or from the held commands
 cmd_<input> of a controller in the loop (control/ControlLoop.h) — because
 they are what a replay (`simulate --inputs`) imposes: the rig logs its own
-commands. Every
+commands; a controller's are marked held (zero-order hold, sidecar `hold:
+true`), so the replay steps them at the samples as the controller did. Every
 other channel is the truth at t − sensor_delay (the initial value before the
 start), plus noise, then quantised: y = q·round((x + σ·n)/q). The σ written
 to the data sidecar is the total sqrt(σ² + q²/12). */

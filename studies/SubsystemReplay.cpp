@@ -166,7 +166,7 @@ void imposeChannels(SubsystemSetup& r, const MeasuredData& data, const std::vect
     for (const std::string& name : names) {
         const MeasuredChannel* c = data.find(name);
         if (!c) continue;
-        r.scenario.inputs[name] = Table1D(data.time(), c->values);
+        r.scenario.inputs[name] = replayTable(data.time(), *c);
         r.imposed.push_back(name);
     }
 }

@@ -89,7 +89,10 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
     const std::vector<std::string> wanted = parseChannelSet(o.channels);
     const bool named = o.channels == "vehicle" || o.channels == "bench" || o.channels == "all";
 
-    const std::vector<double> grid = sampleGrid(sc.duration, o.sampleTime);
+    // A closed-loop record is logged at least at the controller's samples: its
+    // commands change at each one, and a coarser log could not be replayed.
+    const double dt = sc.controller ? std::min(o.sampleTime, sc.controller->period) : o.sampleTime;
+    const std::vector<double> grid = sampleGrid(sc.duration, dt);
     const double delay = p.effects.sensor_delay;
     // A bench scenario (any model but driveline, studies/SubsystemReplay.h) runs on its own plant.
     const ScenarioRunResult run = runModelScenario(p, sc, truthSampleTimes(grid, delay));
@@ -107,7 +110,7 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
                              "scenario '" + sc.name + "' has no such " + (s->input ? "input" : "signal"));
     }
     SensorOptions so;
-    so.sampleTime = o.sampleTime;
+    so.sampleTime = dt;
     so.delay = delay;
     so.noise = o.noiseSeed.has_value();
     so.seed = o.noiseSeed.value_or(0);
@@ -121,7 +124,7 @@ SynthResult synthesize(const Parameters& p0, const Scenario& sc, const SynthOpti
                {"noise_seed", o.noiseSeed ? nlohmann::json(*o.noiseSeed) : nlohmann::json(nullptr)},
                {"perturbed_parameters", perturbed},
                {"channels", channels},
-               {"sample_time_s", o.sampleTime},
+               {"sample_time_s", dt},
                {"sensor_delay_s", delay},
                {"truth_events", run.events.getEvents().size()}};
     return r;

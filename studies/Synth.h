@@ -39,7 +39,7 @@ struct SynthOptions {
     double perturbSpread = kPerturbSpread;     ///< relative half-width of the perturbation [-]
     std::optional<std::uint64_t> noiseSeed;    ///< add sensor noise and quantisation
     std::string channels = "vehicle";          ///< --channels (SensorModel parseChannelSet)
-    double sampleTime = 0.005;                 ///< [s]
+    double sampleTime = 0.005;                 ///< [s]; a closed-loop scenario: at most its controller's period
     std::string origin = "synth";              ///< names the data in messages
 };
 

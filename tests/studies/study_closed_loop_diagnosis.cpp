@@ -3,13 +3,12 @@
 // commands it gave, and the diagnosis — replaying those commands through the
 // nominal plant — still names the effect. Label study: a few dozen replays.
 //
-// DISABLED: it fails today (verdict `unexplained`, held-out shrink 0.04, 3 min).
-// The record logs the 1 ms zero-order-hold commands every 5 ms and the replay
-// interpolates them linearly, so the nominal replay of a closed-loop record
-// already departs from it by a few rad/s of ω_e (test_shift_control:
-// AClosedLoopRecordReplaysOnTheCommandsItLogged) against 0.3 rad/s of noise.
-// It needs the commands logged at the controller's samples and replayed held.
-// Run it with --gtest_also_run_disabled_tests.
+// The record logs the controller's 1 ms zero-order-hold commands at its
+// samples, marked held, and the replay holds them (studies/Replay.h): the
+// nominal replay retraces a noise-free record to the solver's tolerance
+// (test_shift_control: AClosedLoopRecordReplaysOnTheCommandsItLogged), so the
+// sensor noise is the only scale the effect is measured against. (With the
+// 5 ms record interpolated linearly it failed: verdict `unexplained`.)
 #include "diagnosis/Diagnosis.h"
 #include "support/DiagnosisTesting.h"
 #include "support/PaperScenario.h"
@@ -19,7 +18,7 @@
 using namespace amt;
 using namespace amt::testing;
 
-TEST(ClosedLoopDiagnosis, DISABLED_NamesASlipDependentClutchFrictionFromClosedLoopRecords) {
+TEST(ClosedLoopDiagnosis, NamesASlipDependentClutchFrictionFromClosedLoopRecords) {
     const std::vector<DiagnosisFile> train{
         synthFile("upshift_1_2_closed_loop", {"clutch_mu_slip:slope=0.003"}, {}, 21)};
     const std::vector<DiagnosisFile> hold{synthFile("upshift_2_3_closed_loop", {"clutch_mu_slip:slope=0.003"}, {}, 22)};

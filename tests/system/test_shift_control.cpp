@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 using namespace amt;
@@ -98,8 +99,11 @@ TEST(ShiftControl, SlipTracksItsTrajectory) {
 
 TEST(ShiftControl, AClosedLoopRecordReplaysOnTheCommandsItLogged) {
     // A rig record of the closed-loop run holds the controller's commands
-    // (cmd_*, not the scenario's tables); its replay drops the controller and
-    // imposes them, so the nominal plant retraces the record.
+    // (cmd_*, not the scenario's tables), logged at its samples and marked
+    // held; its replay drops the controller and imposes them held between the
+    // samples as the controller did, so the nominal plant retraces the record
+    // to the solver's tolerance (interpolated linearly between 5 ms samples
+    // they departed from it by a few rad/s).
     const Scenario sc =
         Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/upshift_1_2_closed_loop.yaml");
     SynthOptions o;
@@ -108,6 +112,10 @@ TEST(ShiftControl, AClosedLoopRecordReplaysOnTheCommandsItLogged) {
     const MeasuredChannel* pcp = rec.data.find("p_cp");
     ASSERT_NE(pcp, nullptr);
     EXPECT_GT(*std::max_element(pcp->values.begin(), pcp->values.end()), 3e6);  // the clutch opened: not a table of 0
+    EXPECT_TRUE(pcp->held);
+    EXPECT_FALSE(rec.data.channel("omega_e").held);
+    ASSERT_TRUE(rec.data.getSampleTime().has_value());
+    EXPECT_EQ(*rec.data.getSampleTime(), sc.controller->period);  // logged at every controller sample
     const ReplaySetup rs = makeReplay(sc, rec.data);
     EXPECT_FALSE(rs.scenario.controller.has_value());
     const ScenarioRunResult replay = runScenario(Parameters::defaults(), rs.scenario, {}, rs.sampleTimes);
@@ -116,10 +124,20 @@ TEST(ShiftControl, AClosedLoopRecordReplaysOnTheCommandsItLogged) {
     const auto& we = replay.trace.getColumn("omega_e");
     const MeasuredChannel* rwe = rec.data.find("omega_e");
     ASSERT_NE(rwe, nullptr);
-    double worst = 0;
-    for (std::size_t k = 0; k < we.size(); ++k) worst = std::max(worst, std::abs(we[k] - rwe->values[k]));
-    // The commands are logged every 5 ms and replayed linearly between: a few rad/s of 400.
-    EXPECT_LT(worst, 5.0);
+    ASSERT_EQ(we.size(), rwe->values.size());
+    auto worst = [&](const std::string& name) {
+        const auto& a = replay.trace.getColumn(name);
+        const auto& b = rec.data.channel(name).values;
+        double w = 0;
+        for (std::size_t k = 0; k < a.size(); ++k) w = std::max(w, std::abs(a[k] - b[k]));
+        std::printf("  %s: worst replay error %.3g\n", name.c_str(), w);
+        return w;
+    };
+    // Solver tolerance: 1e-4 of the engine's 400 rad/s, a micrometre of the piston's 10 mm.
+    EXPECT_LT(worst("omega_e"), 0.04);
+    EXPECT_LT(worst("omega_w"), 0.01);
+    EXPECT_LT(worst("x_p"), 1e-6);
+    EXPECT_LT(worst("x_c2"), 1e-6);
 }
 
 TEST(ShiftControl, ACapacityMapErrorStillEndsLocked) {

@@ -70,6 +70,21 @@ TEST(MeasuredData, RoundTripThroughFiles) {
     EXPECT_EQ(back.channel("x_p").fileUnit, "m");
 }
 
+TEST(MeasuredData, AHeldChannelSaysSoInItsSidecarAndReadsBack) {
+    // A sampled controller's command is held between its samples (sidecar
+    // `hold: true`); the others stay linear, and the flag survives the files.
+    const std::string csv = "time,p_cp,omega_e\n0,0,400\n0.001,1e5,401\n";
+    const amt::MeasuredData d =
+        amt::MeasuredData::readString(csv, "run.csv", "channels:\n  p_cp: {unit: Pa, hold: true}\n", "run.meta.yaml");
+    EXPECT_TRUE(d.channel("p_cp").held);
+    EXPECT_FALSE(d.channel("omega_e").held);
+    EXPECT_NE(d.toSidecar().find("hold: true"), std::string::npos) << d.toSidecar();
+    const amt::MeasuredData back =
+        amt::MeasuredData::readString(d.toCsv(), "copy.csv", d.toSidecar(), "copy.meta.yaml");
+    EXPECT_TRUE(back.channel("p_cp").held);
+    EXPECT_FALSE(back.channel("omega_e").held);
+}
+
 TEST(MeasuredData, EveryBrokenRuleIsOneClearLine) {
     struct Case {
         std::string csv, side, mustMention;
@@ -88,6 +103,8 @@ TEST(MeasuredData, EveryBrokenRuleIsOneClearLine) {
         {"time,omega_e\n0,1\n", "chanels: {}\n", "run.meta.yaml:1: chanels: unknown key"},
         {"time,omega_e\n0,1\n", "channels: [\n", "run.meta.yaml"},
         {"time,omega_e\n0,1\n", "sample_time: -1\n", "sample_time: must be > 0"},
+        {"time,p_cp\n0,1\n", "channels:\n  p_cp: {hold: 1ms}\n",
+         "run.meta.yaml:2: channels.p_cp.hold: must be true or false"},
     };
     for (const Case& c : cases) {
         const std::string e = errorOf(c.csv, c.side);

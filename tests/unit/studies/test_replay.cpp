@@ -23,6 +23,21 @@
 
 using namespace amt::testing;
 
+// A held channel (zero-order hold) keeps each sample's value up to the next
+// sample where it changes, then steps within kHoldStep; a linear one ramps.
+TEST(Replay, AHeldChannelStepsAtItsSamplesALinearOneRamps) {
+    amt::MeasuredChannel c{"p_cp", "", 0, false, {0, 2e5, 2e5, 1e5}, {}, true};
+    const std::vector<double> t{0, 1e-3, 2e-3, 3e-3};
+    const amt::Table1D held = amt::replayTable(t, c);
+    EXPECT_EQ(held(0.5e-3), 0);    // the first sample's value up to the second sample
+    EXPECT_EQ(held(1e-3), 2e5);    // from the sample on, its value
+    EXPECT_EQ(held(2.9e-3), 2e5);  // unchanged sample: no step
+    EXPECT_EQ(held(3e-3 - amt::kHoldStep), 2e5);
+    EXPECT_EQ(held(3e-3), 1e5);
+    c.held = false;
+    EXPECT_DOUBLE_EQ(amt::replayTable(t, c)(0.5e-3), 1e5);  // linear between samples
+}
+
 // Sampling at a given list equal to the uniform grid steps to the same
 // targets, so the trace is the uniform one (the uniform path is unchanged).
 TEST(Replay, GivenSampleTimesEqualToTheGridReproduceTheUniformRun) {
