@@ -169,6 +169,26 @@ TEST(AuxStateSubsystem, ModesDefaultSetAndInvalidateInstance) {
     EXPECT_EQ(phase.get(s), Phase::Mid);
 }
 
+TEST(AuxStateSubsystem, IsFoundAmongTheSystemsSubsystemsAndDowncast) {
+    // The integration driver walks a System's subsystems for the modes of
+    // its Jacobian pattern key (core/Simulation.cpp).
+    Rig r;
+    r.aux.addMode("phase", Phase::Mid);
+    State s = r.finalize();
+    int found = 0;
+    for (SimTK::SubsystemIndex i(0); i < r.system.getNumSubsystems(); ++i) {
+        const SimTK::Subsystem& sub = r.system.getSubsystem(i);
+        if (!AuxStateSubsystem::isInstanceOf(sub)) continue;
+        ++found;
+        const AuxStateSubsystem& aux = AuxStateSubsystem::downcast(sub);
+        EXPECT_EQ(aux.getNumModes(), 1);
+        r.aux.setModeValue(s, 0, int(Phase::High));
+        EXPECT_EQ(aux.getModeValue(s, 0), int(Phase::High)) << "the same subsystem as the handle";
+    }
+    EXPECT_EQ(found, 1);
+    EXPECT_FALSE(AuxStateSubsystem::isInstanceOf(r.matter));
+}
+
 TEST(AuxStateSubsystem, MisuseThrows) {
     Rig r;
     const auto none = [](const State&, VectorView zdot) { zdot = 0; };
