@@ -42,19 +42,19 @@ pyb::array_t<double> toArray(const std::vector<double>& v) {
     return a;
 }
 
+pyb::object toStringArray(const std::vector<std::string>& names) {
+    pyb::list l;
+    for (const std::string& s : names) l.append(s);
+    return pyb::module_::import("numpy").attr("array")(l, "dtype"_a = "str");
+}
+
 pyb::dict traceToPython(const Recorder& trace) {
-    const pyb::module_ np = pyb::module_::import("numpy");
     pyb::dict columns, units;
     columns["time"] = toArray(trace.getTime());
     units["time"] = "s";
     for (const Signal& sg : trace.getSignals()) {
-        if (sg.text) {
-            pyb::list names;
-            for (const std::string& s : trace.getTextColumn(sg.name)) names.append(s);
-            columns[pyb::str(sg.name)] = np.attr("array")(names, "dtype"_a = "str");
-        } else {
-            columns[pyb::str(sg.name)] = toArray(trace.getColumn(sg.name));
-        }
+        columns[pyb::str(sg.name)] =
+            sg.text ? toStringArray(trace.getTextColumn(sg.name)) : pyb::object(toArray(trace.getColumn(sg.name)));
         units[pyb::str(sg.name)] = sg.unit;
     }
     pyb::dict out;

@@ -25,6 +25,8 @@ pybind11::dict traceToPython(const Recorder& trace);
 
 /** A numpy float64 array copied from `v`. */
 pybind11::array_t<double> toArray(const std::vector<double>& v);
+/** A numpy str array of `names` (a discrete signal's state names). */
+pybind11::object toStringArray(const std::vector<std::string>& names);
 
 /** `set=`: None, a dict {key: value} or a sequence of "key=value" strings, as assignments in
 order (a float with 17 significant digits, a bool as true/false). */

@@ -1,5 +1,6 @@
 #include "python/PyController.h"
 
+#include "control/PluginController.h"
 #include "core/InputError.h"
 
 #include <fmt/format.h>
@@ -14,11 +15,10 @@ namespace pyb = pybind11;
 namespace {
 
 Command commandOf(const std::string& name) {
+    Command c{};
+    if (commandByName(name, c)) return c;
     std::string known;
-    for (int c = 0; c < kNumCommands; ++c) {
-        if (name == commandName(Command(c))) return Command(c);
-        known += (c ? ", " : "") + std::string(commandName(Command(c)));
-    }
+    for (int k = 0; k < kNumCommands; ++k) known += (k ? ", " : "") + std::string(commandName(Command(k)));
     throw InputError("controller", 0, "outputs", "'" + name + "' is not a command: one of " + known);
 }
 

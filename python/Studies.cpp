@@ -59,9 +59,9 @@ pyb::dict synth(const pyb::object& scenario, const pyb::object& file, const pyb:
     pyb::dict values, units, sigma;
     for (const MeasuredChannel& c : r->data.channels()) {
         if (c.discrete) {  // its state names, as the CSV writes them
-            pyb::list names;
-            for (const double v : c.values) names.append(c.levels.at(std::size_t(v)));
-            values[pyb::str(c.name)] = pyb::module_::import("numpy").attr("array")(names, "dtype"_a = "str");
+            std::vector<std::string> names;
+            for (const double v : c.values) names.push_back(c.levels.at(std::size_t(v)));
+            values[pyb::str(c.name)] = toStringArray(names);
         } else {
             values[pyb::str(c.name)] = toArray(c.values);
         }
