@@ -29,12 +29,10 @@ const char* phaseName(DrivelineFmu::Phase p) {
     return "?";
 }
 
-const char* typeText(FmuType t) { return t == FmuType::Real ? "Real" : t == FmuType::Integer ? "Integer" : "String"; }
-
 /** The scenario a `scenario` value names: empty, the embedded default; a line
 break or a ':' makes it YAML text, else a file (relative: in `resources`). */
 Scenario loadFmuScenario(const std::string& value, const std::string& resources) {
-    if (value.empty()) return Scenario::loadString(fmuDefaultScenarioText(), "<default upshift_1_2>");
+    if (value.empty()) return fmuDefaultScenario();
     if (value.find('\n') != std::string::npos || value.find(':') != std::string::npos)
         return Scenario::loadString(value, "<scenario parameter>");
     std::filesystem::path path(value);
@@ -81,7 +79,7 @@ const FmuVariable& DrivelineFmu::variable(unsigned vr, FmuType type, const char*
             fmt::format("{}: value reference {} is out of range (0..{})", call, vr, fmuVariables().size() - 1));
     if (v->type != type)
         throw FmuError(
-            fmt::format("{}: value reference {} is {}, a {} variable", call, vr, v->name, typeText(v->type)));
+            fmt::format("{}: value reference {} is {}, a {} variable", call, vr, v->name, fmuTypeName(v->type)));
     return *v;
 }
 

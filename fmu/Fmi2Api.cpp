@@ -68,10 +68,9 @@ fmi2Status guarded(fmi2Component comp, const char* call, F&& f) {
     return c->lastStatus = fmi2Error;
 }
 
-bool argsOk(Component& c, const void* vr, size_t nvr, const void* value) {
+/** @throws amt::FmuError for a null array of a call that has values */
+void requireArrays(const void* vr, size_t nvr, const void* value) {
     if (nvr > 0 && (!vr || !value)) throw amt::FmuError("null value-reference or value array");
-    (void)c;
-    return true;
 }
 
 }  // namespace
@@ -181,28 +180,28 @@ fmi2Status fmi2Reset(fmi2Component comp) {
 
 fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
     return guarded(comp, "fmi2GetReal", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         for (size_t i = 0; i < nvr; ++i) value[i] = c.fmu->getReal(vr[i]);
     });
 }
 
 fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
     return guarded(comp, "fmi2GetInteger", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         for (size_t i = 0; i < nvr; ++i) value[i] = c.fmu->getInteger(vr[i]);
     });
 }
 
 fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
     return guarded(comp, "fmi2GetBoolean", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         if (nvr > 0) throw amt::FmuError("the FMU has no Boolean variables");
     });
 }
 
 fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
     return guarded(comp, "fmi2GetString", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         constexpr size_t kMax = sizeof(c.stringValue) / sizeof(c.stringValue[0]);
         if (nvr > kMax) throw amt::FmuError("at most 16 String variables a call");
         for (size_t i = 0; i < nvr; ++i) c.stringValue[i] = c.fmu->getString(vr[i]);
@@ -212,28 +211,28 @@ fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size
 
 fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
     return guarded(comp, "fmi2SetReal", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         for (size_t i = 0; i < nvr; ++i) c.fmu->setReal(vr[i], value[i]);
     });
 }
 
 fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
     return guarded(comp, "fmi2SetInteger", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         for (size_t i = 0; i < nvr; ++i) c.fmu->setInteger(vr[i], value[i]);
     });
 }
 
 fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
     return guarded(comp, "fmi2SetBoolean", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         if (nvr > 0) throw amt::FmuError("the FMU has no Boolean variables");
     });
 }
 
 fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
     return guarded(comp, "fmi2SetString", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         for (size_t i = 0; i < nvr; ++i) c.fmu->setString(vr[i], value[i] ? value[i] : "");
     });
 }
@@ -292,7 +291,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueRefer
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[]) {
     return guarded(comp, "fmi2SetRealInputDerivatives", [&](Component& c) {
-        argsOk(c, vr, nvr, value);
+        requireArrays(vr, nvr, value);
         if (nvr > 0 && !order) throw amt::FmuError("null order array");
         for (size_t i = 0; i < nvr; ++i) c.fmu->setRealInputDerivative(vr[i], order[i], value[i]);
     });

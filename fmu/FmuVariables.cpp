@@ -36,7 +36,7 @@ std::vector<FmuVariable> makeVariables() {
         v.vr = unsigned(vars.size());
         vars.push_back(std::move(v));
     };
-    const Scenario sc = Scenario::loadString(fmuDefaultScenarioText(), "<default upshift_1_2>");
+    const Scenario sc = fmuDefaultScenario();
     static const std::map<std::string, std::pair<std::string, std::string>> inputs = {
         {"T_e", {"N*m", "engine torque on the engine inertia"}},
         {"p_cp", {"Pa", "clutch actuator pressure"}},
@@ -143,6 +143,10 @@ std::string fmuParameterText(const ParamInfo& info, const Parameters& p) {
     return info.type == ParamInfo::Type::String ? info.stringOf(p) : flowText(info, p);
 }
 
-const char* fmuDefaultScenarioText() { return defaultScenarioText(); }
+Scenario fmuDefaultScenario() { return Scenario::loadString(defaultScenarioText(), "<default upshift_1_2>"); }
+
+const char* fmuTypeName(FmuType t) {
+    return t == FmuType::Real ? "Real" : t == FmuType::Integer ? "Integer" : "String";
+}
 
 }  // namespace amt

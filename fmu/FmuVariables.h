@@ -13,8 +13,11 @@ namespace amt {
 
 struct ParamInfo;
 struct Parameters;
+struct Scenario;
 
 enum class FmuType { Real, Integer, String };
+/** "Real", "Integer" or "String", as modelDescription.xml names the type. */
+const char* fmuTypeName(FmuType t);
 enum class FmuCausality { Parameter, Input, Output };
 
 /** One ScalarVariable. Value references are unique over all types; the
@@ -52,7 +55,7 @@ const FmuVariable* fmuVariable(unsigned vr);
 table or vector as a YAML flow sequence ("[[0, 0], [1, 2]]"), a string as is. */
 std::string fmuParameterText(const ParamInfo& info, const Parameters& p);
 
-/** The text of the embedded default scenario (examples/scenarios/upshift_1_2.yaml). */
-const char* fmuDefaultScenarioText();
+/** The embedded default scenario (examples/scenarios/upshift_1_2.yaml), read. */
+Scenario fmuDefaultScenario();
 
 }  // namespace amt

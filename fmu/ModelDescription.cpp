@@ -69,12 +69,10 @@ const char* causalityName(FmuCausality c) {
     return c == FmuCausality::Input ? "input" : c == FmuCausality::Output ? "output" : "parameter";
 }
 
-const char* typeName(FmuType t) { return t == FmuType::Real ? "Real" : t == FmuType::Integer ? "Integer" : "String"; }
-
 /** The description with `guid` in place. */
 std::string describe(const std::string& guid) {
     const std::vector<FmuVariable>& vars = fmuVariables();
-    const Scenario sc = Scenario::loadString(fmuDefaultScenarioText(), "<default upshift_1_2>");
+    const Scenario sc = fmuDefaultScenario();
     std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     x += fmt::format(
         "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"amtsim_driveline\" guid=\"{}\"\n"
@@ -128,7 +126,7 @@ std::string describe(const std::string& guid) {
         std::string attrs;
         if (!v.unit.empty()) attrs += fmt::format(" unit=\"{}\"", xmlEscape(v.unit));
         if (v.hasStart) attrs += fmt::format(" start=\"{}\"", xmlEscape(v.start));
-        x += fmt::format("      <{}{}/>\n    </ScalarVariable>\n", typeName(v.type), attrs);
+        x += fmt::format("      <{}{}/>\n    </ScalarVariable>\n", fmuTypeName(v.type), attrs);
     }
     x += "  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n";
     for (std::size_t i = 0; i < vars.size(); ++i)
