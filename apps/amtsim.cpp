@@ -15,18 +15,14 @@
 #include "core/Text.h"
 #include "io/Fig8Plot.h"
 #include "io/GnuplotPng.h"
-#include "io/MeasuredData.h"
 #include "io/OutputFiles.h"
 #include "io/ParameterFile.h"
 #include "io/Scenario.h"
-#include "io/Sha256.h"
 #include "io/TraceCsv.h"
 #include "io/TracePlot.h"
 #include "model/Parameters.h"
-#include "studies/Replay.h"
 #include "studies/ScenarioChecks.h"
 #include "studies/ScenarioRun.h"
-#include "studies/SubsystemReplay.h"
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>

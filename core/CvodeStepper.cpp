@@ -108,7 +108,7 @@ private:
     std::vector<double> trialY_;  // the argument of the last right-hand side
     State trial_;
 
-    /** The learnt pattern of one mode (modeKey) and the structured Jacobians
+    /** The learnt pattern of one mode (its enabled constraints + appendModeKey) and the structured Jacobians
     formed on it since it was last relearnt. A mode's own pattern: a body
     released by a contact depends on states its constrained motion did not. */
     struct ModePattern {
