@@ -67,6 +67,10 @@ DiagnoseCommand::DiagnoseCommand(CLI::App& app) {
                      "What a tolerance draw is taken to win (--rank-by tolerance): the draws' mean gain plus "
                      "this many standard deviations (default 1)")
         ->check(nonNegativeNumber());
+    cmd_->add_option("--evidence-alpha", evidenceAlpha_,
+                     "False-alarm level of the tests beside the global gap: the shift events' offsets and the "
+                     "strongest cell (default 1e-3)")
+        ->check(CLI::Range(1e-300, 0.5));
     cmd_->add_flag("--calibrate,!--no-calibrate", calibrate_,
                    "Fit the nuisance parameters jointly with each candidate (prior: their ±5 % tolerance) and judge "
                    "candidates against the nuisance-only null (docs/diagnosis.md)");
@@ -129,6 +133,7 @@ int DiagnoseCommand::run() const {
     o.maxEvaluations = maxEvals_;
     o.calibrate = calibrate_;
     o.toleranceNullSds = tolNullSds_;
+    o.evidenceAlpha = evidenceAlpha_;
     o.rankBy =
         rankBy_ == "tolerance" ? DiagnosisOptions::RankBy::ToleranceCorrected : DiagnosisOptions::RankBy::HoldoutShrink;
     o.nuisance = nuisance_;

@@ -43,6 +43,7 @@ private:
     bool quiet_ = false, noPlot_ = false, calibrate_ = false, calRefresh_ = true;
     std::string rankBy_ = "tolerance";
     double tolNullSds_ = 1.0;
+    double evidenceAlpha_ = 1e-3;
 };
 
 }  // namespace amt

@@ -36,7 +36,8 @@ DiagnosisResult diagnose(const Parameters& p, const std::vector<DiagnosisFile>& 
     std::vector<std::vector<Eigen::VectorXd>> tolDev = toleranceBand(prep, o);
     clock.lap("tolerance band");
     const FileSet files = splitRoles(std::move(prep), std::move(tolDev), train.size());
-    const Nominal nom = nominalOf(files);
+    Nominal nom = nominalOf(files);
+    addEvidence(nom, files, o);  // the events' offsets and the strongest cells beside the global gap
     const CellIndex cells = cellIndexOf(files);
     // 3. Where: the gap table of the training files (pooled per cell), events, subsystem.
     const Where where = locateGap(files, nom);

@@ -36,7 +36,14 @@ Method (docs/diagnosis.md has the full account):
    floor each shrink by at least `minShrink`, also without the one cell
    (file, signal, phase) that gains most (leaveOneCellOut), and the fitted
    size lies beyond the catalogue's toleranceBand; else the verdict is `none` when neither the training nor
-   the held-out gap exceeds `noneGap`, `unexplained` otherwise. */
+   the held-out gap exceeds `noneGap`, `unexplained` otherwise.
+5. Evidence beside the global gap (diagnosis/Evidence.cpp): the shift events,
+   located between samples, as offsets in their σ (noise and the tolerance
+   draws' spread; a χ² test) and each cell against its Satterthwaite null
+   (Bonferroni over the cells), each at `evidenceAlpha`: where the held-out
+   global gap is within noneGap these carry the held-out test, a set with
+   either beyond it is not `none`, and a candidate the held-out files cannot
+   test at all is named with low confidence (verdict.holdout_could_not_test). */
 #pragma once
 
 #include "io/MeasuredData.h"
@@ -129,6 +136,11 @@ struct DiagnosisOptions {
     /// noise-and-tolerance floor: 1 − √(g_after² − 1)/√(g_before² − 1); default 0.5.
     double minShrink = 0.5;
     double noneGap = 2.0;  ///< held-out overall gap [σ_tot] below which the verdict is "none" (default 2)
+    /// Family-wise false-alarm level [-] of the two tests beside the global gap
+    /// (docs/diagnosis.md "Evidence"): the shift events' offsets in their σ
+    /// (χ² over the events) and the strongest cell against its null
+    /// (Satterthwaite, Bonferroni over the cells); default 1e-3.
+    double evidenceAlpha = 1e-3;
     /// A named effect has high confidence when the runner-up's held-out shrink
     /// is this much lower [-]; passing candidates closer than this are reported
     /// as not told apart (verdict.ambiguous_with, notToldApart); default 0.2.

@@ -102,6 +102,14 @@ struct NamingEvidence {
     /// The same gaps without each set's strongest cell (leaveOneCellOut); NaN: not checked.
     double trainingRestBefore = NAN, trainingRestAfter = NAN;
     double holdoutRestBefore = NAN, holdoutRestAfter = NAN;
+    /// The evidence beside the global gaps (docs/diagnosis.md "Evidence"): whether
+    /// the training gap is beyond noneGap (default: assumed, the global tests
+    /// alone), whether the held-out events or strongest cells are beyond noise
+    /// and tolerance, and the best excess shrink a hypothesis makes of a set's
+    /// significant events or cells (NaN: neither is significant in that set).
+    bool trainingGlobalSignificant = true;
+    bool holdoutAltSignificant = false;
+    double trainingAltShrink = NAN, holdoutAltShrink = NAN;
 };
 
 /** The gap without the cell that carries most of a hypothesis's reduction.
@@ -126,8 +134,17 @@ timing is off: a 8 ms sensor delay removing 2 % of the training gap and 73 %
 of the held-out one). The left-out cell keeps an effect from being named for
 one cell it happens to fit (a seal-friction vehicle's clutch travel after
 the lock of one downshift, 19 σ_tot, which a 5.9 ms sensor delay shifts into
-place): an effect's signature is more than one file's signal × phase. */
+place): an effect's signature is more than one file's signal × phase.
+Where the held-out global gap is within noneGap but its events or strongest
+cells are not (holdoutAltSignificant), those carry the held-out test instead:
+their excess shrinks by `minShrink`, the global gaps do not grow by more than
+kNoHarmGap, and the training test is passed on the global gap (when beyond
+noneGap) or on the training's own significant events or cells. */
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
+
+/** How far a hypothesis may raise a set's global gap [σ_tot] where that gap
+is within noneGap and the evidence lies in its events or strongest cells. */
+constexpr double kNoHarmGap = 0.05;
 
 /** A fitted candidate as the verdict weighs it against the one it names. */
 struct VerdictStanding {
@@ -152,6 +169,29 @@ from the local curvature means little at an active bound. A verdict on such
 a fit has low confidence. */
 std::vector<std::string> paramsAtRangeEdge(const std::vector<const EffectParam*>& ps,
                                            const std::vector<double>& values);
+
+/** Satterthwaite's κχ²_ν for Q = |z|² of z = Σ_s-spread + noise: the rows'
+covariance C = D·Dᵀ/S (the S columns of D: tolerance draws' deviations, in
+σ_tot units, about nominal) + diag(eta) (sensor noise variance, σ_tot units);
+κ = tr C²/tr C, ν = (tr C)²/tr C² give Q's mean tr C and variance 2 tr C².
+One mode of the draws (rank-1 D, no noise): ν = 1; white noise alone: ν = rows. */
+struct Satterthwaite {
+    double nu = 0, kappa = 0;  ///< [-]; 0: no spread at all
+    /// Degrees of freedom of the estimate of tr C (Welch–Satterthwaite: the
+    /// draws' part estimated from S draws, the noise part exact); ∞ without draws.
+    double meanDof = INFINITY;
+};
+Satterthwaite satterthwaite(const Eigen::MatrixXd& D, const Eigen::VectorXd& eta);
+
+/** P(Q ≥ q) on the null κχ²_ν of `s`, the scale itself estimated with
+s.meanDof degrees of freedom: Q/(κν) against F(ν, meanDof) (χ²_ν/ν for ∞):
+a null estimated from a few draws has heavier tails than χ². */
+double nullSurvival(double q, const Satterthwaite& s);
+
+/** The standard-normal equivalent of a t-statistic with `dof` degrees of
+freedom (same two-sided tail; `dof` ∞: z itself): an event's offset over a σ
+estimated from a few tolerance draws. */
+double normalEquivalent(double t, double dof);
 
 /** One shift event of a measured record against the nominal replay. */
 struct EventCheck {

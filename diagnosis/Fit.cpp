@@ -18,7 +18,8 @@ namespace diagnosis_internal {
 
 double fitStartValue(const EffectParam& ep, double alpha, double largest) {
     const double span = ep.typical - ep.off;
-    const double x0 = std::clamp(ep.off + std::clamp(alpha, -2.0, largest + 1) * span, ep.min, ep.max);
+    const double lowest = twoSided(ep) ? -(largest + 1) : -2.0;  // a two-sided range was screened on both signs
+    const double x0 = std::clamp(ep.off + std::clamp(alpha, lowest, largest + 1) * span, ep.min, ep.max);
     const double pad = 0.02 * (ep.max - ep.min);
     return std::clamp(x0, ep.min + pad, ep.max - pad);
 }
@@ -54,13 +55,22 @@ void fitOne(Candidate& c, const FileSet& files, const Nominal& nom, int replayTh
         c.trainN = long(c.fit.residuals.size());
         c.trainCostNominal = 0.5 * z0.squaredNorm();
         c.trainCost = 0.5 * c.fit.residuals.squaredNorm();
-        c.bicPass = bicPasses(z0.squaredNorm(), c.fit.residuals.squaredNorm(), c.params.size(), double(c.trainN));
         c.trainGapBefore = rms(z0);
         c.trainGapAfter = rms(c.fit.residuals);
         c.trainZ = c.fit.residuals;
+        // The fit's shift events (Evidence.cpp): its point replayed once more for its records.
+        std::vector<MeasuredData> recs;
+        stacked(trainP, &c, c.fit.value, replayThreads, nullptr, &recs);
+        for (std::size_t j = 0; j < trainP.size(); ++j) c.trainEvZ.push_back(eventResiduals(trainP[j], recs[j]));
+        // BIC over the amplitude rows and the events' offsets (each an N(0, 1) row on a right model).
+        const Eigen::VectorXd e0 = concat(nom.trainEvZ), e1 = concat(c.trainEvZ);
+        c.bicPass = bicPasses(z0.squaredNorm() + e0.squaredNorm(), c.fit.residuals.squaredNorm() + e1.squaredNorm(),
+                              c.params.size(), double(c.trainN + e0.size()));
         if (!holdP.empty()) {
             std::vector<Eigen::VectorXd> each;
-            stacked(holdP, &c, c.fit.value, replayThreads, &each);
+            recs.clear();
+            stacked(holdP, &c, c.fit.value, replayThreads, &each, &recs);
+            for (std::size_t j = 0; j < holdP.size(); ++j) c.holdEvZ.push_back(eventResiduals(holdP[j], recs[j]));
             c.holdZ = each;
             c.holdBefore = holdGap0;
             c.holdAfter = pooledRms(each);

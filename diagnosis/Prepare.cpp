@@ -53,6 +53,8 @@ void checkInputs(const Parameters& p, const std::vector<DiagnosisFile>& train, c
     if (train.empty()) throw InputError("--train", 0, "train", "at least one training file is needed");
     checkPerturbSpread(o.toleranceSpread, "--tolerance-spread");  // before any replay
     checkScreenSizes(o.screenSizes, "--screen-sizes");
+    if (!(o.evidenceAlpha > 0 && o.evidenceAlpha <= 0.5))
+        throw InputError("--evidence-alpha", 0, fmt::format("{}", o.evidenceAlpha), "must lie in (0, 0.5]");
     for (const std::string& e : o.exclude) findEffect(e, "--exclude");
     for (const std::string& e : o.evaluate) {
         Parameters q = p;
@@ -84,7 +86,15 @@ std::vector<Prepared> prepareFiles(const Parameters& p, const std::vector<Diagno
             f.phaseOf = f.phases.indexOf(f.file->data.time());
             if (!isBench(f)) {  // a bench runs no shift: x_p passing a synchro position is no synchro event
                 f.nominalEvents = eventsOfRecord(f.nominal, f.params.actuator);
-                f.measuredEvents = eventsOfRecord(f.file->data, f.params.actuator);
+                auto sigmaOf = [&](const std::string& c) {
+                    for (std::size_t m = 0; m < f.outputs.size(); ++m)
+                        if (f.outputs[m] == c) return f.sigmaSensor[m];
+                    return 0.0;
+                };
+                for (const auto& [name, e] : eventTimesOfRecord(f.file->data, f.params.actuator, sigmaOf)) {
+                    f.measuredEvents[name] = e.t;
+                    f.measuredEventSigma[name] = e.sigma;
+                }
             }
         } catch (const std::exception& e) {
             errors[std::size_t(k)] = e.what();

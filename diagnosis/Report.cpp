@@ -39,6 +39,15 @@ Json candidateJson(const Candidate& c, const Screening& scr, const CellIndex& ce
             for (const EffectParam* ep : c.params) v[ep->name] = valueAtMagnitude(*ep, c.detectable);
             det["values"] = v;
         }
+        if (twoSided(*c.params.front())) {  // screened below off too: the smallest size seen on that side
+            det["magnitude_negative"] =
+                std::isfinite(c.detectableNegative) ? Json(-c.detectableNegative) : Json(nullptr);
+            if (std::isfinite(c.detectableNegative)) {
+                Json v = Json::object();
+                for (const EffectParam* ep : c.params) v[ep->name] = valueAtMagnitude(*ep, -c.detectableNegative);
+                det["values_negative"] = v;
+            }
+        }
         j["detectability"] = det;
     }
     if (!c.error.empty()) j["error"] = c.error;
@@ -194,7 +203,8 @@ Json reportJson(const ReportInputs& in, const Json& ranking, const Json& howFar,
                      {"max_evaluations", o.maxEvaluations},
                      {"calibrate", o.calibrate},
                      {"rank_by", rankByTolerance(o) ? "tolerance_corrected" : "holdout_shrink"},
-                     {"tolerance_null_sds", o.toleranceNullSds}}}};
+                     {"tolerance_null_sds", o.toleranceNullSds},
+                     {"evidence_alpha", o.evidenceAlpha}}}};
     if (cal.on) {
         report["calibration"] = calJson;
         report["how_far"]["calibrated"] = {
@@ -261,6 +271,9 @@ std::string mdVerdict(const ReportInputs& in, const DiagnosisOptions& o) {
                 "not make this effect the cause (confidence low)\n",
                 a["effect"].get<std::string>(), 100 * a["screen_gain"].get<double>(),
                 100 * a["named_screen_gain"].get<double>());
+        if (verdict.contains("holdout_could_not_test"))
+            md += "- **the held-out records could not test it** (confidence low): " +
+                  verdict["holdout_could_not_test"]["reason"].get<std::string>() + "\n";
         for (const auto& name : verdict["at_range_edge"])
             md += fmt::format(
                 "- {} lies at an edge of its plausible range: the data ask for more than this effect "
@@ -296,8 +309,27 @@ std::string mdWhere(const ReportInputs& in) {
     md += "\nEvent timing (measured − nominal):\n\n";
     for (const Json& f : where.json["events"])
         for (const auto& [name, e] : f["events"].items())
-            md += fmt::format("- {} {}: {:+.1f} ms (tolerance ±{:.1f} ms)\n", f["file"].get<std::string>(), name,
-                              1e3 * e["offset_s"].get<double>(), 1e3 * e["tolerance_s"].get<double>());
+            md += fmt::format("- {} {}: {:+.1f} ms (tolerance ±{:.1f} ms; {:+.2g} σ)\n", f["file"].get<std::string>(),
+                              name, 1e3 * e["offset_s"].get<double>(), 1e3 * e["tolerance_s"].get<double>(),
+                              e["offset_sigma"].get<double>());
+    // The tests beside the global gap: the events' offsets and the strongest cells.
+    const Json& ev = where.json["evidence"];
+    md += fmt::format("\nEvidence beside the global gap (false-alarm level {:g}):\n\n", ev["alpha"].get<double>());
+    for (const char* set : {"training", "holdout"}) {
+        if (ev[set].is_null()) continue;
+        const Json& e = ev[set];
+        md += fmt::format("- {}: global gap {:.3g}{}; events RMS {:.3g} σ (p = {:.2g}){}; strongest cell p = {:.2g}{}",
+                          set, e["global_gap"].get<double>(), e["global_significant"].get<bool>() ? " **beyond**" : "",
+                          e["event_gap"].get<double>(), e["event_p"].get<double>(),
+                          e["events_significant"].get<bool>() ? " **beyond**" : "", e["local_p"].get<double>(),
+                          e["local_significant"].get<bool>() ? " **beyond**" : "");
+        for (const Json& c : e["strongest_cells"])
+            if (c["significant"].get<bool>())
+                md += fmt::format("; {} {} in {} ({}, gap {:.3g})", c["file"].get<std::string>(),
+                                  c["signal"].get<std::string>(), c["phase"].get<std::string>(),
+                                  c["subsystem"].get<std::string>(), c["gap"].get<double>());
+        md += "\n";
+    }
     if (!eventFlags.empty()) {
         md += "\nShift events beyond the parameter tolerance (those files' gaps are dominated by timing):\n\n";
         for (const Json& e : eventFlags) md += "- " + e["message"].get<std::string>() + "\n";
@@ -332,14 +364,18 @@ std::string mdCandidates(const ReportInputs& in, const DiagnosisOptions& o) {
         if (c.signature.empty()) continue;
         std::string sig;
         for (const auto& [m, s] : c.signature) sig += fmt::format("{}{:.3g}: {:.3g}", sig.empty() ? "" : ", ", m, s);
-        std::string seen = "not within the catalogue range";
-        if (std::isfinite(c.detectable)) {
+        auto seenAt = [&](double m) {
+            if (!std::isfinite(m)) return std::string("not within the catalogue range");
             std::string v;
             for (const EffectParam* ep : c.params)
-                v += fmt::format("{}{} = {:.3g} {}", v.empty() ? "" : ", ", ep->name,
-                                 valueAtMagnitude(*ep, c.detectable), ep->unit);
-            seen = fmt::format("{:.3g} × typical ({})", c.detectable, v);
-        }
+                v += fmt::format("{}{} = {:.3g} {}", v.empty() ? "" : ", ", ep->name, valueAtMagnitude(*ep, m),
+                                 ep->unit);
+            return fmt::format("{:.3g} × typical ({})", m, v);
+        };
+        std::string seen = seenAt(c.detectable);
+        if (twoSided(*c.params.front()))
+            seen = "above off: " + seen +
+                   "; below off: " + seenAt(std::isfinite(c.detectableNegative) ? -c.detectableNegative : NAN);
         md += fmt::format("| {} | {} | {} |\n", c.effect->name, sig, seen);
     }
     return md;

@@ -34,24 +34,37 @@ Candidate candidateOf(const EffectInfo& e) {
     return c;
 }
 
+bool twoSided(const EffectParam& ep) { return !ep.inverse && ep.min < ep.off && ep.off < ep.max; }
+
+std::vector<double> screenMagnitudes(const Candidate& c, const DiagnosisOptions& o) {
+    std::vector<double> m = o.screenSizes;
+    if (twoSided(*c.params.front()))  // a range with both signs is screened on both (a falling μ(slip) too)
+        for (double v : o.screenSizes) m.push_back(-v);
+    return m;
+}
+
 namespace {
 
 /** Replays each candidate of `list` at every screening size on the training files (Candidate::screens). */
 void runScreens(std::vector<Candidate>& list, const std::vector<Prepared>& trainP, const Eigen::VectorXd& z0,
                 const DiagnosisOptions& o) {
-    const std::size_t numSizes = o.screenSizes.size();
-    for (Candidate& c : list) c.screens.assign(numSizes, Candidate::Screen{});
-    parallelFor(int(list.size() * numSizes), o.threads, [&](int job) {
-        Candidate& c = list[std::size_t(job) / numSizes];
-        const std::size_t size = std::size_t(job) % numSizes;
+    std::vector<std::pair<std::size_t, std::size_t>> jobs;  // (candidate, size)
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        list[k].screens.assign(screenMagnitudes(list[k], o).size(), Candidate::Screen{});
+        for (std::size_t m = 0; m < list[k].screens.size(); ++m) jobs.emplace_back(k, m);
+    }
+    parallelFor(int(jobs.size()), o.threads, [&](int job) {
+        Candidate& c = list[jobs[std::size_t(job)].first];
+        const std::size_t size = jobs[std::size_t(job)].second;
+        const std::vector<double> mags = screenMagnitudes(c, o);
         auto valuesAt = [&](std::size_t k) {
             std::vector<double> x;
-            for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, o.screenSizes[k]));
+            for (const EffectParam* ep : c.params) x.push_back(valueAtMagnitude(*ep, mags[k]));
             return x;
         };
         Candidate::Screen& sc = c.screens[size];
         sc.values = valuesAt(size);
-        if (size > 0 && sc.values == valuesAt(size - 1)) {
+        if (size > 0 && size != o.screenSizes.size() && sc.values == valuesAt(size - 1)) {
             sc.error = "the range clamps this size to the previous one's value";  // nothing new to run
             return;
         }
@@ -74,7 +87,10 @@ void predictFromScreens(Candidate& c, const Eigen::VectorXd& z0, double detectTh
     if (!c.error.empty()) return;
     const EffectParam& ep = *c.params.front();
     const Candidate::Screen* prev = nullptr;  // the last size that ran (none: from nominal)
-    for (const Candidate::Screen& sc : c.screens) {
+    const std::size_t numPositive = twoSided(ep) ? c.screens.size() / 2 : c.screens.size();
+    for (std::size_t k = 0; k < c.screens.size(); ++k) {
+        const Candidate::Screen& sc = c.screens[k];
+        if (k == numPositive) prev = nullptr;  // the other sign's sizes start from nominal again
         if (!sc.error.empty()) continue;
         // What the training files can see of this effect: its signature
         // at each screened size (detectable, below).
@@ -93,8 +109,14 @@ void predictFromScreens(Candidate& c, const Eigen::VectorXd& z0, double detectTh
         // The predicted optimum as a scale of (typical − off): the fit's start.
         c.alpha = (from + lp.t * (sc.values.front() - from) - ep.off) / (ep.typical - ep.off);
     }
-    // The smallest size whose signature lifts the gap to noneGap.
+    // The smallest size whose signature lifts the gap to noneGap, on each side of off.
     c.detectable = detectableMagnitude(c.signature, detectThr, magnitudeRange(ep).second);
+    if (twoSided(ep)) {
+        std::vector<std::pair<double, double>> neg;
+        for (const auto& [m, rmsDz] : c.signature)
+            if (m < 0) neg.emplace_back(-m, rmsDz);
+        c.detectableNegative = detectableMagnitude(neg, detectThr, -magnitudeRange(ep).first);
+    }
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ DiagnosisOptions::calibrate) or fit (Fit.cpp), given hypotheses
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
@@ -56,6 +57,7 @@ struct Prepared {
     std::vector<double> sigmaTolRow;                              // per stacked row (output × sample) [SI]
     const char* role = "train";                                   // "train" | "holdout"
     std::map<std::string, double> measuredEvents, nominalEvents;  // [s], of the file and of the nominal record
+    std::map<std::string, double> measuredEventSigma;             // [s] each measured event's noise σ (EventTime)
     std::map<std::string, std::vector<double>> drawEventOffsets;  // per event: each draw's offset [s], NaN: lost
     std::vector<EventCheck> eventChecks;                          // measured against nominal (checkEvents)
     std::vector<double> meas(const std::string& c) const { return file->data.channel(c).values; }
@@ -71,11 +73,45 @@ struct FileSet {
     std::vector<std::vector<Eigen::VectorXd>> tolDev;
 };
 
+/** A cell (file × signal × phase) of a set of files and its null distribution:
+on a unit within tolerance, with sensor noise, its Σz² is a weighted χ² that
+Satterthwaite's approximation takes as κ·χ²_ν (ν, κ from the tolerance draws'
+covariance in the cell and the sensor noise: cellNullOf). */
+struct NullCell {
+    std::string file, signal, phase, subsystem;
+    std::vector<Eigen::Index> rows;  ///< into the set's stacked residuals
+    Satterthwaite null{1, 1};        ///< its κχ²_ν (and the dof of κν's estimate)
+};
+/** The evidence one set of files (training or held-out) gives against a model:
+the global gap, the shift events' offsets and the strongest cells. */
+struct SetEvidence {
+    double gap = 0;                  ///< global RMS of z [σ_tot]
+    Eigen::VectorXd eventZ;          ///< each event's offset in its σ (eventResiduals), files stacked
+    double eventGap = 0;             ///< RMS of eventZ (1 for a right model)
+    double eventP = 1;               ///< P(χ²_m ≥ |eventZ|²), m events
+    std::vector<double> cellQ;       ///< Σz² per NullCell
+    std::vector<double> cellP;       ///< per NullCell: P(κχ²_ν ≥ Q), Bonferroni-adjusted (× cells)
+    double localP = 1;               ///< the smallest adjusted cell p
+    std::vector<int> strongCells;    ///< cells of adjusted p < alpha, strongest first
+    bool globalSignificant = false;  ///< gap > noneGap
+    bool eventsSignificant = false;  ///< eventP < alpha
+    bool localSignificant = false;   ///< localP < alpha
+    bool significant() const { return globalSignificant || eventsSignificant || localSignificant; }
+};
+/** The evidence of the nominal model, and the null cells it is judged by (Evidence.cpp). */
+struct NominalEvidence {
+    std::vector<NullCell> trainCells, holdCells;
+    SetEvidence train, hold;  ///< hold: the training's when no file is held out
+    double alpha = 1e-3;      ///< DiagnosisOptions::evidenceAlpha
+};
+
 /** The nominal model's residuals [σ_tot]. */
 struct Nominal {
-    std::vector<Eigen::VectorXd> trainZ, holdZ;  ///< per training and held-out file
-    Eigen::VectorXd z0;                          ///< training, stacked
-    double holdGap0 = 0;                         ///< held-out gap (none held out: the training's)
+    std::vector<Eigen::VectorXd> trainZ, holdZ;      ///< per training and held-out file
+    Eigen::VectorXd z0;                              ///< training, stacked
+    double holdGap0 = 0;                             ///< held-out gap (none held out: the training's)
+    std::vector<Eigen::VectorXd> trainEvZ, holdEvZ;  ///< per file: its events' offsets in σ (eventResiduals)
+    NominalEvidence evidence;                        ///< set by addEvidence
 };
 
 /** Replays file `f` at parameters `q`, recorded like the rig records. */
@@ -100,11 +136,48 @@ Eigen::VectorXd concat(const std::vector<Eigen::VectorXd>& v);
 
 // ---- events (Events.cpp) ---------------------------------------------------------
 
-/** Event times [s] of a record (gear out, synchro start/end, clutch lock). */
+/** An event's time located between samples, and its uncertainty from the record's noise. */
+struct EventTime {
+    double t = NAN;    ///< [s]
+    double sigma = 0;  ///< [s] noise σ of the channel over its slope at the crossing (0: noise-free)
+};
+/** Event times of a record (gear out, synchro start/end, clutch lock), each
+where its defining signal crosses its level (linear between samples);
+`sigma(c)`: channel c's noise σ [SI] (the measured record's sensor σ). */
+std::map<std::string, EventTime> eventTimesOfRecord(const MeasuredData& d, const ActuatorParams& a,
+                                                    const std::function<double(const std::string&)>& sigma);
+/** The times alone [s] of a noise-free record's events (eventTimesOfRecord). */
 std::map<std::string, double> eventsOfRecord(const MeasuredData& d, const ActuatorParams& a);
 /** Residuals after mapping measured time onto simulated time through the matched events. */
 Eigen::VectorXd alignedResiduals(const Prepared& f, const MeasuredData& sim, const std::map<std::string, double>& meas,
                                  const std::map<std::string, double>& simEv);
+
+// ---- evidence beyond the global gap (Evidence.cpp) ---------------------------------
+
+/** The offset of each event the record and the nominal replay both show, in
+its σ: (t_measured − t_sim)/σ_e, σ_e² = σ_noise² (the record's location
+uncertainty) + σ_tol² (the RMS of the tolerance draws' offsets of that event)
++ (dt/5)² (the interpolation between samples). An event the replay `sim`
+lacks counts as at the record's end. Fixed order: the nominal's events. */
+Eigen::VectorXd eventResiduals(const Prepared& f, const MeasuredData& sim);
+/** σ_e [s] of event `name` of file f (eventResiduals) and the degrees of
+freedom of its estimate (Welch–Satterthwaite: the draws' part from their count). */
+struct EventSigma {
+    double sigma = 0, dof = INFINITY;
+};
+EventSigma eventSigma(const Prepared& f, const std::string& name);
+/** The null cells of `files` (their stacked rows in order) from their tolerance
+draws `tolDev` (of FileSet::all, from `first`) and sensor noise. */
+std::vector<NullCell> nullCellsOf(const std::vector<Prepared>& files, const FileSet& set, std::size_t first);
+/** The evidence of residuals `z` (stacked) and event offsets `eventZ` (per file) against the null cells. */
+SetEvidence setEvidence(const std::vector<NullCell>& cells, const Eigen::VectorXd& z,
+                        const std::vector<Eigen::VectorXd>& eventZ, double alpha, double noneGap);
+/** Fills nom.evidence (nominalOf's events too). */
+void addEvidence(Nominal& nom, const FileSet& files, const DiagnosisOptions& o);
+/** How much of the strong cells' excess over their null mean κν a hypothesis
+removes [-]: 1 − √(Σ max(Q_after − κν, 0) / Σ (Q_before − κν)) over
+`before.strongCells` (0 when there are none). */
+double localExcessShrink(const std::vector<NullCell>& cells, const SetEvidence& before, const SetEvidence& after);
 
 // ---- candidates ------------------------------------------------------------------
 
@@ -128,13 +201,14 @@ struct Candidate {
     long trainN = 0;
     bool bicPass = false;
     double holdBefore = 0, holdAfter = 0, shrink = 0;
-    double excessShrink = 0;                       // of the gap beyond the noise-and-tolerance floor
-    double trainGapBefore = 0, trainGapAfter = 0;  // RMS training gaps (calibrated: the null's, the fit's)
-    std::vector<Eigen::VectorXd> holdZ;            // per held-out file, corrected
-    Eigen::VectorXd trainZ;                        // training, stacked, corrected
-    LeftOut leftOut;                               // of the fit (set once the fits are done)
-    ToleranceNullGain tolNull;                     // held-out gain of its change on the tolerance draws
-    double tolShrink = 0;                          // held-out shrink with tolNull's mean + k·sd gain taken off
+    double excessShrink = 0;                         // of the gap beyond the noise-and-tolerance floor
+    double trainGapBefore = 0, trainGapAfter = 0;    // RMS training gaps (calibrated: the null's, the fit's)
+    std::vector<Eigen::VectorXd> holdZ;              // per held-out file, corrected
+    Eigen::VectorXd trainZ;                          // training, stacked, corrected
+    std::vector<Eigen::VectorXd> trainEvZ, holdEvZ;  // per file: the fit's events' offsets in σ (eventResiduals)
+    LeftOut leftOut;                                 // of the fit (set once the fits are done)
+    ToleranceNullGain tolNull;                       // held-out gain of its change on the tolerance draws
+    double tolShrink = 0;                            // held-out shrink with tolNull's mean + k·sd gain taken off
     // fit.stdError's parts: the fit's own (noise) and the spread of the fitted size over the tolerance draws
     std::vector<double> stdErrorNoise, stdErrorTolerance;
     struct Screen {                  // one screening size
@@ -146,6 +220,7 @@ struct Candidate {
     std::vector<double> screenValues;                  // the size whose prediction was kept
     std::vector<std::pair<double, double>> signature;  // (magnitude, training RMS of dz [σ_tot]) per screen run
     double detectable = NAN;                           // detectableMagnitude (NaN: not within the range)
+    double detectableNegative = NAN;                   // twoSided: the same below off, as |magnitude|
     // nuisance calibration (o.calibrate)
     double screenCal = std::numeric_limits<double>::infinity();  // linearised joint cost, σ_cal units
     bool calFitted = false, holdPass = false;
@@ -155,6 +230,10 @@ struct Candidate {
     double holdNominalCal = 0, shrinkVsNominal = 0;
 };
 
+/** A parameter whose catalogue range lies on both sides of off (μ(slip)'s slope): screened at both signs. */
+bool twoSided(const EffectParam& ep);
+/** The magnitudes a candidate is screened at: DiagnosisOptions::screenSizes, then their negatives if twoSided. */
+std::vector<double> screenMagnitudes(const Candidate& c, const DiagnosisOptions& o);
 /** The candidate of effect `e`, its primary parameters to fit. */
 Candidate candidateOf(const EffectInfo& e);
 /** The effect's primary parameters (the ones a fit moves). */

@@ -147,8 +147,36 @@ namespace {
 // training cost — the perturbed synchro time — and is a false alarm.)
 // Calibrated: the gaps are the nuisance-only null's, and the candidate
 // must also improve the held-out gap over that null beyond noise (holdPass).
-NamingEvidence evidenceOf(const Candidate& c, const Calibration& cal) {
+/** The best excess shrink a hypothesis makes of a set's significant events or strongest cells (NaN: neither). */
+double altShrink(const SetEvidence& before, const SetEvidence& after, const std::vector<NullCell>& cells) {
+    double best = NAN;
+    if (before.eventsSignificant && after.eventZ.size() == before.eventZ.size())
+        best = std::fmax(best, excessShrinkOf(before.eventGap, after.eventGap));
+    if (before.localSignificant) best = std::fmax(best, localExcessShrink(cells, before, after));
+    return best;
+}
+
+/** A fitted candidate's evidence on its training and held-out sets (Evidence.cpp). */
+std::pair<SetEvidence, SetEvidence> candidateEvidence(const Candidate& c, const Nominal& nom, const FileSet& files,
+                                                      const DiagnosisOptions& o) {
+    const NominalEvidence& ne = nom.evidence;
+    SetEvidence tr = setEvidence(ne.trainCells, c.trainZ, c.trainEvZ, ne.alpha, o.noneGap);
+    SetEvidence ho =
+        files.hold.empty() ? tr : setEvidence(ne.holdCells, concat(c.holdZ), c.holdEvZ, ne.alpha, o.noneGap);
+    return {std::move(tr), std::move(ho)};
+}
+
+NamingEvidence evidenceOf(const Candidate& c, const Nominal& nom, const FileSet& files, const Calibration& cal,
+                          const DiagnosisOptions& o) {
     NamingEvidence e;
+    if (!cal.on && c.fitted) {  // calibrated fits are judged on the global gaps against the null
+        const NominalEvidence& ne = nom.evidence;
+        const auto [tr, ho] = candidateEvidence(c, nom, files, o);
+        e.trainingGlobalSignificant = ne.train.globalSignificant;
+        e.holdoutAltSignificant = ne.hold.eventsSignificant || ne.hold.localSignificant;
+        e.trainingAltShrink = altShrink(ne.train, tr, ne.trainCells);
+        e.holdoutAltShrink = altShrink(ne.hold, ho, ne.holdCells);
+    }
     e.trainingGapBefore = c.trainGapBefore;
     e.trainingGapAfter = c.trainGapAfter;
     e.holdoutGapBefore = c.holdBefore;
@@ -205,7 +233,8 @@ Json namedVerdict(const Verdict& v, const Screening& scr, const std::vector<std:
     for (std::size_t idx : ranked)
         if (cands[idx].fitted) {
             fittedC.push_back(&cands[idx]);
-            standing.push_back({rankShrink(cands[idx], o), passesVerdictTests(evidenceOf(cands[idx], cal), o)});
+            standing.push_back(
+                {rankShrink(cands[idx], o), passesVerdictTests(evidenceOf(cands[idx], nom, files, cal, o), o)});
         }
     // Confidence: the margin over the runner-up's shrink.
     const double second = fittedC.size() > 1 ? std::max(0.0, rankShrink(*fittedC[1], o)) : 0.0;
@@ -260,7 +289,19 @@ Json unnamedVerdict(Verdict& v, bool failsOnOneCell, const FileSet& files, const
     Json verdict;
     const double trainGap = cal.on ? rms(nullFit.z) : rms(z0);
     const double holdGapV = cal.on ? (holdP.empty() ? trainGap : pooledRms(nullFit.holdZ)) : holdGap0;
-    verdictName = std::max(holdGapV, trainGap) <= o.noneGap ? "none" : "unexplained";
+    const NominalEvidence& ne = nom.evidence;
+    // Events or cells beyond noise and tolerance are a gap too, however small the global RMS.
+    std::string alt;
+    if (!cal.on)
+        for (const auto& [set, name] : {std::pair{&ne.train, "training"}, std::pair{&ne.hold, "held-out"}}) {
+            if (set->eventsSignificant)
+                alt += fmt::format("; the {} events' offsets (RMS {:.3g} σ, p = {:.2g})", name, set->eventGap,
+                                   set->eventP);
+            if (set->localSignificant)
+                alt += fmt::format("; the {} strongest cell (p = {:.2g} over the cells)", name, set->localP);
+        }
+    verdictName = std::max(holdGapV, trainGap) <= o.noneGap && alt.empty() ? "none" : "unexplained";
+    if (!alt.empty()) alt = " beyond noise and tolerance" + alt;
     std::string oneCell;
     if (failsOnOneCell) {
         const bool holdFails = excessShrinkOf(bestLeftOut.hold.gapBefore, bestLeftOut.hold.gapAfter) < o.minShrink;
@@ -272,28 +313,83 @@ Json unnamedVerdict(Verdict& v, bool failsOnOneCell, const FileSet& files, const
             holdFails ? "held-out" : "training", c.gapBefore, c.gapAfter,
             100 * excessShrinkOf(c.gapBefore, c.gapAfter));
     }
-    verdict = {
-        {"effect", verdictName},
-        {"params", Json::object()},
-        {"holdout_shrink", best ? best->shrink : 0.0},
-        {"holdout_excess_shrink", best ? best->excessShrink : 0.0},
-        {"holdout_gap", holdGapV},
-        {"training_gap", trainGap},
-        {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
-        {"rests_on_one_cell", failsOnOneCell},
-        {"left_out_cell", leftOutJson(cells, bestLeftOut)},
-        {"reason", verdictName == "none"
-                       ? fmt::format("training gap {:.3g} and held-out gap {:.3g} are within {:.3g} (sensor noise "
-                                     "and parameter tolerance) and no candidate passes",
-                                     trainGap, holdGapV, o.noneGap)
-                       : fmt::format("no allowed effect removes the gap{} (best: {}, training gain {:.0f} %, "
-                                     "training excess shrink {:.0f} %, held-out shrink {:.0f} %)",
-                                     cal.on ? " left by the nuisance-only null" : "", best ? best->effect->name : "-",
-                                     best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
-                                     best ? 100 * excessShrinkOf(best->trainGapBefore, best->trainGapAfter) : 0.0,
-                                     100 * (best ? best->shrink : 0.0)) +
-                             oneCell}};
+    verdict = {{"effect", verdictName},
+               {"params", Json::object()},
+               {"holdout_shrink", best ? best->shrink : 0.0},
+               {"holdout_excess_shrink", best ? best->excessShrink : 0.0},
+               {"holdout_gap", holdGapV},
+               {"training_gap", trainGap},
+               {"best_candidate", best ? Json(best->effect->name) : Json(nullptr)},
+               {"rests_on_one_cell", failsOnOneCell},
+               {"left_out_cell", leftOutJson(cells, bestLeftOut)},
+               {"reason",
+                verdictName == "none"
+                    ? fmt::format("training gap {:.3g} and held-out gap {:.3g} are within {:.3g} (sensor noise "
+                                  "and parameter tolerance) and no candidate passes",
+                                  trainGap, holdGapV, o.noneGap)
+                    : fmt::format("no allowed effect removes the gap{}{} (best: {}, training gain {:.0f} %, "
+                                  "training excess shrink {:.0f} %, held-out shrink {:.0f} %)",
+                                  cal.on ? " left by the nuisance-only null" : "", alt, best ? best->effect->name : "-",
+                                  best ? 100 * (1 - best->trainCost / best->trainCostNominal) : 0.0,
+                                  best ? 100 * excessShrinkOf(best->trainGapBefore, best->trainGapAfter) : 0.0,
+                                  100 * (best ? best->shrink : 0.0)) +
+                          oneCell}};
     return verdict;
+}
+
+/** A training-evidenced candidate the held-out files cannot test (issue 38):
+nothing beyond noise and tolerance in them with or without it, and its
+signature there below what they could see (detectThr). The one of least
+training cost is named with low confidence. */
+const Candidate* untestedByHoldout(const Screening& scr, const FileSet& files, const Nominal& nom,
+                                   const Calibration& cal, const DiagnosisOptions& o) {
+    const NominalEvidence& ne = nom.evidence;
+    if (cal.on || files.hold.empty() || ne.hold.significant() || !ne.train.significant()) return nullptr;
+    const Eigen::VectorXd hz0 = concat(nom.holdZ);
+    const Candidate* pick = nullptr;
+    for (const Candidate& c : scr.cands) {
+        if (!c.fitted) continue;
+        const NamingEvidence e = evidenceOf(c, nom, files, cal, o);
+        const bool trainGlobal = e.trainingGlobalSignificant &&
+                                 excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
+                                 (std::isnan(e.trainingRestBefore) ||
+                                  excessShrinkOf(e.trainingRestBefore, e.trainingRestAfter) >= o.minShrink);
+        if (!(e.bicPass && e.beyondTolerance && (trainGlobal || e.trainingAltShrink >= o.minShrink))) continue;
+        const Eigen::VectorXd hz = concat(c.holdZ);
+        if (hz.size() != hz0.size() || rms(hz - hz0) >= scr.detectThr) continue;
+        if (candidateEvidence(c, nom, files, o).second.significant())
+            continue;  // the held-out files see it: not untested
+        if (!pick || c.trainCost < pick->trainCost) pick = &c;
+    }
+    return pick;
+}
+
+/** What the held-out files saw of `c` (its signature on each) and which manoeuvre would test it. */
+Json untestedJson(const Candidate& c, const FileSet& files, const Nominal& nom) {
+    Json held = Json::array();
+    for (std::size_t j = 0; j < files.hold.size(); ++j)
+        held.push_back({{"file", files.hold[j].file->path},
+                        {"scenario", files.hold[j].file->base.name},
+                        {"signature", rms(c.holdZ[j] - nom.holdZ[j])}});
+    std::string would = "-";
+    double most = -1;
+    Eigen::Index off = 0;
+    for (std::size_t j = 0; j < files.train.size(); ++j) {
+        const Eigen::Index n = nom.trainZ[j].size();
+        const double sig = c.trainZ.size() >= off + n ? rms(c.trainZ.segment(off, n) - nom.trainZ[j]) : 0.0;
+        if (sig > most) {
+            most = sig;
+            would = files.train[j].file->base.name;
+        }
+        off += n;
+    }
+    return {{"files", held},
+            {"would_test", would},
+            {"training_signature", most},
+            {"reason", fmt::format("the held-out records show nothing beyond noise and tolerance with or without {} "
+                                   "and its signature on them is below what they can see; held-out records of the {} "
+                                   "manoeuvre (its signature on training {:.3g} σ_tot) would test it",
+                                   c.effect->name, would, most)}};
 }
 
 }  // namespace
@@ -308,7 +404,7 @@ Verdict decideVerdict(const Screening& scr, const std::vector<std::size_t>& rank
             best = &cands[idx];
             break;
         }
-    const NamingEvidence bestEvidence = best ? evidenceOf(*best, cal) : NamingEvidence{};
+    const NamingEvidence bestEvidence = best ? evidenceOf(*best, nom, files, cal, o) : NamingEvidence{};
     const bool bestPasses = best && passesVerdictTests(bestEvidence, o);
     v.bestLeftOut = best ? best->leftOut : LeftOut{};
     // Whether the best candidate fails on its left-out cell alone: it passes
@@ -319,9 +415,17 @@ Verdict decideVerdict(const Screening& scr, const std::vector<std::size_t>& rank
         whole.trainingRestBefore = whole.trainingRestAfter = whole.holdoutRestBefore = whole.holdoutRestAfter = NAN;
         failsOnOneCell = passesVerdictTests(whole, o);
     }
+    const Candidate* untested = bestPasses ? nullptr : untestedByHoldout(scr, files, nom, cal, o);
     if (bestPasses) {
         v.name = best->effect->name;
         v.json = namedVerdict(v, scr, ranked, files, nom, cells, cal, o);
+    } else if (untested) {
+        v.best = untested;
+        v.bestLeftOut = untested->leftOut;
+        v.name = untested->effect->name;
+        v.json = namedVerdict(v, scr, ranked, files, nom, cells, cal, o);
+        v.json["confidence"] = "low";
+        v.json["holdout_could_not_test"] = untestedJson(*untested, files, nom);
     } else {
         v.json = unnamedVerdict(v, failsOnOneCell, files, nom, cells, cal, o);
     }
@@ -388,10 +492,18 @@ bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o) {
     auto restPasses = [&](double before, double after) {
         return std::isnan(before) || excessShrinkOf(before, after) >= o.minShrink;
     };
-    return holdSignificant && e.bicPass && e.holdoutPass && e.beyondTolerance &&
-           excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
-           excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink &&
-           restPasses(e.trainingRestBefore, e.trainingRestAfter) && restPasses(e.holdoutRestBefore, e.holdoutRestAfter);
+    const bool common = e.bicPass && e.holdoutPass && e.beyondTolerance;
+    const bool trainGlobal = e.trainingGlobalSignificant &&
+                             excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
+                             restPasses(e.trainingRestBefore, e.trainingRestAfter);
+    if (holdSignificant)
+        return common && trainGlobal && excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink &&
+               restPasses(e.holdoutRestBefore, e.holdoutRestAfter);
+    if (!e.holdoutAltSignificant) return false;
+    // The held-out evidence lies in the events or the strongest cells, not in the global gap.
+    const bool trainAlt = e.trainingAltShrink >= o.minShrink && e.trainingGapAfter <= e.trainingGapBefore + kNoHarmGap;
+    return common && (trainGlobal || trainAlt) && e.holdoutAltShrink >= o.minShrink &&
+           e.holdoutGapAfter <= e.holdoutGapBefore + kNoHarmGap;
 }
 
 std::vector<std::size_t> notToldApart(const std::vector<VerdictStanding>& c, std::size_t best, double margin) {

@@ -40,10 +40,14 @@ std::vector<GapCell> gapMap(const std::vector<Prepared>& trainP, const std::vect
         Json ev = Json::object();
         for (const EventCheck& e : f.eventChecks)
             if (!std::isnan(e.measured) && !std::isnan(e.nominal))
-                ev[e.event] = {{"measured_s", e.measured},
-                               {"nominal_s", e.nominal},
-                               {"offset_s", e.measured - e.nominal},
-                               {"tolerance_s", e.tolerance}};
+                ev[e.event] = {
+                    {"measured_s", e.measured},
+                    {"nominal_s", e.nominal},
+                    {"offset_s", e.measured - e.nominal},
+                    {"tolerance_s", e.tolerance},
+                    {"sigma_s", eventSigma(f, e.event).sigma},
+                    {"offset_sigma", normalEquivalent((e.measured - e.nominal) / eventSigma(f, e.event).sigma,
+                                                      eventSigma(f, e.event).dof)}};
         eventsJson.push_back({{"file", f.file->path}, {"events", ev}});
         const std::size_t n = f.file->data.numSamples();
         for (std::size_t k = 0; k < f.outputs.size(); ++k)
@@ -156,6 +160,42 @@ Json eventFlagsOf(const std::vector<Prepared>& prep) {
     return eventFlags;
 }
 
+/** One set's evidence beside its global gap: the events' offsets in σ and the strongest cells. */
+Json evidenceJson(const SetEvidence& e, const std::vector<NullCell>& cells, const std::vector<Prepared>& files) {
+    Json events = Json::array();
+    Eigen::Index r = 0;
+    for (const Prepared& f : files)
+        for (const auto& [name, tn] : f.nominalEvents) {
+            const auto m = f.measuredEvents.find(name);
+            if (m == f.measuredEvents.end() || r >= e.eventZ.size()) continue;
+            events.push_back({{"file", f.file->path},
+                              {"event", name},
+                              {"offset_s", m->second - tn},
+                              {"sigma_s", eventSigma(f, name).sigma},
+                              {"offset_sigma", e.eventZ[r++]}});
+        }
+    Json strongest = Json::array();
+    std::vector<std::size_t> order(cells.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return e.cellP[a] < e.cellP[b]; });
+    for (std::size_t k = 0; k < std::min<std::size_t>(5, order.size()); ++k) {
+        const NullCell& c = cells[order[k]];
+        strongest.push_back(
+            {{"file", c.file},
+             {"signal", c.signal},
+             {"phase", c.phase},
+             {"subsystem", c.subsystem},
+             {"gap", std::sqrt(e.cellQ[order[k]] / double(c.rows.size()))},
+             {"null_dof", c.null.nu},
+             {"p_adjusted", e.cellP[order[k]]},
+             {"significant", std::count(e.strongCells.begin(), e.strongCells.end(), int(order[k])) > 0}});
+    }
+    return {{"global_gap", e.gap},         {"global_significant", e.globalSignificant}, {"event_gap", e.eventGap},
+            {"event_p", e.eventP},         {"events_significant", e.eventsSignificant}, {"events", events},
+            {"local_p", e.localP},         {"local_significant", e.localSignificant},   {"cells", cells.size()},
+            {"strongest_cells", strongest}};
+}
+
 }  // namespace
 
 Where locateGap(const FileSet& files, const Nominal& nom) {
@@ -193,6 +233,12 @@ Where locateGap(const FileSet& files, const Nominal& nom) {
     where["events"] = eventsJson;
     where["event_flags"] = eventFlagsOf(files.all);
     where["subsystem_alone"] = alone;
+    // The evidence beside the global gaps (issue 38): which events and which cells carry it.
+    const NominalEvidence& ne = nom.evidence;
+    where["evidence"] = {
+        {"alpha", ne.alpha},
+        {"training", evidenceJson(ne.train, ne.trainCells, files.train)},
+        {"holdout", files.hold.empty() ? Json(nullptr) : evidenceJson(ne.hold, ne.holdCells, files.hold)}};
     where["gap_unit"] = "RMS of (measured - model) / sqrt(sigma_sensor^2 + sigma_tolerance^2)";
     w.subsystem = subsystem;
     return w;

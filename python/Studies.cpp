@@ -111,6 +111,7 @@ pyb::object diagnose(const pyb::object& train, const pyb::object& holdout, const
         {"screen_sizes", [&](const pyb::object& v) { o.screenSizes = v.cast<std::vector<double>>(); }},
         {"refine", [&](const pyb::object& v) { o.refine = v.cast<int>(); }},
         {"max_evals", [&](const pyb::object& v) { o.maxEvaluations = v.cast<int>(); }},
+        {"evidence_alpha", [&](const pyb::object& v) { o.evidenceAlpha = v.cast<double>(); }},
         {"calibrate", [&](const pyb::object& v) { o.calibrate = v.cast<bool>(); }},
         {"nuisance", [&](const pyb::object& v) { o.nuisance = strings(v); }},
         {"rank_by",

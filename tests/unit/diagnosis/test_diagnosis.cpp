@@ -812,7 +812,8 @@ TEST(Diagnosis, CliRejectsBadInputsWithOneLineAndWritesNothing) {
         {"--tolerance-spread", "nan"}, {"--tolerance-spread", "0"}, {"--tolerance-spread", "0.7"},
         {"--screen-sizes", "2,4"},     {"--screen-sizes", "1,4,2"}, {"--screen-sizes", "1,1"},
         {"--screen-sizes", "1,nan"},   {"--screen-sizes", "1,inf"}, {"--screen-sizes", "1,2,3,4,5,6,7"},
-        {"--rank-by", "shrinkage"}};
+        {"--rank-by", "shrinkage"},    {"--evidence-alpha", "0"},   {"--evidence-alpha", "0.9"},
+        {"--evidence-alpha", "nan"}};
     for (const auto& [option, bad] : badOptions) {
         const Result t = run("diagnose --train " + (d / "a.csv").string() + " " + option + " " + bad +
                                  " --no-plot --out " + (d / "out").string(),
