@@ -11,9 +11,10 @@ namespace amt::diagnosis_internal {
 
 namespace {
 
-/** Every file's residuals [σ_tot] with each given hypothesis h (ez[h·nF + k]); eerr[h]: a replay that failed. */
-void replayGiven(const std::vector<Prepared>& prep, std::vector<Eigen::VectorXd>& ez, std::vector<std::string>& eerr,
-                 const DiagnosisOptions& o) {
+/** Every file's residuals [σ_tot] with each given hypothesis h (ez[h·nF + k]) and its events' offsets (ee);
+eerr[h]: a replay that failed. */
+void replayGiven(const std::vector<Prepared>& prep, std::vector<Eigen::VectorXd>& ez, std::vector<Eigen::VectorXd>& ee,
+                 std::vector<std::string>& eerr, const DiagnosisOptions& o) {
     const std::size_t nF = prep.size();
     parallelFor(int(ez.size()), o.threads, [&](int job) {
         const std::size_t h = std::size_t(job) / nF, k = std::size_t(job) % nF;
@@ -21,7 +22,9 @@ void replayGiven(const std::vector<Prepared>& prep, std::vector<Eigen::VectorXd>
             Parameters q = prep[k].params;
             applyEffectSpec(q, o.evaluate[h], "--evaluate");
             q.validate();
-            ez[std::size_t(job)] = residuals(prep[k], replayRecord(q, prep[k]).record);
+            const MeasuredData rec = replayRecord(q, prep[k]).record;
+            ez[std::size_t(job)] = residuals(prep[k], rec);
+            ee[std::size_t(job)] = eventResiduals(prep[k], rec);
         } catch (const std::exception& e) {
             eerr[h] = prep[k].file->path + ": " + e.what();
         }
@@ -30,7 +33,8 @@ void replayGiven(const std::vector<Prepared>& prep, std::vector<Eigen::VectorXd>
 
 /** A given hypothesis's entry `j` from its training residuals tz and held-out ones hz. */
 void judgeGiven(Json& j, const Parameters& p, const std::string& spec, const std::vector<Eigen::VectorXd>& tz,
-                const std::vector<Eigen::VectorXd>& hz, const FileSet& files, const Nominal& nom,
+                const std::vector<Eigen::VectorXd>& hz, const std::vector<Eigen::VectorXd>& te,
+                const std::vector<Eigen::VectorXd>& he, const FileSet& files, const Nominal& nom,
                 const CellIndex& cells, const DiagnosisOptions& o) {
     const Eigen::VectorXd& z0 = nom.z0;
     const std::vector<Eigen::VectorXd>& holdZ0 = nom.holdZ;
@@ -54,7 +58,10 @@ void judgeGiven(Json& j, const Parameters& p, const std::string& spec, const std
     double chi2 = 0;
     for (const auto& v : tz) chi2 += v.squaredNorm();
     const std::vector<const EffectParam*> ps = primaryParams(info);
-    e.bicPass = bicPasses(z0.squaredNorm(), chi2, ps.size(), double(z0.size()));
+    const Eigen::VectorXd e0 = concat(nom.trainEvZ), e1 = concat(te);
+    e.bicPass = bicPasses(z0.squaredNorm() + e0.squaredNorm(), chi2 + e1.squaredNorm(), ps.size(),
+                          double(z0.size() + e0.size()));
+    if (!o.calibrate) addAltEvidence(e, nom, hypothesisEvidence(nom, files, concat(tz), te, concat(hz), he, o));
     std::vector<double> values;
     for (const EffectParam* ep : ps) values.push_back(q.get(ep->key));
     e.beyondTolerance = beyondToleranceBand(ps, values);
@@ -75,9 +82,9 @@ Json evaluateGiven(const Parameters& p, const FileSet& files, const Nominal& nom
     if (o.evaluate.empty()) return evaluated;
     say(o, fmt::format("evaluating {} given hypotheses", o.evaluate.size()));
     const std::size_t nF = files.all.size();
-    std::vector<Eigen::VectorXd> ez(o.evaluate.size() * nF);
+    std::vector<Eigen::VectorXd> ez(o.evaluate.size() * nF), ee(ez.size());
     std::vector<std::string> eerr(o.evaluate.size());
-    replayGiven(files.all, ez, eerr, o);
+    replayGiven(files.all, ez, ee, eerr, o);
     for (std::size_t h = 0; h < o.evaluate.size(); ++h) {
         Json j = {{"spec", o.evaluate[h]}};
         if (!eerr[h].empty()) {
@@ -86,7 +93,10 @@ Json evaluateGiven(const Parameters& p, const FileSet& files, const Nominal& nom
             const std::vector<Eigen::VectorXd> tz(ez.begin() + long(h * nF), ez.begin() + long(h * nF + trainP.size()));
             const std::vector<Eigen::VectorXd> hz(ez.begin() + long(h * nF + trainP.size()),
                                                   ez.begin() + long((h + 1) * nF));
-            judgeGiven(j, p, o.evaluate[h], tz, hz, files, nom, cells, o);
+            const std::vector<Eigen::VectorXd> te(ee.begin() + long(h * nF), ee.begin() + long(h * nF + trainP.size()));
+            const std::vector<Eigen::VectorXd> he(ee.begin() + long(h * nF + trainP.size()),
+                                                  ee.begin() + long((h + 1) * nF));
+            judgeGiven(j, p, o.evaluate[h], tz, hz, te, he, files, nom, cells, o);
         }
         evaluated.push_back(j);
     }

@@ -156,6 +156,37 @@ double localExcessShrink(const std::vector<NullCell>& cells, const SetEvidence& 
     return b > 0 ? 1 - std::sqrt(a / b) : 0.0;
 }
 
+std::pair<SetEvidence, SetEvidence> hypothesisEvidence(const Nominal& nom, const FileSet& files,
+                                                       const Eigen::VectorXd& trainZ,
+                                                       const std::vector<Eigen::VectorXd>& trainEvZ,
+                                                       const Eigen::VectorXd& holdZ,
+                                                       const std::vector<Eigen::VectorXd>& holdEvZ,
+                                                       const DiagnosisOptions& o) {
+    const NominalEvidence& ne = nom.evidence;
+    SetEvidence tr = setEvidence(ne.trainCells, trainZ, trainEvZ, ne.alpha, o.noneGap);
+    SetEvidence ho = files.hold.empty() ? tr : setEvidence(ne.holdCells, holdZ, holdEvZ, ne.alpha, o.noneGap);
+    return {std::move(tr), std::move(ho)};
+}
+
+namespace {
+/** The best excess shrink a hypothesis makes of a set's significant events or strongest cells (NaN: neither). */
+double altShrink(const SetEvidence& before, const SetEvidence& after, const std::vector<NullCell>& cells) {
+    double best = NAN;
+    if (before.eventsSignificant && after.eventZ.size() == before.eventZ.size())
+        best = std::fmax(best, excessShrinkOf(before.eventGap, after.eventGap));
+    if (before.localSignificant) best = std::fmax(best, localExcessShrink(cells, before, after));
+    return best;
+}
+}  // namespace
+
+void addAltEvidence(NamingEvidence& e, const Nominal& nom, const std::pair<SetEvidence, SetEvidence>& after) {
+    const NominalEvidence& ne = nom.evidence;
+    e.trainingGlobalSignificant = ne.train.globalSignificant;
+    e.holdoutAltSignificant = ne.hold.eventsSignificant || ne.hold.localSignificant;
+    e.trainingAltShrink = altShrink(ne.train, after.first, ne.trainCells);
+    e.holdoutAltShrink = altShrink(ne.hold, after.second, ne.holdCells);
+}
+
 void addEvidence(Nominal& nom, const FileSet& files, const DiagnosisOptions& o) {
     NominalEvidence& ev = nom.evidence;
     ev.alpha = o.evidenceAlpha;

@@ -174,6 +174,16 @@ SetEvidence setEvidence(const std::vector<NullCell>& cells, const Eigen::VectorX
                         const std::vector<Eigen::VectorXd>& eventZ, double alpha, double noneGap);
 /** Fills nom.evidence (nominalOf's events too). */
 void addEvidence(Nominal& nom, const FileSet& files, const DiagnosisOptions& o);
+/** A hypothesis's evidence on the training and the held-out set (its
+stacked residuals and per-file event offsets; held-out empty: the training's). */
+std::pair<SetEvidence, SetEvidence> hypothesisEvidence(const Nominal& nom, const FileSet& files,
+                                                       const Eigen::VectorXd& trainZ,
+                                                       const std::vector<Eigen::VectorXd>& trainEvZ,
+                                                       const Eigen::VectorXd& holdZ,
+                                                       const std::vector<Eigen::VectorXd>& holdEvZ,
+                                                       const DiagnosisOptions& o);
+/** Fills `e`'s evidence beside the global gaps for a hypothesis (Evidence.cpp). */
+void addAltEvidence(NamingEvidence& e, const Nominal& nom, const std::pair<SetEvidence, SetEvidence>& after);
 /** How much of the strong cells' excess over their null mean κν a hypothesis
 removes [-]: 1 − √(Σ max(Q_after − κν, 0) / Σ (Q_before − κν)) over
 `before.strongCells` (0 when there are none). */

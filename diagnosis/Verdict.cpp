@@ -147,36 +147,17 @@ namespace {
 // training cost — the perturbed synchro time — and is a false alarm.)
 // Calibrated: the gaps are the nuisance-only null's, and the candidate
 // must also improve the held-out gap over that null beyond noise (holdPass).
-/** The best excess shrink a hypothesis makes of a set's significant events or strongest cells (NaN: neither). */
-double altShrink(const SetEvidence& before, const SetEvidence& after, const std::vector<NullCell>& cells) {
-    double best = NAN;
-    if (before.eventsSignificant && after.eventZ.size() == before.eventZ.size())
-        best = std::fmax(best, excessShrinkOf(before.eventGap, after.eventGap));
-    if (before.localSignificant) best = std::fmax(best, localExcessShrink(cells, before, after));
-    return best;
-}
-
 /** A fitted candidate's evidence on its training and held-out sets (Evidence.cpp). */
 std::pair<SetEvidence, SetEvidence> candidateEvidence(const Candidate& c, const Nominal& nom, const FileSet& files,
                                                       const DiagnosisOptions& o) {
-    const NominalEvidence& ne = nom.evidence;
-    SetEvidence tr = setEvidence(ne.trainCells, c.trainZ, c.trainEvZ, ne.alpha, o.noneGap);
-    SetEvidence ho =
-        files.hold.empty() ? tr : setEvidence(ne.holdCells, concat(c.holdZ), c.holdEvZ, ne.alpha, o.noneGap);
-    return {std::move(tr), std::move(ho)};
+    return hypothesisEvidence(nom, files, c.trainZ, c.trainEvZ, concat(c.holdZ), c.holdEvZ, o);
 }
 
 NamingEvidence evidenceOf(const Candidate& c, const Nominal& nom, const FileSet& files, const Calibration& cal,
                           const DiagnosisOptions& o) {
     NamingEvidence e;
-    if (!cal.on && c.fitted) {  // calibrated fits are judged on the global gaps against the null
-        const NominalEvidence& ne = nom.evidence;
-        const auto [tr, ho] = candidateEvidence(c, nom, files, o);
-        e.trainingGlobalSignificant = ne.train.globalSignificant;
-        e.holdoutAltSignificant = ne.hold.eventsSignificant || ne.hold.localSignificant;
-        e.trainingAltShrink = altShrink(ne.train, tr, ne.trainCells);
-        e.holdoutAltShrink = altShrink(ne.hold, ho, ne.holdCells);
-    }
+    if (!cal.on && c.fitted)  // calibrated fits are judged on the global gaps against the null
+        addAltEvidence(e, nom, candidateEvidence(c, nom, files, o));
     e.trainingGapBefore = c.trainGapBefore;
     e.trainingGapAfter = c.trainGapAfter;
     e.holdoutGapBefore = c.holdBefore;
