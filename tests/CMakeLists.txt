@@ -112,6 +112,35 @@ if(TARGET amt_python)
   endforeach()
 endif()
 
+# The independent generator (tests/independent/: Python 3 with NumPy/SciPy, Debian's
+# /usr/bin/python3): its test against amtsim simulate as independent_generator (unit),
+# its diagnosis study as independent_diagnosis (label study). Without the Python
+# packages both are registered and report themselves skipped.
+find_program(AMT_INDEP_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(AMT_INDEP_OK FALSE)
+if(AMT_INDEP_PYTHON3)
+  execute_process(COMMAND ${AMT_INDEP_PYTHON3} -c "import numpy, scipy, yaml, pytest" RESULT_VARIABLE indep_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(indep_rc EQUAL 0)
+    set(AMT_INDEP_OK TRUE)
+  endif()
+endif()
+set(indep_dir ${CMAKE_CURRENT_SOURCE_DIR}/independent)
+set(indep_env "PYTHONDONTWRITEBYTECODE=1;AMTSIM=$<TARGET_FILE:amtsim>;AMT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+if(AMT_INDEP_OK)
+  add_test(NAME independent_generator COMMAND ${AMT_INDEP_PYTHON3} -m pytest -q -p no:cacheprovider
+                                              ${indep_dir}/test_generator.py WORKING_DIRECTORY ${indep_dir})
+  add_test(NAME independent_diagnosis COMMAND ${AMT_INDEP_PYTHON3} ${indep_dir}/study_diagnosis.py
+                                              --out ${CMAKE_BINARY_DIR}/independent_diagnosis)
+else()
+  foreach(name independent_generator independent_diagnosis)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "skipped: /usr/bin/python3 lacks numpy, scipy, yaml or pytest")
+  endforeach()
+  set_tests_properties(independent_generator independent_diagnosis PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+endif()
+set_tests_properties(independent_generator PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "${indep_env}")
+set_tests_properties(independent_diagnosis PROPERTIES LABELS study TIMEOUT 18000 ENVIRONMENT "${indep_env}")
+
 # Controller plugins (control/amt_controller.h) that the control tests load:
 # one of the current ABI and one that claims another version; a plugin is C.
 enable_language(C)
