@@ -1,5 +1,6 @@
 #include "control/ControlLoop.h"
 
+#include "core/GaussianSource.h"
 #include "core/SimTKUsing.h"
 
 #include <algorithm>
@@ -11,7 +12,9 @@ namespace amt {
 namespace {
 // Layout of the loop's discrete variable (one Vector): the sample count k,
 // the mode, the start time t0, then x (nx), the held commands (nu), the
-// acting commands (nu) and one ring of past commands per delayed output.
+// acting commands (nu), one ring of past commands per delayed output and,
+// with a sensor delay, the count j of the last measurement (taken at
+// t0 + j·T − delay) and the ring of measurements (one row per sample).
 constexpr int kK = 0, kMode = 1, kT0 = 2, kX = 3;
 constexpr double kTimeTol = 1e-12;  // [s] an event at a sample time is that sample
 }  // namespace
@@ -59,6 +62,7 @@ public:
     void handleEvent(State& s, Real, bool&) const override {
         const Vector& v = loop_.store_->get(s);
         const double tNext = v[kT0] + (v[kK] + 1) * loop_.opt_.period;
+        loop_.measureDue(s);
         if (s.getTime() >= tNext - kTimeTol) loop_.sample(s);
         loop_.applyDue(s);
     }
@@ -96,6 +100,18 @@ ControlLoop::ControlLoop(Driveline& d, const Controller& c, const Options& o) : 
             throw std::invalid_argument("ControlLoop: the driveline records no channel '" + name + "'");
         measured_.push_back(*it);
     }
+    // The sensors between the plant and the controller: the sensor model's channels.
+    const ControllerSensors& sn = opt_.sensors;
+    if (!(sn.delay >= 0) || !std::isfinite(sn.delay))
+        throw std::invalid_argument("ControlLoop: the sensor delay must be >= 0 s");
+    int numDelayed = 0;
+    for (const std::string& name : c.inputs()) {
+        const SensorSpec* spec = sn.any() ? findSensor(name) : nullptr;
+        sensor_.push_back(spec && !spec->input ? spec : nullptr);
+        delayed_.push_back(sensor_.back() && sn.delay > 0 ? numDelayed++ : -1);
+    }
+    // Measurements that may still wait for their sample: those within the delay.
+    if (numDelayed > 0) measureRing_ = int(std::floor(sn.delay / opt_.period)) + 2;
     nx_ = c.numStates();
     nu_ = int(c.outputs().size());
     const EffectsParams& fx = d.getParameters().effects;
@@ -111,6 +127,8 @@ ControlLoop::ControlLoop(Driveline& d, const Controller& c, const Options& o) : 
         ringAt_.push_back(size);
         size += ring;
     }
+    measureAt_ = size;
+    if (measureRing_ > 0) size += 1 + measureRing_ * numDelayed;
     size_ = size;
     Vector v(size_, 0.0);
     std::vector<double> x(std::max(nx_, 1)), u(std::max(nu_, 1));
@@ -154,6 +172,18 @@ void ControlLoop::start(State& s) const {
     Vector& v = store_->upd(s);
     v[kT0] = s.getTime();
     v[kK] = -1;  // so that the sample below is sample 0
+    if (measureRing_ > 0) {
+        // Before the start the sensors read the initial state: every row of the
+        // ring holds it, and the first measurement is the first at t >= t0.
+        d_.getNetwork().getSystem().realize(s, Stage::Acceleration);
+        const int cols = (size_ - measureAt_ - 1) / measureRing_;
+        for (std::size_t i = 0; i < measured_.size(); ++i)
+            if (delayed_[i] >= 0)
+                for (int r = 0; r < measureRing_; ++r)
+                    v[measureAt_ + 1 + r * cols + delayed_[i]] = measured_[i].value(s);
+        v[measureAt_] = std::ceil(opt_.sensors.delay / opt_.period - 1e-9) - 1;
+        measureDue(s);
+    }
     sample(s);
     applyDue(s);
 }
@@ -161,10 +191,18 @@ void ControlLoop::start(State& s) const {
 void ControlLoop::sample(State& s) const {
     d_.getNetwork().getSystem().realize(s, Stage::Acceleration);
     std::vector<double> y(measured_.size() + 1);
-    for (std::size_t i = 0; i < measured_.size(); ++i) y[i] = measured_[i].value(s);
     Vector& v = store_->upd(s);
     const long k = long(v[kK]) + 1;
     const double t = v[kT0] + k * opt_.period;  // the sample instant, exact
+    const ControllerSensors& sn = opt_.sensors;
+    GaussianSource noise(streamSeed(sn.seed, std::uint64_t(k)));
+    const int cols = measureRing_ > 0 ? (size_ - measureAt_ - 1) / measureRing_ : 0;
+    for (std::size_t i = 0; i < measured_.size(); ++i) {
+        // A delayed channel: the measurement taken at t_k − delay.
+        y[i] =
+            delayed_[i] >= 0 ? v[measureAt_ + 1 + int(k % measureRing_) * cols + delayed_[i]] : measured_[i].value(s);
+        if (sensor_[i]) y[i] = sensor_[i]->read(y[i], sn.noise ? noise.normal() : 0.0, sn.quantise);
+    }
     std::vector<double> x(std::max(nx_, 1)), u(std::max(nu_, 1));
     for (int i = 0; i < nx_; ++i) x[i] = v[kX + i];
     for (int j = 0; j < nu_; ++j) u[j] = v[kX + nx_ + j];  // a controller that skips an output holds it
@@ -202,6 +240,26 @@ void ControlLoop::applyDue(State& s) const {
     }
 }
 
+double ControlLoop::nextMeasurement(const Vector& v) const {
+    // (j − delay/T)·T rather than j·T − delay: a delay a simple fraction of the period
+    // then lands exactly on the output grid's times (no event a rounding from a row).
+    return v[kT0] + (v[measureAt_] + 1 - opt_.sensors.delay / opt_.period) * opt_.period;
+}
+
+void ControlLoop::measureDue(State& s) const {
+    if (measureRing_ == 0) return;
+    const double now = s.getTime();
+    if (nextMeasurement(store_->get(s)) > now + kTimeTol) return;
+    d_.getNetwork().getSystem().realize(s, Stage::Acceleration);
+    Vector& v = store_->upd(s);
+    const int cols = (size_ - measureAt_ - 1) / measureRing_;
+    // Measurement j at t0 + j·T − delay, for sample j (one per event: they are a period apart).
+    const long j = long(v[measureAt_]) + 1;
+    for (std::size_t i = 0; i < measured_.size(); ++i)
+        if (delayed_[i] >= 0) v[measureAt_ + 1 + int(j % measureRing_) * cols + delayed_[i]] = measured_[i].value(s);
+    v[measureAt_] = double(j);
+}
+
 double ControlLoop::nextEventTime(const State& s, bool includeCurrent) const {
     const Vector& v = store_->get(s);
     const double now = s.getTime(), t0 = v[kT0], T = opt_.period;
@@ -210,6 +268,11 @@ double ControlLoop::nextEventTime(const State& s, bool includeCurrent) const {
     double next = t0 + (k + 1) * T;
     while (!ahead(next)) next += T;  // only if the state's count lags its time
     const double sampleTime = next;
+    if (measureRing_ > 0) {
+        // A measurement on a sample instant is that sample's event (measureDue runs first).
+        const double tm = nextMeasurement(v);
+        if (ahead(tm) && std::abs(tm - sampleTime) > kTimeTol) next = std::min(next, tm);
+    }
     for (int j = 0; j < nu_; ++j) {
         if (ring_[j] == 0) continue;
         for (long kk = std::max(0L, k - ring_[j] + 1); kk <= k; ++kk) {

@@ -16,11 +16,19 @@ scheduled event. Measured channels are the plant's signals at the sample
 instant; a channel named `table:<input>` reads the scenario's table
 of that input (e.g. the driver's torque demand T_e), `time` the time.
 
+Through sensors (Options::sensors, control/Sensors.h) a channel of the sensor
+model is read as its sensor gives it: the truth at t_k − delay (the initial
+value before the start), plus its noise (one seeded source per sample,
+streamSeed(seed, k): the draws depend on nothing else), rounded to its
+quantum. A delay that is not a multiple of the period takes its own scheduled
+event per sample, at t_k − delay, whose values wait in the discrete state.
+
 Trace: cmd_<command> (the held output, e.g. cmd_T_e) for each command written
 and ctrl_mode (the controller's mode, with its name). */
 #pragma once
 
 #include "control/Controller.h"
+#include "control/Sensors.h"
 #include "core/NonCopyable.h"
 #include "core/Signal.h"
 #include "model/Driveline.h"
@@ -33,7 +41,8 @@ namespace amt {
 class ControlLoop : private NonCopyable {
 public:
     struct Options {
-        double period = 1e-3;  ///< sample period T [s], > 0
+        double period = 1e-3;       ///< sample period T [s], > 0
+        ControllerSensors sensors;  ///< what the controller reads through (none by default)
     };
     /** Attaches `controller` to `d` (from Driveline's Attach callback): the
     commands it writes replace their tables. @throws std::invalid_argument for
@@ -59,16 +68,22 @@ private:
     class Sampler;
     void sample(SimTK::State& s) const;
     void applyDue(SimTK::State& s) const;
+    void measureDue(SimTK::State& s) const;
+    double nextMeasurement(const SimTK::Vector& v) const;
     double nextEventTime(const SimTK::State& s, bool includeCurrent) const;
 
     Driveline& d_;
     const Controller& c_;
     Options opt_;
-    std::vector<Signal> measured_;  // inputs() as signals of the state
-    std::vector<double> delay_;     // per output [s]
-    std::vector<double> play_;      // per output: play width [SI]
-    std::vector<int> ring_;         // per output: samples kept for the delay
-    std::vector<int> ringAt_;       // per output: index of its ring in the store
+    std::vector<Signal> measured_;           // inputs() as signals of the state
+    std::vector<double> delay_;              // per output [s]
+    std::vector<double> play_;               // per output: play width [SI]
+    std::vector<int> ring_;                  // per output: samples kept for the delay
+    std::vector<int> ringAt_;                // per output: index of its ring in the store
+    std::vector<const SensorSpec*> sensor_;  // per input: its sensor, or nullptr (read exact)
+    std::vector<int> delayed_;               // per input: its column in the measurement ring, or -1
+    int measureRing_ = 0;                    // samples kept of the delayed measurements (0: no delay)
+    int measureAt_ = 0;                      // index of the last measurement's count, its ring after it
     int nx_ = 0, nu_ = 0, size_ = 0;
     std::unique_ptr<Store> store_;  // a handle; the system owns its guts
 };

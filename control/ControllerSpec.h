@@ -6,6 +6,7 @@ or a plugin (control/PluginController.h). */
 #pragma once
 
 #include "control/Controller.h"
+#include "control/Sensors.h"
 
 #include <memory>
 #include <string>
@@ -34,6 +35,7 @@ struct ControllerSpec {
     double period = 1e-3;                       ///< sample period [s], > 0
     std::vector<ControllerSetting> parameters;  ///< controller.parameters, in file order
     std::vector<ShiftRequest> shifts;           ///< controller.shifts (amt_shift)
+    ControllerSensors sensors;                  ///< controller.sensors: what the controller reads through
     std::string origin;                         ///< the scenario file
     int line = 0, typeLine = 0, pluginLine = 0;
 };

@@ -102,6 +102,13 @@ double positive(const Entry& e, const std::string& file, const std::string& key,
     return v;
 }
 
+bool toBool(const Entry& e, const std::string& file, const std::string& key) {
+    bool b = true;
+    if (!e.value.IsDefined() || !e.value.IsScalar() || e.value.Tag() == "!" || !YAML::convert<bool>::decode(e.value, b))
+        throw InputError(file, valueLine(e), key, "expected true or false, got " + describe(e.value));
+    return b;
+}
+
 /// An integer gear 0..6 from an already parsed number.
 int gearOf(double v, const std::string& file, int line, const std::string& key, const std::string& pre) {
     if (!(v == std::floor(v)) || v < 0 || v > 6)
@@ -188,15 +195,7 @@ void parseInitial(const Entry& e, const std::string& file, Scenario& s) {
         s.omegaW0 = v;
     }
 
-    if (m.count("steady")) {
-        const Entry& be = m.at("steady");
-        bool b = true;
-        if (!be.value.IsDefined() || !be.value.IsScalar() || be.value.Tag() == "!" ||
-            !YAML::convert<bool>::decode(be.value, b))
-            throw InputError(file, valueLine(be), "initial.steady",
-                             "expected true or false, got " + describe(be.value));
-        s.steady = b;
-    }
+    if (m.count("steady")) s.steady = toBool(m.at("steady"), file, "initial.steady");
 }
 
 /// One input: a number (constant) or [[t, value], ...] with t >= 0 strictly increasing.
@@ -485,6 +484,32 @@ void parseModelSections(const std::map<std::string, Entry>& m, const std::string
         });
 }
 
+/** controller.sensors: {delay (s, >= 0), quantise (bool), noise_seed (an integer >= 0: noise on)}. */
+ControllerSensors parseControllerSensors(const Entry& e, const std::string& file) {
+    if (!e.value.IsMap())
+        throw InputError(file, valueLine(e), "controller.sensors",
+                         "expected a map {delay, quantise, noise_seed}, got " + describe(e.value));
+    const auto m = entries(e.value, {"delay", "quantise", "noise_seed"}, file, "controller.sensors", "sensors key");
+    ControllerSensors c;
+    if (m.count("delay")) {
+        const Entry& d = m.at("delay");
+        c.delay = detail::toNumber(d.value, file, valueLine(d), "controller.sensors.delay");
+        if (!(c.delay >= 0) || !std::isfinite(c.delay))
+            throw InputError(file, valueLine(d), "controller.sensors.delay", "must be >= 0 s, got " + fmtNum(c.delay));
+    }
+    if (m.count("quantise")) c.quantise = toBool(m.at("quantise"), file, "controller.sensors.quantise");
+    if (m.count("noise_seed")) {
+        const Entry& n = m.at("noise_seed");
+        const double v = detail::toNumber(n.value, file, valueLine(n), "controller.sensors.noise_seed");
+        if (!(v >= 0 && v == std::floor(v) && v < 9007199254740992.0))
+            throw InputError(file, valueLine(n), "controller.sensors.noise_seed",
+                             "must be an integer >= 0, got " + fmtNum(v));
+        c.noise = true;
+        c.seed = std::uint64_t(v);
+    }
+    return c;
+}
+
 /** The `controller:` block (see Scenario.h): types, numbers and lines here;
 each controller's own parameter rules where it is made (control/). */
 ControllerSpec parseController(const Entry& e, const std::string& file, double duration) {
@@ -492,10 +517,11 @@ ControllerSpec parseController(const Entry& e, const std::string& file, double d
     c.origin = file;
     c.line = e.line;
     if (!e.value.IsMap())
-        throw InputError(file, valueLine(e), "controller",
-                         "expected a map {type | plugin, period, shifts, parameters}, got " + describe(e.value));
-    const auto m =
-        entries(e.value, {"type", "plugin", "period", "shifts", "parameters"}, file, "controller", "controller key");
+        throw InputError(
+            file, valueLine(e), "controller",
+            "expected a map {type | plugin, period, shifts, parameters, sensors}, got " + describe(e.value));
+    const auto m = entries(e.value, {"type", "plugin", "period", "shifts", "parameters", "sensors"}, file, "controller",
+                           "controller key");
     if (m.count("plugin")) {
         const Entry& pe = m.at("plugin");
         c.pluginLine = valueLine(pe);
@@ -530,6 +556,7 @@ ControllerSpec parseController(const Entry& e, const std::string& file, double d
     }
     if (c.type.empty()) throw InputError(file, e.line, "controller.type", "missing: give type (amt_shift) or plugin");
     if (m.count("period")) c.period = positive(m.at("period"), file, "controller.period", "s");
+    if (m.count("sensors")) c.sensors = parseControllerSensors(m.at("sensors"), file);
     if (m.count("parameters")) {
         const Entry& pe = m.at("parameters");
         if (!pe.value.IsMap())

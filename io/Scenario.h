@@ -30,6 +30,11 @@ clutch locked and a gear engaged the speeds are tied and omega_w is an error.
       period: 1.0e-3               # s, > 0 (default 1 ms): zero-order hold
       shifts: [[0.01, 2]]          # amt_shift: shift requests [[t (s), target gear]]
       parameters: {kp_x: 400}      # numbers in SI, the controller's own keys
+      sensors: {delay: 2.0e-3, quantise: true, noise_seed: 3}
+                                   # optional: the controller reads the sensor
+                                   #   model's channels (control/Sensors.h) t - delay
+                                   #   (s, >= 0) late, rounded to their quanta,
+                                   #   with their noise (seeded) if noise_seed is given
 
 The commands the controller writes (T_e, p_cp, i_1, i_2, rank) replace their
 tables; a table given for one of them is what the controller may read as

@@ -122,15 +122,13 @@ nlohmann::json energyJson(const EnergyAccount& e0, const EnergyAccount& e1, cons
 }  // namespace
 
 namespace {
-ScenarioRunResult runWith(const Parameters& p, const Scenario& sc, const Controller* controller, double period,
-                          const Simulation::Progress& progress, const std::vector<double>& sampleTimes) {
+ScenarioRunResult runWith(const Parameters& p, const Scenario& sc, const Controller* controller,
+                          const ControlLoop::Options& loopOptions, const Simulation::Progress& progress,
+                          const std::vector<double>& sampleTimes) {
     // A controller in the loop (control/ControlLoop.h): its commands replace their tables.
     std::unique_ptr<ControlLoop> loop;
     Driveline::Attach attach;
-    if (controller)
-        attach = [&](Driveline& d) {
-            loop = std::make_unique<ControlLoop>(d, *controller, ControlLoop::Options{period});
-        };
+    if (controller) attach = [&](Driveline& d) { loop = std::make_unique<ControlLoop>(d, *controller, loopOptions); };
     Driveline dl(p, drivelineConfig(controller ? withControllerCommands(sc, *controller) : sc), attach);
     SimTK::State s = dl.makeInitialState();
     if (loop) loop->start(s);
@@ -199,13 +197,15 @@ ScenarioRunResult runWith(const Parameters& p, const Scenario& sc, const Control
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress,
                               const std::vector<double>& sampleTimes) {
     const std::unique_ptr<Controller> controller = sc.controller ? makeController(*sc.controller) : nullptr;
-    return runWith(p, sc, controller.get(), sc.controller ? sc.controller->period : 0.0, progress, sampleTimes);
+    ControlLoop::Options o;
+    if (sc.controller) o = {sc.controller->period, sc.controller->sensors};
+    return runWith(p, sc, controller.get(), o, progress, sampleTimes);
 }
 
 ScenarioRunResult runScenarioWithController(const Parameters& p, const Scenario& sc, const Controller& controller,
                                             double period, const Simulation::Progress& progress,
-                                            const std::vector<double>& sampleTimes) {
-    return runWith(p, sc, &controller, period, progress, sampleTimes);
+                                            const std::vector<double>& sampleTimes, const ControllerSensors& sensors) {
+    return runWith(p, sc, &controller, ControlLoop::Options{period, sensors}, progress, sampleTimes);
 }
 
 std::string describeSignals(const Driveline& dl, const SimTK::State& failed) {

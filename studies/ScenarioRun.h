@@ -3,6 +3,7 @@ ScenarioRun: one scenario from parameters to trace, events and summary. */
 #pragma once
 
 #include "control/Controller.h"
+#include "control/Sensors.h"
 #include "core/EventLog.h"
 #include "core/Recorder.h"
 #include "core/Simulation.h"
@@ -56,11 +57,13 @@ every output_dt up to the duration; summary.json then says
 ScenarioRunResult runScenario(const Parameters& p, const Scenario& sc, const Simulation::Progress& progress = {},
                               const std::vector<double>& sampleTimes = {});
 
-/** As runScenario, with `controller` in the loop at `period` [s] (control/ControlLoop.h) in place of
-the scenario's `controller:` block: a controller made by the caller (the Python module's callback). */
+/** As runScenario, with `controller` in the loop at `period` [s] (control/ControlLoop.h) reading
+through `sensors`, in place of the scenario's `controller:` block: a controller made by the caller
+(the Python module's callback). */
 ScenarioRunResult runScenarioWithController(const Parameters& p, const Scenario& sc, const Controller& controller,
                                             double period, const Simulation::Progress& progress = {},
-                                            const std::vector<double>& sampleTimes = {});
+                                            const std::vector<double>& sampleTimes = {},
+                                            const ControllerSensors& sensors = {});
 
 /** The sidecar of DIR/trace.csv (io/MeasuredData.h, the format `--inputs`
 reads): every numeric signal with the unit the plant declares (SI), the

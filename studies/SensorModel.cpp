@@ -9,35 +9,6 @@
 
 namespace amt {
 
-double SensorSpec::totalSigma() const { return std::sqrt(sigma * sigma + quantum * quantum / 12.0); }
-
-const std::vector<SensorSpec>& sensorSpecs() {
-    // See the table of the file comment for the sensors behind the figures.
-    static const std::vector<SensorSpec> s{
-        {"omega_e", 0.3, 0.1, false},
-        {"omega_c2", 0.3, 0.1, false},
-        {"omega_g1", 0.3, 0.1, false},
-        {"omega_w", 0.1, 0.05, false},
-        {"x_c2", 5e-6, 10e-3 / 4096, false},
-        {"x_p", 10e-6, 30e-3 / 4096, false},
-        {"p_u1", 5e3, 10e6 / 4096, false},
-        {"p_u2", 5e3, 10e6 / 4096, false},
-        {"p_1", 5e3, 10e6 / 4096, false},
-        {"p_2", 5e3, 10e6 / 4096, false},
-        {"T_e", 0, 0, true},
-        {"p_cp", 0, 0, true},
-        {"i_1", 0, 0, true},
-        {"i_2", 0, 0, true},
-    };
-    return s;
-}
-
-const SensorSpec* findSensor(const std::string& channel) {
-    for (const SensorSpec& s : sensorSpecs())
-        if (s.channel == channel) return &s;
-    return nullptr;
-}
-
 std::vector<std::string> parseChannelSet(const std::string& option) {
     static const std::vector<std::string> vehicle{"omega_e", "omega_g1", "omega_w", "x_c2", "x_p",
                                                   "i_1",     "i_2",      "p_cp",    "T_e"};
@@ -130,31 +101,12 @@ MeasuredData recordChannels(const std::vector<std::string>& channels, const std:
                 continue;
             }
             double v = truth(name, std::max(0.0, t - o.delay));
-            if (o.noise) {
-                v += spec->sigma * rng.normal();
-                if (spec->quantum > 0) v = spec->quantum * std::round(v / spec->quantum);
-            }
+            if (o.noise) v = spec->read(v, rng.normal(), true);
             c.values.push_back(v);
         }
         out.push_back(std::move(c));
     }
     return MeasuredData(origin, grid, std::move(out), source, o.sampleTime);
-}
-
-GaussianSource::GaussianSource(std::uint64_t seed) : engine_(seed) {}
-
-double GaussianSource::uniform() { return double(engine_() >> 11) * (1.0 / 9007199254740992.0); }
-
-double GaussianSource::normal() {
-    if (spare_) {
-        spare_ = false;
-        return spareValue_;
-    }
-    const double u1 = 1.0 - uniform(), u2 = uniform();  // u1 in (0, 1]
-    const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * M_PI * u2;
-    spare_ = true;
-    spareValue_ = r * std::sin(a);
-    return r * std::cos(a);
 }
 
 }  // namespace amt
