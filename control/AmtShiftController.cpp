@@ -21,7 +21,7 @@ namespace {
 // Measured channels, in this order.
 enum In { WE = 0, WC2, WW, XP, GEAR, CLUTCH, DEMAND, NIN };
 // State x.
-enum X { PHASE = 0, NEXT, TARGET, FROM, T0, TE, PCP, S0, DUR, RANK, STARTED, TLAST, NX };
+enum X { PHASE = 0, NEXT, TARGET, FROM, T0, TE, PCP, S0, DUR, RANK, STARTED, TLAST, LAUNCH, SINT, NX };
 // Outputs u.
 enum U { UTE = 0, UPCP, UI1, UI2, URANK, NU };
 
@@ -76,6 +76,7 @@ public:
             enter(ShiftPhase::Engage);
             x[S0] = we - wc2;
             x[DUR] = duration;
+            x[SINT] = 0;
         };
         if (!x[STARTED]) {
             x[STARTED] = 1;
@@ -84,7 +85,10 @@ public:
             x[TE] = demand;
             x[PCP] = 0;
             // A start in gear with the clutch open is a launch from rest.
-            if (gearPhase == 1 && !locked) startEngage(p_.launch_time);
+            if (gearPhase == 1 && !locked) {
+                startEngage(p_.launch_time);
+                x[LAUNCH] = 1;
+            }
         }
         const ShiftPhase phase = ShiftPhase(int(x[PHASE]));
         const int target = int(x[TARGET]);
@@ -148,15 +152,18 @@ public:
                 // Slip trajectory s0·(1 − τ)²: its slope falls to zero at the lock (no lurch).
                 const double tau = std::clamp((t - x[T0]) / x[DUR], 0.0, 1.0);
                 const double s = we - wc2, s0 = x[S0];
-                const double sRef = s0 * (1 - tau) * (1 - tau);                         // (eq. E1)
-                const double sDotRef = -2 * s0 * (1 - tau) / x[DUR];                    // (eq. E2)
-                const double Tc = x[TE] - p_.inertia * (sDotRef + p_.ks * (sRef - s));  // (eq. E3)
+                const double sRef = s0 * (1 - tau) * (1 - tau);       // (eq. E1)
+                const double sDotRef = -2 * s0 * (1 - tau) / x[DUR];  // (eq. E2)
+                const double ki = x[LAUNCH] ? p_.ki_launch : 0.0;
+                const double Tc = x[TE] - p_.inertia * (sDotRef + p_.ks * (sRef - s) + ki * x[SINT]);  // (eq. E3, E4)
                 // The clutch only brakes the slip: its capacity carries Tc of the
                 // slip's sign; within slip_hold of zero the pressure is held (the
                 // lock is near: the sign of a vanishing slip says nothing).
                 if (std::abs(s) > p_.slip_hold) {
                     const double TcM = std::max(0.0, s > 0 ? Tc : -Tc);
-                    const double p = std::clamp((p_.clutch_t0 - TcM) / p_.clutch_gain, 0.0, p_.p_open);
+                    const double pMap = (p_.clutch_t0 - TcM) / p_.clutch_gain;
+                    const double p = std::clamp(pMap, 0.0, p_.p_open);
+                    if (pMap == p) x[SINT] += (sRef - s) * dt;  // no wind-up at a pressure limit
                     // Past the trajectory's end a capacity-map error would leave a
                     // steady slip: the clutch then closes at least at finish_rate.
                     x[PCP] = tau < 1 ? p : std::max(0.0, std::min(p, x[PCP] - p_.finish_rate * dt));
@@ -164,7 +171,10 @@ public:
                     x[PCP] = std::max(0.0, x[PCP] - p_.finish_rate * dt);
                 }
                 if (target > 0) position(xref, p_.i_max);
-                if (locked) enter(ShiftPhase::Recover);
+                if (locked) {
+                    enter(ShiftPhase::Recover);
+                    x[LAUNCH] = 0;
+                }
                 break;
             }
             case ShiftPhase::Recover:

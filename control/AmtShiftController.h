@@ -23,7 +23,12 @@ actuator command and the rank:
   recover  the clutch ramped to its full clamp, T_e to the demand.
 
 Launch from rest: a start in gear with the clutch open enters `engage` with
-launch_time. Position loop: i = i_deadzone + kp_x·|x_ref − x_p| on the valve
+launch_time. Its slip loop has integral action, T_c = T_e − J·(ṡ_ref +
+ks·(s_ref − s) + ki_launch·∫(s_ref − s)dt) (eq. E4; ki_launch = ks²/4: the
+loop's error dynamics critically damped), frozen while the pressure is at a
+limit: over the launch's seconds a capacity-map error (a unit's clutch 8 %
+weaker than the map) would otherwise leave the slip behind its trajectory,
+and the finishing ramp then pulled the engine down onto the gearbox speed. Position loop: i = i_deadzone + kp_x·|x_ref − x_p| on the valve
 that pushes toward x_ref (i_1 to the right, even gears; i_2 to the left), the
 other off; with the piston's speed ẋ ≈ Kx·(i − i_deadzone), Kx =
 force_gain·valve_gain/bvp (0.42 m/s/A for the paper's actuator), it is first
@@ -51,6 +56,7 @@ namespace amt {
     X(double, clutch_gain, 2.17e-4, "N*m/Pa", Chosen, Positive, "slope of the capacity map")                     \
     X(double, inertia, 0.1749, "kg*m^2", Chosen, Positive, "engine side inertia Je + Jc1 of the slip loop")      \
     X(double, ks, 40, "1/s", Chosen, NonNegative, "slip loop gain")                                              \
+    X(double, ki_launch, 400, "1/s^2", Chosen, NonNegative, "slip loop integral gain in a launch (ks^2/4)")      \
     X(double, slip_hold, 1.0, "rad/s", Chosen, NonNegative, "slip below which the clutch pressure is held")      \
     X(double, finish_rate, 5e6, "Pa/s", Chosen, Positive, "least clutch closing rate past the trajectory's end") \
     X(double, engage_time, 0.15, "s", Chosen, Positive, "duration of the slip trajectory of a shift")            \

@@ -151,3 +151,28 @@ TEST(ShiftControl, ACapacityMapErrorStillEndsLocked) {
     EXPECT_EQ(runScenario(Parameters::defaults(), off).summary["final"]["clutch_state"], "slipping");
     EXPECT_EQ(runScenario(Parameters::defaults(), sc).summary["final"]["clutch_state"], "locked");
 }
+
+TEST(ShiftControl, ALaunchOnAUnitWithAWeakerClutchLocksWithoutStalling) {
+    // Unit 1 of the robustness table (synth --perturb 1): its clutch carries 8 %
+    // less than the controller's capacity map (mu_c, fc0, Rm, ns drawn low). Without
+    // integral action the slip lagged its trajectory by ~7 rad/s over the 2.8 s launch
+    // and the finishing ramp pulled the engine down through the gearbox speed; the
+    // launch must lock in first, the engine above 500 rpm (the scenario's check).
+    const Scenario sc =
+        Scenario::loadFile(std::string(AMT_SOURCE_DIR) + "/examples/scenarios/launch_1_closed_loop.yaml");
+    Parameters p = Parameters::defaults();
+    perturbParameters(p, 1);
+    const ScenarioRunResult r = runScenario(p, sc);
+    EXPECT_EQ(r.summary["final"]["gear_state"], "Engaged1");
+    EXPECT_EQ(r.summary["final"]["clutch_state"], "locked");
+    EXPECT_EQ(r.events.count("clutch"), 1u);  // one lock, no re-slip
+    const auto& we = r.trace.getColumn("omega_e");
+    EXPECT_GT(*std::min_element(we.begin(), we.end()), 52.4);  // rad/s: no stall
+    // The slip followed its trajectory s0·(1 − τ)² (eq. E1) to the lock: at three quarters of it
+    // (τ = 0.75, s_ref = s0/16) within 2 rad/s.
+    const AmtShiftParams cp;
+    const auto& t = r.trace.getTime();
+    const auto& wc2 = r.trace.getColumn("omega_c2");
+    const std::size_t k = std::size_t(std::lower_bound(t.begin(), t.end(), 0.75 * cp.launch_time) - t.begin());
+    EXPECT_NEAR(we[k] - wc2[k], (we[0] - wc2[0]) / 16, 2.0) << "t = " << t[k];
+}
