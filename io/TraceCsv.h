@@ -30,8 +30,9 @@ namespace amt {
 
 /** Options of the reader. */
 struct TraceCsvOptions {
-    /** Columns that hold state names rather than numbers. */
-    std::vector<std::string> discreteColumns{"gear_state", "clutch_state"};
+    /** Columns that hold state names rather than numbers: the automaton's, the
+    clutch's and a sampled controller's phase (control/ControlLoop.h). */
+    std::vector<std::string> discreteColumns{"gear_state", "clutch_state", "ctrl_mode"};
 };
 
 /** One signal column. */

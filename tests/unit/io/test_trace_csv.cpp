@@ -117,6 +117,16 @@ TEST(TraceCsv, EveryRuleViolationNamesFileLineAndColumn) {
     }
 }
 
+TEST(TraceCsv, AClosedLoopTracesControllerPhaseIsAStateName) {
+    // The trace of a run with a controller in the loop (ctrl_mode as its phase's name), as
+    // `amtsim simulate` reads it back for fig8.png.
+    const TraceTable t =
+        TraceTable::readString("time,x_p,ctrl_mode\n0,0,drive\n1,0,unload\n2,0,drive\n", "closed_loop.csv");
+    EXPECT_TRUE(t.column("ctrl_mode").discrete);
+    EXPECT_EQ(t.column("ctrl_mode").values, (std::vector<double>{0, 1, 0}));
+    EXPECT_EQ(t.column("ctrl_mode").levels, (std::vector<std::string>{"drive", "unload"}));
+}
+
 TEST(TraceCsv, DiscreteColumnsAreConfigurable) {
     TraceCsvOptions o;
     o.discreteColumns = {"mode"};
