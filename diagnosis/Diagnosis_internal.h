@@ -138,8 +138,8 @@ place): an effect's signature is more than one file's signal × phase.
 Where the held-out global gap is within noneGap but its events or strongest
 cells are not (holdoutAltSignificant), those carry the held-out test instead:
 their excess shrinks by `minShrink`, the global gaps do not grow by more than
-kNoHarmGap, and the training test is passed on the global gap (when beyond
-noneGap) or on the training's own significant events or cells. */
+kNoHarmGap, and the training test is passed on the global gap (half its
+excess removed, as above) or on the training's own significant events or cells. */
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
 
 /** How far a hypothesis may raise a set's global gap [σ_tot] where that gap

@@ -474,8 +474,8 @@ bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o) {
         return std::isnan(before) || excessShrinkOf(before, after) >= o.minShrink;
     };
     const bool common = e.bicPass && e.holdoutPass && e.beyondTolerance;
-    const bool trainGlobal = e.trainingGlobalSignificant &&
-                             excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
+    // The training test asks the fit to explain its own files, not that they be beyond noneGap.
+    const bool trainGlobal = excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
                              restPasses(e.trainingRestBefore, e.trainingRestAfter);
     if (holdSignificant)
         return common && trainGlobal && excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink &&

@@ -209,7 +209,9 @@ TEST(Evidence, EventsOrCellsCarryTheHeldOutTestWhereTheGlobalGapIsWithinNoneGap)
     f.holdoutGapAfter = e.holdoutGapBefore + 2 * kNoHarmGap;  // the amplitudes get worse
     EXPECT_FALSE(passesVerdictTests(f, o));
     f = e;
-    f.trainingAltShrink = NAN;  // no training evidence it explains
+    f.trainingAltShrink = NAN;              // no training events or cells beyond α: the global training test decides
+    EXPECT_TRUE(passesVerdictTests(f, o));  // 1.23 → 1.05 removes 55 % of the training excess
+    f.trainingGapAfter = 1.15;              // 21 %: the fit does not explain its own files
     EXPECT_FALSE(passesVerdictTests(f, o));
     f = e;
     f.bicPass = false;
