@@ -96,8 +96,12 @@ TEST(Diagnosis, FindsASlipDependentClutchFrictionAndShrinksTheHeldOutGap) {
     ASSERT_NE(mu, nullptr);
     const nlohmann::json& det = (*mu)["detectability"];
     EXPECT_EQ(r.report["settings"]["screen_sizes"], nlohmann::json({1.0, 4.0}));
-    ASSERT_EQ(det["signature"].size(), 2u) << det.dump();
+    // Its range lies on both sides of off: screened at +1, +1.5 (4 clamped) and at −1, −1.5.
+    ASSERT_EQ(det["signature"].size(), 4u) << det.dump();
     EXPECT_DOUBLE_EQ(det["signature"][1]["magnitude"].get<double>(), 1.5);
+    EXPECT_DOUBLE_EQ(det["signature"][2]["magnitude"].get<double>(), -1.0);
+    EXPECT_DOUBLE_EQ(det["signature"][3]["magnitude"].get<double>(), -1.5);
+    EXPECT_LT(det["magnitude_negative"].get<double>(), 0);
     const double sig = det["signature"][1]["rms"], g0 = ev[0]["training_gap_before"], gt = ev[0]["training_gap"];
     std::printf("signature at 1.5 x typical %.3g, truth removes sqrt(%.3g^2 - %.3g^2) = %.3g; visible from %s\n", sig,
                 g0, gt, std::sqrt(g0 * g0 - gt * gt), det["magnitude"].dump().c_str());
@@ -637,16 +641,17 @@ TEST(Diagnosis, NullCaseWithToleranceIsNoneAndAnExcludedCauseIsNotNamed) {
     // The same commanded manoeuvres on another vehicle: the replays that do
     // not depend on the measurements (nominal 2, tolerance draws 2 × 2,
     // screening 1 training file at engine_delay's three sizes and sync_mu's
-    // two: its four times the typical effect is clamped to twice's value and
-    // not run again) come from the cache, the fit
+    // four: two below off (four times the typical effect is clamped to twice's
+    // value and not run again) and, its range lying on both sides of off, two
+    // above it (×−1 and ×−2; ×−4 clamps to ×−2's)) come from the cache, the fit
     // does not, and the report is what a diagnosis without the cache gives.
     const long missesFirst = o.cache->getMisses();
     EXPECT_EQ(o.cache->getHits(), 0);
-    EXPECT_EQ(missesFirst, 2 + 4 + 5);
+    EXPECT_EQ(missesFirst, 2 + 4 + 7);
     const std::vector<DiagnosisFile> trainB{synthFile("upshift_1_2", {}, 6, 23)};
     const std::vector<DiagnosisFile> holdB{synthFile("upshift_1_2_high", {}, 6, 24)};
     const DiagnosisResult cached = diagnose(paramsOf(library("upshift_1_2")), trainB, holdB, o);
-    EXPECT_EQ(o.cache->getHits(), 11);
+    EXPECT_EQ(o.cache->getHits(), 13);
     EXPECT_EQ(o.cache->getMisses(), missesFirst);
     DiagnosisOptions plain = o;
     plain.cache = nullptr;
