@@ -104,14 +104,13 @@ ControlLoop::ControlLoop(Driveline& d, const Controller& c, const Options& o) : 
     const ControllerSensors& sn = opt_.sensors;
     if (!(sn.delay >= 0) || !std::isfinite(sn.delay))
         throw std::invalid_argument("ControlLoop: the sensor delay must be >= 0 s");
-    int numDelayed = 0;
     for (const std::string& name : c.inputs()) {
         const SensorSpec* spec = sn.any() ? findSensor(name) : nullptr;
         sensor_.push_back(spec && !spec->input ? spec : nullptr);
-        delayed_.push_back(sensor_.back() && sn.delay > 0 ? numDelayed++ : -1);
+        delayed_.push_back(sensor_.back() && sn.delay > 0 ? numDelayed_++ : -1);
     }
     // Measurements that may still wait for their sample: those within the delay.
-    if (numDelayed > 0) measureRing_ = int(std::floor(sn.delay / opt_.period)) + 2;
+    if (numDelayed_ > 0) measureRing_ = int(std::floor(sn.delay / opt_.period)) + 2;
     nx_ = c.numStates();
     nu_ = int(c.outputs().size());
     const EffectsParams& fx = d.getParameters().effects;
@@ -128,7 +127,7 @@ ControlLoop::ControlLoop(Driveline& d, const Controller& c, const Options& o) : 
         size += ring;
     }
     measureAt_ = size;
-    if (measureRing_ > 0) size += 1 + measureRing_ * numDelayed;
+    if (measureRing_ > 0) size += 1 + measureRing_ * numDelayed_;
     size_ = size;
     Vector v(size_, 0.0);
     std::vector<double> x(std::max(nx_, 1)), u(std::max(nu_, 1));
@@ -176,11 +175,9 @@ void ControlLoop::start(State& s) const {
         // Before the start the sensors read the initial state: every row of the
         // ring holds it, and the first measurement is the first at t >= t0.
         d_.getNetwork().getSystem().realize(s, Stage::Acceleration);
-        const int cols = (size_ - measureAt_ - 1) / measureRing_;
         for (std::size_t i = 0; i < measured_.size(); ++i)
             if (delayed_[i] >= 0)
-                for (int r = 0; r < measureRing_; ++r)
-                    v[measureAt_ + 1 + r * cols + delayed_[i]] = measured_[i].value(s);
+                for (int r = 0; r < measureRing_; ++r) v[measureSlot(r, i)] = measured_[i].value(s);
         v[measureAt_] = std::ceil(opt_.sensors.delay / opt_.period - 1e-9) - 1;
         measureDue(s);
     }
@@ -196,11 +193,9 @@ void ControlLoop::sample(State& s) const {
     const double t = v[kT0] + k * opt_.period;  // the sample instant, exact
     const ControllerSensors& sn = opt_.sensors;
     GaussianSource noise(streamSeed(sn.seed, std::uint64_t(k)));
-    const int cols = measureRing_ > 0 ? (size_ - measureAt_ - 1) / measureRing_ : 0;
     for (std::size_t i = 0; i < measured_.size(); ++i) {
         // A delayed channel: the measurement taken at t_k − delay.
-        y[i] =
-            delayed_[i] >= 0 ? v[measureAt_ + 1 + int(k % measureRing_) * cols + delayed_[i]] : measured_[i].value(s);
+        y[i] = delayed_[i] >= 0 ? v[measureSlot(k, i)] : measured_[i].value(s);
         if (sensor_[i]) y[i] = sensor_[i]->read(y[i], sn.noise ? noise.normal() : 0.0, sn.quantise);
     }
     std::vector<double> x(std::max(nx_, 1)), u(std::max(nu_, 1));
@@ -252,11 +247,10 @@ void ControlLoop::measureDue(State& s) const {
     if (nextMeasurement(store_->get(s)) > now + kTimeTol) return;
     d_.getNetwork().getSystem().realize(s, Stage::Acceleration);
     Vector& v = store_->upd(s);
-    const int cols = (size_ - measureAt_ - 1) / measureRing_;
     // Measurement j at t0 + j·T − delay, for sample j (one per event: they are a period apart).
     const long j = long(v[measureAt_]) + 1;
     for (std::size_t i = 0; i < measured_.size(); ++i)
-        if (delayed_[i] >= 0) v[measureAt_ + 1 + int(j % measureRing_) * cols + delayed_[i]] = measured_[i].value(s);
+        if (delayed_[i] >= 0) v[measureSlot(j, i)] = measured_[i].value(s);
     v[measureAt_] = double(j);
 }
 

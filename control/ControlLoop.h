@@ -70,6 +70,10 @@ private:
     void applyDue(SimTK::State& s) const;
     void measureDue(SimTK::State& s) const;
     double nextMeasurement(const SimTK::Vector& v) const;
+    /// The store index of input i's measurement j in the ring.
+    int measureSlot(long j, std::size_t i) const {
+        return measureAt_ + 1 + int(j % measureRing_) * numDelayed_ + delayed_[i];
+    }
     double nextEventTime(const SimTK::State& s, bool includeCurrent) const;
 
     Driveline& d_;
@@ -84,6 +88,7 @@ private:
     std::vector<int> delayed_;               // per input: its column in the measurement ring, or -1
     int measureRing_ = 0;                    // samples kept of the delayed measurements (0: no delay)
     int measureAt_ = 0;                      // index of the last measurement's count, its ring after it
+    int numDelayed_ = 0;                     // inputs read through the delay (the ring's row length)
     int nx_ = 0, nu_ = 0, size_ = 0;
     std::unique_ptr<Store> store_;  // a handle; the system owns its guts
 };

@@ -110,6 +110,8 @@ struct NamingEvidence {
     bool trainingGlobalSignificant = true;
     bool holdoutAltSignificant = false;
     double trainingAltShrink = NAN, holdoutAltShrink = NAN;
+    /// The held-out set, with the hypothesis, still beyond noise and tolerance (any of the three tests).
+    bool holdoutAfterSignificant = false;
 };
 
 /** The gap without the cell that carries most of a hypothesis's reduction.
@@ -141,6 +143,10 @@ their excess shrinks by `minShrink`, the global gaps do not grow by more than
 kNoHarmGap, and the training test is passed on the global gap (half its
 excess removed, as above) or on the training's own significant events or cells. */
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o);
+
+/** The verdict's training test on the global gap: the fit removes `minShrink`
+of the training excess, also with the strongest training cell left out (where checked). */
+bool explainsItsTrainingGap(const NamingEvidence& e, const DiagnosisOptions& o);
 
 /** How far a hypothesis may raise a set's global gap [σ_tot] where that gap
 is within noneGap and the evidence lies in its events or strongest cells. */

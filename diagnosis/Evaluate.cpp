@@ -58,9 +58,7 @@ void judgeGiven(Json& j, const Parameters& p, const std::string& spec, const std
     double chi2 = 0;
     for (const auto& v : tz) chi2 += v.squaredNorm();
     const std::vector<const EffectParam*> ps = primaryParams(info);
-    const Eigen::VectorXd e0 = concat(nom.trainEvZ), e1 = concat(te);
-    e.bicPass = bicPasses(z0.squaredNorm() + e0.squaredNorm(), chi2 + e1.squaredNorm(), ps.size(),
-                          double(z0.size() + e0.size()));
+    e.bicPass = bicPassesWithEvents(nom, chi2, te, ps.size());
     if (!o.calibrate) addAltEvidence(e, nom, hypothesisEvidence(nom, files, concat(tz), te, concat(hz), he, o));
     std::vector<double> values;
     for (const EffectParam* ep : ps) values.push_back(q.get(ep->key));

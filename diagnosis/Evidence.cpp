@@ -13,24 +13,15 @@
 
 namespace amt::diagnosis_internal {
 
-namespace {
-
 double sampleInterval(const Prepared& f) {
     const std::vector<double>& t = f.file->data.time();
     return t.size() > 1 ? (t.back() - t.front()) / double(t.size() - 1) : 0.0;
 }
 
-/** P(χ²_ν ≥ x), ν > 0 real. */
-double chi2Survival(double x, double nu) {
-    if (!(x > 0)) return 1.0;
-    return boost::math::gamma_q(nu / 2, x / 2);
-}
+namespace {
 
 std::string subsystemOfChannel(const Prepared& f, const std::string& c) {
-    if (isBench(f)) return std::string("bench ") + f.replay.scenario.modelName();
-    if (c == "x_c1" || c == "x_c2" || c == "n_c") return "clutch";
-    if (c.rfind("omega", 0) == 0 || c.rfind("T_", 0) == 0) return "drivetrain";
-    return "gearbox";
+    return isBench(f) ? std::string("bench ") + f.replay.scenario.modelName() : channelOwner(c);
 }
 
 }  // namespace
@@ -124,7 +115,7 @@ SetEvidence setEvidence(const std::vector<NullCell>& cells, const Eigen::VectorX
     const double m = double(e.eventZ.size());
     if (m > 0) {
         e.eventGap = std::sqrt(e.eventZ.squaredNorm() / m);
-        e.eventP = chi2Survival(e.eventZ.squaredNorm(), m);
+        e.eventP = nullSurvival(e.eventZ.squaredNorm(), Satterthwaite{m, 1});  // χ²_m
         e.eventsSignificant = e.eventP < alpha;
     }
     const double M = double(cells.size());
@@ -185,6 +176,7 @@ void addAltEvidence(NamingEvidence& e, const Nominal& nom, const std::pair<SetEv
     e.holdoutAltSignificant = ne.hold.eventsSignificant || ne.hold.localSignificant;
     e.trainingAltShrink = altShrink(ne.train, after.first, ne.trainCells);
     e.holdoutAltShrink = altShrink(ne.hold, after.second, ne.holdCells);
+    e.holdoutAfterSignificant = after.second.significant();
 }
 
 void addEvidence(Nominal& nom, const FileSet& files, const DiagnosisOptions& o) {
@@ -226,7 +218,7 @@ Satterthwaite satterthwaite(const Eigen::MatrixXd& D, const Eigen::VectorXd& eta
 
 double nullSurvival(double q, const Satterthwaite& s) {
     if (!(q > 0)) return 1.0;
-    if (!std::isfinite(s.meanDof)) return boost::math::gamma_q(s.nu / 2, q / (2 * s.kappa));
+    if (!std::isfinite(s.meanDof)) return boost::math::gamma_q(s.nu / 2, q / (2 * s.kappa));  // κχ²_ν
     const boost::math::fisher_f_distribution<double> f(s.nu, s.meanDof);
     return boost::math::cdf(boost::math::complement(f, q / (s.kappa * s.nu)));
 }

@@ -29,6 +29,13 @@ bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n) {
     return (chi2Nominal - chi2) / s2 > double(k) * std::log(n);
 }
 
+// BIC over the amplitude rows and the events' offsets (each an N(0, 1) row on a right model).
+bool bicPassesWithEvents(const Nominal& nom, double chi2, const std::vector<Eigen::VectorXd>& eventZ, std::size_t k) {
+    const Eigen::VectorXd e0 = concat(nom.trainEvZ), e1 = concat(eventZ);
+    return bicPasses(nom.z0.squaredNorm() + e0.squaredNorm(), chi2 + e1.squaredNorm(), k,
+                     double(nom.z0.size() + e0.size()));
+}
+
 namespace {
 
 /** One candidate's fit and its held-out gaps. */
@@ -62,10 +69,7 @@ void fitOne(Candidate& c, const FileSet& files, const Nominal& nom, int replayTh
         std::vector<MeasuredData> recs;
         stacked(trainP, &c, c.fit.value, replayThreads, nullptr, &recs);
         for (std::size_t j = 0; j < trainP.size(); ++j) c.trainEvZ.push_back(eventResiduals(trainP[j], recs[j]));
-        // BIC over the amplitude rows and the events' offsets (each an N(0, 1) row on a right model).
-        const Eigen::VectorXd e0 = concat(nom.trainEvZ), e1 = concat(c.trainEvZ);
-        c.bicPass = bicPasses(z0.squaredNorm() + e0.squaredNorm(), c.fit.residuals.squaredNorm() + e1.squaredNorm(),
-                              c.params.size(), double(c.trainN + e0.size()));
+        c.bicPass = bicPassesWithEvents(nom, c.fit.residuals.squaredNorm(), c.trainEvZ, c.params.size());
         if (!holdP.empty()) {
             std::vector<Eigen::VectorXd> each;
             recs.clear();

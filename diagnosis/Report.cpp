@@ -34,19 +34,16 @@ Json candidateJson(const Candidate& c, const Screening& scr, const CellIndex& ce
         Json det = {{"signature", sig},
                     {"threshold", detectThr},
                     {"magnitude", std::isfinite(c.detectable) ? Json(c.detectable) : Json(nullptr)}};
-        if (std::isfinite(c.detectable)) {
+        auto valuesAt = [&](double m) {
             Json v = Json::object();
-            for (const EffectParam* ep : c.params) v[ep->name] = valueAtMagnitude(*ep, c.detectable);
-            det["values"] = v;
-        }
+            for (const EffectParam* ep : c.params) v[ep->name] = valueAtMagnitude(*ep, m);
+            return v;
+        };
+        if (std::isfinite(c.detectable)) det["values"] = valuesAt(c.detectable);
         if (twoSided(*c.params.front())) {  // screened below off too: the smallest size seen on that side
             det["magnitude_negative"] =
                 std::isfinite(c.detectableNegative) ? Json(-c.detectableNegative) : Json(nullptr);
-            if (std::isfinite(c.detectableNegative)) {
-                Json v = Json::object();
-                for (const EffectParam* ep : c.params) v[ep->name] = valueAtMagnitude(*ep, -c.detectableNegative);
-                det["values_negative"] = v;
-            }
+            if (std::isfinite(c.detectableNegative)) det["values_negative"] = valuesAt(-c.detectableNegative);
         }
         j["detectability"] = det;
     }

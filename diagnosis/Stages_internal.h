@@ -64,6 +64,10 @@ struct Prepared {
 };
 
 bool isBench(const Prepared& f);
+/** The subsystem a measured channel belongs to (clutch, drivetrain, gearbox). */
+std::string channelOwner(const std::string& channel);
+/** The record's mean sample interval [s] (0 for fewer than two samples). */
+double sampleInterval(const Prepared& f);
 
 /** The files of a diagnosis once prepared and given their tolerance band. */
 struct FileSet {
@@ -260,6 +264,9 @@ bool beyondToleranceBand(const std::vector<const EffectParam*>& ps, const std::v
 /** BIC of k added parameters with the residuals' own scale (they hold model
 tolerance, not white noise only): Δχ²/s² > k·ln n, s² = max(1, χ²_nominal/n). */
 bool bicPasses(double chi2Nominal, double chi2, std::size_t k, double n);
+/** bicPasses for a hypothesis with training Σz² `chi2` and event offsets
+`eventZ` (per training file) against the nominal's: each event one more row. */
+bool bicPassesWithEvents(const Nominal& nom, double chi2, const std::vector<Eigen::VectorXd>& eventZ, std::size_t k);
 /** `base` with the candidate's primary parameters at `x`, validated. */
 Parameters withValues(const Parameters& base, const Candidate& c, const std::vector<double>& x);
 /** Stacked residuals of the files for candidate values x (nominal: c == nullptr). */

@@ -84,9 +84,7 @@ void bandOfFile(Prepared& f, std::size_t k, const std::vector<std::vector<Eigen:
         for (std::size_t ph = 0; ph < sum[c].size(); ++ph)
             if (cnt[c][ph]) f.sigmaTol[c][ph] = std::sqrt(sum[c][ph] / double(cnt[c][ph]));
     f.sigmaTolRow = localToleranceBand(f.sigmaTol, f.phaseOf, tolDev[k], o.toleranceWindow);
-    const std::vector<double>& t = f.file->data.time();
-    const double dt = t.size() > 1 ? (t.back() - t.front()) / double(t.size() - 1) : 0.0;
-    f.eventChecks = checkEvents(f.measuredEvents, f.nominalEvents, f.drawEventOffsets, dt);
+    f.eventChecks = checkEvents(f.measuredEvents, f.nominalEvents, f.drawEventOffsets, sampleInterval(f));
 }
 
 }  // namespace

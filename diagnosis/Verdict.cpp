@@ -147,17 +147,11 @@ namespace {
 // training cost — the perturbed synchro time — and is a false alarm.)
 // Calibrated: the gaps are the nuisance-only null's, and the candidate
 // must also improve the held-out gap over that null beyond noise (holdPass).
-/** A fitted candidate's evidence on its training and held-out sets (Evidence.cpp). */
-std::pair<SetEvidence, SetEvidence> candidateEvidence(const Candidate& c, const Nominal& nom, const FileSet& files,
-                                                      const DiagnosisOptions& o) {
-    return hypothesisEvidence(nom, files, c.trainZ, c.trainEvZ, concat(c.holdZ), c.holdEvZ, o);
-}
-
 NamingEvidence evidenceOf(const Candidate& c, const Nominal& nom, const FileSet& files, const Calibration& cal,
                           const DiagnosisOptions& o) {
     NamingEvidence e;
     if (!cal.on && c.fitted)  // calibrated fits are judged on the global gaps against the null
-        addAltEvidence(e, nom, candidateEvidence(c, nom, files, o));
+        addAltEvidence(e, nom, hypothesisEvidence(nom, files, c.trainZ, c.trainEvZ, concat(c.holdZ), c.holdEvZ, o));
     e.trainingGapBefore = c.trainGapBefore;
     e.trainingGapAfter = c.trainGapAfter;
     e.holdoutGapBefore = c.holdBefore;
@@ -331,15 +325,11 @@ const Candidate* untestedByHoldout(const Screening& scr, const FileSet& files, c
     for (const Candidate& c : scr.cands) {
         if (!c.fitted) continue;
         const NamingEvidence e = evidenceOf(c, nom, files, cal, o);
-        const bool trainGlobal = e.trainingGlobalSignificant &&
-                                 excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
-                                 (std::isnan(e.trainingRestBefore) ||
-                                  excessShrinkOf(e.trainingRestBefore, e.trainingRestAfter) >= o.minShrink);
+        const bool trainGlobal = e.trainingGlobalSignificant && explainsItsTrainingGap(e, o);
         if (!(e.bicPass && e.beyondTolerance && (trainGlobal || e.trainingAltShrink >= o.minShrink))) continue;
+        if (e.holdoutAfterSignificant) continue;  // the held-out files see something with it: not untested
         const Eigen::VectorXd hz = concat(c.holdZ);
         if (hz.size() != hz0.size() || rms(hz - hz0) >= scr.detectThr) continue;
-        if (candidateEvidence(c, nom, files, o).second.significant())
-            continue;  // the held-out files see it: not untested
         if (!pick || c.trainCost < pick->trainCost) pick = &c;
     }
     return pick;
@@ -467,19 +457,26 @@ LeftOutCell leaveOneCellOut(const Eigen::VectorXd& before, const Eigen::VectorXd
     return out;
 }
 
+namespace {
+/** A set's excess shrink without its strongest cell passes (NaN: the rest was not checked, a caller without cells). */
+bool restPasses(double before, double after, const DiagnosisOptions& o) {
+    return std::isnan(before) || excessShrinkOf(before, after) >= o.minShrink;
+}
+}  // namespace
+
+bool explainsItsTrainingGap(const NamingEvidence& e, const DiagnosisOptions& o) {
+    return excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
+           restPasses(e.trainingRestBefore, e.trainingRestAfter, o);
+}
+
 bool passesVerdictTests(const NamingEvidence& e, const DiagnosisOptions& o) {
     const bool holdSignificant = e.judgedAgainstNull || e.holdoutGapBefore > o.noneGap;
-    // NaN: the rest was not checked (a caller without cells).
-    auto restPasses = [&](double before, double after) {
-        return std::isnan(before) || excessShrinkOf(before, after) >= o.minShrink;
-    };
     const bool common = e.bicPass && e.holdoutPass && e.beyondTolerance;
     // The training test asks the fit to explain its own files, not that they be beyond noneGap.
-    const bool trainGlobal = excessShrinkOf(e.trainingGapBefore, e.trainingGapAfter) >= o.minShrink &&
-                             restPasses(e.trainingRestBefore, e.trainingRestAfter);
+    const bool trainGlobal = explainsItsTrainingGap(e, o);
     if (holdSignificant)
         return common && trainGlobal && excessShrinkOf(e.holdoutGapBefore, e.holdoutGapAfter) >= o.minShrink &&
-               restPasses(e.holdoutRestBefore, e.holdoutRestAfter);
+               restPasses(e.holdoutRestBefore, e.holdoutRestAfter, o);
     if (!e.holdoutAltSignificant) return false;
     // The held-out evidence lies in the events or the strongest cells, not in the global gap.
     const bool trainAlt = e.trainingAltShrink >= o.minShrink && e.trainingGapAfter <= e.trainingGapBefore + kNoHarmGap;

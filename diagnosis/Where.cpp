@@ -14,14 +14,13 @@
 
 namespace amt::diagnosis_internal {
 
-namespace {
-
-/** The subsystem a measured channel belongs to. */
-std::string ownerOf(const std::string& c) {
+std::string channelOwner(const std::string& c) {
     if (c == "x_c1" || c == "x_c2" || c == "n_c") return "clutch";
     if (c.rfind("omega", 0) == 0 || c.rfind("T_", 0) == 0) return "drivetrain";
     return "gearbox";  // x_p, x_1, x_2, p_*, x_v*, q_*
 }
+
+namespace {
 
 /** The subsystem a bench model tests. */
 std::string benchSubsystem(const std::string& model) {
@@ -39,15 +38,15 @@ std::vector<GapCell> gapMap(const std::vector<Prepared>& trainP, const std::vect
         const Eigen::VectorXd za = alignedResiduals(f, f.nominal, f.measuredEvents, f.nominalEvents);
         Json ev = Json::object();
         for (const EventCheck& e : f.eventChecks)
-            if (!std::isnan(e.measured) && !std::isnan(e.nominal))
-                ev[e.event] = {
-                    {"measured_s", e.measured},
-                    {"nominal_s", e.nominal},
-                    {"offset_s", e.measured - e.nominal},
-                    {"tolerance_s", e.tolerance},
-                    {"sigma_s", eventSigma(f, e.event).sigma},
-                    {"offset_sigma", normalEquivalent((e.measured - e.nominal) / eventSigma(f, e.event).sigma,
-                                                      eventSigma(f, e.event).dof)}};
+            if (!std::isnan(e.measured) && !std::isnan(e.nominal)) {
+                const EventSigma es = eventSigma(f, e.event);
+                ev[e.event] = {{"measured_s", e.measured},
+                               {"nominal_s", e.nominal},
+                               {"offset_s", e.measured - e.nominal},
+                               {"tolerance_s", e.tolerance},
+                               {"sigma_s", es.sigma},
+                               {"offset_sigma", normalEquivalent((e.measured - e.nominal) / es.sigma, es.dof)}};
+            }
         eventsJson.push_back({{"file", f.file->path}, {"events", ev}});
         const std::size_t n = f.file->data.numSamples();
         for (std::size_t k = 0; k < f.outputs.size(); ++k)
@@ -82,7 +81,7 @@ Json subsystemAlone(const std::vector<Prepared>& trainP, const std::vector<Eigen
             const std::string own = subsystemName(sk);
             std::vector<std::string> chans;
             for (const std::string& c : f.outputs)
-                if (ownerOf(c) == own) chans.push_back(c);
+                if (channelOwner(c) == own) chans.push_back(c);
             if (chans.empty()) continue;
             try {
                 const SubsystemSetup ss = makeSubsystemReplay(sk, f.file->base, f.file->data);
@@ -216,7 +215,7 @@ Where locateGap(const FileSet& files, const Nominal& nom) {
     // Subsystem: the owner of the worst cell, tested by the subsystem alone.
     const GapCell& top = sorted.front();
     // A bench cell's subsystem is its bench's (the dyno's speeds are the clutch's).
-    std::string subsystem = top.bench.empty() ? ownerOf(top.channel) : benchSubsystem(top.bench);
+    std::string subsystem = top.bench.empty() ? channelOwner(top.channel) : benchSubsystem(top.bench);
     const Json alone = subsystemAlone(files.train, nom.trainZ, top);
     // The owner driven by its measured boundary reproduces the channel: the
     // gap reaches it through that boundary (the drivetrain's speeds for the
