@@ -40,10 +40,21 @@ public:
 
     WitnessEvent(const WitnessSpec& spec, Witness witness, Handler handler);
 
-    SimTK::Real getValue(const SimTK::State& s) const override { return witness_(s); }
+    /** The witness, with an exact zero read as just short of its crossing
+    (+kAtZero, −kAtZero when rising). Simbody 3.7's CPodes, restarted where a
+    trigger is exactly zero, evaluates every trigger once more on y0 + y'(t0)/10
+    (y' not yet scaled by the step) and starts its next root search there, so a
+    crossing early in the first step was lost; the stand-in keeps it off that
+    path. A witness that stays at zero never triggers. */
+    SimTK::Real getValue(const SimTK::State& s) const override;
     void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override { handler_(s); }
 
+    /** What an exact zero reads as: far below any witness's resolution, and its
+    square (CPodes tests glo·ghi ≤ 0) does not underflow. */
+    static constexpr SimTK::Real kAtZero = 1e-100;
+
 private:
+    Crossing crossing_;
     Witness witness_;
     Handler handler_;
 };

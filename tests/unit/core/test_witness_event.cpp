@@ -105,6 +105,59 @@ TEST(WitnessEvent, RejectsMissingCallables) {
     Fall f;
     EXPECT_THROW(WitnessEvent(f.spec(Crossing::Both), nullptr, [](State&) {}), std::invalid_argument);
     EXPECT_THROW(WitnessEvent(
-                     f.spec(Crossing::Both), [](const State&) { return 1.0; }, nullptr),
+                     f.spec(Crossing::Both), [](const State&) { return 0.0; }, nullptr),
                  std::invalid_argument);
+}
+
+namespace {
+/** A scheduled event at `at` whose handler touches the speeds, so the
+integrator restarts there (as a controller's sample does). */
+constexpr double kAt = 0.65, kGap = 1e-13;  // the restart [s] and the height above x* there [m]
+
+class Restart : public ScheduledEventHandler {
+public:
+    Restart(double at, std::function<void(State&)> set) : at_(at), set_(std::move(set)) {}
+    Real getNextEventTime(const State& s, bool includeCurrentTime) const override {
+        return s.getTime() < at_ || (includeCurrentTime && s.getTime() == at_) ? at_ : SimTK::Infinity;
+    }
+    void handleEvent(State& s, Real, bool&) const override { set_(s); }
+
+private:
+    double at_;
+    std::function<void(State&)> set_;
+};
+}  // namespace
+
+TEST(WitnessEvent, CrossingInTheFirstStepAfterARestartIsSeenBesideAWitnessAtZero) {
+    // Simbody 3.7's CPodes, restarted where some trigger is exactly zero, looks at
+    // g(t0 + h/10) on y0 + y'(t0)/10 — y' not yet scaled by the step h — and keeps
+    // that value as the start of the next search: here x* − 0.06 m below the
+    // crossing, so a fall through x* within the first step went unseen (the
+    // clutch's slip reversal missed at a controller sample, docs/verification.md).
+    // A witness at exactly zero is read as just short of its crossing.
+    for (const char* integrator : {"cpodes", "cvode", "rkmerson"}) {
+        Fall f;
+        std::vector<double> falls;
+        int rests = 0;
+        addWitnessEvent(
+            f.plant.updSystem(), f.spec(Crossing::Falling), [&f](const State& s) { return f.x(s) - kX; },
+            [&](State& s) { falls.push_back(s.getTime()); });
+        addWitnessEvent(  // a body at rest: its witness sits at zero
+            f.plant.updSystem(), f.spec(Crossing::Falling), [](const State&) { return 0.0; }, [&](State&) { ++rests; });
+        // At 0.65 s (between outputs) the handler puts the body 1e-13 m above x*, falling at 0.6 m/s.
+        f.plant.updSystem().addEventHandler(new Restart(kAt, [&f](State& st) {
+            f.body.setOneQ(st, 0, kX + kGap);
+            f.body.setOneU(st, 0, -0.6);
+        }));
+        State s = f.start();
+        SolverOptions o;
+        o.integrator = integrator;
+        o.accuracy = 1e-6;
+        o.maxStep = 0.05;
+        o.outputDt = 0.1;
+        Simulation(f.plant.getSystem(), o).run(s, 1.0, [](const State&) {});
+        ASSERT_EQ(falls.size(), 1u) << integrator << ": the fall through x* 0.1 us after the restart";
+        EXPECT_NEAR(falls[0], kAt + kGap / 0.6, kTol * o.accuracy / kAccuracy) << integrator;  // the window
+        EXPECT_EQ(rests, 0) << integrator << ": a witness that stays at zero never triggers";
+    }
 }
