@@ -18,7 +18,7 @@ WitnessEvent::WitnessEvent(const WitnessSpec& spec, Witness witness, Handler han
 SimTK::Real WitnessEvent::getValue(const SimTK::State& s) const {
     const SimTK::Real v = witness_(s);
     if (v != 0) return v;
-    return crossing_ == Crossing::Rising ? -kAtZero : kAtZero;
+    return crossing_ == Crossing::Falling ? -kAtZero : kAtZero;
 }
 
 void addWitnessEvent(SimTK::System& system, const WitnessSpec& spec, WitnessEvent::Witness witness,

@@ -40,12 +40,12 @@ public:
 
     WitnessEvent(const WitnessSpec& spec, Witness witness, Handler handler);
 
-    /** The witness, with an exact zero read as just short of its crossing
-    (+kAtZero, −kAtZero when rising). Simbody 3.7's CPodes, restarted where a
-    trigger is exactly zero, evaluates every trigger once more on y0 + y'(t0)/10
-    (y' not yet scaled by the step) and starts its next root search there, so a
-    crossing early in the first step was lost; the stand-in keeps it off that
-    path. A witness that stays at zero never triggers. */
+    /** The witness, with an exact zero read as just past its crossing (−kAtZero
+    falling, +kAtZero rising or both ways): Simbody's own rule, where reaching zero
+    is the event and leaving it is not. No trigger is then ever exactly zero,
+    which Simbody 3.7's CPodes mishandles at a restart: it evaluates every trigger
+    once more on y0 + y'(t0)/10 (y' not yet scaled by the step) and starts its next
+    root search there, so a crossing early in the first step was lost. */
     SimTK::Real getValue(const SimTK::State& s) const override;
     void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override { handler_(s); }
 

@@ -134,7 +134,8 @@ TEST(WitnessEvent, CrossingInTheFirstStepAfterARestartIsSeenBesideAWitnessAtZero
     // that value as the start of the next search: here x* − 0.06 m below the
     // crossing, so a fall through x* within the first step went unseen (the
     // clutch's slip reversal missed at a controller sample, docs/verification.md).
-    // A witness at exactly zero is read as just short of its crossing.
+    // A witness at exactly zero is read as just past its crossing (reaching zero is
+    // the event, Simbody's rule), so no trigger is ever exactly zero.
     for (const char* integrator : {"cpodes", "cvode", "rkmerson"}) {
         Fall f;
         std::vector<double> falls;
