@@ -1,5 +1,6 @@
 #include "core/CvodeStepper.h"
 #include "core/SimTKUsing.h"
+#include "core/WitnessEvent.h"
 
 #include "core/CvodeStepper_internal.h"
 
@@ -222,7 +223,7 @@ int CvodeStepper::Impl::roots(double t, const double* y, double* g) {
         ++realizations_;
         ++rootRealizations_;
         const Vector& w = work_.getEventTriggers();
-        for (int i = 0; i < w.size(); ++i) g[i] = w[i];
+        for (int i = 0; i < w.size(); ++i) g[i] = triggerValueAsZero(w[i]);
         return 0;
     } catch (const std::exception& e) {
         lastError_ = e.what();
@@ -489,7 +490,7 @@ void CvodeStepper::Impl::handle(Event::Cause cause, const Array_<EventId>& ids, 
     // a restart masks such a function until it moves away from 0.
     const Vector& w = s.getEventTriggers();
     bool zeroWitness = false;
-    for (int i = 0; i < w.size(); ++i) zeroWitness = zeroWitness || w[i] == 0;
+    for (int i = 0; i < w.size(); ++i) zeroWitness = zeroWitness || triggerValueAsZero(w[i]) == 0;
     if (lowest < Stage::Report || zeroWitness || (atStopTime && opt_.restartAtBreakpoints))
         restart(s, lowest > Stage::Instance);
     out_ = s;

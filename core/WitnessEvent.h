@@ -7,6 +7,7 @@ localisation window as arguments — and eventWindowFor. */
 
 #include "core/SimbodyGuard.h"
 
+#include <cmath>
 #include <functional>
 #include <optional>
 
@@ -58,6 +59,10 @@ private:
     Witness witness_;
     Handler handler_;
 };
+
+/** The value a trigger stands for: 0 for WitnessEvent's stand-in ±kAtZero. The
+project's CVODE driver keeps CVODE's own handling of a zero root function. */
+inline SimTK::Real triggerValueAsZero(SimTK::Real v) { return std::abs(v) == WitnessEvent::kAtZero ? 0 : v; }
 
 /** Adds a WitnessEvent to `system`, which owns it (the order of additions is
 the order Simbody evaluates and handles the events in). */
