@@ -31,8 +31,9 @@ using SimTK::ProjectResults;
 using SimTK::System;
 
 namespace {
-constexpr double kNoStop = 1e300;    // CVODE 6.4 cannot clear a stop time: one beyond any run
-constexpr int kPatternRefresh = 25;  // structured Jacobians between relearnt patterns
+constexpr double kNoStop = 1e300;     // CVODE 6.4 cannot clear a stop time: one beyond any run
+constexpr int kPatternRefresh = 25;   // structured Jacobians between relearnt patterns
+constexpr double kPatternMiss = 0.1;  // patternHolds' bound on a missing entry's weighted share
 }  // namespace
 
 class CvodeStepper::Impl {
@@ -82,7 +83,8 @@ private:
     void sampleAt(double t);
     [[noreturn]] void fail(int flag, double t) const;
     void learnPattern(double t, const double* y, const double* fy, SUNMatrix J);
-    std::vector<double> increments(const double* y, const double* fy) const;
+    std::vector<double> increments(const double* y, const double* fy, double* minIncrement = nullptr) const;
+    bool patternHolds(double t, const double* y, const double* fy, double minInc, SUNMatrix J);
     /** Realises `s` to Velocity, prescribing and projecting q then u; false if
     a projection did not succeed (with DontThrow in `po`). */
     bool projectOnto(State& s, const ProjectOptions& po) const;
@@ -122,6 +124,8 @@ private:
     long groupSum_ = 0, structuredJacs_ = 0;
     SUNMatrix lastJ_ = nullptr;  // the last Jacobian formed, for the first step after a restart
     bool haveLastJ_ = false, reuseAtRestart_ = false;
+    bool rootPending_ = false;  // a root return handled without a restart, CVODE not yet past it
+    long zeroRestarts_ = 0, patternMisses_ = 0;
     long jacReuses_ = 0;
 
     CvodeStats banked_;  // counters of CVODE instances before the last re-initialisation
@@ -249,7 +253,7 @@ int CvodeStepper::Impl::project(double t, const double* y, double* corr) {
 
 /* Jacobian of ẏ = f(t, y). Increments as CVODE's own difference quotient
 (cvLsDenseDQJac): σ_j = max(√ε·|y_j|, minInc/w_j). */
-std::vector<double> CvodeStepper::Impl::increments(const double* y, const double* fy) const {
+std::vector<double> CvodeStepper::Impl::increments(const double* y, const double* fy, double* minIncrement) const {
     CVodeGetErrWeights(cv_, ewt_);
     const double* w = N_VGetArrayPointer(ewt_);
     double h = 0;
@@ -261,7 +265,38 @@ std::vector<double> CvodeStepper::Impl::increments(const double* y, const double
     const double minInc = fnorm != 0 ? 1000 * std::abs(h) * eps * ny_ * fnorm : 1.0;
     std::vector<double> inc(ny_);
     for (int j = 0; j < ny_; ++j) inc[j] = std::max(std::sqrt(eps) * std::abs(y[j]), minInc / w[j]);
+    if (minIncrement) *minIncrement = minInc;
     return inc;
+}
+
+/** Checks a structured Jacobian J with one more right-hand side, along
+v_j = ±minInc/w_j (the same size in CVODE's weights in every state): the
+residual r = f(y + v) − f(y) − J·v shows a dependence the learnt pattern lacks
+(one exactly 0 where it was learnt: a closed orifice, a body at rest, a
+saturated law), which can let Newton converge to a wrong step. h·w_i·|r_i|
+against max w_j·|v_j| is that entry's share of the Newton matrix I − γJ. */
+bool CvodeStepper::Impl::patternHolds(double t, const double* y, const double* fy, double minInc, SUNMatrix J) {
+    const double* w = N_VGetArrayPointer(ewt_);
+    double h = 0;
+    CVodeGetCurrentStep(cv_, &h);
+    std::vector<double> yp(y, y + ny_), fp(ny_), r(ny_);
+    double vmax = 0;
+    for (int j = 0; j < ny_; ++j) {
+        yp[j] = y[j] + ((j * 7919) % 3 == 1 ? -1 : 1) * minInc / w[j];  // signs fixed, not all alike
+        vmax = std::max(vmax, std::abs(yp[j] - y[j]) * w[j]);
+    }
+    if (rhs(t, yp.data(), fp.data()) != 0) return false;
+    ++jacRealizations_;
+    for (int i = 0; i < ny_; ++i) r[i] = fp[i] - fy[i];
+    for (int j = 0; j < ny_; ++j) {
+        const double vj = yp[j] - y[j];
+        const double* col = SUNDenseMatrix_Column(J, j);
+        for (int i = 0; i < ny_; ++i) r[i] -= col[i] * vj;
+    }
+    double worst = 0;
+    for (int i = 0; i < ny_; ++i) worst = std::max(worst, std::abs(h) * w[i] * std::abs(r[i]));
+    worst = vmax > 0 ? worst / vmax : 0;
+    return worst <= kPatternMiss;
 }
 
 void CvodeStepper::Impl::learnPattern(double t, const double* y, const double* fy, SUNMatrix J) {
@@ -302,7 +337,8 @@ int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix 
             return 0;
         }
         ++pattern_->sinceLearnt;
-        const std::vector<double> inc = increments(y, fy);
+        double minInc = 0;
+        const std::vector<double> inc = increments(y, fy, &minInc);
         SUNMatZero(J);
         std::vector<double> yp(y, y + ny_), fp(ny_);
         for (const std::vector<int>& group : structure.groups()) {
@@ -318,6 +354,11 @@ int CvodeStepper::Impl::jacobian(double t, N_Vector yv, N_Vector fyv, SUNMatrix 
         for (const auto& [qRow, uCol] : structure.exactRows()) SUNDenseMatrix_Column(J, uCol)[qRow] = 1.0;
         groupSum_ += long(structure.groups().size());
         ++structuredJacs_;
+        if (!patternHolds(t, y, fy, minInc, J)) {  // learn the missing dependence now
+            ++patternMisses_;
+            learnPattern(t, y, fy, J);
+            pattern_->sinceLearnt = 0;
+        }
         keep(J);
         return 0;
     } catch (const std::exception& e) {
@@ -390,6 +431,7 @@ void CvodeStepper::Impl::restart(const State& s, bool sameMode) {
         ++restarts_;
     }
     work_ = s;
+    rootPending_ = false;
     if (!sameMode || !pattern_) selectPattern(s);
     sys_.calcEventTriggerInfo(s, triggers_);
     rootDir_.assign(triggers_.size(), 0);
@@ -432,6 +474,8 @@ CvodeStats CvodeStepper::Impl::stats() const {
     r.jacobianEvaluations = jacobians_;
     r.projections = projections_;
     r.restarts = restarts_;
+    r.zeroWitnessRestarts = zeroRestarts_;
+    r.patternMisses = patternMisses_;
     r.rootReturns = rootReturns_;
     r.scheduledEvents = scheduled_;
     r.patternsLearnt = patterns_;
@@ -484,14 +528,12 @@ void CvodeStepper::Impl::handle(Event::Cause cause, const Array_<EventId>& ids, 
     realizeDerivatives(s);
     const Stage lowest = hr.getLowestModifiedStage();
 
-    // CVODE stops with an error when a root function is exactly 0 at a root
-    // it returned and stays there (a body resting where its witness is 0);
-    // a restart masks such a function until it moves away from 0.
-    const Vector& w = s.getEventTriggers();
-    bool zeroWitness = false;
-    for (int i = 0; i < w.size(); ++i) zeroWitness = zeroWitness || w[i] == 0;
-    if (lowest < Stage::Report || zeroWitness || (atStopTime && opt_.restartAtBreakpoints))
-        restart(s, lowest > Stage::Instance);
+    const bool restarting = lowest < Stage::Report || (atStopTime && opt_.restartAtBreakpoints);
+    if (restarting) restart(s, lowest > Stage::Instance);
+    // Not restarted after a root return: CVODE refuses to go on if a root
+    // function it watches is exactly 0 here and just after (a body resting
+    // where its witness is 0); stepTo then restarts, which masks it.
+    rootPending_ = !restarting && cause == Event::Cause::Triggered;
     out_ = s;
     realizeDerivatives(out_);
 }
@@ -549,6 +591,14 @@ void CvodeStepper::Impl::stepTo(double tOut) {
         double tret = tCur;
         lastError_.clear();
         const int flag = CVode(cv_, target, y_, &tret, CV_NORMAL);
+        if (flag == CV_ILL_INPUT && rootPending_) {
+            // "Root found at and very near t" (see handle): restart at the
+            // handled state, which masks the witness that sits at 0.
+            ++zeroRestarts_;
+            restart(out_, true);
+            continue;
+        }
+        rootPending_ = false;
         if (flag < 0) fail(flag, tret);
         if (flag == CV_ROOT_RETURN) {
             ++rootReturns_;

@@ -64,8 +64,10 @@ struct CvodeStats {
     long linearSolverSetups = 0;    ///< Newton matrix factorisations
     long projections = 0;           ///< projections onto the constraints
     long restarts = 0;              ///< CVODE re-initialisations (events, breakpoints, recoveries)
+    long zeroWitnessRestarts = 0;   ///< of which for a root function left at exactly 0 after a root return
     long rootReturns = 0, scheduledEvents = 0;
     long patternsLearnt = 0;      ///< full difference quotients that (re)learnt the sparsity pattern
+    long patternMisses = 0;       ///< of which because a structured Jacobian missed a dependence
     double meanColumnGroups = 0;  ///< right-hand sides per structured Jacobian, on average
 };
 

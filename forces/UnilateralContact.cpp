@@ -79,15 +79,18 @@ void UnilateralContact::onReleaseArm(State& s) const {
     if (isClosed(s) && !isArmed(s)) armed_.set(s, true);
 }
 
-/** Open: witness ġ falling through zero, i.e. the apex of a hop. Without it
-a hop shorter than one integrator step — the late bounces of a restitution
-sequence — is stepped over and the bodies pass through each other: the apex
-event cuts the step there, so the witness g of the touch event is positive at
-the start of the descent and its zero crossing is seen. Every return to
-contact passes an apex, so this is also where a disarmed contact that has
-cleared the hysteresis (g > h) is armed. (A separate witness h − g would come
-and go unseen inside the one step that spans a short hop.) */
-double UnilateralContact::apexWitness(const State& s) const { return isClosed(s) ? 1.0 : getGapRate(s); }
+/** Open and disarmed: witness ġ falling through zero, i.e. the apex of a hop.
+Without it a hop shorter than one integrator step — the late bounces of a
+restitution sequence, each leaving from g = 0 disarmed — is stepped over and
+the bodies pass through each other: the apex event cuts the step there, so the
+witness g of the touch event is positive at the start of the descent and its
+zero crossing is seen. Every return to contact passes an apex, so this is also
+where a disarmed contact that has cleared the hysteresis (g > h) is armed. (A
+separate witness h − g would come and go unseen inside the one step that spans
+a short hop.) An armed contact's touch witness is g itself, positive at every
+step's start, so its apex cuts nothing that matters; watching it made an event
+of every sign change of ġ's round-off on a body at rest far from its stop. */
+double UnilateralContact::apexWitness(const State& s) const { return isClosed(s) || isArmed(s) ? 1.0 : getGapRate(s); }
 
 void UnilateralContact::onApex(State& s) const {
     if (stop_ || isClosed(s) || isArmed(s)) return;
