@@ -3,8 +3,10 @@
 // accuracy tightens; witness events at the analytic crossings of a body under
 // constant force; a scheduled event handled at its time; and the structured
 // Jacobian (exact q' = u rows, grouped columns) giving the dense one's
-// solution for fewer right-hand sides. JacobianStructure's grouping is
-// checked on a known pattern.
+// solution for fewer right-hand sides, also where a dependence was 0 where
+// the pattern was learnt (a penalty stop); a root return that changes nothing
+// keeps CVODE's history. JacobianStructure's grouping is checked on a known
+// pattern.
 #include "core/CvodeStepper.h"
 #include "core/CvodeStepper_internal.h"
 #include "core/Plant.h"
@@ -169,6 +171,100 @@ TEST(CvodeStepper, StructuredJacobianGivesTheDenseSolutionForFewerRightHandSides
     // (plus the energy integral's zero column, never differenced).
     EXPECT_LT(double(ss.jacobianRealizations) / ss.jacobianEvaluations,
               0.5 * double(sd.jacobianRealizations) / sd.jacobianEvaluations);
+}
+
+TEST(CvodeStepper, RootReturnThatChangesNothingKeepsTheIntegratorHistory) {
+    // x = cos(ωt): a no-op witness on ẋ fires at every turning point t = kπ/ω;
+    // a second witness, max(0, 0.1 − t), falls to exactly 0 at 0.1 s and stays
+    // there. CVODE refuses to go on past a root return while a root function
+    // it watches sits at 0; one restart masks it, and the later no-op returns
+    // must not restart CVODE (order 1, a fresh step) again.
+    const double w = 20.0;
+    Plant plant;
+    MobilizedBody::Slider body(plant.updMatter().updGround(), Transform(), Body::Rigid(unitMass()), Transform());
+    Force::MobilityLinearSpring(plant.updForces(), body, MobilizerUIndex(0), w * w * kM, 0.0);
+    std::vector<double> turns, zeroAt;
+    addWitnessEvent(
+        plant.updSystem(), {Stage::Velocity, Crossing::Both, {}},
+        [&body](const State& s) { return body.getOneU(s, 0); }, [&](State& s) { turns.push_back(s.getTime()); });
+    addWitnessEvent(
+        plant.updSystem(), {Stage::Time, Crossing::Falling, {}},
+        [](const State& s) { return std::max(0.0, 0.1 - s.getTime()); },
+        [&](State& s) { zeroAt.push_back(s.getTime()); });
+    State s = plant.finalize();
+    body.setOneQ(s, 0, 1.0);
+    CvodeOptions o;
+    o.accuracy = 1e-9;
+    CvodeStepper stepper(plant.getSystem(), o);
+    stepper.initialize(s);
+    stepper.stepTo(1.0);
+    const CvodeStats st = stepper.getStats();
+    ASSERT_EQ(zeroAt.size(), 1u);
+    // Not a sign change: reported where CVODE first sees the exact 0 (a step's end).
+    EXPECT_GE(zeroAt[0], 0.1);
+    EXPECT_LE(zeroAt[0], 0.1 + o.maxStep);
+    const int n = int(1.0 * w / M_PI);  // turning points in (0, 1] s
+    ASSERT_EQ(int(turns.size()), n);
+    for (int k = 0; k < n; ++k) EXPECT_NEAR(turns[k], (k + 1) * M_PI / w, 1e-8) << "turn " << k;
+    EXPECT_NEAR(body.getOneQ(stepper.getState(), 0), std::cos(w * 1.0), 1e-6);
+    EXPECT_EQ(st.rootReturns, n + 1);
+    EXPECT_EQ(st.restarts, 1) << "one restart for the witness left at 0, none for the no-op returns";
+}
+
+namespace {
+/** A stop at x = 0 as a stiff penalty force k·max(0, −x) (no event, no mode):
+nothing depends on x while the body is above it. */
+class PenaltyStop : public Force::Custom::Implementation {
+public:
+    PenaltyStop(const MobilizedBody& b, double k) : b_(b), k_(k) {}
+    void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mf) const override {
+        b_.applyOneMobilityForce(s, 0, k_ * std::max(0.0, -b_.getOneQ(s, 0)), mf);
+    }
+    Real calcPotentialEnergy(const State& s) const override {
+        const double x = std::min(0.0, b_.getOneQ(s, 0));
+        return 0.5 * k_ * x * x;
+    }
+
+private:
+    MobilizedBody b_;
+    double k_;
+};
+}  // namespace
+
+TEST(CvodeStepper, StructuredJacobianLearnsADependenceThatWasZeroWhereItWasLearnt) {
+    // A body dropped from 1 m under gravity onto the penalty stop: elastic, so
+    // it returns to 1 m after each bounce. The pattern learnt in flight has no
+    // ∂u̇/∂x; inside the stop that entry is k/m, and without it Newton's
+    // iteration is wrong by γ·k/m.
+    auto run = [](const std::string& jac, std::vector<double>& x, RunStats& st) {
+        Plant plant;
+        MobilizedBody::Slider body(plant.updMatter().updGround(), Transform(), Body::Rigid(unitMass()), Transform());
+        Force::MobilityConstantForce(plant.updForces(), body, MobilizerUIndex(0), -10.0 * kM);
+        Force::Custom(plant.updForces(), new PenaltyStop(body, 1e8));
+        State s = plant.finalize();
+        body.setOneQ(s, 0, 1.0);
+        SolverOptions o = cvode(1e-6, jac);
+        o.maxStep = 1e-3;
+        o.outputDt = 1e-3;
+        st = Simulation(plant.getSystem(), o).run(s, 2.0, [&](const State& sample) {
+            x.push_back(body.getOneQ(sample, 0));
+        });
+    };
+    std::vector<double> xs, xd;
+    RunStats ss, sd;
+    run("structured", xs, ss);
+    run("dense", xd, sd);
+    ASSERT_EQ(xs.size(), xd.size());
+    double worst = 0, peak = 0;
+    for (std::size_t i = 0; i < xs.size(); ++i) worst = std::max(worst, std::abs(xs[i] - xd[i]));
+    for (std::size_t i = xs.size() / 2; i < xs.size(); ++i) peak = std::max(peak, xs[i]);
+    std::printf("structured vs dense: max |dx| %.3g m; second half's peak %.6f m; realisations %ld / %ld\n", worst,
+                peak, ss.realizations, sd.realizations);
+    // Both solve the same corrector equations, to Newton's tolerance (CVODE:
+    // a tenth of the error tolerance); a Jacobian may change only the
+    // iteration, never the step it converges to.
+    EXPECT_LT(worst, 0.1 * 1e-6 * 1.0);
+    EXPECT_NEAR(peak, 1.0, 1e-4);
 }
 
 TEST(JacobianStructure, GroupsColumnsWithDisjointRowsAndSkipsExactAndEmptyOnes) {

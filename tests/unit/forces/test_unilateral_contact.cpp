@@ -6,7 +6,10 @@
 // compliant → rigid as k grows, energy balance with impulse losses,
 // simultaneous impacts that must not leave a contact open at a shut gap
 // (the piston passing through its tappet), and a release at zero gap under
-// zero force followed by a landing (touch hysteresis, armed at the apex).
+// zero force followed by a landing (touch hysteresis, armed at the apex);
+// the bounce sequence on the CVODE driver too, and no event from an armed
+// contact in flight.
+#include "core/CvodeStepper.h"
 #include "core/Simulation.h"
 #include "core/WitnessEvent.h"
 #include "forces/UnilateralContact.h"
@@ -84,13 +87,18 @@ struct Drop {
 
 }  // namespace
 
-TEST(UnilateralContact, ImpactSpeedBounceSequenceAndCapture) {
+namespace {
+/** The drop's bounce sequence (e = 0.5) under `integrator`: impact speeds and
+times against the analytic ones, then capture and the closed force. The k-th
+impact time within 1e-7 s + positionTol·Σ_{j≤k} 2/v_j: a position error δx
+at an impact at speed v moves it by δx/v, and every later one with it. */
+void checkBounceSequence(const std::string& integrator, double positionTol) {
     UnilateralContactSpec spec;
     spec.restitution = 0.5;
     spec.captureSpeed = 1e-3;
     Drop d(spec);
     const double a = d.a(), v0 = std::sqrt(2 * a * d.L), t0 = std::sqrt(2 * d.L / a);
-    Simulation sim(d.plant.getSystem(), opts());
+    Simulation sim(d.plant.getSystem(), opts(integrator));
     double minGap = 1e9, closedForceErr = 0;
     sim.run(d.s, 0.5, [&](const State& st) {
         minGap = std::min(minGap, d.stop->getGap(st));
@@ -99,10 +107,13 @@ TEST(UnilateralContact, ImpactSpeedBounceSequenceAndCapture) {
     // Analytic bounce sequence: speeds v0·e^k, impact times t0 + Σ 2·v0·e^j / a.
     int expected = 0;
     double v = v0, t = t0;
-    std::vector<double> times;
+    std::vector<double> times, bounds;
+    double carried = 0;
     while (true) {
         ++expected;
         times.push_back(t);
+        carried += 2 * positionTol / v;
+        bounds.push_back(1e-7 + carried);
         if (v <= spec.captureSpeed) break;  // this impact captures
         v *= spec.restitution;
         t += 2 * v / a;
@@ -113,7 +124,7 @@ TEST(UnilateralContact, ImpactSpeedBounceSequenceAndCapture) {
     const auto& ev = d.plant.getEventLog().getEvents();
     ASSERT_EQ(int(ev.size()), expected);
     for (int k = 0; k < expected; ++k) {
-        EXPECT_NEAR(ev[k].time, times[k], 1e-7) << "impact " << k;
+        EXPECT_NEAR(ev[k].time, times[k], bounds[k]) << "impact " << k;
         EXPECT_EQ(ev[k].subsystem, "contact:stop");
         EXPECT_EQ(ev[k].to, k + 1 < expected ? "impact" : "closed");
     }
@@ -126,6 +137,41 @@ TEST(UnilateralContact, ImpactSpeedBounceSequenceAndCapture) {
     EXPECT_NEAR(d.stop->getConstraint().getMultipliersAsVector(d.s)[0], -d.F, 1e-9 * d.F);
     EXPECT_NEAR(d.body.getOneQ(d.s, 0), 0, 1e-12);
     EXPECT_NEAR(d.body.getOneU(d.s, 0), 0, 1e-10);
+}
+}  // namespace
+
+// RK-Merson integrates the parabolic hops exactly: events to 1e-7 s.
+TEST(UnilateralContact, ImpactSpeedBounceSequenceAndCapture) { checkBounceSequence("rkmerson", 0); }
+
+// The same sequence on the project's CVODE driver: each hop leaves from g = 0
+// disarmed, and its apex (the only one watched) must still cut the step so
+// that the next impact is located. Its absolute position tolerance, accuracy ×
+// 1 m = 1e-9 m, is 1 % of the last hops' heights (~1e-7 m).
+TEST(UnilateralContact, CvodeLocatesTheBounceSequenceAtTheAnalyticTimes) { checkBounceSequence("cvode", 1e-9); }
+
+TEST(UnilateralContact, ArmedContactInFlightRaisesNoEvent) {
+    // A body oscillating on a spring about 0.5 m, ±0.1 m, above a stop at 0:
+    // the contact is open and armed throughout, its touch witness g ≥ 0.4 m.
+    // The turning points (ġ falling through 0) are no event of the contact's:
+    // only a disarmed contact's apex is watched.
+    Plant plant;
+    auto b = addSlider(plant, 1.0);
+    UnilateralContact c("stop", plant, {b}, {1.0}, 0.0, UnilateralContactSpec{});
+    Force::MobilityLinearSpring(plant.updForces(), b, MobilizerUIndex(0), 400.0, 0.5);
+    State s = plant.finalize();
+    b.setOneQ(s, 0, 0.6);
+    c.initialize(s);
+    plant.updAux().applyZWeights(s);
+    ASSERT_FALSE(c.isClosed(s));
+    ASSERT_TRUE(c.isArmed(s));
+    CvodeOptions o;
+    o.accuracy = 1e-8;
+    CvodeStepper stepper(plant.getSystem(), o);
+    stepper.initialize(s);
+    stepper.stepTo(1.0);  // three periods of 2π/20 s
+    EXPECT_EQ(stepper.getStats().rootReturns, 0);
+    EXPECT_NEAR(b.getOneQ(stepper.getState(), 0), 0.5 + 0.1 * std::cos(20.0), 1e-5);
+    EXPECT_EQ(plant.getEventLog().count("contact:stop"), 0);
 }
 
 TEST(UnilateralContact, PlasticImpactCapturesAtFirstTouchAndEnergyBalances) {
