@@ -119,6 +119,9 @@ private:
     };
     std::map<std::vector<int>, ModePattern> modePatterns_;
     ModePattern* pattern_ = nullptr;  // the current mode's
+    /** The union of every mode's learnt pattern: a new mode's first guess,
+    checked like any pattern (patternHolds) instead of learnt afresh. */
+    internal::JacobianStructure allModes_;
     std::vector<int> structuredQRate_;
     void selectPattern(const State& s);
     long groupSum_ = 0, structuredJacs_ = 0;
@@ -313,6 +316,7 @@ void CvodeStepper::Impl::learnPattern(double t, const double* y, const double* f
     std::vector<const double*> columns(ny_);
     for (int j = 0; j < ny_; ++j) columns[j] = SUNDenseMatrix_Column(J, j);
     pattern_->structure.learn(columns);
+    allModes_.learn(columns);
     ++patterns_;
 }
 
@@ -388,6 +392,7 @@ void CvodeStepper::Impl::setup(const State& s) {
     structuredQRate_ = opt_.jacobian == "structured" ? qRate : std::vector<int>(nq_, -1);
     modePatterns_.clear();
     pattern_ = nullptr;
+    allModes_.reset(ny_, nq_, structuredQRate_);
 
     cv_ = CVodeCreate(CV_BDF, ctx_);
     if (!cv_) throw std::runtime_error("CVODE: CVodeCreate failed");
@@ -447,7 +452,7 @@ void CvodeStepper::Impl::selectPattern(const State& s) {
     std::vector<int> key = internal::enabledConstraints(sys_, s);
     if (opt_.appendModeKey) opt_.appendModeKey(s, key);
     auto [it, created] = modePatterns_.try_emplace(std::move(key));
-    if (created) it->second.structure.reset(ny_, nq_, structuredQRate_);
+    if (created) it->second.structure = allModes_;
     pattern_ = &it->second;
 }
 

@@ -10,11 +10,13 @@ What it does that Simbody's CPodesIntegrator does not:
   CPodesIntegrator uses one scalar tolerance for every state;
 - a Jacobian by column groups: the rows q̇ = u of the one-coordinate mobilisers
   are set exactly, and the other columns are differenced in groups whose rows
-  do not overlap (a column colouring of the pattern found by a full
-  difference quotient at the first Jacobian of each mode), so one right-hand
-  side serves several columns. A stale pattern can only slow Newton, never
-  the accepted solution, which is still held to the error test; the pattern is
-  relearnt after every mode change and every few Jacobians.
+  do not overlap (a column colouring of the pattern found by full difference
+  quotients; a new mode starts from the union of every mode's), so one
+  right-hand side serves several columns. A pattern that lacks a dependence
+  (one that was 0 where it was learnt) can let Newton converge to a wrong
+  step, which the error test does not see: every structured Jacobian is
+  checked by one more right-hand side along a fixed direction, and the
+  pattern relearnt where it fails, and every few Jacobians.
 - the Jacobian kept across an event that changes nothing at Instance stage or
   below (an input breakpoint, a scheduled no-op), and a counted account of the
   realisations the Jacobian costs.
@@ -22,7 +24,8 @@ Event protocol (as Simbody's TimeStepper): scheduled events stop the
 integrator at their time (CVODE stop time); event triggers are CVODE root
 functions with Simbody's rising/falling directions, handled on the state just
 after the sign change; after a handler changes the state below Report stage
-the integrator restarts from the handled state. Output states are CVODE's
+the integrator restarts from the handled state (and after a root return that
+changed nothing only if CVODE then refuses a root function left at exactly 0). Output states are CVODE's
 interpolant, projected onto the constraints. */
 #pragma once
 
