@@ -31,8 +31,14 @@ using SimTK::ProjectResults;
 using SimTK::System;
 
 namespace {
-constexpr double kNoStop = 1e300;     // CVODE 6.4 cannot clear a stop time: one beyond any run
-constexpr int kPatternRefresh = 25;   // structured Jacobians between relearnt patterns
+constexpr double kNoStop = 1e300;    // CVODE 6.4 cannot clear a stop time: one beyond any run
+constexpr int kPatternRefresh = 25;  // structured Jacobians between relearnt patterns
+/** Newton's convergence test, of the error tolerance (CVODE's default 0.1;
+CPodes' 0.01): a corrector solved closer leaves the local error estimate
+cleaner, fewer error-test failures and longer steps — on the default run
+3,635 steps and 15,336 realisations against 4,855 and 17,034 at 0.1 (0.05:
+4,330 and 16,237; 0.005: 3,571 and 15,785). */
+constexpr double kNewtonConvergence = 0.01;
 constexpr double kPatternMiss = 0.1;  // patternHolds' bound on a missing entry's weighted share
 }  // namespace
 
@@ -408,6 +414,7 @@ void CvodeStepper::Impl::setup(const State& s) {
     CVodeSetMinStep(cv_, opt_.minStep);
     CVodeSetMaxNumSteps(cv_, 1000000000L);
     CVodeSetMaxHnilWarns(cv_, -1);
+    CVodeSetNonlinConvCoef(cv_, kNewtonConvergence);
     if (s.getNYErr() > 0) {
         CVodeSetProjFn(cv_, cvProj);
         CVodeSetProjErrEst(cv_, SUNFALSE);

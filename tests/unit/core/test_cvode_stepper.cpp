@@ -232,38 +232,40 @@ private:
 }  // namespace
 
 TEST(CvodeStepper, StructuredJacobianLearnsADependenceThatWasZeroWhereItWasLearnt) {
-    // A body dropped from 1 m under gravity onto the penalty stop: elastic, so
-    // it returns to 1 m after each bounce. The pattern learnt in flight has no
+    // A body dropped from 1 m under gravity onto the penalty stop (elastic: it
+    // returns to 1 m after each bounce). The pattern learnt in flight has no
     // ∂u̇/∂x; inside the stop that entry is k/m, and without it Newton's
-    // iteration is wrong by γ·k/m.
-    auto run = [](const std::string& jac, std::vector<double>& x, RunStats& st) {
+    // iteration is wrong by γ·k/m and may converge to a wrong step, which the
+    // error test does not see. Against a run at 1e-9: the structured
+    // Jacobian's error no more than the dense one's (plus the accuracy).
+    auto run = [](const std::string& jac, double accuracy, std::vector<double>& x) {
         Plant plant;
         MobilizedBody::Slider body(plant.updMatter().updGround(), Transform(), Body::Rigid(unitMass()), Transform());
         Force::MobilityConstantForce(plant.updForces(), body, MobilizerUIndex(0), -10.0 * kM);
         Force::Custom(plant.updForces(), new PenaltyStop(body, 1e8));
         State s = plant.finalize();
         body.setOneQ(s, 0, 1.0);
-        SolverOptions o = cvode(1e-6, jac);
+        SolverOptions o = cvode(accuracy, jac);
         o.maxStep = 1e-3;
         o.outputDt = 1e-3;
-        st = Simulation(plant.getSystem(), o).run(s, 2.0, [&](const State& sample) {
+        Simulation(plant.getSystem(), o).run(s, 2.0, [&](const State& sample) {
             x.push_back(body.getOneQ(sample, 0));
         });
     };
-    std::vector<double> xs, xd;
-    RunStats ss, sd;
-    run("structured", xs, ss);
-    run("dense", xd, sd);
-    ASSERT_EQ(xs.size(), xd.size());
-    double worst = 0, peak = 0;
-    for (std::size_t i = 0; i < xs.size(); ++i) worst = std::max(worst, std::abs(xs[i] - xd[i]));
+    std::vector<double> xs, xd, xr;
+    run("structured", 1e-6, xs);
+    run("dense", 1e-6, xd);
+    run("dense", 1e-9, xr);
+    ASSERT_EQ(xs.size(), xr.size());
+    ASSERT_EQ(xd.size(), xr.size());
+    double errS = 0, errD = 0, peak = 0;
+    for (std::size_t i = 0; i < xr.size(); ++i) {
+        errS = std::max(errS, std::abs(xs[i] - xr[i]));
+        errD = std::max(errD, std::abs(xd[i] - xr[i]));
+    }
     for (std::size_t i = xs.size() / 2; i < xs.size(); ++i) peak = std::max(peak, xs[i]);
-    std::printf("structured vs dense: max |dx| %.3g m; second half's peak %.6f m; realisations %ld / %ld\n", worst,
-                peak, ss.realizations, sd.realizations);
-    // Both solve the same corrector equations, to Newton's tolerance (CVODE:
-    // a tenth of the error tolerance); a Jacobian may change only the
-    // iteration, never the step it converges to.
-    EXPECT_LT(worst, 0.1 * 1e-6 * 1.0);
+    std::printf("max |x - x(1e-9)|: structured %.3g m, dense %.3g m; second half's peak %.6f m\n", errS, errD, peak);
+    EXPECT_LT(errS, errD + 1e-6 * 1.0);
     EXPECT_NEAR(peak, 1.0, 1e-4);
 }
 
