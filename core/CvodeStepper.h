@@ -24,9 +24,9 @@ Event protocol (as Simbody's TimeStepper): scheduled events stop the
 integrator at their time (CVODE stop time); event triggers are CVODE root
 functions with Simbody's rising/falling directions, handled on the state just
 after the sign change; after a handler changes the state below Report stage
-the integrator restarts from the handled state (and after a root return that
-changed nothing only if CVODE then refuses a root function left at exactly 0). Output states are CVODE's
-interpolant, projected onto the constraints. */
+the integrator restarts from the handled state (after a root return that
+changed nothing, only if CVODE then refuses a root function left at exactly
+0). Output states are CVODE's interpolant, projected onto the constraints. */
 #pragma once
 
 #include "core/NonCopyable.h"
