@@ -209,6 +209,7 @@ TEST(CvodeStepper, RootReturnThatChangesNothingKeepsTheIntegratorHistory) {
     EXPECT_NEAR(body.getOneQ(stepper.getState(), 0), std::cos(w * 1.0), 1e-6);
     EXPECT_EQ(st.rootReturns, n + 1);
     EXPECT_EQ(st.restarts, 1) << "one restart for the witness left at 0, none for the no-op returns";
+    EXPECT_EQ(st.zeroWitnessRestarts, 1);
 }
 
 namespace {
