@@ -107,7 +107,10 @@ TEST(EnergyBalance, DefaultRunClosesOverTheWholeDriveline) {
 TEST(EnergyBalance, ResidualShrinksWithTighterAccuracy) {
     double prev = 0;
     double first = 0;
-    for (double acc : {1e-5, 1e-7}) {
+    // Three decades apart: a decade or two is within the residual's scatter
+    // (1e-7 → 1e-8 shrank it 2.7×, 1e-6 → 1e-7 6×, on the tree before the
+    // contacts' apex witness was watched only while disarmed).
+    for (double acc : {1e-5, 1e-8}) {
         const ScenarioRunResult r = runDefault(acc);
         const double res = std::abs(r.finalEnergy.residual(r.initialEnergy));
         std::printf("accuracy %.0e: residual %.3g J, relative %.3g, %ld steps\n", acc, res,
