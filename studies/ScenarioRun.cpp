@@ -186,6 +186,9 @@ ScenarioRunResult runWith(const Parameters& p, const Scenario& sc, const Control
     ShiftMetricsOptions mo;
     mo.requestTime = shiftRequestTime(sc);
     r.summary["shift_metrics"] = shiftMetricsJson(computeShiftMetrics(r, p, mo));
+    // A run of several shifts (a drive cycle): each in its own window.
+    if (const std::vector<ShiftMetrics> each = computeEachShiftMetrics(r, p, sc); !each.empty())
+        r.summary["shifts"] = eachShiftMetricsJson(each, sc);
     if (!sampleTimes.empty()) {
         r.summary["duration_s"] = sampleTimes.back();
         r.summary["sampling"] = "given";

@@ -78,7 +78,26 @@ const std::vector<ShiftMetricInfo>& shiftMetricColumns() {
     return c;
 }
 
+std::vector<GearRequest> gearRequests(const Scenario& sc) {
+    std::vector<GearRequest> out;
+    int gear = sc.gear0;
+    for (const auto& [t, g] : sc.gearSchedule)
+        if (g != gear) out.push_back({t, g}), gear = g;
+    if (sc.controller) {
+        gear = sc.gear0;
+        std::vector<GearRequest> c;
+        for (const ShiftRequest& q : sc.controller->shifts)
+            if (q.gear != gear) c.push_back({q.t, q.gear}), gear = q.gear;
+        out.insert(out.end(), c.begin(), c.end());
+        std::stable_sort(out.begin(), out.end(), [](const GearRequest& a, const GearRequest& b) { return a.t < b.t; });
+    }
+    return out;
+}
+
 double shiftRequestTime(const Scenario& sc) {
+    if (sc.controller)
+        for (const ShiftRequest& q : sc.controller->shifts)
+            if (q.gear != sc.gear0) return gearRequests(sc).front().t;  // the tables are the driver's demand
     double t = sc.gearSchedule.empty() ? kNaN : sc.gearSchedule.front().first;
     if (sc.controller && !sc.controller->shifts.empty() && !(sc.controller->shifts.front().t >= t))
         t = sc.controller->shifts.front().t;
@@ -103,18 +122,22 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
     const std::vector<double>& Tgw = tr.getColumn("T_gw");
     const std::vector<double>& Tw = tr.getColumn("T_w");
     ShiftMetrics m;
+    const double w0 = o.windowStart, w1 = o.windowEnd;
+    auto inWindow = [&](double time) { return time >= w0 && time < w1; };
 
     // Instants of the shift (see the header).
     m.requestTime = std::isnan(o.requestTime) ? requestFromTrace(tr) : o.requestTime;
     std::string clutchBeforeIn;  // last clutch state before t_in ("" if it never changed)
     bool endsAtLock = false;     // t_end is a clutch lock event
     for (const LoggedEvent& e : r.events.getEvents()) {
+        if (e.time >= w1) continue;
         if (e.subsystem == "gearbox") {
+            if (!inWindow(e.time)) continue;
             if (std::isnan(m.gearOutTime)) {
                 if (e.to == "Neutral") m.gearOutTime = e.time;
             } else if (std::isnan(m.gearInTime)) {
                 if (startsWith(e.to, "Synchro")) m.synchroStartTime = e.time;
-                if (startsWith(e.to, "Engaged")) m.gearInTime = e.time;
+                if (startsWith(e.to, "Engaged")) m.gearInTime = e.time, m.engaged = e.to;
             }
         } else if (e.subsystem == "clutch") {
             if (std::isnan(m.gearInTime))
@@ -143,6 +166,7 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
     if (t.size() >= 2) {
         double peak = 0;
         for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+            if (!inWindow(t[k]) || !inWindow(t[k + 1])) continue;
             const double da = ((Tgw[k + 1] - Tw[k + 1]) - (Tgw[k] - Tw[k])) / p.drivetrain.Jw;
             peak = std::max(peak, std::abs(da / (t[k + 1] - t[k])));
         }
@@ -172,10 +196,25 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
         }
     }
 
-    const nlohmann::json& en = r.summary.contains("energy") ? r.summary["energy"] : nlohmann::json();
-    if (en.contains("clutch_slip_loss_J")) m.clutchEnergy = en["clutch_slip_loss_J"].get<double>();
+    const bool wholeRun = std::isinf(w0) && w0 < 0 && std::isinf(w1) && w1 > 0;
+    if (wholeRun) {
+        const nlohmann::json& en = r.summary.contains("energy") ? r.summary["energy"] : nlohmann::json();
+        if (en.contains("clutch_slip_loss_J")) m.clutchEnergy = en["clutch_slip_loss_J"].get<double>();
+    } else if (tr.findSignal("T_c") >= 0 && tr.findSignal("omega_c1") >= 0 && tr.findSignal("omega_c2") >= 0) {
+        const std::vector<double>& Tc = tr.getColumn("T_c");
+        const std::vector<double>& wc1 = tr.getColumn("omega_c1");
+        const std::vector<double>& wc2 = tr.getColumn("omega_c2");
+        double E = 0;
+        for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+            if (!inWindow(t[k]) || !inWindow(t[k + 1])) continue;
+            E += 0.5 * (t[k + 1] - t[k]) *
+                 (std::abs(Tc[k] * (wc1[k] - wc2[k])) + std::abs(Tc[k + 1] * (wc1[k + 1] - wc2[k + 1])));
+        }
+        m.clutchEnergy = E;
+    }
 
     for (const LoggedEvent& e : r.events.getEvents()) {
+        if (!inWindow(e.time)) continue;
         if (!startsWith(e.subsystem, "contact:") || std::isnan(e.speed)) continue;
         ++m.impacts;
         if (!(e.speed <= m.peakImpactSpeed)) m.peakImpactSpeed = e.speed;
@@ -189,6 +228,19 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
         if (!std::isnan(e.impulse) && !(e.impulse <= m.peakImpactImpulse)) m.peakImpactImpulse = e.impulse;
     }
     return m;
+}
+
+std::vector<ShiftMetrics> computeEachShiftMetrics(const ScenarioRunResult& r, const Parameters& p, const Scenario& sc) {
+    const std::vector<GearRequest> q = gearRequests(sc);
+    std::vector<ShiftMetrics> out;
+    if (q.size() < 2) return out;
+    for (std::size_t k = 0; k < q.size(); ++k) {
+        ShiftMetricsOptions o;
+        o.requestTime = o.windowStart = q[k].t;
+        if (k + 1 < q.size()) o.windowEnd = q[k + 1].t;
+        out.push_back(computeShiftMetrics(r, p, o));
+    }
+    return out;
 }
 
 nlohmann::json shiftMetricsJson(const ShiftMetrics& m) {
@@ -205,6 +257,21 @@ nlohmann::json shiftMetricsJson(const ShiftMetrics& m) {
     j["peak_impact_speed_by_contact"] = stops;
     j["units"] = "SI, as the cases.csv columns of amtsim sweep (docs/sweep.md)";
     return j;
+}
+
+nlohmann::json eachShiftMetricsJson(const std::vector<ShiftMetrics>& m, const Scenario& sc) {
+    const std::vector<GearRequest> q = gearRequests(sc);
+    nlohmann::json out = nlohmann::json::array();
+    for (std::size_t k = 0; k < m.size() && k < q.size(); ++k) {
+        nlohmann::json j = shiftMetricsJson(m[k]);
+        const bool done = q[k].gear == 0
+                              ? std::isfinite(m[k].gearOutTime)
+                              : m[k].engaged == "Engaged" + std::to_string(q[k].gear) && std::isfinite(m[k].endTime);
+        j["target_gear"] = q[k].gear;
+        j["completed"] = done;
+        out.push_back(std::move(j));
+    }
+    return out;
 }
 
 }  // namespace amt

@@ -38,6 +38,14 @@ struct ShiftMetricsOptions {
     double requestTime = std::numeric_limits<double>::quiet_NaN();
     /// Torque counts as interrupted below this fraction of T_gw(t_req) [-].
     double interruptionFraction = 0.1;
+    /** The shift's window [s]: only gearbox and contact events and trace
+    samples in [windowStart, windowEnd) count (clutch events before it still
+    give the clutch's state at its start). Default: the whole run. A window
+    narrower than the run takes the clutch energy from the trace (trapezoid of
+    |T_c (ω_c1 − ω_c2)| at the trace's samples) instead of the summary's
+    integral, and so resolves it only at the trace's output_dt. */
+    double windowStart = -std::numeric_limits<double>::infinity();
+    double windowEnd = std::numeric_limits<double>::infinity();
 };
 
 /** The metrics of one run; units in the member comments. */
@@ -80,6 +88,7 @@ struct ShiftMetrics {
     double peakImpactImpulse = nan;
     /// Largest approach speed per contact (stop) [m/s], by contact name (the event's subsystem without `contact:`).
     std::vector<std::pair<std::string, double>> peakImpactSpeedByContact;
+    std::string engaged;  ///< the state entered at t_in (`Engaged<k>`); empty without t_in
     /// Instants used above [s] (NaN if absent).
     double requestTime = nan, gearOutTime = nan, gearInTime = nan, synchroStartTime = nan, endTime = nan;
 };
@@ -95,15 +104,40 @@ struct ShiftMetricInfo {
 /** The metric columns of cases.csv, in order. */
 const std::vector<ShiftMetricInfo>& shiftMetricColumns();
 
-/** t_req from the scenario's tables: the earliest breakpoint x[i] with
-y[i+1] != y[i] among T_e, T_cM, n_c, p_cp, i_1, i_2, rank, and the first
-gear-schedule time, and the first shift request of a controller's `shifts:`
-(control/ControllerSpec.h); NaN if nothing changes. */
+/** t_req from the scenario: with a controller whose `shifts:` change the gear
+(gearRequests), its first such request — the tables are then the driver's
+demand, whose changes are not a shift (a drive cycle lifts the throttle before
+the request); otherwise the earliest breakpoint x[i] with y[i+1] != y[i] among
+T_e, T_cM, n_c, p_cp, i_1, i_2, rank, the first gear-schedule time and the
+first controller request (a launch's request keeps its gear: the driver's
+demand starts it); NaN if nothing changes. */
 double shiftRequestTime(const Scenario& sc);
+
+/** A request that changes the target gear: a controller's shift request to a
+gear other than the one engaged or requested before it (the scenario's initial
+gear to begin with), or a gear-schedule entry that changes the gear. */
+struct GearRequest {
+    double t = 0;  ///< [s]
+    int gear = 0;  ///< target gear, 0..6
+};
+
+/** The gear-changing requests of a scenario, in time order (see GearRequest). */
+std::vector<GearRequest> gearRequests(const Scenario& sc);
 
 /** Metrics of a finished run. `p` supplies Jw (the parameters the run used).
 @throws std::invalid_argument if the trace lacks time, T_gw or T_w */
 ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p, const ShiftMetricsOptions& o = {});
+
+/** One ShiftMetrics per gear-changing request (gearRequests(sc)), each in its
+window [t_req(k), t_req(k+1)) (the last to the end of the run): the shifts of a
+drive cycle. Empty if the scenario has fewer than two such requests (its one
+shift is computeShiftMetrics's). */
+std::vector<ShiftMetrics> computeEachShiftMetrics(const ScenarioRunResult& r, const Parameters& p, const Scenario& sc);
+
+/** summary.json's "shifts" list (computeEachShiftMetrics): per request its
+time, target gear, whether it completed (the target engaged through a locked
+clutch in its window; for neutral, gear out) and shiftMetricsJson's block. */
+nlohmann::json eachShiftMetricsJson(const std::vector<ShiftMetrics>& m, const Scenario& sc);
 
 /** The metrics as summary.json's "shift_metrics" block: every column of
 shiftMetricColumns() (NaN as null), the instants and

@@ -214,3 +214,111 @@ TEST(ShiftMetrics, ClutchEnergyIsTheSlipLossOfTheTrace) {
     EXPECT_NEAR(m.endTime, r.events.firstTime("clutch", "slipping", "locked", m.gearInTime), 0);
     EXPECT_NEAR(m.shiftTime, m.endTime - 0.01, 1e-12);
 }
+
+TEST(ShiftMetrics, AControllersGearRequestIsTheRequestAndTheDriversDemandIsNot) {
+    // A drive cycle lifts the throttle (T_e table) before the controller's request.
+    const Scenario a = Scenario::loadString(R"(name: a
+duration: 0.6
+initial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}
+inputs: {T_e: [[0, 250], [0.05, 250], [0.08, 200]]}
+controller: {type: amt_shift, shifts: [[0.1, 2], [0.2, 2], [0.4, 3]]}
+)",
+                                            "a");
+    EXPECT_EQ(shiftRequestTime(a), 0.1);
+    const std::vector<GearRequest> q = gearRequests(a);  // the repeated request for 2 is no shift
+    ASSERT_EQ(q.size(), 2u);
+    EXPECT_EQ(q[0].t, 0.1);
+    EXPECT_EQ(q[0].gear, 2);
+    EXPECT_EQ(q[1].t, 0.4);
+    EXPECT_EQ(q[1].gear, 3);
+    // A launch's request keeps the engaged gear: the driver's demand starts it.
+    const Scenario b = Scenario::loadString(R"(name: b
+duration: 0.6
+initial: {engine_speed_rpm: 800, gear: 1, clutch: open}
+inputs: {T_e: [[0, 0], [0.05, 0], [0.35, 440]]}
+controller: {type: amt_shift, shifts: [[0.3, 1]]}
+)",
+                                            "b");
+    EXPECT_EQ(shiftRequestTime(b), 0.05);
+    EXPECT_TRUE(gearRequests(b).empty());
+    const std::string dir = std::string(AMT_SOURCE_DIR) + "/examples/scenarios/";
+    EXPECT_EQ(shiftRequestTime(Scenario::loadFile(dir + "drive_cycle_120s_closed_loop.yaml")), 8.01);
+    EXPECT_EQ(gearRequests(Scenario::loadFile(dir + "drive_cycle_120s_closed_loop.yaml")).size(), 12u);
+    EXPECT_EQ(shiftRequestTime(Scenario::loadFile(dir + "launch_1_closed_loop.yaml")), 0.05);
+    EXPECT_EQ(shiftRequestTime(Scenario::loadFile(dir + "upshift_1_2_closed_loop.yaml")), 0.01);
+}
+
+TEST(ShiftMetrics, EachShiftOfARunIsMeasuredInItsOwnWindow) {
+    const Scenario sc = Scenario::loadString(R"(name: two
+duration: 0.6
+initial: {engine_speed_rpm: 3000, gear: 1, clutch: locked}
+inputs: {T_e: 200}
+controller: {type: amt_shift, shifts: [[0.1, 2], [0.4, 3]]}
+)",
+                                             "two");
+    // Slip ω_c1 − ω_c2: a triangle of 10 rad/s over [0.12, 0.30] and one of
+    // 20 rad/s over [0.42, 0.55], under T_c = 100 N·m: 90 J and 130 J.
+    const auto slip = pwl({{0.12, 0}, {0.2, 10}, {0.3, 0}, {0.42, 0}, {0.5, 20}, {0.55, 0}});
+    const auto Tgw = pwl({{0, 600}, {0.12, 600}, {0.15, 0}, {0.3, 600}, {0.42, 600}, {0.45, 0}, {0.55, 500}});
+    std::vector<Signal> sig{{"T_gw", "N*m", [Tgw](const State& s) { return Tgw(s.getTime()); }},
+                            {"T_w", "N*m", [](const State&) { return 20.0; }},
+                            {"T_c", "N*m", [](const State&) { return 100.0; }},
+                            {"omega_c1", "rad/s", [slip](const State& s) { return 300 + slip(s.getTime()); }},
+                            {"omega_c2", "rad/s", [](const State&) { return 300.0; }}};
+    ScenarioRunResult r;
+    r.trace = Recorder(sig);
+    MultibodySystem sys;
+    SimbodyMatterSubsystem matter(sys);
+    State s = sys.realizeTopology();
+    for (int k = 0; k <= 600; ++k) {
+        s.setTime(k * 1e-3);
+        r.trace.sample(s);
+    }
+    r.summary = {{"energy", {{"clutch_slip_loss_J", 220.0}}}};
+    r.events.add(0.12, "clutch", "locked", "slipping");
+    r.events.add(0.15, "gearbox", "Engaged1", "Neutral");
+    r.events.add(0.16, "contact:a", "open", "closed", 0.5, 0.02);
+    r.events.add(0.17, "gearbox", "Neutral", "Synchro2");
+    r.events.add(0.20, "gearbox", "Synchro2", "Engaged2");
+    r.events.add(0.30, "clutch", "slipping", "locked");
+    r.events.add(0.42, "clutch", "locked", "slipping");
+    r.events.add(0.45, "gearbox", "Engaged2", "Neutral");
+    r.events.add(0.46, "contact:a", "open", "closed", 0.2, 0.01);
+    r.events.add(0.48, "gearbox", "Neutral", "Synchro3");
+    r.events.add(0.51, "gearbox", "Synchro3", "Engaged3");
+    r.events.add(0.55, "clutch", "slipping", "locked");
+    const Parameters p;
+    const std::vector<ShiftMetrics> m = computeEachShiftMetrics(r, p, sc);
+    ASSERT_EQ(m.size(), 2u);
+    EXPECT_NEAR(m[0].shiftTime, 0.30 - 0.1, 1e-12);
+    EXPECT_NEAR(m[0].synchroTime, 0.03, 1e-12);
+    EXPECT_NEAR(m[0].clutchEnergy, 90.0, 1e-9);
+    EXPECT_EQ(m[0].impacts, 1);
+    EXPECT_EQ(m[0].peakImpactSpeed, 0.5);
+    EXPECT_NEAR(m[1].requestTime, 0.4, 0);
+    EXPECT_NEAR(m[1].gearOutTime, 0.45, 0);
+    EXPECT_NEAR(m[1].shiftTime, 0.55 - 0.4, 1e-12);
+    EXPECT_NEAR(m[1].synchroTime, 0.03, 1e-12);
+    EXPECT_NEAR(m[1].clutchEnergy, 130.0, 1e-9);
+    EXPECT_EQ(m[1].impacts, 1);
+    EXPECT_EQ(m[1].peakImpactSpeed, 0.2);
+    // Peak jerk within each window: T_gw's steepest fall, 600 N·m over 30 ms in both.
+    EXPECT_NEAR(m[0].peakJerk, 600 / 0.03 / p.drivetrain.Jw, 1e-6 * m[0].peakJerk);
+    EXPECT_NEAR(m[1].peakJerk, 600 / 0.03 / p.drivetrain.Jw, 1e-6 * m[1].peakJerk);
+    nlohmann::json j = eachShiftMetricsJson(m, sc);
+    ASSERT_EQ(j.size(), 2u);
+    EXPECT_EQ(j[1]["target_gear"], 3);
+    EXPECT_EQ(j[1]["completed"], true);
+
+    // The second shift's clutch never locks again: it is not completed, and
+    // the first's figures do not change.
+    ScenarioRunResult r2 = r;
+    r2.events = EventLog();
+    for (const LoggedEvent& e : r.events.getEvents())
+        if (e.time < 0.55) r2.events.add(e.time, e.subsystem, e.from, e.to, e.speed, e.impulse);
+    const std::vector<ShiftMetrics> m2 = computeEachShiftMetrics(r2, p, sc);
+    ASSERT_EQ(m2.size(), 2u);
+    EXPECT_EQ(m2[0].shiftTime, m[0].shiftTime);
+    EXPECT_TRUE(std::isnan(m2[1].shiftTime));
+    EXPECT_EQ(eachShiftMetricsJson(m2, sc)[1]["completed"], false);
+}
