@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -37,13 +38,10 @@ std::function<double(double)> pwl(std::vector<std::pair<double, double>> pts) {
 }
 
 /** A run result with a synthetic trace of T_gw, T_w, T_e sampled every 1 ms. */
-ScenarioRunResult syntheticRun(const std::function<double(double)>& Tgw) {
-    const auto Te = pwl({{0, 200}, {0.01, 200}, {0.05, 90}});
-    std::vector<Signal> sig{{"T_gw", "N*m", [Tgw](const State& s) { return Tgw(s.getTime()); }},
-                            {"T_w", "N*m", [](const State&) { return 20.0; }},
-                            {"T_e", "N*m", [Te](const State& s) { return Te(s.getTime()); }}};
+/** A run result whose trace holds `sig` sampled every 1 ms over [0, 0.6] s. */
+ScenarioRunResult sampledRun(std::vector<Signal> sig) {
     ScenarioRunResult r;
-    r.trace = Recorder(sig);
+    r.trace = Recorder(std::move(sig));
     MultibodySystem sys;  // an empty system: only the state's time is used
     SimbodyMatterSubsystem matter(sys);
     State s = sys.realizeTopology();
@@ -51,6 +49,14 @@ ScenarioRunResult syntheticRun(const std::function<double(double)>& Tgw) {
         s.setTime(k * 1e-3);
         r.trace.sample(s);
     }
+    return r;
+}
+
+ScenarioRunResult syntheticRun(const std::function<double(double)>& Tgw) {
+    const auto Te = pwl({{0, 200}, {0.01, 200}, {0.05, 90}});
+    ScenarioRunResult r = sampledRun({{"T_gw", "N*m", [Tgw](const State& s) { return Tgw(s.getTime()); }},
+                                      {"T_w", "N*m", [](const State&) { return 20.0; }},
+                                      {"T_e", "N*m", [Te](const State& s) { return Te(s.getTime()); }}});
     r.summary = {{"energy", {{"clutch_slip_loss_J", 1234.5}}}};
     return r;
 }
@@ -260,33 +266,24 @@ controller: {type: amt_shift, shifts: [[0.1, 2], [0.4, 3]]}
     // 20 rad/s over [0.42, 0.55], under T_c = 100 N·m: 90 J and 130 J.
     const auto slip = pwl({{0.12, 0}, {0.2, 10}, {0.3, 0}, {0.42, 0}, {0.5, 20}, {0.55, 0}});
     const auto Tgw = pwl({{0, 600}, {0.12, 600}, {0.15, 0}, {0.3, 600}, {0.42, 600}, {0.45, 0}, {0.55, 500}});
-    std::vector<Signal> sig{{"T_gw", "N*m", [Tgw](const State& s) { return Tgw(s.getTime()); }},
-                            {"T_w", "N*m", [](const State&) { return 20.0; }},
-                            {"T_c", "N*m", [](const State&) { return 100.0; }},
-                            {"omega_c1", "rad/s", [slip](const State& s) { return 300 + slip(s.getTime()); }},
-                            {"omega_c2", "rad/s", [](const State&) { return 300.0; }}};
-    ScenarioRunResult r;
-    r.trace = Recorder(sig);
-    MultibodySystem sys;
-    SimbodyMatterSubsystem matter(sys);
-    State s = sys.realizeTopology();
-    for (int k = 0; k <= 600; ++k) {
-        s.setTime(k * 1e-3);
-        r.trace.sample(s);
-    }
+    ScenarioRunResult r = sampledRun({{"T_gw", "N*m", [Tgw](const State& s) { return Tgw(s.getTime()); }},
+                                      {"T_w", "N*m", [](const State&) { return 20.0; }},
+                                      {"T_c", "N*m", [](const State&) { return 100.0; }},
+                                      {"omega_c1", "rad/s", [slip](const State& s) { return 300 + slip(s.getTime()); }},
+                                      {"omega_c2", "rad/s", [](const State&) { return 300.0; }}});
     r.summary = {{"energy", {{"clutch_slip_loss_J", 220.0}}}};
-    r.events.add(0.12, "clutch", "locked", "slipping");
-    r.events.add(0.15, "gearbox", "Engaged1", "Neutral");
-    r.events.add(0.16, "contact:a", "open", "closed", 0.5, 0.02);
-    r.events.add(0.17, "gearbox", "Neutral", "Synchro2");
-    r.events.add(0.20, "gearbox", "Synchro2", "Engaged2");
-    r.events.add(0.30, "clutch", "slipping", "locked");
-    r.events.add(0.42, "clutch", "locked", "slipping");
-    r.events.add(0.45, "gearbox", "Engaged2", "Neutral");
-    r.events.add(0.46, "contact:a", "open", "closed", 0.2, 0.01);
-    r.events.add(0.48, "gearbox", "Neutral", "Synchro3");
-    r.events.add(0.51, "gearbox", "Synchro3", "Engaged3");
-    r.events.add(0.55, "clutch", "slipping", "locked");
+    // One shift's events: clutch open, gear out, an impact, synchro, gear in, clutch locked [s].
+    auto addShift = [&r](int from, int to, std::array<double, 6> t, double impactSpeed) {
+        const std::string g = std::to_string(to);
+        r.events.add(t[0], "clutch", "locked", "slipping");
+        r.events.add(t[1], "gearbox", "Engaged" + std::to_string(from), "Neutral");
+        r.events.add(t[2], "contact:a", "open", "closed", impactSpeed, 0.01);
+        r.events.add(t[3], "gearbox", "Neutral", "Synchro" + g);
+        r.events.add(t[4], "gearbox", "Synchro" + g, "Engaged" + g);
+        r.events.add(t[5], "clutch", "slipping", "locked");
+    };
+    addShift(1, 2, {0.12, 0.15, 0.16, 0.17, 0.20, 0.30}, 0.5);
+    addShift(2, 3, {0.42, 0.45, 0.46, 0.48, 0.51, 0.55}, 0.2);
     const Parameters p;
     const std::vector<ShiftMetrics> m = computeEachShiftMetrics(r, p, sc);
     ASSERT_EQ(m.size(), 2u);
