@@ -188,7 +188,7 @@ ScenarioRunResult runWith(const Parameters& p, const Scenario& sc, const Control
     r.summary["shift_metrics"] = shiftMetricsJson(computeShiftMetrics(r, p, mo));
     // A run of several shifts (a drive cycle): each in its own window.
     if (const std::vector<ShiftMetrics> each = computeEachShiftMetrics(r, p, sc); !each.empty())
-        r.summary["shifts"] = eachShiftMetricsJson(each, sc);
+        r.summary["shifts"] = eachShiftMetricsJson(each);
     if (!sampleTimes.empty()) {
         r.summary["duration_s"] = sampleTimes.back();
         r.summary["sampling"] = "given";

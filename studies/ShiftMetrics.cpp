@@ -78,26 +78,33 @@ const std::vector<ShiftMetricInfo>& shiftMetricColumns() {
     return c;
 }
 
+namespace {
+
+/** The controller's shift requests that change the gear (from the initial gear on). */
+std::vector<GearRequest> controllerGearRequests(const Scenario& sc) {
+    std::vector<GearRequest> out;
+    if (!sc.controller) return out;
+    int gear = sc.gear0;
+    for (const ShiftRequest& q : sc.controller->shifts)
+        if (q.gear != gear) out.push_back({q.t, q.gear}), gear = q.gear;
+    return out;
+}
+
+}  // namespace
+
 std::vector<GearRequest> gearRequests(const Scenario& sc) {
     std::vector<GearRequest> out;
     int gear = sc.gear0;
     for (const auto& [t, g] : sc.gearSchedule)
         if (g != gear) out.push_back({t, g}), gear = g;
-    if (sc.controller) {
-        gear = sc.gear0;
-        std::vector<GearRequest> c;
-        for (const ShiftRequest& q : sc.controller->shifts)
-            if (q.gear != gear) c.push_back({q.t, q.gear}), gear = q.gear;
-        out.insert(out.end(), c.begin(), c.end());
-        std::stable_sort(out.begin(), out.end(), [](const GearRequest& a, const GearRequest& b) { return a.t < b.t; });
-    }
+    const std::vector<GearRequest> c = controllerGearRequests(sc);
+    out.insert(out.end(), c.begin(), c.end());
+    std::stable_sort(out.begin(), out.end(), [](const GearRequest& a, const GearRequest& b) { return a.t < b.t; });
     return out;
 }
 
 double shiftRequestTime(const Scenario& sc) {
-    if (sc.controller)
-        for (const ShiftRequest& q : sc.controller->shifts)
-            if (q.gear != sc.gear0) return gearRequests(sc).front().t;  // the tables are the driver's demand
+    if (!controllerGearRequests(sc).empty()) return gearRequests(sc).front().t;  // the tables are the driver's demand
     double t = sc.gearSchedule.empty() ? kNaN : sc.gearSchedule.front().first;
     if (sc.controller && !sc.controller->shifts.empty() && !(sc.controller->shifts.front().t >= t))
         t = sc.controller->shifts.front().t;
@@ -152,12 +159,13 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
         m.endTime = m.gearInTime;
     m.shiftTime = m.endTime - m.requestTime;
     m.synchroTime = m.gearInTime - m.synchroStartTime;
+    // The shift's span ends at t_end, or where the run or the window does.
+    const double until = std::isnan(m.endTime) ? (t.empty() ? kNaN : std::min(t.back(), w1)) : m.endTime;
 
     // Torque interruption: T_gw below a fraction of its value at the request.
     if (!t.empty() && !std::isnan(m.requestTime)) {
         const double ref = interpolateTrace(t, Tgw, m.requestTime);
         if (ref > 0) {
-            const double until = std::isnan(m.endTime) ? t.back() : m.endTime;
             m.torqueInterruptionTime = timeBelow(t, Tgw, o.interruptionFraction * ref, m.requestTime, until);
         }
     }
@@ -172,7 +180,6 @@ ShiftMetrics computeShiftMetrics(const ScenarioRunResult& r, const Parameters& p
         }
         m.peakJerk = peak;
         if (!std::isnan(m.requestTime)) {
-            const double until = std::isnan(m.endTime) ? t.back() : m.endTime;
             double sum = 0, span = 0;
             for (std::size_t k = 0; k + 1 < t.size(); ++k) {
                 if (t[k] < m.requestTime || t[k + 1] > until) continue;
@@ -239,6 +246,7 @@ std::vector<ShiftMetrics> computeEachShiftMetrics(const ScenarioRunResult& r, co
         o.requestTime = o.windowStart = q[k].t;
         if (k + 1 < q.size()) o.windowEnd = q[k + 1].t;
         out.push_back(computeShiftMetrics(r, p, o));
+        out.back().targetGear = q[k].gear;
     }
     return out;
 }
@@ -259,16 +267,17 @@ nlohmann::json shiftMetricsJson(const ShiftMetrics& m) {
     return j;
 }
 
-nlohmann::json eachShiftMetricsJson(const std::vector<ShiftMetrics>& m, const Scenario& sc) {
-    const std::vector<GearRequest> q = gearRequests(sc);
+bool ShiftMetrics::completed() const {
+    if (targetGear == 0) return std::isfinite(gearOutTime);
+    return targetGear > 0 && engaged == "Engaged" + std::to_string(targetGear) && std::isfinite(endTime);
+}
+
+nlohmann::json eachShiftMetricsJson(const std::vector<ShiftMetrics>& shifts) {
     nlohmann::json out = nlohmann::json::array();
-    for (std::size_t k = 0; k < m.size() && k < q.size(); ++k) {
-        nlohmann::json j = shiftMetricsJson(m[k]);
-        const bool done = q[k].gear == 0
-                              ? std::isfinite(m[k].gearOutTime)
-                              : m[k].engaged == "Engaged" + std::to_string(q[k].gear) && std::isfinite(m[k].endTime);
-        j["target_gear"] = q[k].gear;
-        j["completed"] = done;
+    for (const ShiftMetrics& m : shifts) {
+        nlohmann::json j = shiftMetricsJson(m);
+        j["target_gear"] = m.targetGear;
+        j["completed"] = m.completed();
         out.push_back(std::move(j));
     }
     return out;

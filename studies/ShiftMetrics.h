@@ -53,7 +53,7 @@ struct ShiftMetrics {
     static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     /// t_end − t_req [s]: request to the new gear driving through a locked clutch.
     double shiftTime = nan;
-    /** Time [s] within [t_req, t_end] (to the end of the run if t_end is NaN)
+    /** Time [s] within [t_req, t_end] (to the end of the run, or of its window, if t_end is NaN)
     during which the output-shaft torque T_gw is below interruptionFraction ×
     T_gw(t_req); T_gw linear between samples, crossings interpolated. NaN if
     T_gw(t_req) <= 0 (no driving torque to interrupt). */
@@ -63,7 +63,7 @@ struct ShiftMetrics {
     a = ω̇w = (T_gw − T_w)/Jw (paper eq. 1) [rad/s³]. An impulsive dog-clutch
     engagement (drivetrain-level scenarios) is a Dirac in a, not counted. */
     double peakJerk = nan;
-    /** RMS of the same jerk over [t_req, t_end] (to the end of the run if t_end
+    /** RMS of the same jerk over [t_req, t_end] (to the end of the run or window if t_end
     is NaN) [rad/s³]: the shift's comfort on the whole, where peakJerk is its
     worst instant. NaN without t_req. */
     double rmsJerk = nan;
@@ -89,6 +89,9 @@ struct ShiftMetrics {
     /// Largest approach speed per contact (stop) [m/s], by contact name (the event's subsystem without `contact:`).
     std::vector<std::pair<std::string, double>> peakImpactSpeedByContact;
     std::string engaged;  ///< the state entered at t_in (`Engaged<k>`); empty without t_in
+    int targetGear = -1;  ///< the request's target gear, 0..6 (computeEachShiftMetrics); -1: not known
+    /// The target engaged through a locked clutch (for neutral: gear out); false if the target is not known.
+    bool completed() const;
     /// Instants used above [s] (NaN if absent).
     double requestTime = nan, gearOutTime = nan, gearInTime = nan, synchroStartTime = nan, endTime = nan;
 };
@@ -134,10 +137,10 @@ drive cycle. Empty if the scenario has fewer than two such requests (its one
 shift is computeShiftMetrics's). */
 std::vector<ShiftMetrics> computeEachShiftMetrics(const ScenarioRunResult& r, const Parameters& p, const Scenario& sc);
 
-/** summary.json's "shifts" list (computeEachShiftMetrics): per request its
-time, target gear, whether it completed (the target engaged through a locked
-clutch in its window; for neutral, gear out) and shiftMetricsJson's block. */
-nlohmann::json eachShiftMetricsJson(const std::vector<ShiftMetrics>& m, const Scenario& sc);
+/** summary.json's "shifts" list (computeEachShiftMetrics): per shift
+shiftMetricsJson's block with its `target_gear` and whether it `completed`
+(ShiftMetrics::completed, within its window). */
+nlohmann::json eachShiftMetricsJson(const std::vector<ShiftMetrics>& shifts);
 
 /** The metrics as summary.json's "shift_metrics" block: every column of
 shiftMetricColumns() (NaN as null), the instants and

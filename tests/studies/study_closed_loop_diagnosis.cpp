@@ -37,6 +37,8 @@ TEST(ClosedLoopDiagnosis, NamesASlipDependentClutchFrictionFromClosedLoopRecords
 // diagnosed as the CLI does by default: the whole catalogue, the tolerance
 // band of 12 draws (seeds 1000–1011, none of them the unit's), default fits.
 // The model shares nothing with the data but the nominal values.
+namespace {
+
 DiagnosisResult diagnosePerturbedUnit(const std::string& effect) {
     const std::vector<DiagnosisFile> train{synthFile("upshift_1_2_closed_loop", {effect}, 41, 21)};
     const std::vector<DiagnosisFile> hold{synthFile("upshift_2_3_closed_loop", {effect}, 41, 22)};
@@ -47,6 +49,8 @@ DiagnosisResult diagnosePerturbedUnit(const std::string& effect) {
     std::printf("%s\n", r.markdown.c_str());
     return r;
 }
+
+}  // namespace
 
 // An engine torque delay at its typical size (15 ms): the controller's torque
 // requests reach the shafts late, which no slip loop takes back.

@@ -302,7 +302,7 @@ controller: {type: amt_shift, shifts: [[0.1, 2], [0.4, 3]]}
     // Peak jerk within each window: T_gw's steepest fall, 600 N·m over 30 ms in both.
     EXPECT_NEAR(m[0].peakJerk, 600 / 0.03 / p.drivetrain.Jw, 1e-6 * m[0].peakJerk);
     EXPECT_NEAR(m[1].peakJerk, 600 / 0.03 / p.drivetrain.Jw, 1e-6 * m[1].peakJerk);
-    nlohmann::json j = eachShiftMetricsJson(m, sc);
+    nlohmann::json j = eachShiftMetricsJson(m);
     ASSERT_EQ(j.size(), 2u);
     EXPECT_EQ(j[1]["target_gear"], 3);
     EXPECT_EQ(j[1]["completed"], true);
@@ -317,5 +317,18 @@ controller: {type: amt_shift, shifts: [[0.1, 2], [0.4, 3]]}
     ASSERT_EQ(m2.size(), 2u);
     EXPECT_EQ(m2[0].shiftTime, m[0].shiftTime);
     EXPECT_TRUE(std::isnan(m2[1].shiftTime));
-    EXPECT_EQ(eachShiftMetricsJson(m2, sc)[1]["completed"], false);
+    EXPECT_EQ(eachShiftMetricsJson(m2)[1]["completed"], false);
+
+    // The first shift's clutch never locks: its span ends with its window
+    // (0.4 s), so the second shift's torque dip is not counted in it.
+    ScenarioRunResult r3 = r;
+    r3.events = EventLog();
+    for (const LoggedEvent& e : r.events.getEvents())
+        if (e.time != 0.30) r3.events.add(e.time, e.subsystem, e.from, e.to, e.speed, e.impulse);
+    const std::vector<ShiftMetrics> m3 = computeEachShiftMetrics(r3, p, sc);
+    ASSERT_EQ(m3.size(), 2u);
+    EXPECT_FALSE(m3[0].completed());
+    EXPECT_TRUE(m3[1].completed());
+    // T_gw below 60 N·m from 0.12 + 0.03·0.9 to 0.15 + 0.15·0.1 only.
+    EXPECT_NEAR(m3[0].torqueInterruptionTime, 0.165 - 0.147, 1e-9);
 }
